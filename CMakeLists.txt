@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(footing VERSION 0.1.0 LANGUAGES C CXX)
+
+# Footing: terrain classification for a small legged robot. See README.md.
+# Modules and their allowed dependencies (enforced by footing_check_module_deps below):
+#   footing::core          <- nothing but the C++ standard library (no OS headers)
+#   footing::locomotion_if <- nothing (freestanding C++17: no heap, no exceptions)
+#   footing::perception    <- core, Eigen, Boost headers
+#   footing::hal           <- core, Linux
+#   footing::platform      <- everything
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(FOOTING_WERROR "Treat warnings as errors" OFF)
+option(FOOTING_BUILD_TESTS "Build the unit tests" ON)
+option(FOOTING_BUILD_BENCH "Build the benchmarks and the HIL bench" ON)
+option(FOOTING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer, no recovery" OFF)
+option(FOOTING_BUILD_HOSTED "Build hal/, platform/ and the tools (OFF: only the portable libraries)" ON)
+
+find_program(FOOTING_CCACHE ccache)
+if(FOOTING_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${FOOTING_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${FOOTING_CCACHE})
+endif()
+
+if(FOOTING_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(FootingWarnings)
+include(FootingDependencies)
+include(FootingModules)
+
+enable_testing()
+
+add_subdirectory(locomotion_if)
+add_subdirectory(perception)
+if(FOOTING_BUILD_HOSTED)
+  add_subdirectory(hal)
+  add_subdirectory(platform)
+endif()
+if(FOOTING_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(FOOTING_BUILD_BENCH AND FOOTING_BUILD_HOSTED)
+  add_subdirectory(bench)
+endif()
+
+footing_check_module_deps()

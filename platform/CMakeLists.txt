@@ -1,0 +1,19 @@
+# platform/: clocks, threads, queues, configuration, logging, file formats, the
+# composition root and the on-board daemon. Everything that touches Linux and is not
+# a device lives here.
+file(GLOB platform_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+footing_library(platform MODULE platform
+  ALLOWED core perception hal locomotion_if
+  EXTERNAL footing_dep::png footing_dep::yaml_cpp
+  SOURCES ${platform_sources}
+  PUBLIC_LIBS footing::core
+  PRIVATE_LIBS footing_dep::png)
+
+foreach(part daemon)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
+  add_subdirectory(tools)
+endif()

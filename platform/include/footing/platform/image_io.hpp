@@ -1,0 +1,42 @@
+// Image files: PNG (libpng) and binary netpbm (P5 PGM, P6 PPM). Errors name the file and
+// what was wrong with it. Formats are documented in docs/file-formats.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "footing/core/error.hpp"
+#include "footing/core/image.hpp"
+
+namespace footing::platform {
+
+// A read failure with a message for humans ("labels.pgm: maxval 70000 out of range").
+struct ImageIoError {
+  Error code;
+  std::string message;
+};
+
+template <typename T>
+using IoResult = std::expected<T, ImageIoError>;
+
+// Reads an 8-bit RGB image from PNG (grey, palette, alpha are converted) or P6 PPM,
+// chosen by the file's magic bytes, not its name.
+IoResult<ImageRgb8> read_image(const std::string& path);
+
+IoResult<void> write_png(const std::string& path, const ImageRgb8& image);
+IoResult<void> write_ppm(const std::string& path, const ImageRgb8& image);
+
+// A 16-bit grey image (segment ids), row-major, width*height values.
+struct ImageU16 {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint16_t> data;
+};
+
+// P5 PGM with maxval 65535 (big-endian samples, as netpbm specifies).
+IoResult<void> write_pgm16(const std::string& path, const ImageU16& image);
+// Reads P5 PGM with any maxval from 1 to 65535.
+IoResult<ImageU16> read_pgm(const std::string& path);
+
+}  // namespace footing::platform

@@ -1,0 +1,40 @@
+# Unit tests: Catch2 2.13 (Debian's catch2). One executable per area; each is one ctest
+# test, run under qemu-user in cross builds (CMAKE_CROSSCOMPILING_EMULATOR).
+#
+# footing_add_test(<name> SOURCES ... LIBS ... [LABELS ...]) adds executable test_<name>.
+add_library(footing_catch_main STATIC support/catch_main.cpp)
+target_link_libraries(footing_catch_main PUBLIC footing_dep::catch2)
+target_compile_definitions(footing_catch_main PUBLIC CATCH_CONFIG_FAST_COMPILE)
+
+
+set(FOOTING_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+get_filename_component(FOOTING_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+
+function(footing_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(test_${name} ${ARG_SOURCES})
+  target_link_libraries(test_${name} PRIVATE footing_catch_main footing_warnings ${ARG_LIBS})
+  target_compile_definitions(test_${name} PRIVATE
+    FOOTING_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    FOOTING_SHARED_DIR="${FOOTING_SHARED_DIR}")
+  target_precompile_headers(test_${name} PRIVATE <catch2/catch.hpp>)
+  add_test(NAME ${name} COMMAND test_${name})
+  set_tests_properties(${name} PROPERTIES LABELS "unit;${ARG_LABELS}")
+endfunction()
+
+# Every subfolder with a CMakeLists.txt is an area of tests.
+file(GLOB areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area IN LISTS areas)
+  if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)
+    get_filename_component(area_name ${area} NAME)
+    if(NOT FOOTING_BUILD_HOSTED AND NOT area_name MATCHES "^(core|locomotion_if|perception.*)$")
+      continue()
+    endif()
+    add_subdirectory(${area})
+  endif()
+endforeach()
+
+# Module purity: perception and locomotion_if may include only what their rules allow.
+add_test(NAME module_includes
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/CheckModuleIncludes.cmake)
+set_tests_properties(module_includes PROPERTIES LABELS "unit;rules")

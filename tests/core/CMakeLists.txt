@@ -1,0 +1,2 @@
+footing_add_test(core SOURCES test_clock.cpp test_point_cloud.cpp test_terrain_class.cpp test_target.cpp
+  LIBS footing::core)

@@ -1,0 +1,10 @@
+# Fixture: a perception library that links a hal library. Configuration must fail.
+cmake_minimum_required(VERSION 3.25)
+project(bad_link LANGUAGES NONE)
+include(${FOOTING_CMAKE_DIR}/FootingModules.cmake)
+add_library(footing_hal_y INTERFACE)
+footing_module(footing_hal_y hal ALLOWED core)
+add_library(footing_perception_x INTERFACE)
+target_link_libraries(footing_perception_x INTERFACE footing_hal_y)
+footing_module(footing_perception_x perception ALLOWED core)
+footing_check_module_deps()
