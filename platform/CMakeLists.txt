@@ -6,7 +6,7 @@ footing_library(platform MODULE platform
   ALLOWED core perception hal locomotion_if
   EXTERNAL footing_dep::png footing_dep::yaml_cpp
   SOURCES ${platform_sources}
-  PUBLIC_LIBS footing::core
+  PUBLIC_LIBS footing::core footing::hal_interfaces
   PRIVATE_LIBS footing_dep::png)
 
 foreach(part daemon)

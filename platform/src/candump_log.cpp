@@ -1,0 +1,122 @@
+#include "footing/platform/candump_log.hpp"
+
+#include <charconv>
+#include <cstdio>
+
+namespace footing::platform {
+namespace {
+
+constexpr std::uint32_t kErrFlag = 0x20000000U;  // CAN_ERR_FLAG in linux/can.h
+constexpr std::uint32_t kEffMask = 0x1FFFFFFFU;
+
+int hex_value(char c) noexcept {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+bool valid_fd_len(std::size_t n) noexcept {
+  return n <= 8 || n == 12 || n == 16 || n == 20 || n == 24 || n == 32 || n == 48 || n == 64;
+}
+
+}  // namespace
+
+std::string format_candump_line(const hal::CanFrame& frame, std::string_view iface, Nanoseconds stamp_ns) {
+  const Nanoseconds us_total = stamp_ns / kNsPerUs;
+  char head[48];
+  std::snprintf(head, sizeof head, "(%lld.%06lld) ", static_cast<long long>(us_total / 1'000'000),
+                static_cast<long long>(us_total % 1'000'000));
+  std::string out = head;
+  out.append(iface);
+  out.push_back(' ');
+  char id[16];
+  if (frame.error_frame) {
+    std::snprintf(id, sizeof id, "%08X", (frame.id & kEffMask) | kErrFlag);
+  } else if (frame.extended) {
+    std::snprintf(id, sizeof id, "%08X", frame.id & kEffMask);
+  } else {
+    std::snprintf(id, sizeof id, "%03X", frame.id & 0x7FFU);
+  }
+  out += id;
+  out += frame.fd ? "##0" : "#";
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  for (std::size_t i = 0; i < frame.len && i < frame.data.size(); ++i) {
+    out.push_back(kHex[frame.data[i] >> 4]);
+    out.push_back(kHex[frame.data[i] & 0xF]);
+  }
+  return out;
+}
+
+Result<CandumpRecord> parse_candump_line(std::string_view line) {
+  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
+  CandumpRecord rec;
+  // "(seconds.micros)"
+  if (line.size() < 4 || line.front() != '(') return fail(Error::parse_error);
+  const auto close = line.find(')');
+  const auto dot = line.find('.');
+  if (close == std::string_view::npos || dot == std::string_view::npos || dot > close) return fail(Error::parse_error);
+  long long sec = 0;
+  long long usec = 0;
+  const auto sec_txt = line.substr(1, dot - 1);
+  const auto usec_txt = line.substr(dot + 1, close - dot - 1);
+  if (usec_txt.size() != 6) return fail(Error::parse_error);
+  if (std::from_chars(sec_txt.data(), sec_txt.data() + sec_txt.size(), sec).ptr != sec_txt.data() + sec_txt.size() ||
+      std::from_chars(usec_txt.data(), usec_txt.data() + usec_txt.size(), usec).ptr != usec_txt.data() + usec_txt.size() ||
+      sec < 0) {
+    return fail(Error::parse_error);
+  }
+  rec.stamp_ns = static_cast<Nanoseconds>(sec) * kNsPerS + static_cast<Nanoseconds>(usec) * kNsPerUs;
+  // " iface "
+  auto rest = line.substr(close + 1);
+  if (rest.empty() || rest.front() != ' ') return fail(Error::parse_error);
+  rest.remove_prefix(1);
+  const auto sp = rest.find(' ');
+  if (sp == 0 || sp == std::string_view::npos) return fail(Error::parse_error);
+  rec.iface = std::string(rest.substr(0, sp));
+  rest = rest.substr(sp + 1);
+  // "ID#DATA" / "ID##F DATA" / "ID#R"
+  const auto hash = rest.find('#');
+  if (hash == std::string_view::npos || hash == 0) return fail(Error::parse_error);
+  const auto id_txt = rest.substr(0, hash);
+  if (id_txt.size() != 3 && id_txt.size() != 8) return fail(Error::parse_error);
+  std::uint32_t id = 0;
+  for (char c : id_txt) {
+    const int v = hex_value(c);
+    if (v < 0) return fail(Error::parse_error);
+    id = (id << 4) | static_cast<std::uint32_t>(v);
+  }
+  hal::CanFrame& f = rec.frame;
+  f.stamp_ns = rec.stamp_ns;
+  if (id_txt.size() == 8) {
+    f.error_frame = (id & kErrFlag) != 0;
+    f.extended = !f.error_frame;
+    f.id = id & kEffMask;
+  } else {
+    if (id > 0x7FFU) return fail(Error::parse_error);
+    f.id = id;
+  }
+  auto data = rest.substr(hash + 1);
+  if (!data.empty() && data.front() == '#') {
+    f.fd = true;
+    data.remove_prefix(1);
+    if (data.empty() || hex_value(data.front()) < 0) return fail(Error::parse_error);
+    data.remove_prefix(1);  // FD flags digit (BRS/ESI): not kept
+  } else if (!data.empty() && (data.front() == 'R' || data.front() == 'r')) {
+    rec.remote = true;
+    return rec;
+  }
+  if (data.size() % 2 != 0) return fail(Error::parse_error);
+  const std::size_t n = data.size() / 2;
+  if (n > (f.fd ? 64U : 8U) || (f.fd && !valid_fd_len(n))) return fail(Error::parse_error);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int hi = hex_value(data[2 * i]);
+    const int lo = hex_value(data[2 * i + 1]);
+    if (hi < 0 || lo < 0) return fail(Error::parse_error);
+    f.data[i] = static_cast<std::uint8_t>((hi << 4) | lo);
+  }
+  f.len = static_cast<std::uint8_t>(n);
+  return rec;
+}
+
+}  // namespace footing::platform
