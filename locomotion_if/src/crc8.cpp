@@ -11,11 +11,11 @@ struct Crc8Table {
 constexpr Crc8Table make_table() {
   Crc8Table t{};
   for (int i = 0; i < 256; ++i) {
-    auto c = static_cast<uint8_t>(i);
+    auto c = static_cast<unsigned>(i);
     for (int b = 0; b < 8; ++b) {
-      c = static_cast<uint8_t>((c & 0x80U) != 0 ? (c << 1) ^ 0x1DU : (c << 1));
+      c = (c & 0x80U) != 0U ? (c << 1U) ^ 0x1DU : (c << 1U);
     }
-    t.v[i] = c;
+    t.v[i] = static_cast<uint8_t>(c & 0xFFU);
   }
   return t;
 }
