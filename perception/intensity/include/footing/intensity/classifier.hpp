@@ -1,0 +1,144 @@
+// Point and segment classifiers over an IntensityModel (paper 002, Algorithms 2-4, plus a
+// likelihood classifier of our own). Callers (segmentation, pipeline, tools) pass one
+// segment's readings as two parallel spans.
+//
+//   Classifier c(model, options);            // start-up: allocates its tables, once
+//   SegmentLabel s = c.classify_segment(range_m, intensity, Method::likelihood);
+//   PointLabel p = c.classify_point(range_m[i], intensity[i], Method::probability);
+//
+// Methods:
+//   simple            point: the material whose mean curve is closest at its range (Alg. 2)
+//   probability       point: the material with the highest density at (range, intensity)
+//   majority          segment: plurality of the points' simple labels (Alg. 3)
+//   probability_vote  segment: plurality of the points' probability labels (Alg. 4)
+//   likelihood        segment: argmax of sum_i log p_m(x_i) + log prior_m (the Bayes
+//                     decision for independent points); unknown when the margin to the
+//                     runner-up is below options.min_likelihood_margin_nats.
+// classify_segment with simple/probability votes with that point method (i.e. it is
+// majority/probability_vote). classify_point with majority/probability_vote uses their
+// point method; with likelihood it is probability plus the log prior and the margin test.
+//
+// A material is a candidate for a point only if its bin at that range is valid (see
+// model.hpp); a point where no material is a candidate, or with a non-finite range or
+// intensity, is not used and is counted in points_skipped. Out of the trained range the
+// answer is unknown, never a guess. Ties go to the lower material index.
+//
+// Real-time contract: after construction, every classify_* call allocates nothing, throws
+// nothing and is O(points x materials). Thread safety: const calls may run concurrently.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "footing/core/terrain_class.hpp"
+#include "footing/intensity/model.hpp"
+
+namespace footing::intensity {
+
+enum class Method : std::uint8_t { simple, probability, majority, probability_vote, likelihood };
+
+constexpr std::string_view to_string(Method m) noexcept {
+  switch (m) {
+    case Method::simple: return "simple";
+    case Method::probability: return "probability";
+    case Method::majority: return "majority";
+    case Method::probability_vote: return "probability-vote";
+    case Method::likelihood: return "likelihood";
+  }
+  return "invalid";
+}
+constexpr std::optional<Method> method_from_string(std::string_view s) noexcept {
+  for (const Method m : {Method::simple, Method::probability, Method::majority, Method::probability_vote,
+                         Method::likelihood}) {
+    if (to_string(m) == s) return m;
+  }
+  return std::nullopt;
+}
+
+inline constexpr std::int8_t kUnknownMaterial = -1;
+
+struct ClassifierOptions {
+  // Log prior per material index (likelihood only); 0 = uniform.
+  std::array<double, kMaxMaterials> log_prior{};
+  // Likelihood: a segment is unknown when best minus runner-up (sum of log densities plus
+  // log priors) is below this. Calibration: docs/intensity-model.md.
+  double min_likelihood_margin_nats = 0.0;
+  // Likelihood: no single point may contribute more than this to any pairwise log ratio
+  // (each material's per-point log density is floored at the point's best minus this).
+  // Guards against one stray reading vetoing a material; a material without a valid bin at
+  // the point's range gets the floor. Infinity gives the plain Bayes sum.
+  double max_point_log_ratio_nats = 12.0;
+};
+
+struct PointLabel {
+  std::int8_t material = kUnknownMaterial;  // index into model.materials, or unknown
+  // simple: runner-up's |intensity - mean| minus the winner's (intensity units);
+  // probability/likelihood: log density difference to the runner-up (nats).
+  // Infinity when only one material is a candidate; 0 when unknown.
+  float margin = 0.0F;
+};
+
+struct SegmentLabel {
+  TerrainClass terrain = TerrainClass::unknown;  // the material's class (unknown if rejected)
+  std::int8_t material = kUnknownMaterial;       // index into model.materials, or unknown
+  std::int8_t best = kUnknownMaterial;           // the top material even when rejected
+  // votes: (top votes - runner-up votes) / points_used; likelihood: nats (see options).
+  float margin = 0.0F;
+  std::uint32_t points_used = 0;
+  std::uint32_t points_skipped = 0;  // non-finite, or no candidate material at that range
+};
+
+class Classifier {
+ public:
+  // Allocates the per-bin tables (start-up only). The model must outlive nothing: the
+  // classifier copies what it needs.
+  explicit Classifier(const IntensityModel& model, ClassifierOptions options = {});
+
+  [[nodiscard]] PointLabel classify_point(float range_m, float intensity, Method method) const noexcept;
+
+  // One label per point into out (out.size() >= range_m.size()); as classify_point.
+  void classify_points(std::span<const float> range_m, std::span<const float> intensity, Method method,
+                       std::span<PointLabel> out) const noexcept;
+
+  // range_m and intensity are parallel (the shorter length is used).
+  [[nodiscard]] SegmentLabel classify_segment(std::span<const float> range_m, std::span<const float> intensity,
+                                              Method method) const noexcept;
+
+  [[nodiscard]] std::size_t material_count() const noexcept { return materials_; }
+  [[nodiscard]] TerrainClass terrain_of(std::int8_t material) const noexcept;
+  [[nodiscard]] const ClassifierOptions& options() const noexcept { return options_; }
+
+  // Per-material log density at (range, intensity): -infinity where the material has no
+  // valid bin. out.size() >= material_count(). Returns false if the range is off the grid.
+  bool log_densities(float range_m, float intensity, std::span<double> out) const noexcept;
+
+ private:
+  // A bin's density with its constants precomputed, so the hot path needs at most one
+  // log (shared by all materials) and one exp/log1p per material.
+  struct Density {
+    std::uint8_t family = 0;
+    bool valid = false;
+    double a = 0.0;      // location (normal, cauchy, logistic, lognormal) or shape (gamma, weibull)
+    double inv_b = 0.0;  // 1/scale (1/theta for gamma); weibull: unused
+    double log_b = 0.0;  // weibull: ln lambda
+    double c = 0.0;      // additive normalising constant
+    double mean = 0.0;   // Simple's curve
+  };
+  [[nodiscard]] static double eval(const Density& d, double x, double log_x) noexcept;
+  [[nodiscard]] PointLabel point_simple(const Density* row, double x) const noexcept;
+  [[nodiscard]] PointLabel point_probability(const Density* row, double x, bool with_prior) const noexcept;
+  [[nodiscard]] const Density* row_for(float range_m) const noexcept;
+
+  double range_lo_m_ = 0.0;
+  double bin_m_ = 1.0;
+  std::uint32_t bin_count_ = 0;
+  std::size_t materials_ = 0;
+  std::array<TerrainClass, kMaxMaterials> terrain_{};
+  ClassifierOptions options_;
+  std::vector<Density> table_;  // [bin * materials_ + material]
+};
+
+}  // namespace footing::intensity

@@ -1,0 +1,32 @@
+// Model files: a versioned little-endian binary format with a CRC-32 over the payload
+// (reference: docs/file-formats.md, "Intensity model"). Pure: bytes in, bytes out; the
+// tools do the file I/O. Not real-time (allocates).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "footing/core/error.hpp"
+#include "footing/intensity/model.hpp"
+
+namespace footing::intensity {
+
+inline constexpr std::uint32_t kModelFormatVersion = 1;
+
+// A refusal with a message for humans ("crc mismatch: stored 0x..., computed 0x...").
+struct ModelError {
+  Error code;
+  std::string message;
+};
+
+[[nodiscard]] std::vector<std::uint8_t> encode_model(const IntensityModel& model);
+
+// Refuses, with code and message: truncated (file shorter than its header says),
+// parse_error (bad magic, trailing bytes, a bad name), version_mismatch (another format
+// version), checksum_mismatch (CRC), invalid_argument (non-positive bin width, too many
+// materials or bins, an unknown family, NaN or non-positive scale/shape in a valid bin).
+[[nodiscard]] std::expected<IntensityModel, ModelError> decode_model(std::span<const std::uint8_t> bytes);
+
+}  // namespace footing::intensity

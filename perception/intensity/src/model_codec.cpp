@@ -1,0 +1,218 @@
+// Model file encoding. Layout in docs/file-formats.md ("Intensity model"); every field is
+// written byte by byte in little-endian order so the file is the same on every target.
+#include "footing/intensity/model_codec.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <string_view>
+
+#include <boost/crc.hpp>
+
+namespace footing::intensity {
+namespace {
+
+constexpr std::uint8_t kMagic[4] = {'F', 'T', 'I', 'M'};
+constexpr std::size_t kHeaderBytes = 16;  // magic, version, payload size, crc32
+constexpr std::size_t kBinRecordBytes = 52;
+
+class Writer {
+ public:
+  explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
+  void u8(std::uint8_t v) { out_.push_back(v); }
+  void u16(std::uint16_t v) { le(v, 2); }
+  void u32(std::uint32_t v) { le(v, 4); }
+  void f64(double v) { le(std::bit_cast<std::uint64_t>(v), 8); }
+  void bytes(std::string_view s) { out_.insert(out_.end(), s.begin(), s.end()); }
+
+ private:
+  void le(std::uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  std::vector<std::uint8_t>& out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::span<const std::uint8_t> in) : in_(in) {}
+  [[nodiscard]] bool ok() const noexcept { return ok_; }
+  [[nodiscard]] std::size_t remaining() const noexcept { return in_.size() - pos_; }
+  std::uint8_t u8() { return static_cast<std::uint8_t>(le(1)); }
+  std::uint16_t u16() { return static_cast<std::uint16_t>(le(2)); }
+  std::uint32_t u32() { return static_cast<std::uint32_t>(le(4)); }
+  double f64() { return std::bit_cast<double>(le(8)); }
+  std::string str(std::size_t n) {
+    if (remaining() < n) {
+      ok_ = false;
+      return {};
+    }
+    std::string s(reinterpret_cast<const char*>(in_.data() + pos_), n);
+    pos_ += n;
+    return s;
+  }
+
+ private:
+  std::uint64_t le(std::size_t n) {
+    if (remaining() < n) {
+      ok_ = false;
+      return 0;
+    }
+    std::uint64_t v = 0;
+    for (std::size_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(in_[pos_ + i]) << (8 * i);
+    pos_ += n;
+    return v;
+  }
+  std::span<const std::uint8_t> in_;
+  std::size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
+  boost::crc_32_type crc;
+  crc.process_bytes(bytes.data(), bytes.size());
+  return crc.checksum();
+}
+
+std::unexpected<ModelError> refuse(Error code, std::string message) {
+  return std::unexpected<ModelError>(ModelError{code, std::move(message)});
+}
+
+std::string hex(std::uint32_t v) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s = "0x";
+  for (int i = 7; i >= 0; --i) s.push_back(kDigits[(v >> (4 * i)) & 0xFU]);
+  return s;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_model(const IntensityModel& model) {
+  std::vector<std::uint8_t> payload;
+  Writer w(payload);
+  w.f64(model.range_lo_m);
+  w.f64(model.bin_m);
+  w.u32(model.bin_count);
+  w.u32(model.min_per_bin);
+  w.u32(model.max_borrow_bins);
+  w.u32(static_cast<std::uint32_t>(model.materials.size()));
+  for (const MaterialModel& m : model.materials) {
+    w.u16(static_cast<std::uint16_t>(m.name.size()));
+    w.bytes(m.name);
+    w.u8(static_cast<std::uint8_t>(m.terrain));
+  }
+  for (const MaterialModel& m : model.materials) {
+    for (const BinModel& b : m.bins) {
+      w.u32(b.n_own);
+      w.u32(b.n_fit);
+      w.u16(b.borrow_bins);
+      w.u8(b.valid ? 1 : 0);
+      w.u8(static_cast<std::uint8_t>(b.dist.family));
+      w.f64(b.mean);
+      w.f64(b.stddev);
+      w.f64(b.dist.p1);
+      w.f64(b.dist.p2);
+      w.f64(b.ks);
+    }
+  }
+  std::vector<std::uint8_t> out;
+  out.reserve(kHeaderBytes + payload.size());
+  Writer h(out);
+  for (const std::uint8_t c : kMagic) h.u8(c);
+  h.u32(kModelFormatVersion);
+  h.u32(static_cast<std::uint32_t>(payload.size()));
+  h.u32(crc32(payload));
+  out.insert(out.end(), payload.begin(), payload.end());
+  return out;
+}
+
+std::expected<IntensityModel, ModelError> decode_model(std::span<const std::uint8_t> bytes) {
+  if (bytes.size() < kHeaderBytes) {
+    return refuse(Error::truncated, "file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
+  }
+  if (std::memcmp(bytes.data(), kMagic, 4) != 0) return refuse(Error::parse_error, "not an intensity model (magic is not FTIM)");
+  Reader h(bytes.subspan(4, kHeaderBytes - 4));
+  const std::uint32_t version = h.u32();
+  const std::uint32_t payload_bytes = h.u32();
+  const std::uint32_t stored_crc = h.u32();
+  if (version != kModelFormatVersion) {
+    return refuse(Error::version_mismatch, "format version " + std::to_string(version) + ", this build reads version " +
+                                               std::to_string(kModelFormatVersion));
+  }
+  const std::size_t have = bytes.size() - kHeaderBytes;
+  if (have < payload_bytes) {
+    return refuse(Error::truncated, "truncated: header promises " + std::to_string(payload_bytes) + " payload bytes, file has " +
+                                        std::to_string(have));
+  }
+  if (have > payload_bytes) return refuse(Error::parse_error, std::to_string(have - payload_bytes) + " trailing bytes after the payload");
+  const auto payload = bytes.subspan(kHeaderBytes);
+  const std::uint32_t crc = crc32(payload);
+  if (crc != stored_crc) return refuse(Error::checksum_mismatch, "crc mismatch: stored " + hex(stored_crc) + ", computed " + hex(crc));
+
+  Reader r(payload);
+  IntensityModel model;
+  model.range_lo_m = r.f64();
+  model.bin_m = r.f64();
+  model.bin_count = r.u32();
+  model.min_per_bin = r.u32();
+  model.max_borrow_bins = r.u32();
+  const std::uint32_t materials = r.u32();
+  if (!r.ok()) return refuse(Error::truncated, "payload ends inside the grid description");
+  if (!std::isfinite(model.range_lo_m) || model.range_lo_m < 0.0 || !(model.bin_m > 0.0) || !std::isfinite(model.bin_m)) {
+    return refuse(Error::invalid_argument, "bad grid: range_lo_m and bin_m must be finite, bin_m > 0");
+  }
+  if (model.bin_count == 0 || model.bin_count > kMaxBins) {
+    return refuse(Error::invalid_argument, "bin_count " + std::to_string(model.bin_count) + " outside 1.." + std::to_string(kMaxBins));
+  }
+  if (materials == 0 || materials > kMaxMaterials) {
+    return refuse(Error::invalid_argument, "material count " + std::to_string(materials) + " outside 1.." + std::to_string(kMaxMaterials));
+  }
+  model.materials.resize(materials);
+  for (MaterialModel& m : model.materials) {
+    const std::uint16_t len = r.u16();
+    m.name = r.str(len);
+    const std::uint8_t terrain = r.u8();
+    if (!r.ok()) return refuse(Error::truncated, "payload ends inside the material names");
+    if (m.name.empty()) return refuse(Error::parse_error, "empty material name");
+    if (terrain >= kTerrainClassCount) return refuse(Error::invalid_argument, "material " + m.name + ": bad terrain class " + std::to_string(terrain));
+    m.terrain = static_cast<TerrainClass>(terrain);
+  }
+  if (r.remaining() != static_cast<std::size_t>(materials) * model.bin_count * kBinRecordBytes) {
+    return refuse(Error::parse_error, "payload size does not match " + std::to_string(materials) + " materials x " +
+                                          std::to_string(model.bin_count) + " bins");
+  }
+  for (MaterialModel& m : model.materials) {
+    m.bins.resize(model.bin_count);
+    for (std::uint32_t i = 0; i < model.bin_count; ++i) {
+      BinModel& b = m.bins[i];
+      b.n_own = r.u32();
+      b.n_fit = r.u32();
+      b.borrow_bins = r.u16();
+      const std::uint8_t flags = r.u8();
+      const std::uint8_t family = r.u8();
+      b.mean = r.f64();
+      b.stddev = r.f64();
+      b.dist.p1 = r.f64();
+      b.dist.p2 = r.f64();
+      b.ks = r.f64();
+      b.valid = (flags & 1U) != 0;
+      const std::string where = "material " + m.name + " bin " + std::to_string(i) + ": ";
+      if (flags > 1U) return refuse(Error::parse_error, where + "unknown flags " + std::to_string(flags));
+      if (family > static_cast<std::uint8_t>(Family::logistic)) {
+        return refuse(Error::invalid_argument, where + "unknown family " + std::to_string(family));
+      }
+      b.dist.family = static_cast<Family>(family);
+      if (b.valid) {
+        if (!is_valid(b.dist)) {
+          return refuse(Error::invalid_argument, where + std::string(to_string(b.dist.family)) +
+                                                     " parameters are NaN, infinite or a non-positive scale/shape");
+        }
+        if (!std::isfinite(b.mean) || !std::isfinite(b.stddev) || b.stddev < 0.0 || !std::isfinite(b.ks)) {
+          return refuse(Error::invalid_argument, where + "mean, stddev or ks is not finite");
+        }
+      }
+    }
+  }
+  return model;
+}
+
+}  // namespace footing::intensity
