@@ -1,0 +1,167 @@
+// footing-candump: prints or logs the frames on a SocketCAN interface in candump's log
+// format (docs/file-formats.md, "candump logs"), through Footing's SocketCAN driver.
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <string_view>
+
+#include "footing/hal/socketcan_bus.hpp"
+#include "footing/platform/candump_log.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+void usage(std::FILE* to) {
+  std::fputs(
+      "usage: footing-candump IFACE [--log FILE] [--count N] [--timeout-ms MS] [--filter ID:MASK]...\n"
+      "Prints every frame received on the SocketCAN interface IFACE (e.g. can0, vcan0) as a\n"
+      "candump log line '(seconds.micros) IFACE ID#DATA' (stamps: the host's monotonic clock).\n"
+      "  --log FILE       write the lines to FILE instead of standard output\n"
+      "  --count N        exit after N frames (error frames included)\n"
+      "  --timeout-ms MS  exit with status 3 when no frame arrives for MS milliseconds\n"
+      "  --filter ID:MASK receive only ids with (id & MASK) == (ID & MASK), hex; an ID of more\n"
+      "                   than 3 digits is a 29-bit id. Repeatable.\n"
+      "  --no-errors      do not receive controller error frames\n"
+      "Bus state changes and a summary (frames, error frames, kernel drops, bus-off entries and\n"
+      "recoveries) go to standard error. Exit status: 0 ok, 1 runtime error, 2 usage, 3 timeout.\n",
+      to);
+}
+
+bool parse_u64(const char* s, unsigned long long& out, int base) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtoull(s, &end, base);
+  return errno == 0 && end != s && *end == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  footing::hal::SocketCanConfig config;
+  std::string log_path;
+  unsigned long long count = 0;
+  unsigned long long timeout_ms = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "footing-candump: %s needs a value\n", name);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--log") {
+      log_path = value("--log");
+    } else if (a == "--count") {
+      if (!parse_u64(value("--count"), count, 10) || count == 0) {
+        std::fprintf(stderr, "footing-candump: --count needs a positive integer\n");
+        return 2;
+      }
+    } else if (a == "--timeout-ms") {
+      if (!parse_u64(value("--timeout-ms"), timeout_ms, 10) || timeout_ms == 0) {
+        std::fprintf(stderr, "footing-candump: --timeout-ms needs a positive integer\n");
+        return 2;
+      }
+    } else if (a == "--filter") {
+      const std::string spec = value("--filter");
+      const auto colon = spec.find(':');
+      unsigned long long id = 0;
+      unsigned long long mask = 0;
+      if (colon == std::string::npos || !parse_u64(spec.substr(0, colon).c_str(), id, 16) ||
+          !parse_u64(spec.substr(colon + 1).c_str(), mask, 16) || id > 0x1FFFFFFFULL) {
+        std::fprintf(stderr, "footing-candump: --filter wants ID:MASK in hex, got '%s'\n", spec.c_str());
+        return 2;
+      }
+      config.filters.push_back({static_cast<std::uint32_t>(id), static_cast<std::uint32_t>(mask),
+                                colon > 3, false});
+    } else if (a == "--no-errors") {
+      config.receive_error_frames = false;
+    } else if (!a.empty() && a.front() == '-') {
+      std::fprintf(stderr, "footing-candump: unknown option '%s' (see --help)\n", argv[i]);
+      return 2;
+    } else if (config.interface.empty()) {
+      config.interface = argv[i];
+    } else {
+      std::fprintf(stderr, "footing-candump: one interface only ('%s' is extra)\n", argv[i]);
+      return 2;
+    }
+  }
+  if (config.interface.empty()) {
+    usage(stderr);
+    return 2;
+  }
+  config.enable_fd = true;
+
+  std::FILE* out = stdout;
+  if (!log_path.empty()) {
+    out = std::fopen(log_path.c_str(), "w");
+    if (out == nullptr) {
+      std::fprintf(stderr, "footing-candump: cannot write %s: %s\n", log_path.c_str(), std::strerror(errno));
+      return 1;
+    }
+  }
+  footing::hal::SocketCanBus bus(config);
+  if (auto st = bus.open(); !st) {
+    std::fprintf(stderr, "footing-candump: cannot open %s: %s\n", config.interface.c_str(),
+                 std::string(footing::to_string(st.error())).c_str());
+    return 1;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  int status = 0;
+  unsigned long long frames = 0;
+  footing::hal::CanBusState last_state = bus.state();
+  footing::Nanoseconds idle_ns = 0;
+  constexpr footing::Nanoseconds kSliceNs = 100 * footing::kNsPerMs;
+  while (g_stop == 0 && (count == 0 || frames < count)) {
+    footing::hal::CanFrame frame;
+    auto got = bus.receive(frame, kSliceNs);
+    if (!got) {
+      std::fprintf(stderr, "footing-candump: %s: %s\n", config.interface.c_str(),
+                   std::string(footing::to_string(got.error())).c_str());
+      status = 1;
+      break;
+    }
+    if (!*got) {
+      idle_ns += kSliceNs;
+      if (timeout_ms != 0 && idle_ns >= static_cast<footing::Nanoseconds>(timeout_ms) * footing::kNsPerMs) {
+        std::fprintf(stderr, "footing-candump: no frame for %llu ms\n", timeout_ms);
+        status = 3;
+        break;
+      }
+      continue;
+    }
+    idle_ns = 0;
+    ++frames;
+    const std::string line = footing::platform::format_candump_line(frame, config.interface, frame.stamp_ns);
+    std::fprintf(out, "%s\n", line.c_str());
+    if (out == stdout) std::fflush(out);
+    if (bus.state() != last_state) {
+      std::fprintf(stderr, "footing-candump: %s bus state %s -> %s\n", config.interface.c_str(),
+                   footing::hal::to_string(last_state), footing::hal::to_string(bus.state()));
+      last_state = bus.state();
+    }
+  }
+  if (out != stdout && std::fclose(out) != 0) {
+    std::fprintf(stderr, "footing-candump: writing %s failed: %s\n", log_path.c_str(), std::strerror(errno));
+    status = 1;
+  }
+  const auto c = bus.counters();
+  std::fprintf(stderr,
+               "footing-candump: %llu frames (%llu data, %llu error), %llu dropped by the kernel, "
+               "%llu bus-off, %llu recoveries, state %s\n",
+               frames, static_cast<unsigned long long>(c.rx_ok),
+               static_cast<unsigned long long>(c.error_frames),
+               static_cast<unsigned long long>(c.rx_overflow), static_cast<unsigned long long>(c.bus_off),
+               static_cast<unsigned long long>(c.recoveries), footing::hal::to_string(bus.state()));
+  return status;
+}
