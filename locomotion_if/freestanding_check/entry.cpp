@@ -4,7 +4,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "footing/locomotion_if/codec.hpp"
 #include "footing/locomotion_if/crc8.hpp"
+#include "footing/locomotion_if/gait_selector.hpp"
+#include "footing/locomotion_if/receiver.hpp"
+#include "footing/locomotion_if/transmitter.hpp"
 
 extern "C" {
 void* memcpy(void* d, const void* s, size_t n) {
@@ -39,9 +43,47 @@ int memcmp(const void* a, const void* b, size_t n) {
 
 volatile uint8_t footing_freestanding_sink;
 
+// Every public entry point, so the linker must resolve all they use. Volatile inputs
+// keep the optimiser from folding the calls away.
+volatile uint8_t footing_freestanding_bytes[8];
+volatile uint32_t footing_freestanding_now_ms;
+
 void _start() {
+  using namespace footing::loco;
   static const uint8_t msg[] = {'1', '2', '3'};
-  footing_freestanding_sink = footing::loco::crc8_j1850(msg, sizeof msg);
+  footing_freestanding_sink = crc8_j1850(msg, sizeof msg);
+  uint8_t f[8];
+  for (unsigned i = 0; i < 8; ++i) f[i] = footing_freestanding_bytes[i];
+  const uint32_t now_ms = footing_freestanding_now_ms;
+
+  TerrainTransmitter tx(kDefaultBaseId);
+  TxFrame out;
+  TerrainZones z;
+  TerrainChange c;
+  PerceptionStatus s;
+  (void)tx.make(z, out);
+  (void)tx.make(c, out);
+  (void)tx.make(s, out);
+  (void)encode(z, 1, f);
+  (void)encode(c, 2, f);
+  (void)encode(s, 3, f);
+  (void)decode(f, 8, z);
+  (void)decode(f, 8, c);
+  (void)decode(f, 8, s);
+
+  TerrainReceiver rx;
+  const RxResult r = rx.on_frame(out.id, false, f, 8, now_ms);
+  rx.poll(now_ms);
+  GaitSelector sel;
+  const GaitDecision d = sel.update(rx, now_ms);
+  footing_freestanding_sink = static_cast<uint8_t>(static_cast<uint8_t>(r.verdict) + static_cast<uint8_t>(d.reason) +
+                                                   static_cast<uint8_t>(d.params.gait) +
+                                                   (d.params.speed_limit_m_per_s > 0.3F ? 1 : 0));
+  footing_freestanding_sink = static_cast<uint8_t>(to_string(d.reason)[0] + to_string(r.verdict)[0] +
+                                                   to_string(DecodeStatus::ok)[0] + to_string(TerrainClass::sand)[0] +
+                                                   to_string(PerceptionState::ok)[0] + to_string(Health::ok)[0] +
+                                                   to_string(Gait::trot)[0]);
+  footing_freestanding_sink = static_cast<uint8_t>(rx.total_failures() + rx.monitor(MessageKind::terrain_zones).age_ms(now_ms));
   for (;;) {
   }
 }
