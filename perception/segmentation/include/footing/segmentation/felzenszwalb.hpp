@@ -1,0 +1,91 @@
+// Felzenszwalb–Huttenlocher graph segmentation of an RGB8 image ("Efficient Graph-Based
+// Image Segmentation", IJCV 2004), with the semantics of the authors' reference program:
+//   * each channel is smoothed by a normalised Gaussian of ceil(4*sigma)+1 taps per side,
+//     borders clamped;
+//   * an 8-neighbour grid graph, each edge once, weighted by the Euclidean distance between
+//     the smoothed RGB values (0..255 per channel);
+//   * edges in ascending weight; components A, B merge when w <= Int(A) + k/|A| and
+//     w <= Int(B) + k/|B|; the merged component's Int is w;
+//   * then one pass over the same edge order joins any pair where a side has < min_size
+//     pixels.
+// Speed: the edges are ordered by a stable two-pass radix sort on a 21-bit key that orders
+// like the weight with a relative precision of 2^-16 (the top bits of its float; coarser
+// keys, e.g. 1/4096 grey level, change the result: the greedy merge is chaotic), so edges
+// with equal keys keep their generation order (row-major pixels; right, down, down-right,
+// up-right) and the output is deterministic. Merge tests use the quantised weight; docs/segmentation.md gives the
+// agreement with scikit-image that this buys.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "footing/core/error.hpp"
+#include "footing/core/image.hpp"
+
+namespace footing::segmentation {
+
+struct FelzenszwalbParams {
+  float sigma = 0.8F;  // Gaussian standard deviation in pixels, 0 <= sigma <= kMaxSigma
+  float k = 300.0F;    // scale of the threshold function k/|C| (grey levels), > 0
+  int min_size = 50;   // pixels; components smaller than this are joined to a neighbour
+};
+
+// Segment id per pixel, row-major; ids are 0..segment_count-1, numbered in the order in
+// which their first pixel appears in a row-major scan.
+struct SegmentLabels {
+  int width = 0;
+  int height = 0;
+  std::uint32_t segment_count = 0;
+  std::vector<std::uint32_t> label;  // width*height used; capacity fixed at construction
+
+  [[nodiscard]] std::uint32_t at(int x, int y) const noexcept {
+    return label[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                 static_cast<std::size_t>(x)];
+  }
+};
+
+inline constexpr float kMaxSigma = 8.0F;
+
+namespace detail {
+struct RootData {
+  std::int32_t size;  // pixels in the component (valid at roots)
+  float threshold;    // Int(C) + k/|C| (valid at roots)
+};
+}  // namespace detail
+
+class FelzenszwalbSegmenter {
+ public:
+  // Allocates every work buffer for images up to max_width x max_height (about 100 bytes
+  // per pixel). Not real-time: call at start-up.
+  FelzenszwalbSegmenter(int max_width, int max_height);
+
+  // invalid_argument when sigma, k or min_size are outside their documented ranges.
+  [[nodiscard]] static Status validate(const FelzenszwalbParams& params) noexcept;
+
+  // Segments `image` into `out` (whose label vector must have capacity for the image:
+  // use make_labels()). Never allocates, never throws. O(pixels) time.
+  // invalid_argument for bad params or an empty image; capacity_exceeded when the image
+  // is larger than the construction size or `out` is too small.
+  Status segment(const ImageRgb8& image, const FelzenszwalbParams& params,
+                 SegmentLabels& out) noexcept;
+
+  // Labels with capacity for this segmenter's largest image. Allocates.
+  [[nodiscard]] SegmentLabels make_labels() const;
+
+  [[nodiscard]] int max_width() const noexcept { return max_width_; }
+  [[nodiscard]] int max_height() const noexcept { return max_height_; }
+
+ private:
+  int max_width_;
+  int max_height_;
+  std::vector<float> tmp_;        // horizontal pass, one plane
+  std::vector<float> smooth_;     // three planes R, G, B
+  std::vector<std::uint64_t> keys_;       // two halves: (quantum << 32 | edge code), radix sorted
+  std::vector<std::uint32_t> histogram_;  // digit counts of the two radix passes
+  std::vector<std::uint32_t> rejected_;  // first-pass edges not merged, in the same order
+  std::vector<std::int32_t> parent_;
+  std::vector<detail::RootData> root_;
+};
+
+}  // namespace footing::segmentation

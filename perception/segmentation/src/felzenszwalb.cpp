@@ -1,0 +1,233 @@
+#include "footing/segmentation/felzenszwalb.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "gaussian_smoothing.hpp"
+
+namespace footing::segmentation {
+
+namespace {
+
+using detail::RootData;
+
+// Sort key of a weight: the top 24 bits of its IEEE-754 single (sign 0, exponent, 16
+// mantissa bits), which orders like the weight itself with a relative precision of 2^-16,
+// minus the key of kSmallestWeight. Weights below kSmallestWeight (far below any k/|C|)
+// share key 0 and weight 0. Up to sqrt(3)*255 = 441.7 (exponent 8) the keys fit 21 bits.
+constexpr std::uint32_t kDroppedMantissaBits = 7;
+constexpr float kSmallestWeight = 1.0F / 1024.0F;  // 2^-10
+constexpr std::uint32_t kKeyBase = (std::bit_cast<std::uint32_t>(kSmallestWeight) >> kDroppedMantissaBits) - 1U;
+constexpr std::uint32_t kMaxQuantum = (1U << 21) - 1;
+static_assert((std::bit_cast<std::uint32_t>(512.0F) >> kDroppedMantissaBits) - kKeyBase <= kMaxQuantum);
+constexpr std::uint32_t kRadixLowBits = 11;
+constexpr std::size_t kRadixLowBuckets = std::size_t{1} << kRadixLowBits;
+constexpr std::size_t kRadixHighBuckets = std::size_t{1} << (21 - kRadixLowBits);
+constexpr std::size_t kPrefetchDistance = 16;  // edges; tuned on 640x480 photos
+constexpr std::size_t kDirections = 4;  // right, down, down-right, up-right: each edge once
+
+std::size_t as_index(int v) noexcept { return static_cast<std::size_t>(v); }
+
+// Union-find with path halving. parent[] is alone in its array so that the finds, most
+// of the work, touch 4 bytes per pixel; a root's size and threshold share a cache line.
+inline std::int32_t find_root(std::int32_t* parent, std::int32_t x) noexcept {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+
+// Joins roots a and b (a != b) by size; returns the new root. Ties keep a, so the result
+// depends only on the edge order.
+inline std::int32_t join(std::int32_t* parent, RootData* root, std::int32_t a,
+                         std::int32_t b) noexcept {
+  if (root[a].size < root[b].size) std::swap(a, b);
+  parent[b] = a;
+  root[a].size += root[b].size;
+  return a;
+}
+
+inline std::uint32_t quantise(float dr, float dg, float db) noexcept {
+  const float d = std::sqrt(dr * dr + dg * dg + db * db);
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(d) >> kDroppedMantissaBits;
+  return bits > kKeyBase ? std::min(bits - kKeyBase, kMaxQuantum) : 0U;
+}
+
+inline float weight_of(std::uint32_t q) noexcept {
+  return q == 0 ? 0.0F : std::bit_cast<float>((q + kKeyBase) << kDroppedMantissaBits);
+}
+
+// One stable counting-sort pass of `in` into `out` by the digit (key >> shift) & (buckets-1);
+// `count` holds the digit histogram and is turned into running offsets.
+void radix_pass(const std::uint64_t* in, std::uint64_t* out, std::size_t n, std::uint32_t* count,
+                std::uint32_t shift, std::size_t buckets) noexcept {
+  std::uint32_t total = 0;
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::uint32_t c = count[b];
+    count[b] = total;
+    total += c;
+  }
+  const std::uint64_t mask = buckets - 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t v = in[i];
+    out[count[(v >> shift) & mask]++] = v;
+  }
+}
+
+}  // namespace
+
+FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height)
+    : max_width_(std::max(max_width, 1)), max_height_(std::max(max_height, 1)) {
+  const auto n = as_index(max_width_) * as_index(max_height_);
+  tmp_.resize(n + as_index(max_width_) + 2 * detail::kMaxKernelTaps);
+  smooth_.resize(3 * n);
+  keys_.resize(2 * kDirections * n);
+  histogram_.resize(kRadixLowBuckets + kRadixHighBuckets);
+  rejected_.resize(kDirections * n);
+  parent_.resize(n);
+  root_.resize(n);
+}
+
+SegmentLabels FelzenszwalbSegmenter::make_labels() const {
+  SegmentLabels l;
+  l.label.reserve(as_index(max_width_) * as_index(max_height_));
+  return l;
+}
+
+Status FelzenszwalbSegmenter::validate(const FelzenszwalbParams& p) noexcept {
+  if (!(p.sigma >= 0.0F && p.sigma <= kMaxSigma)) return fail(Error::invalid_argument);
+  if (!(p.k > 0.0F && std::isfinite(p.k))) return fail(Error::invalid_argument);
+  if (p.min_size < 0) return fail(Error::invalid_argument);
+  return ok();
+}
+
+Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const FelzenszwalbParams& params,
+                                      SegmentLabels& out) noexcept {
+  if (auto s = validate(params); !s) return s;
+  if (image.empty() || image.stride_bytes < 3U * as_index(image.width) ||
+      image.data.size() < image.stride_bytes * as_index(image.height)) {
+    return fail(Error::invalid_argument);
+  }
+  if (image.width > max_width_ || image.height > max_height_) {
+    return fail(Error::capacity_exceeded);
+  }
+  const int w = image.width;
+  const int h = image.height;
+  const std::size_t n = as_index(w) * as_index(h);
+  if (out.label.capacity() < n) return fail(Error::capacity_exceeded);
+
+  // 1. Smooth each channel into its own plane.
+  const detail::GaussianKernel kernel = detail::make_gaussian_kernel(params.sigma);
+  float* row_buffer = tmp_.data() + n;
+  float* r_plane = smooth_.data();
+  float* g_plane = r_plane + n;
+  float* b_plane = g_plane + n;
+  detail::smooth_channel(image, 0, kernel, row_buffer, tmp_.data(), r_plane);
+  detail::smooth_channel(image, 1, kernel, row_buffer, tmp_.data(), g_plane);
+  detail::smooth_channel(image, 2, kernel, row_buffer, tmp_.data(), b_plane);
+
+  // 2. Quantised weight of every edge as a sort key: (quantum << 32) | code, where the
+  // edge code is pixel*4 + direction. Generated in code order, so after a stable sort
+  // equal quanta keep the generation order and the output is deterministic.
+  std::uint64_t* keys = keys_.data();
+  std::uint32_t* hist_low = histogram_.data();
+  std::uint32_t* hist_high = hist_low + kRadixLowBuckets;
+  std::fill(histogram_.begin(), histogram_.end(), 0U);
+  const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
+  std::size_t edge_count = 0;
+  auto emit = [&](std::size_t p, int d) noexcept {
+    const auto o = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + offset[d]);
+    const std::uint32_t q =
+        quantise(r_plane[o] - r_plane[p], g_plane[o] - g_plane[p], b_plane[o] - b_plane[p]);
+    ++hist_low[q & (kRadixLowBuckets - 1)];
+    ++hist_high[q >> kRadixLowBits];
+    keys[edge_count++] = (static_cast<std::uint64_t>(q) << 32) |
+                         static_cast<std::uint64_t>(p * kDirections + as_index(d));
+  };
+  for (int y = 0; y < h; ++y) {
+    const std::size_t row = as_index(y) * as_index(w);
+    const bool has_down = y + 1 < h;
+    const bool has_up = y > 0;
+    for (int x = 0; x + 1 < w; ++x) {
+      const std::size_t p = row + as_index(x);
+      emit(p, 0);
+      if (has_down) {
+        emit(p, 1);
+        emit(p, 2);
+      }
+      if (has_up) emit(p, 3);
+    }
+    if (has_down) emit(row + as_index(w - 1), 1);
+  }
+
+  // 3. Two-pass LSD radix sort on the 21-bit key (stable, linear time): the
+  // comparison sort of the reference program is most of its running time.
+  std::uint64_t* other = keys_.data() + keys_.size() / 2;
+  radix_pass(keys, other, edge_count, hist_low, 32, kRadixLowBuckets);
+  radix_pass(other, keys, edge_count, hist_high, 32 + kRadixLowBits, kRadixHighBuckets);
+
+  // 4. Greedy merging in weight order. Edges that do not merge are kept, in order, for
+  // the min_size pass: an edge inside a component stays inside, so only these can join.
+  std::int32_t* parent = parent_.data();
+  RootData* root = root_.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    parent[i] = static_cast<std::int32_t>(i);
+    root[i] = RootData{1, params.k};
+  }
+  std::uint32_t* rejected = rejected_.data();
+  std::size_t rejected_count = 0;
+  for (std::size_t i = 0; i < edge_count; ++i) {
+    // Edges come in weight order, so their pixels are scattered over the image: fetch
+    // the pixels of an edge a few iterations ahead (__builtin_prefetch is a hint only).
+    if (i + kPrefetchDistance < edge_count) {
+      const auto ahead = static_cast<std::uint32_t>(keys[i + kPrefetchDistance]);
+      const std::ptrdiff_t pa = static_cast<std::ptrdiff_t>(ahead / kDirections);
+      __builtin_prefetch(parent + pa);
+      __builtin_prefetch(parent + pa + offset[ahead % kDirections]);
+    }
+    const std::uint64_t key = keys[i];
+    const auto code = static_cast<std::uint32_t>(key);
+    const float weight = weight_of(static_cast<std::uint32_t>(key >> 32));
+    const auto p = static_cast<std::int32_t>(code / kDirections);
+    const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
+    const std::int32_t a = find_root(parent, p);
+    const std::int32_t b = find_root(parent, o);
+    if (a == b) continue;
+    if (weight <= root[a].threshold && weight <= root[b].threshold) {
+      const std::int32_t c = join(parent, root, a, b);
+      root[c].threshold = weight + params.k / static_cast<float>(root[c].size);
+    } else {
+      rejected[rejected_count++] = code;
+    }
+  }
+
+  // 5. Join components smaller than min_size along the remaining edges, same order.
+  for (std::size_t i = 0; i < rejected_count; ++i) {
+    const std::uint32_t code = rejected[i];
+    const auto p = static_cast<std::int32_t>(code / kDirections);
+    const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
+    const std::int32_t a = find_root(parent, p);
+    const std::int32_t b = find_root(parent, o);
+    if (a != b && (root[a].size < params.min_size || root[b].size < params.min_size)) {
+      join(parent, root, a, b);
+    }
+  }
+
+  // 6. Number the components in row-major order of their first pixel. A root's size is
+  // reused as the root -> label map (a label l is stored as -1 - l; sizes are positive).
+  out.width = w;
+  out.height = h;
+  out.label.resize(n);  // within capacity: no allocation
+  std::uint32_t next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t r = find_root(parent, static_cast<std::int32_t>(i));
+    if (root[r].size > 0) root[r].size = -1 - static_cast<std::int32_t>(next++);
+    out.label[i] = static_cast<std::uint32_t>(-1 - root[r].size);
+  }
+  out.segment_count = next;
+  return ok();
+}
+
+}  // namespace footing::segmentation
