@@ -98,7 +98,7 @@ Status SocketCanBus::open() {
   }
 
   fd_enabled_ = false;
-  if (config_.enable_fd && ::ioctl(fd, SIOCGIFMTU, &ifr) == 0 && ifr.ifr_mtu == CANFD_MTU) {
+  if (config_.enable_fd && ::ioctl(fd, SIOCGIFMTU, &ifr) == 0 && ifr.ifr_mtu >= static_cast<int>(CANFD_MTU)) {
     fd_enabled_ = ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &one, sizeof(one)) == 0;
   }
 

@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     ++frames;
     const std::string line = footing::platform::format_candump_line(frame, config.interface, frame.stamp_ns);
     std::fprintf(out, "%s\n", line.c_str());
-    if (out == stdout) std::fflush(out);
+    std::fflush(out);  // a line is complete on disk as soon as it is printed
     if (bus.state() != last_state) {
       std::fprintf(stderr, "footing-candump: %s bus state %s -> %s\n", config.interface.c_str(),
                    footing::hal::to_string(last_state), footing::hal::to_string(bus.state()));

@@ -64,6 +64,8 @@ class SocketCanBus final : public CanBus {
   // Waits at most timeout_ns (0: does not wait). true: `out` holds a frame (data or error
   // frame) with its kernel receive stamp on the monotonic clock; false: nothing arrived.
   // Error::not_connected: interface down or gone; Error::io_error otherwise.
+  // Frames the kernel dropped because this socket's queue was full are counted in
+  // rx_overflow when the next frame after them is read (SO_RXQ_OVFL rides on it).
   Result<bool> receive(CanFrame& out, Nanoseconds timeout_ns) override;
 
   [[nodiscard]] CanBusState state() const override { return state_.load(std::memory_order_relaxed); }
