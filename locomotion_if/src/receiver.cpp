@@ -49,37 +49,26 @@ void FreshnessMonitor::on_bad_frame(DecodeStatus why) noexcept {
 FrameVerdict FreshnessMonitor::on_good_frame(uint8_t counter, uint32_t now_ms) noexcept {
   poll(now_ms);
   counter = static_cast<uint8_t>(counter & 0x0FU);
-  if (!synced_) {
-    // Without a trusted reference a frame can only start (or restart) the sequence; a
-    // repeat of the reference does not count as a step.
-    if (has_reference_ && static_cast<uint8_t>((counter - last_counter_) & 0x0FU) == 0U) {
-      ++counters_.repeated;
-      return FrameVerdict::repeated;
-    }
-    const bool steps = has_reference_ && static_cast<uint8_t>((counter - last_counter_) & 0x0FU) <= max_delta_;
-    last_counter_ = counter;
-    has_reference_ = true;
-    if (!steps) {
-      ++counters_.syncing;
-      return FrameVerdict::syncing;
-    }
-    synced_ = true;
-    has_data_ = true;
-    last_accepted_ms_ = now_ms;
-    ++counters_.accepted;
-    return FrameVerdict::accepted;
-  }
   const auto delta = static_cast<uint8_t>((counter - last_counter_) & 0x0FU);
-  if (delta == 0U) {
-    ++counters_.repeated;
+  if (has_reference_ && delta == 0U) {
+    ++counters_.repeated;  // a repeat of the reference is never a step, synced or not
     return FrameVerdict::repeated;
   }
-  if (delta > max_delta_) {
+  const bool steps = has_reference_ && delta <= max_delta_;
+  if (!synced_ && !steps) {
+    // Without a trusted reference a frame can only start (or restart) the sequence.
+    last_counter_ = counter;
+    has_reference_ = true;
+    ++counters_.syncing;
+    return FrameVerdict::syncing;
+  }
+  if (!steps) {
     ++counters_.out_of_sequence;
     synced_ = false;
     last_counter_ = counter;  // re-synchronise from this frame
     return FrameVerdict::out_of_sequence;
   }
+  synced_ = true;
   last_counter_ = counter;
   has_data_ = true;
   last_accepted_ms_ = now_ms;

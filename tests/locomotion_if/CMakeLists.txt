@@ -1,1 +1,14 @@
-footing_add_test(locomotion_if SOURCES test_crc8.cpp LIBS footing::locomotion_if)
+footing_add_test(locomotion_if
+  SOURCES test_crc8.cpp test_codec.cpp test_receiver.cpp test_gait_selector.cpp
+  LIBS footing::locomotion_if)
+
+# DBC cross-check against Debian's canmatrix (a real DBC tool): host only, it runs the
+# C++ peer natively and needs /usr/bin/python3 with python3-canmatrix.
+add_executable(loco_dbc_peer dbc_peer.cpp)
+target_link_libraries(loco_dbc_peer PRIVATE footing::locomotion_if footing_warnings)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME locomotion_if_dbc_canmatrix
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dbc_crosscheck.py
+            ${CMAKE_SOURCE_DIR}/locomotion_if/footing.dbc $<TARGET_FILE:loco_dbc_peer>)
+  set_tests_properties(locomotion_if_dbc_canmatrix PROPERTIES LABELS "peer")
+endif()
