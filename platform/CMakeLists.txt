@@ -7,7 +7,7 @@ footing_library(platform MODULE platform
   EXTERNAL footing_dep::png footing_dep::yaml_cpp
   SOURCES ${platform_sources}
   PUBLIC_LIBS footing::core footing::hal_interfaces
-  PRIVATE_LIBS footing_dep::png)
+  PRIVATE_LIBS footing_dep::png footing_dep::yaml_cpp)
 
 foreach(part daemon)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)

@@ -1,0 +1,176 @@
+// footingd's configuration: one YAML file, validated completely at start-up.
+//
+//   auto cfg = load_config_file("/etc/footing/robot.yaml");
+//   if (!cfg) { for (const auto& e : cfg.error()) std::fprintf(stderr, "%s\n", format(e).c_str()); }
+//
+// Validation refuses, and reports every one of (not just the first):
+//   - YAML syntax errors (with the parser's line:column),
+//   - unknown keys (with a "did you mean" suggestion) and duplicate keys,
+//   - wrong types (a string where an integer belongs, a list where a map belongs, ...),
+//   - values out of their documented range, and unknown enumeration names,
+//   - missing required keys, inconsistent combinations (first_step > last_step, a linux
+//     backend without its device), calibration files that do not exist or do not parse.
+// Each error carries the key's path ("camera.width"), the file name and the 1-based
+// line:column of the offending node. docs/configuration.md lists every key, its type,
+// range and default.
+//
+// Integers are decimal or 0x-prefixed hexadecimal ("010" is ten, never octal). Booleans
+// are `true`/`false` only. Relative file paths are resolved against the directory of the
+// configuration file.
+//
+// Allocation: the loader allocates freely (start-up only); the resulting DaemonConfig is
+// plain data. Not thread-safe to load concurrently into the same object; otherwise pure.
+#pragma once
+
+#include <cstdint>
+#include <expected>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace footing::platform {
+
+enum class Backend : std::uint8_t { linux_device, sim };  // YAML: linux | sim
+
+enum class LaserCommand : std::uint8_t { me, md };  // SCIP ME (range + intensity) | MD (range only)
+
+enum class PixelFormat : std::uint8_t { yuyv, mjpeg };
+
+enum class Segmenter : std::uint8_t { felzenszwalb, laser_only };
+
+// The intensity classifier's segment method (footing/intensity/classifier.hpp).
+enum class ClassifierMethod : std::uint8_t { simple, probability, majority, probability_vote, likelihood };
+
+enum class LogLevel : std::uint8_t { debug, info, warn, error };
+
+enum class LogSink : std::uint8_t { stderr_sink, journal };  // YAML: stderr | journal
+
+struct LaserConfig {
+  Backend backend = Backend::sim;
+  std::string device;             // linux: "/dev/hokuyo" (USB serial) or "host:port" (TCP)
+  bool tcp = false;               // derived: device is host:port
+  std::string host;               // derived when tcp
+  std::uint16_t port = 0;         // derived when tcp
+  int first_step = 0;             // 0..1080, <= last_step
+  int last_step = 1080;           // 0..1080
+  int cluster = 1;                // 1..99 steps merged per reading
+  LaserCommand command = LaserCommand::me;
+};
+
+struct TiltConfig {
+  Backend backend = Backend::sim;
+  int pwm_chip = 0;               // /sys/class/pwm/pwmchipN, 0..63
+  int pwm_channel = 0;            // 0..15
+  double min_angle_deg = -10.0;   // -90..90, < max_angle_deg
+  double max_angle_deg = 40.0;    // -90..90
+  double period_s = 2.0;          // one full nod, 0.2..60
+  std::string gpio_chip = "gpiochip0";
+  int index_line = 0;             // 0..511, the index switch's line offset
+};
+
+struct CameraConfig {
+  Backend backend = Backend::sim;
+  std::string device = "/dev/video0";
+  int width = 640;                // 16..4096
+  int height = 480;               // 16..4096
+  int fps = 30;                   // 1..120
+  PixelFormat pixel_format = PixelFormat::yuyv;
+  int exposure_us = 0;            // 0 = auto (YAML "auto"), else 1..1'000'000 us
+  int white_balance_k = 0;        // 0 = auto (YAML "auto"), else 2000..10000 K
+  std::filesystem::path calibration_file;  // camera_info YAML; required, must exist
+  std::filesystem::path extrinsics_file;   // camera-from-laser transform YAML; optional
+  bool enabled = true;            // false: laser-only from the start
+};
+
+struct CanConfig {
+  Backend backend = Backend::sim;
+  std::string interface = "can0"; // 1..15 characters (IFNAMSIZ - 1)
+  std::uint32_t base_id = 0x300;  // 11-bit base identifier, 0..0x7F0 (16 ids above it)
+  double heartbeat_hz = 10.0;     // 1..100
+  double terrain_hz = 20.0;       // 1..200
+};
+
+struct PerceptionConfig {
+  Segmenter segmenter = Segmenter::felzenszwalb;
+  ClassifierMethod classifier = ClassifierMethod::likelihood;
+  std::filesystem::path model_file;        // intensity model; required, must exist
+  double felzenszwalb_sigma = 0.8;         // 0..10 (0 = no smoothing)
+  double felzenszwalb_k = 300.0;           // 1..100000
+  int felzenszwalb_min_size = 50;          // 1..1000000 pixels
+};
+
+struct ThreadRealtime {
+  int priority = 0;               // SCHED_FIFO 1..99; 0 = normal scheduling
+  int cpu = -1;                   // pin to this CPU, 0..1023; -1 = no pinning
+};
+
+struct RealtimeConfig {
+  bool enabled = false;           // false: every thread runs SCHED_OTHER, unpinned
+  bool lock_memory = false;       // mlockall(MCL_CURRENT | MCL_FUTURE)
+  ThreadRealtime laser{80, -1};
+  ThreadRealtime camera{60, -1};
+  ThreadRealtime pipeline{50, -1};
+  ThreadRealtime can{70, -1};
+};
+
+struct LoggingConfig {
+  LogLevel level = LogLevel::info;
+  LogSink sink = LogSink::stderr_sink;
+  double rate_limit_per_s = 5.0;  // lines per second per call site, 0.1..1000
+  int burst = 10;                 // lines a call site may emit at once, 1..10000
+};
+
+struct HealthConfig {
+  int laser_timeout_ms = 500;     // no scan for this long: laser lost, 10..60000
+  int camera_timeout_ms = 500;    // no frame for this long: camera lost, 10..60000
+};
+
+struct QueueConfig {
+  int scans = 8;                  // laser scan slots, 3..1024
+  int frames = 4;                 // camera frame slots, 3..256
+};
+
+struct RecordConfig {
+  std::filesystem::path dir;      // empty: not recording (--record DIR overrides)
+  std::uint64_t max_bytes = 1ULL << 30;      // whole directory, 1 MiB..16 TiB
+  std::uint64_t segment_bytes = 64ULL << 20; // one segment file, 64 KiB..max_bytes/2
+};
+
+struct DaemonConfig {
+  LaserConfig laser;
+  TiltConfig tilt;
+  CameraConfig camera;
+  CanConfig can;
+  PerceptionConfig perception;
+  RealtimeConfig realtime;
+  LoggingConfig logging;
+  HealthConfig health;
+  QueueConfig queues;
+  RecordConfig record;
+};
+
+struct ConfigError {
+  std::string file;               // as given to the loader
+  int line = 0;                   // 1-based; 0 when the error has no position
+  int column = 0;                 // 1-based
+  std::string path;               // "camera.width"; empty for file-level errors
+  std::string message;
+};
+
+using ConfigErrors = std::vector<ConfigError>;
+
+// "robot.yaml:12:10: camera.width: 5000 is out of range [16, 4096]"
+std::string format(const ConfigError& e);
+
+// Reads and validates a file. Relative paths inside resolve against its directory.
+std::expected<DaemonConfig, ConfigErrors> load_config_file(const std::filesystem::path& file);
+
+// Validates YAML text; `file_name` is used in messages, `base_dir` resolves relative paths.
+std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml, std::string_view file_name,
+                                                             const std::filesystem::path& base_dir);
+
+std::string_view to_string(Backend b) noexcept;
+std::string_view to_string(LogLevel l) noexcept;
+
+}  // namespace footing::platform

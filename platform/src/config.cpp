@@ -1,0 +1,271 @@
+#include "footing/platform/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+#include <system_error>
+#include <tuple>
+#include <utility>
+
+#include "config_schema.hpp"
+
+namespace footing::platform {
+
+namespace fs = std::filesystem;
+using config_detail::Context;
+using config_detail::Section;
+
+namespace {
+
+void read_laser(Section s, LaserConfig& c) {
+  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, config_detail::required);
+  s.string("device", c.device, 0, 255);
+  s.integer("first_step", c.first_step, 0, 1080);
+  s.integer("last_step", c.last_step, 0, 1080);
+  s.integer("cluster", c.cluster, 1, 99);
+  s.choice("command", c.command, {{"ME", LaserCommand::me}, {"MD", LaserCommand::md}});
+  if (c.first_step > c.last_step) {
+    s.error_at("first_step", "first_step " + std::to_string(c.first_step) + " is after last_step " +
+                                 std::to_string(c.last_step));
+  }
+  if (c.backend == Backend::linux_device && c.device.empty()) {
+    s.error_at("backend", "the linux backend needs laser.device (\"/dev/hokuyo\" or \"host:port\")");
+  }
+  if (!c.device.empty() && c.device.front() != '/') {
+    const auto colon = c.device.rfind(':');
+    unsigned port = 0;
+    const char* begin = c.device.data() + (colon == std::string::npos ? 0 : colon + 1);
+    const char* end = c.device.data() + c.device.size();
+    const auto [ptr, ec] = std::from_chars(begin, end, port);
+    if (colon == std::string::npos || colon == 0 || ec != std::errc{} || ptr != end || port == 0 || port > 65535) {
+      s.error_at("device", "\"" + c.device + "\" is neither an absolute device path nor host:port (port 1..65535)");
+    } else {
+      c.tcp = true;
+      c.host = c.device.substr(0, colon);
+      c.port = static_cast<std::uint16_t>(port);
+    }
+  }
+}
+
+void read_tilt(Section s, TiltConfig& c) {
+  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}});
+  s.integer("pwm_chip", c.pwm_chip, 0, 63);
+  s.integer("pwm_channel", c.pwm_channel, 0, 15);
+  s.real("min_angle_deg", c.min_angle_deg, -90.0, 90.0);
+  s.real("max_angle_deg", c.max_angle_deg, -90.0, 90.0);
+  s.real("period_s", c.period_s, 0.2, 60.0);
+  s.string("gpio_chip", c.gpio_chip, 1, 63);
+  s.integer("index_line", c.index_line, 0, 511);
+  if (!(c.min_angle_deg < c.max_angle_deg)) {
+    s.error_at("min_angle_deg", "min_angle_deg must be below max_angle_deg");
+  }
+}
+
+void check_camera_info(Context& ctx, const CameraConfig& cam, const Section& camera_section) {
+  auto doc = ctx.load_other(cam.calibration_file, camera_section, "calibration_file");
+  if (!doc) return;
+  Section info(ctx, *doc, "", ctx.other_file(cam.calibration_file));
+  int w = 0, h = 0;
+  info.integer("image_width", w, 1, 100000, config_detail::required);
+  info.integer("image_height", h, 1, 100000, config_detail::required);
+  if (w != 0 && h != 0 && (w != cam.width || h != cam.height)) {
+    info.error_at("image_width", "calibration is for " + std::to_string(w) + "x" + std::to_string(h) +
+                                     " but camera is configured " + std::to_string(cam.width) + "x" +
+                                     std::to_string(cam.height));
+  }
+  if (Section k = info.section("camera_matrix", config_detail::required); k.present()) {
+    k.real_list("data", 9, 9);
+    k.allow_others();
+  }
+  if (Section d = info.section("distortion_coefficients"); d.present()) {
+    d.real_list("data", 0, 16);
+    d.allow_others();
+  }
+  info.allow_others();  // camera_name, distortion_model, rectification/projection matrices
+}
+
+void read_camera(Context& ctx, Section s, CameraConfig& c) {
+  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, config_detail::required);
+  s.boolean("enabled", c.enabled);
+  s.string("device", c.device, 1, 255);
+  s.integer("width", c.width, 16, 4096);
+  s.integer("height", c.height, 16, 4096);
+  s.integer("fps", c.fps, 1, 120);
+  s.choice("pixel_format", c.pixel_format, {{"yuyv", PixelFormat::yuyv}, {"mjpeg", PixelFormat::mjpeg}});
+  s.auto_or_integer("exposure", c.exposure_us, 1, 1'000'000);
+  s.auto_or_integer("white_balance", c.white_balance_k, 2000, 10000);
+  s.path("calibration_file", c.calibration_file, c.enabled ? config_detail::required : config_detail::optional);
+  s.path("extrinsics_file", c.extrinsics_file);
+  if (c.enabled && !c.calibration_file.empty()) check_camera_info(ctx, c, s);
+  if (!c.extrinsics_file.empty()) (void)ctx.load_other(c.extrinsics_file, s, "extrinsics_file");
+}
+
+void read_can(Section s, CanConfig& c) {
+  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, config_detail::required);
+  s.string("interface", c.interface, 1, 15);
+  s.integer("base_id", c.base_id, 0, 0x7F0);
+  s.real("heartbeat_hz", c.heartbeat_hz, 1.0, 100.0);
+  s.real("terrain_hz", c.terrain_hz, 1.0, 200.0);
+}
+
+void read_perception(Section s, PerceptionConfig& c) {
+  s.choice("segmenter", c.segmenter, {{"felzenszwalb", Segmenter::felzenszwalb}, {"laser_only", Segmenter::laser_only}});
+  s.choice("classifier", c.classifier,
+           {{"simple", ClassifierMethod::simple},
+            {"probability", ClassifierMethod::probability},
+            {"majority", ClassifierMethod::majority},
+            {"probability_vote", ClassifierMethod::probability_vote},
+            {"likelihood", ClassifierMethod::likelihood}});
+  s.path("model_file", c.model_file);
+  if (Section f = s.section("felzenszwalb"); f.present()) {
+    f.real("sigma", c.felzenszwalb_sigma, 0.0, 10.0);
+    f.real("k", c.felzenszwalb_k, 1.0, 100000.0);
+    f.integer("min_size", c.felzenszwalb_min_size, 1, 1'000'000);
+  }
+}
+
+void read_thread(Section s, ThreadRealtime& t) {
+  s.integer("priority", t.priority, 0, 99);
+  s.integer("cpu", t.cpu, -1, 1023);
+}
+
+void read_realtime(Section s, RealtimeConfig& c) {
+  s.boolean("enabled", c.enabled);
+  s.boolean("lock_memory", c.lock_memory);
+  if (Section t = s.section("threads"); t.present()) {
+    read_thread(t.section("laser"), c.laser);
+    read_thread(t.section("camera"), c.camera);
+    read_thread(t.section("pipeline"), c.pipeline);
+    read_thread(t.section("can"), c.can);
+  }
+}
+
+void read_logging(Section s, LoggingConfig& c) {
+  s.choice("level", c.level,
+           {{"debug", LogLevel::debug}, {"info", LogLevel::info}, {"warn", LogLevel::warn}, {"error", LogLevel::error}});
+  s.choice("sink", c.sink, {{"stderr", LogSink::stderr_sink}, {"journal", LogSink::journal}});
+  s.real("rate_limit_per_s", c.rate_limit_per_s, 0.1, 1000.0);
+  s.integer("burst", c.burst, 1, 10000);
+}
+
+void read_health(Section s, HealthConfig& c) {
+  s.integer("laser_timeout_ms", c.laser_timeout_ms, 10, 60000);
+  s.integer("camera_timeout_ms", c.camera_timeout_ms, 10, 60000);
+}
+
+void read_queues(Section s, QueueConfig& c) {
+  s.integer("scans", c.scans, 3, 1024);
+  s.integer("frames", c.frames, 3, 256);
+}
+
+void read_record(Section s, RecordConfig& c) {
+  s.path("dir", c.dir, config_detail::optional, /*must_exist=*/false);
+  s.integer("max_bytes", c.max_bytes, std::int64_t{1} << 20, std::int64_t{16} << 40);
+  s.integer("segment_bytes", c.segment_bytes, std::int64_t{64} << 10, std::int64_t{16} << 40);
+  if (c.segment_bytes > c.max_bytes / 2) {
+    s.error_at("segment_bytes", "segment_bytes " + std::to_string(c.segment_bytes) +
+                                    " is more than half of max_bytes " + std::to_string(c.max_bytes) +
+                                    " (rotation needs room for two segments)");
+  }
+}
+
+std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::Node& root) {
+  DaemonConfig cfg;
+  if (!root.IsDefined() || root.IsNull()) {
+    ctx.error_plain(0, 0, "", "the file is empty: laser, camera and can sections are required");
+    return std::unexpected(std::move(ctx.errors));
+  }
+  Section top(ctx, root, "", ctx.file);
+  if (!top.is_map()) return std::unexpected(std::move(ctx.errors));
+  read_laser(top.section("laser", config_detail::required), cfg.laser);
+  read_tilt(top.section("tilt"), cfg.tilt);
+  read_camera(ctx, top.section("camera", config_detail::required), cfg.camera);
+  read_can(top.section("can", config_detail::required), cfg.can);
+  read_perception(top.section("perception"), cfg.perception);
+  read_realtime(top.section("realtime"), cfg.realtime);
+  read_logging(top.section("logging"), cfg.logging);
+  read_health(top.section("health"), cfg.health);
+  read_queues(top.section("queues"), cfg.queues);
+  read_record(top.section("record"), cfg.record);
+  top.finish();
+  if (!ctx.errors.empty()) {
+    // Report in reading order: this file first by position, then the files it references.
+    const std::string main_file = ctx.file;
+    std::stable_sort(ctx.errors.begin(), ctx.errors.end(), [&](const ConfigError& a, const ConfigError& b) {
+      return std::tuple(a.file != main_file, a.file, a.line, a.column) <
+             std::tuple(b.file != main_file, b.file, b.line, b.column);
+    });
+    return std::unexpected(std::move(ctx.errors));
+  }
+  return cfg;
+}
+
+}  // namespace
+
+std::string format(const ConfigError& e) {
+  std::string out = e.file;
+  if (e.line > 0) out += ":" + std::to_string(e.line) + ":" + std::to_string(e.column);
+  out += ": ";
+  if (!e.path.empty()) out += e.path + ": ";
+  out += e.message;
+  return out;
+}
+
+std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml, std::string_view file_name,
+                                                             const fs::path& base_dir) {
+  Context ctx;
+  ctx.file = std::string(file_name);
+  ctx.base_dir = base_dir;
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    ctx.error_plain(e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
+    return std::unexpected(std::move(ctx.errors));
+  }
+  try {
+    return load_node(ctx, root);
+  } catch (const YAML::Exception& e) {  // defensive: the schema never indexes a wrong node kind
+    ctx.error_plain(e.mark.line + 1, e.mark.column + 1, "", std::string("YAML error: ") + e.msg);
+    return std::unexpected(std::move(ctx.errors));
+  }
+}
+
+std::expected<DaemonConfig, ConfigErrors> load_config_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    std::error_code ec(errno, std::generic_category());
+    return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", "cannot open: " + ec.message()}});
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  fs::path base = file.parent_path();
+  if (base.empty()) base = ".";
+  return load_config_string(text.str(), file.string(), base);
+}
+
+std::string_view to_string(Backend b) noexcept {
+  switch (b) {
+    case Backend::linux_device: return "linux";
+    case Backend::sim: return "sim";
+  }
+  return "?";
+}
+
+std::string_view to_string(LogLevel l) noexcept {
+  switch (l) {
+    case LogLevel::debug: return "debug";
+    case LogLevel::info: return "info";
+    case LogLevel::warn: return "warn";
+    case LogLevel::error: return "error";
+  }
+  return "?";
+}
+
+}  // namespace footing::platform

@@ -1,0 +1,326 @@
+#include "config_schema.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+namespace footing::platform::config_detail {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0U : 1U)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// yaml-cpp gives quoted scalars the non-specific tag "!", plain ones "?".
+bool quoted(const YAML::Node& v) { return v.Tag() == "!"; }
+
+std::string describe(const YAML::Node& v) {
+  switch (v.Type()) {
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Null: return "no value";
+    case YAML::NodeType::Scalar: return (quoted(v) ? "the string \"" : "\"") + v.Scalar() + "\"";
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+}  // namespace
+
+void Context::error_plain(int line, int column, std::string path, std::string message) {
+  errors.push_back({file, line, column, std::move(path), std::move(message)});
+}
+
+void Context::error(const std::string& in_file, const YAML::Mark& mark, std::string path, std::string message) {
+  const bool has_mark = !mark.is_null() && mark.line >= 0;
+  errors.push_back(
+      {in_file, has_mark ? mark.line + 1 : 0, has_mark ? mark.column + 1 : 0, std::move(path), std::move(message)});
+}
+
+std::optional<YAML::Node> Context::load_other(const fs::path& p, const Section& from, std::string_view key) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream buffer;
+  if (in) buffer << in.rdbuf();
+  if (!in) {
+    error(from.file(), from.mark_of(key), from.key_path(key), "cannot read " + p.string());
+    return std::nullopt;
+  }
+  const std::string text = buffer.str();
+  try {
+    YAML::Node n = YAML::Load(text);
+    if (!n.IsMap()) {
+      error(p.string(), n.Mark(), "", "expected a YAML map at the top (referenced by " + from.key_path(key) + ")");
+      return std::nullopt;
+    }
+    return n;
+  } catch (const YAML::Exception& e) {
+    error(p.string(), e.mark, "", "YAML syntax error: " + e.msg + " (referenced by " + from.key_path(key) + ")");
+    return std::nullopt;
+  }
+}
+
+Section::Section(Context& ctx, YAML::Node node, std::string path, std::string file, YAML::Mark parent_mark)
+    : ctx_(&ctx), node_(std::move(node)), path_(std::move(path)), file_(std::move(file)), parent_mark_(parent_mark) {
+  if (!node_.IsDefined()) return;
+  if (!node_.IsMap()) {
+    ctx_->error(file_, node_.Mark(), path_, "expected a map, got " + describe(node_));
+    return;
+  }
+  map_ = true;
+}
+
+Section::Section(Section&& other) noexcept
+    : ctx_(other.ctx_),
+      node_(std::move(other.node_)),
+      path_(std::move(other.path_)),
+      file_(std::move(other.file_)),
+      parent_mark_(other.parent_mark_),
+      known_(std::move(other.known_)),
+      map_(other.map_),
+      finished_(other.finished_),
+      allow_others_(other.allow_others_) {
+  other.finished_ = true;
+}
+
+Section::~Section() { finish(); }
+
+std::string Section::key_path(std::string_view key) const {
+  if (key.empty()) return path_;
+  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+YAML::Mark Section::mark_of(std::string_view key) const {
+  if (map_ && !key.empty()) {
+    YAML::Node v = node_[std::string(key)];
+    if (v.IsDefined()) return v.Mark();
+  }
+  return map_ ? node_.Mark() : parent_mark_;
+}
+
+std::optional<YAML::Node> Section::value(std::string_view key, Requirement req) {
+  known_.emplace_back(key);
+  if (!map_) {
+    // An absent optional section: its required keys are reported with the section.
+    return std::nullopt;
+  }
+  YAML::Node v = node_[std::string(key)];
+  if (!v.IsDefined()) {
+    if (req == required) ctx_->error(file_, node_.Mark(), key_path(key), "required key is missing");
+    return std::nullopt;
+  }
+  if (v.IsNull()) {
+    ctx_->error(file_, v.Mark(), key_path(key), "has no value");
+    return std::nullopt;
+  }
+  return v;
+}
+
+Section Section::section(std::string_view key, Requirement req) {
+  known_.emplace_back(key);
+  if (!map_) return Section(*ctx_, YAML::Node(YAML::NodeType::Undefined), key_path(key), file_, parent_mark_);
+  YAML::Node v = node_[std::string(key)];
+  if (!v.IsDefined() && req == required) {
+    ctx_->error(file_, node_.Mark(), key_path(key), "required section is missing");
+  }
+  return Section(*ctx_, v, key_path(key), file_, node_.Mark());
+}
+
+std::optional<std::int64_t> Section::parse_integer(std::string_view key, const YAML::Node& v) {
+  if (!v.IsScalar() || quoted(v)) {
+    ctx_->error(file_, v.Mark(), key_path(key), "expected an integer, got " + describe(v));
+    return std::nullopt;
+  }
+  const std::string& s = v.Scalar();
+  std::string_view digits = s;
+  bool negative = false;
+  if (!digits.empty() && (digits.front() == '-' || digits.front() == '+')) {
+    negative = digits.front() == '-';
+    digits.remove_prefix(1);
+  }
+  int base = 10;
+  if (digits.size() > 2 && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+    base = 16;
+    digits.remove_prefix(2);
+  }
+  std::uint64_t magnitude = 0;
+  const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), magnitude, base);
+  if (digits.empty() || ec != std::errc{} || ptr != digits.data() + digits.size() ||
+      magnitude > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+    ctx_->error(file_, v.Mark(), key_path(key), "expected an integer, got " + describe(v));
+    return std::nullopt;
+  }
+  const auto signed_value = static_cast<std::int64_t>(magnitude);
+  return negative ? -signed_value : signed_value;
+}
+
+void Section::real(std::string_view key, double& out, double lo, double hi, Requirement req) {
+  auto v = value(key, req);
+  if (!v) return;
+  const std::string& s = v->IsScalar() ? v->Scalar() : std::string();
+  double d = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), d);
+  if (!v->IsScalar() || quoted(*v) || s.empty() || ec != std::errc{} || ptr != s.data() + s.size() ||
+      !std::isfinite(d)) {
+    ctx_->error(file_, v->Mark(), key_path(key), "expected a number, got " + describe(*v));
+    return;
+  }
+  if (d < lo || d > hi) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%g is out of range [%g, %g]", d, lo, hi);
+    ctx_->error(file_, v->Mark(), key_path(key), buf);
+    return;
+  }
+  out = d;
+}
+
+void Section::boolean(std::string_view key, bool& out, Requirement req) {
+  auto v = value(key, req);
+  if (!v) return;
+  if (v->IsScalar() && !quoted(*v) && (v->Scalar() == "true" || v->Scalar() == "false")) {
+    out = v->Scalar() == "true";
+    return;
+  }
+  ctx_->error(file_, v->Mark(), key_path(key), "expected true or false, got " + describe(*v));
+}
+
+void Section::string(std::string_view key, std::string& out, std::size_t min_len, std::size_t max_len,
+                     Requirement req) {
+  auto v = value(key, req);
+  if (!v) return;
+  if (!v->IsScalar()) {
+    ctx_->error(file_, v->Mark(), key_path(key), "expected a string, got " + describe(*v));
+    return;
+  }
+  const std::string& s = v->Scalar();
+  if (s.size() < min_len || s.size() > max_len) {
+    ctx_->error(file_, v->Mark(), key_path(key),
+                "length " + std::to_string(s.size()) + " is out of range [" + std::to_string(min_len) + ", " +
+                    std::to_string(max_len) + "]");
+    return;
+  }
+  out = s;
+}
+
+void Section::auto_or_integer(std::string_view key, int& out, std::int64_t lo, std::int64_t hi) {
+  auto v = value(key, optional);
+  if (!v) return;
+  if (v->IsScalar() && v->Scalar() == "auto") {
+    out = 0;
+    return;
+  }
+  if (!v->IsScalar() || quoted(*v)) {
+    ctx_->error(file_, v->Mark(), key_path(key), "expected auto or an integer, got " + describe(*v));
+    return;
+  }
+  auto n = parse_integer(key, *v);
+  if (!n) return;
+  if (*n < lo || *n > hi) {
+    ctx_->error(file_, v->Mark(), key_path(key),
+                std::to_string(*n) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                    "] (or auto)");
+    return;
+  }
+  out = static_cast<int>(*n);
+}
+
+void Section::path(std::string_view key, fs::path& out, Requirement req, bool must_exist) {
+  auto v = value(key, req);
+  if (!v) return;
+  if (!v->IsScalar() || v->Scalar().empty()) {
+    ctx_->error(file_, v->Mark(), key_path(key), "expected a file path, got " + describe(*v));
+    return;
+  }
+  fs::path p = v->Scalar();
+  if (p.is_relative()) p = ctx_->base_dir / p;
+  p = p.lexically_normal();
+  if (must_exist) {
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+      ctx_->error(file_, v->Mark(), key_path(key), "no such file: " + p.string());
+      return;
+    }
+  }
+  out = p;
+}
+
+void Section::real_list(std::string_view key, std::size_t min_n, std::size_t max_n, Requirement req) {
+  auto v = value(key, req);
+  if (!v) return;
+  if (!v->IsSequence() || v->size() < min_n || v->size() > max_n) {
+    ctx_->error(file_, v->Mark(), key_path(key),
+                "expected a list of " + (min_n == max_n ? std::to_string(min_n)
+                                                        : std::to_string(min_n) + ".." + std::to_string(max_n)) +
+                    " numbers, got " + (v->IsSequence() ? std::to_string(v->size()) + " items" : describe(*v)));
+    return;
+  }
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    const YAML::Node item = (*v)[i];
+    double d = 0.0;
+    const std::string s = item.IsScalar() ? item.Scalar() : std::string();
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), d);
+    if (s.empty() || ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(d)) {
+      ctx_->error(file_, item.Mark(), key_path(key) + "[" + std::to_string(i) + "]",
+                  "expected a number, got " + describe(item));
+    }
+  }
+}
+
+void Section::choice_error(std::string_view key, const YAML::Node& v, std::string allowed) {
+  ctx_->error(file_, v.Mark(), key_path(key), "expected one of " + allowed + ", got " + describe(v));
+}
+
+void Section::error_at(std::string_view key, std::string message) {
+  ctx_->error(file_, mark_of(key), key_path(key), std::move(message));
+}
+
+void Section::finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (!map_) return;
+  std::vector<std::string> seen;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const YAML::Node k = it->first;
+    if (!k.IsScalar()) {
+      ctx_->error(file_, k.Mark(), path_, "keys must be plain names, got " + describe(k));
+      continue;
+    }
+    const std::string& name = k.Scalar();
+    if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
+      ctx_->error(file_, k.Mark(), key_path(name), "duplicate key");
+      continue;
+    }
+    seen.push_back(name);
+    if (allow_others_ || std::find(known_.begin(), known_.end(), name) != known_.end()) continue;
+    std::string message = "unknown key";
+    std::size_t best = 3;  // suggest only close names
+    std::string suggestion;
+    for (const auto& candidate : known_) {
+      const std::size_t d = edit_distance(name, candidate);
+      if (d < best) {
+        best = d;
+        suggestion = candidate;
+      }
+    }
+    if (!suggestion.empty()) message += " (did you mean " + suggestion + "?)";
+    ctx_->error(file_, k.Mark(), key_path(name), message);
+  }
+}
+
+}  // namespace footing::platform::config_detail

@@ -1,0 +1,1 @@
+footing_add_test(config SOURCES test_config.cpp LIBS footing::platform LABELS daemon)
