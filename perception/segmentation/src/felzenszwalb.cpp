@@ -31,12 +31,17 @@ std::size_t as_index(int v) noexcept { return static_cast<std::size_t>(v); }
 
 // Union-find with path halving. parent[] is alone in its array so that the finds, most
 // of the work, touch 4 bytes per pixel; a root's size and threshold share a cache line.
+// Writes only when the path is longer than one step, so finds on a compressed tree
+// leave its cache lines clean.
 inline std::int32_t find_root(std::int32_t* parent, std::int32_t x) noexcept {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
+  for (;;) {
+    const std::int32_t up = parent[x];
+    if (up == x) return x;
+    const std::int32_t grand = parent[up];
+    if (grand == up) return up;
+    parent[x] = grand;
+    x = grand;
   }
-  return x;
 }
 
 // Joins roots a and b (a != b) by size; returns the new root. Ties keep a, so the result
@@ -86,6 +91,7 @@ FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height)
   keys_.resize(2 * kDirections * n);
   histogram_.resize(kRadixLowBuckets + kRadixHighBuckets);
   rejected_.resize(kDirections * n);
+  row_quanta_.resize(kDirections * as_index(max_width_));
   parent_.resize(n);
   root_.resize(n);
 }
@@ -137,29 +143,47 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
   std::fill(histogram_.begin(), histogram_.end(), 0U);
   const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
   std::size_t edge_count = 0;
-  auto emit = [&](std::size_t p, int d) noexcept {
-    const auto o = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + offset[d]);
-    const std::uint32_t q =
-        quantise(r_plane[o] - r_plane[p], g_plane[o] - g_plane[p], b_plane[o] - b_plane[p]);
+  // Per row: the quanta of each direction in a plain loop the compiler vectorises, then
+  // the keys in code order.
+  std::uint32_t* row_q[kDirections];
+  for (std::size_t d = 0; d < kDirections; ++d) row_q[d] = row_quanta_.data() + d * as_index(w);
+  auto quantise_row = [&](std::size_t p0, std::size_t d, int count) noexcept {
+    const auto o0 = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p0) + offset[d]);
+    const float* __restrict r0 = r_plane + p0;
+    const float* __restrict g0 = g_plane + p0;
+    const float* __restrict b0 = b_plane + p0;
+    const float* __restrict r1 = r_plane + o0;
+    const float* __restrict g1 = g_plane + o0;
+    const float* __restrict b1 = b_plane + o0;
+    std::uint32_t* __restrict q = row_q[d];
+    for (int x = 0; x < count; ++x) q[x] = quantise(r1[x] - r0[x], g1[x] - g0[x], b1[x] - b0[x]);
+  };
+  auto emit = [&](std::size_t p, std::size_t d, std::uint32_t q) noexcept {
     ++hist_low[q & (kRadixLowBuckets - 1)];
     ++hist_high[q >> kRadixLowBits];
-    keys[edge_count++] = (static_cast<std::uint64_t>(q) << 32) |
-                         static_cast<std::uint64_t>(p * kDirections + as_index(d));
+    keys[edge_count++] = (static_cast<std::uint64_t>(q) << 32) | (p * kDirections + d);
   };
   for (int y = 0; y < h; ++y) {
     const std::size_t row = as_index(y) * as_index(w);
     const bool has_down = y + 1 < h;
     const bool has_up = y > 0;
+    quantise_row(row, 0, w - 1);
+    if (has_down) {
+      quantise_row(row, 1, w);
+      quantise_row(row, 2, w - 1);
+    }
+    if (has_up) quantise_row(row, 3, w - 1);
     for (int x = 0; x + 1 < w; ++x) {
       const std::size_t p = row + as_index(x);
-      emit(p, 0);
+      const auto ux = as_index(x);
+      emit(p, 0, row_q[0][ux]);
       if (has_down) {
-        emit(p, 1);
-        emit(p, 2);
+        emit(p, 1, row_q[1][ux]);
+        emit(p, 2, row_q[2][ux]);
       }
-      if (has_up) emit(p, 3);
+      if (has_up) emit(p, 3, row_q[3][ux]);
     }
-    if (has_down) emit(row + as_index(w - 1), 1);
+    if (has_down) emit(row + as_index(w - 1), 1, row_q[1][as_index(w - 1)]);
   }
 
   // 3. Two-pass LSD radix sort on the 21-bit key (stable, linear time): the

@@ -27,15 +27,15 @@ namespace {
 
 // out[x] = sum_i tap[|i|] * in[x+i] over a row padded by `r` clamped values on each side.
 // Written as a loop over x per tap so the compiler vectorises it.
-void convolve_padded(const float* padded, int width, const GaussianKernel& kernel,
-                     float* out) noexcept {
+void convolve_padded(const float* __restrict padded, int width, const GaussianKernel& kernel,
+                     float* __restrict out) noexcept {
   const int r = kernel.taps - 1;
   const float t0 = kernel.tap[0];
   for (int x = 0; x < width; ++x) out[x] = t0 * padded[x + r];
   for (int i = 1; i <= r; ++i) {
     const float ti = kernel.tap[static_cast<std::size_t>(i)];
-    const float* left = padded + r - i;
-    const float* right = padded + r + i;
+    const float* __restrict left = padded + r - i;
+    const float* __restrict right = padded + r + i;
     for (int x = 0; x < width; ++x) out[x] += ti * (left[x] + right[x]);
   }
 }
@@ -63,13 +63,13 @@ void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& k
   // Vertical pass, whole rows at a time, rows clamped at the borders.
   const float t0 = kernel.tap[0];
   for (int y = 0; y < h; ++y) {
-    float* dst = out + static_cast<std::size_t>(y) * uw;
-    const float* c = tmp + static_cast<std::size_t>(y) * uw;
+    float* __restrict dst = out + static_cast<std::size_t>(y) * uw;
+    const float* __restrict c = tmp + static_cast<std::size_t>(y) * uw;
     for (int x = 0; x < w; ++x) dst[x] = t0 * c[x];
     for (int i = 1; i <= r; ++i) {
       const float ti = kernel.tap[static_cast<std::size_t>(i)];
-      const float* up = tmp + static_cast<std::size_t>(std::max(y - i, 0)) * uw;
-      const float* down = tmp + static_cast<std::size_t>(std::min(y + i, h - 1)) * uw;
+      const float* __restrict up = tmp + static_cast<std::size_t>(std::max(y - i, 0)) * uw;
+      const float* __restrict down = tmp + static_cast<std::size_t>(std::min(y + i, h - 1)) * uw;
       for (int x = 0; x < w; ++x) dst[x] += ti * (up[x] + down[x]);
     }
   }

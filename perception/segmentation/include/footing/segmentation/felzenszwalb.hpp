@@ -81,6 +81,7 @@ class FelzenszwalbSegmenter {
   int max_height_;
   std::vector<float> tmp_;        // horizontal pass, one plane
   std::vector<float> smooth_;     // three planes R, G, B
+  std::vector<std::uint32_t> row_quanta_;  // one image row of quanta per direction
   std::vector<std::uint64_t> keys_;       // two halves: (quantum << 32 | edge code), radix sorted
   std::vector<std::uint32_t> histogram_;  // digit counts of the two radix passes
   std::vector<std::uint32_t> rejected_;  // first-pass edges not merged, in the same order
