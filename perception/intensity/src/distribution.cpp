@@ -229,7 +229,13 @@ double cdf(const Distribution& d, double x) noexcept {
 }
 
 void SufficientStats::add(double x) noexcept {
-  if (n == 0.0) shift = x;
+  if (n == 0.0) {
+    shift = x;
+    min = x;
+    max = x;
+  }
+  min = std::min(min, x);
+  max = std::max(max, x);
   n += 1.0;
   sum += x;
   sum_sq += (x - shift) * (x - shift);
@@ -243,7 +249,8 @@ void SufficientStats::add(double x) noexcept {
 }
 
 std::optional<Distribution> fit_from_stats(Family family, const SufficientStats& s) {
-  if (s.n < 2.0) return std::nullopt;
+  // Identical samples have no spread; rounding would otherwise leave a tiny variance.
+  if (s.n < 2.0 || !(s.max > s.min)) return std::nullopt;
   const double mean = s.sum / s.n;
   switch (family) {
     case Family::normal: {
@@ -279,6 +286,8 @@ std::optional<Distribution> fit_from_stats(Family family, const SufficientStats&
 
 std::optional<Distribution> fit(Family family, std::span<const float> samples) {
   if (samples.size() < 2) return std::nullopt;
+  const auto [lo, hi] = std::minmax_element(samples.begin(), samples.end());
+  if (!(*hi > *lo)) return std::nullopt;
   switch (family) {
     case Family::normal:
     case Family::lognormal:

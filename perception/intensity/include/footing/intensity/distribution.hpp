@@ -95,6 +95,8 @@ struct SufficientStats {
   double shift = 0.0;
   double sum_log = 0.0;     // sum of ln x over positive samples
   double sum_log_sq = 0.0;  // sum of (ln x)^2
+  double min = 0.0;
+  double max = 0.0;
   bool all_positive = true;
 
   void add(double x) noexcept;

@@ -1,0 +1,69 @@
+// Test helpers: draw samples from a known Distribution and build training sets whose
+// per-bin distributions are known exactly, so tests can compare against the truth.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "footing/intensity/distribution.hpp"
+#include "footing/intensity/train.hpp"
+
+namespace footing::intensity::test {
+
+inline double draw(const Distribution& d, std::mt19937_64& rng) {
+  switch (d.family) {
+    case Family::normal: return std::normal_distribution<double>(d.p1, d.p2)(rng);
+    case Family::cauchy: return std::cauchy_distribution<double>(d.p1, d.p2)(rng);
+    case Family::lognormal: return std::lognormal_distribution<double>(d.p1, d.p2)(rng);
+    case Family::gamma: return std::gamma_distribution<double>(d.p1, d.p2)(rng);
+    case Family::weibull: return std::weibull_distribution<double>(d.p1, d.p2)(rng);
+    case Family::logistic: {
+      const double u = std::uniform_real_distribution<double>(1e-12, 1.0 - 1e-12)(rng);
+      return d.p1 + d.p2 * std::log(u / (1.0 - u));
+    }
+  }
+  return 0.0;
+}
+
+inline std::vector<float> draw_n(const Distribution& d, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<float> out(n);
+  for (float& v : out) v = static_cast<float>(draw(d, rng));
+  return out;
+}
+
+// Readings for several materials over [lo_m, hi_m), uniform in range; truth(material,
+// range_m) gives the generating distribution at that range.
+struct Readings {
+  std::vector<float> range_m;
+  std::vector<float> intensity;
+  std::vector<std::uint16_t> material;
+  std::vector<std::string> names;
+
+  TrainingInput input() const { return TrainingInput{range_m, intensity, material, names}; }
+};
+
+using Truth = std::function<Distribution(std::size_t material, double range_m)>;
+
+inline Readings make_readings(const std::vector<std::string>& names, double lo_m, double hi_m,
+                              std::size_t per_material, const Truth& truth, std::uint64_t seed) {
+  Readings r;
+  r.names = names;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> range(lo_m, hi_m);
+  for (std::size_t m = 0; m < names.size(); ++m) {
+    for (std::size_t i = 0; i < per_material; ++i) {
+      const double x = range(rng);
+      r.range_m.push_back(static_cast<float>(x));
+      r.intensity.push_back(static_cast<float>(draw(truth(m, x), rng)));
+      r.material.push_back(static_cast<std::uint16_t>(m));
+    }
+  }
+  return r;
+}
+
+}  // namespace footing::intensity::test
