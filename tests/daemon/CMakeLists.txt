@@ -1,0 +1,10 @@
+# footingd's infrastructure: queues, logging, sd_notify, signals, realtime, record/replay,
+# the daemon loop and the footingd binary itself.
+
+# Test-only: replaces the global operator new/delete to count allocations per thread.
+add_library(footing_test_alloc_counter STATIC alloc_counter.cpp)
+target_include_directories(footing_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(footing_test_alloc_counter PRIVATE footing_warnings)
+
+footing_add_test(daemon_queue SOURCES test_queue.cpp
+  LIBS footing::platform footing_dep::boost footing_test_alloc_counter Threads::Threads LABELS daemon)
