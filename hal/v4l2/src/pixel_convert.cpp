@@ -1,0 +1,101 @@
+#include "footing/hal/pixel_convert.hpp"
+
+#include <turbojpeg.h>
+
+#include <cstring>
+
+namespace footing::hal {
+
+namespace {
+
+constexpr std::uint8_t clamp_u8(int v) noexcept {
+  return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v));
+}
+
+Status check_source(std::size_t src_bytes, std::size_t stride, std::size_t min_stride, const ImageRgb8& out) noexcept {
+  if (out.empty() || out.data.size() < out.stride_bytes * static_cast<std::size_t>(out.height)) {
+    return fail(Error::invalid_argument);
+  }
+  if (stride < min_stride) return fail(Error::invalid_argument);
+  // The last row needs only its pixels, not the full stride.
+  if (src_bytes < stride * static_cast<std::size_t>(out.height - 1) + min_stride) return fail(Error::truncated);
+  return ok();
+}
+
+}  // namespace
+
+Status yuyv_to_rgb8(std::span<const std::uint8_t> src, std::size_t src_stride_bytes, ImageRgb8& out) noexcept {
+  if (out.width % 2 != 0) return fail(Error::invalid_argument);
+  const std::size_t w = static_cast<std::size_t>(out.width);
+  if (auto st = check_source(src.size(), src_stride_bytes, 2 * w, out); !st) return st;
+  for (int y = 0; y < out.height; ++y) {
+    const std::uint8_t* s = src.data() + static_cast<std::size_t>(y) * src_stride_bytes;
+    std::uint8_t* d = out.row(y);
+    for (std::size_t x = 0; x < w; x += 2, s += 4, d += 6) {
+      // BT.601 limited range, 8-bit fixed point (coefficients * 256).
+      const int u = s[1] - 128;
+      const int v = s[3] - 128;
+      const int r_off = 409 * v + 128;
+      const int g_off = -100 * u - 208 * v + 128;
+      const int b_off = 516 * u + 128;
+      const int c0 = 298 * (s[0] - 16);
+      const int c1 = 298 * (s[2] - 16);
+      d[0] = clamp_u8((c0 + r_off) >> 8);
+      d[1] = clamp_u8((c0 + g_off) >> 8);
+      d[2] = clamp_u8((c0 + b_off) >> 8);
+      d[3] = clamp_u8((c1 + r_off) >> 8);
+      d[4] = clamp_u8((c1 + g_off) >> 8);
+      d[5] = clamp_u8((c1 + b_off) >> 8);
+    }
+  }
+  return ok();
+}
+
+Status rgb24_to_rgb8(std::span<const std::uint8_t> src, std::size_t src_stride_bytes, ImageRgb8& out) noexcept {
+  const std::size_t row_bytes = 3 * static_cast<std::size_t>(out.width);
+  if (auto st = check_source(src.size(), src_stride_bytes, row_bytes, out); !st) return st;
+  for (int y = 0; y < out.height; ++y) {
+    std::memcpy(out.row(y), src.data() + static_cast<std::size_t>(y) * src_stride_bytes, row_bytes);
+  }
+  return ok();
+}
+
+MjpegDecoder::MjpegDecoder() noexcept : handle_(tjInitDecompress()) {}
+
+MjpegDecoder::~MjpegDecoder() {
+  if (handle_ != nullptr) tjDestroy(static_cast<tjhandle>(handle_));
+}
+
+Status MjpegDecoder::decode(std::span<const std::uint8_t> jpeg, ImageRgb8& out) noexcept {
+  if (handle_ == nullptr) return fail(Error::io_error);
+  if (out.empty() || jpeg.empty()) return fail(jpeg.empty() ? Error::parse_error : Error::invalid_argument);
+  auto* h = static_cast<tjhandle>(handle_);
+  int w = 0;
+  int hgt = 0;
+  int subsamp = 0;
+  int colorspace = 0;
+  // turbojpeg's API takes a non-const buffer in older versions; it does not write to it.
+  auto* buf = const_cast<unsigned char*>(jpeg.data());
+  const auto size = static_cast<unsigned long>(jpeg.size());
+  if (tjDecompressHeader3(h, buf, size, &w, &hgt, &subsamp, &colorspace) != 0) return fail(Error::parse_error);
+  if (w != out.width || hgt != out.height) return fail(Error::unsupported);
+  if (tjDecompress2(h, buf, size, out.data.data(), out.width, static_cast<int>(out.stride_bytes), out.height,
+                    TJPF_RGB, 0) != 0) {
+    return fail(Error::parse_error);
+  }
+  return ok();
+}
+
+std::uint32_t SequenceTracker::observe(std::uint32_t sequence) noexcept {
+  std::uint32_t lost = 0;
+  if (have_last_) {
+    const std::uint32_t step = sequence - last_;  // modulo 2^32: wraps correctly
+    // A step of 0 or one that looks like more than half the range is a restart.
+    if (step != 0 && step < 0x80000000U) lost = step - 1;
+  }
+  last_ = sequence;
+  have_last_ = true;
+  return lost;
+}
+
+}  // namespace footing::hal
