@@ -17,3 +17,9 @@ target_compile_options(locomotion_if_freestanding_check PRIVATE -ffreestanding -
 target_link_options(locomotion_if_freestanding_check PRIVATE -nostdlib -nostartfiles -static -Wl,--gc-sections)
 target_link_libraries(locomotion_if_freestanding_check PRIVATE footing_locomotion_if)
 endif()
+
+# Host tools (footing-gaitsel). They link footing::platform and footing::hal, which are
+# defined after this folder; target names resolve at generate time, so that is fine.
+if(FOOTING_BUILD_HOSTED)
+  add_subdirectory(tools)
+endif()

@@ -12,3 +12,11 @@ if(NOT CMAKE_CROSSCOMPILING)
             ${CMAKE_SOURCE_DIR}/locomotion_if/footing.dbc $<TARGET_FILE:loco_dbc_peer>)
   set_tests_properties(locomotion_if_dbc_canmatrix PROPERTIES LABELS "peer")
 endif()
+
+# footing-gaitsel on a scripted candump log (hosted, host only: runs both programs).
+if(NOT CMAKE_CROSSCOMPILING AND FOOTING_BUILD_HOSTED)
+  add_test(NAME locomotion_if_gaitsel_log
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gaitsel_log_test.py
+            $<TARGET_FILE:loco_dbc_peer> $<TARGET_FILE:footing-gaitsel> ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(locomotion_if_gaitsel_log PROPERTIES LABELS "tool")
+endif()

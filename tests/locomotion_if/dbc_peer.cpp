@@ -3,6 +3,9 @@
 //
 //   loco_dbc_peer info     message table and every signal with its limits, in DBC units
 //   loco_dbc_peer encode   frames encoded by our codec, each signal at min, mid and max
+//   loco_dbc_peer scenario a candump log of a short walk (for the footing-gaitsel test):
+//                          concrete, a planned change to sand, flicker, a corrupted and a
+//                          repeated frame, 0.6 s of silence, sand again
 //   loco_dbc_peer decode   reads "<id-hex> <data-hex>" lines on stdin, prints what our
 //                          codec decodes ("<status> name=value ...")
 //
@@ -18,6 +21,7 @@
 
 #include "footing/locomotion_if/codec.hpp"
 #include "footing/locomotion_if/contract.hpp"
+#include "footing/locomotion_if/transmitter.hpp"
 
 using namespace footing::loco;
 
@@ -174,6 +178,53 @@ void decode_one(const std::uint8_t* d, std::size_t n, const std::vector<Sig<Msg>
   std::cout << '\n';
 }
 
+void candump(long t_ms, const TxFrame& f) {
+  std::printf("(%ld.%06ld) vcan0 %03X#%s\n", t_ms / 1000, (t_ms % 1000) * 1000, f.id, hex(f.data, f.len).c_str());
+}
+
+TerrainZones zones_of(TerrainClass c, std::uint8_t conf) {
+  TerrainZones z;
+  for (auto& band : z.zone) band[0] = band[1] = {c, conf};
+  return z;
+}
+
+void scenario() {
+  TerrainTransmitter tx;
+  PerceptionStatus st;
+  st.state = PerceptionState::ok;
+  st.laser = st.tilt = st.camera = st.can = Health::ok;
+  st.processing_latency_ms = 140;
+  TxFrame f;
+  for (long t = 1000; t <= 7000; t += 100) {
+    if (t > 4600 && t < 5200) continue;  // sender silent
+    TerrainClass here = t < 3000 ? TerrainClass::concrete : TerrainClass::sand;
+    if (t >= 4000 && t < 4500 && (t / 100) % 2 == 1) here = TerrainClass::grass;  // flicker
+    TerrainChange ch;
+    ch.current_class = here;
+    ch.current_confidence_pct = 90;
+    if (t >= 2000 && t < 3000) {  // sand announced, walking at 0.6 m/s
+      ch.distance_mm = static_cast<std::uint16_t>((3000 - t) * 6 / 10);
+      ch.distance_sigma_mm = 20;
+      ch.next_class = TerrainClass::sand;
+      ch.next_confidence_pct = 85;
+    }
+    tx.make(st, f);
+    candump(t, f);
+    tx.make(zones_of(here, 90), f);
+    if (t == 4550 - 50) {
+      TxFrame bad = f;
+      bad.data[4] ^= 0x08;
+      candump(t + 1, bad);  // corrupted copy
+      candump(t + 2, f);    // the good frame
+      candump(t + 3, f);    // and a repeat
+    } else {
+      candump(t + 1, f);
+    }
+    tx.make(ch, f);
+    candump(t + 4, f);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -189,6 +240,10 @@ int main(int argc, char** argv) {
     encode_all(MessageKind::terrain_zones, zone_sigs(), counter);
     encode_all(MessageKind::terrain_change, change_sigs(), counter);
     encode_all(MessageKind::perception_status, status_sigs(), counter);
+    return 0;
+  }
+  if (cmd == "scenario") {
+    scenario();
     return 0;
   }
   if (cmd == "decode") {
@@ -215,6 +270,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  std::cerr << "usage: loco_dbc_peer info|encode|decode\n";
+  std::cerr << "usage: loco_dbc_peer info|encode|decode|scenario\n";
   return 2;
 }

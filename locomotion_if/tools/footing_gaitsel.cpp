@@ -1,0 +1,344 @@
+// footing-gaitsel: the reference gait selector on live frames or a candump log.
+// Decodes every frame of the terrain contract (docs/can-contract.md), prints it with the
+// receiver's verdict, and prints every gait decision (when it differs from the previous
+// one, or every tick with --every-decision) with its reason. The selector runs on a fixed
+// tick of the log's or the host's monotonic time, so a silent bus produces the timeout
+// decision even when no frame arrives.
+#include <cerrno>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <string_view>
+
+#include "footing/core/clock.hpp"
+#include "footing/hal/can_bus.hpp"
+#include "footing/locomotion_if/codec.hpp"
+#include "footing/locomotion_if/gait_selector.hpp"
+#include "footing/locomotion_if/receiver.hpp"
+#include "footing/platform/candump_log.hpp"
+#if FOOTING_GAITSEL_HAVE_SOCKETCAN
+#include "footing/hal/socketcan_bus.hpp"
+#include "footing/platform/monotonic_clock.hpp"
+#endif
+
+namespace {
+
+using namespace footing::loco;
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+void usage(std::FILE* to) {
+  std::fputs(
+      "usage: footing-gaitsel (--can IFACE | --log FILE) [options]\n"
+      "Decodes the Footing terrain messages (TerrainZones, TerrainChange, PerceptionStatus;\n"
+      "locomotion_if/footing.dbc) and runs the reference gait selector on them.\n"
+      "  --can IFACE        live frames from a SocketCAN interface (can0, vcan0, ...)\n"
+      "  --log FILE         a candump log: '(seconds.micros) iface ID#DATA' per line, as written\n"
+      "                     by 'candump -l' or footing-candump; '-' reads standard input\n"
+      "  --base-id HEX      base identifier of the three messages (default 120)\n"
+      "  --tick-ms MS       selector period in log/monotonic time (default 50)\n"
+      "  --every-decision   print the decision at every tick, not only when it changes\n"
+      "  --quiet-frames     do not print decoded frames\n"
+      "Output, one line each:\n"
+      "  <t_s> rx <Message> ctr=<n> <verdict> <signals...>   a frame of ours\n"
+      "  <t_s> gait <gait> class=<c> reason=<r> desired=<c>/<pct>% step=<m> duty=<f> speed<=<m/s>\n"
+      "Malformed log lines are reported on standard error with their line number and counted.\n"
+      "A summary with every counter goes to standard error at the end.\n"
+      "Exit status: 0 ok, 1 runtime error (or malformed lines), 2 usage.\n",
+      to);
+}
+
+bool parse_ul(const char* s, unsigned long& out, int base) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtoul(s, &end, base);
+  return errno == 0 && end != s && *end == '\0';
+}
+
+struct Options {
+  std::string can_iface;
+  std::string log_path;
+  uint16_t base_id = kDefaultBaseId;
+  uint32_t tick_ms = 50;
+  bool every_decision = false;
+  bool quiet_frames = false;
+};
+
+const char* kMessageNames[kMessageCount] = {kMessages[0].name, kMessages[1].name, kMessages[2].name};
+
+void print_zones(const TerrainZones& z) {
+  const char* band[] = {"near", "mid", "far"};
+  for (unsigned b = 0; b < kBandCount; ++b) {
+    std::printf(" %s=%s:%u/%s:%u", band[b], to_string(z.zone[b][0].terrain_class), z.zone[b][0].confidence_pct,
+                to_string(z.zone[b][1].terrain_class), z.zone[b][1].confidence_pct);
+  }
+}
+
+void print_change(const TerrainChange& c) {
+  if (c.distance_mm == kNoChange_mm) {
+    std::printf(" distance=none");
+  } else {
+    std::printf(" distance=%u.%03um sigma=%u.%03um", c.distance_mm / 1000U, c.distance_mm % 1000U,
+                c.distance_sigma_mm / 1000U, c.distance_sigma_mm % 1000U);
+  }
+  std::printf(" current=%s:%u next=%s:%u", to_string(c.current_class), c.current_confidence_pct,
+              to_string(c.next_class), c.next_confidence_pct);
+}
+
+void print_status(const PerceptionStatus& s) {
+  std::printf(" state=%s laser=%s tilt=%s camera=%s can=%s latency=%ums dropped_scans=%u dropped_frames=%u",
+              to_string(s.state), to_string(s.laser), to_string(s.tilt), to_string(s.camera), to_string(s.can),
+              s.processing_latency_ms, s.dropped_laser_scans_total, s.dropped_camera_frames_total);
+}
+
+class Runner {
+ public:
+  explicit Runner(const Options& o) : opt_(o), rx_(make_config(o)) {}
+
+  void frame(const footing::hal::CanFrame& f, footing::Nanoseconds stamp_ns) {
+    const uint32_t now_ms = to_ms(stamp_ns);
+    tick_until(stamp_ns);
+    if (f.error_frame) {
+      ++error_frames_;
+      return;
+    }
+    const RxResult r = rx_.on_frame(f.id, f.extended || f.fd, f.data.data(), f.len, now_ms);
+    if (!r.ours) return;
+    if (!opt_.quiet_frames) {
+      std::printf("%s rx %s ctr=%u %s", stamp(stamp_ns).c_str(), kMessageNames[static_cast<uint8_t>(r.kind)],
+                  f.len >= 2 ? alive_counter(f.data.data()) : 0U, to_string(r.verdict));
+      // Print the signals of a frame that decodes, accepted or not: the verdict says
+      // whether the selector may act on it.
+      switch (r.kind) {
+        case MessageKind::terrain_zones: {
+          TerrainZones m;
+          if (decode(f.data.data(), f.len, m) == DecodeStatus::ok) print_zones(m);
+          break;
+        }
+        case MessageKind::terrain_change: {
+          TerrainChange m;
+          if (decode(f.data.data(), f.len, m) == DecodeStatus::ok) print_change(m);
+          break;
+        }
+        case MessageKind::perception_status: {
+          PerceptionStatus m;
+          if (decode(f.data.data(), f.len, m) == DecodeStatus::ok) print_status(m);
+          break;
+        }
+      }
+      std::printf("\n");
+    }
+    decide(stamp_ns);
+  }
+
+  // Runs the selector at every tick up to (not including) stamp_ns.
+  void tick_until(footing::Nanoseconds stamp_ns) {
+    const footing::Nanoseconds tick_ns = static_cast<footing::Nanoseconds>(opt_.tick_ms) * footing::kNsPerMs;
+    if (!started_) {
+      started_ = true;
+      next_tick_ns_ = stamp_ns;
+    }
+    if (stamp_ns < last_stamp_ns_) ++stamps_backwards_;
+    last_stamp_ns_ = stamp_ns;
+    while (next_tick_ns_ < stamp_ns) {
+      decide(next_tick_ns_);
+      next_tick_ns_ += tick_ns;
+    }
+  }
+
+  void summary() const {
+    std::fprintf(stderr, "footing-gaitsel: %llu frames not ours, %llu error frames, %llu stamps going back, %u switches\n",
+                 static_cast<unsigned long long>(rx_.not_ours()), error_frames_, stamps_backwards_, sel_.switches());
+    for (uint8_t k = 0; k < kMessageCount; ++k) {
+      const ChannelCounters& c = rx_.monitor(static_cast<MessageKind>(k)).counters();
+      std::fprintf(stderr,
+                   "footing-gaitsel: %s accepted=%u syncing=%u lost=%u repeated=%u out_of_sequence=%u "
+                   "wrong_length=%u bad_crc=%u invalid_value=%u timeouts=%u\n",
+                   kMessageNames[k], c.accepted, c.syncing, c.lost, c.repeated, c.out_of_sequence, c.wrong_length,
+                   c.bad_crc, c.invalid_value, c.timeouts);
+    }
+  }
+
+ private:
+  static ReceiverConfig make_config(const Options& o) {
+    ReceiverConfig c;
+    c.base_id = o.base_id;
+    return c;
+  }
+  static uint32_t to_ms(footing::Nanoseconds ns) {
+    return static_cast<uint32_t>(static_cast<uint64_t>(ns / footing::kNsPerMs) & 0xFFFFFFFFULL);
+  }
+  static std::string stamp(footing::Nanoseconds ns) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%lld.%03lld", static_cast<long long>(ns / footing::kNsPerS),
+                  static_cast<long long>((ns % footing::kNsPerS) / footing::kNsPerMs));
+    return b;
+  }
+
+  void decide(footing::Nanoseconds t_ns) {
+    const GaitDecision d = sel_.update(rx_, to_ms(t_ns));
+    const bool differs = !printed_ || d.active_class != last_.active_class || d.reason != last_.reason;
+    if (differs || opt_.every_decision) {
+      std::printf("%s gait %s class=%s reason=%s desired=%s/%u%% step=%.3fm duty=%.2f speed<=%.2fm/s%s\n",
+                  stamp(t_ns).c_str(), to_string(d.params.gait), d.fallback ? "fallback" : to_string(d.active_class),
+                  to_string(d.reason), to_string(d.desired_class), d.desired_confidence_pct,
+                  static_cast<double>(d.params.step_height_m), static_cast<double>(d.params.duty_factor),
+                  static_cast<double>(d.params.speed_limit_m_per_s), d.changed ? " CHANGED" : "");
+      printed_ = true;
+      last_ = d;
+    }
+  }
+
+  Options opt_;
+  TerrainReceiver rx_;
+  GaitSelector sel_;
+  bool started_ = false;
+  footing::Nanoseconds next_tick_ns_ = 0;
+  footing::Nanoseconds last_stamp_ns_ = 0;
+  unsigned long long stamps_backwards_ = 0;
+  unsigned long long error_frames_ = 0;
+  bool printed_ = false;
+  GaitDecision last_{};
+};
+
+int run_log(const Options& o) {
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  if (o.log_path != "-") {
+    file.open(o.log_path);
+    if (!file) {
+      std::fprintf(stderr, "footing-gaitsel: cannot read %s: %s\n", o.log_path.c_str(), std::strerror(errno));
+      return 1;
+    }
+    in = &file;
+  }
+  Runner run(o);
+  std::string line;
+  unsigned long line_no = 0;
+  unsigned long malformed = 0;
+  unsigned long remote = 0;
+  while (std::getline(*in, line)) {
+    ++line_no;
+    if (line.empty() || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    auto rec = footing::platform::parse_candump_line(line);
+    if (!rec) {
+      ++malformed;
+      std::fprintf(stderr, "footing-gaitsel: %s:%lu: not a candump log line (%s), skipped: %s\n", o.log_path.c_str(),
+                   line_no, std::string(footing::to_string(rec.error())).c_str(), line.c_str());
+      continue;
+    }
+    if (rec->remote) {
+      ++remote;
+      continue;
+    }
+    run.frame(rec->frame, rec->stamp_ns);
+  }
+  run.summary();
+  std::fprintf(stderr, "footing-gaitsel: %lu lines, %lu malformed (skipped), %lu remote requests (skipped)\n", line_no,
+               malformed, remote);
+  std::fflush(stdout);
+  return malformed != 0 ? 1 : 0;
+}
+
+int run_can(const Options& o) {
+#if FOOTING_GAITSEL_HAVE_SOCKETCAN
+  footing::hal::SocketCanConfig config;
+  config.interface = o.can_iface;
+  config.enable_fd = false;
+  footing::hal::SocketCanBus bus(config);
+  if (auto st = bus.open(); !st) {
+    std::fprintf(stderr, "footing-gaitsel: cannot open %s: %s\n", o.can_iface.c_str(),
+                 std::string(footing::to_string(st.error())).c_str());
+    return 1;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const footing::platform::MonotonicClock clock;
+  Runner run(o);
+  const footing::Nanoseconds tick_ns = static_cast<footing::Nanoseconds>(o.tick_ms) * footing::kNsPerMs;
+  int status = 0;
+  while (g_stop == 0) {
+    footing::hal::CanFrame frame;
+    auto got = bus.receive(frame, tick_ns);
+    if (!got) {
+      std::fprintf(stderr, "footing-gaitsel: %s: %s\n", o.can_iface.c_str(),
+                   std::string(footing::to_string(got.error())).c_str());
+      status = 1;
+      break;
+    }
+    if (*got) {
+      run.frame(frame, frame.stamp_ns);
+    } else {
+      run.tick_until(clock.now_ns());
+    }
+    std::fflush(stdout);
+  }
+  run.summary();
+  const auto c = bus.counters();
+  std::fprintf(stderr, "footing-gaitsel: %s: %llu frames, %llu dropped by the kernel\n", o.can_iface.c_str(),
+               static_cast<unsigned long long>(c.rx_ok), static_cast<unsigned long long>(c.rx_overflow));
+  return status;
+#else
+  std::fprintf(stderr, "footing-gaitsel: --can %s: built without SocketCAN (hal/socketcan absent); use --log\n",
+               o.can_iface.c_str());
+  return 1;
+#endif
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "footing-gaitsel: %s needs a value (see --help)\n", name);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    unsigned long v = 0;
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--can") {
+      o.can_iface = value("--can");
+    } else if (a == "--log") {
+      o.log_path = value("--log");
+    } else if (a == "--base-id") {
+      const char* s = value("--base-id");
+      if (!parse_ul(s, v, 16) || v > kMaxStandardId - (kMessageCount - 1)) {
+        std::fprintf(stderr, "footing-gaitsel: --base-id wants a hex id 0..7FD, got '%s'\n", s);
+        return 2;
+      }
+      o.base_id = static_cast<uint16_t>(v);
+    } else if (a == "--tick-ms") {
+      const char* s = value("--tick-ms");
+      if (!parse_ul(s, v, 10) || v == 0 || v > 10000) {
+        std::fprintf(stderr, "footing-gaitsel: --tick-ms wants 1..10000, got '%s'\n", s);
+        return 2;
+      }
+      o.tick_ms = static_cast<uint32_t>(v);
+    } else if (a == "--every-decision") {
+      o.every_decision = true;
+    } else if (a == "--quiet-frames") {
+      o.quiet_frames = true;
+    } else {
+      std::fprintf(stderr, "footing-gaitsel: unknown argument '%s' (see --help)\n", argv[i]);
+      return 2;
+    }
+  }
+  if (o.can_iface.empty() == o.log_path.empty()) {
+    std::fprintf(stderr, "footing-gaitsel: give exactly one of --can IFACE or --log FILE\n");
+    usage(stderr);
+    return 2;
+  }
+  return o.log_path.empty() ? run_can(o) : run_log(o);
+}
