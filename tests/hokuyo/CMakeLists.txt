@@ -1,1 +1,3 @@
 footing_add_test(hokuyo_parser SOURCES test_scip_parser.cpp LIBS footing::hal_hokuyo)
+footing_add_test(hokuyo_sim SOURCES test_hokuyo_sim.cpp
+  LIBS footing::hal_hokuyo footing::hal_sim footing::platform)
