@@ -1,0 +1,168 @@
+#!/usr/bin/python3
+"""Footing's Felzenszwalb segmentation against its peers, in one run.
+
+Runs footing-segment, scikit-image's felzenszwalb and (when python3-opencv has ximgproc)
+OpenCV's GraphSegmentation on scikit-image's sample photos, brought to 640x480 (scaled to
+cover, centre-cropped). Prints per photo: median and min times, the ratio of each peer's
+median to ours, and the variation of information (Meila 2007, bits) between our labels
+and scikit-image's. Exits 1 when any photo's VI exceeds --max-vi.
+
+footing-segment times itself (segmentation only); peers are timed around the Python call.
+OpenCV's GraphSegmentation uses a 4-neighbour grid, so its labels differ and no VI is
+given for it. Exit status: 0 agreement within --max-vi, 1 not, 77 peers not installed.
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+PHOTOS = ["astronaut.png", "chelsea.png", "coffee.png", "rocket.jpg", "motorcycle_left.png",
+          "hubble_deep_field.jpg", "retina.jpg", "brick.png", "grass.png", "gravel.png"]
+QUICK_PHOTOS = ["astronaut.png", "coffee.png"]
+
+
+def skimage_data_dir():
+    import skimage
+    return os.path.join(os.path.dirname(skimage.__file__), "data")
+
+
+def to_640x480(img):
+    """Scale so the image covers 640x480 (area filter when shrinking), then crop the centre."""
+    import cv2
+    if img.ndim == 2:
+        img = np.stack([img] * 3, axis=-1)
+    img = np.ascontiguousarray(img[..., :3])
+    h, w = img.shape[:2]
+    s = max(640.0 / w, 480.0 / h)
+    size = (max(640, int(round(w * s))), max(480, int(round(h * s))))
+    img = cv2.resize(img, size, interpolation=cv2.INTER_AREA if s < 1 else cv2.INTER_LINEAR)
+    h, w = img.shape[:2]
+    y, x = (h - 480) // 2, (w - 640) // 2
+    return np.ascontiguousarray(img[y:y + 480, x:x + 640])
+
+
+def variation_of_information(a, b):
+    """VI(A,B) = H(A|B) + H(B|A) in bits, over the pixels (Meila, J. Multivariate Anal. 2007)."""
+    a = np.unique(a.ravel(), return_inverse=True)[1].astype(np.int64)
+    b = np.unique(b.ravel(), return_inverse=True)[1].astype(np.int64)
+    n = a.size
+    joint = np.unique(a * (int(b.max()) + 1) + b, return_counts=True)[1] / n
+
+    def entropy(p):
+        p = p[p > 0]
+        return float(-(p * np.log2(p)).sum())
+
+    return 2.0 * entropy(joint) - entropy(np.bincount(a) / n) - entropy(np.bincount(b) / n)
+
+
+def read_pgm16(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    fields, pos = [], 0
+    while len(fields) < 4:  # magic, width, height, maxval; no comments in our files
+        while data[pos:pos + 1].isspace():
+            pos += 1
+        start = pos
+        while not data[pos:pos + 1].isspace():
+            pos += 1
+        fields.append(data[start:pos])
+    if fields[0] != b"P5" or int(fields[3]) != 65535:
+        raise ValueError(f"{path}: not a 16-bit P5 PGM")
+    w, h = int(fields[1]), int(fields[2])
+    return np.frombuffer(data[pos + 1:pos + 1 + 2 * w * h], dtype=">u2").reshape(h, w)
+
+
+def time_call(fn, repeat):
+    times, out = [], None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append((time.perf_counter() - t0) * 1e3)
+    return statistics.median(times), min(times), out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("footing_segment", help="path of the built footing-segment binary")
+    ap.add_argument("--sigma", type=float, default=0.5)
+    ap.add_argument("--k", type=float, default=300.0)
+    ap.add_argument("--min-size", type=int, default=50)
+    ap.add_argument("--repeat", type=int, default=11, help="runs per photo and program (median)")
+    ap.add_argument("--peer-repeat", type=int, default=3, help="runs per photo for the peers")
+    ap.add_argument("--quick", action="store_true", help=f"only {QUICK_PHOTOS}, no timing of peers")
+    ap.add_argument("--max-vi", type=float, default=0.05, help="fail when VI exceeds this (bits)")
+    args = ap.parse_args()
+
+    try:
+        import cv2
+        import skimage.io
+        from skimage.segmentation import felzenszwalb
+    except ImportError as e:  # ctest treats 77 as "skipped"
+        print(f"skipped: {e} (install python3-skimage and python3-opencv)")
+        return 77
+
+    data_dir = skimage_data_dir()
+    have_ximgproc = hasattr(cv2, "ximgproc")
+    if not have_ximgproc:
+        print("note: cv2.ximgproc missing (python3-opencv without contrib): OpenCV peer skipped")
+    photos = QUICK_PHOTOS if args.quick else PHOTOS
+    print(f"sigma={args.sigma} k={args.k} min_size={args.min_size} repeat={args.repeat} "
+          f"peer_repeat={args.peer_repeat} images=640x480 from {data_dir}")
+    header = f"{'photo':24s} {'ours_ms':>8s} {'skimage_ms':>10s} {'ratio_sk':>8s}"
+    if have_ximgproc and not args.quick:
+        header += f" {'opencv_ms':>9s} {'ratio_cv':>8s}"
+    print(header + f" {'segs':>5s} {'segs_sk':>7s} {'VI_bits':>8s}")
+    worst_vi, ours_all, sk_all, cv_all = 0.0, [], [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in photos:
+            path = os.path.join(data_dir, name)
+            if not os.path.exists(path):
+                print(f"{name:24s} missing, skipped")
+                continue
+            img = to_640x480(skimage.io.imread(path))
+            ppm = os.path.join(tmp, "in.ppm")
+            pgm = os.path.join(tmp, "labels.pgm")
+            cv2.imwrite(ppm, img[..., ::-1])
+            cmd = [args.footing_segment, ppm, "--labels", pgm, "--sigma", str(args.sigma),
+                   "--k", str(args.k), "--min-size", str(args.min_size), "--repeat", str(args.repeat)]
+            out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+            line = [l for l in out.splitlines() if l.startswith("segment_ms")][0]
+            fields = dict(f.split("=") for f in line.split()[1:])
+            ours_ms = float(fields["median"])
+            ours = read_pgm16(pgm)
+            sk_repeat = 1 if args.quick else args.peer_repeat
+            sk_ms, _, sk = time_call(
+                lambda: felzenszwalb(img, scale=args.k, sigma=args.sigma, min_size=args.min_size), sk_repeat)
+            vi = variation_of_information(ours, sk)
+            worst_vi = max(worst_vi, vi)
+            ours_all.append(ours_ms)
+            sk_all.append(sk_ms)
+            row = f"{name:24s} {ours_ms:8.2f} {sk_ms:10.1f} {sk_ms / ours_ms:8.1f}"
+            if have_ximgproc and not args.quick:
+                gs = cv2.ximgproc.segmentation.createGraphSegmentation(
+                    sigma=args.sigma, k=args.k, min_size=args.min_size)
+                bgr = np.ascontiguousarray(img[..., ::-1])
+                cv_ms, _, _ = time_call(lambda: gs.processImage(bgr), args.peer_repeat)
+                cv_all.append(cv_ms)
+                row += f" {cv_ms:9.1f} {cv_ms / ours_ms:8.1f}"
+            print(row + f" {int(ours.max()) + 1:5d} {int(sk.max()) + 1:7d} {vi:8.4f}")
+    if not ours_all:
+        print("no photos found")
+        return 1
+    summary = (f"median over photos: ours_ms={statistics.median(ours_all):.2f} "
+               f"skimage_ms={statistics.median(sk_all):.1f} "
+               f"ratio_skimage={statistics.median(sk_all) / statistics.median(ours_all):.1f}")
+    if cv_all:
+        summary += (f" opencv_ms={statistics.median(cv_all):.1f} "
+                    f"ratio_opencv={statistics.median(cv_all) / statistics.median(ours_all):.1f}")
+    print(summary + f" worst_VI_bits={worst_vi:.4f} (limit {args.max_vi})")
+    return 0 if worst_vi <= args.max_vi else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
