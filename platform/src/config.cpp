@@ -258,14 +258,4 @@ std::string_view to_string(Backend b) noexcept {
   return "?";
 }
 
-std::string_view to_string(LogLevel l) noexcept {
-  switch (l) {
-    case LogLevel::debug: return "debug";
-    case LogLevel::info: return "info";
-    case LogLevel::warn: return "warn";
-    case LogLevel::error: return "error";
-  }
-  return "?";
-}
-
 }  // namespace footing::platform

@@ -29,6 +29,8 @@
 #include <string_view>
 #include <vector>
 
+#include "footing/platform/log.hpp"  // LogLevel, LogSink
+
 namespace footing::platform {
 
 enum class Backend : std::uint8_t { linux_device, sim };  // YAML: linux | sim
@@ -41,10 +43,6 @@ enum class Segmenter : std::uint8_t { felzenszwalb, laser_only };
 
 // The intensity classifier's segment method (footing/intensity/classifier.hpp).
 enum class ClassifierMethod : std::uint8_t { simple, probability, majority, probability_vote, likelihood };
-
-enum class LogLevel : std::uint8_t { debug, info, warn, error };
-
-enum class LogSink : std::uint8_t { stderr_sink, journal };  // YAML: stderr | journal
 
 struct LaserConfig {
   Backend backend = Backend::sim;
@@ -171,6 +169,5 @@ std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view ya
                                                              const std::filesystem::path& base_dir);
 
 std::string_view to_string(Backend b) noexcept;
-std::string_view to_string(LogLevel l) noexcept;
 
 }  // namespace footing::platform
