@@ -34,7 +34,7 @@ V4l2CameraConfig vivid(std::vector<PixelFormat> formats = {PixelFormat::yuyv}) {
   V4l2CameraConfig c;
   c.device = "/dev/video0";
   c.formats = std::move(formats);
-  c.frame_rate_hz = 30;
+  c.frame_rate_hz = 25;  // vivid's webcam offers up to 25 Hz at 640x480
   return c;
 }
 
@@ -84,7 +84,7 @@ TEST_CASE("vivid negotiates 640x480 YUYV, streams, and stamps buffers on the mon
   CHECK(n.bytes_per_line >= 1280);
   CHECK(n.buffers >= 2);
   CHECK(n.monotonic_stamps);
-  CHECK(n.frame_rate_hz == Approx(30.0));
+  CHECK(n.frame_rate_hz == Approx(25.0));
 
   ImageRgb8 img;
   Nanoseconds first_ns = 0;
@@ -97,7 +97,9 @@ TEST_CASE("vivid negotiates 640x480 YUYV, streams, and stamps buffers on the mon
     CHECK(img.width == 640);
     CHECK(img.height == 480);
     CHECK(img.stamp_ns >= started_ns);
-    CHECK(img.stamp_ns <= now_ns);
+    // vivid stamps each buffer with the ideal end-of-frame time of its frame, which may
+    // lie up to a period after the moment its thread hands the buffer over.
+    CHECK(img.stamp_ns <= now_ns + 40 * kNsPerMs);
     if (i == 0) {
       first_ns = img.stamp_ns;
       first_seq = img.sequence;
@@ -110,7 +112,7 @@ TEST_CASE("vivid negotiates 640x480 YUYV, streams, and stamps buffers on the mon
   // per sequence step (frames dropped by a slow emulated reader included).
   const double period_ms = static_cast<double>(img.stamp_ns - first_ns) / 1e6 /
                            static_cast<double>(img.sequence - first_seq);
-  CHECK(period_ms == Approx(1000.0 / 30.0).epsilon(0.2));
+  CHECK(period_ms == Approx(1000.0 / 25.0).epsilon(0.2));
   // A frame that is not blank: vivid's colour bars.
   int distinct = 0;
   for (int x = 0; x < 640; x += 80) distinct += img.pixel(x, 300)[0] != img.pixel(x + 80 < 640 ? x + 80 : 0, 300)[0];
@@ -308,7 +310,7 @@ TEST_CASE("footing-grab saves PNGs and prints the negotiated format, rate and st
   INFO(text);
   CHECK(text.find("driver vivid") != std::string::npos);
   CHECK(text.find("format YUYV 640x480") != std::string::npos);
-  CHECK(text.find("rate_hz 30.000") != std::string::npos);
+  CHECK(text.find("rate_hz 25.000") != std::string::npos);  // asked 30: vivid's nearest
   std::size_t frames = 0;
   for (std::size_t p = text.find("\nframe "); p != std::string::npos; p = text.find("\nframe ", p + 1)) {
     ++frames;

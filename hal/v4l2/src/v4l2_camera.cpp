@@ -333,7 +333,8 @@ Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
   const Nanoseconds dequeued_ns = clock_.now_ns();
   const bool mono = (buf.flags & V4L2_BUF_FLAG_TIMESTAMP_MASK) == V4L2_BUF_FLAG_TIMESTAMP_MONOTONIC;
   const Nanoseconds stamp_ns = mono ? timeval_to_ns(buf.timestamp.tv_sec, buf.timestamp.tv_usec) : dequeued_ns;
-  frames_dropped_.increment(sequence_.observe(buf.sequence));
+  const std::uint32_t sequence = buf.sequence;  // QBUF below overwrites buf
+  frames_dropped_.increment(sequence_.observe(sequence));
   last_frame_ns_ = dequeued_ns;
 
   Status converted = ok();
@@ -362,7 +363,7 @@ Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
     return fail(Error::parse_error);
   }
   out.stamp_ns = stamp_ns;
-  out.sequence = buf.sequence;
+  out.sequence = sequence;
   frames_ok_.increment();
   return true;
 }
