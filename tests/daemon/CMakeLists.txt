@@ -10,3 +10,5 @@ footing_add_test(daemon_queue SOURCES test_queue.cpp
   LIBS footing::platform footing_dep::boost footing_test_alloc_counter Threads::Threads LABELS daemon)
 footing_add_test(daemon_log SOURCES test_log.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
+footing_add_test(daemon_runtime SOURCES test_runtime.cpp
+  LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
