@@ -49,7 +49,7 @@ class SensorClockModel {
   [[nodiscard]] std::int64_t to_host_ns(double sensor_ms) const noexcept;
   [[nodiscard]] bool synced() const noexcept { return has_exchange_ || count_ > 0; }
   // Sensor clock rate error: positive when the sensor's millisecond is shorter than the host's.
-  [[nodiscard]] double drift_ppm() const noexcept { return -slope_residual_ns_per_ms_ / 1e3; }
+  [[nodiscard]] double drift_ppm() const noexcept { return -slope_residual_ns_per_ms_; }  // 1 ns per ms = 1 ppm
   // Transmission latency measured right after the TM exchange (0 without one).
   [[nodiscard]] std::int64_t latency_ns() const noexcept { return latency_ns_; }
   void reset() noexcept { *this = SensorClockModel{}; }
