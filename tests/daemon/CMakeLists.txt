@@ -12,3 +12,5 @@ footing_add_test(daemon_log SOURCES test_log.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_runtime SOURCES test_runtime.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
+footing_add_test(daemon_record SOURCES test_record.cpp
+  LIBS footing::platform footing_test_alloc_counter LABELS daemon)
