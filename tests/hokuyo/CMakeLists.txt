@@ -12,3 +12,33 @@ if(TARGET footing-scan AND TARGET footing-sim-hokuyo)
       $<TARGET_FILE:footing-sim-hokuyo> $<TARGET_FILE:footing-scan> ${CMAKE_CROSSCOMPILING_EMULATOR})
   set_tests_properties(hokuyo_footing_scan PROPERTIES LABELS "unit;tools" TIMEOUT 120)
 endif()
+
+# libFuzzer target for the SCIP parser. The project compiler is g++, so this invokes
+# clang++ directly on the parser sources (they use the standard library only); host
+# builds only. ctest -L fuzz runs it 5 s; run it longer by hand (docs/hokuyo.md).
+find_program(FOOTING_CLANGXX NAMES clang++ clang++-14)
+if(FOOTING_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
+  set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/fuzz_scip_parser_clang)
+  set(fuzz_src
+    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_scip_parser.cpp
+    ${CMAKE_SOURCE_DIR}/hal/hokuyo/src/scip_parser.cpp
+    ${CMAKE_SOURCE_DIR}/hal/hokuyo/src/scip_codec.cpp)
+  add_custom_command(OUTPUT ${fuzz_bin}
+    COMMAND ${FOOTING_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
+      -fno-sanitize-recover=all -Wall -Wextra -Werror
+      -I${CMAKE_SOURCE_DIR}/hal/hokuyo/include ${fuzz_src} -o ${fuzz_bin}
+    DEPENDS ${fuzz_src}
+      ${CMAKE_SOURCE_DIR}/hal/hokuyo/include/footing/hal/hokuyo/scip_parser.hpp
+      ${CMAKE_SOURCE_DIR}/hal/hokuyo/include/footing/hal/hokuyo/scip_codec.hpp
+    COMMENT "clang++ libFuzzer: fuzz_scip_parser"
+    VERBATIM)
+  add_custom_target(fuzz_scip_parser ALL DEPENDS ${fuzz_bin})
+  add_executable(hokuyo_capture_to_stream fuzz/capture_to_stream.cpp)
+  target_link_libraries(hokuyo_capture_to_stream PRIVATE footing_warnings)
+  target_compile_definitions(hokuyo_capture_to_stream PRIVATE FOOTING_SHARED_DIR="${FOOTING_SHARED_DIR}")
+  add_test(NAME hokuyo_fuzz_parser
+    COMMAND ${CMAKE_COMMAND} -DFUZZER=${fuzz_bin} -DCONVERT=$<TARGET_FILE:hokuyo_capture_to_stream> -DCAPTURES=${FOOTING_SHARED_DIR}/data/hokuyo
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_work -DSECONDS=5 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(hokuyo_fuzz_parser PROPERTIES LABELS "fuzz" TIMEOUT 120)
+endif()

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstddef>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -25,8 +26,8 @@ inline std::string capture_path(const std::string& name) {
   return p;
 }
 
-inline std::vector<CaptureRecord> read_capture(const std::string& name) {
-  std::ifstream f(capture_path(name), std::ios::binary);
+inline std::vector<CaptureRecord> read_capture_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
   const std::vector<std::uint8_t> d((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   std::vector<CaptureRecord> out;
   auto be32 = [&](std::size_t i) {
@@ -46,6 +47,10 @@ inline std::vector<CaptureRecord> read_capture(const std::string& name) {
     out.push_back(std::move(r));
   }
   return out;
+}
+
+inline std::vector<CaptureRecord> read_capture(const std::string& name) {
+  return read_capture_file(capture_path(name));
 }
 
 inline std::vector<std::uint8_t> capture_stream(const std::string& name) {
