@@ -77,10 +77,15 @@ Status MjpegDecoder::decode(std::span<const std::uint8_t> jpeg, ImageRgb8& out) 
   // turbojpeg's API takes a non-const buffer in older versions; it does not write to it.
   auto* buf = const_cast<unsigned char*>(jpeg.data());
   const auto size = static_cast<unsigned long>(jpeg.size());
-  if (tjDecompressHeader3(h, buf, size, &w, &hgt, &subsamp, &colorspace) != 0) return fail(Error::parse_error);
-  if (w != out.width || hgt != out.height) return fail(Error::unsupported);
-  if (tjDecompress2(h, buf, size, out.data.data(), out.width, static_cast<int>(out.stride_bytes), out.height,
-                    TJPF_RGB, 0) != 0) {
+  const bool header_ok = tjDecompressHeader3(h, buf, size, &w, &hgt, &subsamp, &colorspace) == 0;
+  if (header_ok && (w != out.width || hgt != out.height)) return fail(Error::unsupported);
+  if (!header_ok || tjDecompress2(h, buf, size, out.data.data(), out.width, static_cast<int>(out.stride_bytes),
+                                  out.height, TJPF_RGB, 0) != 0) {
+    // libjpeg-turbo 2.1 leaves the handle mid-state after a corrupt or truncated image,
+    // and every later decode on it fails: start a fresh handle. Allocates, on this error
+    // path only (tests/sim_camera covers the recovery).
+    tjDestroy(h);
+    handle_ = tjInitDecompress();
     return fail(Error::parse_error);
   }
   return ok();

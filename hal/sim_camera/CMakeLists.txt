@@ -1,0 +1,7 @@
+# Simulated camera: renders frames through a callback, encodes them as a V4L2 camera
+# would deliver them (YUYV or MJPEG bytes), and decodes them with the V4L2 backend's own
+# conversion code, so the bench exercises the real decode path and its error counters.
+footing_library(hal_sim_camera MODULE hal ALLOWED core EXTERNAL footing_dep::turbojpeg
+  SOURCES src/simulated_camera.cpp src/frame_encoder.cpp
+  PUBLIC_LIBS footing::hal_interfaces footing::hal_v4l2
+  PRIVATE_LIBS footing_dep::turbojpeg)

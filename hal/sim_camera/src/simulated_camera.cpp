@@ -1,0 +1,87 @@
+#include "footing/hal/simulated_camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace footing::hal {
+
+SimulatedCamera::SimulatedCamera(const Clock& clock, SimulatedCameraConfig config, FrameSource source)
+    : clock_(clock),
+      config_(config),
+      source_(std::move(source)),
+      encoder_(config.format, config.width, config.height, config.jpeg_quality),
+      period_ns_(static_cast<Nanoseconds>(std::llround(1e9 / std::max(config.fps, 0.1)))) {
+  rendered_.resize(config.width, config.height);
+  corrupt_buffer_.reserve(static_cast<std::size_t>(config.width) * static_cast<std::size_t>(config.height) * 3);
+}
+
+Status SimulatedCamera::start() {
+  if (config_.width <= 0 || config_.height <= 0 || config_.width % 2 != 0) return fail(Error::invalid_argument);
+  started_ = true;
+  next_frame_ns_ = clock_.now_ns();
+  sequence_tracker_.reset();
+  return ok();
+}
+
+void SimulatedCamera::stop() { started_ = false; }
+
+void SimulatedCamera::inject_stall(Nanoseconds duration_ns) noexcept {
+  stall_until_ns_ = std::max(stall_until_ns_, clock_.now_ns() + duration_ns);
+}
+void SimulatedCamera::inject_drop(std::uint32_t frames) noexcept { drop_pending_ += frames; }
+void SimulatedCamera::inject_corrupt(std::uint32_t frames) noexcept { corrupt_pending_ += frames; }
+
+Result<bool> SimulatedCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/) {
+  if (!started_) return fail(Error::not_connected);
+  const Nanoseconds now = clock_.now_ns();
+  if (now < stall_until_ns_) {
+    if (!stalled_) ++counters_.stalls;
+    stalled_ = true;
+    next_frame_ns_ = stall_until_ns_;
+    return false;
+  }
+  if (stalled_) {
+    stalled_ = false;
+    ++counters_.reopens;  // a real backend reopens the device after a stall
+    sequence_tracker_.reset();
+  }
+  if (now < next_frame_ns_) return false;
+
+  // Frame times that passed unread are lost, as in an overrun V4L2 queue.
+  const auto missed = static_cast<std::uint32_t>((now - next_frame_ns_) / period_ns_);
+  const Nanoseconds stamp_ns = next_frame_ns_ + static_cast<Nanoseconds>(missed) * period_ns_;
+  sequence_ += missed + drop_pending_;
+  drop_pending_ = 0;
+  next_frame_ns_ = stamp_ns + period_ns_;
+
+  source_(stamp_ns, rendered_);
+  auto bytes = encoder_.encode(rendered_);
+  if (!bytes) return fail(bytes.error());
+  std::span<const std::uint8_t> wire = *bytes;
+  if (corrupt_pending_ > 0) {
+    --corrupt_pending_;
+    // Keep the first quarter, then garbage: a frame cut short on a flaky USB cable.
+    corrupt_buffer_.assign(wire.begin(), wire.begin() + static_cast<std::ptrdiff_t>(wire.size() / 4));
+    wire = corrupt_buffer_;
+  }
+
+  counters_.frames_dropped += sequence_tracker_.observe(sequence_);
+  const std::uint32_t this_sequence = sequence_++;
+  if (out.width != config_.width || out.height != config_.height) out.resize(config_.width, config_.height);
+  Status decoded = fail(Error::unsupported);
+  switch (config_.format) {
+    case PixelFormat::yuyv: decoded = yuyv_to_rgb8(wire, encoder_.stride_bytes(), out); break;
+    case PixelFormat::rgb24: decoded = rgb24_to_rgb8(wire, encoder_.stride_bytes(), out); break;
+    case PixelFormat::mjpeg: decoded = decoder_.decode(wire, out); break;
+  }
+  if (!decoded) {
+    ++counters_.decode_errors;
+    return false;
+  }
+  out.stamp_ns = stamp_ns;
+  out.sequence = this_sequence;
+  ++counters_.frames_ok;
+  return true;
+}
+
+}  // namespace footing::hal
