@@ -49,7 +49,7 @@ Method point_method_of(Method m) noexcept {
 
 Classifier::Classifier(const IntensityModel& model, ClassifierOptions options)
     : range_lo_m_(model.range_lo_m),
-      bin_m_(model.bin_m),
+      inv_bin_m_(1.0 / model.bin_m),
       bin_count_(model.bin_count),
       materials_(std::min(model.materials.size(), kMaxMaterials)),
       options_(options) {
@@ -62,23 +62,44 @@ Classifier::Classifier(const IntensityModel& model, ClassifierOptions options)
       Density& d = table_[static_cast<std::size_t>(b) * materials_ + m];
       d.valid = bin.valid && is_valid(bin.dist);
       if (!d.valid) continue;
-      d.family = static_cast<std::uint8_t>(bin.dist.family);
-      d.mean = bin.mean;
+      d.mean = static_cast<float>(bin.mean);
+      d.positive = needs_positive(bin.dist.family);
       const double p1 = bin.dist.p1;
       const double p2 = bin.dist.p2;
-      d.a = p1;
-      d.inv_b = 1.0 / p2;
+      double c = 0.0, alpha = 0.0, beta = 0.0, g = 0.0, sx = 0.0, sl = 0.0, a = 0.0, ib = 1.0 / p2;
       switch (bin.dist.family) {
-        case Family::normal:
-        case Family::lognormal: d.c = -std::log(p2) - kHalfLog2Pi; break;
-        case Family::cauchy: d.c = -std::log(std::numbers::pi * p2); break;
-        case Family::gamma: d.c = -std::lgamma(p1) - p1 * std::log(p2); break;
-        case Family::weibull:
-          d.log_b = std::log(p2);
-          d.c = std::log(p1 / p2);
+        case Family::normal:  // -(x - mu)^2 / 2 s^2 - ln s - ln sqrt(2 pi)
+          c = -std::log(p2) - kHalfLog2Pi, g = -0.5, sx = 1.0, a = p1;
           break;
-        case Family::logistic: d.c = -std::log(p2); break;
+        case Family::lognormal:  // - ln x - (ln x - mu)^2 / 2 s^2 - ln s - ln sqrt(2 pi)
+          c = -std::log(p2) - kHalfLog2Pi, alpha = -1.0, g = -0.5, sl = 1.0, a = p1;
+          break;
+        case Family::gamma:  // (k - 1) ln x - x / theta - ln Gamma(k) - k ln theta
+          c = -std::lgamma(p1) - p1 * std::log(p2), alpha = p1 - 1.0, beta = -ib;
+          break;
+        case Family::weibull:  // ln(k/l) + (k - 1)(ln x - ln l) - exp(k (ln x - ln l))
+          c = std::log(p1 / p2) - (p1 - 1.0) * std::log(p2), alpha = p1 - 1.0;
+          d.extra = Extra::weibull;
+          d.wk = static_cast<float>(p1);
+          d.we0 = static_cast<float>(-p1 * std::log(p2));
+          break;
+        case Family::cauchy:  // - ln(pi s) - ln(1 + u^2)
+          c = -std::log(std::numbers::pi * p2), sx = 1.0, a = p1;
+          d.extra = Extra::cauchy;
+          break;
+        case Family::logistic:  // - ln s - |u| - 2 ln(1 + exp(-|u|))
+          c = -std::log(p2), sx = 1.0, a = p1;
+          d.extra = Extra::logistic;
+          break;
       }
+      d.c = static_cast<float>(c);
+      d.alpha = static_cast<float>(alpha);
+      d.beta = static_cast<float>(beta);
+      d.g = static_cast<float>(g);
+      d.sx = static_cast<float>(sx);
+      d.sl = static_cast<float>(sl);
+      d.a = static_cast<float>(a);
+      d.ib = static_cast<float>(ib);
     }
   }
 }
@@ -88,67 +109,61 @@ TerrainClass Classifier::terrain_of(std::int8_t material) const noexcept {
   return terrain_[static_cast<std::size_t>(material)];
 }
 
-double Classifier::eval(const Density& d, double x, double log_x) noexcept {
-  switch (static_cast<Family>(d.family)) {
-    case Family::normal: {
-      const double z = (x - d.a) * d.inv_b;
-      return d.c - 0.5 * z * z;
-    }
-    case Family::cauchy: {
-      const double z = (x - d.a) * d.inv_b;
-      return d.c - std::log1p(z * z);
-    }
-    case Family::lognormal: {
-      if (!(x > 0.0)) return kNegInf;
-      const double z = (log_x - d.a) * d.inv_b;
-      return d.c - log_x - 0.5 * z * z;
-    }
-    case Family::gamma:
-      if (!(x > 0.0)) return kNegInf;
-      return d.c + (d.a - 1.0) * log_x - x * d.inv_b;
-    case Family::weibull: {
-      if (!(x > 0.0)) return kNegInf;
-      const double lr = log_x - d.log_b;
-      return d.c + (d.a - 1.0) * lr - std::exp(d.a * lr);
-    }
-    case Family::logistic: {
-      const double az = std::abs(x - d.a) * d.inv_b;
-      return d.c - az - 2.0 * std::log1p(std::exp(-az));
+[[gnu::always_inline]] inline float Classifier::eval(const Density& d, float x, float log_x) noexcept {
+  // log_x is finite for every x (the caller clamps), so the products below never see
+  // 0 * inf; positive-only families are masked to -inf for x <= 0 at the end.
+  const float u = (d.sx * x + d.sl * log_x - d.a) * d.ib;
+  float lp = d.c + d.alpha * log_x + d.beta * x + d.g * u * u;
+  switch (d.extra) {
+    case Extra::none: break;
+    case Extra::weibull: lp -= std::exp(d.wk * log_x + d.we0); break;
+    case Extra::cauchy: lp -= std::log1p(u * u); break;
+    case Extra::logistic: {
+      const float au = std::abs(u);
+      lp -= au + 2.0F * std::log1p(std::exp(-au));
+      break;
     }
   }
-  return kNegInf;
+  return (d.positive && !(x > 0.0F)) ? -std::numeric_limits<float>::infinity() : lp;
 }
 
+namespace {
+// ln x for the shared term, clamped so that it is finite for x <= 0 (those values only
+// reach families with full support; the others are masked in eval).
+float safe_log(float x) noexcept { return std::log(std::max(x, std::numeric_limits<float>::min())); }
+}  // namespace
+
 const Classifier::Density* Classifier::row_for(float range_m) const noexcept {
-  const double f = std::floor((static_cast<double>(range_m) - range_lo_m_) / bin_m_);
-  if (!(f >= 0.0) || !(f < static_cast<double>(bin_count_))) return nullptr;
-  return &table_[static_cast<std::size_t>(f) * materials_];
+  // Truncation is floor here because t >= 0 is checked first (and it avoids a libm call
+  // on x86-64 without SSE4.1).
+  const double t = (static_cast<double>(range_m) - range_lo_m_) * inv_bin_m_;
+  if (!(t >= 0.0) || !(t < static_cast<double>(bin_count_))) return nullptr;
+  return &table_[static_cast<std::size_t>(t) * materials_];
 }
 
 bool Classifier::log_densities(float range_m, float intensity, std::span<double> out) const noexcept {
   const Density* row = row_for(range_m);
-  const double x = static_cast<double>(intensity);
-  const double lx = x > 0.0 ? std::log(x) : kNegInf;
+  const float lx = safe_log(intensity);
   for (std::size_t m = 0; m < materials_ && m < out.size(); ++m) {
-    out[m] = (row != nullptr && row[m].valid) ? eval(row[m], x, lx) : kNegInf;
+    out[m] = (row != nullptr && row[m].valid) ? static_cast<double>(eval(row[m], intensity, lx)) : kNegInf;
   }
   return row != nullptr;
 }
 
-PointLabel Classifier::point_simple(const Density* row, double x) const noexcept {
+PointLabel Classifier::point_simple(const Density* row, float x) const noexcept {
   TopTwo t;
   for (std::size_t m = 0; m < materials_; ++m) {
-    if (row[m].valid) t.offer(static_cast<int>(m), -std::abs(x - row[m].mean));
+    if (row[m].valid) t.offer(static_cast<int>(m), static_cast<double>(-std::abs(x - row[m].mean)));
   }
   return PointLabel{static_cast<std::int8_t>(t.best), margin_of(t)};
 }
 
-PointLabel Classifier::point_probability(const Density* row, double x, bool with_prior) const noexcept {
-  const double lx = x > 0.0 ? std::log(x) : kNegInf;
+PointLabel Classifier::point_probability(const Density* row, float x, bool with_prior) const noexcept {
+  const float lx = safe_log(x);
   TopTwo t;
   for (std::size_t m = 0; m < materials_; ++m) {
     if (!row[m].valid) continue;
-    const double lp = eval(row[m], x, lx) + (with_prior ? options_.log_prior[m] : 0.0);
+    const double lp = static_cast<double>(eval(row[m], x, lx)) + (with_prior ? options_.log_prior[m] : 0.0);
     if (lp > kNegInf) t.offer(static_cast<int>(m), lp);
   }
   return PointLabel{static_cast<std::int8_t>(t.best), margin_of(t)};
@@ -158,10 +173,9 @@ PointLabel Classifier::classify_point(float range_m, float intensity, Method met
   if (!std::isfinite(range_m) || !std::isfinite(intensity)) return {};
   const Density* row = row_for(range_m);
   if (row == nullptr) return {};
-  const double x = static_cast<double>(intensity);
-  if (point_method_of(method) == Method::simple) return point_simple(row, x);
+  if (point_method_of(method) == Method::simple) return point_simple(row, intensity);
   const bool lik = method == Method::likelihood;
-  PointLabel p = point_probability(row, x, lik);
+  PointLabel p = point_probability(row, intensity, lik);
   if (lik && p.material >= 0 && static_cast<double>(p.margin) < options_.min_likelihood_margin_nats) {
     p.material = kUnknownMaterial;
   }
@@ -189,11 +203,11 @@ SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::s
         ++out.points_skipped;
         continue;
       }
-      const double x = static_cast<double>(intensity[i]);
-      const double lx = x > 0.0 ? std::log(x) : kNegInf;
+      const float x = intensity[i];
+      const float lx = safe_log(x);
       double best = kNegInf;
       for (std::size_t m = 0; m < materials_; ++m) {
-        lp[m] = row[m].valid ? eval(row[m], x, lx) : kNegInf;
+        lp[m] = row[m].valid ? static_cast<double>(eval(row[m], x, lx)) : kNegInf;
         best = std::max(best, lp[m]);
       }
       if (best == kNegInf) {
@@ -213,10 +227,15 @@ SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::s
     out.margin = margin_of(top);
     if (top.best >= 0 && static_cast<double>(out.margin) >= options_.min_likelihood_margin_nats) out.material = out.best;
   } else {
-    const Method pm = point_method_of(method);
+    const bool simple = point_method_of(method) == Method::simple;
     std::array<std::uint32_t, kMaxMaterials> votes{};
     for (std::size_t i = 0; i < n; ++i) {
-      const PointLabel p = classify_point(range_m[i], intensity[i], pm);
+      const Density* row = std::isfinite(intensity[i]) ? row_for(range_m[i]) : nullptr;
+      if (row == nullptr) {
+        ++out.points_skipped;
+        continue;
+      }
+      const PointLabel p = simple ? point_simple(row, intensity[i]) : point_probability(row, intensity[i], false);
       if (p.material < 0) {
         ++out.points_skipped;
         continue;

@@ -116,24 +116,28 @@ class Classifier {
   bool log_densities(float range_m, float intensity, std::span<double> out) const noexcept;
 
  private:
-  // A bin's density with its constants precomputed, so the hot path needs at most one
-  // log (shared by all materials) and one exp/log1p per material.
+  // A bin's density with its constants precomputed. Normal, lognormal and gamma share
+  // one branch-free form, c + alpha ln x + beta x + g u^2 with u = (sx x + sl ln x - a) ib,
+  // so a table that mixes them costs no mispredicted branches; Weibull, Cauchy and
+  // logistic add one term each. Single precision: an argmax needs no more, and logf/expf
+  // cost half of log/exp.
+  enum class Extra : std::uint8_t { none, weibull, cauchy, logistic };
   struct Density {
-    std::uint8_t family = 0;
+    float c = 0.0F, alpha = 0.0F, beta = 0.0F, g = 0.0F;
+    float sx = 0.0F, sl = 0.0F, a = 0.0F, ib = 0.0F;
+    float wk = 0.0F, we0 = 0.0F;  // Weibull: - exp(wk ln x + we0)
+    float mean = 0.0F;            // Simple's curve
+    Extra extra = Extra::none;
+    bool positive = false;        // support x > 0 only
     bool valid = false;
-    double a = 0.0;      // location (normal, cauchy, logistic, lognormal) or shape (gamma, weibull)
-    double inv_b = 0.0;  // 1/scale (1/theta for gamma); weibull: unused
-    double log_b = 0.0;  // weibull: ln lambda
-    double c = 0.0;      // additive normalising constant
-    double mean = 0.0;   // Simple's curve
   };
-  [[nodiscard]] static double eval(const Density& d, double x, double log_x) noexcept;
-  [[nodiscard]] PointLabel point_simple(const Density* row, double x) const noexcept;
-  [[nodiscard]] PointLabel point_probability(const Density* row, double x, bool with_prior) const noexcept;
+  [[nodiscard]] static float eval(const Density& d, float x, float log_x) noexcept;
+  [[nodiscard]] PointLabel point_simple(const Density* row, float x) const noexcept;
+  [[nodiscard]] PointLabel point_probability(const Density* row, float x, bool with_prior) const noexcept;
   [[nodiscard]] const Density* row_for(float range_m) const noexcept;
 
   double range_lo_m_ = 0.0;
-  double bin_m_ = 1.0;
+  double inv_bin_m_ = 1.0;
   std::uint32_t bin_count_ = 0;
   std::size_t materials_ = 0;
   std::array<TerrainClass, kMaxMaterials> terrain_{};
