@@ -14,3 +14,4 @@ footing_add_test(daemon_runtime SOURCES test_runtime.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
 footing_add_test(daemon_record SOURCES test_record.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
+footing_add_test(daemon_health SOURCES test_health.cpp LIBS footing::platform LABELS daemon)
