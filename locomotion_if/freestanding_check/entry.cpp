@@ -6,6 +6,7 @@
 
 #include "footing/locomotion_if/codec.hpp"
 #include "footing/locomotion_if/crc8.hpp"
+#include "footing/locomotion_if/footing_loco.h"
 #include "footing/locomotion_if/gait_selector.hpp"
 #include "footing/locomotion_if/receiver.hpp"
 #include "footing/locomotion_if/transmitter.hpp"
@@ -84,6 +85,17 @@ void _start() {
                                                    to_string(PerceptionState::ok)[0] + to_string(Health::ok)[0] +
                                                    to_string(Gait::trot)[0]);
   footing_freestanding_sink = static_cast<uint8_t>(rx.total_failures() + rx.monitor(MessageKind::terrain_zones).age_ms(now_ms));
+
+  // The C interface.
+  static footing_loco_receiver c_rx;
+  static footing_loco_selector c_sel;
+  footing_loco_receiver_init(&c_rx, kDefaultBaseId);
+  footing_loco_selector_init(&c_sel);
+  footing_loco_decision cd;
+  const int cv = footing_loco_receiver_on_frame(&c_rx, out.id, false, f, 8, now_ms);
+  footing_loco_selector_update(&c_sel, &c_rx, now_ms, &cd);
+  footing_freestanding_sink = static_cast<uint8_t>(cv + cd.reason + footing_loco_reason_name(cd.reason)[0] +
+                                                   static_cast<int>(footing_loco_receiver_failures(&c_rx)));
   for (;;) {
   }
 }

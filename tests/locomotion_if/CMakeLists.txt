@@ -1,6 +1,13 @@
+# A C99 user of footing_loco.h (keeps the C header valid C; C-only warning flags).
+add_library(loco_c_api_user STATIC c_api_user.c)
+set_target_properties(loco_c_api_user PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(loco_c_api_user PRIVATE -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion
+  $<$<BOOL:${FOOTING_WERROR}>:-Werror>)
+target_link_libraries(loco_c_api_user PUBLIC footing::locomotion_if)
+
 footing_add_test(locomotion_if
-  SOURCES test_crc8.cpp test_codec.cpp test_receiver.cpp test_gait_selector.cpp
-  LIBS footing::locomotion_if)
+  SOURCES test_crc8.cpp test_codec.cpp test_receiver.cpp test_gait_selector.cpp test_c_api.cpp
+  LIBS footing::locomotion_if loco_c_api_user)
 
 # DBC cross-check against Debian's canmatrix (a real DBC tool): host only, it runs the
 # C++ peer natively and needs /usr/bin/python3 with python3-canmatrix.
