@@ -5,6 +5,7 @@ footing_library(perception_segmentation MODULE perception
   SOURCES
     src/felzenszwalb.cpp
     src/gaussian_smoothing.cpp
+    src/point_segmenters.cpp
   PUBLIC_LIBS footing::core)
 # The pixel loops (smoothing, edge weights) need GCC's loop vectoriser, which -O2 in
 # GCC 12 runs only with its very-cheap cost model: build these hot files at -O3. They
