@@ -1,2 +1,7 @@
 footing_add_test(intensity SOURCES test_distribution.cpp test_train.cpp test_model_codec.cpp test_classifier.cpp alloc_counter.cpp
   LIBS footing::perception_intensity footing_dep::boost)
+
+# The tools' CSV reader exists only in hosted builds (tools are not built otherwise).
+if(TARGET footing_intensity_tool_support)
+  footing_add_test(intensity_tools SOURCES test_tools.cpp LIBS footing_intensity_tool_support)
+endif()

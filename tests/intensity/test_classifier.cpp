@@ -130,7 +130,9 @@ TEST_CASE("majority and probability-vote take the plurality; skipped points are 
 TEST_CASE("likelihood rejects a segment whose margin is below the threshold", "[intensity][classifier]") {
   const float r[] = {1.01F, 1.02F};
   const float x[] = {140.0F, 150.0F};
-  const Classifier plain(hand_model());
+  ClassifierOptions none;
+  none.min_likelihood_margin_nats = 0.0;
+  const Classifier plain(hand_model(), none);
   const SegmentLabel s = plain.classify_segment(r, x, Method::likelihood);
   REQUIRE(s.material == 1);
   REQUIRE(s.margin > 5.0F);
@@ -143,7 +145,7 @@ TEST_CASE("likelihood rejects a segment whose margin is below the threshold", "[
   CHECK(t.best == 1);
   CHECK(t.margin == Approx(s.margin));
   // A prior shifts the decision by exactly its log ratio.
-  ClassifierOptions prior;
+  ClassifierOptions prior = none;
   prior.log_prior[0] = static_cast<double>(s.margin) + 0.5;
   CHECK(Classifier(hand_model(), prior).classify_segment(r, x, Method::likelihood).material == 0);
 }
@@ -152,9 +154,11 @@ TEST_CASE("one stray reading cannot veto a material in the likelihood", "[intens
   // Nine readings near grass and one 30 sd away from grass: the cap bounds its weight.
   std::vector<float> r(10, 1.02F);
   std::vector<float> x = {100, 98, 103, 101, 97, 99, 102, 100, 104, 400};
-  const Classifier capped(hand_model());
+  ClassifierOptions capped_options;
+  capped_options.min_likelihood_margin_nats = 0.0;
+  const Classifier capped(hand_model(), capped_options);
   CHECK(capped.classify_segment(r, x, Method::likelihood).material == 0);
-  ClassifierOptions plain;
+  ClassifierOptions plain = capped_options;
   plain.max_point_log_ratio_nats = std::numeric_limits<double>::infinity();
   CHECK(Classifier(hand_model(), plain).classify_segment(r, x, Method::likelihood).material == 1);
 }
@@ -183,7 +187,9 @@ TEST_CASE("probability reaches the Bayes-optimal point accuracy", "[intensity][c
 }
 
 TEST_CASE("likelihood reaches the Bayes-optimal segment accuracy; votes do not", "[intensity][classifier][bayes]") {
-  const Classifier c(trained());
+  ClassifierOptions always;  // the Bayes decision never abstains
+  always.min_likelihood_margin_nats = 0.0;
+  const Classifier c(trained(), always);
   std::mt19937_64 rng(10);
   std::uniform_real_distribution<double> range(kLo, kHi);
   std::uniform_int_distribution<int> which(0, 2);

@@ -30,7 +30,9 @@ Labels readings with a trained intensity model (docs/intensity-model.md).
                          majority | probability-vote | likelihood (per segment)
   --segment-column NAME  rows with the same value form a segment; every row gets its
                          segment's label (needed by the segment methods)
-  --min-margin NATS      likelihood: unknown below this margin (default 0)
+  --min-margin NATS      likelihood: unknown below this margin (default 2); with a
+                         material column the tool prints coverage and accuracy for a
+                         range of thresholds, to calibrate it
   --out PRED.csv         the input rows with an added 'predicted' column
   --range-column NAME, --intensity-column NAME, --material-column NAME
   --help                 this text
@@ -139,6 +141,8 @@ int main(int argc, char** argv) {
   const std::size_t n = table->rows();
   std::vector<std::int8_t> label(n, kUnknownMaterial);
   std::size_t skipped_points = 0, segments = 0;
+  // Likelihood calibration: each segment's margin and whether its top material is right.
+  std::vector<std::pair<float, bool>> margins;
   const auto t0 = std::chrono::steady_clock::now();
   if (segment_column) {
     // Gather each segment's readings contiguously (counting sort by segment id).
@@ -162,6 +166,10 @@ int main(int argc, char** argv) {
       const SegmentLabel sl = classifier.classify_segment(std::span(r).subspan(start[s], len),
                                                           std::span(x).subspan(start[s], len), *method);
       skipped_points += sl.points_skipped;
+      if (*method == Method::likelihood && table->has_material && sl.best >= 0 && len > 0) {
+        const auto truth = truth_index[table->material[order[start[s]]]];
+        margins.emplace_back(sl.margin, sl.best == truth);
+      }
       for (std::size_t k = start[s]; k < start[s + 1]; ++k) label[order[k]] = sl.material;
     }
     segments = s_count;
@@ -200,6 +208,21 @@ int main(int argc, char** argv) {
       std::printf("%-12.12s", model->materials[t].name.c_str());
       for (std::size_t p = 0; p <= mats; ++p) std::printf(" %10zu", confusion[t][p]);
       std::printf("\n");
+    }
+  }
+
+  if (!margins.empty()) {
+    // Segments are taken as labelled by the material of their first row.
+    std::printf("likelihood margin threshold (nats): segments labelled / correct among labelled\n");
+    for (const double t : {0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 12.0}) {
+      std::size_t kept = 0, right = 0;
+      for (const auto& [m, good] : margins) {
+        if (static_cast<double>(m) < t) continue;
+        ++kept;
+        right += good ? 1 : 0;
+      }
+      std::printf("  %5.1f  %.4f  %.4f\n", t, static_cast<double>(kept) / static_cast<double>(margins.size()),
+                  kept ? static_cast<double>(right) / static_cast<double>(kept) : 0.0);
     }
   }
 

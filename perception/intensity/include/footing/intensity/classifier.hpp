@@ -64,8 +64,11 @@ struct ClassifierOptions {
   // Log prior per material index (likelihood only); 0 = uniform.
   std::array<double, kMaxMaterials> log_prior{};
   // Likelihood: a segment is unknown when best minus runner-up (sum of log densities plus
-  // log priors) is below this. Calibration: docs/intensity-model.md.
-  double min_likelihood_margin_nats = 0.0;
+  // log priors) is below this. 2 nats: on the synthetic benchmark, 93% of 20-point
+  // segments are labelled and 99.7% of those are right (docs/intensity-model.md). Real
+  // points are not independent, so recalibrate on collected data (footing-classify prints
+  // the coverage/accuracy table for labelled input).
+  double min_likelihood_margin_nats = 2.0;
   // Likelihood: no single point may contribute more than this to any pairwise log ratio
   // (each material's per-point log density is floored at the point's best minus this).
   // Guards against one stray reading vetoing a material; a material without a valid bin at
