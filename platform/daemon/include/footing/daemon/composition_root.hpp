@@ -1,0 +1,141 @@
+// footingd's composition root: the one place that builds everything from the
+// configuration and runs the loop. Application code never asks "am I simulated?": the
+// backends are chosen here, once.
+//
+// Today it holds the infrastructure (queues, health, heartbeat timing, recording,
+// replay pacing, logging, watchdog). The device backends, the perception pipeline and
+// the CAN codec are slots that stay empty until hal/, perception/ and locomotion_if/
+// land; docs/daemon.md lists what goes where.
+//
+// Threads (once wired): one acquisition thread per device (laser, camera) publishing
+// into an SpscPool; the loop thread (this class's run()) consuming the newest item of
+// each, running the pipeline and publishing on CAN at fixed rates.
+//
+// Lifecycle: build() allocates everything (pools sized from `queues.*`, images at the
+// camera's size); run_cycle() then allocates nothing, throws nothing and never blocks;
+// run() blocks only in the stop-signal wait, which has a timeout (the cycle period).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+
+#include "footing/core/clock.hpp"
+#include "footing/core/error.hpp"
+#include "footing/core/image.hpp"
+#include "footing/core/laser_scan.hpp"
+#include "footing/hal/camera.hpp"
+#include "footing/hal/can_bus.hpp"
+#include "footing/hal/laser_scanner.hpp"
+#include "footing/hal/tilt_unit.hpp"
+#include "footing/platform/config.hpp"
+#include "footing/platform/health.hpp"
+#include "footing/platform/log.hpp"
+#include "footing/platform/queue.hpp"
+#include "footing/platform/realtime_signals.hpp"
+#include "footing/platform/record.hpp"
+#include "footing/platform/sd_notify.hpp"
+
+namespace footing::daemon {
+
+// The configured devices. Null until their backends are wired (see docs/daemon.md).
+struct Backends {
+  std::unique_ptr<hal::LaserScanner> laser;
+  std::unique_ptr<hal::TiltUnit> tilt;
+  std::unique_ptr<hal::Camera> camera;
+  std::unique_ptr<hal::CanBus> can;
+};
+
+// What the heartbeat frame will carry (the CAN encoding belongs to locomotion_if).
+struct Heartbeat {
+  std::uint32_t sequence = 0;          // increments per heartbeat, wraps
+  platform::PerceptionMode mode = platform::PerceptionMode::no_laser;
+  bool degraded = true;
+  bool labels_unknown = true;
+  bool can_bus_off = false;
+  std::uint64_t can_errors = 0;
+  Nanoseconds stamp_ns = 0;            // pipeline time it was built
+};
+
+struct LoopCounters {
+  std::uint64_t cycles = 0;
+  std::uint64_t cycle_overruns = 0;    // cycles that started a full period late
+  std::uint64_t wait_errors = 0;       // the stop-signal wait failed
+  std::uint64_t heartbeats = 0;        // heartbeats built (sent once CAN is wired)
+  std::uint64_t scans_consumed = 0;
+  std::uint64_t frames_consumed = 0;
+  std::uint64_t replay_records = 0;    // records delivered from --replay
+  std::array<std::uint64_t, 6> replay_by_stream{};  // index: StreamId 1..5, 0 = other
+};
+
+struct RunOptions {
+  std::filesystem::path record_dir;    // --record (else record.dir); empty: not recording
+  std::filesystem::path replay_dir;    // --replay; empty: live devices
+  double replay_speed = 1.0;           // 0: as fast as possible
+  std::string config_name;             // for the recording's annotation
+};
+
+class CompositionRoot {
+ public:
+  // Builds from a validated configuration. `clock` is the host's clock (a
+  // SimulatedClock in tests); `log` must outlive the root. Error::io_error when the
+  // recording or the replay directory cannot be opened.
+  static Result<std::unique_ptr<CompositionRoot>> build(const platform::DaemonConfig& config, const Clock& clock,
+                                                        platform::Logger& log, RunOptions options);
+  ~CompositionRoot();
+  CompositionRoot(const CompositionRoot&) = delete;
+  CompositionRoot& operator=(const CompositionRoot&) = delete;
+
+  // Runs cycles every period_ns() until SIGINT/SIGTERM (or the end of a replay), with
+  // READY=1 first and STOPPING=1 last. Returns the process exit status.
+  int run(platform::StopSignals& stop, platform::SdNotifier& notify);
+
+  // One cycle at host time now_ns: consumes the newest scan and frame, updates health
+  // (logging transitions), delivers due replay records, builds the heartbeat when due.
+  // No allocation, no exceptions, no blocking.
+  void run_cycle(Nanoseconds now_ns) noexcept;
+
+  [[nodiscard]] Nanoseconds period_ns() const noexcept { return period_ns_; }
+  // Producer side of the acquisition queues (the acquisition threads', or a test's).
+  platform::SpscPool<LaserScan>& scans() noexcept { return scans_; }
+  platform::SpscPool<ImageRgb8>& frames() noexcept { return frames_; }
+  [[nodiscard]] const platform::HealthStatus& health() const noexcept { return health_status_; }
+  [[nodiscard]] const Heartbeat& last_heartbeat() const noexcept { return heartbeat_; }
+  [[nodiscard]] const LoopCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] bool replaying() const noexcept { return replay_ != nullptr; }
+  [[nodiscard]] bool replay_finished() const noexcept { return replay_finished_; }
+  // The time the pipeline sees: the host clock live, the recorded stamps in replay.
+  [[nodiscard]] Nanoseconds pipeline_now_ns(Nanoseconds host_now_ns) const noexcept;
+  [[nodiscard]] platform::RecordWriter* recorder() noexcept { return recorder_.get(); }
+
+ private:
+  CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log);
+  void deliver_replay(Nanoseconds now_ns) noexcept;
+
+  platform::DaemonConfig config_;
+  const Clock& clock_;
+  platform::Logger& log_;
+  Backends backends_;
+  platform::SpscPool<LaserScan> scans_;
+  platform::SpscPool<ImageRgb8> frames_;
+  platform::HealthMonitor health_;
+  platform::HealthStatus health_status_;
+  Heartbeat heartbeat_;
+  LoopCounters counters_;
+  Nanoseconds period_ns_ = 0;
+  Nanoseconds heartbeat_period_ns_ = 0;
+  Nanoseconds next_heartbeat_ns_ = 0;
+  std::unique_ptr<platform::RecordWriter> recorder_;
+  std::unique_ptr<platform::RecordReader> replay_;
+  double replay_speed_ = 1.0;
+  bool replay_started_ = false;
+  bool replay_finished_ = false;
+  bool replay_pending_ = false;        // replay_record_ read but not yet due
+  platform::Record replay_record_;
+  Nanoseconds replay_first_stamp_ns_ = 0;
+  Nanoseconds replay_start_ns_ = 0;
+  Nanoseconds replay_now_ns_ = 0;      // stamp of the last delivered record
+};
+
+}  // namespace footing::daemon

@@ -1,0 +1,100 @@
+// footingd: Footing's on-board daemon. See `footingd --help` and docs/daemon.md.
+#include <cstdio>
+#include <string_view>
+#include <vector>
+
+#include "footing/daemon/command_line.hpp"
+#include "footing/daemon/composition_root.hpp"
+#include "footing/platform/config.hpp"
+#include "footing/platform/log.hpp"
+#include "footing/platform/monotonic_clock.hpp"
+#include "footing/platform/realtime.hpp"
+#include "footing/platform/realtime_signals.hpp"
+#include "footing/platform/sd_notify.hpp"
+
+#ifndef FOOTING_VERSION
+#define FOOTING_VERSION "unknown"
+#endif
+
+namespace {
+
+using namespace footing;
+using platform::LogLevel;
+
+int check_config(const daemon::CommandLine& cl) {
+  auto cfg = platform::load_config_file(cl.config);
+  if (cfg) {
+    std::printf("%s: OK\n", cl.config.c_str());
+    return 0;
+  }
+  for (const auto& e : cfg.error()) std::fprintf(stderr, "%s\n", platform::format(e).c_str());
+  std::fprintf(stderr, "%s: %zu error%s\n", cl.config.c_str(), cfg.error().size(), cfg.error().size() == 1 ? "" : "s");
+  return 1;
+}
+
+// Real-time set-up for the process and the loop thread; the acquisition threads apply
+// their own entries when they start. Refusals stop the start: the configuration asked.
+bool setup_realtime(const platform::RealtimeConfig& rt, platform::Logger& log) {
+  if (!rt.enabled) return true;
+  if (rt.lock_memory) {
+    if (auto r = platform::lock_process_memory(); !r) {
+      FOOTING_LOG(log, LogLevel::error, "realtime.mlock", r.error().message);
+      return false;
+    }
+  }
+  if (auto r = platform::apply_thread_realtime(rt.pipeline); !r) {
+    FOOTING_LOG(log, LogLevel::error, "realtime.pipeline", r.error().message);
+    return false;
+  }
+  FOOTING_LOG(log, LogLevel::info, "realtime.ok", "real-time scheduling set", {"priority", rt.pipeline.priority},
+              {"cpu", rt.pipeline.cpu}, {"mlock", rt.lock_memory});
+  return true;
+}
+
+int run(const daemon::CommandLine& cl) {
+  auto cfg = platform::load_config_file(cl.config);
+  if (!cfg) {
+    for (const auto& e : cfg.error()) std::fprintf(stderr, "footingd: %s\n", platform::format(e).c_str());
+    return 1;
+  }
+  // Before any thread starts, so every thread inherits the blocked signals.
+  auto stop = platform::StopSignals::install();
+  if (!stop) {
+    std::fprintf(stderr, "footingd: cannot set up signal handling\n");
+    return 1;
+  }
+  platform::MonotonicClock clock;
+  platform::Logger log(clock, {.level = cfg->logging.level,
+                               .sink = cfg->logging.sink,
+                               .rate_limit_per_s = cfg->logging.rate_limit_per_s,
+                               .burst = cfg->logging.burst});
+  FOOTING_LOG(log, LogLevel::info, "daemon.start", "footingd starting", {"version", FOOTING_VERSION},
+              {"config", cl.config.c_str()});
+  if (!setup_realtime(cfg->realtime, log)) return 1;
+  platform::SdNotifier notify = platform::SdNotifier::from_environment();
+  auto root = daemon::CompositionRoot::build(
+      *cfg, clock, log, {cl.record_dir, cl.replay_dir, cl.replay_speed, cl.config.string()});
+  if (!root) {
+    FOOTING_LOG(log, LogLevel::error, "daemon.build", "start-up failed", {"error", to_string(root.error())});
+    return 1;
+  }
+  return (*root)->run(**stop, notify);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string_view> args(argv + 1, argv + argc);
+  auto cl = daemon::parse_command_line(args);
+  if (!cl) {
+    std::fprintf(stderr, "footingd: %s\ntry: footingd --help\n", cl.error().c_str());
+    return 2;
+  }
+  switch (cl->mode) {
+    case daemon::CommandLine::Mode::help: std::fputs(daemon::usage().data(), stdout); return 0;
+    case daemon::CommandLine::Mode::version: std::printf("footingd %s\n", FOOTING_VERSION); return 0;
+    case daemon::CommandLine::Mode::check_config: return check_config(*cl);
+    case daemon::CommandLine::Mode::run: break;
+  }
+  return run(*cl);
+}
