@@ -4,4 +4,5 @@ footing_library(hal_sim MODULE hal ALLOWED core
   SOURCES
     src/sim_scip_sensor.cpp
     src/sim_scip_server.cpp
+    src/scripted_gpio.cpp
   PUBLIC_LIBS footing::hal_interfaces Threads::Threads)

@@ -1,0 +1,1 @@
+footing_add_test(tilt SOURCES test_tilt.cpp LIBS footing::hal_tilt footing::hal_sim)
