@@ -140,7 +140,7 @@ std::expected<IntensityModel, ModelError> decode_model(std::span<const std::uint
   }
   const std::size_t have = bytes.size() - kHeaderBytes;
   if (have < payload_bytes) {
-    return refuse(Error::truncated, "truncated: header promises " + std::to_string(payload_bytes) + " payload bytes, file has " +
+    return refuse(Error::truncated, "header promises " + std::to_string(payload_bytes) + " payload bytes, file has " +
                                         std::to_string(have));
   }
   if (have > payload_bytes) return refuse(Error::parse_error, std::to_string(have - payload_bytes) + " trailing bytes after the payload");

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <string>
 
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
   if (const auto v = args.get("material-column")) spec.material = *v;
 
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   auto table = load_readings(*readings_path, spec);
   if (!table) {
     std::fprintf(stderr, "footing-train: %s\n", table.error().c_str());
@@ -104,6 +106,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto t1 = std::chrono::steady_clock::now();
+  const std::clock_t c1 = std::clock();
   std::printf("read %zu readings of %zu materials from %s (%zu blank lines skipped)\n", table->rows(),
               table->material_names.size(), readings_path->c_str(), table->blank_lines);
   if (table->has_incidence) {
@@ -120,6 +123,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto t2 = std::chrono::steady_clock::now();
+  const std::clock_t c2 = std::clock();
 
   const auto bytes = encode_model(*model);
   if (auto w = write_bytes(*out_path, bytes); !w) {
@@ -159,6 +163,8 @@ int main(int argc, char** argv) {
                 fam.c_str());
   }
   const auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  std::printf("wrote %s (%zu bytes); read %.2f s, fit %.2f s\n", out_path->c_str(), bytes.size(), sec(t0, t1), sec(t1, t2));
+  const auto cpu = [](std::clock_t a, std::clock_t b) { return static_cast<double>(b - a) / CLOCKS_PER_SEC; };
+  std::printf("wrote %s (%zu bytes); read %.2f s (cpu %.2f s), fit %.2f s (cpu %.2f s)\n", out_path->c_str(),
+              bytes.size(), sec(t0, t1), cpu(c0, c1), sec(t1, t2), cpu(c1, c2));
   return 0;
 }
