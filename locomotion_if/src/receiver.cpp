@@ -83,7 +83,8 @@ FrameVerdict FreshnessMonitor::on_good_frame(uint8_t counter, uint32_t now_ms) n
 // ---- TerrainReceiver ----
 
 TerrainReceiver::TerrainReceiver(const ReceiverConfig& config) noexcept
-    : base_id_(config.base_id > kMaxStandardId - (kMessageCount - 1) ? kDefaultBaseId : config.base_id) {
+    : base_id_(config.base_id > kMaxStandardId - (kMessageCount - 1) ? kDefaultBaseId : config.base_id),
+      base_id_rejected_(config.base_id > kMaxStandardId - (kMessageCount - 1)) {
   for (uint8_t k = 0; k < kMessageCount; ++k) {
     monitors_[k] = FreshnessMonitor(config.timeout_ms[k], config.max_counter_delta);
   }

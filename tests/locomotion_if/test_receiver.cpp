@@ -171,6 +171,12 @@ TEST_CASE("routing: base id, foreign, extended and other-message frames") {
   CHECK(rx.status(100) != nullptr);
   CHECK(rx.zones(100) == nullptr);
   CHECK(rx.change(100) == nullptr);
+  CHECK_FALSE(rx.base_id_rejected());
+  ReceiverConfig bad;
+  bad.base_id = 0x7FE;
+  const TerrainReceiver rx_bad(bad);
+  CHECK(rx_bad.base_id_rejected());
+  CHECK(rx_bad.base_id() == kDefaultBaseId);
 }
 
 TEST_CASE("max_counter_delta 1 tolerates no loss") {

@@ -94,10 +94,10 @@ class FreshnessMonitor {
 };
 
 struct ReceiverConfig {
-  uint16_t base_id = kDefaultBaseId;  // ids base_id + 0..2
+  uint16_t base_id = kDefaultBaseId;  // ids base_id + 0..2; above 0x7FD: default used, base_id_rejected()
   uint16_t timeout_ms[kMessageCount] = {kMessages[0].timeout_ms, kMessages[1].timeout_ms,
                                         kMessages[2].timeout_ms};
-  uint8_t max_counter_delta = 2;  // largest accepted counter step (1 = no loss tolerated)
+  uint8_t max_counter_delta = 2;  // largest accepted counter step (1 = no loss tolerated), clamped to 1..14
 };
 
 struct RxResult {
@@ -127,9 +127,11 @@ class TerrainReceiver {
   // Sum over the three channels of every failure counter (for a single "faults" figure).
   uint32_t total_failures() const noexcept;
   uint16_t base_id() const noexcept { return base_id_; }
+  bool base_id_rejected() const noexcept { return base_id_rejected_; }
 
  private:
   uint16_t base_id_;
+  bool base_id_rejected_;
   FreshnessMonitor monitors_[kMessageCount];
   TerrainZones zones_{};
   TerrainChange change_{};
