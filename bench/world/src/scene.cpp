@@ -38,8 +38,12 @@ void require_map(const YAML::Node& n, const std::string& path) {
 
 void check_keys(const YAML::Node& n, const std::string& path, std::initializer_list<std::string_view> allowed) {
   require_map(n, path);
+  std::vector<std::string> seen;
   for (const auto& kv : n) {
     const auto k = kv.first.Scalar();
+    for (const auto& s : seen)
+      if (s == k) fail_at(key(path, k), "duplicate key");
+    seen.push_back(k);
     bool found = false;
     for (auto a : allowed) found = found || (a == k);
     if (!found) {

@@ -161,7 +161,8 @@ std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vec
     if (f1 >= 0.0) return std::nullopt;
     s_lo = (f0 - a) / -f1;
   }
-  if (f1 < 0.0) s_hi = std::min(s_hi, (f0 + a) / -f1);
+  // Past s_hi the ray is below (or, rising, above) every wave; the margin covers rounding.
+  if (f1 < 0.0) s_hi = std::min(s_hi, (f0 + a) / -f1 + 1e-6);
   else if (f1 > 0.0) s_hi = std::min(s_hi, (a - f0) / f1);
   if (s_lo > max_s || s_hi < s_lo) return std::nullopt;
 
@@ -193,7 +194,7 @@ std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vec
   }
   double s_next = s;
   double f_next = fs;
-  bool bracketed = fs == 0.0;
+  bool bracketed = fs <= 1e-12;  // on the surface already (a plane met exactly at s_lo)
   for (int it = 0; it < 4096 && !bracketed; ++it) {
     if (s >= s_hi) return std::nullopt;
     s_next = std::min(s + std::max(fs / lipschitz, kMinStep), s_hi);
@@ -207,7 +208,7 @@ std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vec
   }
   if (!bracketed) return std::nullopt;
   double root = s;
-  if (fs > 0.0) {
+  if (fs > 1e-12) {
     // Illinois false position on [s, s_next] with f(s) > 0 >= f(s_next).
     double lo = s, flo = fs, hi = s_next, fhi = f_next;
     int side = 0;
