@@ -70,10 +70,10 @@ struct LoopCounters {
 };
 
 struct RunOptions {
-  std::filesystem::path record_dir;    // --record (else record.dir); empty: not recording
-  std::filesystem::path replay_dir;    // --replay; empty: live devices
+  std::filesystem::path record_dir{};  // --record (else record.dir); empty: not recording
+  std::filesystem::path replay_dir{};  // --replay; empty: live devices
   double replay_speed = 1.0;           // 0: as fast as possible
-  std::string config_name;             // for the recording's annotation
+  std::string config_name{};           // for the recording's annotation
 };
 
 class CompositionRoot {

@@ -1,0 +1,209 @@
+// The composition root's loop on a SimulatedClock: zero allocations per cycle after
+// warm-up (the global allocator is replaced), health transitions, the heartbeat always
+// sent, and replay of a recording at any speed with the same results.
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "alloc_counter.hpp"
+#include "footing/daemon/command_line.hpp"
+#include "footing/daemon/composition_root.hpp"
+#include "footing/platform/config.hpp"
+
+namespace fs = std::filesystem;
+using namespace footing;
+using namespace footing::platform;
+using footing::daemon::CompositionRoot;
+
+namespace {
+
+const fs::path kExamples = fs::path(FOOTING_SOURCE_DIR) / "platform" / "packaging" / "examples";
+
+DaemonConfig sim_config() {
+  auto cfg = load_config_file(kExamples / "sim.yaml");
+  REQUIRE(cfg.has_value());
+  return *cfg;
+}
+
+struct NullFd {
+  int fd = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  ~NullFd() { ::close(fd); }
+};
+
+// What an acquisition thread does: fill the producer's slot in place, publish.
+void produce_scan(CompositionRoot& root, Nanoseconds stamp_ns, std::uint64_t index) {
+  LaserScan& s = root.scans().producer_slot();
+  s.scan_index = index;
+  s.host_stamp_ns = stamp_ns;
+  s.steps.resize(1081);  // within the capacity reserved at build
+  for (std::size_t i = 0; i < s.steps.size(); ++i) s.steps[i].range_m = 1.0F + static_cast<float>(i) * 0.001F;
+  (void)root.scans().publish();
+}
+
+void produce_frame(CompositionRoot& root, Nanoseconds stamp_ns) {
+  ImageRgb8& f = root.frames().producer_slot();
+  f.stamp_ns = stamp_ns;
+  f.data[0] = static_cast<std::uint8_t>(stamp_ns);
+  (void)root.frames().publish();
+}
+
+}  // namespace
+
+TEST_CASE("after warm-up the loop allocates nothing per cycle", "[daemon][alloc]") {
+  const DaemonConfig cfg = sim_config();
+  SimulatedClock clock(kNsPerS);
+  NullFd null;
+  Logger log(clock, {.level = LogLevel::debug, .stderr_fd = null.fd});
+  auto root = CompositionRoot::build(cfg, clock, log, {});
+  REQUIRE(root.has_value());
+  CompositionRoot& r = **root;
+  const Nanoseconds period = r.period_ns();
+  CHECK(period == 50 * kNsPerMs);  // terrain_hz 20
+
+  std::uint64_t index = 0;
+  auto cycle = [&](bool laser, bool camera) {
+    clock.advance_ns(period);
+    if (laser) produce_scan(r, clock.now_ns(), index++);
+    if (camera) produce_frame(r, clock.now_ns());
+    r.run_cycle(clock.now_ns());
+  };
+  for (int i = 0; i < 20; ++i) cycle(true, true);  // warm-up
+
+  footing::test::AllocationCounter counter;
+  std::uint64_t worst = 0;
+  for (int i = 0; i < 2000; ++i) {
+    // Sensors come and go: camera lost and back, laser lost and back (log lines, mode
+    // changes and heartbeats all happen inside the measured cycles).
+    const bool camera = !(i >= 300 && i < 400);
+    const bool laser = !(i >= 700 && i < 800);
+    counter.mark();
+    cycle(laser, camera);
+    worst = std::max(worst, counter.allocations());
+  }
+  CHECK(worst == 0);
+  CHECK(r.counters().cycles == 2020);
+  CHECK(r.health().mode == PerceptionMode::normal);
+  CHECK(r.health().camera_losses == 1);
+  CHECK(r.health().laser_losses == 1);
+  CHECK(r.health().laser_recoveries == 1);
+}
+
+TEST_CASE("laser lost: unknown labels in the heartbeat; camera lost: degraded; both recover", "[daemon]") {
+  const DaemonConfig cfg = sim_config();
+  SimulatedClock clock(kNsPerS);
+  NullFd null;
+  Logger log(clock, {.stderr_fd = null.fd});
+  auto root = CompositionRoot::build(cfg, clock, log, {});
+  REQUIRE(root.has_value());
+  CompositionRoot& r = **root;
+  auto step = [&](bool laser, bool camera, int cycles) {
+    for (int i = 0; i < cycles; ++i) {
+      clock.advance_ns(r.period_ns());
+      if (laser) produce_scan(r, clock.now_ns(), 0);
+      if (camera) produce_frame(r, clock.now_ns());
+      r.run_cycle(clock.now_ns());
+    }
+  };
+  step(false, false, 1);
+  CHECK(r.last_heartbeat().labels_unknown);  // a heartbeat even before any sensor
+  CHECK(r.counters().heartbeats == 1);
+  step(true, true, 10);
+  CHECK(r.last_heartbeat().mode == PerceptionMode::normal);
+  CHECK_FALSE(r.last_heartbeat().degraded);
+  step(true, false, 20);  // 1 s without frames, timeout 500 ms
+  CHECK(r.last_heartbeat().mode == PerceptionMode::laser_only);
+  CHECK(r.last_heartbeat().degraded);
+  CHECK_FALSE(r.last_heartbeat().labels_unknown);
+  step(false, false, 20);
+  CHECK(r.last_heartbeat().mode == PerceptionMode::no_laser);
+  CHECK(r.last_heartbeat().labels_unknown);
+  const std::uint64_t beats = r.counters().heartbeats;
+  step(false, false, 20);  // 1 s at heartbeat_hz 10: ten more heartbeats regardless
+  CHECK(r.counters().heartbeats == beats + 10);
+  step(true, true, 2);
+  CHECK(r.last_heartbeat().mode == PerceptionMode::normal);
+  CHECK(r.last_heartbeat().sequence == r.counters().heartbeats);
+}
+
+TEST_CASE("a recording replays completely, in order, with identical results at any speed", "[daemon][replay]") {
+  const fs::path dir = fs::temp_directory_path() / ("footing-replay-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  {
+    auto w = RecordWriter::open({dir, 1 << 20, 64 << 10});
+    REQUIRE(w.has_value());
+    const char scip[] = "MD0000108001000\n";
+    for (int i = 0; i < 300; ++i) {
+      const Nanoseconds t = kNsPerS + i * 25 * kNsPerMs;  // 7.5 s of recording
+      REQUIRE((*w)->write(StreamId::scip_bytes, t, std::as_bytes(std::span<const char>(scip, sizeof scip - 1))));
+      if (i % 3 == 0) REQUIRE((*w)->write(StreamId::camera_frame, t + 1, {}));
+    }
+  }
+  const DaemonConfig cfg = sim_config();
+  auto replay = [&](double speed, Nanoseconds step_ns) {
+    SimulatedClock clock(500 * kNsPerS);
+    NullFd null;
+    Logger log(clock, {.stderr_fd = null.fd});
+    auto root = CompositionRoot::build(cfg, clock, log, {.replay_dir = dir, .replay_speed = speed});
+    REQUIRE(root.has_value());
+    CompositionRoot& r = **root;
+    REQUIRE(r.replaying());
+    int cycles = 0;
+    while (!r.replay_finished() && cycles < 100000) {
+      r.run_cycle(clock.now_ns());
+      clock.advance_ns(step_ns);
+      ++cycles;
+    }
+    CHECK(r.replay_finished());
+    return std::tuple(r.counters().replay_records, r.counters().replay_by_stream, r.pipeline_now_ns(0), cycles);
+  };
+  const auto [n1, by1, end1, cycles1] = replay(1.0, 50 * kNsPerMs);
+  const auto [n4, by4, end4, cycles4] = replay(4.0, 50 * kNsPerMs);
+  const auto [n0, by0, end0, cycles0] = replay(0.0, 0);
+  CHECK(n1 == 400);
+  CHECK(by1[static_cast<std::size_t>(StreamId::scip_bytes)] == 300);
+  CHECK(by1[static_cast<std::size_t>(StreamId::camera_frame)] == 100);
+  CHECK(n4 == n1);
+  CHECK(n0 == n1);
+  CHECK(by4 == by1);
+  CHECK(by0 == by1);
+  CHECK(end1 == kNsPerS + 299 * 25 * kNsPerMs);  // pipeline time = the last stamp
+  CHECK(end4 == end1);
+  CHECK(end0 == end1);
+  // Recorded timing takes ~7.5 s of (simulated) time, 4x about a quarter, 0 one cycle.
+  CHECK(cycles1 >= 150);
+  CHECK(cycles4 < cycles1 / 3);
+  CHECK(cycles0 <= 2);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("command line: modes, values and refusals", "[daemon][cli]") {
+  using footing::daemon::CommandLine;
+  using footing::daemon::parse_command_line;
+  auto parse = [](std::initializer_list<std::string_view> a) {
+    std::vector<std::string_view> v(a);
+    return parse_command_line(v);
+  };
+  auto run = parse({"--config", "robot.yaml", "--record", "/var/lib/footing/rec"});
+  REQUIRE(run.has_value());
+  CHECK(run->mode == CommandLine::Mode::run);
+  CHECK(run->config == "robot.yaml");
+  CHECK(run->record_dir == "/var/lib/footing/rec");
+  auto rep = parse({"--config", "sim.yaml", "--replay", "rec", "--speed", "0"});
+  REQUIRE(rep.has_value());
+  CHECK(rep->replay_speed == 0.0);
+  CHECK(parse({"--check-config", "x.yaml"})->mode == CommandLine::Mode::check_config);
+  CHECK(parse({"--help"})->mode == CommandLine::Mode::help);
+  CHECK(parse({"--version"})->mode == CommandLine::Mode::version);
+  CHECK(parse({}).error() == "--config FILE is required");
+  CHECK(parse({"--config"}).error() == "--config needs a value");
+  CHECK(parse({"--config", "a", "--replay", "r", "--record", "d"}).error() == "--record and --replay exclude each other");
+  CHECK(parse({"--config", "a", "--speed", "2"}).error() == "--speed applies to --replay only");
+  CHECK(parse({"--config", "a", "--replay", "r", "--speed", "fast"}).error() ==
+        "--speed: \"fast\" is not a number in [0, 1000]");
+  CHECK(parse({"--frobnicate"}).error() == "unknown argument \"--frobnicate\"");
+}

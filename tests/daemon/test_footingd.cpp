@@ -1,0 +1,227 @@
+// The footingd program as a child process: clean exit 0 on SIGTERM and SIGINT with
+// READY=1/STOPPING=1 and the stopping log line, --check-config, --help, --record and
+// --replay. Waits are bounded polls on the child's pipes, never sleeps.
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "footing/platform/record.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kExamples = fs::path(FOOTING_SOURCE_DIR) / "platform" / "packaging" / "examples";
+constexpr int kTimeoutMs = 30000;  // generous: qemu-user runs the cross build
+
+std::vector<std::string> command(std::vector<std::string> args) {
+  std::vector<std::string> cmd;
+  const std::string emulator = FOOTINGD_EMULATOR;  // "" or "qemu-aarch64;-L;/usr/..."
+  std::size_t start = 0;
+  while (start < emulator.size()) {
+    const std::size_t end = emulator.find(';', start);
+    cmd.push_back(emulator.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  cmd.push_back(FOOTINGD_PATH);
+  for (auto& a : args) cmd.push_back(std::move(a));
+  return cmd;
+}
+
+struct Child {
+  pid_t pid = -1;
+  int out = -1, err = -1;
+  std::string out_text, err_text;
+  std::optional<int> status;
+
+  Child(std::vector<std::string> args, const std::string& notify_socket = "") {
+    int o[2], e[2];
+    REQUIRE(::pipe2(o, O_CLOEXEC) == 0);
+    REQUIRE(::pipe2(e, O_CLOEXEC) == 0);
+    const auto cmd = command(std::move(args));
+    pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      ::dup2(o[1], 1);
+      ::dup2(e[1], 2);
+      if (!notify_socket.empty()) ::setenv("NOTIFY_SOCKET", notify_socket.c_str(), 1);
+      sigset_t none;
+      sigemptyset(&none);
+      ::sigprocmask(SIG_SETMASK, &none, nullptr);
+      std::vector<char*> argv;
+      for (const auto& c : cmd) argv.push_back(const_cast<char*>(c.c_str()));
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    ::close(o[1]);
+    ::close(e[1]);
+    out = o[0];
+    err = e[0];
+  }
+  ~Child() {
+    if (!status && pid > 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+    }
+    ::close(out);
+    ::close(err);
+  }
+  // Reads the pipes until `pred` holds or the timeout passes.
+  template <typename Pred>
+  bool pump_until(Pred pred, int timeout_ms = kTimeoutMs) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (!pred()) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return false;
+      pollfd fds[2] = {{out, POLLIN, 0}, {err, POLLIN, 0}};
+      if (::poll(fds, 2, static_cast<int>(std::min<long long>(left.count(), 100))) < 0) return false;
+      bool eof = true;
+      for (int i = 0; i < 2; ++i) {
+        if (fds[i].revents == 0) {
+          eof = false;
+          continue;
+        }
+        char buf[4096];
+        const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
+        if (n > 0) {
+          (i == 0 ? out_text : err_text).append(buf, static_cast<std::size_t>(n));
+          eof = false;
+        }
+      }
+      if (eof && reap(false)) return pred();
+    }
+    return true;
+  }
+  bool reap(bool block) {
+    if (status) return true;
+    int s = 0;
+    const pid_t r = ::waitpid(pid, &s, block ? 0 : WNOHANG);
+    if (r == pid) status = s;
+    return status.has_value();
+  }
+  // Waits (bounded) for the exit; returns the exit status or -1.
+  int wait_exit() {
+    pump_until([&] { return reap(false); });
+    if (!status) return -1;
+    pump_until([] { return false; }, 200);  // drain what is left after exit
+    return WIFEXITED(*status) ? WEXITSTATUS(*status) : -1;
+  }
+};
+
+struct FakeSystemd {
+  int fd = -1;
+  std::string name = "@footing-test-notify-" + std::to_string(::getpid());
+  FakeSystemd() {
+    fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::memcpy(addr.sun_path + 1, name.data() + 1, name.size() - 1);
+    REQUIRE(::bind(fd, reinterpret_cast<sockaddr*>(&addr),
+                   static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + name.size())) == 0);
+  }
+  ~FakeSystemd() { ::close(fd); }
+  std::string receive(int timeout_ms = kTimeoutMs) const {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, timeout_ms) <= 0) return {};
+    char buf[256];
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
+  }
+};
+
+bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
+
+}  // namespace
+
+TEST_CASE("footingd stops cleanly on SIGTERM and SIGINT", "[footingd]") {
+  for (int sig : {SIGTERM, SIGINT}) {
+    FakeSystemd systemd;
+    Child c({"--config", (kExamples / "sim.yaml").string()}, systemd.name);
+    REQUIRE(c.pump_until([&] { return contains(c.err_text, "site=daemon.ready"); }));
+    CHECK(systemd.receive() == "READY=1");
+    REQUIRE(::kill(c.pid, sig) == 0);
+    CHECK(c.wait_exit() == 0);
+    INFO(c.err_text);
+    CHECK(contains(c.err_text, "level=info site=daemon.stopping msg=\"footingd stopping\" signal=" +
+                                   std::string(sig == SIGTERM ? "SIGTERM" : "SIGINT")));
+    CHECK(systemd.receive() == "STOPPING=1");
+  }
+}
+
+TEST_CASE("footingd --check-config prints OK or every error", "[footingd]") {
+  Child good({"--check-config", (kExamples / "robot.yaml").string()});
+  CHECK(good.wait_exit() == 0);
+  CHECK(contains(good.out_text, "robot.yaml: OK"));
+
+  const fs::path bad = fs::temp_directory_path() / ("footing-bad-" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::ofstream f(bad);
+    f << "laser:\n  backend: sim\n  fist_step: 3\ncamera: {backend: sim, width: 9000}\n";
+  }
+  Child c({"--check-config", bad.string()});
+  CHECK(c.wait_exit() == 1);
+  INFO(c.err_text);
+  CHECK(contains(c.err_text, bad.string() + ":3:3: laser.fist_step: unknown key (did you mean first_step?)"));
+  CHECK(contains(c.err_text, bad.string() + ":4:31: camera.width: 9000 is out of range [16, 4096]"));
+  CHECK(contains(c.err_text, "can: required section is missing"));
+  CHECK(contains(c.err_text, "4 errors"));
+  fs::remove(bad);
+}
+
+TEST_CASE("footingd --help, --version and bad arguments", "[footingd]") {
+  Child help({"--help"});
+  CHECK(help.wait_exit() == 0);
+  CHECK(contains(help.out_text, "usage: footingd --config FILE"));
+  Child version({"--version"});
+  CHECK(version.wait_exit() == 0);
+  CHECK(contains(version.out_text, "footingd "));
+  Child bogus({"--frobnicate"});
+  CHECK(bogus.wait_exit() == 2);
+  CHECK(contains(bogus.err_text, "unknown argument \"--frobnicate\""));
+  Child missing({"--config", "/nonexistent.yaml"});
+  CHECK(missing.wait_exit() == 1);
+  CHECK(contains(missing.err_text, "/nonexistent.yaml: cannot open"));
+}
+
+TEST_CASE("footingd --record writes a recording that --replay plays to its end", "[footingd]") {
+  const fs::path dir = fs::temp_directory_path() / ("footing-rec-cli-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  {
+    Child c({"--config", (kExamples / "sim.yaml").string(), "--record", dir.string()});
+    REQUIRE(c.pump_until([&] { return contains(c.err_text, "site=daemon.ready"); }));
+    ::kill(c.pid, SIGTERM);
+    CHECK(c.wait_exit() == 0);
+    CHECK(contains(c.err_text, "site=record.start"));
+  }
+  auto r = footing::platform::RecordReader::open(dir);
+  REQUIRE(r.has_value());
+  footing::platform::Record rec;
+  REQUIRE(*(*r)->next(rec));
+  CHECK(rec.stream == footing::platform::StreamId::annotation);
+  const std::string note(reinterpret_cast<const char*>(rec.payload.data()), rec.payload.size());
+  CHECK(contains(note, "footingd "));
+  CHECK(contains(note, "sim.yaml"));
+
+  Child replay({"--config", (kExamples / "sim.yaml").string(), "--replay", dir.string(), "--speed", "0"});
+  CHECK(replay.wait_exit() == 0);
+  INFO(replay.err_text);
+  CHECK(contains(replay.err_text, "site=replay.end msg=\"end of the recording\" records=1 corrupt=0"));
+  CHECK(contains(replay.err_text, "replay_records=1"));
+  fs::remove_all(dir);
+}
