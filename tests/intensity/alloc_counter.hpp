@@ -5,6 +5,8 @@
 
 namespace footing::intensity::test {
 
+// False in sanitizer builds, where the global operator new is not replaced.
+bool allocation_counting_available() noexcept;
 void start_counting_allocations() noexcept;
 // Stops counting and returns the number of allocations since the start.
 long stop_counting_allocations() noexcept;

@@ -233,6 +233,11 @@ TEST_CASE("classifying points and segments allocates nothing", "[intensity][clas
     c.classify_points(r, x, m, out);
     labelled += c.classify_point(r[0], x[0], m).material;
   }
-  CHECK(test::stop_counting_allocations() == 0);
+  const long allocations = test::stop_counting_allocations();
+  if (test::allocation_counting_available()) {
+    CHECK(allocations == 0);
+  } else {
+    WARN("allocation counting is not available in this (sanitizer) build");
+  }
   CHECK(labelled > 0);
 }

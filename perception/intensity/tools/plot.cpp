@@ -85,7 +85,7 @@ class Canvas {
         if (g.c != ch) continue;
         for (int row = 0; row < 7; ++row) {
           for (int col = 0; col < 5; ++col) {
-            if ((g.rows[static_cast<std::size_t>(row)] >> (4 - col)) & 1U) {
+            if (((static_cast<unsigned>(g.rows[static_cast<std::size_t>(row)]) >> static_cast<unsigned>(4 - col)) & 1U) != 0U) {
               rect(x + col * kScale, y + row * kScale, x + col * kScale + kScale - 1, y + row * kScale + kScale - 1, c);
             }
           }
