@@ -75,10 +75,20 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                   {"dir", record_dir.c_str()}, {"error", to_string(w.error())});
       return fail(w.error());
     }
-    root->recorder_ = std::move(*w);
     const std::string note = "footingd " FOOTING_VERSION " config=" + options.config_name;
-    (void)root->recorder_->write(platform::StreamId::annotation, clock.now_ns(),
-                                 std::as_bytes(std::span<const char>(note.data(), note.size())));
+    (void)(*w)->write(platform::StreamId::annotation, clock.now_ns(),
+                      std::as_bytes(std::span<const char>(note.data(), note.size())));
+    root->recorder_ = std::make_unique<platform::Recorder>(std::move(*w));
+    // Buffers: SCIP reads are fragments of at most a few KiB; a camera frame is at most
+    // YUYV's 2 bytes per pixel plus its header; events are 16 bytes.
+    const auto frame_bytes = static_cast<std::size_t>(config.camera.width) *
+                                 static_cast<std::size_t>(config.camera.height) * 2U +
+                             sizeof(platform::CameraFramePayloadHeader);
+    root->record_channels_.laser = &root->recorder_->add_channel(64, 16 * 1024);
+    root->record_channels_.camera =
+        &root->recorder_->add_channel(static_cast<std::size_t>(config.queues.frames) + 2U, frame_bytes);
+    root->record_channels_.events = &root->recorder_->add_channel(256, 64);
+    root->recorder_->start();
     FOOTING_LOG(log, LogLevel::info, "record.start", "recording raw streams", {"dir", record_dir.c_str()},
                 {"max_bytes", config.record.max_bytes}, {"segment_bytes", config.record.segment_bytes});
   }
@@ -228,7 +238,12 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
   FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping", {"signal", signal_name(stop.stop_signal())},
               {"cycles", counters_.cycles}, {"heartbeats", counters_.heartbeats},
               {"overruns", counters_.cycle_overruns}, {"replay_records", counters_.replay_records});
-  if (recorder_) (void)recorder_->flush();
+  if (recorder_) {
+    recorder_->stop();
+    FOOTING_LOG(log_, LogLevel::info, "record.stop", "recording closed", {"records", recorder_->written()},
+                {"write_errors", recorder_->write_errors()},
+                {"segments_deleted", recorder_->writer().counters().segments_deleted});
+  }
   return status;
 }
 

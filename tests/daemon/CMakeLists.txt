@@ -24,3 +24,5 @@ add_dependencies(test_footingd footingd)
 target_compile_definitions(test_footingd PRIVATE
   FOOTINGD_PATH="$<TARGET_FILE:footingd>"
   FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},;>")
+footing_add_test(daemon_recorder SOURCES test_record_queue.cpp
+  LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)

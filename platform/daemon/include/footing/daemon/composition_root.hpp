@@ -35,6 +35,7 @@
 #include "footing/platform/queue.hpp"
 #include "footing/platform/realtime_signals.hpp"
 #include "footing/platform/record.hpp"
+#include "footing/platform/record_queue.hpp"
 #include "footing/platform/sd_notify.hpp"
 
 namespace footing::daemon {
@@ -67,6 +68,13 @@ struct LoopCounters {
   std::uint64_t frames_consumed = 0;
   std::uint64_t replay_records = 0;    // records delivered from --replay
   std::array<std::uint64_t, 6> replay_by_stream{};  // index: StreamId 1..5, 0 = other
+};
+
+// Where the acquisition threads hand their raw reads for --record (null: not recording).
+struct RecordChannels {
+  platform::RecordChannel* laser = nullptr;   // scip_bytes, one channel per producer thread
+  platform::RecordChannel* camera = nullptr;  // camera_frame
+  platform::RecordChannel* events = nullptr;  // gpio_event, tilt_event (the loop thread)
 };
 
 struct RunOptions {
@@ -107,7 +115,8 @@ class CompositionRoot {
   [[nodiscard]] bool replay_finished() const noexcept { return replay_finished_; }
   // The time the pipeline sees: the host clock live, the recorded stamps in replay.
   [[nodiscard]] Nanoseconds pipeline_now_ns(Nanoseconds host_now_ns) const noexcept;
-  [[nodiscard]] platform::RecordWriter* recorder() noexcept { return recorder_.get(); }
+  [[nodiscard]] const RecordChannels& record_channels() const noexcept { return record_channels_; }
+  [[nodiscard]] platform::Recorder* recorder() noexcept { return recorder_.get(); }
 
  private:
   CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log);
@@ -126,7 +135,8 @@ class CompositionRoot {
   Nanoseconds period_ns_ = 0;
   Nanoseconds heartbeat_period_ns_ = 0;
   Nanoseconds next_heartbeat_ns_ = 0;
-  std::unique_ptr<platform::RecordWriter> recorder_;
+  std::unique_ptr<platform::Recorder> recorder_;
+  RecordChannels record_channels_;
   std::unique_ptr<platform::RecordReader> replay_;
   double replay_speed_ = 1.0;
   bool replay_started_ = false;
