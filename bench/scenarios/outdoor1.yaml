@@ -51,7 +51,7 @@ sensor:
 tilt:
   min_rad: 0.08
   max_rad: 0.75
-  period_s: 1.07
+  period_s: 2.14   # one cloud per sweep (half a period): 42 clouds in 45 s, as the paper's Outdoor1
   profile: triangle
 
 robot:

@@ -54,7 +54,7 @@ sensor:
 tilt:
   min_rad: 0.08
   max_rad: 0.75
-  period_s: 1.07   # ~43 sweeps in 45 s, as the paper's 42-43 clouds per Outdoor set
+  period_s: 2.09   # one cloud per sweep (half a period): 43 clouds in 45 s, as the paper's Outdoor3
   profile: triangle
 
 robot:

@@ -37,7 +37,7 @@ sensor:
 tilt:
   min_rad: 0.08
   max_rad: 0.75
-  period_s: 3.4    # 23 clouds in 79 s, as the paper's Sidewalk1
+  period_s: 6.87   # one cloud per sweep (half a period): 23 clouds in 79 s, as the paper's Sidewalk1
   profile: triangle
 
 robot:

@@ -40,7 +40,7 @@ sensor:
 tilt:
   min_rad: 0.08
   max_rad: 0.75
-  period_s: 3.0    # 20 clouds in 60 s, as the paper's Sidewalk2
+  period_s: 6.0    # one cloud per sweep (half a period): 20 clouds in 60 s, as the paper's Sidewalk2
   profile: triangle
 
 robot:

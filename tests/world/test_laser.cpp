@@ -154,6 +154,12 @@ TEST_CASE("a scan sees the ground ahead, nothing above, and repeats with the see
   other.seed = 8;
   REQUIRE(World(other).scan(0, tilt, b, g));
   CHECK(a[540].intensity != b[540].intensity);
+  // A moving tilt: step i sees tilt + rate * (i * step period).
+  ScanGeometry moving = g;
+  moving.tilt_rate_radps = 1.0;
+  REQUIRE(w.scan(0, tilt, b, moving));
+  const double t540_s = static_cast<double>(540 * moving.step_period_ns()) * 1e-9;
+  CHECK(b[540].true_range_m == Approx(0.38 / std::sin(0.3 + t540_s)).epsilon(1e-5));
   // Wrong buffer size is refused.
   std::vector<SimulatedReturn> small(10);
   CHECK(w.scan(0, tilt, small, g).error() == footing::Error::invalid_argument);

@@ -45,15 +45,17 @@ Eigen::Vector3d World::albedo(TerrainClass material, double x, double y, double 
   const std::uint64_t seed = scene_.seed * 0x100000001B3ULL;
   switch (material) {
     case TerrainClass::grass: {
-      // Lush and dry patches (metres), clumps (decimetres), blades (millimetres, along
-      // a slightly varying direction, so the texture is anisotropic).
-      const Eigen::Vector3d lush(0.055, 0.16, 0.030);
-      const Eigen::Vector3d dry(0.17, 0.17, 0.055);
+      // Lush and dry patches (metres), clumps (decimetres), blades and the shadows between
+      // them (centimetres), bright tips; soil shows through here and there.
+      const Eigen::Vector3d lush(0.050, 0.15, 0.028);
+      const Eigen::Vector3d dry(0.16, 0.16, 0.050);
       const double patchiness = 0.5 + 0.5 * fbm(x, y, seed + 11, 0.4, 3, fp);
       Eigen::Vector3d c = mix(lush, dry, patchiness * patchiness * 0.9);
-      const double clumps = fbm(x, y, seed + 12, 4.0, 3, fp);
-      const double blades = fbm(x * 3.0, y * 0.6, seed + 13, 25.0, 3, fp * 3.0);
-      c *= 1.0 + 0.30 * clumps + 0.45 * blades;
+      const double clumps = fbm(x, y, seed + 12, 5.0, 2, fp);
+      const double blades = fbm(x, y, seed + 13, 45.0, 3, fp);
+      c *= 1.0 + 0.25 * clumps + 0.55 * blades;
+      const double tips = std::clamp(fbm(x, y, seed + 15, 90.0, 2, fp) * 2.0 - 0.6, 0.0, 1.0);
+      c = mix(c, Eigen::Vector3d(0.20, 0.26, 0.09), 0.5 * tips);
       const double soil = std::clamp((value_noise(x * 2.5, y * 2.5, seed + 14) - 0.86) * 8.0, 0.0, 1.0);
       return mix(c, Eigen::Vector3d(0.09, 0.065, 0.04), soil);
     }

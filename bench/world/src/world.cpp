@@ -412,7 +412,9 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimulatedReturn> 
   const double max_range = scene_.laser.max_range_m;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const auto step = static_cast<std::uint32_t>(geometry.first_step + i);
-    const Eigen::Isometry3d pose = laser_pose(t_ns + static_cast<Nanoseconds>(i) * step_ns, tilt_rad);
+    const Nanoseconds dt_ns = static_cast<Nanoseconds>(i) * step_ns;
+    const double tilt = static_cast<double>(tilt_rad) + geometry.tilt_rate_radps * static_cast<double>(dt_ns) * 1e-9;
+    const Eigen::Isometry3d pose = laser_pose(t_ns + dt_ns, tilt);
     const double a = geometry.step_angle_rad(step);
     const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
     SimulatedReturn& r = out[i];

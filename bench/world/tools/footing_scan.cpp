@@ -1,4 +1,4 @@
-// footing-scan: runs the simulated laser over a scenario for a while and reports how fast
+// footing-world-scan: runs the simulated laser over a scenario for a while and reports how fast
 // it simulates; optionally writes every step with its ground truth as CSV.
 #include <chrono>
 #include <cmath>
@@ -13,7 +13,7 @@ namespace fw = footing::bench::world;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: footing-scan --scenario NAME|FILE [options]
+constexpr const char* kUsage = R"(usage: footing-world-scan --scenario NAME|FILE [options]
 
 Simulates UTM-30LX scans (1081 steps, 40 scans/s) with the scenario's tilt profile and
 robot path, and prints the simulation speed and per-material statistics.
@@ -37,14 +37,14 @@ int main(int argc, char** argv) {
   }
   const double seconds = args.number<double>("--seconds", 2.0);
   if (!args.error().empty() || !args.has("--scenario") || !(seconds > 0.0)) {
-    std::fprintf(stderr, "footing-scan: %s\n%s",
+    std::fprintf(stderr, "footing-world-scan: %s\n%s",
                  args.error().empty() ? "--scenario is required and --seconds must be > 0" : args.error().c_str(),
                  kUsage);
     return 2;
   }
   auto scene = fw::load_scenario(args.get("--scenario"));
   if (!scene) {
-    std::fprintf(stderr, "footing-scan: %s\n", scene.error().message.c_str());
+    std::fprintf(stderr, "footing-world-scan: %s\n", scene.error().message.c_str());
     return 1;
   }
   const fw::World world(std::move(*scene));
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   if (args.has("--out")) {
     out = std::fopen(args.get("--out").c_str(), "wb");
     if (out == nullptr) {
-      std::fprintf(stderr, "footing-scan: %s: cannot open for writing\n", args.get("--out").c_str());
+      std::fprintf(stderr, "footing-world-scan: %s: cannot open for writing\n", args.get("--out").c_str());
       return 1;
     }
     std::fputs("t_s,step,tilt_rad,range_mm_or_code,intensity,truth,x_m,y_m,z_m,true_range_m,incidence_rad\n", out);
@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
     }
   }
   if (out != nullptr && std::fclose(out) != 0) {
-    std::fprintf(stderr, "footing-scan: write failed\n");
+    std::fprintf(stderr, "footing-world-scan: write failed\n");
     return 1;
   }
   const double sim_time_s = static_cast<double>(scans) * 0.025;

@@ -39,6 +39,9 @@ struct ScanGeometry {
   std::uint16_t front_step = 540;     // AFRT: the step looking along laser x
   std::uint16_t steps_per_rev = 1440; // ARES
   Nanoseconds scan_period_ns = 25 * kNsPerMs;
+  // The tilt servo keeps moving during a scan: step i sees tilt_rad + rate * (its time -
+  // t). 0 holds the tilt for the whole scan (at 0.6 rad/s that is off by up to 0.9 deg).
+  double tilt_rate_radps = 0.0;
 
   [[nodiscard]] std::size_t step_count() const noexcept {
     return last_step >= first_step ? static_cast<std::size_t>(last_step - first_step) + 1U : 0U;
@@ -110,7 +113,7 @@ class World {
   [[nodiscard]] Eigen::Isometry3d camera_pose(Nanoseconds t_ns) const noexcept;
 
   // One scan starting at t_ns (the time of first_step; step i at t + i * step period, with
-  // the robot pose of that instant; the tilt is held at tilt_rad for the scan).
+  // the robot pose of that instant and tilt_rad + geometry.tilt_rate_radps * i * step period).
   // out.size() must equal geometry.step_count(), else invalid_argument. No allocation.
   Status scan(Nanoseconds t_ns, float tilt_rad, std::span<SimulatedReturn> out,
               const ScanGeometry& geometry = {}) const noexcept;
