@@ -1,0 +1,147 @@
+// The on-board terrain pipeline, as one object the daemon's loop (or the bench) drives:
+//
+//   on_index_event(t)   tilt index switch  -> tilt model (hal/tilt)
+//   on_image(img)       camera frame       -> Felzenszwalb segments of the latest image
+//   on_scan(scan)       laser scan         -> 3D points (tilt model, mounting, pose)
+//                                          -> each point's segment gets its evidence and is
+//                                             classified again (streaming Algorithm 1)
+//                                          -> labels written into the terrain map
+//   poll(now, bus)      at fixed rates     -> TerrainZones, TerrainChange, PerceptionStatus
+//                                             frames (E2E-protected) handed to `send`
+//
+// Degraded modes (health from platform/health): camera stale -> laser-only segmentation
+// (7-step patches of each scan line, classified together) and the degraded flag; laser
+// stale -> every zone unknown and state fault; the heartbeat is always sent.
+//
+// Real-time contract: the constructor allocates everything; every other call allocates
+// nothing, throws nothing and never blocks. Not thread-safe: one owner thread.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include <Eigen/Geometry>
+
+#include "footing/core/clock.hpp"
+#include "footing/core/image.hpp"
+#include "footing/core/laser_scan.hpp"
+#include "footing/core/point_cloud.hpp"
+#include "footing/geometry/camera_model.hpp"
+#include "footing/geometry/tilted_laser.hpp"
+#include "footing/hal/can_bus.hpp"
+#include "footing/hal/tilt/tilt_model.hpp"
+#include "footing/intensity/classifier.hpp"
+#include "footing/locomotion_if/contract.hpp"
+#include "footing/locomotion_if/transmitter.hpp"
+#include "footing/mapping/terrain_grid.hpp"
+#include "footing/pipeline/intensity_classifier.hpp"
+#include "footing/pipeline/streaming.hpp"
+#include "footing/platform/health.hpp"
+
+namespace footing::platform {
+
+struct TerrainPipelineConfig {
+  Eigen::Isometry3f camera_from_robot = Eigen::Isometry3f::Identity();
+  geometry::TiltedLaserMount laser_mount;
+  hal::tilt::TiltProfile tilt;
+  pipeline::StreamingConfig streaming;
+  intensity::Method method = intensity::Method::likelihood;
+  mapping::TerrainGridConfig grid;
+  mapping::ZoneLayout zones;
+  HealthConfig health;
+  bool camera_enabled = true;
+  std::uint16_t can_base_id = loco::kDefaultBaseId;
+  Nanoseconds zones_period_ns = 100 * kNsPerMs;
+  Nanoseconds status_period_ns = 100 * kNsPerMs;
+  int laser_only_patch_steps = 7;  // the paper's Laser segmenter patch, along one line
+  float confidence_full_nats = 20.0F;  // likelihood margin that maps to 100 % confidence
+};
+
+struct TerrainPipelineCounters {
+  std::uint64_t scans = 0;
+  std::uint64_t scans_without_tilt = 0;   // the tilt model could not place the scan
+  std::uint64_t images = 0;
+  std::uint64_t images_rejected = 0;      // wrong size
+  std::uint64_t points = 0;               // 3D points made
+  std::uint64_t points_labelled = 0;      // of those, given a class
+  std::uint64_t points_dropped = 0;       // steps not turned into points (error code, range, ...)
+  std::uint64_t laser_only_lines = 0;     // lines classified without the camera
+  std::uint64_t frames_sent = 0;
+  std::uint64_t frames_failed = 0;        // `send` reported an error
+  std::uint64_t messages_rejected = 0;    // the transmitter refused a value (a bug if > 0)
+};
+
+// The labels of the last scan's points (parallel arrays), for scoring and overlays.
+struct LineResult {
+  const PointCloud* points = nullptr;     // robot frame at the reference time
+  std::span<const TerrainClass> labels;
+  Nanoseconds reference_ns = 0;           // the image time the points are expressed at
+  bool laser_only = false;
+};
+
+class TerrainPipeline {
+ public:
+  // `classifier` must outlive the pipeline. `odometry` may be null (a standing robot or
+  // no odometry: poses are taken as identity).
+  TerrainPipeline(const TerrainPipelineConfig& config, const geometry::CameraModel& camera,
+                  const intensity::Classifier& classifier, const geometry::PoseSource* odometry);
+
+  void on_index_event(Nanoseconds stamp_ns) noexcept;
+  void on_image(const ImageRgb8& image) noexcept;
+  LineResult on_scan(const LaserScan& scan) noexcept;
+  // Bus health for the heartbeat.
+  void on_can(const hal::CanCounters& counters, hal::CanBusState state) noexcept;
+  // Processing latency to report (measured by the caller: scan arrival to frame queued).
+  void set_latency_ms(std::uint16_t latency_ms) noexcept { latency_ms_ = latency_ms; }
+  void set_dropped_totals(std::uint64_t laser_scans, std::uint64_t camera_frames) noexcept {
+    dropped_scans_ = laser_scans;
+    dropped_frames_ = camera_frames;
+  }
+  // Sends every message that is due at now_ns on `bus` (a refused send is counted, and
+  // the bus counts its own drops).
+  void poll(Nanoseconds now_ns, hal::CanBus& bus) noexcept;
+
+  [[nodiscard]] const TerrainPipelineCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const mapping::TerrainGrid& grid() const noexcept { return grid_; }
+  [[nodiscard]] const HealthStatus& health() const noexcept { return health_; }
+  [[nodiscard]] const loco::PerceptionStatus& last_status() const noexcept { return status_; }
+  [[nodiscard]] const loco::TerrainZones& last_zones() const noexcept { return zones_msg_; }
+  [[nodiscard]] const loco::TerrainChange& last_change() const noexcept { return change_msg_; }
+  [[nodiscard]] const pipeline::StreamingTerrainClassifier& streaming() const noexcept { return streaming_; }
+  [[nodiscard]] Eigen::Isometry3f odom_from_robot(Nanoseconds t_ns) const noexcept;
+
+ private:
+  void classify_laser_only(std::size_t n) noexcept;
+  std::uint8_t to_pct(float confidence) const noexcept;
+  void build_messages(Nanoseconds now_ns) noexcept;
+
+  TerrainPipelineConfig config_;
+  const intensity::Classifier& classifier_;
+  const geometry::PoseSource* odometry_;
+  hal::tilt::TiltModel tilt_model_;
+  geometry::TiltProfile tilt_samples_;
+  pipeline::StreamingTerrainClassifier streaming_;
+  pipeline::IntensitySegmentClassifier segment_classifier_;
+  mapping::TerrainGrid grid_;
+  HealthMonitor health_monitor_;
+  HealthStatus health_{};
+  loco::TerrainTransmitter transmitter_;
+  PointCloud line_;
+  std::vector<TerrainClass> laser_only_labels_;
+  std::vector<float> patch_range_, patch_intensity_;
+  Nanoseconds image_stamp_ns_ = 0;
+  bool have_image_ = false;
+  bool have_labels_ = false;
+  Nanoseconds next_zones_ns_ = 0;
+  Nanoseconds next_status_ns_ = 0;
+  std::uint16_t latency_ms_ = 0;
+  std::uint64_t dropped_scans_ = 0, dropped_frames_ = 0;
+  hal::CanBusState can_state_ = hal::CanBusState::error_active;
+  loco::TerrainZones zones_msg_{};
+  loco::TerrainChange change_msg_{};
+  loco::PerceptionStatus status_{};
+  TerrainPipelineCounters counters_{};
+};
+
+}  // namespace footing::platform
