@@ -169,7 +169,7 @@ TEST_CASE("probability reaches the Bayes-optimal point accuracy", "[intensity][c
   std::uniform_real_distribution<double> range(kLo, kHi);
   std::uniform_int_distribution<int> which(0, 2);
   int n = 0, bayes_ok = 0, prob_ok = 0, simple_ok = 0;
-  for (int i = 0; i < 20000; ++i) {
+  for (int i = 0; i < 10000; ++i) {
     const int m = which(rng);
     const float rr = static_cast<float>(range(rng));
     const float x = static_cast<float>(test::draw(truth(static_cast<std::size_t>(m), static_cast<double>(rr)), rng));

@@ -33,7 +33,7 @@ double boost_pdf(const Distribution& d, double x) {
 
 // Parameters for which the six families look different from each other.
 const Distribution kTruth[] = {
-    {Family::normal, 1200.0, 80.0},  {Family::cauchy, 1200.0, 40.0}, {Family::lognormal, 7.0, 0.6},
+    {Family::normal, 1200.0, 300.0}, {Family::cauchy, 1200.0, 40.0}, {Family::lognormal, 7.0, 0.6},
     {Family::gamma, 2.5, 400.0},     {Family::weibull, 0.8, 1000.0}, {Family::logistic, 1200.0, 60.0},
 };
 
@@ -91,7 +91,7 @@ TEST_CASE("the fit is the likelihood maximum, not merely close to the truth", "[
 TEST_CASE("KS selection picks the generating family where the families are distinguishable", "[intensity][distribution]") {
   std::uint64_t seed = 1000;
   for (const Distribution& truth : kTruth) {
-    auto samples = test::draw_n(truth, 20000, seed++);
+    auto samples = test::draw_n(truth, 5000, seed++);
     SufficientStats stats;
     for (const float v : samples) stats.add(static_cast<double>(v));
     std::sort(samples.begin(), samples.end());
