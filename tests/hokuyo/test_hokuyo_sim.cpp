@@ -93,7 +93,7 @@ struct Rig {
         if (r < s.model().dmin_mm) {
           all = all && !st.valid() && range_code(st) == r && std::isnan(st.range_m);
         } else {
-          all = all && st.valid() && std::lround(st.range_m * 1000.0F) == r;
+          all = all && st.valid() && std::lround(st.range_m * 1000.0F) == static_cast<long>(r);
         }
         if (!truth->intensity.empty()) all = all && st.intensity == static_cast<float>(truth->intensity[i]);
       }

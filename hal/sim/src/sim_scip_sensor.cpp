@@ -286,13 +286,13 @@ void SimScipSensor::emit_scan() {
     lines.push_back(std::move(l));
   }
   if (has_fault && !lines.empty()) {
-    const std::size_t k = scan_index_ % lines.size();
+    const auto k = static_cast<std::size_t>(scan_index_ % lines.size());
     std::string& l = lines[k];
     switch (fault) {
       case SimFault::flip_data_byte: {
         // Never the first character: a flipped-to-LF there would end the block early and
         // split one fault into two.
-        const std::size_t pos = 1 + (scan_index_ * 37U) % (l.size() - 2);
+        const auto pos = static_cast<std::size_t>(1 + (scan_index_ * 37U) % (l.size() - 2));
         l[pos] = static_cast<char>(static_cast<unsigned char>(l[pos]) ^ (1U << (scan_index_ % 7U)));
         s.corrupted = true;
         break;
