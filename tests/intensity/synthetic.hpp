@@ -7,6 +7,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "footing/intensity/distribution.hpp"
@@ -49,13 +50,13 @@ struct Readings {
 
 using Truth = std::function<Distribution(std::size_t material, double range_m)>;
 
-inline Readings make_readings(const std::vector<std::string>& names, double lo_m, double hi_m,
+inline Readings make_readings(std::vector<std::string> names, double lo_m, double hi_m,
                               std::size_t per_material, const Truth& truth, std::uint64_t seed) {
   Readings r;
-  r.names = names;
+  r.names = std::move(names);  // a move: GCC 12 for aarch64 sees a false null dereference in a copy
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> range(lo_m, hi_m);
-  for (std::size_t m = 0; m < names.size(); ++m) {
+  for (std::size_t m = 0; m < r.names.size(); ++m) {
     for (std::size_t i = 0; i < per_material; ++i) {
       const double x = range(rng);
       r.range_m.push_back(static_cast<float>(x));
