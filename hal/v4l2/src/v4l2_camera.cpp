@@ -224,7 +224,7 @@ Status V4l2Camera::open_and_stream() {
     buf.memory = V4L2_MEMORY_MMAP;
     buf.index = i;
     if (xioctl(fd_, VIDIOC_QUERYBUF, &buf) < 0) return bail(Error::io_error);
-    void* p = ::mmap(nullptr, buf.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, buf.m.offset);
+    void* p = ::mmap(nullptr, buf.length, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, static_cast<off_t>(buf.m.offset));
     if (p == MAP_FAILED) return bail(Error::io_error);
     buffers_[i] = {p, buf.length};
     mapped_ = i + 1;
