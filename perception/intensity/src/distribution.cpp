@@ -21,12 +21,14 @@ namespace footing::intensity {
 namespace {
 
 // Boost.Math throws on domain errors by default; the classifier path must not throw,
-// so every call goes through a policy that returns NaN/inf instead.
+// so every call goes through a policy that returns NaN/inf instead. It also stops Boost
+// promoting double to long double internally: on aarch64 long double is a 128-bit
+// software float, which made the KS statistics (gamma's incomplete gamma) ~20x slower.
 namespace bmp = boost::math::policies;
 using NoThrow = bmp::policy<bmp::domain_error<bmp::ignore_error>, bmp::pole_error<bmp::ignore_error>,
                             bmp::overflow_error<bmp::ignore_error>,
                             bmp::evaluation_error<bmp::ignore_error>,
-                            bmp::rounding_error<bmp::ignore_error>>;
+                            bmp::rounding_error<bmp::ignore_error>, bmp::promote_double<false>>;
 
 constexpr int kMaxIterations = 200;
 constexpr double kHalfLog2Pi = 0.91893853320467274178;
