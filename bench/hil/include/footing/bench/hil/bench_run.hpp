@@ -1,0 +1,117 @@
+// One HIL bench run of a scenario: the on-board pipeline (platform/pipeline, the same
+// code footingd runs) driven through the simulated HAL on simulated time, and the
+// paper's evaluation (every segmenter x classifier on each tilt sweep, batch Algorithm 1)
+// scored against the world's ground truth.
+//
+//   world (bench/world) --ray cast--> SimScipSensor --SCIP bytes--> HokuyoScanner (real)
+//   world --render--> SimulatedCamera --YUYV/MJPEG--> V4L2 decode code (real)
+//   world tilt profile --index events--> tilt model (hal/tilt, real)
+//   TerrainPipeline --E2E frames--> SimulatedCanBus --> TerrainReceiver + GaitSelector
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "footing/bench/world/scene.hpp"
+#include "footing/core/image.hpp"
+#include "footing/core/terrain_class.hpp"
+#include "footing/hal/pixel_convert.hpp"
+#include "footing/pipeline/batch.hpp"
+
+namespace footing::bench::hil {
+
+// A classifier of the bench's table: simple is per point (Algorithm 2, no segments);
+// the others label whole segments.
+enum class BenchClassifier : std::uint8_t { simple, majority, probability_vote, likelihood };
+const char* to_string(BenchClassifier c) noexcept;
+const char* to_string(pipeline::SegmenterKind k) noexcept;
+
+// A fault to inject at a simulated time (seconds from the start of the run).
+enum class FaultKind : std::uint8_t { corrupt_bytes, bad_checksum, drop_scans, unplug, camera_stall, bus_off };
+const char* to_string(FaultKind k) noexcept;
+struct FaultSpec {
+  FaultKind kind = FaultKind::bad_checksum;
+  double at_s = 0.0;
+  double duration_s = 0.0;  // unplug, camera_stall, bus_off
+  int count = 1;            // corrupt_bytes, bad_checksum, drop_scans: scans affected
+};
+// "kind@seconds[:duration_or_count],..." e.g. "checksum@2,unplug@3:0.5,camera-stall@4:1".
+// Kinds: corrupt, checksum, drop, unplug, camera-stall, bus-off. Empty: no faults.
+Result<std::vector<FaultSpec>> parse_faults(const std::string& spec, std::string* error);
+
+struct BenchOptions {
+  std::vector<pipeline::SegmenterKind> segmenters = {pipeline::SegmenterKind::laser, pipeline::SegmenterKind::intensity,
+                                                     pipeline::SegmenterKind::cloud, pipeline::SegmenterKind::color};
+  std::vector<BenchClassifier> classifiers = {BenchClassifier::simple, BenchClassifier::majority,
+                                              BenchClassifier::probability_vote, BenchClassifier::likelihood};
+  std::vector<FaultSpec> faults;
+  std::uint64_t seed = 1;
+  double duration_s = 0.0;              // 0: warm-up plus one tilt period (two sweeps)
+  std::uint64_t training_per_material = 150'000;
+  double camera_fps = 5.0;              // rendered frames per simulated second
+  hal::PixelFormat camera_format = hal::PixelFormat::yuyv;
+  int half_window_steps = 128;          // scan window: AFRT +- 32 degrees, the camera's view
+  // Intensity segmenter's delta in raw units: the paper's 1.0 is far below the UTM-30LX's
+  // noise (sigma ~300 at 1 m in the simulated model), which leaves every point alone.
+  float intensity_delta = 150.0F;
+  bool progress = false;                // a progress line on stderr
+};
+
+struct ClassCounts {
+  std::uint64_t true_positive = 0, false_positive = 0, false_negative = 0;
+};
+
+struct ComboResult {
+  pipeline::SegmenterKind segmenter{};
+  BenchClassifier classifier{};
+  std::uint64_t points = 0;    // scored points (ground truth known)
+  std::uint64_t correct = 0;
+  std::uint64_t unknown = 0;   // labelled unknown (counted as wrong)
+  std::array<ClassCounts, kTerrainClassCount> per_class{};
+  [[nodiscard]] double accuracy() const noexcept {
+    return points ? static_cast<double>(correct) / static_cast<double>(points) : 0.0;
+  }
+};
+
+struct FaultOutcome {
+  FaultSpec spec;
+  bool counted = false;          // the fault shows up in the component's counters
+  double detect_s = -1.0;        // injection to the first non-ok heartbeat (-1: never)
+  double recover_s = -1.0;       // fault end to the first ok heartbeat again (-1: never)
+  bool passed = false;
+  std::string note;
+};
+
+struct OverlayPoint {
+  float u = 0.0F, v = 0.0F;
+  TerrainClass label = TerrainClass::unknown;
+  TerrainClass truth = TerrainClass::unknown;
+};
+
+struct ScenarioResult {
+  std::string scenario;
+  std::vector<ComboResult> combos;
+  // Streaming (the on-board pipeline as it runs): per-point accuracy at scan rate.
+  ComboResult streaming;
+  std::vector<double> latency_ms;   // wall-clock processing, scan in to CAN frames queued
+  std::uint64_t scans = 0, sweeps = 0, frames = 0, can_frames = 0;
+  std::uint64_t points_outside_view = 0;   // sweep points outside the camera image (not scored)
+  std::uint64_t corrupted_scans_used = 0;  // scans built from corrupted bytes (must be 0)
+  std::uint64_t scans_dropped = 0, bad_checksums = 0, reconnects = 0, camera_stalls = 0, bus_offs = 0;
+  std::vector<FaultOutcome> faults;
+  ImageRgb8 overlay_image;                 // the last evaluated sweep's camera image
+  std::vector<OverlayPoint> overlay_points;  // its points with Color + likelihood labels
+  ImageRgb8 birdseye;                      // the terrain map (left) and the truth (right)
+  std::vector<std::string> can_trace;      // candump log lines
+  std::vector<std::string> gait_log;       // "t_s gait class reason"
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+};
+
+// Runs one scenario. Errors: training failed, the driver did not start, and so on, with
+// a message.
+Result<ScenarioResult> run_scenario(const world::Scene& scene, const BenchOptions& options, std::string* error);
+
+}  // namespace footing::bench::hil

@@ -1,0 +1,27 @@
+// The bench's report directory (format in bench/README.md, "footing-bench report"):
+//   metrics.csv           one row per scenario x segmenter x classifier, plus a "streaming" row
+//   table.md              accuracy of every segmenter by every classifier, per scenario
+//   chart.png             the same as grouped bars (one group per segmenter, one bar per classifier)
+//   overlay_<s>.png       Fig. 8: labelled points on the camera image (blue concrete,
+//                         green grass, yellow sand, red metal)
+//   birdseye_<s>.png      the terrain map around the robot (left) and the truth (right)
+//   can_<s>.log           the CAN trace in candump's log format
+//   gait_<s>.txt          the gait selector's decisions along the path
+//   faults.md             each injected fault: counted, detected, recovered, pass/fail
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "footing/bench/hil/bench_run.hpp"
+
+namespace footing::bench::hil {
+
+// Writes everything into dir (created if missing). false with a message on I/O errors.
+bool write_report(const std::string& dir, const std::vector<ScenarioResult>& results, const BenchOptions& options,
+                  std::string* error);
+
+// p in 0..100 of a sample (nearest rank); 0 for an empty sample.
+double percentile(std::vector<double> values, double p);
+
+}  // namespace footing::bench::hil

@@ -1,0 +1,195 @@
+#include "footing/bench/hil/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "footing/platform/image_io.hpp"
+
+namespace footing::bench::hil {
+namespace {
+
+std::array<std::uint8_t, 3> colour(TerrainClass c) noexcept {
+  switch (c) {
+    case TerrainClass::concrete: return {40, 90, 255};
+    case TerrainClass::grass: return {30, 200, 40};
+    case TerrainClass::sand: return {250, 220, 30};
+    case TerrainClass::metal: return {230, 30, 30};
+    case TerrainClass::unknown: break;
+  }
+  return {255, 255, 255};
+}
+
+void fill_rect(ImageRgb8& img, int x0, int y0, int x1, int y1, std::array<std::uint8_t, 3> c) {
+  for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y) {
+    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) std::copy(c.begin(), c.end(), img.pixel(x, y));
+  }
+}
+
+double ratio(std::uint64_t a, std::uint64_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; }
+
+}  // namespace
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size())));
+  return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
+}
+
+bool write_report(const std::string& dir, const std::vector<ScenarioResult>& results, const BenchOptions& options,
+                  std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    if (error) *error = dir + ": " + ec.message();
+    return false;
+  }
+  const auto path = [&](const std::string& name) { return (std::filesystem::path(dir) / name).string(); };
+
+  // metrics.csv
+  std::ofstream csv(path("metrics.csv"));
+  csv << "scenario,segmenter,classifier,accuracy,points,unknown";
+  for (const auto m : kMaterials) {
+    csv << ",precision_" << to_string(m) << ",recall_" << to_string(m);
+  }
+  csv << ",latency_p50_ms,latency_p95_ms,latency_p99_ms,latency_max_ms\n";
+  auto row = [&](const ScenarioResult& r, const std::string& seg, const std::string& cls, const ComboResult& c) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.4f", c.accuracy());
+    csv << r.scenario << ',' << seg << ',' << cls << ',' << buf << ',' << c.points << ',' << c.unknown;
+    for (const auto m : kMaterials) {
+      const auto& k = c.per_class[static_cast<std::size_t>(m)];
+      std::snprintf(buf, sizeof buf, ",%.4f,%.4f", ratio(k.true_positive, k.true_positive + k.false_positive),
+                    ratio(k.true_positive, k.true_positive + k.false_negative));
+      csv << buf;
+    }
+    std::snprintf(buf, sizeof buf, ",%.3f,%.3f,%.3f", percentile(r.latency_ms, 50), percentile(r.latency_ms, 95),
+                  percentile(r.latency_ms, 99));
+    csv << buf;
+    std::snprintf(buf, sizeof buf, ",%.3f\n", percentile(r.latency_ms, 100));
+    csv << buf;
+  };
+  for (const auto& r : results) {
+    for (const auto& c : r.combos) row(r, to_string(c.segmenter), to_string(c.classifier), c);
+    row(r, "color", "streaming-likelihood", r.streaming);
+  }
+  if (!csv) {
+    if (error) *error = path("metrics.csv") + ": write failed";
+    return false;
+  }
+
+  // table.md
+  std::ofstream md(path("table.md"));
+  md << "# Per-point accuracy, every segmenter by every classifier\n\n"
+     << "Batch Algorithm 1 on each tilt sweep (points labelled unknown count as wrong). The last\n"
+     << "column of each scenario's header row is the on-board streaming pipeline (Color, likelihood).\n";
+  for (const auto& r : results) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "\n## %s\n\n%llu scans, %llu sweeps, %.1f s simulated in %.1f s; streaming accuracy %.1f %%\n\n",
+                  r.scenario.c_str(), static_cast<unsigned long long>(r.scans),
+                  static_cast<unsigned long long>(r.sweeps), r.simulated_s, r.wall_s, 100.0 * r.streaming.accuracy());
+    md << buf << "| segmenter |";
+    for (const auto c : options.classifiers) md << ' ' << to_string(c) << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < options.classifiers.size(); ++i) md << "---|";
+    md << '\n';
+    for (const auto s : options.segmenters) {
+      md << "| " << to_string(s) << " |";
+      for (const auto& c : r.combos) {
+        if (c.segmenter != s) continue;
+        std::snprintf(buf, sizeof buf, " %.1f %% |", 100.0 * c.accuracy());
+        md << buf;
+      }
+      md << '\n';
+    }
+  }
+
+  // chart.png: per scenario a block; per segmenter a group; per classifier a bar.
+  {
+    const int bar_w = 10, gap = 6, group_gap = 14, h = 200, pad = 20;
+    const std::array<std::array<std::uint8_t, 3>, 4> bar_colours = {
+        std::array<std::uint8_t, 3>{120, 120, 120}, {70, 130, 200}, {230, 150, 40}, {40, 170, 90}};
+    const int group_w = static_cast<int>(options.classifiers.size()) * (bar_w + 1) + group_gap;
+    const int block_w = static_cast<int>(options.segmenters.size()) * group_w + gap * 2;
+    ImageRgb8 chart;
+    chart.resize(std::max(1, static_cast<int>(results.size())) * block_w + 2 * pad, h + 2 * pad);
+    fill_rect(chart, 0, 0, chart.width, chart.height, {255, 255, 255});
+    for (int t = 0; t <= 10; ++t) {  // 10 % grid lines
+      const int y = pad + h - t * h / 10;
+      fill_rect(chart, pad - 4, y, chart.width - pad, y + 1, t == 9 ? std::array<std::uint8_t, 3>{200, 60, 60}
+                                                                  : std::array<std::uint8_t, 3>{225, 225, 225});
+    }
+    for (std::size_t ri = 0; ri < results.size(); ++ri) {
+      int x = pad + static_cast<int>(ri) * block_w + gap;
+      for (const auto s : options.segmenters) {
+        std::size_t ci = 0;
+        for (const auto& c : results[ri].combos) {
+          if (c.segmenter != s) continue;
+          const int bh = static_cast<int>(std::lround(c.accuracy() * h));
+          fill_rect(chart, x, pad + h - bh, x + bar_w, pad + h, bar_colours[ci % bar_colours.size()]);
+          x += bar_w + 1;
+          ++ci;
+        }
+        x += group_gap;
+      }
+      fill_rect(chart, pad + static_cast<int>(ri + 1) * block_w, pad, pad + static_cast<int>(ri + 1) * block_w + 1,
+                pad + h, {0, 0, 0});
+    }
+    fill_rect(chart, pad, pad + h, chart.width - pad, pad + h + 1, {0, 0, 0});
+    if (auto w = platform::write_png(path("chart.png"), chart); !w) {
+      if (error) *error = w.error().message;
+      return false;
+    }
+  }
+
+  for (const auto& r : results) {
+    if (!r.overlay_image.empty()) {
+      ImageRgb8 img = r.overlay_image;
+      for (const auto& p : r.overlay_points) {
+        const int u = static_cast<int>(std::lround(p.u)), v = static_cast<int>(std::lround(p.v));
+        fill_rect(img, u - 1, v - 1, u + 2, v + 2, colour(p.label));
+      }
+      if (auto w = platform::write_png(path("overlay_" + r.scenario + ".png"), img); !w) {
+        if (error) *error = w.error().message;
+        return false;
+      }
+    }
+    if (!r.birdseye.empty()) {
+      if (auto w = platform::write_png(path("birdseye_" + r.scenario + ".png"), r.birdseye); !w) {
+        if (error) *error = w.error().message;
+        return false;
+      }
+    }
+    std::ofstream can(path("can_" + r.scenario + ".log"));
+    for (const auto& l : r.can_trace) can << l << '\n';
+    std::ofstream gait(path("gait_" + r.scenario + ".txt"));
+    gait << "# t_s gait active_class reason\n";
+    for (const auto& l : r.gait_log) gait << l << '\n';
+  }
+
+  std::ofstream fm(path("faults.md"));
+  fm << "# Injected faults\n\n| scenario | fault | at s | counted | detected after s | recovered after s | verdict | limits |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : results) {
+    for (const auto& f : r.faults) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "| %s | %s | %.2f | %s | %.3f | %.3f | %s | %s |\n", r.scenario.c_str(),
+                    to_string(f.spec.kind), f.spec.at_s, f.counted ? "yes" : "NO", f.detect_s, f.recover_s,
+                    f.passed ? "pass" : "FAIL", f.note.c_str());
+      fm << buf;
+    }
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "\n%s: corrupted scans used %llu, scans dropped %llu, bad checksums %llu, reconnects %llu, camera stalls %llu, bus-off %llu\n",
+                  r.scenario.c_str(), static_cast<unsigned long long>(r.corrupted_scans_used),
+                  static_cast<unsigned long long>(r.scans_dropped), static_cast<unsigned long long>(r.bad_checksums),
+                  static_cast<unsigned long long>(r.reconnects), static_cast<unsigned long long>(r.camera_stalls),
+                  static_cast<unsigned long long>(r.bus_offs));
+    fm << buf;
+  }
+  return true;
+}
+
+}  // namespace footing::bench::hil
