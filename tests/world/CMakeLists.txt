@@ -7,3 +7,18 @@ if(TARGET footing_bench_world OR (FOOTING_BUILD_BENCH AND FOOTING_BUILD_HOSTED))
     LIBS footing::bench_world footing::platform
     LABELS bench)
 endif()
+
+# The tools: usage, a bad scenario's message, a small collection.
+if(TARGET footing_bench_world OR (FOOTING_BUILD_BENCH AND FOOTING_BUILD_HOSTED))
+  add_test(NAME world_tool_help COMMAND $<TARGET_FILE:footing-collect> --help)
+  set_tests_properties(world_tool_help PROPERTIES LABELS "unit;bench" PASS_REGULAR_EXPRESSION "usage: footing-collect")
+  add_test(NAME world_tool_bad_scenario
+    COMMAND $<TARGET_FILE:footing-render> --scenario no_such_scene --out ${CMAKE_CURRENT_BINARY_DIR}/x.png)
+  set_tests_properties(world_tool_bad_scenario PROPERTIES LABELS "unit;bench"
+    PASS_REGULAR_EXPRESSION "no built-in scenario 'no_such_scene' \\(built-in: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3\\)")
+  add_test(NAME world_tool_collect
+    COMMAND $<TARGET_FILE:footing-collect> --scenario sidewalk1 --per-material 600
+            --out ${CMAKE_CURRENT_BINARY_DIR}/world_readings.csv)
+  set_tests_properties(world_tool_collect PROPERTIES LABELS "unit;bench"
+    PASS_REGULAR_EXPRESSION "metal +600 readings")
+endif()

@@ -184,7 +184,9 @@ std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vec
   };
   // Lipschitz bound of f: no root within f(s) / lipschitz of a point where f(s) > 0.
   const double lipschitz = std::abs(f1) + wave_slope_bound_ * std::hypot(d.x(), d.y()) + 1e-12;
-  constexpr double kMinStep = 2e-3;
+  // At least 1 cm a step: two crossings 1 cm apart would need a wave far steeper than
+  // validate_scene allows; the bracket is refined below anyway.
+  constexpr double kMinStep = 1e-2;
 
   double s = s_lo;
   double fs = f(s);
