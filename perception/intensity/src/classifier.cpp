@@ -159,14 +159,24 @@ PointLabel Classifier::point_simple(const Density* row, float x) const noexcept 
 }
 
 PointLabel Classifier::point_probability(const Density* row, float x, bool with_prior) const noexcept {
+  // Branch-free: which material wins changes from point to point, so a branchy argmax
+  // would mispredict about once a point. Invalid bins are evaluated (their constants are
+  // zero, so this is harmless) and then masked.
+  constexpr float kNegInfF = -std::numeric_limits<float>::infinity();
   const float lx = safe_log(x);
-  TopTwo t;
+  float b1 = kNegInfF, b2 = kNegInfF;
+  int best = -1;
   for (std::size_t m = 0; m < materials_; ++m) {
-    if (!row[m].valid) continue;
-    const double lp = static_cast<double>(eval(row[m], x, lx)) + (with_prior ? options_.log_prior[m] : 0.0);
-    if (lp > kNegInf) t.offer(static_cast<int>(m), lp);
+    float v = eval(row[m], x, lx) + (with_prior ? static_cast<float>(options_.log_prior[m]) : 0.0F);
+    v = row[m].valid ? v : kNegInfF;
+    const bool gt = v > b1;
+    b2 = gt ? b1 : std::max(b2, v);
+    best = gt ? static_cast<int>(m) : best;
+    b1 = gt ? v : b1;
   }
-  return PointLabel{static_cast<std::int8_t>(t.best), margin_of(t)};
+  if (best < 0) return {};
+  const float margin = b2 == kNegInfF ? std::numeric_limits<float>::infinity() : b1 - b2;
+  return PointLabel{static_cast<std::int8_t>(best), margin};
 }
 
 PointLabel Classifier::classify_point(float range_m, float intensity, Method method) const noexcept {
