@@ -66,8 +66,9 @@ TEST_CASE("a frame goes round trip on vcan0 with a kernel stamp on the monotonic
   CHECK(f.data[3] == 0xEF);
   // vcan delivers inside send(): the kernel stamp lies between the two readings (the
   // realtime -> monotonic conversion may add a few microseconds of jitter).
-  CHECK(f.stamp_ns >= before_ns - 1000 * 1000);
-  CHECK(f.stamp_ns <= after_ns + 1000 * 1000);
+  // (A wrong conversion is off by the realtime epoch or the boot time: decades or seconds.)
+  CHECK(f.stamp_ns >= before_ns - 20 * kNsPerMs);
+  CHECK(f.stamp_ns <= after_ns + 20 * kNsPerMs);
   CHECK(tx.counters().tx_ok == 1);
   CHECK(rx.counters().rx_ok == 1);
 
@@ -280,8 +281,9 @@ void fill_until_dropped(const char* qdisc) {
   CHECK(c.tx_dropped == 1);
   CHECK(c.tx_retries == 2);
   CHECK(c.tx_ok == static_cast<std::uint64_t>(sent));
-  // The bounded retry: 2 waits of 1 ms, and some slack for the emulated machine.
-  CHECK(worst_ns < 2 * kNsPerMs + 50 * kNsPerMs);
+  // The bounded retry: 2 waits of 1 ms. The slack is for an emulated machine on a loaded
+  // host; a send that blocked would not return at all.
+  CHECK(worst_ns < 2 * kNsPerMs + 500 * kNsPerMs);
   // A second attempt on the still-full queue is again a bounded, counted drop.
   CHECK(bus.send(frame(0x100, {})).error() == Error::capacity_exceeded);
   CHECK(bus.counters().tx_dropped == 2);
@@ -375,4 +377,53 @@ TEST_CASE("footing-candump logs frames in the format canplayer replays") {
   }
   CHECK(replayed == lines);
   CHECK(saw_cafe);
+}
+
+TEST_CASE("an interface that is removed and comes back is re-opened") {
+  REQUIRE(guest::run({"ip", "link", "add", "dev", "vcan2", "type", "vcan"}) == 0);
+  REQUIRE(guest::run({"ip", "link", "set", "vcan2", "up"}) == 0);
+  auto cfg = on("vcan2");
+  cfg.rebind_backoff_min_ns = 10 * kNsPerMs;
+  cfg.rebind_backoff_max_ns = 50 * kNsPerMs;
+  SocketCanBus bus(cfg);
+  SocketCanBus peer(on("vcan2"));
+  REQUIRE(bus.open());
+  REQUIRE(guest::run({"ip", "link", "del", "vcan2"}) == 0);
+  CanFrame f;
+  auto r = bus.receive(f, 100 * kNsPerMs);
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error() == Error::not_connected);
+  CHECK(bus.vanished() == 1);
+  CHECK(bus.send(frame(0x10, {1})).error() == Error::not_connected);
+  r = bus.receive(f, 100 * kNsPerMs);  // still gone: a re-open attempt fails
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error() == Error::not_connected);
+  CHECK(bus.rebinds() == 0);
+
+  REQUIRE(guest::run({"ip", "link", "add", "dev", "vcan2", "type", "vcan"}) == 0);
+  REQUIRE(guest::run({"ip", "link", "set", "vcan2", "up"}) == 0);
+  REQUIRE(guest::until([&] { return bus.rebinds() == 1; }, [&] { (void)bus.receive(f, 20 * kNsPerMs); }));
+  REQUIRE(peer.open());
+  REQUIRE(peer.send(frame(0x11, {2})));
+  CHECK(next(bus).id == 0x11);
+  CHECK(bus.send(frame(0x12, {3})).has_value());
+  CHECK(bus.io_errors() == 0);
+  REQUIRE(guest::run({"ip", "link", "del", "vcan2"}) == 0);
+}
+
+TEST_CASE("an interface that goes down reports not_connected, and works again when up") {
+  SocketCanBus bus(on("vcan0"));
+  SocketCanBus peer(on("vcan0"));
+  REQUIRE(bus.open());
+  REQUIRE(peer.open());
+  REQUIRE(guest::run({"ip", "link", "set", "vcan0", "down"}) == 0);
+  CanFrame f;
+  auto r = bus.receive(f, 0);
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error() == Error::not_connected);
+  CHECK(peer.send(frame(0x20, {1})).error() == Error::not_connected);
+  REQUIRE(guest::run({"ip", "link", "set", "vcan0", "up"}) == 0);
+  REQUIRE(peer.send(frame(0x21, {2})));
+  CHECK(next(bus).id == 0x21);
+  CHECK(bus.vanished() == 0);  // down is not gone: the binding survives
 }

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cstring>
 #include <utility>
 
@@ -38,6 +39,9 @@ Nanoseconds read_clock(clockid_t id) noexcept {
 
 bool is_gone(int err) noexcept { return err == ENETDOWN || err == ENODEV || err == ENXIO; }
 
+// The interface itself was removed (ENETDOWN only means "down": the binding survives).
+bool is_removed(int err) noexcept { return err == ENODEV || err == ENXIO; }
+
 }  // namespace
 
 SocketCanBus::SocketCanBus(SocketCanConfig config) : config_(std::move(config)) {}
@@ -45,6 +49,11 @@ SocketCanBus::SocketCanBus(SocketCanConfig config) : config_(std::move(config)) 
 SocketCanBus::~SocketCanBus() { close(); }
 
 void SocketCanBus::close() noexcept {
+  close_socket();
+  opened_ = false;
+}
+
+void SocketCanBus::close_socket() noexcept {
   if (fd_ >= 0) {
     ::close(fd_);
     fd_ = -1;
@@ -52,7 +61,7 @@ void SocketCanBus::close() noexcept {
 }
 
 Status SocketCanBus::open() {
-  close();
+  close_socket();
   if (config_.interface.empty() || config_.interface.size() >= IFNAMSIZ) return fail(Error::invalid_argument);
   if (config_.filters.size() > 512) return fail(Error::invalid_argument);  // CAN_RAW_FILTER_MAX
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
@@ -112,11 +121,39 @@ Status SocketCanBus::open() {
   }
   fd_ = fd;
   kernel_drops_seen_ = 0;
+  opened_ = true;
+  return ok();
+}
+
+void SocketCanBus::lose_interface() noexcept {
+  close_socket();
+  vanished_.increment();
+  backoff_ns_ = config_.rebind_backoff_min_ns;
+  next_rebind_ns_ = read_clock(CLOCK_MONOTONIC) + backoff_ns_;
+}
+
+Status SocketCanBus::try_rebind(Nanoseconds wait_ns) noexcept {
+  if (!opened_) return fail(Error::not_connected);
+  Nanoseconds now_ns = read_clock(CLOCK_MONOTONIC);
+  if (now_ns < next_rebind_ns_ && wait_ns > 0) {
+    const timespec ts = ns_timespec(std::min(wait_ns, next_rebind_ns_ - now_ns));
+    ::clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
+    now_ns = read_clock(CLOCK_MONOTONIC);
+  }
+  if (now_ns < next_rebind_ns_) return fail(Error::not_connected);
+  if (!open()) {
+    next_rebind_ns_ = now_ns + backoff_ns_;
+    backoff_ns_ = std::min(backoff_ns_ * 2, config_.rebind_backoff_max_ns);
+    return fail(Error::not_connected);
+  }
+  rebinds_.increment();
   return ok();
 }
 
 Status SocketCanBus::send(const CanFrame& frame) {
-  if (fd_ < 0) return fail(Error::not_connected);
+  if (fd_ < 0) {
+    if (auto st = try_rebind(0); !st) return st;
+  }
   if (frame.fd ? (!fd_enabled_ || frame.len > CANFD_MAX_DLEN) : frame.len > CAN_MAX_DLEN) {
     return fail(Error::unsupported);
   }
@@ -141,7 +178,11 @@ Status SocketCanBus::send(const CanFrame& frame) {
     const int err = n < 0 ? errno : EIO;
     if (err == EINTR) continue;
     if (err != EAGAIN && err != ENOBUFS) {
-      io_errors_.increment();
+      if (is_removed(err)) {
+        lose_interface();
+      } else if (!is_gone(err)) {
+        io_errors_.increment();
+      }
       return fail(is_gone(err) ? Error::not_connected : Error::io_error);
     }
     if (attempt >= config_.send_retries) {
@@ -163,7 +204,9 @@ Status SocketCanBus::send(const CanFrame& frame) {
 }
 
 Result<bool> SocketCanBus::receive(CanFrame& out, Nanoseconds timeout_ns) {
-  if (fd_ < 0) return fail(Error::not_connected);
+  if (fd_ < 0) {
+    if (auto st = try_rebind(timeout_ns); !st) return fail(st.error());
+  }
   canfd_frame raw{};
   iovec iov{&raw, sizeof(raw)};
   alignas(cmsghdr) unsigned char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
@@ -179,7 +222,11 @@ Result<bool> SocketCanBus::receive(CanFrame& out, Nanoseconds timeout_ns) {
     if (n >= 0) break;
     const int err = errno;
     if (err != EAGAIN && err != EINTR) {
-      io_errors_.increment();
+      if (is_removed(err)) {
+        lose_interface();
+      } else if (!is_gone(err)) {
+        io_errors_.increment();
+      }
       return fail(is_gone(err) ? Error::not_connected : Error::io_error);
     }
     if (pass == 1 || timeout_ns <= 0) return false;

@@ -39,6 +39,11 @@ struct SocketCanConfig {
   // queue): send() waits at most send_retries * send_retry_wait_ns, then drops the frame.
   int send_retries = 3;
   Nanoseconds send_retry_wait_ns = 200 * kNsPerUs;
+  // When the interface is removed (USB adapter unplugged, vcan deleted), send() and
+  // receive() report not_connected and re-open it by name, at most once per backoff
+  // (doubling from min to max).
+  Nanoseconds rebind_backoff_min_ns = 100 * kNsPerMs;
+  Nanoseconds rebind_backoff_max_ns = 2 * kNsPerS;
 };
 
 class SocketCanBus final : public CanBus {
@@ -53,6 +58,7 @@ class SocketCanBus final : public CanBus {
   // unsupported (enable_fd on an interface without FD MTU is NOT an error: fd_enabled()
   // says false), io_error (socket or setsockopt refused).
   Status open() override;
+  // Closes the socket; no re-open attempts follow until the next open().
   void close() noexcept;
 
   // Queues one frame. ok: queued. Error::capacity_exceeded: the queue stayed full through
@@ -63,7 +69,8 @@ class SocketCanBus final : public CanBus {
 
   // Waits at most timeout_ns (0: does not wait). true: `out` holds a frame (data or error
   // frame) with its kernel receive stamp on the monotonic clock; false: nothing arrived.
-  // Error::not_connected: interface down or gone; Error::io_error otherwise.
+  // Error::not_connected: interface down or gone (while gone, each call may wait up to
+  // timeout_ns for the next re-open attempt); Error::io_error otherwise.
   // Frames the kernel dropped because this socket's queue was full are counted in
   // rx_overflow when the next frame after them is read (SO_RXQ_OVFL rides on it).
   Result<bool> receive(CanFrame& out, Nanoseconds timeout_ns) override;
@@ -71,8 +78,12 @@ class SocketCanBus final : public CanBus {
   [[nodiscard]] CanBusState state() const override { return state_.load(std::memory_order_relaxed); }
   [[nodiscard]] CanCounters counters() const override;
   [[nodiscard]] bool fd_enabled() const noexcept { return fd_enabled_; }
-  // Receive and send failures that were neither "nothing there" nor a full queue.
+  // Receive and send failures that were neither "nothing there", a full queue, nor the
+  // interface being down or removed.
   [[nodiscard]] std::uint64_t io_errors() const noexcept { return io_errors_.value(); }
+  // Times the interface was removed under us, and times it was re-opened afterwards.
+  [[nodiscard]] std::uint64_t vanished() const noexcept { return vanished_.value(); }
+  [[nodiscard]] std::uint64_t rebinds() const noexcept { return rebinds_.value(); }
   [[nodiscard]] int native_handle() const noexcept { return fd_; }
   [[nodiscard]] const std::string& interface() const noexcept { return config_.interface; }
 
@@ -81,10 +92,16 @@ class SocketCanBus final : public CanBus {
   int fd_ = -1;
   bool fd_enabled_ = false;
   std::uint32_t kernel_drops_seen_ = 0;  // last SO_RXQ_OVFL value
+  bool opened_ = false;                  // open() succeeded once: re-open when lost
+  Nanoseconds next_rebind_ns_ = 0;
+  Nanoseconds backoff_ns_ = 0;
+  void close_socket() noexcept;
+  void lose_interface() noexcept;
+  Status try_rebind(Nanoseconds wait_ns) noexcept;
   CanErrorTracker tracker_;
   std::atomic<CanBusState> state_{CanBusState::error_active};
   Counter tx_ok_, tx_dropped_, tx_retries_, rx_ok_, rx_overflow_, error_frames_, bus_off_,
-      recoveries_, io_errors_;
+      recoveries_, io_errors_, vanished_, rebinds_;
 };
 
 }  // namespace footing::hal
