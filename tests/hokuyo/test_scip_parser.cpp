@@ -84,6 +84,23 @@ std::uint64_t sum(const std::vector<std::uint32_t>& v) {
 
 std::vector<std::uint8_t> bytes_of(const std::string& s) { return {s.begin(), s.end()}; }
 
+// Two-chunk splits at every position cost O(n^2) bytes of parsing: fine in optimised builds
+// (about 1 s), too slow unoptimised under the sanitizers, where every 7th position is split
+// (7 is coprime with the 3-character values and the 65-character lines, so the splits
+// still fall at every offset within both). Byte-by-byte feeding covers every position in
+// every build.
+#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kSplitStride = 1;
+#else
+constexpr std::size_t kSplitStride = 7;
+#endif
+
+bool all_splits_same(const std::vector<std::uint8_t>& bytes, const Decoded& d) {
+  bool all = true;
+  for (std::size_t k = 1; k < bytes.size(); k += kSplitStride) all = all && same(parse_split(bytes, {k}), d);
+  return all;
+}
+
 }  // namespace
 
 TEST_CASE("scip codec: checksum and value decoding") {
@@ -180,11 +197,7 @@ TEST_CASE("UTM-30LX capture decodes exactly, however it is split") {
   CHECK(d.range_mm[1080] == 49);
 
   SECTION("byte by byte") { CHECK(same(parse_bytewise(bytes), d)); }
-  SECTION("split at every position") {
-    bool all = true;
-    for (std::size_t k = 1; k < bytes.size(); ++k) all = all && same(parse_split(bytes, {k}), d);
-    CHECK(all);
-  }
+  SECTION("split at every position") { CHECK(all_splits_same(bytes, d)); }
 }
 
 TEST_CASE("UXM-30LX-E capture: TM replies and a distance-only scan") {
@@ -210,9 +223,7 @@ TEST_CASE("UXM-30LX-E capture: TM replies and a distance-only scan") {
   CHECK(d.range_mm[0] == 353);
   CHECK(d.range_mm[760] == 403);
   CHECK(same(parse_bytewise(bytes), d));
-  bool all = true;
-  for (std::size_t k = 1; k < bytes.size(); ++k) all = all && same(parse_split(bytes, {k}), d);
-  CHECK(all);
+  CHECK(all_splits_same(bytes, d));
 }
 
 TEST_CASE("URG-04LX capture: error codes below DMIN are kept as codes") {
@@ -229,9 +240,7 @@ TEST_CASE("URG-04LX capture: error codes below DMIN are kept as codes") {
   CHECK(d.range_mm[0] == 392);
   CHECK(d.range_mm[681] == 437);
   CHECK(same(parse_bytewise(bytes), d));
-  bool all = true;
-  for (std::size_t k = 1; k < bytes.size(); ++k) all = all && same(parse_split(bytes, {k}), d);
-  CHECK(all);
+  CHECK(all_splits_same(bytes, d));
 }
 
 TEST_CASE("KEY:VALUE checksums are accepted with and without the ';'") {
