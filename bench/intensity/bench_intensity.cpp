@@ -144,8 +144,12 @@ void BM_Train(benchmark::State& state) {
 BENCHMARK(BM_Train)->Arg(3000000)->Iterations(1)->Unit(benchmark::kSecond);
 
 // Accuracy of every method on 20-point segments (the per-point methods are per point).
+// Likelihood at threshold 0, so that it never abstains and all methods answer for every
+// segment; BM_LikelihoodThreshold shows what the threshold buys.
 void BM_Accuracy(benchmark::State& state) {
-  const Classifier c(model());
+  ClassifierOptions never_abstain;
+  never_abstain.min_likelihood_margin_nats = 0.0;
+  const Classifier c(model(), never_abstain);
   const SyntheticReadings t = make_synthetic(20000, kSegmentSize, 1234);
   const std::span<const float> r(t.range_m), x(t.intensity);
   for (auto _ : state) {
