@@ -22,7 +22,7 @@ struct TrainingOptions {
   std::uint32_t min_per_bin = 500;     // the paper keeps bins with >= 500 readings
   std::uint32_t max_borrow_bins = 5;   // a sparse bin pools at most this many bins each side
   std::uint32_t max_fit_samples = 2048;  // subsample size for iterative fits and KS
-  // Called after each material's bin is fitted (done, total); may be empty.
+  // Called every 64 bins and at the end of each material (bins done, bins total); may be empty.
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
