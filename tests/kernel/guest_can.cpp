@@ -341,8 +341,10 @@ TEST_CASE("footing-candump logs frames in the format canplayer replays") {
   SocketCanBus tx(on("vcan0"));
   REQUIRE(tx.open());
   const std::string log = "/tmp/footing-candump.log";
+  const std::string err = "/tmp/footing-candump.err";
   const pid_t pid = guest::spawn({"footing-candump", "vcan0", "--log", log, "--filter", "654:7FF",
-                                  "--filter", "1F000000:1F000000"});
+                                  "--filter", "1F000000:1F000000"},
+                                 {}, err);
   REQUIRE(pid > 0);
   REQUIRE(guest::until([&] { return !guest::read_file(log).empty(); },
                        [&] { (void)tx.send(frame(0x654, {0})); guest::brief_wait(); }));
@@ -351,7 +353,18 @@ TEST_CASE("footing-candump logs frames in the format canplayer replays") {
   REQUIRE(tx.send(frame(0x655, {0xBA, 0xD0})));  // filtered out
   REQUIRE(guest::until([&] { return guest::read_file(log).find("1F123456#") != std::string::npos; },
                        guest::brief_wait));
+  // A controller going bus-off and restarting (from can-utils' cansend) is logged as two
+  // error frames and reported on standard error as state changes.
+  REQUIRE(guest::run({"cansend", "vcan0", "20000040#0000000000000000"}) == 0);
+  REQUIRE(guest::run({"cansend", "vcan0", "20000100#0000000000000000"}) == 0);
+  REQUIRE(guest::until([&] { return guest::read_file(log).find("20000100#") != std::string::npos; },
+                       guest::brief_wait));
   CHECK(guest::stop(pid) == 0);
+  const std::string diag = guest::read_file(err);
+  INFO(diag);
+  CHECK(diag.find("vcan0 bus state error-active -> bus-off") != std::string::npos);
+  CHECK(diag.find("vcan0 bus state bus-off -> error-active") != std::string::npos);
+  CHECK(diag.find("1 bus-off, 1 recoveries") != std::string::npos);
   const std::string text = guest::read_file(log);
   CHECK(text.find("vcan0 654#CAFE\n") != std::string::npos);
   CHECK(text.find("vcan0 1F123456#0102030405060708\n") != std::string::npos);
@@ -375,7 +388,7 @@ TEST_CASE("footing-candump logs frames in the format canplayer replays") {
     ++replayed;
     saw_cafe |= f.id == 0x654 && f.len == 2 && f.data[0] == 0xCA;
   }
-  CHECK(replayed == lines);
+  CHECK(replayed == lines);  // error frames included: our receiver subscribes to them
   CHECK(saw_cafe);
 }
 

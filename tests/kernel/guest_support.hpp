@@ -27,8 +27,10 @@ inline std::int64_t mono_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-// Starts a program (argv[0] is looked up in PATH), standard output to out_path if given.
-inline pid_t spawn(std::initializer_list<std::string> args, const std::string& out_path = {}) {
+// Starts a program (argv[0] is looked up in PATH), standard output to out_path and
+// standard error to err_path if given.
+inline pid_t spawn(std::initializer_list<std::string> args, const std::string& out_path = {},
+                   const std::string& err_path = {}) {
   std::vector<std::string> store(args);
   std::vector<char*> argv;
   for (auto& s : store) argv.push_back(s.data());
@@ -37,6 +39,9 @@ inline pid_t spawn(std::initializer_list<std::string> args, const std::string& o
   posix_spawn_file_actions_init(&fa);
   if (!out_path.empty()) {
     posix_spawn_file_actions_addopen(&fa, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  }
+  if (!err_path.empty()) {
+    posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   }
   pid_t pid = -1;
   if (posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ) != 0) pid = -1;
