@@ -11,7 +11,7 @@ add_library(footing::bench_world ALIAS footing_bench_world)
 target_include_directories(footing_bench_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(footing_bench_world
   PUBLIC footing::core footing_dep::eigen
-  PRIVATE footing_dep::yaml_cpp footing_warnings)
+  PRIVATE footing_dep::yaml_cpp Threads::Threads footing_warnings)
 target_compile_definitions(footing_bench_world PRIVATE
   FOOTING_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/bench/scenarios")
 

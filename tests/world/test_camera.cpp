@@ -86,6 +86,8 @@ TEST_CASE("materials render with different colours; same seed, same image", "[wo
   w.render(0, image, &labels);
   w.render(0, again);
   CHECK(image.data == again.data);
+  w.render(0, again, nullptr, 3);  // bands of rows on three threads: the same image
+  CHECK(image.data == again.data);
 
   std::array<Eigen::Vector3d, footing::kTerrainClassCount> sum{};
   std::array<int, footing::kTerrainClassCount> count{};

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "footing/bench/world/world.hpp"
 #include "noise.hpp"
@@ -132,13 +134,32 @@ double World::irradiance(const Eigen::Vector3d& p, const Eigen::Vector3d& n, Nan
   return l.ambient + direct;
 }
 
-void World::render(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels) const {
-  static const GammaLut lut;
+void World::render(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels, unsigned threads) const {
   const CameraMount& cam = scene_.sensor.camera;
   if (image.width != cam.width_px || image.height != cam.height_px) image.resize(cam.width_px, cam.height_px);
   if (labels != nullptr && (labels->width != cam.width_px || labels->height != cam.height_px))
     labels->resize(cam.width_px, cam.height_px);
   image.stamp_ns = t_ns;
+  const int bands = static_cast<int>(std::clamp(threads, 1U, 64U));
+  if (bands == 1) {
+    render_rows(t_ns, image, labels, 0, cam.height_px);
+    return;
+  }
+  // Bands of rows, one thread each; every pixel's noise depends only on its index, so the
+  // image is the same whatever the number of threads.
+  std::vector<std::thread> workers;
+  for (int b = 1; b < bands; ++b) {
+    workers.emplace_back([&, b] {
+      render_rows(t_ns, image, labels, cam.height_px * b / bands, cam.height_px * (b + 1) / bands);
+    });
+  }
+  render_rows(t_ns, image, labels, 0, cam.height_px / bands);
+  for (auto& w : workers) w.join();
+}
+
+void World::render_rows(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels, int row_begin, int row_end) const {
+  static const GammaLut lut;
+  const CameraMount& cam = scene_.sensor.camera;
   const Eigen::Isometry3d pose = camera_pose(t_ns);
   const Eigen::Matrix3d rot = pose.linear();
   const Eigen::Vector3d origin = pose.translation();
@@ -148,7 +169,7 @@ void World::render(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels) const
   // n = 4) is close to normal; a Box-Muller normal per channel would cost a third of
   // the frame.
   const std::uint64_t frame_key = mix64(scene_.seed ^ mix64(static_cast<std::uint64_t>(t_ns)) ^ 0xCA3E7AULL);
-  std::uint64_t noise_index = 0;
+  std::uint64_t noise_index = 0;  // 3 x pixel index + channel
   auto pixel_noise = [&]() {
     const std::uint64_t h = mix64(frame_key + noise_index++);
     const double sum = static_cast<double>((h & 0xFFFFU) + ((h >> 16U) & 0xFFFFU) + ((h >> 32U) & 0xFFFFU) + (h >> 48U));
@@ -161,11 +182,12 @@ void World::render(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels) const
     if (cam.noise_sigma > 0.0) v += cam.noise_sigma * pixel_noise();
     return static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
   };
-  for (int v = 0; v < cam.height_px; ++v) {
+  for (int v = row_begin; v < row_end; ++v) {
     std::uint8_t* row = image.row(v);
     for (int u = 0; u < cam.width_px; ++u) {
       const std::size_t idx =
           static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width_px) + static_cast<std::size_t>(u);
+      noise_index = 3U * idx;
       const Eigen::Vector3d dir = rot * pixel_rays_[idx].cast<double>();
       const auto hit = cast(origin, dir, 60.0);
       Eigen::Vector3d colour;

@@ -29,6 +29,7 @@ procedural textures and the scene's sun and shade.
                         files get -000, -001, ... before their extension
   --fps F               frames per second of scene time for --frames (default 5)
   --seed S              override the scene's seed
+  --threads N           render with N threads (default 1; the image is the same)
   --help                this text
 
 Prints the render time. Exit status 0 on success, 1 on a bad scene or file, 2 on bad usage.
@@ -47,7 +48,7 @@ void paint_label(footing::TerrainClass c, std::uint8_t* px) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  fw::tools::Args args(argc, argv, {"--scenario", "--out", "--labels", "--label-ids", "--time", "--seed", "--frames", "--fps"}, {});
+  fw::tools::Args args(argc, argv, {"--scenario", "--out", "--labels", "--label-ids", "--time", "--seed", "--frames", "--fps", "--threads"}, {});
   if (args.help()) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
   const double time_s = args.number<double>("--time", 0.0);
   const auto seed = args.number<std::uint64_t>("--seed", 0);
   const int frames = args.number<int>("--frames", 1);
+  const unsigned threads = args.number<unsigned>("--threads", 1U);
   const double fps = args.number<double>("--fps", 5.0);
   if (args.error().empty() && (frames < 1 || !(fps > 0.0))) {
     std::fprintf(stderr, "footing-render: --frames must be >= 1 and --fps > 0\n");
@@ -89,7 +91,7 @@ int main(int argc, char** argv) {
     const auto t_ns = static_cast<footing::Nanoseconds>(frame_s * 1e9);
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpu_start = std::clock();
-    world.render(t_ns, image, &labels);
+    world.render(t_ns, image, &labels, threads);
     const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const auto ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     image.sequence = static_cast<std::uint64_t>(i);

@@ -126,8 +126,12 @@ class World {
   [[nodiscard]] Eigen::Vector3d pixel_ray(double u, double v) const noexcept;
 
   // Renders the camera's view at t_ns into `image` (resized to the camera size if it is
-  // not already: the only allocation) and, if given, the label image. Sets stamp_ns.
-  void render(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels = nullptr) const;
+  // not already) and, if given, the label image. Sets stamp_ns. threads > 1 renders bands
+  // of rows on that many threads (started and joined in the call: allocates); the output
+  // does not depend on the thread count.
+  void render(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels = nullptr, unsigned threads = 1) const;
+  // Rows [row_begin, row_end) only; image and labels must already have the camera's size.
+  void render_rows(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels, int row_begin, int row_end) const;
 
   // The linear-light colour (0..1 per channel, before lighting) of a material at a world
   // point, for a pixel footprint of footprint_m (textures fade finer detail).
