@@ -55,8 +55,8 @@ class SocketCanBus final : public CanBus {
 
   // Creates the socket and binds it to the interface. Errors: invalid_argument (name too
   // long, more filters than the kernel accepts), not_connected (no such interface),
-  // unsupported (enable_fd on an interface without FD MTU is NOT an error: fd_enabled()
-  // says false), io_error (socket or setsockopt refused).
+  // io_error (socket or setsockopt refused; also where the kernel has no CAN support).
+  // enable_fd on an interface without the FD MTU is not an error: fd_enabled() is false.
   Status open() override;
   // Closes the socket; no re-open attempts follow until the next open().
   void close() noexcept;
