@@ -2,3 +2,14 @@
 if(TARGET footing_bench_hil)
   footing_add_test(hil SOURCES test_sim_link.cpp LIBS footing::bench_hil)
 endif()
+
+# The whole bench, short: one moving scenario, Color + likelihood, every fault kind. The
+# tool exits non-zero when a fault is not counted, not noticed in time, not recovered
+# from, or when a scan built from corrupted bytes reached the pipeline.
+if(TARGET footing-bench)
+  add_test(NAME bench_faults
+    COMMAND footing-bench --scenario outdoor1 --segmenter color --classifier likelihood --duration 5
+            --faults "checksum@1.0,corrupt@1.2,drop@1.4:2,unplug@1.6:0.4,camera-stall@2.4:0.7,bus-off@3.2:0.2"
+            --report ${CMAKE_CURRENT_BINARY_DIR}/bench_faults)
+  set_tests_properties(bench_faults PROPERTIES LABELS "bench" TIMEOUT 600)
+endif()

@@ -423,6 +423,8 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
     }
     if (!got) {
       clock.advance_ns(10 * kNsPerMs);  // reconnecting: the driver waits out its backoff on our clock
+      onboard.on_can(tx.counters(), tx.state());
+      onboard.poll(clock.now_ns(), tx);  // the heartbeat goes on without the laser
     } else if (*got) {
       ++res.scans;
       const auto* truth = source.truth_for_stamp(static_cast<std::uint32_t>(scan.sensor_stamp_ms));
@@ -544,7 +546,8 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
     FaultOutcome& out = f.outcome;
     out.counted = fault_counter(out.spec.kind) > f.base_counter;
     // Stated limits: a lost sensor is noticed within its health timeout plus one heartbeat
-    // period; a dropped scan shows in the next heartbeat's total; recovery within 2.5 s.
+    // period; a dropped scan shows in the next heartbeat's total; recovery within 2.5 s
+    // (the driver's reconnect backoff, and for the bus 1 s without errors).
     double detect_limit = 0.15;
     if (out.spec.kind == FaultKind::unplug) detect_limit = pc.health.laser_timeout_ms / 1000.0 + 0.15;
     if (out.spec.kind == FaultKind::camera_stall) detect_limit = pc.health.camera_timeout_ms / 1000.0 + 0.25;

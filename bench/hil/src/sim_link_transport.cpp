@@ -13,9 +13,8 @@ SimLinkTransport::SimLinkTransport(hal::sim::SimScipSensor& sensor, SimulatedClo
 
 Status SimLinkTransport::open(Nanoseconds timeout_ns) {
   if (clock_.now_ns() < plugged_at_ns_) {
-    // The device is not there: a real open fails at once; waiting out the timeout here
-    // keeps the driver's backoff on simulated time.
-    clock_.advance_ns(std::min(timeout_ns, plugged_at_ns_ - clock_.now_ns()));
+    // The device node is not there: a real open fails at once (ENOENT), so no time passes.
+    (void)timeout_ns;
     ++counters_.refused_opens;
     return fail(Error::not_connected);
   }

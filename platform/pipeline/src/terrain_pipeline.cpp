@@ -171,8 +171,15 @@ void TerrainPipeline::build_messages(Nanoseconds now_ns) noexcept {
   status_.laser = health_of(true, health_.laser_ok);
   status_.camera = health_of(config_.camera_enabled, health_.camera_ok);
   status_.tilt = tilt_model_.counters().index_events > 0 ? loco::Health::ok : loco::Health::fault;
+  // CAN health follows recent trouble, not the lifetime total: degraded while errors
+  // keep arriving, ok again after can_quiet_ns without a new one.
+  if (health_.can_errors != can_errors_seen_) {
+    can_errors_seen_ = health_.can_errors;
+    last_can_error_ns_ = now_ns;
+  }
+  const bool recent_can_errors = can_errors_seen_ > 0 && now_ns - last_can_error_ns_ < config_.can_quiet_ns;
   status_.can = health_.can_bus_off ? loco::Health::fault
-                                    : (health_.can_errors > 0 ? loco::Health::degraded : loco::Health::ok);
+                                    : (recent_can_errors ? loco::Health::degraded : loco::Health::ok);
   if (!health_.laser_ok || status_.tilt == loco::Health::fault) {
     status_.state = have_labels_ ? loco::PerceptionState::fault : loco::PerceptionState::starting;
   } else if (health_.degraded || status_.can != loco::Health::ok) {

@@ -54,6 +54,7 @@ struct TerrainPipelineConfig {
   std::uint16_t can_base_id = loco::kDefaultBaseId;
   Nanoseconds zones_period_ns = 100 * kNsPerMs;
   Nanoseconds status_period_ns = 100 * kNsPerMs;
+  Nanoseconds can_quiet_ns = 1 * kNsPerS;  // CAN healthy again after this long without errors
   int laser_only_patch_steps = 7;  // the paper's Laser segmenter patch, along one line
   float confidence_full_nats = 20.0F;  // likelihood margin that maps to 100 % confidence
 };
@@ -138,6 +139,8 @@ class TerrainPipeline {
   std::uint16_t latency_ms_ = 0;
   std::uint64_t dropped_scans_ = 0, dropped_frames_ = 0;
   hal::CanBusState can_state_ = hal::CanBusState::error_active;
+  std::uint64_t can_errors_seen_ = 0;
+  Nanoseconds last_can_error_ns_ = 0;
   loco::TerrainZones zones_msg_{};
   loco::TerrainChange change_msg_{};
   loco::PerceptionStatus status_{};
