@@ -183,6 +183,18 @@ TEST_CASE("a disconnect in the middle of a scan reconnects with the same configu
   CHECK(rig.scanner->last_step() == 900);
 }
 
+TEST_CASE("a stream that goes silent times out and reconnects") {
+  Rig rig(true);
+  REQUIRE(rig.scanner->start().has_value());
+  REQUIRE(rig.read_checked(2) == 2);
+  rig.server->with_sensor([](SimScipSensor& s) { s.inject(SimFault::stall); });
+  CHECK(rig.read_checked(3) == 3);
+  const auto c = rig.scanner->counters();
+  CHECK(c.reconnects == 1);
+  CHECK(c.timeouts >= 1);
+  CHECK(c.scans_dropped == 0);  // nothing arrived, nothing was cut
+}
+
 TEST_CASE("the 24-bit stamp is unwrapped across its wrap") {
   SimSensorModel m;
   m.initial_stamp_ms = kStampModulus - 150;

@@ -271,6 +271,10 @@ void SimScipSensor::emit_scan() {
     reply(stream_echo_ + "00", "0L");
     return;
   }
+  if (has_fault && fault == SimFault::stall) {
+    streaming_ = false;
+    return;
+  }
   s.stamp_ms = (has_fault && fault == SimFault::freeze_stamp) ? last_stamp_ : stamp_ms();
   last_stamp_ = s.stamp_ms;
 
@@ -310,6 +314,7 @@ void SimScipSensor::emit_scan() {
       case SimFault::disconnect_mid_scan:
       case SimFault::freeze_stamp:
       case SimFault::abnormal:
+      case SimFault::stall:
         break;
     }
   }

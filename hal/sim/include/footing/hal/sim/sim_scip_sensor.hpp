@@ -57,6 +57,7 @@ enum class SimFault : std::uint8_t {
   disconnect_mid_scan, // half of the next scan, then the link drops (see take_disconnect)
   freeze_stamp,        // the next scan repeats the previous stamp
   abnormal,            // the next scan is replaced by status 0L; 0L until RS or RB
+  stall,               // streaming stops silently (a hung sensor): no reply, no data
 };
 
 // What the sensor sent, for tests to compare with what the driver handed out.
