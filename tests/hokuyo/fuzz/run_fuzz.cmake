@@ -7,6 +7,8 @@ if(NOT DEFINED SECONDS)
   set(SECONDS 5)
 endif()
 set(seeds ${WORK}/seeds)
+# A fresh corpus each run keeps the suite's run time flat; long runs (docs/hokuyo.md) keep theirs.
+file(REMOVE_RECURSE ${WORK}/corpus)
 file(MAKE_DIRECTORY ${seeds} ${WORK}/corpus)
 foreach(name example_utm_30lx example_uxm_30lx_e example_urg_04lx)
   execute_process(COMMAND ${CONVERT} ${CAPTURES}/${name}.logr ${seeds}/${name}.scip RESULT_VARIABLE crc)
