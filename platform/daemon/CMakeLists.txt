@@ -3,7 +3,7 @@
 footing_library(daemon MODULE platform
   ALLOWED core perception hal locomotion_if platform
   SOURCES command_line.cpp composition_root.cpp
-  PUBLIC_LIBS footing::platform footing::hal_interfaces)
+  PUBLIC_LIBS footing::platform footing::hal footing::locomotion_if)
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 
 add_executable(footingd main.cpp)

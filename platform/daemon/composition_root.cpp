@@ -6,6 +6,9 @@
 #include <span>
 #include <string>
 
+#include "footing/hal/simulated_can_bus.hpp"
+#include "footing/hal/socketcan_bus.hpp"
+
 #ifndef FOOTING_VERSION
 #define FOOTING_VERSION "unknown"
 #endif
@@ -49,7 +52,8 @@ CompositionRoot::CompositionRoot(const platform::DaemonConfig& config, const Clo
                 img.resize(config.camera.width, config.camera.height);
                 return img;
               }),
-      health_(config.health, config.camera.enabled) {
+      health_(config.health, config.camera.enabled),
+      transmitter_(static_cast<std::uint16_t>(config.can.base_id)) {
   // The loop runs at the faster of the two CAN rates; the heartbeat goes every
   // 1/heartbeat_hz on the cycle at or after it is due.
   period_ns_ = period_from_hz(std::max(config.can.heartbeat_hz, config.can.terrain_hz));
@@ -63,8 +67,23 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                                                                 RunOptions options) {
   std::unique_ptr<CompositionRoot> root(new CompositionRoot(config, clock, log));
 
-  // Device backends: chosen here from config.*.backend once hal/ provides them
-  // (docs/daemon.md). Until then the slots stay empty and health reports no laser.
+  // CAN: the heartbeat goes out from the first cycle, whatever the sensors do.
+  if (config.can.backend == platform::Backend::sim) {
+    root->sim_can_wire_ = std::make_unique<hal::SimulatedCanWire>(clock);
+    root->backends_.can = std::make_unique<hal::SimulatedCanBus>(*root->sim_can_wire_, 64);
+  } else {
+    hal::SocketCanConfig can_config;
+    can_config.interface = config.can.interface;
+    root->backends_.can = std::make_unique<hal::SocketCanBus>(std::move(can_config));
+  }
+  if (auto s = root->backends_.can->open(); !s) {
+    FOOTING_LOG(log, LogLevel::error, "can.open", "cannot open the CAN bus", {"interface", config.can.interface},
+                {"backend", to_string(config.can.backend)}, {"error", to_string(s.error())});
+    return fail(s.error());
+  }
+  // Laser, tilt and camera backends: chosen here from config.*.backend in the same way
+  // once the pipeline is wired (docs/daemon.md). Until then their slots stay empty and
+  // health reports no laser.
 
   const std::filesystem::path record_dir = !options.record_dir.empty() ? options.record_dir : config.record.dir;
   if (!record_dir.empty() && !options.replay_dir.empty()) return fail(Error::invalid_argument);
@@ -151,14 +170,16 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
 
   if (const LaserScan* scan = scans_.consume_latest()) {
     ++counters_.scans_consumed;
+    laser_seen_ = true;
     health_.on_laser_scan(scan->host_stamp_ns);
     // Pipeline slot: project with the tilt angle, segment, classify (perception/).
   }
   if (const ImageRgb8* frame = frames_.consume_latest()) {
     ++counters_.frames_consumed;
+    camera_seen_ = true;
     health_.on_camera_frame(frame->stamp_ns);
   }
-  if (backends_.can) health_.on_can(backends_.can->counters(), backends_.can->state());
+  health_.on_can(backends_.can->counters(), backends_.can->state());
 
   health_status_ = health_.evaluate(t);
   const platform::HealthStatus& h = health_status_;
@@ -195,8 +216,60 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
     ++counters_.heartbeats;
     next_heartbeat_ns_ = (counters_.heartbeats == 1 ? t : next_heartbeat_ns_) + heartbeat_period_ns_;
     if (next_heartbeat_ns_ <= t) next_heartbeat_ns_ = t + heartbeat_period_ns_;
-    // CAN slot: encode with locomotion_if's codec and backends_.can->send().
+    send_heartbeat();
   }
+}
+
+loco::PerceptionStatus CompositionRoot::perception_status() const noexcept {
+  const platform::HealthStatus& h = health_status_;
+  loco::PerceptionStatus m;
+  if (!laser_seen_) {
+    m.state = loco::PerceptionState::starting;
+  } else if (!h.laser_ok) {
+    m.state = loco::PerceptionState::fault;  // labels unknown
+  } else if (h.degraded) {
+    m.state = loco::PerceptionState::degraded;
+  } else {
+    m.state = loco::PerceptionState::ok;
+  }
+  m.laser = h.laser_ok ? loco::Health::ok : (laser_seen_ ? loco::Health::fault : loco::Health::absent);
+  m.camera = !config_.camera.enabled ? loco::Health::absent
+             : h.camera_ok           ? loco::Health::ok
+             : camera_seen_          ? loco::Health::fault
+                                     : loco::Health::absent;
+  m.tilt = backends_.tilt ? loco::Health::ok : loco::Health::absent;  // health once wired
+  if (h.can_bus_off) {
+    m.can = loco::Health::fault;
+  } else if (backends_.can && backends_.can->state() != hal::CanBusState::error_active) {
+    m.can = loco::Health::degraded;
+  } else {
+    m.can = loco::Health::ok;
+  }
+  m.processing_latency_ms = 0;  // set by the pipeline once wired
+  m.dropped_laser_scans_total = static_cast<std::uint16_t>(scans_.overruns() % loco::kDroppedTotalModulo);
+  m.dropped_camera_frames_total = static_cast<std::uint16_t>(frames_.overruns() % loco::kDroppedTotalModulo);
+  return m;
+}
+
+void CompositionRoot::send_heartbeat() noexcept {
+  loco::TxFrame tx;
+  if (!transmitter_.make(perception_status(), tx)) {
+    ++counters_.can_send_errors;
+    FOOTING_LOG(log_, LogLevel::error, "can.heartbeat", "heartbeat refused by the encoder",
+                {"rejected", transmitter_.rejected()});
+    return;
+  }
+  hal::CanFrame frame;
+  frame.id = tx.id;
+  frame.len = tx.len;
+  std::memcpy(frame.data.data(), tx.data, tx.len);
+  if (auto s = backends_.can->send(frame); !s) {
+    ++counters_.can_send_errors;
+    FOOTING_LOG(log_, LogLevel::warn, "can.heartbeat", "heartbeat not sent", {"error", to_string(s.error())},
+                {"errors", counters_.can_send_errors});
+    return;
+  }
+  ++counters_.heartbeats_sent;
 }
 
 int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& notify) {

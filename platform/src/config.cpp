@@ -109,7 +109,7 @@ void read_camera(Context& ctx, Section s, CameraConfig& c) {
 void read_can(Section s, CanConfig& c) {
   s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, config_detail::required);
   s.string("interface", c.interface, 1, 15);
-  s.integer("base_id", c.base_id, 0, 0x7F0);
+  s.integer("base_id", c.base_id, 0, 0x7FD);
   s.real("heartbeat_hz", c.heartbeat_hz, 1.0, 100.0);
   s.real("terrain_hz", c.terrain_hz, 1.0, 200.0);
 }

@@ -58,7 +58,7 @@ TEST_CASE("the shipped example configurations are valid", "[config]") {
   CHECK(robot->laser.last_step == 900);
   CHECK(robot->camera.pixel_format == PixelFormat::mjpeg);
   CHECK(robot->camera.exposure_us == 0);  // auto
-  CHECK(robot->can.base_id == 0x300);
+  CHECK(robot->can.base_id == 0x120);
   CHECK(robot->realtime.enabled);
   CHECK(robot->realtime.laser.priority == 80);
   CHECK(robot->realtime.laser.cpu == 1);
@@ -139,7 +139,7 @@ perception:
   REQUIRE_FALSE(cfg.has_value());
   const auto& errors = cfg.error();
   INFO(all(errors));
-  CHECK(has_error(errors, "can.base_id", 8, "2048 is out of range [0, 2032]"));
+  CHECK(has_error(errors, "can.base_id", 8, "2048 is out of range [0, 2045]"));
   CHECK(has_error(errors, "can.terrain_hz", 9, "0.5 is out of range [1, 200]"));
   CHECK(has_error(errors, "perception.felzenszwalb.k", 12, "out of range"));
   CHECK(has_error(errors, "perception.felzenszwalb.min_size", 13, "-3 is out of range"));

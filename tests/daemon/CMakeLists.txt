@@ -26,3 +26,9 @@ target_compile_definitions(test_footingd PRIVATE
   FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},;>")
 footing_add_test(daemon_recorder SOURCES test_record_queue.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
+
+# Packaging: the install tree (needs footingd built; runs no target code).
+add_test(NAME footingd_install
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+set_tests_properties(footingd_install PROPERTIES LABELS "unit;daemon")

@@ -13,6 +13,8 @@
 #include "alloc_counter.hpp"
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
+#include "footing/hal/simulated_can_bus.hpp"
+#include "footing/locomotion_if/codec.hpp"
 #include "footing/platform/config.hpp"
 
 namespace fs = std::filesystem;
@@ -206,4 +208,71 @@ TEST_CASE("command line: modes, values and refusals", "[daemon][cli]") {
   CHECK(parse({"--config", "a", "--replay", "r", "--speed", "fast"}).error() ==
         "--speed: \"fast\" is not a number in [0, 1000]");
   CHECK(parse({"--frobnicate"}).error() == "unknown argument \"--frobnicate\"");
+}
+
+TEST_CASE("the heartbeat goes out on CAN at heartbeat_hz and says what health says", "[daemon][can]") {
+  const DaemonConfig cfg = sim_config();
+  SimulatedClock clock(kNsPerS);
+  NullFd null;
+  Logger log(clock, {.stderr_fd = null.fd});
+  auto root = CompositionRoot::build(cfg, clock, log, {});
+  REQUIRE(root.has_value());
+  CompositionRoot& r = **root;
+  REQUIRE(r.sim_can_wire() != nullptr);
+  hal::SimulatedCanBus gait_selector(*r.sim_can_wire(), 256);  // the other node on the wire
+  REQUIRE(gait_selector.open());
+
+  auto run = [&](bool laser, bool camera, int cycles) {
+    for (int i = 0; i < cycles; ++i) {
+      clock.advance_ns(r.period_ns());
+      if (laser) produce_scan(r, clock.now_ns(), 0);
+      if (camera) produce_frame(r, clock.now_ns());
+      r.run_cycle(clock.now_ns());
+    }
+  };
+  auto last_status = [&](int& frames) {
+    loco::PerceptionStatus st;
+    hal::CanFrame f;
+    frames = 0;
+    while (*gait_selector.receive(f, 0)) {
+      CHECK(f.id == cfg.can.base_id + 2U);  // PerceptionStatus
+      CHECK(loco::decode(f.data.data(), f.len, st) == loco::DecodeStatus::ok);
+      ++frames;
+    }
+    return st;
+  };
+  int frames = 0;
+  run(false, false, 20);  // 1 s, no sensors at all
+  loco::PerceptionStatus st = last_status(frames);
+  CHECK(frames == 10);    // 10 Hz regardless
+  CHECK(st.state == loco::PerceptionState::starting);
+  CHECK(st.laser == loco::Health::absent);
+
+  run(true, true, 20);
+  st = last_status(frames);
+  CHECK(frames == 10);
+  CHECK(st.state == loco::PerceptionState::ok);
+  CHECK(st.laser == loco::Health::ok);
+  CHECK(st.camera == loco::Health::ok);
+  CHECK(st.can == loco::Health::ok);
+
+  run(true, false, 20);   // camera lost
+  st = last_status(frames);
+  CHECK(st.state == loco::PerceptionState::degraded);
+  CHECK(st.camera == loco::Health::fault);
+
+  run(false, false, 20);  // laser lost
+  st = last_status(frames);
+  CHECK(st.state == loco::PerceptionState::fault);
+  CHECK(st.laser == loco::Health::fault);
+
+  // Bus-off: the heartbeats in between are counted as send errors, then it recovers.
+  r.sim_can_wire()->inject_bus_off(300 * kNsPerMs);
+  const std::uint64_t errors_before = r.counters().can_send_errors;
+  run(true, true, 20);
+  CHECK(r.counters().can_send_errors > errors_before);
+  st = last_status(frames);
+  CHECK(frames >= 6);
+  CHECK(st.state == loco::PerceptionState::ok);
+  CHECK(r.counters().heartbeats == r.counters().heartbeats_sent + r.counters().can_send_errors);
 }

@@ -32,7 +32,7 @@ camera:
 can:
   backend: linux
   interface: can0
-  base_id: 0x300
+  base_id: 0x120
   heartbeat_hz: 10
   terrain_hz: 20
 

@@ -22,7 +22,7 @@ camera:
 
 can:
   backend: sim
-  base_id: 0x300
+  base_id: 0x120
   heartbeat_hz: 10
   terrain_hz: 20
 

@@ -84,7 +84,7 @@ struct CameraConfig {
 struct CanConfig {
   Backend backend = Backend::sim;
   std::string interface = "can0"; // 1..15 characters (IFNAMSIZ - 1)
-  std::uint32_t base_id = 0x300;  // 11-bit base identifier, 0..0x7F0 (16 ids above it)
+  std::uint32_t base_id = 0x120;  // 11-bit base id, 0..0x7FD: the contract uses base + 0..2
   double heartbeat_hz = 10.0;     // 1..100
   double terrain_hz = 20.0;       // 1..200
 };

@@ -29,6 +29,8 @@
 #include "footing/hal/can_bus.hpp"
 #include "footing/hal/laser_scanner.hpp"
 #include "footing/hal/tilt_unit.hpp"
+#include "footing/locomotion_if/contract.hpp"
+#include "footing/locomotion_if/transmitter.hpp"
 #include "footing/platform/config.hpp"
 #include "footing/platform/health.hpp"
 #include "footing/platform/log.hpp"
@@ -37,6 +39,10 @@
 #include "footing/platform/record.hpp"
 #include "footing/platform/record_queue.hpp"
 #include "footing/platform/sd_notify.hpp"
+
+namespace footing::hal {
+class SimulatedCanWire;
+}
 
 namespace footing::daemon {
 
@@ -63,7 +69,9 @@ struct LoopCounters {
   std::uint64_t cycles = 0;
   std::uint64_t cycle_overruns = 0;    // cycles that started a full period late
   std::uint64_t wait_errors = 0;       // the stop-signal wait failed
-  std::uint64_t heartbeats = 0;        // heartbeats built (sent once CAN is wired)
+  std::uint64_t heartbeats = 0;        // heartbeats built
+  std::uint64_t heartbeats_sent = 0;   // accepted by the CAN backend
+  std::uint64_t can_send_errors = 0;   // refused by the CAN backend or the encoder
   std::uint64_t scans_consumed = 0;
   std::uint64_t frames_consumed = 0;
   std::uint64_t replay_records = 0;    // records delivered from --replay
@@ -115,6 +123,12 @@ class CompositionRoot {
   [[nodiscard]] bool replay_finished() const noexcept { return replay_finished_; }
   // The time the pipeline sees: the host clock live, the recorded stamps in replay.
   [[nodiscard]] Nanoseconds pipeline_now_ns(Nanoseconds host_now_ns) const noexcept;
+  // The CAN backend (always present) and, with `can.backend: sim`, the simulated wire it
+  // is on (tests attach a listening node to it; null for linux).
+  [[nodiscard]] hal::CanBus& can_bus() noexcept { return *backends_.can; }
+  [[nodiscard]] hal::SimulatedCanWire* sim_can_wire() noexcept { return sim_can_wire_.get(); }
+  // The heartbeat as the contract carries it (pure; exposed for tests).
+  [[nodiscard]] loco::PerceptionStatus perception_status() const noexcept;
   [[nodiscard]] const RecordChannels& record_channels() const noexcept { return record_channels_; }
   [[nodiscard]] platform::Recorder* recorder() noexcept { return recorder_.get(); }
 
@@ -122,13 +136,19 @@ class CompositionRoot {
   CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log);
   void deliver_replay(Nanoseconds now_ns) noexcept;
 
+  void send_heartbeat() noexcept;
+
   platform::DaemonConfig config_;
   const Clock& clock_;
   platform::Logger& log_;
+  std::unique_ptr<hal::SimulatedCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
   platform::SpscPool<LaserScan> scans_;
   platform::SpscPool<ImageRgb8> frames_;
   platform::HealthMonitor health_;
+  loco::TerrainTransmitter transmitter_;
+  bool laser_seen_ = false;
+  bool camera_seen_ = false;
   platform::HealthStatus health_status_;
   Heartbeat heartbeat_;
   LoopCounters counters_;
