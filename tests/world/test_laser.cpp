@@ -178,5 +178,7 @@ TEST_CASE("the simulated laser is faster than real time", "[world][laser]") {
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   INFO("40 scans (1 s of sensor time) took " << s << " s");
-  CHECK(s < 1.0);
+#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
+  CHECK(s < 1.0);  // optimised builds only: Debug + ASan runs ~60x slower
+#endif
 }
