@@ -2,10 +2,10 @@
 // configuration and runs the loop. Application code never asks "am I simulated?": the
 // backends are chosen here, once.
 //
-// Today it holds the infrastructure (queues, health, heartbeat timing, recording,
-// replay pacing, logging, watchdog). The device backends, the perception pipeline and
-// the CAN codec are slots that stay empty until hal/, perception/ and locomotion_if/
-// land; docs/daemon.md lists what goes where.
+// Today it holds the infrastructure (queues, health, recording, replay pacing, logging,
+// watchdog) and the CAN bus with the heartbeat (PerceptionStatus, locomotion_if's
+// transmitter). The laser, tilt and camera backends and the perception pipeline are
+// slots that stay empty until they are wired; docs/daemon.md lists what goes where.
 //
 // Threads (once wired): one acquisition thread per device (laser, camera) publishing
 // into an SpscPool; the loop thread (this class's run()) consuming the newest item of
