@@ -92,3 +92,18 @@ TEST_CASE("projection uses the extrinsics and refuses bad ranges") {
   std::vector<std::int32_t> short_out(1);
   CHECK(proj.project(cloud, 0, 1, camera_from_robot, short_out).error() == Error::invalid_argument);
 }
+
+TEST_CASE("points on the image's pixel borders land in the image") {
+  PointProjector proj(pinhole(), 4);
+  PointCloud cloud;
+  cloud.reserve(4);
+  // u = 50 * x / z + 32 = -0.5 and v = -0.5: the top-left corner of pixel (0, 0).
+  add(cloud, -32.5F / 50.0F, -24.5F / 50.0F, 1.0F);
+  // Just inside the right and bottom borders.
+  add(cloud, 31.49F / 50.0F, 23.49F / 50.0F, 1.0F);
+  std::vector<std::int32_t> pixel(cloud.size());
+  proj.begin_frame();
+  REQUIRE(proj.project(cloud, 0, cloud.size(), Eigen::Isometry3f::Identity(), pixel));
+  CHECK(pixel[0] == 0);
+  CHECK(pixel[1] == 47 * 64 + 63);
+}

@@ -45,8 +45,9 @@ Result<ProjectionCounts> PointProjector::project(const PointCloud& cloud, std::s
       ++counts.outside_image;
       continue;
     }
-    const int x = static_cast<int>(std::lround(px->x()));
-    const int y = static_cast<int>(std::lround(px->y()));
+    // Pixel i covers [i - 0.5, i + 0.5): floor(u + 0.5), not lround (which sends -0.5 to -1).
+    const int x = std::min(static_cast<int>(std::floor(px->x() + 0.5F)), w - 1);
+    const int y = std::min(static_cast<int>(std::floor(px->y() + 0.5F)), camera_.height_px() - 1);
     const auto pixel = static_cast<std::size_t>(y * w + x);
     pixel_of_point[i] = static_cast<std::int32_t>(pixel);
     const float depth = p.norm();  // along the ray: the same for every point on it
