@@ -23,7 +23,7 @@ footing_add_test(footingd SOURCES test_footingd.cpp LIBS footing::platform LABEL
 add_dependencies(test_footingd footingd)
 target_compile_definitions(test_footingd PRIVATE
   FOOTINGD_PATH="$<TARGET_FILE:footingd>"
-  FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},;>")
+  FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},|>")
 footing_add_test(daemon_recorder SOURCES test_record_queue.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
 

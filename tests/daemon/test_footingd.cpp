@@ -30,10 +30,10 @@ constexpr int kTimeoutMs = 30000;  // generous: qemu-user runs the cross build
 
 std::vector<std::string> command(std::vector<std::string> args) {
   std::vector<std::string> cmd;
-  const std::string emulator = FOOTINGD_EMULATOR;  // "" or "qemu-aarch64;-L;/usr/..."
+  const std::string emulator = FOOTINGD_EMULATOR;  // "" or "qemu-aarch64|-L|/usr/..."
   std::size_t start = 0;
   while (start < emulator.size()) {
-    const std::size_t end = emulator.find(';', start);
+    const std::size_t end = emulator.find('|', start);
     cmd.push_back(emulator.substr(start, end == std::string::npos ? std::string::npos : end - start));
     if (end == std::string::npos) break;
     start = end + 1;
