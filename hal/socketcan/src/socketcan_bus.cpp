@@ -44,16 +44,32 @@ bool is_removed(int err) noexcept { return err == ENODEV || err == ENXIO; }
 
 }  // namespace
 
+bool SocketCanBus::apply_filters(int fd) const noexcept {
+  // An empty list is the kernel's own default, one filter that passes everything. It is
+  // set explicitly because the kernel drops a socket's filters when its interface is
+  // unregistered, and a re-bound socket without filters would receive nothing.
+  can_filter filters[512];
+  std::size_t n = 0;
+  for (const CanFilterSpec& f : config_.filters) {
+    const canid_t eff = f.extended ? CAN_EFF_FLAG : 0U;
+    filters[n].can_id = (f.id & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | eff;
+    filters[n].can_mask = (f.mask & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    if (f.invert) filters[n].can_id |= CAN_INV_FILTER;
+    ++n;
+  }
+  if (n == 0) {
+    filters[0].can_id = 0;
+    filters[0].can_mask = 0;
+    n = 1;
+  }
+  return ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters, static_cast<socklen_t>(n * sizeof(can_filter))) == 0;
+}
+
 SocketCanBus::SocketCanBus(SocketCanConfig config) : config_(std::move(config)) {}
 
 SocketCanBus::~SocketCanBus() { close(); }
 
 void SocketCanBus::close() noexcept {
-  close_socket();
-  opened_ = false;
-}
-
-void SocketCanBus::close_socket() noexcept {
   if (fd_ >= 0) {
     ::close(fd_);
     fd_ = -1;
@@ -61,7 +77,7 @@ void SocketCanBus::close_socket() noexcept {
 }
 
 Status SocketCanBus::open() {
-  close_socket();
+  close();
   if (config_.interface.empty() || config_.interface.size() >= IFNAMSIZ) return fail(Error::invalid_argument);
   if (config_.filters.size() > 512) return fail(Error::invalid_argument);  // CAN_RAW_FILTER_MAX
   const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
@@ -77,19 +93,7 @@ Status SocketCanBus::open() {
 
   bool ok_all = true;
   const int one = 1;
-  if (!config_.filters.empty()) {
-    can_filter filters[512];
-    std::size_t n = 0;
-    for (const CanFilterSpec& f : config_.filters) {
-      const canid_t eff = f.extended ? CAN_EFF_FLAG : 0U;
-      filters[n].can_id = (f.id & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | eff;
-      filters[n].can_mask = (f.mask & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | CAN_EFF_FLAG | CAN_RTR_FLAG;
-      if (f.invert) filters[n].can_id |= CAN_INV_FILTER;
-      ++n;
-    }
-    ok_all &= ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters,
-                           static_cast<socklen_t>(n * sizeof(can_filter))) == 0;
-  }
+  ok_all &= apply_filters(fd);
   const can_err_mask_t err_mask = config_.receive_error_frames ? CAN_ERR_MASK : 0U;
   ok_all &= ::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) == 0;
   if (config_.receive_own_frames) {
@@ -121,39 +125,50 @@ Status SocketCanBus::open() {
   }
   fd_ = fd;
   kernel_drops_seen_ = 0;
-  opened_ = true;
+  lost_.store(false, std::memory_order_release);
+  backoff_ns_ = 0;
   return ok();
 }
 
 void SocketCanBus::lose_interface() noexcept {
-  close_socket();
-  vanished_.increment();
-  backoff_ns_ = config_.rebind_backoff_min_ns;
-  next_rebind_ns_ = read_clock(CLOCK_MONOTONIC) + backoff_ns_;
+  // The kernel has unbound the socket (NETDEV_UNREGISTER); the socket itself, with its
+  // filters and options, stays open and is bound again when the interface returns, so
+  // no file descriptor changes under a thread that is sending.
+  if (!lost_.exchange(true, std::memory_order_acq_rel)) vanished_.increment();
 }
 
 Status SocketCanBus::try_rebind(Nanoseconds wait_ns) noexcept {
-  if (!opened_) return fail(Error::not_connected);
   Nanoseconds now_ns = read_clock(CLOCK_MONOTONIC);
+  if (backoff_ns_ == 0) {  // first attempt after the loss
+    backoff_ns_ = config_.rebind_backoff_min_ns;
+    next_rebind_ns_ = now_ns + backoff_ns_;
+  }
   if (now_ns < next_rebind_ns_ && wait_ns > 0) {
     const timespec ts = ns_timespec(std::min(wait_ns, next_rebind_ns_ - now_ns));
     ::clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
     now_ns = read_clock(CLOCK_MONOTONIC);
   }
   if (now_ns < next_rebind_ns_) return fail(Error::not_connected);
-  if (!open()) {
-    next_rebind_ns_ = now_ns + backoff_ns_;
-    backoff_ns_ = std::min(backoff_ns_ * 2, config_.rebind_backoff_max_ns);
-    return fail(Error::not_connected);
+  ifreq ifr{};
+  std::memcpy(ifr.ifr_name, config_.interface.c_str(), config_.interface.size() + 1);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  if (::ioctl(fd_, SIOCGIFINDEX, &ifr) == 0 && apply_filters(fd_)) {
+    addr.can_ifindex = ifr.ifr_ifindex;
+    if (::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) == 0) {
+      backoff_ns_ = 0;
+      lost_.store(false, std::memory_order_release);
+      rebinds_.increment();
+      return ok();
+    }
   }
-  rebinds_.increment();
-  return ok();
+  next_rebind_ns_ = now_ns + backoff_ns_;
+  backoff_ns_ = std::min(backoff_ns_ * 2, config_.rebind_backoff_max_ns);
+  return fail(Error::not_connected);
 }
 
 Status SocketCanBus::send(const CanFrame& frame) {
-  if (fd_ < 0) {
-    if (auto st = try_rebind(0); !st) return st;
-  }
+  if (fd_ < 0 || lost_.load(std::memory_order_acquire)) return fail(Error::not_connected);
   if (frame.fd ? (!fd_enabled_ || frame.len > CANFD_MAX_DLEN) : frame.len > CAN_MAX_DLEN) {
     return fail(Error::unsupported);
   }
@@ -204,7 +219,8 @@ Status SocketCanBus::send(const CanFrame& frame) {
 }
 
 Result<bool> SocketCanBus::receive(CanFrame& out, Nanoseconds timeout_ns) {
-  if (fd_ < 0) {
+  if (fd_ < 0) return fail(Error::not_connected);
+  if (lost_.load(std::memory_order_acquire)) {
     if (auto st = try_rebind(timeout_ns); !st) return fail(st.error());
   }
   canfd_frame raw{};

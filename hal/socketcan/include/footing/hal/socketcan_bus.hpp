@@ -4,7 +4,9 @@
 // installs filters; allocates nothing afterwards) -> send()/receive() from the loop ->
 // close() or destruction. send() and receive() never allocate and never throw.
 // Thread safety: one thread calls send(), one thread calls receive() (they may differ);
-// counters(), state() and fd_enabled() may be called from any thread.
+// counters(), state() and fd_enabled() may be called from any thread. open() and close()
+// must not run concurrently with send() or receive(). The socket is never replaced
+// while open: after an interface removal, receive() re-binds the same socket.
 #pragma once
 
 #include <atomic>
@@ -40,8 +42,8 @@ struct SocketCanConfig {
   int send_retries = 3;
   Nanoseconds send_retry_wait_ns = 200 * kNsPerUs;
   // When the interface is removed (USB adapter unplugged, vcan deleted), send() and
-  // receive() report not_connected and re-open it by name, at most once per backoff
-  // (doubling from min to max).
+  // receive() report not_connected, and receive() binds the socket again to the
+  // interface of that name, at most once per backoff (doubling from min to max).
   Nanoseconds rebind_backoff_min_ns = 100 * kNsPerMs;
   Nanoseconds rebind_backoff_max_ns = 2 * kNsPerS;
 };
@@ -58,7 +60,6 @@ class SocketCanBus final : public CanBus {
   // io_error (socket or setsockopt refused; also where the kernel has no CAN support).
   // enable_fd on an interface without the FD MTU is not an error: fd_enabled() is false.
   Status open() override;
-  // Closes the socket; no re-open attempts follow until the next open().
   void close() noexcept;
 
   // Queues one frame. ok: queued. Error::capacity_exceeded: the queue stayed full through
@@ -81,7 +82,8 @@ class SocketCanBus final : public CanBus {
   // Receive and send failures that were neither "nothing there", a full queue, nor the
   // interface being down or removed.
   [[nodiscard]] std::uint64_t io_errors() const noexcept { return io_errors_.value(); }
-  // Times the interface was removed under us, and times it was re-opened afterwards.
+  // Times the interface was removed under us, and times the socket was bound to it
+  // again afterwards.
   [[nodiscard]] std::uint64_t vanished() const noexcept { return vanished_.value(); }
   [[nodiscard]] std::uint64_t rebinds() const noexcept { return rebinds_.value(); }
   [[nodiscard]] int native_handle() const noexcept { return fd_; }
@@ -92,11 +94,11 @@ class SocketCanBus final : public CanBus {
   int fd_ = -1;
   bool fd_enabled_ = false;
   std::uint32_t kernel_drops_seen_ = 0;  // last SO_RXQ_OVFL value
-  bool opened_ = false;                  // open() succeeded once: re-open when lost
-  Nanoseconds next_rebind_ns_ = 0;
-  Nanoseconds backoff_ns_ = 0;
-  void close_socket() noexcept;
+  std::atomic<bool> lost_{false};        // the interface was removed; receive() re-binds
+  Nanoseconds next_rebind_ns_ = 0;       // receive thread only
+  Nanoseconds backoff_ns_ = 0;           // receive thread only; 0: no attempt yet
   void lose_interface() noexcept;
+  [[nodiscard]] bool apply_filters(int fd) const noexcept;
   Status try_rebind(Nanoseconds wait_ns) noexcept;
   CanErrorTracker tracker_;
   std::atomic<CanBusState> state_{CanBusState::error_active};
