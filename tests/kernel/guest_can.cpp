@@ -396,6 +396,7 @@ TEST_CASE("an interface that is removed and comes back is re-opened") {
   REQUIRE(guest::run({"ip", "link", "add", "dev", "vcan2", "type", "vcan"}) == 0);
   REQUIRE(guest::run({"ip", "link", "set", "vcan2", "up"}) == 0);
   auto cfg = on("vcan2");
+  cfg.filters = {{0x10, 0x7F0, false, false}};  // the kernel drops filters on removal
   cfg.rebind_backoff_min_ns = 10 * kNsPerMs;
   cfg.rebind_backoff_max_ns = 50 * kNsPerMs;
   SocketCanBus bus(cfg);
@@ -417,6 +418,7 @@ TEST_CASE("an interface that is removed and comes back is re-opened") {
   REQUIRE(guest::run({"ip", "link", "set", "vcan2", "up"}) == 0);
   REQUIRE(guest::until([&] { return bus.rebinds() == 1; }, [&] { (void)bus.receive(f, 20 * kNsPerMs); }));
   REQUIRE(peer.open());
+  REQUIRE(peer.send(frame(0x21, {1})));  // blocked by the filter, which must be back
   REQUIRE(peer.send(frame(0x11, {2})));
   CHECK(next(bus).id == 0x11);
   CHECK(bus.send(frame(0x12, {3})).has_value());
