@@ -33,5 +33,17 @@ file(READ ${PREFIX}/lib/sysusers.d/footing.conf users)
 if(NOT users MATCHES "\nu footing ")
   message(FATAL_ERROR "sysusers.d file does not create user footing")
 endif()
+# systemd's own check of the unit (where systemd-analyze exists), with ExecStart pointed
+# at the installed binary (verify insists that it exists).
+find_program(SYSTEMD_ANALYZE systemd-analyze)
+if(SYSTEMD_ANALYZE)
+  string(REPLACE "/usr/bin/footingd" "${PREFIX}/bin/footingd" local_unit "${unit}")
+  file(WRITE ${PREFIX}/verify/footingd.service "${local_unit}")
+  execute_process(COMMAND ${SYSTEMD_ANALYZE} verify ${PREFIX}/verify/footingd.service
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 0 OR NOT "${out}" STREQUAL "")
+    message(FATAL_ERROR "systemd-analyze verify footingd.service: ${rc}\n${out}")
+  endif()
+endif()
 file(REMOVE_RECURSE ${PREFIX})
 message(STATUS "install tree OK")
