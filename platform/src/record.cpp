@@ -95,7 +95,8 @@ Result<std::unique_ptr<RecordWriter>> RecordWriter::open(const RecordOptions& op
   std::sort(existing.begin(), existing.end(), [](const Segment& a, const Segment& b) { return a.index < b.index; });
   // Two consecutive closed segments always hold more than segment_bytes, so this bounds
   // the number of segments that fit under max_bytes, plus slack for failed writes.
-  const std::size_t capacity = existing.size() + 2 * (options.max_bytes / options.segment_bytes) + 4;
+  const std::size_t capacity =
+      existing.size() + static_cast<std::size_t>(2 * (options.max_bytes / options.segment_bytes)) + 4;
   w->ring_.resize(capacity);
   for (const Segment& s : existing) {
     w->ring_[w->ring_count_++] = s;
