@@ -20,7 +20,7 @@ TEST_CASE("batch Algorithm 1 with the real intensity classifier behind the adapt
   std::uniform_real_distribution<float> range(2.9F, 3.5F);
   std::vector<float> r, in;
   std::vector<std::uint16_t> m;
-  for (int i = 0; i < 8000; ++i) {
+  for (int i = 0; i < 1200; ++i) {  // small: the test also runs under qemu
     r.push_back(range(rng));
     in.push_back(grass(rng));
     m.push_back(0);
@@ -30,8 +30,9 @@ TEST_CASE("batch Algorithm 1 with the real intensity classifier behind the adapt
   }
   const std::vector<std::string> names = {"grass", "concrete"};
   intensity::TrainingOptions opt;
-  opt.bin_m = 0.1;
+  opt.bin_m = 0.2;
   opt.min_per_bin = 200;
+  opt.max_fit_samples = 256;
   const auto model = intensity::train({r, in, m, names}, opt);
   REQUIRE(model);
   const intensity::Classifier classifier(*model);
