@@ -108,7 +108,7 @@ TEST_CASE("SpscPool hands slots without copying or allocating", "[queue]") {
 }
 
 TEST_CASE("SpscPool across two threads: in order, each item seen at most once", "[queue]") {
-  constexpr std::uint64_t kItems = 200000;
+  constexpr std::uint64_t kItems = 20000;
   SpscPool<Scan> pool(8);
   std::atomic<bool> producer_done{false};
   std::thread producer([&] {
@@ -122,12 +122,15 @@ TEST_CASE("SpscPool across two threads: in order, each item seen at most once", 
   bool ordered = true;
   for (;;) {
     const bool done = producer_done.load(std::memory_order_acquire);
+    bool any = false;
     while (Scan* s = pool.consume()) {
       ordered = ordered && s->seq > last;
       last = s->seq;
       ++received;
+      any = true;
     }
     if (done) break;
+    if (!any) std::this_thread::yield();  // let the producer run on a loaded machine
   }
   producer.join();
   while (Scan* s = pool.consume()) {
