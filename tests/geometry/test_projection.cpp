@@ -94,13 +94,21 @@ TEST_CASE("projection uses the extrinsics and refuses bad ranges") {
 }
 
 TEST_CASE("points on the image's pixel borders land in the image") {
-  PointProjector proj(pinhole(), 4);
+  // fx = fy = 64 so that the border coordinates below are exact in binary floating point.
+  CameraIntrinsics in;
+  in.width_px = 64;
+  in.height_px = 48;
+  in.fx_px = in.fy_px = 64.0;
+  in.cx_px = 32.0;
+  in.cy_px = 24.0;
+  PointProjector proj(CameraModel::create(in).value(), 4);
   PointCloud cloud;
   cloud.reserve(4);
-  // u = 50 * x / z + 32 = -0.5 and v = -0.5: the top-left corner of pixel (0, 0).
-  add(cloud, -32.5F / 50.0F, -24.5F / 50.0F, 1.0F);
+  // u = 64 x / z + 32 = -0.5 and v = -0.5: the top-left corner of pixel (0, 0) (lround
+  // would give pixel -1 here).
+  add(cloud, -32.5F / 64.0F, -24.5F / 64.0F, 1.0F);
   // Just inside the right and bottom borders.
-  add(cloud, 31.49F / 50.0F, 23.49F / 50.0F, 1.0F);
+  add(cloud, 31.25F / 64.0F, 23.25F / 64.0F, 1.0F);
   std::vector<std::int32_t> pixel(cloud.size());
   proj.begin_frame();
   REQUIRE(proj.project(cloud, 0, cloud.size(), Eigen::Isometry3f::Identity(), pixel));
