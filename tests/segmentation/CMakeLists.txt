@@ -13,4 +13,4 @@ if(NOT CMAKE_CROSSCOMPILING AND TARGET footing-segment)
   endif()
 endif()
 
-footing_add_test(pipeline SOURCES test_pipeline.cpp test_intensity_adapter.cpp LIBS footing::perception_pipeline)
+footing_add_test(pipeline SOURCES test_pipeline.cpp test_intensity_adapter.cpp test_no_allocation.cpp alloc_counter.cpp LIBS footing::perception_pipeline)
