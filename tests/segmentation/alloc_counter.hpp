@@ -7,4 +7,9 @@
 
 namespace footing::test {
 extern std::atomic<std::size_t> g_allocations;
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kCountsAllocations = false;
+#else
+inline constexpr bool kCountsAllocations = true;
+#endif
 }

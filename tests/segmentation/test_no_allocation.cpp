@@ -12,6 +12,10 @@ using namespace footing::pipeline;
 using namespace footing::pipeline::test;
 
 TEST_CASE("after construction, segmentation, batch and streaming calls allocate nothing") {
+  if (!footing::test::kCountsAllocations) {
+    WARN("allocation counting is off under AddressSanitizer");
+    return;
+  }
   const ImageRgb8 img = scene_image();
   const PointCloud sweep = scene_sweep();
   const PointCloud line = scene_line(3);
