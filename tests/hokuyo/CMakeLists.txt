@@ -5,12 +5,22 @@ footing_add_test(hokuyo_replay SOURCES test_hokuyo_replay.cpp
   LIBS footing::hal_hokuyo footing::platform Threads::Threads)
 footing_add_test(hokuyo_time SOURCES test_time_sync.cpp LIBS footing::hal_hokuyo)
 
+# These three start threads (the simulated sensor's server, the capture writer). On the
+# machine this was written on, qemu-aarch64 7.2 hangs in the first pthread_create of any
+# program, so under an emulator they get a short timeout instead of the suite's 600 s.
+if(CMAKE_CROSSCOMPILING)
+  set_tests_properties(hokuyo_sim hokuyo_replay PROPERTIES TIMEOUT 60 LABELS "unit;threads")
+endif()
+
 # footing-scan against footing-sim-hokuyo, by hand-like use of both tools.
 if(TARGET footing-scan AND TARGET footing-sim-hokuyo)
   add_test(NAME hokuyo_footing_scan
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/footing_scan_vs_sim.sh
       $<TARGET_FILE:footing-sim-hokuyo> $<TARGET_FILE:footing-scan> ${CMAKE_CROSSCOMPILING_EMULATOR})
-  set_tests_properties(hokuyo_footing_scan PROPERTIES LABELS "unit;tools" TIMEOUT 120)
+  set_tests_properties(hokuyo_footing_scan PROPERTIES LABELS "unit;tools;threads" TIMEOUT 120)
+  if(CMAKE_CROSSCOMPILING)
+    set_tests_properties(hokuyo_footing_scan PROPERTIES TIMEOUT 60)
+  endif()
 endif()
 
 # libFuzzer target for the SCIP parser. The project compiler is g++, so this invokes
