@@ -5,9 +5,11 @@ footing_add_test(hokuyo_replay SOURCES test_hokuyo_replay.cpp
   LIBS footing::hal_hokuyo footing::platform Threads::Threads)
 footing_add_test(hokuyo_time SOURCES test_time_sync.cpp LIBS footing::hal_hokuyo)
 
-# These three start threads (the simulated sensor's server, the capture writer). On the
-# machine this was written on, qemu-aarch64 7.2 hangs in the first pthread_create of any
-# program, so under an emulator they get a short timeout instead of the suite's 600 s.
+# These three start threads (the simulated sensor's server, the capture writer). Under
+# qemu-aarch64 with `-L /usr/aarch64-linux-gnu`, the loader of libc6-arm64-cross
+# (2.36-8cross1) ends up with libc.so.6 of libc6:arm64 (2.36-9+deb12u15) and every
+# pthread_create hangs; QEMU_SET_ENV=LD_LIBRARY_PATH=/usr/aarch64-linux-gnu/lib makes them
+# match (docs/hokuyo.md). Until the toolchain does that, a short timeout instead of 600 s.
 if(CMAKE_CROSSCOMPILING)
   set_tests_properties(hokuyo_sim hokuyo_replay PROPERTIES TIMEOUT 60 LABELS "unit;threads")
 endif()

@@ -188,6 +188,9 @@ TEST_CASE("a stream that goes silent times out and reconnects") {
   REQUIRE(rig.scanner->start().has_value());
   REQUIRE(rig.read_checked(2) == 2);
   rig.server->with_sensor([](SimScipSensor& s) { s.inject(SimFault::stall); });
+  // Scans sent before the stall may still be in flight (slow under an emulator): read on
+  // until the driver noticed the silence and reconnected, then expect the stream back.
+  for (int i = 0; i < 100 && rig.scanner->counters().reconnects == 0; ++i) rig.read_checked(1, 100 * kNsPerMs);
   CHECK(rig.read_checked(3) == 3);
   const auto c = rig.scanner->counters();
   CHECK(c.reconnects == 1);
