@@ -24,6 +24,10 @@ set(CMAKE_IGNORE_PATH
 # pkg-config (used by FindPNG's helpers and others) must read the target's .pc files.
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/${FOOTING_TARGET_TRIPLET}/pkgconfig:/usr/share/pkgconfig)
 
-# Target binaries run under qemu-user; -L points it at the target's loader and libraries.
+# Target binaries run under qemu-user. No -L: the target's loader and C library come from
+# the multiarch packages (libc6:arm64 / libc6:armhf, pulled in by the target libraries)
+# at their usual paths, all of one version. Pointing -L at the cross toolchain's own
+# /usr/<triplet> mixes its older loader with the multiarch libc.so.6, and with that mix
+# every pthread_create hangs under qemu.
 find_program(FOOTING_QEMU_PATH ${FOOTING_QEMU} REQUIRED)
-set(CMAKE_CROSSCOMPILING_EMULATOR ${FOOTING_QEMU_PATH};-L;/usr/${FOOTING_TARGET_TRIPLET})
+set(CMAKE_CROSSCOMPILING_EMULATOR ${FOOTING_QEMU_PATH})
