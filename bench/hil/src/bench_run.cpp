@@ -9,6 +9,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "footing/bench/hil/report.hpp"
 #include "footing/bench/hil/sim_link_transport.hpp"
 #include "footing/bench/hil/world_range_source.hpp"
 #include "footing/bench/world/collect.hpp"
@@ -184,20 +185,6 @@ geometry::CameraIntrinsics intrinsics_of(const world::CameraMount& c) {
   return in;
 }
 
-std::array<std::uint8_t, 3> class_colour(TerrainClass c) noexcept {
-  switch (c) {
-    case TerrainClass::concrete: return {40, 90, 255};   // blue
-    case TerrainClass::grass: return {30, 200, 40};      // green
-    case TerrainClass::sand: return {250, 220, 30};      // yellow
-    case TerrainClass::metal: return {230, 30, 30};      // red
-    case TerrainClass::unknown: break;
-  }
-  return {60, 60, 60};
-}
-
-struct SweepPoint {
-  TerrainClass truth;
-};
 
 }  // namespace
 
@@ -576,8 +563,8 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
         const Eigen::Vector3d p = pose * Eigen::Vector3d(fx, fy, 0.0);
         const auto label = onboard.grid().read(static_cast<float>(p.x()), static_cast<float>(p.y()), clock.now_ns());
         const auto truth = world.ground_material(p.x(), p.y());
-        const auto cl = class_colour(label);
-        const auto ct = class_colour(truth);
+        const auto cl = class_colour(label, {60, 60, 60});
+        const auto ct = class_colour(truth, {60, 60, 60});
         std::copy(cl.begin(), cl.end(), res.birdseye.pixel(x, y));
         std::copy(ct.begin(), ct.end(), res.birdseye.pixel(w + 4 + x, y));
       }

@@ -11,17 +11,6 @@
 namespace footing::bench::hil {
 namespace {
 
-std::array<std::uint8_t, 3> colour(TerrainClass c) noexcept {
-  switch (c) {
-    case TerrainClass::concrete: return {40, 90, 255};
-    case TerrainClass::grass: return {30, 200, 40};
-    case TerrainClass::sand: return {250, 220, 30};
-    case TerrainClass::metal: return {230, 30, 30};
-    case TerrainClass::unknown: break;
-  }
-  return {255, 255, 255};
-}
-
 void fill_rect(ImageRgb8& img, int x0, int y0, int x1, int y1, std::array<std::uint8_t, 3> c) {
   for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y) {
     for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) std::copy(c.begin(), c.end(), img.pixel(x, y));
@@ -31,6 +20,17 @@ void fill_rect(ImageRgb8& img, int x0, int y0, int x1, int y1, std::array<std::u
 double ratio(std::uint64_t a, std::uint64_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; }
 
 }  // namespace
+
+std::array<std::uint8_t, 3> class_colour(TerrainClass c, std::array<std::uint8_t, 3> unknown_colour) noexcept {
+  switch (c) {
+    case TerrainClass::concrete: return {40, 90, 255};
+    case TerrainClass::grass: return {30, 200, 40};
+    case TerrainClass::sand: return {250, 220, 30};
+    case TerrainClass::metal: return {230, 30, 30};
+    case TerrainClass::unknown: break;
+  }
+  return unknown_colour;
+}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -150,7 +150,7 @@ bool write_report(const std::string& dir, const std::vector<ScenarioResult>& res
       ImageRgb8 img = r.overlay_image;
       for (const auto& p : r.overlay_points) {
         const int u = static_cast<int>(std::lround(p.u)), v = static_cast<int>(std::lround(p.v));
-        fill_rect(img, u - 1, v - 1, u + 2, v + 2, colour(p.label));
+        fill_rect(img, u - 1, v - 1, u + 2, v + 2, class_colour(p.label, {255, 255, 255}));
       }
       if (auto w = platform::write_png(path("overlay_" + r.scenario + ".png"), img); !w) {
         if (error) *error = w.error().message;

@@ -10,6 +10,8 @@
 //   faults.md             each injected fault: counted, detected, recovered, pass/fail
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,10 @@ namespace footing::bench::hil {
 // Writes everything into dir (created if missing). false with a message on I/O errors.
 bool write_report(const std::string& dir, const std::vector<ScenarioResult>& results, const BenchOptions& options,
                   std::string* error);
+
+// The report's class colours (the paper's Fig. 8): blue concrete, green grass, yellow
+// sand, red metal; `unknown_colour` for unknown.
+std::array<std::uint8_t, 3> class_colour(TerrainClass c, std::array<std::uint8_t, 3> unknown_colour) noexcept;
 
 // p in 0..100 of a sample (nearest rank); 0 for an empty sample.
 double percentile(std::vector<double> values, double p);
