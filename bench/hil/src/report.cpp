@@ -84,8 +84,8 @@ bool write_report(const std::string& dir, const std::vector<ScenarioResult>& res
   // table.md
   std::ofstream md(path("table.md"));
   md << "# Per-point accuracy, every segmenter by every classifier\n\n"
-     << "Batch Algorithm 1 on each tilt sweep (points labelled unknown count as wrong). The last\n"
-     << "column of each scenario's header row is the on-board streaming pipeline (Color, likelihood).\n\n"
+     << "Batch Algorithm 1 on each tilt sweep (points labelled unknown count as wrong). Each\n"
+     << "scenario's summary line also gives the on-board streaming pipeline's accuracy (Color, likelihood).\n\n"
      << "chart.png shows the same numbers: one block per scenario in the order below, one group\n"
      << "per segmenter (in the table's row order), one bar per classifier (in column order:\n"
      << "grey, blue, orange, green); grid lines every 10 %, the red line at 90 %.\n";
