@@ -32,3 +32,13 @@ add_test(NAME footingd_install
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/install-check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 set_tests_properties(footingd_install PROPERTIES LABELS "unit;daemon")
+
+# qemu-user on the CI machine hangs multi-threaded test programs: the threaded cases skip
+# themselves in cross builds (they run natively and under ASan).
+foreach(t daemon_queue daemon_runtime daemon_recorder footingd)
+  if(CMAKE_CROSSCOMPILING)
+    target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=1)
+  else()
+    target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=0)
+  endif()
+endforeach()

@@ -200,6 +200,10 @@ TEST_CASE("footingd --help, --version and bad arguments", "[footingd]") {
 }
 
 TEST_CASE("footingd --record writes a recording that --replay plays to its end", "[footingd]") {
+  if (FOOTING_UNDER_EMULATION) {
+    WARN("skipped under qemu-user: multi-threaded test programs hang there on this machine");
+    return;
+  }
   const fs::path dir = fs::temp_directory_path() / ("footing-rec-cli-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   {

@@ -28,6 +28,10 @@ TEST_CASE("the allocation counter sees operator new on this thread", "[alloc]") 
 }
 
 TEST_CASE("the allocation counter ignores other threads", "[alloc]") {
+  if (FOOTING_UNDER_EMULATION) {
+    WARN("skipped under qemu-user: multi-threaded test programs hang there on this machine");
+    return;
+  }
   AllocationCounter counter;
   std::atomic<bool> go{false};
   std::atomic<std::size_t> other_thread_bytes{0};
@@ -108,6 +112,10 @@ TEST_CASE("SpscPool hands slots without copying or allocating", "[queue]") {
 }
 
 TEST_CASE("SpscPool across two threads: in order, each item seen at most once", "[queue]") {
+  if (FOOTING_UNDER_EMULATION) {
+    WARN("skipped under qemu-user: multi-threaded test programs hang there on this machine");
+    return;
+  }
   constexpr std::uint64_t kItems = 20000;
   SpscPool<Scan> pool(8);
   std::atomic<bool> producer_done{false};
