@@ -92,9 +92,12 @@ TEST_CASE("real captures decode exactly through a pty and the serial transport")
     std::size_t replies = 0, scans = 0, faults = 0;
     ScipScanView last{};
     std::uint64_t sum = 0;
-    for (int i = 0; i < 2000 && scans == 0; ++i) {
+    // Read until the scan is complete or the line has been silent for 5 s. (Counting reads
+    // instead fails when the writer is slow: a read returns as soon as 2 bytes are there.)
+    for (int idle = 0; idle < 50 && scans == 0;) {
       auto n = transport.read(buf, 100 * kNsPerMs);
       REQUIRE(n.has_value());
+      idle = *n == 0 ? idle + 1 : 0;
       std::span<const std::uint8_t> chunk(buf.data(), *n);
       while (!chunk.empty()) {
         ScipEvent ev{};
