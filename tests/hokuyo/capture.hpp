@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstddef>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -28,6 +29,11 @@ inline std::string capture_path(const std::string& name) {
 
 inline std::vector<CaptureRecord> read_capture_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    // The captures live in shared/ beside the checkout (FOOTING_SHARED_DIR); say so
+    // rather than fail later on an empty byte stream.
+    std::fprintf(stderr, "capture not found: %s (shared/ must sit beside the checkout)\n", path.c_str());
+  }
   const std::vector<std::uint8_t> d((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   std::vector<CaptureRecord> out;
   auto be32 = [&](std::size_t i) {
