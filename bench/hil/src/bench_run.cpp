@@ -364,6 +364,8 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
 
   LaserScan scan;
   scan.steps.reserve(1081);
+  std::size_t sent_checked = 0;
+  std::vector<std::uint32_t> corrupted_stamps;
   hal::CanFrame frame;
   Nanoseconds next_decision_ns = t0;
   loco::DecisionReason last_reason = loco::DecisionReason::no_heartbeat;
@@ -401,8 +403,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
 
     auto got = scanner.read_scan(scan, 50 * kNsPerMs);  // moves simulated time
     for (;;) {
-      ImageRgb8& target = latest_image;
-      auto fr = camera.read_frame(target, 0);
+      auto fr = camera.read_frame(latest_image, 0);
       if (!fr || !*fr) break;
       have_latest = true;
       ++res.frames;
@@ -415,11 +416,15 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
     } else if (*got) {
       ++res.scans;
       const auto* truth = source.truth_for_stamp(static_cast<std::uint32_t>(scan.sensor_stamp_ms));
-      for (const auto& sent : sensor.sent()) {
-        if (sent.corrupted && sent.stamp_ms == (static_cast<std::uint32_t>(scan.sensor_stamp_ms) & 0xFFFFFFU)) {
-          ++res.corrupted_scans_used;
-        }
+      // Scans the sensor corrupted on purpose must never come out of the driver. Only the
+      // sensor's newly sent scans are looked at each time (its list only grows).
+      const auto& sent = sensor.sent();
+      for (; sent_checked < sent.size(); ++sent_checked) {
+        if (sent[sent_checked].corrupted) corrupted_stamps.push_back(sent[sent_checked].stamp_ms);
       }
+      const auto stamp24 = static_cast<std::uint32_t>(scan.sensor_stamp_ms) & 0xFFFFFFU;
+      res.corrupted_scans_used += static_cast<std::uint64_t>(
+          std::count(corrupted_stamps.begin(), corrupted_stamps.end(), stamp24));
       // Sweep bookkeeping: a sweep is half a tilt period (min -> max or back).
       const auto si = static_cast<std::int64_t>(std::floor(2.0 * static_cast<double>(scan.host_stamp_ns - t0) /
                                                            static_cast<double>(period_ns)));

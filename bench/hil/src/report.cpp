@@ -56,7 +56,8 @@ bool write_report(const std::string& dir, const std::vector<ScenarioResult>& res
     csv << ",precision_" << to_string(m) << ",recall_" << to_string(m);
   }
   csv << ",latency_p50_ms,latency_p95_ms,latency_p99_ms,latency_max_ms\n";
-  auto row = [&](const ScenarioResult& r, const std::string& seg, const std::string& cls, const ComboResult& c) {
+  auto row = [&](const ScenarioResult& r, const std::string& latency, const std::string& seg, const std::string& cls,
+                 const ComboResult& c) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.4f", c.accuracy());
     csv << r.scenario << ',' << seg << ',' << cls << ',' << buf << ',' << c.points << ',' << c.unknown;
@@ -66,15 +67,15 @@ bool write_report(const std::string& dir, const std::vector<ScenarioResult>& res
                     ratio(k.true_positive, k.true_positive + k.false_negative));
       csv << buf;
     }
-    std::snprintf(buf, sizeof buf, ",%.3f,%.3f,%.3f", percentile(r.latency_ms, 50), percentile(r.latency_ms, 95),
-                  percentile(r.latency_ms, 99));
-    csv << buf;
-    std::snprintf(buf, sizeof buf, ",%.3f\n", percentile(r.latency_ms, 100));
-    csv << buf;
+    csv << latency << '\n';
   };
   for (const auto& r : results) {
-    for (const auto& c : r.combos) row(r, to_string(c.segmenter), to_string(c.classifier), c);
-    row(r, "color", "streaming-likelihood", r.streaming);
+    // One latency sample per scenario (the on-board pipeline's), the same on every row.
+    char lat[96];
+    std::snprintf(lat, sizeof lat, ",%.3f,%.3f,%.3f,%.3f", percentile(r.latency_ms, 50), percentile(r.latency_ms, 95),
+                  percentile(r.latency_ms, 99), percentile(r.latency_ms, 100));
+    for (const auto& c : r.combos) row(r, lat, to_string(c.segmenter), to_string(c.classifier), c);
+    row(r, lat, "color", "streaming-likelihood", r.streaming);
   }
   if (!csv) {
     if (error) *error = path("metrics.csv") + ": write failed";

@@ -67,9 +67,9 @@ ZoneEstimate TerrainGrid::vote(const Eigen::Isometry3f& odom_from_robot, float x
   ZoneEstimate z;
   std::uint32_t labelled = 0;
   std::size_t best = 0;
-  for (std::size_t k = 1; k < kTerrainClassCount; ++k) {
+  for (std::size_t k = 1; k < kTerrainClassCount; ++k) {  // count[0] (unknown) stays 0
     labelled += count[k];
-    if (count[k] > count[best] || best == 0) best = count[k] > 0 ? k : best;
+    if (count[k] > count[best]) best = k;  // ties keep the lower class
   }
   z.cells = labelled;
   if (best == 0 || count[best] == 0 || samples == 0) return z;
