@@ -23,7 +23,8 @@ constexpr std::uint32_t kMaxQuantum = (1U << 21) - 1;
 static_assert((std::bit_cast<std::uint32_t>(512.0F) >> kDroppedMantissaBits) - kKeyBase <= kMaxQuantum);
 constexpr std::uint32_t kRadixLowBits = 11;
 constexpr std::size_t kRadixLowBuckets = std::size_t{1} << kRadixLowBits;
-constexpr std::size_t kRadixHighBuckets = std::size_t{1} << (21 - kRadixLowBits);
+constexpr std::uint32_t kRadixHighBits = 21 - kRadixLowBits;
+constexpr std::size_t kRadixHighBuckets = std::size_t{1} << kRadixHighBits;  // + 1 for kNoEdge
 constexpr std::size_t kPrefetchDistance = 16;  // edges; tuned on 640x480 photos
 constexpr std::size_t kDirections = 4;  // right, down, down-right, up-right: each edge once
 
@@ -64,21 +65,92 @@ inline float weight_of(std::uint32_t q) noexcept {
   return q == 0 ? 0.0F : std::bit_cast<float>((q + kKeyBase) << kDroppedMantissaBits);
 }
 
-// One stable counting-sort pass of `in` into `out` by the digit (key >> shift) & (buckets-1);
-// `count` holds the digit histogram and is turned into running offsets.
-void radix_pass(const std::uint64_t* in, std::uint64_t* out, std::size_t n, std::uint32_t* count,
-                std::uint32_t shift, std::size_t buckets) noexcept {
-  std::uint32_t total = 0;
-  for (std::size_t b = 0; b < buckets; ++b) {
-    const std::uint32_t c = count[b];
-    count[b] = total;
-    total += c;
+// Edges as sort elements: (digit << code_bits) | code, where code = pixel * 4 + direction
+// indexes the dense quanta array (every pixel has four codes; those whose neighbour is
+// outside the image carry kNoEdge). Each of the two LSD radix passes needs only the digit
+// it has not sorted yet: the digit of the pass just done is implicit in the bucket an
+// element sits in. So 32-bit elements suffice while codes fit 21 bits (images up to
+// 2^19 pixels, 640x480 included): half the memory traffic of (quantum, code) pairs.
+constexpr std::uint32_t kNarrowCodeBits = 32 - std::max(kRadixLowBits, kRadixHighBits + 1);
+constexpr std::uint32_t kNoEdge = kMaxQuantum + 1;  // sorts into the extra last high bucket
+
+template <typename Element>
+struct EdgeSort {
+  std::uint32_t code_bits;
+  Element code_mask;
+  // in: quanta in code order; hist_low: their low digits' counts. Leaves sorted[] in
+  // (quantum, code) order with the low digit in the element and the high digit implicit:
+  // bucket h spans [high_end[h-1], high_end[h]). scratch: codes elements.
+  void run(const std::uint32_t* quanta, std::size_t codes, std::uint32_t* hist_low,
+           std::uint32_t* high_end, Element* scratch, Element* sorted) const noexcept {
+    exclusive_prefix(hist_low, kRadixLowBuckets);
+    std::fill(high_end, high_end + kRadixHighBuckets + 1, 0U);
+    for (std::size_t i = 0; i < codes; ++i) {
+      const std::uint32_t q = quanta[i];
+      ++high_end[q >> kRadixLowBits];
+      scratch[hist_low[q & (kRadixLowBuckets - 1)]++] =
+          (static_cast<Element>(q >> kRadixLowBits) << code_bits) | static_cast<Element>(i);
+    }
+    exclusive_prefix(high_end, kRadixHighBuckets + 1);
+    // hist_low[l] now is the end of low bucket l.
+    std::size_t i = 0;
+    for (std::size_t low = 0; low < kRadixLowBuckets; ++low) {
+      const Element low_bits = static_cast<Element>(low) << code_bits;
+      for (const std::size_t end = hist_low[low]; i < end; ++i) {
+        const Element e = scratch[i];
+        sorted[high_end[e >> code_bits]++] = low_bits | (e & code_mask);
+      }
+    }
   }
-  const std::uint64_t mask = buckets - 1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint64_t v = in[i];
-    out[count[(v >> shift) & mask]++] = v;
+
+  static void exclusive_prefix(std::uint32_t* count, std::size_t buckets) noexcept {
+    std::uint32_t total = 0;
+    for (std::size_t b = 0; b < buckets; ++b) {
+      const std::uint32_t c = count[b];
+      count[b] = total;
+      total += c;
+    }
   }
+};
+
+// Greedy merging in weight order over the sorted edges (EdgeSort::run). Edges that do
+// not merge are written, in order, to `rejected` for the min_size pass: an edge inside a
+// component stays inside, so only these can join later. Returns their count.
+template <typename Element>
+std::size_t merge_in_order(const EdgeSort<Element>& sort, const Element* sorted,
+                           const std::uint32_t* high_end, const std::ptrdiff_t* offset, float k,
+                           std::int32_t* parent, RootData* root, std::uint32_t* rejected) noexcept {
+  std::size_t rejected_count = 0;
+  const std::size_t edge_count = high_end[kRadixHighBuckets - 1];  // kNoEdge codes follow
+  std::size_t i = 0;
+  for (std::uint32_t high = 0; high < kRadixHighBuckets; ++high) {
+    const std::uint32_t high_bits = high << kRadixLowBits;
+    for (const std::size_t end = high_end[high]; i < end; ++i) {
+      // Edges come in weight order, so their pixels are scattered over the image: fetch
+      // the pixels of an edge a few iterations ahead (__builtin_prefetch is a hint only).
+      if (i + kPrefetchDistance < edge_count) {
+        const auto ahead = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance] & sort.code_mask);
+        const std::ptrdiff_t pa = static_cast<std::ptrdiff_t>(ahead / kDirections);
+        __builtin_prefetch(parent + pa);
+        __builtin_prefetch(parent + pa + offset[ahead % kDirections]);
+      }
+      const Element e = sorted[i];
+      const auto code = static_cast<std::uint32_t>(e & sort.code_mask);
+      const float weight = weight_of(high_bits | static_cast<std::uint32_t>(e >> sort.code_bits));
+      const auto p = static_cast<std::int32_t>(code / kDirections);
+      const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
+      const std::int32_t a = find_root(parent, p);
+      const std::int32_t b = find_root(parent, o);
+      if (a == b) continue;
+      if (weight <= root[a].threshold && weight <= root[b].threshold) {
+        const std::int32_t c = join(parent, root, a, b);
+        root[c].threshold = weight + k / static_cast<float>(root[c].size);
+      } else {
+        rejected[rejected_count++] = code;
+      }
+    }
+  }
+  return rejected_count;
 }
 
 }  // namespace
@@ -86,11 +158,17 @@ void radix_pass(const std::uint64_t* in, std::uint64_t* out, std::size_t n, std:
 FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height)
     : max_width_(std::max(max_width, 1)), max_height_(std::max(max_height, 1)) {
   const auto n = as_index(max_width_) * as_index(max_height_);
+  const std::size_t codes = kDirections * n;
   tmp_.resize(n + as_index(max_width_) + 2 * detail::kMaxKernelTaps);
   smooth_.resize(3 * n);
-  keys_.resize(2 * kDirections * n);
-  histogram_.resize(kRadixLowBuckets + kRadixHighBuckets);
-  rejected_.resize(kDirections * n);
+  quanta_.resize(codes);
+  histogram_.resize(kRadixLowBuckets + kRadixHighBuckets + 1);
+  if (std::bit_width(codes - 1) <= kNarrowCodeBits) {
+    narrow_scratch_.resize(codes);
+  } else {
+    wide_scratch_.resize(codes);
+    wide_sorted_.resize(codes);
+  }
   row_quanta_.resize(kDirections * as_index(max_width_));
   parent_.resize(n);
   root_.resize(n);
@@ -134,20 +212,23 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
   detail::smooth_channel(image, 1, kernel, row_buffer, tmp_.data(), g_plane);
   detail::smooth_channel(image, 2, kernel, row_buffer, tmp_.data(), b_plane);
 
-  // 2. Quantised weight of every edge as a sort key: (quantum << 32) | code, where the
-  // edge code is pixel*4 + direction. Generated in code order, so after a stable sort
-  // equal quanta keep the generation order and the output is deterministic.
-  std::uint64_t* keys = keys_.data();
+  // 2. Quantised weight of every edge in code order (code = pixel*4 + direction), kNoEdge
+  // where the neighbour is outside the image, and the histogram of the low radix digit.
+  // Generated in code order, so after a stable sort equal quanta keep the generation
+  // order and the output is deterministic.
+  std::uint32_t* quanta = quanta_.data();
   std::uint32_t* hist_low = histogram_.data();
-  std::uint32_t* hist_high = hist_low + kRadixLowBuckets;
-  std::fill(histogram_.begin(), histogram_.end(), 0U);
+  std::uint32_t* high_end = hist_low + kRadixLowBuckets;
+  std::fill(hist_low, hist_low + kRadixLowBuckets, 0U);
   const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
-  std::size_t edge_count = 0;
   // Per row: the quanta of each direction in a plain loop the compiler vectorises, then
-  // the keys in code order.
+  // interleaved in code order.
   std::uint32_t* row_q[kDirections];
   for (std::size_t d = 0; d < kDirections; ++d) row_q[d] = row_quanta_.data() + d * as_index(w);
   auto quantise_row = [&](std::size_t p0, std::size_t d, int count) noexcept {
+    std::uint32_t* __restrict q = row_q[d];
+    std::fill(q + count, q + w, kNoEdge);
+    if (count == 0) return;  // (the neighbour row would be outside the planes)
     const auto o0 = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p0) + offset[d]);
     const float* __restrict r0 = r_plane + p0;
     const float* __restrict g0 = g_plane + p0;
@@ -155,76 +236,48 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
     const float* __restrict r1 = r_plane + o0;
     const float* __restrict g1 = g_plane + o0;
     const float* __restrict b1 = b_plane + o0;
-    std::uint32_t* __restrict q = row_q[d];
     for (int x = 0; x < count; ++x) q[x] = quantise(r1[x] - r0[x], g1[x] - g0[x], b1[x] - b0[x]);
-  };
-  auto emit = [&](std::size_t p, std::size_t d, std::uint32_t q) noexcept {
-    ++hist_low[q & (kRadixLowBuckets - 1)];
-    ++hist_high[q >> kRadixLowBits];
-    keys[edge_count++] = (static_cast<std::uint64_t>(q) << 32) | (p * kDirections + d);
   };
   for (int y = 0; y < h; ++y) {
     const std::size_t row = as_index(y) * as_index(w);
-    const bool has_down = y + 1 < h;
-    const bool has_up = y > 0;
     quantise_row(row, 0, w - 1);
-    if (has_down) {
-      quantise_row(row, 1, w);
-      quantise_row(row, 2, w - 1);
-    }
-    if (has_up) quantise_row(row, 3, w - 1);
-    for (int x = 0; x + 1 < w; ++x) {
-      const std::size_t p = row + as_index(x);
-      const auto ux = as_index(x);
-      emit(p, 0, row_q[0][ux]);
-      if (has_down) {
-        emit(p, 1, row_q[1][ux]);
-        emit(p, 2, row_q[2][ux]);
+    quantise_row(row, 1, y + 1 < h ? w : 0);
+    quantise_row(row, 2, y + 1 < h ? w - 1 : 0);
+    quantise_row(row, 3, y > 0 ? w - 1 : 0);
+    std::uint32_t* __restrict dst = quanta + kDirections * row;
+    for (std::size_t x = 0; x < as_index(w); ++x) {
+      for (std::size_t d = 0; d < kDirections; ++d) {
+        const std::uint32_t q = row_q[d][x];
+        dst[kDirections * x + d] = q;
+        ++hist_low[q & (kRadixLowBuckets - 1)];
       }
-      if (has_up) emit(p, 3, row_q[3][ux]);
     }
-    if (has_down) emit(row + as_index(w - 1), 1, row_q[1][as_index(w - 1)]);
   }
 
-  // 3. Two-pass LSD radix sort on the 21-bit key (stable, linear time): the
-  // comparison sort of the reference program is most of its running time.
-  std::uint64_t* other = keys_.data() + keys_.size() / 2;
-  radix_pass(keys, other, edge_count, hist_low, 32, kRadixLowBuckets);
-  radix_pass(other, keys, edge_count, hist_high, 32 + kRadixLowBits, kRadixHighBuckets);
-
-  // 4. Greedy merging in weight order. Edges that do not merge are kept, in order, for
-  // the min_size pass: an edge inside a component stays inside, so only these can join.
+  // 3-4. Two-pass LSD radix sort on the 21-bit quantum (stable, linear time: the
+  // comparison sort of the reference program is most of its running time), then greedy
+  // merging in that order. The sort buffers that are free by then keep the rejected edges.
   std::int32_t* parent = parent_.data();
   RootData* root = root_.data();
   for (std::size_t i = 0; i < n; ++i) {
     parent[i] = static_cast<std::int32_t>(i);
     root[i] = RootData{1, params.k};
   }
-  std::uint32_t* rejected = rejected_.data();
+  const std::size_t codes = kDirections * n;
+  const auto code_bits = static_cast<std::uint32_t>(std::bit_width(codes - 1));
+  std::uint32_t* rejected = nullptr;
   std::size_t rejected_count = 0;
-  for (std::size_t i = 0; i < edge_count; ++i) {
-    // Edges come in weight order, so their pixels are scattered over the image: fetch
-    // the pixels of an edge a few iterations ahead (__builtin_prefetch is a hint only).
-    if (i + kPrefetchDistance < edge_count) {
-      const auto ahead = static_cast<std::uint32_t>(keys[i + kPrefetchDistance]);
-      const std::ptrdiff_t pa = static_cast<std::ptrdiff_t>(ahead / kDirections);
-      __builtin_prefetch(parent + pa);
-      __builtin_prefetch(parent + pa + offset[ahead % kDirections]);
-    }
-    const std::uint64_t key = keys[i];
-    const auto code = static_cast<std::uint32_t>(key);
-    const float weight = weight_of(static_cast<std::uint32_t>(key >> 32));
-    const auto p = static_cast<std::int32_t>(code / kDirections);
-    const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
-    const std::int32_t a = find_root(parent, p);
-    const std::int32_t b = find_root(parent, o);
-    if (a == b) continue;
-    if (weight <= root[a].threshold && weight <= root[b].threshold) {
-      const std::int32_t c = join(parent, root, a, b);
-      root[c].threshold = weight + params.k / static_cast<float>(root[c].size);
-    } else {
-      rejected[rejected_count++] = code;
-    }
+  if (!narrow_scratch_.empty()) {
+    // The quanta are read only by the first pass: the second writes over them.
+    const EdgeSort<std::uint32_t> sort{code_bits, (1U << code_bits) - 1U};
+    sort.run(quanta, codes, hist_low, high_end, narrow_scratch_.data(), quanta);
+    rejected = narrow_scratch_.data();
+    rejected_count = merge_in_order(sort, quanta, high_end, offset, params.k, parent, root, rejected);
+  } else {
+    const EdgeSort<std::uint64_t> sort{code_bits, (std::uint64_t{1} << code_bits) - 1U};
+    sort.run(quanta, codes, hist_low, high_end, wide_scratch_.data(), wide_sorted_.data());
+    rejected = quanta;
+    rejected_count = merge_in_order(sort, wide_sorted_.data(), high_end, offset, params.k, parent, root, rejected);
   }
 
   // 5. Join components smaller than min_size along the remaining edges, same order.

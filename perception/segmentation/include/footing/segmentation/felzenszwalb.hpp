@@ -82,9 +82,11 @@ class FelzenszwalbSegmenter {
   std::vector<float> tmp_;        // horizontal pass, one plane
   std::vector<float> smooth_;     // three planes R, G, B
   std::vector<std::uint32_t> row_quanta_;  // one image row of quanta per direction
-  std::vector<std::uint64_t> keys_;       // two halves: (quantum << 32 | edge code), radix sorted
-  std::vector<std::uint32_t> histogram_;  // digit counts of the two radix passes
-  std::vector<std::uint32_t> rejected_;  // first-pass edges not merged, in the same order
+  std::vector<std::uint32_t> quanta_;      // edge quanta in code order; narrow: sorted edges
+  std::vector<std::uint32_t> histogram_;   // digit counts of the two radix passes
+  // Sort buffers: 32-bit elements when edge codes fit 21 bits, else 64-bit.
+  std::vector<std::uint32_t> narrow_scratch_;  // also the rejected edges
+  std::vector<std::uint64_t> wide_scratch_, wide_sorted_;
   std::vector<std::int32_t> parent_;
   std::vector<detail::RootData> root_;
 };
