@@ -3,11 +3,29 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
+#include <unistd.h>
 #include <span>
 #include <string>
 
+#include "footing/daemon/device_geometry.hpp"
+#include "footing/hal/gpio/gpiod_lines.hpp"
+#include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/simulated_can_bus.hpp"
 #include "footing/hal/socketcan_bus.hpp"
+#include "footing/hal/tilt/sysfs_tilt_unit.hpp"
+#include "footing/hal/v4l2_camera.hpp"
+#include "footing/intensity/classifier.hpp"
+#include "footing/intensity/model_codec.hpp"
+
+#ifdef FOOTING_DAEMON_SIM_WORLD
+#include "sim_world.hpp"
+#else
+namespace footing::daemon {
+class SimWorld {};  // this build has no simulated world (FOOTING_BUILD_BENCH=OFF)
+}  // namespace footing::daemon
+#endif
 
 #ifndef FOOTING_VERSION
 #define FOOTING_VERSION "unknown"
@@ -24,6 +42,32 @@ constexpr std::size_t kMaxReplayRecordsPerCycle = 4096;  // keeps a fast replay'
 
 Nanoseconds period_from_hz(double hz) noexcept {
   return static_cast<Nanoseconds>(std::llround(static_cast<double>(kNsPerS) / hz));
+}
+
+intensity::Method method_of(platform::ClassifierMethod m) noexcept {
+  switch (m) {
+    case platform::ClassifierMethod::simple: return intensity::Method::simple;
+    case platform::ClassifierMethod::probability: return intensity::Method::probability;
+    case platform::ClassifierMethod::majority: return intensity::Method::majority;
+    case platform::ClassifierMethod::probability_vote: return intensity::Method::probability_vote;
+    case platform::ClassifierMethod::likelihood: return intensity::Method::likelihood;
+  }
+  return intensity::Method::likelihood;
+}
+
+Result<intensity::IntensityModel> load_model(const std::filesystem::path& file, std::string* error) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    if (error != nullptr) *error = file.string() + ": cannot open";
+    return fail(Error::io_error);
+  }
+  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto m = intensity::decode_model(bytes);
+  if (!m) {
+    if (error != nullptr) *error = file.string() + ": " + m.error().message;
+    return fail(m.error().code);
+  }
+  return std::move(*m);
 }
 
 const char* signal_name(int sig) noexcept {
@@ -81,9 +125,15 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                 {"backend", to_string(config.can.backend)}, {"error", to_string(s.error())});
     return fail(s.error());
   }
-  // Laser, tilt and camera backends: chosen here from config.*.backend in the same way
-  // once the pipeline is wired (docs/daemon.md). Until then their slots stay empty and
-  // health reports no laser.
+  std::string why;
+  if (options.devices != Devices::none || !options.replay_dir.empty()) {
+    if (options.devices == Devices::none) options.devices = Devices::pipeline;  // a replay needs it
+    if (auto s = root->build_pipeline(options, &why); !s) {
+      FOOTING_LOG(log, LogLevel::error, "pipeline.build", "cannot build the terrain pipeline", {"why", why.c_str()},
+                  {"error", to_string(s.error())});
+      return fail(s.error());
+    }
+  }
 
   const std::filesystem::path record_dir = !options.record_dir.empty() ? options.record_dir : config.record.dir;
   if (!record_dir.empty() && !options.replay_dir.empty()) return fail(Error::invalid_argument);
@@ -108,6 +158,7 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
         &root->recorder_->add_channel(static_cast<std::size_t>(config.queues.frames) + 2U, frame_bytes);
     root->record_channels_.events = &root->recorder_->add_channel(256, 64);
     root->recorder_->start();
+    root->camera_tap_ = std::make_unique<CameraRecordTap>(*root->record_channels_.camera);
     FOOTING_LOG(log, LogLevel::info, "record.start", "recording raw streams", {"dir", record_dir.c_str()},
                 {"max_bytes", config.record.max_bytes}, {"segment_bytes", config.record.segment_bytes});
   }
@@ -122,8 +173,311 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     root->replay_speed_ = options.replay_speed;
     FOOTING_LOG(log, LogLevel::info, "replay.start", "replaying a recording", {"dir", options.replay_dir.c_str()},
                 {"segments", root->replay_->segment_count()}, {"speed", options.replay_speed});
+    if (root->pipeline_) {
+      // The same driver decodes the recorded bytes, in listen mode (no handshake).
+      auto transport = std::make_unique<ReplayTransport>();
+      root->replay_transport_ = transport.get();
+      hal::hokuyo::HokuyoConfig hc;
+      hc.first_step = static_cast<std::uint16_t>(config.laser.first_step);
+      hc.last_step = static_cast<std::uint16_t>(config.laser.last_step);
+      hc.cluster = static_cast<std::uint16_t>(config.laser.cluster);
+      hc.with_intensity = config.laser.command == platform::LaserCommand::me;
+      root->replay_scanner_ = std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), root->replay_clock_, hc);
+      hal::hokuyo::SensorInfo utm30;  // until the recording's PP reply says otherwise
+      utm30.dmin_mm = 23;
+      utm30.dmax_mm = 60000;
+      utm30.ares = 1440;
+      utm30.amin = 0;
+      utm30.amax = 1080;
+      utm30.afrt = 540;
+      utm30.scan_rpm = 2400;
+      if (auto s = root->replay_scanner_->listen(utm30); !s) {
+        FOOTING_LOG(log, LogLevel::error, "replay.laser", "the laser window does not fit the sensor",
+                    {"error", to_string(s.error())});
+        return fail(s.error());
+      }
+      root->replay_scan_.steps.reserve(kLaserSteps);
+      root->replay_frame_.resize(config.camera.width, config.camera.height);
+      root->replay_mjpeg_ = std::make_unique<hal::MjpegDecoder>();
+    }
+  } else if (options.devices == Devices::live) {
+    if (auto s = root->build_devices(&why); !s) {
+      FOOTING_LOG(log, LogLevel::error, "devices.build", "cannot set up the devices", {"why", why.c_str()},
+                  {"error", to_string(s.error())});
+      return fail(s.error());
+    }
+    if (auto s = root->start_devices(&why); !s) {
+      FOOTING_LOG(log, LogLevel::error, "devices.start", "cannot start the devices", {"why", why.c_str()},
+                  {"error", to_string(s.error())});
+      return fail(s.error());
+    }
   }
   return root;
+}
+
+Status CompositionRoot::build_pipeline(RunOptions& options, std::string* error) {
+  (void)options;
+  const bool sim_sensors = config_.laser.backend == platform::Backend::sim ||
+                           config_.camera.backend == platform::Backend::sim;
+  DeviceGeometry geometry;
+  if (sim_sensors) {
+#ifdef FOOTING_DAEMON_SIM_WORLD
+    auto w = SimWorld::create(config_, clock_.now_ns(), error);
+    if (!w) return fail(w.error());
+    sim_ = std::move(*w);
+    geometry = sim_->geometry();
+    FOOTING_LOG(log_, LogLevel::info, "sim.world", "simulated devices: geometry from the scene",
+                {"scene", sim_->scene().name.c_str()}, {"seed", config_.sim.seed});
+#else
+    if (error != nullptr) *error = "this build has no simulated world (FOOTING_BUILD_BENCH=OFF): use linux backends";
+    return fail(Error::unsupported);
+#endif
+  } else {
+    auto g = geometry_from_config(config_, error);
+    if (!g) return fail(g.error());
+    geometry = *g;
+  }
+  if (!config_.perception.model_file.empty()) {
+    auto m = load_model(config_.perception.model_file, error);
+    if (!m) return fail(m.error());
+    model_ = std::make_unique<intensity::IntensityModel>(std::move(*m));
+  } else {
+#ifdef FOOTING_DAEMON_SIM_WORLD
+    if (!sim_) {
+      if (error != nullptr) *error = "perception.model_file is required";
+      return fail(Error::invalid_argument);
+    }
+    const Nanoseconds t = clock_.now_ns();
+    auto m = sim_->train_model(config_.sim.training_per_material, error);
+    if (!m) return fail(m.error());
+    model_ = std::make_unique<intensity::IntensityModel>(std::move(*m));
+    FOOTING_LOG(log_, LogLevel::info, "model.train", "no model_file: trained from the simulated scene",
+                {"per_material", config_.sim.training_per_material},
+                {"ms", static_cast<double>(clock_.now_ns() - t) / 1e6});
+#else
+    if (error != nullptr) *error = "perception.model_file is required";
+    return fail(Error::invalid_argument);
+#endif
+  }
+  classifier_ = std::make_unique<intensity::Classifier>(*model_);
+  auto cam = geometry::CameraModel::create(geometry.intrinsics);
+  if (!cam) {
+    if (error != nullptr) *error = "camera intrinsics are invalid";
+    return fail(cam.error());
+  }
+  camera_model_ = std::make_unique<geometry::CameraModel>(*cam);
+
+  platform::TerrainPipelineConfig pc;
+  pc.camera_from_robot = geometry.camera_from_robot;
+  pc.laser_mount = geometry.laser_mount;
+  pc.tilt = geometry.tilt;
+  pc.streaming.max_points_per_line = kLaserSteps;
+  pc.streaming.felzenszwalb = {static_cast<float>(config_.perception.felzenszwalb_sigma),
+                               static_cast<float>(config_.perception.felzenszwalb_k),
+                               config_.perception.felzenszwalb_min_size};
+  pc.method = method_of(config_.perception.classifier);
+  pc.health = config_.health;
+  pc.camera_enabled = config_.camera.enabled && config_.perception.segmenter == platform::Segmenter::felzenszwalb;
+  pc.can_base_id = static_cast<std::uint16_t>(config_.can.base_id);
+  pc.zones_period_ns = period_from_hz(config_.can.terrain_hz);
+  pc.status_period_ns = period_from_hz(config_.can.heartbeat_hz);
+  const geometry::PoseSource* odometry = nullptr;
+#ifdef FOOTING_DAEMON_SIM_WORLD
+  if (sim_) odometry = &sim_->poses();
+#endif
+  pipeline_ = std::make_unique<platform::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
+  return ok();
+}
+
+Status CompositionRoot::build_devices(std::string* error) {
+  auto w = platform::WakeEvent::create();
+  if (!w) {
+    if (error != nullptr) *error = "eventfd failed";
+    return fail(w.error());
+  }
+  wake_ = std::move(*w);
+  std::string laser_device = config_.laser.device;
+#ifdef FOOTING_DAEMON_SIM_WORLD
+  if (config_.laser.backend == platform::Backend::sim) {
+    std::string link = config_.sim.laser_link;
+    if (link.empty()) link = "/tmp/footingd-sim-hokuyo-" + std::to_string(::getpid());
+    if (auto s = sim_->serve_laser(link, clock_.now_ns()); !s) {
+      if (error != nullptr) *error = "cannot serve the simulated Hokuyo on a pty at " + link;
+      return s;
+    }
+    laser_device = link;
+    FOOTING_LOG(log_, LogLevel::info, "sim.laser", "simulated Hokuyo on a pty", {"device", link.c_str()});
+  }
+#endif
+  std::unique_ptr<hal::hokuyo::ByteTransport> transport;
+  if (config_.laser.backend == platform::Backend::linux_device && config_.laser.tcp) {
+    transport = std::make_unique<hal::hokuyo::TcpTransport>(config_.laser.host, config_.laser.port);
+  } else {
+    transport = std::make_unique<hal::hokuyo::SerialTransport>(laser_device);
+  }
+  if (record_channels_.laser != nullptr) {
+    transport = std::make_unique<RecordingTransport>(std::move(transport), *record_channels_.laser, clock_);
+  }
+  hal::hokuyo::HokuyoConfig hc;
+  hc.first_step = static_cast<std::uint16_t>(config_.laser.first_step);
+  hc.last_step = static_cast<std::uint16_t>(config_.laser.last_step);
+  hc.cluster = static_cast<std::uint16_t>(config_.laser.cluster);
+  hc.with_intensity = config_.laser.command == platform::LaserCommand::me;
+  auto scanner = std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), clock_, hc);
+  hokuyo_ = scanner.get();
+  backends_.laser = std::move(scanner);
+
+  if (config_.camera.enabled) {
+    if (config_.camera.backend == platform::Backend::sim) {
+#ifdef FOOTING_DAEMON_SIM_WORLD
+      backends_.camera = sim_->make_camera(clock_, config_.camera, config_.sim.camera_source);
+#endif
+    } else {
+      hal::V4l2CameraConfig vc;
+      vc.device = config_.camera.device;
+      vc.width_px = config_.camera.width;
+      vc.height_px = config_.camera.height;
+      vc.frame_rate_hz = config_.camera.fps;
+      vc.formats = config_.camera.pixel_format == platform::PixelFormat::mjpeg
+                       ? std::vector<hal::PixelFormat>{hal::PixelFormat::mjpeg, hal::PixelFormat::yuyv}
+                       : std::vector<hal::PixelFormat>{hal::PixelFormat::yuyv, hal::PixelFormat::mjpeg};
+      if (config_.camera.exposure_us > 0) {
+        vc.auto_exposure = false;
+        vc.exposure_100us = config_.camera.exposure_us / 100;
+      }
+      if (config_.camera.white_balance_k > 0) {
+        vc.auto_white_balance = false;
+        vc.white_balance_k = config_.camera.white_balance_k;
+      }
+      backends_.camera = std::make_unique<hal::V4l2Camera>(std::move(vc), clock_);
+    }
+    if (backends_.camera && camera_tap_) backends_.camera->set_raw_observer(camera_tap_.get());
+  }
+
+  if (config_.tilt.backend == platform::Backend::sim) {
+#ifdef FOOTING_DAEMON_SIM_WORLD
+    if (sim_) index_line_ = sim_->make_index_line(clock_);
+#endif
+    if (!index_line_) {
+      if (error != nullptr) *error = "the simulated tilt unit needs the simulated world";
+      return fail(Error::unsupported);
+    }
+    index_tap_ = std::make_unique<IndexTap>(*index_line_);
+  } else {
+    auto line = std::make_unique<hal::gpio::GpiodInput>(
+        hal::gpio::GpioLineConfig{config_.tilt.gpio_chip, std::to_string(config_.tilt.index_line), false, "footingd"});
+    if (auto s = line->open(); !s) {
+      if (error != nullptr) *error = "cannot open the tilt index line " + config_.tilt.gpio_chip + ":" +
+                                     std::to_string(config_.tilt.index_line);
+      return s;
+    }
+    index_line_ = std::move(line);
+    index_tap_ = std::make_unique<IndexTap>(*index_line_);
+    hal::tilt::TiltConfig tc;
+    tc.profile = pipeline_ ? hal::tilt::TiltProfile{} : hal::tilt::TiltProfile{};
+    tc.profile.min_angle_rad = config_.tilt.min_angle_deg * 3.14159265358979323846 / 180.0;
+    tc.profile.max_angle_rad = config_.tilt.max_angle_deg * 3.14159265358979323846 / 180.0;
+    tc.profile.period_ns = period_from_hz(1.0 / config_.tilt.period_s);
+    tc.pwm_chip = static_cast<unsigned>(config_.tilt.pwm_chip);
+    tc.pwm_channel = static_cast<unsigned>(config_.tilt.pwm_channel);
+    backends_.tilt = std::make_unique<hal::tilt::SysfsTiltUnit>(std::move(tc), *index_tap_, clock_);
+  }
+  return ok();
+}
+
+Status CompositionRoot::start_devices(std::string* error) {
+  if (backends_.tilt) {
+    if (auto s = backends_.tilt->start(); !s) {
+      if (error != nullptr) *error = "the tilt servo did not start (PWM sysfs)";
+      return s;
+    }
+  }
+  // The laser: its driver starts on its own thread, so a sensor that is not there yet
+  // (USB enumeration) does not hold up the heartbeat; it retries with backoff.
+  hal::LaserScanner* laser = backends_.laser.get();
+  bool* started = &laser_started_;
+  laser_thread_.start(
+      [this, laser, started](Nanoseconds timeout_ns) -> Result<bool> {
+        if (!*started) {
+          if (auto s = laser->start(); !s) return fail(s.error());
+          *started = true;
+        }
+        LaserScan& slot = scans_.producer_slot();
+        auto r = laser->read_scan(slot, timeout_ns);
+        if (!r || !*r) return r;
+        return scans_.publish();
+      },
+      *wake_, config_.realtime.laser, config_.realtime.enabled);
+  if (backends_.camera) {
+    hal::Camera* camera = backends_.camera.get();
+    bool* cam_started = &camera_started_;
+    camera_thread_.start(
+        [this, camera, cam_started](Nanoseconds timeout_ns) -> Result<bool> {
+          if (!*cam_started) {
+            if (auto s = camera->start(); !s) return fail(s.error());
+            *cam_started = true;
+          }
+          ImageRgb8& slot = frames_.producer_slot();
+          auto r = camera->read_frame(slot, timeout_ns);
+          if (!r || !*r) return r;
+          return frames_.publish();
+        },
+        *wake_, config_.realtime.camera, config_.realtime.enabled);
+  }
+  (void)error;
+  return ok();
+}
+
+void CompositionRoot::stop_devices() noexcept {
+  laser_thread_.stop();
+  camera_thread_.stop();
+  if (backends_.laser && laser_started_) backends_.laser->stop();
+  if (backends_.camera && camera_started_) backends_.camera->stop();
+  if (backends_.tilt) backends_.tilt->stop();
+  laser_started_ = camera_started_ = false;
+}
+
+PipelineFigures CompositionRoot::figures() const noexcept {
+  PipelineFigures f;
+  if (pipeline_) {
+    f.scans = pipeline_->counters().scans;
+    f.frames = pipeline_->counters().images;
+  }
+  f.index_events = index_events_;
+  f.latency_samples = latency_.count();
+  f.latency_p50_ms = latency_.quantile_ms(0.50);
+  f.latency_p99_ms = latency_.quantile_ms(0.99);
+  f.latency_max_ms = latency_.max_ms();
+  return f;
+}
+
+void CompositionRoot::on_index_edge(const hal::GpioEvent& ev) noexcept {
+  if (ev.edge != hal::Edge::rising) return;
+  ++index_events_;
+  if (pipeline_) pipeline_->on_index_event(ev.stamp_ns);
+  if (record_channels_.events != nullptr) {
+    platform::GpioEventPayload p;
+    p.line_role = 1;
+    p.rising = 1;
+    p.kernel_stamp_ns = ev.stamp_ns;
+    (void)record_channels_.events->submit(platform::StreamId::gpio_event, ev.stamp_ns,
+                                          std::as_bytes(std::span<const platform::GpioEventPayload>(&p, 1)));
+  }
+}
+
+void CompositionRoot::process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept {
+  ++counters_.scans_consumed;
+  laser_seen_ = true;
+  health_.on_laser_scan(scan.host_stamp_ns);
+  (void)pipeline_->on_scan(scan);
+  pipeline_->on_can(backends_.can->counters(), backends_.can->state());
+  pipeline_->poll(t, *backends_.can, /*zones_now=*/true);
+  if (live && !scan.steps.empty()) {
+    // From the scan's last step to its TerrainZones frame handed to the CAN backend.
+    const Nanoseconds lat = clock_.now_ns() - scan.step_stamp_ns(scan.steps.size() - 1);
+    latency_.add(lat);
+    pipeline_->set_latency_ms(static_cast<std::uint16_t>(std::clamp<Nanoseconds>(lat / kNsPerMs, 0, 65535)));
+  }
 }
 
 Nanoseconds CompositionRoot::pipeline_now_ns(Nanoseconds host_now_ns) const noexcept {
@@ -136,6 +490,10 @@ void CompositionRoot::deliver_replay(Nanoseconds now_ns) noexcept {
       auto more = replay_->next(replay_record_);
       if (!more || !*more) {
         replay_finished_ = true;
+        if (replay_transport_ != nullptr) {
+          replay_transport_->finish();
+          drain_replay_laser();
+        }
         const auto c = replay_->counters();
         FOOTING_LOG(log_, LogLevel::info, "replay.end", "end of the recording", {"records", c.records},
                     {"corrupt", c.corrupt}, {"truncated", c.truncated}, {"resyncs", c.resyncs},
@@ -158,8 +516,69 @@ void CompositionRoot::deliver_replay(Nanoseconds now_ns) noexcept {
     ++counters_.replay_records;
     const auto id = static_cast<std::size_t>(replay_record_.stream);
     ++counters_.replay_by_stream[id < counters_.replay_by_stream.size() ? id : 0];
-    // Once wired: scip_bytes -> the Hokuyo parser, camera_frame -> the frame decoder,
-    // gpio/tilt events -> the tilt model, exactly as the live backends feed them.
+    if (pipeline_) dispatch_replay(replay_record_);
+  }
+}
+
+void CompositionRoot::dispatch_replay(const platform::Record& rec) noexcept {
+  replay_clock_.set_ns(rec.stamp_ns);
+  switch (rec.stream) {
+    case platform::StreamId::scip_bytes:
+      (void)replay_transport_->push(rec.payload);
+      drain_replay_laser();
+      break;
+    case platform::StreamId::camera_frame: {
+      platform::CameraFramePayloadHeader h;
+      if (rec.payload.size() < sizeof h) {
+        ++replay_frame_errors_;
+        break;
+      }
+      std::memcpy(&h, rec.payload.data(), sizeof h);
+      const auto* bytes = reinterpret_cast<const std::uint8_t*>(rec.payload.data() + sizeof h);
+      const std::span<const std::uint8_t> data(bytes, rec.payload.size() - sizeof h);
+      hal::PixelFormat format{};
+      if (h.width != replay_frame_.width || h.height != replay_frame_.height || !hal::pixel_format_of(h.fourcc, format)) {
+        ++replay_frame_errors_;
+        break;
+      }
+      Status st = fail(Error::unsupported);
+      const std::size_t stride = h.bytes_per_line != 0 ? h.bytes_per_line
+                                 : format == hal::PixelFormat::rgb24 ? 3U * h.width
+                                                                     : 2U * h.width;
+      switch (format) {
+        case hal::PixelFormat::yuyv: st = hal::yuyv_to_rgb8(data, stride, replay_frame_); break;
+        case hal::PixelFormat::rgb24: st = hal::rgb24_to_rgb8(data, stride, replay_frame_); break;
+        case hal::PixelFormat::mjpeg: st = replay_mjpeg_->decode(data, replay_frame_); break;
+      }
+      if (!st) {
+        ++replay_frame_errors_;
+        break;
+      }
+      replay_frame_.stamp_ns = rec.stamp_ns;
+      replay_frame_.sequence = h.sequence;
+      ++counters_.frames_consumed;
+      camera_seen_ = true;
+      health_.on_camera_frame(rec.stamp_ns);
+      ++frames_to_pipeline_;
+      pipeline_->on_image(replay_frame_);
+      break;
+    }
+    case platform::StreamId::gpio_event: {
+      platform::GpioEventPayload p;
+      if (rec.payload.size() != sizeof p) break;
+      std::memcpy(&p, rec.payload.data(), sizeof p);
+      if (p.line_role == 1) on_index_edge({p.rising != 0 ? hal::Edge::rising : hal::Edge::falling, p.kernel_stamp_ns});
+      break;
+    }
+    default: break;
+  }
+}
+
+void CompositionRoot::drain_replay_laser() noexcept {
+  for (;;) {
+    auto r = replay_scanner_->read_scan(replay_scan_, 0);
+    if (!r || !*r) return;
+    process_scan(replay_scan_, replay_now_ns_, /*live=*/false);
   }
 }
 
@@ -168,18 +587,46 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
   if (replay_) deliver_replay(now_ns);
   const Nanoseconds t = pipeline_now_ns(now_ns);
 
-  if (const LaserScan* scan = scans_.consume_latest()) {
+  if (index_tap_) {
+    if (backends_.tilt) {
+      (void)backends_.tilt->poll();  // reads the index line through the tap, drives the servo
+    } else {
+      (void)index_tap_->pump();
+    }
+    index_tap_->drain([this](const hal::GpioEvent& ev) { on_index_edge(ev); });
+  }
+  if (pipeline_) {
+    // Every scan, in order: each line is evidence for the segments it hits.
+    while (const LaserScan* scan = scans_.consume()) process_scan(*scan, t, /*live=*/true);
+    scans_.release();
+  } else if (const LaserScan* scan = scans_.consume_latest()) {
     ++counters_.scans_consumed;
     laser_seen_ = true;
     health_.on_laser_scan(scan->host_stamp_ns);
-    // Pipeline slot: project with the tilt angle, segment, classify (perception/).
   }
   if (const ImageRgb8* frame = frames_.consume_latest()) {
     ++counters_.frames_consumed;
     camera_seen_ = true;
     health_.on_camera_frame(frame->stamp_ns);
+    if (pipeline_) {
+      ++frames_to_pipeline_;
+      pipeline_->on_image(*frame);
+    }
   }
   health_.on_can(backends_.can->counters(), backends_.can->state());
+  if (pipeline_) {
+    const std::uint64_t dropped_scans =
+        scans_.overruns() + (hokuyo_ != nullptr ? hokuyo_->counters().scans_dropped : 0) +
+        (replay_scanner_ ? replay_scanner_->counters().scans_dropped : 0);
+    const std::uint64_t dropped_frames =
+        frames_.overruns() + frames_.discarded() +
+        (backends_.camera ? backends_.camera->counters().frames_dropped + backends_.camera->counters().decode_errors
+                          : 0) +
+        replay_frame_errors_;
+    pipeline_->set_dropped_totals(dropped_scans, dropped_frames);
+    pipeline_->on_can(backends_.can->counters(), backends_.can->state());
+    pipeline_->poll(t, *backends_.can);
+  }
 
   health_status_ = health_.evaluate(t);
   const platform::HealthStatus& h = health_status_;
@@ -204,7 +651,15 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
                 {"degraded", h.degraded});
   }
 
-  // The heartbeat is always built and sent, whatever the sensors do.
+  // The heartbeat is always built and sent, whatever the sensors do: by the pipeline
+  // (PerceptionStatus at heartbeat_hz) when there is one, else here.
+  if (pipeline_) {
+    heartbeat_.mode = pipeline_->health().mode;
+    heartbeat_.degraded = pipeline_->health().degraded;
+    heartbeat_.labels_unknown = pipeline_->health().labels_unknown;
+    heartbeat_.stamp_ns = t;
+    return;
+  }
   if (counters_.heartbeats == 0 || t >= next_heartbeat_ns_) {
     heartbeat_.sequence += 1;
     heartbeat_.mode = h.mode;
@@ -285,7 +740,7 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
   for (;;) {
     const Nanoseconds now = clock_.now_ns();
     const bool flat_out = replay_ && !(replay_speed_ > 0.0);
-    auto stopping = stop.wait(flat_out ? 0 : std::max<Nanoseconds>(0, next - now));
+    auto stopping = stop.wait(flat_out ? 0 : std::max<Nanoseconds>(0, next - now), wake_ ? wake_->fd() : -1);
     if (!stopping) {
       ++counters_.wait_errors;
       FOOTING_LOG(log_, LogLevel::error, "daemon.wait", "the stop-signal wait failed; stopping",
@@ -295,7 +750,12 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
     }
     if (*stopping) break;
     const Nanoseconds t = clock_.now_ns();
-    if (!flat_out && t < next) continue;
+    if (!flat_out && t < next) {
+      // Woken early by new data: process it now (the scan's latency counts), keep the
+      // periodic schedule for the rest.
+      if (wake_) run_cycle(t);
+      continue;
+    }
     run_cycle(t);
     (void)notify.kick_watchdog(t);
     next += period_ns_;
@@ -308,6 +768,16 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
     if (replay_finished_) break;
   }
   (void)notify.stopping();
+  stop_devices();
+  if (pipeline_) {
+    const PipelineFigures f = figures();
+    const auto& pc = pipeline_->counters();
+    FOOTING_LOG(log_, LogLevel::info, "pipeline.summary", "terrain pipeline", {"scans", pc.scans},
+                {"scans_without_tilt", pc.scans_without_tilt}, {"images", pc.images}, {"points", pc.points},
+                {"labelled", pc.points_labelled}, {"frames_sent", pc.frames_sent}, {"frames_failed", pc.frames_failed},
+                {"latency_p50_ms", f.latency_p50_ms}, {"latency_p99_ms", f.latency_p99_ms},
+                {"latency_max_ms", f.latency_max_ms});
+  }
   FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping", {"signal", signal_name(stop.stop_signal())},
               {"cycles", counters_.cycles}, {"heartbeats", counters_.heartbeats},
               {"overruns", counters_.cycle_overruns}, {"replay_records", counters_.replay_records});

@@ -73,7 +73,12 @@ int run(const daemon::CommandLine& cl) {
   if (!setup_realtime(cfg->realtime, log)) return 1;
   platform::SdNotifier notify = platform::SdNotifier::from_environment();
   auto root = daemon::CompositionRoot::build(
-      *cfg, clock, log, {cl.record_dir, cl.replay_dir, cl.replay_speed, cl.config.string()});
+      *cfg, clock, log,
+      {.record_dir = cl.record_dir,
+       .replay_dir = cl.replay_dir,
+       .replay_speed = cl.replay_speed,
+       .config_name = cl.config.string(),
+       .devices = cl.replay_dir.empty() ? daemon::Devices::live : daemon::Devices::pipeline});
   if (!root) {
     FOOTING_LOG(log, LogLevel::error, "daemon.build", "start-up failed", {"error", to_string(root.error())});
     return 1;

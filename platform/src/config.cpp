@@ -175,6 +175,30 @@ void read_record(Section s, RecordConfig& c) {
   }
 }
 
+void read_mount(Section s, MountConfig& c) {
+  s.vec3("tilt_axis_m", c.tilt_axis_m);
+  s.vec3("laser_offset_m", c.laser_offset_m);
+  s.vec3("camera_position_m", c.camera_position_m);
+  s.vec3("camera_rpy_deg", c.camera_rpy_deg);
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (std::abs(c.camera_rpy_deg[i]) > 360.0) {
+      s.error_at("camera_rpy_deg", "angles must be within [-360, 360] degrees");
+      break;
+    }
+  }
+}
+
+void read_sim(Section s, SimConfig& c) {
+  s.string("scene", c.scene, 1, 4095);
+  s.integer("seed", c.seed, 0, std::numeric_limits<std::int64_t>::max());
+  s.integer("training_per_material", c.training_per_material, 1000, 5'000'000);
+  s.choice("camera_source", c.camera_source, {{"render", SimCameraSource::render}, {"still", SimCameraSource::still}});
+  s.string("laser_link", c.laser_link, 0, 255);
+  if (!c.laser_link.empty() && c.laser_link.front() != '/') {
+    s.error_at("laser_link", "laser_link must be an absolute path");
+  }
+}
+
 std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::Node& root) {
   DaemonConfig cfg;
   if (!root.IsDefined() || root.IsNull()) {
@@ -193,6 +217,12 @@ std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::No
   read_health(top.section("health"), cfg.health);
   read_queues(top.section("queues"), cfg.queues);
   read_record(top.section("record"), cfg.record);
+  read_mount(top.section("mount"), cfg.mount);
+  read_sim(top.section("sim"), cfg.sim);
+  if (cfg.laser.backend == Backend::linux_device && cfg.perception.model_file.empty()) {
+    top.error_at("perception", "perception.model_file is required with the linux laser backend "
+                               "(only the simulated world can train a model at start)");
+  }
   top.finish();
   if (!ctx.errors.empty()) {
     // Report in reading order: this file first by position, then the files it references.

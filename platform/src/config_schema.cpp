@@ -260,7 +260,15 @@ void Section::path(std::string_view key, fs::path& out, Requirement req, bool mu
   out = p;
 }
 
-void Section::real_list(std::string_view key, std::size_t min_n, std::size_t max_n, Requirement req) {
+void Section::vec3(std::string_view key, std::array<double, 3>& out) {
+  std::vector<double> v;
+  const std::size_t errors_before = ctx_->errors.size();
+  real_list(key, 3, 3, optional, &v);
+  if (ctx_->errors.size() == errors_before && v.size() == 3) std::copy(v.begin(), v.end(), out.begin());
+}
+
+void Section::real_list(std::string_view key, std::size_t min_n, std::size_t max_n, Requirement req,
+                        std::vector<double>* out) {
   auto v = value(key, req);
   if (!v) return;
   if (!v->IsSequence() || v->size() < min_n || v->size() > max_n) {
@@ -278,6 +286,8 @@ void Section::real_list(std::string_view key, std::size_t min_n, std::size_t max
     if (s.empty() || ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(d)) {
       ctx_->error(file_, item.Mark(), key_path(key) + "[" + std::to_string(i) + "]",
                   "expected a number, got " + describe(item));
+    } else if (out != nullptr) {
+      out->push_back(d);
     }
   }
 }

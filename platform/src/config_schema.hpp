@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <initializer_list>
@@ -58,7 +59,10 @@ class Section {
   // Resolved against the context's base_dir; must_exist: a readable regular file.
   void path(std::string_view key, std::filesystem::path& out, Requirement req = optional, bool must_exist = true);
   // A list of n finite numbers, min_n <= n <= max_n.
-  void real_list(std::string_view key, std::size_t min_n, std::size_t max_n, Requirement req = optional);
+  void real_list(std::string_view key, std::size_t min_n, std::size_t max_n, Requirement req = optional,
+                 std::vector<double>* out = nullptr);
+  // Exactly three finite numbers into `out` (left unchanged when absent or invalid).
+  void vec3(std::string_view key, std::array<double, 3>& out);
   template <typename E>
   void choice(std::string_view key, E& out, std::initializer_list<std::pair<std::string_view, E>> names,
               Requirement req = optional);

@@ -37,12 +37,12 @@ void StopSignals::request_stop() noexcept {
   (void)!::write(event_fd_, &one, sizeof one);
 }
 
-Result<bool> StopSignals::wait(Nanoseconds timeout_ns) noexcept {
+Result<bool> StopSignals::wait(Nanoseconds timeout_ns, int wake_fd) noexcept {
   if (stop_requested()) return true;
-  pollfd fds[2] = {{signal_fd_, POLLIN, 0}, {event_fd_, POLLIN, 0}};
+  pollfd fds[3] = {{signal_fd_, POLLIN, 0}, {event_fd_, POLLIN, 0}, {wake_fd, POLLIN, 0}};
   if (timeout_ns < 0) timeout_ns = 0;
   const timespec ts{static_cast<time_t>(timeout_ns / kNsPerS), static_cast<long>(timeout_ns % kNsPerS)};
-  const int r = ::ppoll(fds, 2, &ts, nullptr);
+  const int r = ::ppoll(fds, wake_fd >= 0 ? 3 : 2, &ts, nullptr);
   if (r < 0) {
     if (errno == EINTR) return stop_requested();
     return fail(Error::io_error);
@@ -59,7 +59,24 @@ Result<bool> StopSignals::wait(Nanoseconds timeout_ns) noexcept {
     std::uint64_t n = 0;
     (void)!::read(event_fd_, &n, sizeof n);
   }
+  if (wake_fd >= 0 && (fds[2].revents & POLLIN) != 0) {
+    std::uint64_t n = 0;
+    (void)!::read(wake_fd, &n, sizeof n);
+  }
   return stop_requested();
+}
+
+Result<std::unique_ptr<WakeEvent>> WakeEvent::create() {
+  const int fd = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  if (fd < 0) return fail(Error::io_error);
+  return std::unique_ptr<WakeEvent>(new WakeEvent(fd));
+}
+
+WakeEvent::~WakeEvent() { ::close(fd_); }
+
+void WakeEvent::signal() noexcept {
+  const std::uint64_t one = 1;
+  (void)!::write(fd_, &one, sizeof one);
 }
 
 }  // namespace footing::platform

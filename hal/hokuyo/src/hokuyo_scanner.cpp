@@ -259,8 +259,34 @@ Status HokuyoScanner::start() {
   return s;
 }
 
+Status HokuyoScanner::listen(const SensorInfo& assumed) {
+  info_ = assumed;
+  if (!info_.has_parameters()) return fail(Error::invalid_argument);
+  if (auto s = transport_->open(config_.command_timeout_ns); !s) return s;
+  passive_ = true;
+  parser_.reset();
+  rx_pos_ = rx_len_ = 0;
+  model_.reset();
+  // The window and the stream command this configuration would send, so that the
+  // recorded stream's echo is recognised as ours.
+  const std::uint32_t first = config_.first_step.value_or(static_cast<std::uint16_t>(info_.amin));
+  const std::uint32_t last = config_.last_step.value_or(static_cast<std::uint16_t>(info_.amax));
+  if (first < info_.amin || last > info_.amax || first > last) return fail(Error::invalid_argument);
+  if ((last - first) / config_.cluster + 1 > config_.max_steps) return fail(Error::capacity_exceeded);
+  first_ = static_cast<std::uint16_t>(first);
+  last_ = static_cast<std::uint16_t>(last);
+  std::array<char, 24> buf{};
+  const int n = std::snprintf(buf.data(), buf.size(), "%s%04u%04u%02u000", config_.with_intensity ? "ME" : "MD",
+                              first, last, static_cast<unsigned>(config_.cluster));
+  stream_cmd_ = buf;
+  stream_cmd_len_ = static_cast<std::size_t>(n);
+  started_ = connected_ = streaming_ = true;
+  last_scan_ns_ = clock_.now_ns();
+  return ok();
+}
+
 void HokuyoScanner::stop() {
-  if (connected_) (void)command("QT", kFlushTimeoutNs);
+  if (connected_ && !passive_) (void)command("QT", kFlushTimeoutNs);
   transport_->close();
   connected_ = false;
   streaming_ = false;
@@ -363,6 +389,20 @@ Result<bool> HokuyoScanner::read_scan(LaserScan& out, Nanoseconds timeout_ns) {
         counters_.scans_dropped.fetch_add(1, std::memory_order_relaxed);  // not our window
       } else if (ev == ScipEvent::reply) {
         const ScipReplyView r = parser_.reply();
+        if (passive_) {
+          // A recording: the handshake's replies tell the sensor's parameters; any
+          // status of ours (an abnormal state included) was handled when it was live.
+          if (r.echo.starts_with("PP") || r.echo.starts_with("VV") || r.echo.starts_with("II")) {
+            (void)apply_info_lines(r.lines, info_);
+          }
+          if (echo_matches(r.echo, stream_cmd) && classify_status(stream_cmd.substr(0, 2), r.status) !=
+                                                      ScipStatusClass::ok &&
+              classify_status(stream_cmd.substr(0, 2), r.status) != ScipStatusClass::resumed) {
+            note_status_error(stream_cmd, {r.status[0], r.status[1]});
+            counters_.scans_dropped.fetch_add(1, std::memory_order_relaxed);
+          }
+          continue;
+        }
         if (!echo_matches(r.echo, stream_cmd)) continue;
         const ScipStatusClass cls = classify_status(stream_cmd.substr(0, 2), r.status);
         if (cls == ScipStatusClass::ok || cls == ScipStatusClass::resumed) continue;
@@ -381,6 +421,16 @@ Result<bool> HokuyoScanner::read_scan(LaserScan& out, Nanoseconds timeout_ns) {
       }
     }
     const Nanoseconds now = clock_.now_ns();
+    if (passive_) {
+      // A recording has no link to lose: silence is the recording's gap. Whatever
+      // partial block is pending stays until more bytes come.
+      if (rx_pos_ >= rx_len_) {
+        auto n = fill(0);
+        if (!n) return fail(Error::not_connected);  // the recording ended
+        if (*n == 0) return false;
+      }
+      continue;
+    }
     if (now - last_scan_ns_ > config_.stream_timeout_ns) {
       lose_connection(true);  // the stream went silent
       return fail(Error::not_connected);

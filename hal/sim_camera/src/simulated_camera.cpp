@@ -67,6 +67,14 @@ Result<bool> SimulatedCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_n
 
   counters_.frames_dropped += sequence_tracker_.observe(sequence_);
   const std::uint32_t this_sequence = sequence_++;
+  notify_raw({.width = config_.width,
+              .height = config_.height,
+              .bytes_per_line = config_.format == PixelFormat::mjpeg ? 0 : static_cast<int>(encoder_.stride_bytes()),
+              .fourcc = fourcc_of(config_.format),
+              .sequence = this_sequence,
+              .stamp_ns = stamp_ns,
+              .data = wire.data(),
+              .size = wire.size()});
   if (out.width != config_.width || out.height != config_.height) out.resize(config_.width, config_.height);
   Status decoded = fail(Error::unsupported);
   switch (config_.format) {

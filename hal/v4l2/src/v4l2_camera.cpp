@@ -346,6 +346,15 @@ Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
     }
     const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(buffers_[buf.index].start),
                                               std::min<std::size_t>(buf.bytesused, buffers_[buf.index].length));
+    notify_raw({.width = static_cast<int>(negotiated_.width_px),
+                .height = static_cast<int>(negotiated_.height_px),
+                .bytes_per_line = negotiated_.format == PixelFormat::mjpeg ? 0
+                                                                           : static_cast<int>(negotiated_.bytes_per_line),
+                .fourcc = fourcc_of(negotiated_.format),
+                .sequence = sequence,
+                .stamp_ns = stamp_ns,
+                .data = bytes.data(),
+                .size = bytes.size()});
     switch (negotiated_.format) {
       case PixelFormat::yuyv: converted = yuyv_to_rgb8(bytes, negotiated_.bytes_per_line, out); break;
       case PixelFormat::rgb24: converted = rgb24_to_rgb8(bytes, negotiated_.bytes_per_line, out); break;

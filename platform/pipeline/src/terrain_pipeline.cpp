@@ -192,8 +192,8 @@ void TerrainPipeline::build_messages(Nanoseconds now_ns) noexcept {
   status_.dropped_camera_frames_total = static_cast<std::uint16_t>(dropped_frames_ % loco::kDroppedTotalModulo);
 }
 
-void TerrainPipeline::poll(Nanoseconds now_ns, hal::CanBus& bus) noexcept {
-  const bool zones_due = now_ns >= next_zones_ns_;
+void TerrainPipeline::poll(Nanoseconds now_ns, hal::CanBus& bus, bool zones_now) noexcept {
+  const bool zones_due = zones_now || now_ns >= next_zones_ns_;
   const bool status_due = now_ns >= next_status_ns_;
   if (!zones_due && !status_due) return;
   build_messages(now_ns);

@@ -2,6 +2,7 @@
 // encoded as YUYV or MJPEG, decoded by the same conversion code).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "footing/core/clock.hpp"
@@ -18,8 +19,32 @@ struct CameraCounters {
   std::uint64_t reopens = 0;         // successful reopens after a stall or a vanished device
 };
 
+// A frame as the device delivered it, before decoding (for recording). `bytes` is valid
+// only during the call.
+struct RawFrame {
+  int width = 0;
+  int height = 0;
+  int bytes_per_line = 0;      // YUYV/RGB24 stride; 0 for MJPEG
+  std::uint32_t fourcc = 0;    // V4L2 pixel format code ('YUYV', 'MJPG', 'RGB3')
+  std::uint32_t sequence = 0;
+  Nanoseconds stamp_ns = 0;
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+};
+
+// Sees every raw frame from the acquisition thread that calls read_frame(). Must not
+// block or allocate.
+class RawFrameObserver {
+ public:
+  virtual ~RawFrameObserver() = default;
+  virtual void on_raw_frame(const RawFrame& frame) noexcept = 0;
+};
+
 class Camera {
  public:
+  // Before start(). nullptr: none. The observer must outlive the camera's streaming.
+  void set_raw_observer(RawFrameObserver* observer) noexcept { raw_observer_ = observer; }
+
   virtual ~Camera() = default;
   // Opens, negotiates the format and starts streaming (allocates buffers).
   virtual Status start() = 0;
@@ -28,6 +53,14 @@ class Camera {
   virtual Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns) = 0;
   virtual void stop() = 0;
   [[nodiscard]] virtual CameraCounters counters() const = 0;
+
+ protected:
+  void notify_raw(const RawFrame& frame) const noexcept {
+    if (raw_observer_ != nullptr) raw_observer_->on_raw_frame(frame);
+  }
+
+ private:
+  RawFrameObserver* raw_observer_ = nullptr;
 };
 
 }  // namespace footing::hal

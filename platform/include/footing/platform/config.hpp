@@ -22,6 +22,7 @@
 // plain data. Not thread-safe to load concurrently into the same object; otherwise pure.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <expected>
 #include <filesystem>
@@ -135,6 +136,34 @@ struct RecordConfig {
   std::uint64_t segment_bytes = 64ULL << 20; // one segment file, 64 KiB..max_bytes/2
 };
 
+// Where the sensors sit on the robot (robot frame: x forward, y left, z up, metres),
+// for the linux backends. With the simulated devices the scene's own mount is used.
+struct MountConfig {
+  std::array<double, 3> tilt_axis_m{0.10, 0.0, 0.38};   // the tilt axis' origin
+  std::array<double, 3> laser_offset_m{0.0, 0.0, 0.0};  // the scanner's origin in the tilted frame
+  std::array<double, 3> camera_position_m{0.12, 0.0, 0.45};
+  // Camera orientation as roll, pitch, yaw of a body frame (x along the view) about the
+  // robot's x, y, z axes; pitch > 0 looks down. The optical frame (z along the view, x
+  // right, y down) follows from it.
+  std::array<double, 3> camera_rpy_deg{0.0, 35.0, 0.0};
+};
+
+enum class SimCameraSource : std::uint8_t { render, still };  // YAML: render | still
+
+// The simulated devices (any backend set to sim): a bench scene seen by a simulated
+// Hokuyo on a pseudo-terminal, a rendered camera and a simulated index switch.
+struct SimConfig {
+  std::string scene = "outdoor1";  // a built-in bench scenario name or a scene file
+  std::uint64_t seed = 1;          // the world's noise
+  // Without perception.model_file the model is trained at start from this many readings
+  // per material collected in the scene's laser model, 1000..5'000'000.
+  int training_per_material = 60'000;
+  // render: every frame is rendered from the world (costly: ~0.2 s a frame here);
+  // still: the first rendered frame is reused (a standing robot; benchmarks).
+  SimCameraSource camera_source = SimCameraSource::render;
+  std::string laser_link;  // the pty's symlink; empty: /tmp/footingd-sim-hokuyo-<pid>
+};
+
 struct DaemonConfig {
   LaserConfig laser;
   TiltConfig tilt;
@@ -146,6 +175,8 @@ struct DaemonConfig {
   HealthConfig health;
   QueueConfig queues;
   RecordConfig record;
+  MountConfig mount;
+  SimConfig sim;
 };
 
 struct ConfigError {

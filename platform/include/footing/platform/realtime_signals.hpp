@@ -29,9 +29,10 @@ class StopSignals {
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
 
-  // Waits at most timeout_ns (0: poll). true: stop requested (now or before).
+  // Waits at most timeout_ns (0: poll), or until `wake_fd` (an eventfd, see WakeEvent;
+  // -1: none) is signalled, which it also resets. true: stop requested (now or before).
   // Error::io_error if the wait itself failed.
-  Result<bool> wait(Nanoseconds timeout_ns) noexcept;
+  Result<bool> wait(Nanoseconds timeout_ns, int wake_fd = -1) noexcept;
   [[nodiscard]] bool stop_requested() const noexcept { return stop_.load(std::memory_order_acquire); }
   // The signal that asked to stop (SIGINT or SIGTERM), 0 for request_stop() or none.
   [[nodiscard]] int stop_signal() const noexcept { return signal_.load(std::memory_order_relaxed); }
@@ -44,6 +45,23 @@ class StopSignals {
   sigset_t previous_{};
   std::atomic<bool> stop_{false};
   std::atomic<int> signal_{0};
+};
+
+// "New data is queued": producer threads signal() after publishing, the loop waits on
+// fd() together with the stop signals, so it runs as soon as a scan arrives instead of
+// at its next period. signal() never blocks or allocates (eventfd, non-blocking).
+class WakeEvent {
+ public:
+  static Result<std::unique_ptr<WakeEvent>> create();
+  ~WakeEvent();
+  WakeEvent(const WakeEvent&) = delete;
+  WakeEvent& operator=(const WakeEvent&) = delete;
+  void signal() noexcept;
+  [[nodiscard]] int fd() const noexcept { return fd_; }
+
+ private:
+  explicit WakeEvent(int fd) : fd_(fd) {}
+  int fd_;
 };
 
 }  // namespace footing::platform

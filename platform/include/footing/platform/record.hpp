@@ -43,7 +43,7 @@ struct CameraFramePayloadHeader {  // 16 bytes, then the frame bytes
   std::uint16_t height = 0;
   std::uint32_t fourcc = 0;        // V4L2 pixel format ('YUYV', 'MJPG')
   std::uint32_t sequence = 0;      // the driver's frame sequence number
-  std::uint32_t reserved = 0;
+  std::uint32_t bytes_per_line = 0;  // row stride of YUYV/RGB24 data; 0 for MJPEG (or 2*width YUYV)
 };
 struct GpioEventPayload {          // 16 bytes
   std::uint8_t line_role = 0;      // 1 tilt index, 2 scanner sync, 3 e-stop

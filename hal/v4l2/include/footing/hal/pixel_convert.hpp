@@ -28,6 +28,31 @@ enum class PixelFormat : std::uint8_t {
   return "unknown";
 }
 
+// The V4L2 fourcc of a format ('YUYV', 'MJPG', 'RGB3'), and back (nullopt: unknown).
+[[nodiscard]] constexpr std::uint32_t fourcc_of(PixelFormat f) noexcept {
+  auto code = [](char a, char b, char c, char d) {
+    return static_cast<std::uint32_t>(static_cast<unsigned char>(a)) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(b)) << 8U) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(c)) << 16U) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(d)) << 24U);
+  };
+  switch (f) {
+    case PixelFormat::yuyv: return code('Y', 'U', 'Y', 'V');
+    case PixelFormat::mjpeg: return code('M', 'J', 'P', 'G');
+    case PixelFormat::rgb24: return code('R', 'G', 'B', '3');
+  }
+  return 0;
+}
+[[nodiscard]] constexpr bool pixel_format_of(std::uint32_t fourcc, PixelFormat& out) noexcept {
+  for (const PixelFormat f : {PixelFormat::yuyv, PixelFormat::mjpeg, PixelFormat::rgb24}) {
+    if (fourcc_of(f) == fourcc) {
+      out = f;
+      return true;
+    }
+  }
+  return false;
+}
+
 // YUYV -> RGB8 (BT.601, limited range, integer arithmetic). `src` holds out.height rows
 // of src_stride_bytes (>= 2 * out.width) each. `out` must already have its size (the
 // frame's width and height; width even): never allocates. Error::truncated if src is

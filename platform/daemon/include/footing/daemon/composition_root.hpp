@@ -2,14 +2,15 @@
 // configuration and runs the loop. Application code never asks "am I simulated?": the
 // backends are chosen here, once.
 //
-// Today it holds the infrastructure (queues, health, recording, replay pacing, logging,
-// watchdog) and the CAN bus with the heartbeat (PerceptionStatus, locomotion_if's
-// transmitter). The laser, tilt and camera backends and the perception pipeline are
-// slots that stay empty until they are wired; docs/daemon.md lists what goes where.
+// It wires the configured backends (Linux or simulated) for the laser, the tilt unit,
+// the camera and CAN into the terrain pipeline (platform/pipeline, the code the HIL
+// bench judges), with record taps on the raw streams and the replay of a recording.
 //
-// Threads (once wired): one acquisition thread per device (laser, camera) publishing
-// into an SpscPool; the loop thread (this class's run()) consuming the newest item of
-// each, running the pipeline and publishing on CAN at fixed rates.
+// Threads: one acquisition thread per device (laser, camera) publishing into an
+// SpscPool and waking the loop; the loop thread (run()) takes every queued scan in
+// order and the newest frame, feeds the pipeline and publishes on CAN: TerrainZones and
+// TerrainChange after every scan and at can.terrain_hz, PerceptionStatus (the
+// heartbeat) at can.heartbeat_hz whatever the sensors do.
 //
 // Lifecycle: build() allocates everything (pools sized from `queues.*`, images at the
 // camera's size); run_cycle() then allocates nothing, throws nothing and never blocks;
@@ -26,6 +27,7 @@
 #include "footing/core/image.hpp"
 #include "footing/core/laser_scan.hpp"
 #include "footing/hal/camera.hpp"
+#include "footing/hal/pixel_convert.hpp"
 #include "footing/hal/can_bus.hpp"
 #include "footing/hal/laser_scanner.hpp"
 #include "footing/hal/tilt_unit.hpp"
@@ -39,12 +41,22 @@
 #include "footing/platform/record.hpp"
 #include "footing/platform/record_queue.hpp"
 #include "footing/platform/sd_notify.hpp"
+#include "footing/platform/terrain_pipeline.hpp"
+#include "footing/daemon/acquisition_thread.hpp"
+#include "footing/daemon/index_tap.hpp"
+#include "footing/daemon/latency_histogram.hpp"
+#include "footing/daemon/stream_taps.hpp"
 
 namespace footing::hal {
 class SimulatedCanWire;
+namespace hokuyo {
+class HokuyoScanner;
 }
+}  // namespace footing::hal
 
 namespace footing::daemon {
+
+class SimWorld;
 
 // The configured devices. Null until their backends are wired (see docs/daemon.md).
 struct Backends {
@@ -85,11 +97,28 @@ struct RecordChannels {
   platform::RecordChannel* events = nullptr;  // gpio_event, tilt_event (the loop thread)
 };
 
+// How much build() wires.
+enum class Devices : std::uint8_t {
+  none,      // queues, health, CAN and the heartbeat only; tests feed the queues
+  pipeline,  // also the terrain pipeline (model, geometry); tests feed the queues
+  live,      // also the configured devices and their acquisition threads (footingd)
+};
+
 struct RunOptions {
   std::filesystem::path record_dir{};  // --record (else record.dir); empty: not recording
   std::filesystem::path replay_dir{};  // --replay; empty: live devices
   double replay_speed = 1.0;           // 0: as fast as possible
   std::string config_name{};           // for the recording's annotation
+  Devices devices = Devices::none;     // footingd: live (a replay never starts devices)
+};
+
+// Scan-to-CAN latency and the pipeline's figures, for the benchmark and the stop line.
+struct PipelineFigures {
+  std::uint64_t scans = 0;
+  std::uint64_t frames = 0;
+  std::uint64_t index_events = 0;
+  double latency_p50_ms = 0.0, latency_p99_ms = 0.0, latency_max_ms = 0.0;
+  std::uint64_t latency_samples = 0;
 };
 
 class CompositionRoot {
@@ -131,10 +160,22 @@ class CompositionRoot {
   [[nodiscard]] loco::PerceptionStatus perception_status() const noexcept;
   [[nodiscard]] const RecordChannels& record_channels() const noexcept { return record_channels_; }
   [[nodiscard]] platform::Recorder* recorder() noexcept { return recorder_.get(); }
+  // The terrain pipeline (null with Devices::none).
+  [[nodiscard]] const platform::TerrainPipeline* pipeline() const noexcept { return pipeline_.get(); }
+  [[nodiscard]] PipelineFigures figures() const noexcept;
+  // Stops the acquisition threads (run() does at its end; idempotent).
+  void stop_devices() noexcept;
 
  private:
   CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log);
   void deliver_replay(Nanoseconds now_ns) noexcept;
+  void dispatch_replay(const platform::Record& record) noexcept;
+  void drain_replay_laser() noexcept;
+  void process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept;
+  void on_index_edge(const hal::GpioEvent& ev) noexcept;
+  Status build_pipeline(RunOptions& options, std::string* error);
+  Status build_devices(std::string* error);
+  Status start_devices(std::string* error);
 
   void send_heartbeat() noexcept;
 
@@ -166,6 +207,34 @@ class CompositionRoot {
   Nanoseconds replay_first_stamp_ns_ = 0;
   Nanoseconds replay_start_ns_ = 0;
   Nanoseconds replay_now_ns_ = 0;      // stamp of the last delivered record
+
+  // The pipeline and what it needs (Devices::pipeline and live).
+  std::unique_ptr<SimWorld> sim_;
+  std::unique_ptr<intensity::IntensityModel> model_;
+  std::unique_ptr<intensity::Classifier> classifier_;
+  std::unique_ptr<geometry::CameraModel> camera_model_;
+  std::unique_ptr<platform::TerrainPipeline> pipeline_;
+  LatencyHistogram latency_;
+  std::uint64_t index_events_ = 0;
+  std::uint64_t frames_to_pipeline_ = 0;
+  // Live devices.
+  std::unique_ptr<hal::GpioInput> index_line_;
+  std::unique_ptr<IndexTap> index_tap_;
+  std::unique_ptr<platform::WakeEvent> wake_;
+  std::unique_ptr<CameraRecordTap> camera_tap_;
+  AcquisitionThread laser_thread_;
+  AcquisitionThread camera_thread_;
+  hal::hokuyo::HokuyoScanner* hokuyo_ = nullptr;  // backends_.laser, for its counters
+  bool laser_started_ = false;   // written by the laser thread, read after it joined
+  bool camera_started_ = false;  // same, camera thread
+  // Replay into the pipeline: the driver decodes the recorded bytes (listen mode).
+  ReplayTransport* replay_transport_ = nullptr;  // owned by replay_scanner_
+  std::unique_ptr<hal::hokuyo::HokuyoScanner> replay_scanner_;
+  SimulatedClock replay_clock_;  // the driver's clock in replay: the recorded stamps
+  LaserScan replay_scan_;
+  ImageRgb8 replay_frame_;
+  std::unique_ptr<hal::MjpegDecoder> replay_mjpeg_;
+  std::uint64_t replay_frame_errors_ = 0;
 };
 
 }  // namespace footing::daemon

@@ -100,8 +100,10 @@ class TerrainPipeline {
     dropped_frames_ = camera_frames;
   }
   // Sends every message that is due at now_ns on `bus` (a refused send is counted, and
-  // the bus counts its own drops).
-  void poll(Nanoseconds now_ns, hal::CanBus& bus) noexcept;
+  // the bus counts its own drops). zones_now: send TerrainZones and TerrainChange now
+  // (footingd does after each scan, so a scan's effect is on the bus at once), whatever
+  // their period says.
+  void poll(Nanoseconds now_ns, hal::CanBus& bus, bool zones_now = false) noexcept;
 
   [[nodiscard]] const TerrainPipelineCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const mapping::TerrainGrid& grid() const noexcept { return grid_; }

@@ -68,6 +68,12 @@ class HokuyoScanner final : public LaserScanner {
   HokuyoScanner(std::unique_ptr<ByteTransport> transport, const Clock& clock, HokuyoConfig config);
 
   Status start() override;
+  // Replay: decodes a recorded byte stream (the transport serves it) without a word to
+  // the sensor: no handshake, no time sync (host stamps from the recorded arrival
+  // times), no reconnects. `assumed` stands until a VV/PP/II reply in the stream
+  // updates it. read_scan() returns false when the transport has nothing buffered and
+  // Error::not_connected once it reports the end.
+  Status listen(const SensorInfo& assumed);
   Result<bool> read_scan(LaserScan& out, Nanoseconds timeout_ns) override;
   void stop() override;
   [[nodiscard]] LaserScannerCounters counters() const override;
@@ -130,6 +136,7 @@ class HokuyoScanner final : public LaserScanner {
   bool started_ = false;   // start() succeeded and stop() not called
   bool connected_ = false;
   bool streaming_ = false;
+  bool passive_ = false;   // listen(): decoding a recording
   Nanoseconds next_attempt_ns_ = 0;
   Nanoseconds backoff_ns_ = 0;
   Nanoseconds last_scan_ns_ = 0;
