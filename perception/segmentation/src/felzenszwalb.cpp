@@ -10,7 +10,7 @@ namespace footing::segmentation {
 
 namespace {
 
-using detail::RootData;
+using Node = detail::UnionFindNode;
 
 // Sort key of a weight: the top 24 bits of its IEEE-754 single (sign 0, exponent, 16
 // mantissa bits), which orders like the weight itself with a relative precision of 2^-16,
@@ -26,32 +26,35 @@ constexpr std::size_t kRadixLowBuckets = std::size_t{1} << kRadixLowBits;
 constexpr std::uint32_t kRadixHighBits = 21 - kRadixLowBits;
 constexpr std::size_t kRadixHighBuckets = std::size_t{1} << kRadixHighBits;  // + 1 for kNoEdge
 constexpr std::size_t kPrefetchDistance = 16;  // edges; tuned on 640x480 photos
-constexpr std::size_t kDirections = 4;  // right, down, down-right, up-right: each edge once
+constexpr std::size_t kDirections = 4;
+constexpr std::uint32_t kUnlabelled = ~0U;  // right, down, down-right, up-right: each edge once
 
 std::size_t as_index(int v) noexcept { return static_cast<std::size_t>(v); }
 
-// Union-find with path halving. parent[] is alone in its array so that the finds, most
-// of the work, touch 4 bytes per pixel; a root's size and threshold share a cache line.
-// Writes only when the path is longer than one step, so finds on a compressed tree
-// leave its cache lines clean.
-inline std::int32_t find_root(std::int32_t* parent, std::int32_t x) noexcept {
+// Union-find with path halving over one 8-byte node per pixel. A root keeps its size
+// and threshold in its own node, so the merge test reads the cache line that find has
+// just brought in (a separate per-root array cost a cache miss per tested edge). Finds
+// write only when a path is longer than one step, so finds on a compressed tree leave
+// its cache lines clean.
+inline std::int32_t find_root(Node* node, std::int32_t x) noexcept {
   for (;;) {
-    const std::int32_t up = parent[x];
-    if (up == x) return x;
-    const std::int32_t grand = parent[up];
-    if (grand == up) return up;
-    parent[x] = grand;
+    const std::int32_t up = node[x].up;
+    if (up < 0) return x;
+    const std::int32_t grand = node[up].up;
+    if (grand < 0) return up;
+    node[x].up = grand;
     x = grand;
   }
 }
 
+inline std::int32_t size_of(const Node* node, std::int32_t r) noexcept { return -node[r].up; }
+
 // Joins roots a and b (a != b) by size; returns the new root. Ties keep a, so the result
 // depends only on the edge order.
-inline std::int32_t join(std::int32_t* parent, RootData* root, std::int32_t a,
-                         std::int32_t b) noexcept {
-  if (root[a].size < root[b].size) std::swap(a, b);
-  parent[b] = a;
-  root[a].size += root[b].size;
+inline std::int32_t join(Node* node, std::int32_t a, std::int32_t b) noexcept {
+  if (size_of(node, a) < size_of(node, b)) std::swap(a, b);
+  node[a].up += node[b].up;
+  node[b].up = a;
   return a;
 }
 
@@ -65,42 +68,57 @@ inline float weight_of(std::uint32_t q) noexcept {
   return q == 0 ? 0.0F : std::bit_cast<float>((q + kKeyBase) << kDroppedMantissaBits);
 }
 
-// Edges as sort elements: (digit << code_bits) | code, where code = pixel * 4 + direction
-// indexes the dense quanta array (every pixel has four codes; those whose neighbour is
-// outside the image carry kNoEdge). Each of the two LSD radix passes needs only the digit
-// it has not sorted yet: the digit of the pass just done is implicit in the bucket an
-// element sits in. So 32-bit elements suffice while codes fit 21 bits (images up to
-// 2^19 pixels, 640x480 included): half the memory traffic of (quantum, code) pairs.
-constexpr std::uint32_t kNarrowCodeBits = 32 - std::max(kRadixLowBits, kRadixHighBits + 1);
+// Edges as sort elements: (low digit << code_bits) | code, where code = pixel * 4 +
+// direction indexes the dense quanta array (every pixel has four codes; those whose
+// neighbour is outside the image carry kNoEdge). The high digit (the top bits of the
+// quantum) is implicit in the bucket an element sits in, so 32-bit elements suffice while
+// codes fit 21 bits (images up to 2^19 pixels, 640x480 included): half the memory traffic
+// of (quantum, code) pairs.
+constexpr std::uint32_t kNarrowCodeBits = 32 - kRadixLowBits;
 constexpr std::uint32_t kNoEdge = kMaxQuantum + 1;  // sorts into the extra last high bucket
+constexpr std::size_t kSmallBucket = 256;  // elements; below this std::sort beats counting
 
+// MSD radix sort in two passes: by the high digit into buckets, then each bucket by the
+// low digit. The high digit varies slowly over the image (it is mostly the exponent), so
+// the first pass writes to few places at a time; each bucket's pass runs in cache.
+// Stable: within a bucket elements stay in code order before the low-digit pass, and
+// (low, code) order is the order of the element values.
 template <typename Element>
 struct EdgeSort {
   std::uint32_t code_bits;
   Element code_mask;
-  // in: quanta in code order; hist_low: their low digits' counts. Leaves sorted[] in
-  // (quantum, code) order with the low digit in the element and the high digit implicit:
-  // bucket h spans [high_end[h-1], high_end[h]). scratch: codes elements.
-  void run(const std::uint32_t* quanta, std::size_t codes, std::uint32_t* hist_low,
-           std::uint32_t* high_end, Element* scratch, Element* sorted) const noexcept {
-    exclusive_prefix(hist_low, kRadixLowBuckets);
-    std::fill(high_end, high_end + kRadixHighBuckets + 1, 0U);
+
+  // quanta: in code order; high_end: their high digits' counts, kRadixHighBuckets + 1 of
+  // them. Leaves sorted[] in (quantum, code) order; bucket h spans [high_end[h-1],
+  // high_end[h]). scratch: codes elements; low_count: kRadixLowBuckets counters.
+  void run(const std::uint32_t* quanta, std::size_t codes, std::uint32_t* high_end,
+           std::uint32_t* low_count, Element* scratch, Element* sorted) const noexcept {
+    exclusive_prefix(high_end, kRadixHighBuckets + 1);
     for (std::size_t i = 0; i < codes; ++i) {
       const std::uint32_t q = quanta[i];
-      ++high_end[q >> kRadixLowBits];
-      scratch[hist_low[q & (kRadixLowBuckets - 1)]++] =
-          (static_cast<Element>(q >> kRadixLowBits) << code_bits) | static_cast<Element>(i);
+      scratch[high_end[q >> kRadixLowBits]++] =
+          (static_cast<Element>(q & (kRadixLowBuckets - 1)) << code_bits) | static_cast<Element>(i);
     }
-    exclusive_prefix(high_end, kRadixHighBuckets + 1);
-    // hist_low[l] now is the end of low bucket l.
-    std::size_t i = 0;
-    for (std::size_t low = 0; low < kRadixLowBuckets; ++low) {
-      const Element low_bits = static_cast<Element>(low) << code_bits;
-      for (const std::size_t end = hist_low[low]; i < end; ++i) {
-        const Element e = scratch[i];
-        sorted[high_end[e >> code_bits]++] = low_bits | (e & code_mask);
-      }
+    // high_end[h] now is the end of bucket h; kNoEdge codes (the last bucket) stay unsorted.
+    std::size_t begin = 0;
+    for (std::size_t high = 0; high < kRadixHighBuckets; ++high) {
+      const std::size_t end = high_end[high];
+      sort_bucket(scratch + begin, end - begin, low_count, sorted + begin);
+      begin = end;
     }
+  }
+
+  void sort_bucket(const Element* in, std::size_t count, std::uint32_t* low_count,
+                   Element* out) const noexcept {
+    if (count < kSmallBucket) {
+      std::copy(in, in + count, out);
+      std::sort(out, out + count);
+      return;
+    }
+    std::fill(low_count, low_count + kRadixLowBuckets, 0U);
+    for (std::size_t i = 0; i < count; ++i) ++low_count[in[i] >> code_bits];
+    exclusive_prefix(low_count, kRadixLowBuckets);
+    for (std::size_t i = 0; i < count; ++i) out[low_count[in[i] >> code_bits]++] = in[i];
   }
 
   static void exclusive_prefix(std::uint32_t* count, std::size_t buckets) noexcept {
@@ -119,7 +137,7 @@ struct EdgeSort {
 template <typename Element>
 std::size_t merge_in_order(const EdgeSort<Element>& sort, const Element* sorted,
                            const std::uint32_t* high_end, const std::ptrdiff_t* offset, float k,
-                           std::int32_t* parent, RootData* root, std::uint32_t* rejected) noexcept {
+                           Node* node, std::uint32_t* rejected) noexcept {
   std::size_t rejected_count = 0;
   const std::size_t edge_count = high_end[kRadixHighBuckets - 1];  // kNoEdge codes follow
   std::size_t i = 0;
@@ -131,20 +149,28 @@ std::size_t merge_in_order(const EdgeSort<Element>& sort, const Element* sorted,
       if (i + kPrefetchDistance < edge_count) {
         const auto ahead = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance] & sort.code_mask);
         const std::ptrdiff_t pa = static_cast<std::ptrdiff_t>(ahead / kDirections);
-        __builtin_prefetch(parent + pa);
-        __builtin_prefetch(parent + pa + offset[ahead % kDirections]);
+        __builtin_prefetch(node + pa);
+        __builtin_prefetch(node + pa + offset[ahead % kDirections]);
+        // Second stage: the pixels fetched half-way back are in cache now; fetch their
+        // parents (mostly the roots).
+        const auto mid = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance / 2] & sort.code_mask);
+        const std::ptrdiff_t pm = static_cast<std::ptrdiff_t>(mid / kDirections);
+        const std::int32_t up_p = node[pm].up;
+        const std::int32_t up_o = node[pm + offset[mid % kDirections]].up;
+        __builtin_prefetch(node + std::max(up_p, 0));
+        __builtin_prefetch(node + std::max(up_o, 0));
       }
       const Element e = sorted[i];
       const auto code = static_cast<std::uint32_t>(e & sort.code_mask);
       const float weight = weight_of(high_bits | static_cast<std::uint32_t>(e >> sort.code_bits));
       const auto p = static_cast<std::int32_t>(code / kDirections);
       const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
-      const std::int32_t a = find_root(parent, p);
-      const std::int32_t b = find_root(parent, o);
+      const std::int32_t a = find_root(node, p);
+      const std::int32_t b = find_root(node, o);
       if (a == b) continue;
-      if (weight <= root[a].threshold && weight <= root[b].threshold) {
-        const std::int32_t c = join(parent, root, a, b);
-        root[c].threshold = weight + k / static_cast<float>(root[c].size);
+      if (weight <= node[a].threshold && weight <= node[b].threshold) {
+        const std::int32_t c = join(node, a, b);
+        node[c].threshold = weight + k / static_cast<float>(size_of(node, c));
       } else {
         rejected[rejected_count++] = code;
       }
@@ -170,8 +196,7 @@ FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height)
     wide_sorted_.resize(codes);
   }
   row_quanta_.resize(kDirections * as_index(max_width_));
-  parent_.resize(n);
-  root_.resize(n);
+  node_.resize(n);
 }
 
 SegmentLabels FelzenszwalbSegmenter::make_labels() const {
@@ -213,13 +238,13 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
   detail::smooth_channel(image, 2, kernel, row_buffer, tmp_.data(), b_plane);
 
   // 2. Quantised weight of every edge in code order (code = pixel*4 + direction), kNoEdge
-  // where the neighbour is outside the image, and the histogram of the low radix digit.
+  // where the neighbour is outside the image, and the histogram of the high radix digit.
   // Generated in code order, so after a stable sort equal quanta keep the generation
   // order and the output is deterministic.
   std::uint32_t* quanta = quanta_.data();
-  std::uint32_t* hist_low = histogram_.data();
-  std::uint32_t* high_end = hist_low + kRadixLowBuckets;
-  std::fill(hist_low, hist_low + kRadixLowBuckets, 0U);
+  std::uint32_t* low_count = histogram_.data();
+  std::uint32_t* high_end = low_count + kRadixLowBuckets;
+  std::fill(high_end, high_end + kRadixHighBuckets + 1, 0U);
   const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
   // Per row: the quanta of each direction in a plain loop the compiler vectorises, then
   // interleaved in code order.
@@ -249,20 +274,16 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
       for (std::size_t d = 0; d < kDirections; ++d) {
         const std::uint32_t q = row_q[d][x];
         dst[kDirections * x + d] = q;
-        ++hist_low[q & (kRadixLowBuckets - 1)];
+        ++high_end[q >> kRadixLowBits];
       }
     }
   }
 
-  // 3-4. Two-pass LSD radix sort on the 21-bit quantum (stable, linear time: the
+  // 3-4. Two-pass MSD radix sort on the 21-bit quantum (stable, linear time: the
   // comparison sort of the reference program is most of its running time), then greedy
   // merging in that order. The sort buffers that are free by then keep the rejected edges.
-  std::int32_t* parent = parent_.data();
-  RootData* root = root_.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    parent[i] = static_cast<std::int32_t>(i);
-    root[i] = RootData{1, params.k};
-  }
+  Node* node = node_.data();
+  std::fill(node, node + n, Node{-1, params.k});
   const std::size_t codes = kDirections * n;
   const auto code_bits = static_cast<std::uint32_t>(std::bit_width(codes - 1));
   std::uint32_t* rejected = nullptr;
@@ -270,14 +291,14 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
   if (!narrow_scratch_.empty()) {
     // The quanta are read only by the first pass: the second writes over them.
     const EdgeSort<std::uint32_t> sort{code_bits, (1U << code_bits) - 1U};
-    sort.run(quanta, codes, hist_low, high_end, narrow_scratch_.data(), quanta);
+    sort.run(quanta, codes, high_end, low_count, narrow_scratch_.data(), quanta);
     rejected = narrow_scratch_.data();
-    rejected_count = merge_in_order(sort, quanta, high_end, offset, params.k, parent, root, rejected);
+    rejected_count = merge_in_order(sort, quanta, high_end, offset, params.k, node, rejected);
   } else {
     const EdgeSort<std::uint64_t> sort{code_bits, (std::uint64_t{1} << code_bits) - 1U};
-    sort.run(quanta, codes, hist_low, high_end, wide_scratch_.data(), wide_sorted_.data());
+    sort.run(quanta, codes, high_end, low_count, wide_scratch_.data(), wide_sorted_.data());
     rejected = quanta;
-    rejected_count = merge_in_order(sort, wide_sorted_.data(), high_end, offset, params.k, parent, root, rejected);
+    rejected_count = merge_in_order(sort, wide_sorted_.data(), high_end, offset, params.k, node, rejected);
   }
 
   // 5. Join components smaller than min_size along the remaining edges, same order.
@@ -285,23 +306,24 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
     const std::uint32_t code = rejected[i];
     const auto p = static_cast<std::int32_t>(code / kDirections);
     const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
-    const std::int32_t a = find_root(parent, p);
-    const std::int32_t b = find_root(parent, o);
-    if (a != b && (root[a].size < params.min_size || root[b].size < params.min_size)) {
-      join(parent, root, a, b);
+    const std::int32_t a = find_root(node, p);
+    const std::int32_t b = find_root(node, o);
+    if (a != b && (size_of(node, a) < params.min_size || size_of(node, b) < params.min_size)) {
+      join(node, a, b);
     }
   }
 
-  // 6. Number the components in row-major order of their first pixel. A root's size is
-  // reused as the root -> label map (a label l is stored as -1 - l; sizes are positive).
+  // 6. Number the components in row-major order of their first pixel. out.label[r] of a
+  // root r is its component's label once a pixel of the component has been seen: until
+  // the scan reaches r itself nothing else writes there, and then it writes the same.
   out.width = w;
   out.height = h;
-  out.label.resize(n);  // within capacity: no allocation
+  out.label.assign(n, kUnlabelled);  // within capacity: no allocation
   std::uint32_t next = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t r = find_root(parent, static_cast<std::int32_t>(i));
-    if (root[r].size > 0) root[r].size = -1 - static_cast<std::int32_t>(next++);
-    out.label[i] = static_cast<std::uint32_t>(-1 - root[r].size);
+    const auto r = static_cast<std::size_t>(find_root(node, static_cast<std::int32_t>(i)));
+    if (out.label[r] == kUnlabelled) out.label[r] = next++;
+    out.label[i] = out.label[r];
   }
   out.segment_count = next;
   return ok();

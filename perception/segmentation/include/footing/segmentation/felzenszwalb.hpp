@@ -48,9 +48,9 @@ struct SegmentLabels {
 inline constexpr float kMaxSigma = 8.0F;
 
 namespace detail {
-struct RootData {
-  std::int32_t size;  // pixels in the component (valid at roots)
-  float threshold;    // Int(C) + k/|C| (valid at roots)
+struct UnionFindNode {
+  std::int32_t up;  // >= 0: the parent pixel; < 0: a root, of -up pixels
+  float threshold;  // at roots: Int(C) + k/|C|
 };
 }  // namespace detail
 
@@ -87,8 +87,7 @@ class FelzenszwalbSegmenter {
   // Sort buffers: 32-bit elements when edge codes fit 21 bits, else 64-bit.
   std::vector<std::uint32_t> narrow_scratch_;  // also the rejected edges
   std::vector<std::uint64_t> wide_scratch_, wide_sorted_;
-  std::vector<std::int32_t> parent_;
-  std::vector<detail::RootData> root_;
+  std::vector<detail::UnionFindNode> node_;  // one per pixel
 };
 
 }  // namespace footing::segmentation
