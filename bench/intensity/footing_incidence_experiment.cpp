@@ -125,10 +125,11 @@ bool load(const std::vector<std::string>& files, const ColumnSpec& spec, bool ad
 }
 
 void print_score(const char* name, const Score& s, const std::vector<std::string>& names) {
-  std::printf("%-22s  points %8zu  probability %.4f  segments %6zu  likelihood %.4f  coverage %.4f  "
-              "labelled-accuracy %.4f  fallback %.4f\n",
-              name, s.points, s.point_accuracy(), s.segments, s.segment_accuracy(), s.coverage(),
-              s.labelled_accuracy(), Score::ratio(s.points_fallback, s.points));
+  std::printf("%-18s points %7zu probability %.4f (balanced %.4f)  segments %6zu likelihood %.4f (balanced %.4f)  "
+              "coverage %.4f labelled-accuracy %.4f  backed-off %.4f\n",
+              name, s.points, s.point_accuracy(), s.balanced_point_accuracy(), s.segments, s.segment_accuracy(),
+              s.balanced_segment_accuracy(), s.coverage(), s.labelled_accuracy(),
+              Score::ratio(s.points_fallback, s.points));
   for (std::size_t m = 0; m < names.size(); ++m) {
     std::printf("    %-10s points %8zu  probability %.4f  segments %6zu  likelihood %.4f\n", names[m].c_str(),
                 s.mat_points[m], Score::ratio(s.mat_points_correct[m], s.mat_points[m]), s.mat_segments[m],
@@ -221,11 +222,28 @@ int main(int argc, char** argv) {
     std::printf(" [%.1f,%.1f) %zu readings;", lo, hi, keyed->training_counts()[b]);
   }
   std::printf("\ntest incidence noise %.1f deg; min margin %.1f nats\n", noise_deg, copt.min_likelihood_margin_nats);
-  const Score a = evaluate(*range_only, test);
-  const Score b = evaluate(*keyed, test);
+  std::vector<std::pair<std::int8_t, float>> la, lb;
+  const Score a = evaluate(*range_only, test, &la);
+  const Score b = evaluate(*keyed, test, &lb);
   print_score("range-only", a, names);
   print_score("range x incidence", b, names);
-  std::printf("difference (keyed - range-only): probability %+.4f, likelihood %+.4f\n",
-              b.point_accuracy() - a.point_accuracy(), b.segment_accuracy() - a.segment_accuracy());
+  // Paired: segments only one of the two gets right (neighbouring scans see the same
+  // patch, so these are not independent trials).
+  std::vector<int> truth(la.size(), -1);
+  for (std::size_t i = 0; i < test_c.segment.size(); ++i) {
+    if (truth[test_c.segment[i]] < 0) truth[test_c.segment[i]] = test_c.material[i];
+  }
+  std::size_t only_keyed = 0, only_range = 0;
+  for (std::size_t g = 0; g < la.size(); ++g) {
+    const bool ra = la[g].first == truth[g] && truth[g] >= 0;
+    const bool rb = lb[g].first == truth[g] && truth[g] >= 0;
+    only_keyed += (rb && !ra) ? 1 : 0;
+    only_range += (ra && !rb) ? 1 : 0;
+  }
+  std::printf("difference (keyed - range-only): probability %+.4f (balanced %+.4f), likelihood %+.4f (balanced %+.4f); "
+              "segments right only with keyed %zu, only with range-only %zu\n",
+              b.point_accuracy() - a.point_accuracy(), b.balanced_point_accuracy() - a.balanced_point_accuracy(),
+              b.segment_accuracy() - a.segment_accuracy(), b.balanced_segment_accuracy() - a.balanced_segment_accuracy(),
+              only_keyed, only_range);
   return 0;
 }

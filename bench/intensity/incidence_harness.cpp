@@ -73,24 +73,29 @@ std::size_t KeyedModel::bin_of(float incidence_rad) const noexcept {
 bool KeyedModel::log_densities(float range_m, float intensity, float incidence_rad, std::span<double> out,
                                bool& fell_back) const noexcept {
   fell_back = false;
-  const std::size_t n = material_count();
-  const auto any = [&] {
-    for (std::size_t k = 0; k < n; ++k) {
-      if (out[k] > kNegInf) return true;
-    }
-    return false;
-  };
+  const std::size_t n = std::min(material_count(), out.size());
   if (!std::isfinite(range_m) || !std::isfinite(intensity)) return false;
-  if (const auto& c = per_bin_[std::isfinite(incidence_rad) ? bin_of(incidence_rad) : 0]; c && bins() > 1) {
-    c->log_densities(range_m, intensity, out);
-    if (any()) return true;
-  } else if (bins() == 1) {
-    range_only_.log_densities(range_m, intensity, out);
-    return any();
-  }
-  fell_back = true;
   range_only_.log_densities(range_m, intensity, out);
-  return any();
+  if (bins() > 1) {
+    // Back off per material: a material the point's incidence cell does not know keeps
+    // its range-only density (as a sparse range bin pools its neighbours rather than
+    // making the material unknown).
+    const auto& c = per_bin_[std::isfinite(incidence_rad) ? bin_of(incidence_rad) : 0];
+    std::array<double, kMaxMaterials> keyed{};
+    keyed.fill(kNegInf);
+    if (c) c->log_densities(range_m, intensity, std::span(keyed).first(n));
+    for (std::size_t k = 0; k < n; ++k) {
+      if (keyed[k] > kNegInf) {
+        out[k] = keyed[k];
+      } else if (out[k] > kNegInf) {
+        fell_back = true;
+      }
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (out[k] > kNegInf) return true;
+  }
+  return false;
 }
 
 Score evaluate(const KeyedModel& model, const TestSet& t, std::vector<std::pair<std::int8_t, float>>* labels) {

@@ -4,9 +4,9 @@
 //
 // The keyed model is built from the unchanged library: one range-only IntensityModel per
 // incidence bin, trained on that bin's readings; a point is scored by the model of its
-// incidence bin. Where that model has no valid bin for any material at the point's range
-// (a cell that got too few readings), the point falls back to the range-only model
-// trained on all readings, and the fallback is counted. With no incidence edges the
+// incidence bin. A material that model does not know at the point's range (a cell with
+// too few readings) backs off to the range-only model trained on all readings, for that
+// material only; such points are counted. With no incidence edges the
 // keyed model is the range-only model, so both are scored by the same code: per point,
 // the argmax of the densities (the library's Method::probability); per segment, the
 // library's likelihood rule (sum of per-point log densities, each floored at the point's
@@ -55,8 +55,8 @@ class KeyedModel {
 
   // Per-material log densities at (range, intensity, incidence) into out (size >=
   // material_count(); -inf where a material is unknown). Returns false when no material
-  // is a candidate even after the fallback; sets fell_back when the range-only model
-  // answered for a keyed bin.
+  // is a candidate even after the back-off; sets fell_back when the range-only model
+  // answered for some material in a keyed run.
   bool log_densities(float range_m, float intensity, float incidence_rad, std::span<double> out,
                      bool& fell_back) const noexcept;
 
@@ -85,7 +85,7 @@ struct Score {
   std::size_t points = 0;
   std::size_t points_correct = 0;   // probability argmax == truth (unknown counts as wrong)
   std::size_t points_unknown = 0;   // no candidate material at all
-  std::size_t points_fallback = 0;  // answered by the range-only model in a keyed run
+  std::size_t points_fallback = 0;  // some material backed off to range-only (keyed run)
   std::size_t segments = 0;
   std::size_t segments_correct = 0;  // likelihood, threshold 0: the best material
   std::size_t segments_labelled = 0;  // margin >= options.min_likelihood_margin_nats
@@ -98,6 +98,22 @@ struct Score {
   [[nodiscard]] double coverage() const noexcept { return ratio(segments_labelled, segments); }
   [[nodiscard]] double labelled_accuracy() const noexcept {
     return ratio(segments_labelled_correct, segments_labelled);
+  }
+  // Means over the materials present in the test set (the scenes' mix of materials is
+  // arbitrary: concrete is more than half of their points, metal 3 %).
+  [[nodiscard]] double balanced_point_accuracy() const noexcept { return balanced(mat_points_correct, mat_points); }
+  [[nodiscard]] double balanced_segment_accuracy() const noexcept {
+    return balanced(mat_segments_correct, mat_segments);
+  }
+  static double balanced(const std::vector<std::size_t>& right, const std::vector<std::size_t>& all) noexcept {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t m = 0; m < all.size() && m < right.size(); ++m) {
+      if (all[m] == 0) continue;
+      sum += ratio(right[m], all[m]);
+      ++n;
+    }
+    return n == 0 ? 0.0 : sum / static_cast<double>(n);
   }
   static double ratio(std::size_t a, std::size_t b) noexcept {
     return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b);

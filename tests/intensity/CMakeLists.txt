@@ -5,3 +5,8 @@ footing_add_test(intensity SOURCES test_distribution.cpp test_train.cpp test_mod
 if(TARGET footing_intensity_tool_support)
   footing_add_test(intensity_tools SOURCES test_tools.cpp LIBS footing_intensity_tool_support)
 endif()
+
+# The incidence experiment's harness (bench/intensity), hosted builds only.
+if(TARGET footing_incidence_harness)
+  footing_add_test(intensity_incidence SOURCES test_incidence_harness.cpp LIBS footing_incidence_harness)
+endif()
