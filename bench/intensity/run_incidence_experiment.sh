@@ -7,10 +7,13 @@
 #   BUILD_DIR  a host build with footing-collect, footing-world-scan and
 #              footing-incidence-experiment built (default build/host)
 #   WORK_DIR   where the readings (~1.5 GB) and results go (default /tmp/footing-incidence)
-# Deterministic: every reading comes from the scenarios' seeds. About 3 minutes of CPU.
+# Deterministic: every reading comes from the scenarios' seeds. About 5 minutes of CPU.
+# Part L repeats the main comparison in a world whose four materials are all Lambertian
+# (incidence_weight 1: the strongest incidence dependence a diffuse surface has), from
+# scenario copies with a laser: section added (bench/README.md), written to WORK_DIR.
 set -euo pipefail
 if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then
-  sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
   exit 0
 fi
 src=$(cd "$(dirname "$0")/../.." && pwd)
@@ -65,4 +68,31 @@ run C2_scenes_by_scene_b --train scan_sidewalk2.csv,scan_outdoor2.csv \
   --test scan_sidewalk1.csv,scan_outdoor1.csv,scan_outdoor3.csv --segment-column segment
 run D1_uniform_to_uniform --train col_uniform_train.csv --test col_uniform_test.csv --segment-size 5
 run D2_uniform_to_scenes --train col_uniform_train.csv --test "$all" --segment-column segment
+
+# L: the same world with every material Lambertian.
+mkdir -p lambert
+for s in "${scenes[@]}"; do
+  {
+    cat "$src/bench/scenarios/$s.yaml"
+    printf 'laser:\n  materials:\n'
+    for m in grass sand concrete metal; do printf '    %s: {incidence_weight: 1.0}\n' "$m"; done
+  } >"lambert/$s.yaml"
+  "$scan" --scenario "lambert/$s.yaml" --seconds 45 --out "lambert/steps_$s.csv" >/dev/null
+  /usr/bin/python3 "$to_readings" --steps "lambert/steps_$s.csv" --out "lambert/scan_$s.csv" --tag "${s}_" 2>/dev/null
+  /usr/bin/python3 "$to_readings" --steps "lambert/steps_$s.csv" --out "lambert/scan5_$s.csv" --tag "${s}_" \
+    --segment-size 5 2>/dev/null
+  rm "lambert/steps_$s.csv"
+done
+"$collect" --scenario lambert/outdoor1.yaml --per-material 1000000 --out lambert/col_ground_train.csv 2>/dev/null
+"$collect" --scenario lambert/outdoor2.yaml --per-material 200000 --out lambert/col_ground_test.csv 2>/dev/null
+lall=lambert/${all//,/,lambert/}
+lall5=${lall//scan_/scan5_}
+run L1_lambert_collect_to_scenes_k8 --train lambert/col_ground_train.csv --test "$lall" --segment-column segment \
+  --incidence-bins 8
+run L2_lambert_collect_to_scenes_seg5_k8 --train lambert/col_ground_train.csv --test "$lall5" \
+  --segment-column segment --incidence-bins 8
+run L3_lambert_collect_to_scenes_seg5_k8_noise3 --train lambert/col_ground_train.csv --test "$lall5" \
+  --segment-column segment --incidence-bins 8 --incidence-noise-deg 3
+run L4_lambert_collect_to_collect_k8 --train lambert/col_ground_train.csv --test lambert/col_ground_test.csv \
+  --segment-size 5 --incidence-bins 8
 echo "full outputs (per material): $work/*.txt"

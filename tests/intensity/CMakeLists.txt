@@ -1,5 +1,8 @@
 footing_add_test(intensity SOURCES test_distribution.cpp test_train.cpp test_model_codec.cpp test_classifier.cpp alloc_counter.cpp
   LIBS footing::perception_intensity footing_dep::boost)
+# The header-only sampler shared with the tools' synthetic readings (tools/draw.hpp); the
+# tools themselves are not linked (they are not built in cross builds).
+target_include_directories(test_intensity PRIVATE ${CMAKE_SOURCE_DIR}/perception/intensity/tools)
 
 # The tools' CSV reader exists only in hosted builds (tools are not built otherwise).
 if(TARGET footing_intensity_tool_support)

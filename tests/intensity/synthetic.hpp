@@ -10,25 +10,15 @@
 #include <utility>
 #include <vector>
 
+#include "draw.hpp"
 #include "footing/intensity/distribution.hpp"
 #include "footing/intensity/train.hpp"
 
 namespace footing::intensity::test {
 
-inline double draw(const Distribution& d, std::mt19937_64& rng) {
-  switch (d.family) {
-    case Family::normal: return std::normal_distribution<double>(d.p1, d.p2)(rng);
-    case Family::cauchy: return std::cauchy_distribution<double>(d.p1, d.p2)(rng);
-    case Family::lognormal: return std::lognormal_distribution<double>(d.p1, d.p2)(rng);
-    case Family::gamma: return std::gamma_distribution<double>(d.p1, d.p2)(rng);
-    case Family::weibull: return std::weibull_distribution<double>(d.p1, d.p2)(rng);
-    case Family::logistic: {
-      const double u = std::uniform_real_distribution<double>(1e-12, 1.0 - 1e-12)(rng);
-      return d.p1 + d.p2 * std::log(u / (1.0 - u));
-    }
-  }
-  return 0.0;
-}
+// The tools' sampler (perception/intensity/tools/draw.hpp), so tests and the synthetic
+// readings draw the same way.
+using tools::draw;
 
 inline std::vector<float> draw_n(const Distribution& d, std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);

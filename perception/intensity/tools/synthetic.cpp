@@ -15,21 +15,6 @@ Distribution synthetic_truth(std::size_t material, double range_m) {
   }
 }
 
-double draw(const Distribution& d, std::mt19937_64& rng) {
-  switch (d.family) {
-    case Family::normal: return std::normal_distribution<double>(d.p1, d.p2)(rng);
-    case Family::cauchy: return std::cauchy_distribution<double>(d.p1, d.p2)(rng);
-    case Family::lognormal: return std::lognormal_distribution<double>(d.p1, d.p2)(rng);
-    case Family::gamma: return std::gamma_distribution<double>(d.p1, d.p2)(rng);
-    case Family::weibull: return std::weibull_distribution<double>(d.p1, d.p2)(rng);
-    case Family::logistic: {
-      const double u = std::uniform_real_distribution<double>(1e-12, 1.0 - 1e-12)(rng);
-      return d.p1 + d.p2 * std::log(u / (1.0 - u));
-    }
-  }
-  return 0.0;
-}
-
 SyntheticReadings make_synthetic(std::size_t per_material, std::size_t segment_size, std::uint64_t seed) {
   SyntheticReadings out;
   const std::size_t n = per_material * kSyntheticMaterials.size();

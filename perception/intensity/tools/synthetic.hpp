@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "draw.hpp"
 #include "footing/intensity/distribution.hpp"
 
 namespace footing::intensity::tools {
@@ -19,8 +20,6 @@ inline constexpr double kSyntheticHiM = 2.5;
 
 // The generating distribution of material m (index into kSyntheticMaterials) at a range.
 Distribution synthetic_truth(std::size_t material, double range_m);
-
-double draw(const Distribution& d, std::mt19937_64& rng);
 
 struct SyntheticReadings {
   std::vector<float> range_m;
