@@ -2,7 +2,8 @@
 # and the program. Packaging (install rules, CPack) is in platform/packaging/.
 # With the bench (FOOTING_BUILD_BENCH) the simulated devices come from bench/world; a
 # build without it (the cross presets) refuses `sim` laser and camera backends at start.
-set(daemon_sources command_line.cpp composition_root.cpp acquisition_thread.cpp stream_taps.cpp device_geometry.cpp)
+set(daemon_sources command_line.cpp composition_root.cpp acquisition_thread.cpp stream_taps.cpp device_geometry.cpp
+  can_monitor.cpp)
 set(daemon_allowed core perception hal locomotion_if platform)
 if(FOOTING_BUILD_BENCH)
   list(APPEND daemon_sources sim_world.cpp)

@@ -6,7 +6,7 @@
 namespace footing::daemon {
 
 std::string_view usage() noexcept {
-  return R"(usage: footingd --config FILE [--record DIR] [--replay DIR [--speed X]]
+  return R"(usage: footingd --config FILE [--record DIR] [--replay DIR [--speed X]] [--overlay FILE.png]
        footingd --check-config FILE
        footingd --help | --version
 
@@ -22,6 +22,9 @@ classifies the terrain ahead and publishes labels and a heartbeat on CAN.
                        configured devices; exits at its end
   --speed X            replay speed: 1 recorded timing (default), 4 four times faster,
                        0 as fast as possible (results do not depend on the speed)
+  --overlay FILE.png   at stop, write the last camera image with its terrain labels
+                       tinted over it (grass green, sand yellow, concrete white,
+                       metal blue; unlabelled pixels darkened)
   --help               this text
   --version            the version
 
@@ -57,6 +60,10 @@ std::expected<CommandLine, std::string> parse_command_line(std::span<const std::
       auto v = value(a);
       if (!v) return std::unexpected(v.error());
       cl.record_dir = *v;
+    } else if (a == "--overlay") {
+      auto v = value(a);
+      if (!v) return std::unexpected(v.error());
+      cl.overlay_png = *v;
     } else if (a == "--replay") {
       auto v = value(a);
       if (!v) return std::unexpected(v.error());
@@ -77,7 +84,9 @@ std::expected<CommandLine, std::string> parse_command_line(std::span<const std::
   }
   if (have_check) {
     cl.mode = CommandLine::Mode::check_config;
-    if (!cl.record_dir.empty() || !cl.replay_dir.empty()) return std::unexpected("--check-config takes no other options");
+    if (!cl.record_dir.empty() || !cl.replay_dir.empty() || !cl.overlay_png.empty()) {
+      return std::unexpected("--check-config takes no other options");
+    }
     return cl;
   }
   if (!have_config) return std::unexpected("--config FILE is required");

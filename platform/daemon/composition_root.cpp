@@ -9,7 +9,9 @@
 #include <span>
 #include <string>
 
+#include "footing/daemon/can_monitor.hpp"
 #include "footing/daemon/device_geometry.hpp"
+#include "footing/platform/image_io.hpp"
 #include "footing/hal/gpio/gpiod_lines.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/simulated_can_bus.hpp"
@@ -92,9 +94,14 @@ CompositionRoot::CompositionRoot(const platform::DaemonConfig& config, const Clo
              }),
       frames_(static_cast<std::size_t>(config.queues.frames),
               [&config](std::size_t) {
-                ImageRgb8 img;
-                img.resize(config.camera.width, config.camera.height);
-                return img;
+                CameraFrame f;
+                f.image.resize(config.camera.width, config.camera.height);
+                f.segments.width = config.camera.width;
+                f.segments.height = config.camera.height;
+                f.segments.label.assign(static_cast<std::size_t>(config.camera.width) *
+                                            static_cast<std::size_t>(config.camera.height),
+                                        0U);
+                return f;
               }),
       health_(config.health, config.camera.enabled),
       transmitter_(static_cast<std::uint16_t>(config.can.base_id)) {
@@ -125,6 +132,10 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                 {"backend", to_string(config.can.backend)}, {"error", to_string(s.error())});
     return fail(s.error());
   }
+  if (config.can.backend == platform::Backend::sim && config.sim.monitor) {
+    root->monitor_ = std::make_unique<CanMonitor>(*root->sim_can_wire_, log);
+  }
+  root->overlay_png_ = options.overlay_png;
   std::string why;
   if (options.devices != Devices::none || !options.replay_dir.empty()) {
     if (options.devices == Devices::none) options.devices = Devices::pipeline;  // a replay needs it
@@ -411,15 +422,25 @@ Status CompositionRoot::start_devices(std::string* error) {
   if (backends_.camera) {
     hal::Camera* camera = backends_.camera.get();
     bool* cam_started = &camera_started_;
+    if (pipeline_ && pipeline_->config().camera_enabled) {
+      camera_segmenter_ =
+          std::make_unique<segmentation::FelzenszwalbSegmenter>(config_.camera.width, config_.camera.height);
+    }
+    segmentation::FelzenszwalbSegmenter* segmenter = camera_segmenter_.get();
+    const segmentation::FelzenszwalbParams params =
+        pipeline_ ? pipeline_->config().streaming.felzenszwalb : segmentation::FelzenszwalbParams{};
     camera_thread_.start(
-        [this, camera, cam_started](Nanoseconds timeout_ns) -> Result<bool> {
+        [this, camera, cam_started, segmenter, params](Nanoseconds timeout_ns) -> Result<bool> {
           if (!*cam_started) {
             if (auto s = camera->start(); !s) return fail(s.error());
             *cam_started = true;
           }
-          ImageRgb8& slot = frames_.producer_slot();
-          auto r = camera->read_frame(slot, timeout_ns);
+          CameraFrame& slot = frames_.producer_slot();
+          auto r = camera->read_frame(slot.image, timeout_ns);
           if (!r || !*r) return r;
+          // Segmenting here keeps Felzenszwalb (tens of ms) off the scan path.
+          slot.segmented = segmenter != nullptr && segmenter->segment(slot.image, params, slot.segments).has_value();
+          if (slot.segmented) frames_segmented_.fetch_add(1, std::memory_order_relaxed);
           return frames_.publish();
         },
         *wake_, config_.realtime.camera, config_.realtime.enabled);
@@ -435,6 +456,38 @@ void CompositionRoot::stop_devices() noexcept {
   if (backends_.camera && camera_started_) backends_.camera->stop();
   if (backends_.tilt) backends_.tilt->stop();
   laser_started_ = camera_started_ = false;
+}
+
+Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::string* error) const {
+  if (!pipeline_ || last_image_ == nullptr) {
+    if (error != nullptr) *error = "no camera image reached the pipeline";
+    return fail(Error::not_connected);
+  }
+  const ImageRgb8& src = *last_image_;
+  std::vector<TerrainClass> labels(static_cast<std::size_t>(src.width) * static_cast<std::size_t>(src.height));
+  pipeline_->streaming().render(labels);
+  ImageRgb8 out = src;
+  // Half-tinted so the picture stays readable: the colours of docs/bench.md's overlays.
+  static constexpr std::array<std::array<int, 3>, kTerrainClassCount> kTint = {{
+      {0, 0, 0}, {40, 220, 40}, {250, 210, 40}, {235, 235, 235}, {40, 90, 250}}};
+  for (int y = 0; y < src.height; ++y) {
+    for (int x = 0; x < src.width; ++x) {
+      const TerrainClass c = labels[static_cast<std::size_t>(y) * static_cast<std::size_t>(src.width) +
+                                    static_cast<std::size_t>(x)];
+      std::uint8_t* p = out.pixel(x, y);
+      if (c == TerrainClass::unknown) {  // darkened: what has no label stands out
+        for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(p[k] / 3);
+        continue;
+      }
+      const auto& t = kTint[static_cast<std::size_t>(c)];
+      for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>((p[k] + t[static_cast<std::size_t>(k)]) / 2);
+    }
+  }
+  if (auto w = platform::write_png(file.string(), out); !w) {
+    if (error != nullptr) *error = w.error().message;
+    return fail(Error::io_error);
+  }
+  return ok();
 }
 
 PipelineFigures CompositionRoot::figures() const noexcept {
@@ -561,6 +614,7 @@ void CompositionRoot::dispatch_replay(const platform::Record& rec) noexcept {
       health_.on_camera_frame(rec.stamp_ns);
       ++frames_to_pipeline_;
       pipeline_->on_image(replay_frame_);
+      last_image_ = &replay_frame_;
       break;
     }
     case platform::StreamId::gpio_event: {
@@ -604,13 +658,14 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
     laser_seen_ = true;
     health_.on_laser_scan(scan->host_stamp_ns);
   }
-  if (const ImageRgb8* frame = frames_.consume_latest()) {
+  if (const CameraFrame* frame = frames_.consume_latest()) {
     ++counters_.frames_consumed;
     camera_seen_ = true;
-    health_.on_camera_frame(frame->stamp_ns);
+    health_.on_camera_frame(frame->image.stamp_ns);
     if (pipeline_) {
       ++frames_to_pipeline_;
-      pipeline_->on_image(*frame);
+      pipeline_->on_image(frame->image, frame->segmented ? &frame->segments : nullptr);
+      last_image_ = &frame->image;
     }
   }
   health_.on_can(backends_.can->counters(), backends_.can->state());
@@ -651,6 +706,7 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
                 {"degraded", h.degraded});
   }
 
+  if (monitor_) monitor_->poll(now_ns);
   // The heartbeat is always built and sent, whatever the sensors do: by the pipeline
   // (PerceptionStatus at heartbeat_hz) when there is one, else here.
   if (pipeline_) {
@@ -774,9 +830,25 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
     const auto& pc = pipeline_->counters();
     FOOTING_LOG(log_, LogLevel::info, "pipeline.summary", "terrain pipeline", {"scans", pc.scans},
                 {"scans_without_tilt", pc.scans_without_tilt}, {"images", pc.images}, {"points", pc.points},
-                {"labelled", pc.points_labelled}, {"frames_sent", pc.frames_sent}, {"frames_failed", pc.frames_failed},
+                {"labelled", pc.points_labelled}, {"images_segmented_by_camera_thread", frames_segmented_.load()},
+                {"frames_sent", pc.frames_sent}, {"frames_failed", pc.frames_failed},
                 {"latency_p50_ms", f.latency_p50_ms}, {"latency_p99_ms", f.latency_p99_ms},
                 {"latency_max_ms", f.latency_max_ms});
+  }
+  if (monitor_) {
+    monitor_->poll(clock_.now_ns());
+    FOOTING_LOG(log_, LogLevel::info, "can.digest", "frames seen by the gait selector", {"frames", monitor_->frames()},
+                {"fnv1a", monitor_->digest()}, {"gait_switches", monitor_->gait_switches()});
+  }
+  if (!overlay_png_.empty()) {
+    std::string why;
+    if (auto s = write_overlay(overlay_png_, &why); s) {
+      FOOTING_LOG(log_, LogLevel::info, "overlay.written", "terrain labels over the last image",
+                  {"file", overlay_png_.c_str()});
+    } else {
+      FOOTING_LOG(log_, LogLevel::warn, "overlay.failed", "no overlay written", {"file", overlay_png_.c_str()},
+                  {"why", why.c_str()});
+    }
   }
   FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping", {"signal", signal_name(stop.stop_signal())},
               {"cycles", counters_.cycles}, {"heartbeats", counters_.heartbeats},

@@ -78,7 +78,8 @@ int run(const daemon::CommandLine& cl) {
        .replay_dir = cl.replay_dir,
        .replay_speed = cl.replay_speed,
        .config_name = cl.config.string(),
-       .devices = cl.replay_dir.empty() ? daemon::Devices::live : daemon::Devices::pipeline});
+       .devices = cl.replay_dir.empty() ? daemon::Devices::live : daemon::Devices::pipeline,
+       .overlay_png = cl.overlay_png});
   if (!root) {
     FOOTING_LOG(log, LogLevel::error, "daemon.build", "start-up failed", {"error", to_string(root.error())});
     return 1;

@@ -194,6 +194,7 @@ void read_sim(Section s, SimConfig& c) {
   s.integer("training_per_material", c.training_per_material, 1000, 5'000'000);
   s.choice("camera_source", c.camera_source, {{"render", SimCameraSource::render}, {"still", SimCameraSource::still}});
   s.string("laser_link", c.laser_link, 0, 255);
+  s.boolean("monitor", c.monitor);
   if (!c.laser_link.empty() && c.laser_link.front() != '/') {
     s.error_at("laser_link", "laser_link must be an absolute path");
   }
@@ -219,10 +220,6 @@ std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::No
   read_record(top.section("record"), cfg.record);
   read_mount(top.section("mount"), cfg.mount);
   read_sim(top.section("sim"), cfg.sim);
-  if (cfg.laser.backend == Backend::linux_device && cfg.perception.model_file.empty()) {
-    top.error_at("perception", "perception.model_file is required with the linux laser backend "
-                               "(only the simulated world can train a model at start)");
-  }
   top.finish();
   if (!ctx.errors.empty()) {
     // Report in reading order: this file first by position, then the files it references.

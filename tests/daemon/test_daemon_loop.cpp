@@ -29,6 +29,7 @@ const fs::path kExamples = fs::path(FOOTING_SOURCE_DIR) / "platform" / "packagin
 DaemonConfig sim_config() {
   auto cfg = load_config_file(kExamples / "sim.yaml");
   REQUIRE(cfg.has_value());
+  cfg->health.camera_timeout_ms = 500;  // the timings below assume 500 ms (sim.yaml is lenient)
   return *cfg;
 }
 
@@ -48,7 +49,7 @@ void produce_scan(CompositionRoot& root, Nanoseconds stamp_ns, std::uint64_t ind
 }
 
 void produce_frame(CompositionRoot& root, Nanoseconds stamp_ns) {
-  ImageRgb8& f = root.frames().producer_slot();
+  ImageRgb8& f = root.frames().producer_slot().image;
   f.stamp_ns = stamp_ns;
   f.data[0] = static_cast<std::uint8_t>(stamp_ns);
   (void)root.frames().publish();

@@ -41,6 +41,29 @@ Status StreamingTerrainClassifier::on_image(const ImageRgb8& image) noexcept {
     have_image_ = false;
     return s;
   }
+  begin_image(old_segments);
+  return ok();
+}
+
+Status StreamingTerrainClassifier::on_segmented_image(const ImageRgb8& image,
+                                                      const segmentation::SegmentLabels& segments) noexcept {
+  const auto pixels = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  if (image.width != width_ || image.height != height_ || segments.width != width_ || segments.height != height_ ||
+      segments.label.size() < pixels || labels_.label.capacity() < pixels || segments.segment_count > head_.size()) {
+    return fail(Error::invalid_argument);
+  }
+  const std::size_t old_segments = have_image_ ? labels_.segment_count : 0;
+  labels_.label.resize(pixels);  // within the capacity reserved at construction: no allocation
+  std::copy_n(segments.label.begin(), pixels, labels_.label.begin());
+  labels_.width = width_;
+  labels_.height = height_;
+  labels_.segment_count = segments.segment_count;
+  begin_image(old_segments);
+  return ok();
+}
+
+void StreamingTerrainClassifier::begin_image(std::size_t old_segments) noexcept {
+  // Forget the previous image's evidence (only its segments' entries are dirty).
   const std::size_t reset = std::max<std::size_t>(old_segments, labels_.segment_count);
   std::fill(head_.begin(), head_.begin() + static_cast<std::ptrdiff_t>(reset), -1);
   std::fill(count_.begin(), count_.begin() + static_cast<std::ptrdiff_t>(reset), 0U);
@@ -48,7 +71,6 @@ Status StreamingTerrainClassifier::on_image(const ImageRgb8& image) noexcept {
   pool_used_ = 0;
   projector_.begin_frame();
   have_image_ = true;
-  return ok();
 }
 
 Result<LineUpdate> StreamingTerrainClassifier::on_scan_line(const PointCloud& line,

@@ -16,7 +16,7 @@ camera:
   backend: sim
   width: 640
   height: 480
-  fps: 30
+  fps: 4                    # the simulated camera renders each frame (~0.2 s here)
   pixel_format: yuyv
   calibration_file: camera_info_640x480.yaml
 
@@ -31,6 +31,16 @@ perception:
   classifier: likelihood
   felzenszwalb: {sigma: 0.8, k: 300, min_size: 50}
 
+health:
+  camera_timeout_ms: 1500    # rendering is slow on a loaded desk machine; a real camera keeps 500
+
 logging:
   level: info
   sink: stderr
+
+# The simulated world the sim backends see (docs/configuration.md, "sim").
+sim:
+  scene: outdoor1            # a bench scenario (bench/scenarios) or a scene file
+  seed: 1
+  training_per_material: 60000   # no perception.model_file: trained from the scene at start
+  camera_source: render

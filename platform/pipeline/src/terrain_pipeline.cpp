@@ -48,8 +48,9 @@ Eigen::Isometry3f TerrainPipeline::odom_from_robot(Nanoseconds t_ns) const noexc
 
 void TerrainPipeline::on_index_event(Nanoseconds stamp_ns) noexcept { tilt_model_.add_index(stamp_ns); }
 
-void TerrainPipeline::on_image(const ImageRgb8& image) noexcept {
-  if (!streaming_.on_image(image)) {
+void TerrainPipeline::on_image(const ImageRgb8& image, const segmentation::SegmentLabels* segments) noexcept {
+  const Status s = segments != nullptr ? streaming_.on_segmented_image(image, *segments) : streaming_.on_image(image);
+  if (!s) {
     ++counters_.images_rejected;
     return;
   }

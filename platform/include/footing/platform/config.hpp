@@ -162,6 +162,9 @@ struct SimConfig {
   // still: the first rendered frame is reused (a standing robot; benchmarks).
   SimCameraSource camera_source = SimCameraSource::render;
   std::string laser_link;  // the pty's symlink; empty: /tmp/footingd-sim-hokuyo-<pid>
+  // With can.backend sim: the reference gait selector listens on the simulated bus and
+  // logs terrain labels and gait decisions (site=terrain.zones, gait.decision).
+  bool monitor = true;
 };
 
 struct DaemonConfig {

@@ -64,6 +64,10 @@ class StreamingTerrainClassifier {
   // invalid_argument when the image size is not the camera's (the previous image and its
   // evidence are kept then).
   Status on_image(const ImageRgb8& image) noexcept;
+  // The same for an image already segmented elsewhere (footingd segments on the camera
+  // thread, so the scan loop never waits for Felzenszwalb). `segments` is copied;
+  // invalid_argument when its size is not the camera's.
+  Status on_segmented_image(const ImageRgb8& image, const segmentation::SegmentLabels& segments) noexcept;
 
   // `line`: the new scan line's points in the robot frame (e.g. from scan_to_points);
   // camera_from_robot: laser-to-camera extrinsics. capacity_exceeded when the line has
@@ -81,6 +85,8 @@ class StreamingTerrainClassifier {
   [[nodiscard]] const segmentation::SegmentLabels& image_segments() const noexcept { return labels_; }
 
  private:
+  void begin_image(std::size_t old_segments) noexcept;
+
   StreamingConfig config_;
   int width_, height_;
   bool have_image_ = false;

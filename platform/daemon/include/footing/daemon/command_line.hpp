@@ -15,6 +15,7 @@ struct CommandLine {
   std::filesystem::path config;      // --config FILE or --check-config FILE
   std::filesystem::path record_dir;  // --record DIR (overrides record.dir)
   std::filesystem::path replay_dir;  // --replay DIR
+  std::filesystem::path overlay_png; // --overlay FILE: the last image with its labels, at stop
   double replay_speed = 1.0;         // --speed X (0: as fast as possible)
 };
 

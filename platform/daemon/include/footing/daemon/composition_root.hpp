@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -42,6 +43,7 @@
 #include "footing/platform/record_queue.hpp"
 #include "footing/platform/sd_notify.hpp"
 #include "footing/platform/terrain_pipeline.hpp"
+#include "footing/segmentation/felzenszwalb.hpp"
 #include "footing/daemon/acquisition_thread.hpp"
 #include "footing/daemon/index_tap.hpp"
 #include "footing/daemon/latency_histogram.hpp"
@@ -64,6 +66,14 @@ struct Backends {
   std::unique_ptr<hal::TiltUnit> tilt;
   std::unique_ptr<hal::Camera> camera;
   std::unique_ptr<hal::CanBus> can;
+};
+
+// A camera frame in its queue slot, with its Felzenszwalb segments when the camera
+// thread made them (camera-guided segmentation), so the loop never waits for them.
+struct CameraFrame {
+  ImageRgb8 image;
+  segmentation::SegmentLabels segments;
+  bool segmented = false;
 };
 
 // What the heartbeat frame will carry (the CAN encoding belongs to locomotion_if).
@@ -110,6 +120,7 @@ struct RunOptions {
   double replay_speed = 1.0;           // 0: as fast as possible
   std::string config_name{};           // for the recording's annotation
   Devices devices = Devices::none;     // footingd: live (a replay never starts devices)
+  std::filesystem::path overlay_png{}; // written at the end of run()
 };
 
 // Scan-to-CAN latency and the pipeline's figures, for the benchmark and the stop line.
@@ -144,7 +155,7 @@ class CompositionRoot {
   [[nodiscard]] Nanoseconds period_ns() const noexcept { return period_ns_; }
   // Producer side of the acquisition queues (the acquisition threads', or a test's).
   platform::SpscPool<LaserScan>& scans() noexcept { return scans_; }
-  platform::SpscPool<ImageRgb8>& frames() noexcept { return frames_; }
+  platform::SpscPool<CameraFrame>& frames() noexcept { return frames_; }
   [[nodiscard]] const platform::HealthStatus& health() const noexcept { return health_status_; }
   [[nodiscard]] const Heartbeat& last_heartbeat() const noexcept { return heartbeat_; }
   [[nodiscard]] const LoopCounters& counters() const noexcept { return counters_; }
@@ -165,6 +176,9 @@ class CompositionRoot {
   [[nodiscard]] PipelineFigures figures() const noexcept;
   // Stops the acquisition threads (run() does at its end; idempotent).
   void stop_devices() noexcept;
+  // The last image with the terrain labels tinted over it (PNG). Error when there is no
+  // image yet or the file cannot be written.
+  Status write_overlay(const std::filesystem::path& file, std::string* error) const;
 
  private:
   CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log);
@@ -185,7 +199,7 @@ class CompositionRoot {
   std::unique_ptr<hal::SimulatedCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
   platform::SpscPool<LaserScan> scans_;
-  platform::SpscPool<ImageRgb8> frames_;
+  platform::SpscPool<CameraFrame> frames_;
   platform::HealthMonitor health_;
   loco::TerrainTransmitter transmitter_;
   bool laser_seen_ = false;
@@ -210,6 +224,9 @@ class CompositionRoot {
 
   // The pipeline and what it needs (Devices::pipeline and live).
   std::unique_ptr<SimWorld> sim_;
+  std::unique_ptr<class CanMonitor> monitor_;
+  std::filesystem::path overlay_png_;
+  const ImageRgb8* last_image_ = nullptr;  // the newest image given to the pipeline
   std::unique_ptr<intensity::IntensityModel> model_;
   std::unique_ptr<intensity::Classifier> classifier_;
   std::unique_ptr<geometry::CameraModel> camera_model_;
@@ -224,6 +241,8 @@ class CompositionRoot {
   std::unique_ptr<CameraRecordTap> camera_tap_;
   AcquisitionThread laser_thread_;
   AcquisitionThread camera_thread_;
+  std::unique_ptr<segmentation::FelzenszwalbSegmenter> camera_segmenter_;  // the camera thread's
+  std::atomic<std::uint64_t> frames_segmented_{0};
   hal::hokuyo::HokuyoScanner* hokuyo_ = nullptr;  // backends_.laser, for its counters
   bool laser_started_ = false;   // written by the laser thread, read after it joined
   bool camera_started_ = false;  // same, camera thread

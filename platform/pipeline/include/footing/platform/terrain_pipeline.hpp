@@ -89,7 +89,10 @@ class TerrainPipeline {
                   const intensity::Classifier& classifier, const geometry::PoseSource* odometry);
 
   void on_index_event(Nanoseconds stamp_ns) noexcept;
-  void on_image(const ImageRgb8& image) noexcept;
+  // `segments`: the image's Felzenszwalb segments when the caller made them (with the
+  // configured parameters) on another thread; null: segmented here.
+  void on_image(const ImageRgb8& image, const segmentation::SegmentLabels* segments = nullptr) noexcept;
+  [[nodiscard]] const TerrainPipelineConfig& config() const noexcept { return config_; }
   LineResult on_scan(const LaserScan& scan) noexcept;
   // Bus health for the heartbeat.
   void on_can(const hal::CanCounters& counters, hal::CanBusState state) noexcept;
