@@ -1,13 +1,14 @@
 #include "footing/daemon/acquisition_thread.hpp"
 
+#include <pthread.h>
 #include <chrono>
 
 #include "footing/platform/realtime.hpp"
 
 namespace footing::daemon {
 
-void AcquisitionThread::start(Step step, platform::WakeEvent& wake, platform::ThreadRealtime realtime,
-                              bool realtime_enabled) {
+void AcquisitionThread::start(const char* name, Step step, platform::WakeEvent& wake,
+                              platform::ThreadRealtime realtime, bool realtime_enabled) {
   stop();
   step_ = std::move(step);
   wake_ = &wake;
@@ -15,7 +16,10 @@ void AcquisitionThread::start(Step step, platform::WakeEvent& wake, platform::Th
     std::lock_guard lock(mutex_);
     stop_ = false;
   }
-  thread_ = std::thread([this, realtime, realtime_enabled] { run(realtime, realtime_enabled); });
+  thread_ = std::thread([this, name, realtime, realtime_enabled] {
+    ::pthread_setname_np(::pthread_self(), name);
+    run(realtime, realtime_enabled);
+  });
 }
 
 void AcquisitionThread::stop() {

@@ -408,7 +408,7 @@ Status CompositionRoot::start_devices(std::string* error) {
   hal::LaserScanner* laser = backends_.laser.get();
   bool* started = &laser_started_;
   laser_thread_.start(
-      [this, laser, started](Nanoseconds timeout_ns) -> Result<bool> {
+      "footing-laser", [this, laser, started](Nanoseconds timeout_ns) -> Result<bool> {
         if (!*started) {
           if (auto s = laser->start(); !s) return fail(s.error());
           *started = true;
@@ -430,7 +430,7 @@ Status CompositionRoot::start_devices(std::string* error) {
     const segmentation::FelzenszwalbParams params =
         pipeline_ ? pipeline_->config().streaming.felzenszwalb : segmentation::FelzenszwalbParams{};
     camera_thread_.start(
-        [this, camera, cam_started, segmenter, params](Nanoseconds timeout_ns) -> Result<bool> {
+        "footing-camera", [this, camera, cam_started, segmenter, params](Nanoseconds timeout_ns) -> Result<bool> {
           if (!*cam_started) {
             if (auto s = camera->start(); !s) return fail(s.error());
             *cam_started = true;

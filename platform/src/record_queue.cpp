@@ -1,5 +1,6 @@
 #include "footing/platform/record_queue.hpp"
 
+#include <pthread.h>
 #include <poll.h>
 #include <sys/eventfd.h>
 #include <unistd.h>
@@ -55,7 +56,10 @@ RecordChannel& Recorder::add_channel(std::size_t slots, std::size_t max_payload)
 void Recorder::start() {
   if (thread_.joinable()) return;
   stopping_.store(false, std::memory_order_release);
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    ::pthread_setname_np(::pthread_self(), "footing-record");
+    run();
+  });
 }
 
 void Recorder::stop() {

@@ -1,5 +1,6 @@
 #include "footing/hal/sim/sim_scip_server.hpp"
 
+#include <pthread.h>
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -61,7 +62,10 @@ Result<std::unique_ptr<SimScipServer>> SimScipServer::serve_pty(SimScipSensor& s
     return std::unexpected(r.error());
   }
   s->start_ns_ = mono_ns();
-  s->thread_ = std::thread([p = s.get()] { p->run_pty(); });
+  s->thread_ = std::thread([p = s.get()] {
+    ::pthread_setname_np(::pthread_self(), "sim-hokuyo");  // benchmarks tell its CPU apart
+    p->run_pty();
+  });
   return s;
 }
 
@@ -84,7 +88,10 @@ Result<std::unique_ptr<SimScipServer>> SimScipServer::serve_tcp(SimScipSensor& s
   ::getsockname(s->listen_fd_, reinterpret_cast<sockaddr*>(&a), &len);
   s->port_ = ntohs(a.sin_port);
   s->start_ns_ = mono_ns();
-  s->thread_ = std::thread([p = s.get()] { p->run_tcp(); });
+  s->thread_ = std::thread([p = s.get()] {
+    ::pthread_setname_np(::pthread_self(), "sim-hokuyo");
+    p->run_tcp();
+  });
   return s;
 }
 

@@ -43,7 +43,9 @@ class AcquisitionThread {
   AcquisitionThread& operator=(const AcquisitionThread&) = delete;
 
   // `realtime`: applied when `realtime_enabled`. `wake` is signalled after each publication.
-  void start(Step step, platform::WakeEvent& wake, platform::ThreadRealtime realtime, bool realtime_enabled);
+  // `name`: the thread's name (at most 15 characters; top -H, /proc/PID/task/*/comm).
+  void start(const char* name, Step step, platform::WakeEvent& wake, platform::ThreadRealtime realtime,
+             bool realtime_enabled);
   // Asks the thread to stop and joins it (at most one step timeout). Idempotent.
   void stop();
   [[nodiscard]] bool running() const noexcept { return thread_.joinable(); }
