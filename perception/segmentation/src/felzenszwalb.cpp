@@ -31,12 +31,15 @@ constexpr std::uint32_t kUnlabelled = ~0U;  // right, down, down-right, up-right
 
 std::size_t as_index(int v) noexcept { return static_cast<std::size_t>(v); }
 
-// Union-find with path halving over one 8-byte node per pixel. A root keeps its size
-// and threshold in its own node, so the merge test reads the cache line that find has
-// just brought in (a separate per-root array cost a cache miss per tested edge). Finds
-// write only when a path is longer than one step, so finds on a compressed tree leave
-// its cache lines clean.
-inline std::int32_t find_root(Node* node, std::int32_t x) noexcept {
+// Union-find over one 8-byte node per pixel. A root keeps its size and threshold in its
+// own node, so the merge test reads the cache line that find has just brought in (a
+// separate per-root array cost a cache miss per tested edge).
+//
+// Trees stay shallow (union by size, and each find points its pixel at the root): on
+// photos about 16% of finds start at a root, 67% one step below, 15% two. Branching on
+// that depth is mispredicted about every third find, so the first two steps are taken
+// with selects and only deeper paths loop (path halving).
+inline std::int32_t find_deep(Node* node, std::int32_t x) noexcept {
   for (;;) {
     const std::int32_t up = node[x].up;
     if (up < 0) return x;
@@ -45,6 +48,16 @@ inline std::int32_t find_root(Node* node, std::int32_t x) noexcept {
     node[x].up = grand;
     x = grand;
   }
+}
+
+inline std::int32_t find_root(Node* node, std::int32_t x) noexcept {
+  const std::int32_t up0 = node[x].up;
+  const std::int32_t x1 = up0 < 0 ? x : up0;
+  const std::int32_t up1 = node[x1].up;
+  std::int32_t r = up1 < 0 ? x1 : up1;
+  if (node[r].up >= 0) [[unlikely]] r = find_deep(node, r);
+  node[x].up = up0 < 0 ? up0 : r;  // a root keeps its value
+  return r;
 }
 
 inline std::int32_t size_of(const Node* node, std::int32_t r) noexcept { return -node[r].up; }
