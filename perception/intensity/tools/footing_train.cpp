@@ -26,7 +26,9 @@ constexpr const char* kUsage = R"(usage: footing-train --readings FILE.csv --out
 Fits the distance-binned intensity model (docs/intensity-model.md) to labelled readings.
 
   --readings FILE.csv   header row with at least range_m, intensity, material columns
-                        (optional incidence_rad; any other columns are ignored)
+                        (optional incidence_rad: validated, then ignored -- keying on it
+                        did not help, docs/intensity-model.md "Incidence angle"; any
+                        other columns are ignored)
   --out MODEL           model file to write (format: docs/file-formats.md)
   --bin-m W             range bin width in metres (default 0.01)
   --min-per-bin N       readings a bin needs to be fitted (default 500)
@@ -110,7 +112,9 @@ int main(int argc, char** argv) {
   std::printf("read %zu readings of %zu materials from %s (%zu blank lines skipped)\n", table->rows(),
               table->material_names.size(), readings_path->c_str(), table->blank_lines);
   if (table->has_incidence) {
-    std::printf("incidence_rad present: the model does not key on it (docs/intensity-model.md)\n");
+    std::printf("incidence_rad present and ignored: keying the model on (range, incidence) was measured not to "
+                "help on the robot's geometry (docs/intensity-model.md, \"Incidence angle\"; "
+                "bench/intensity/run_incidence_experiment.sh)\n");
   }
 
   ProgressBar bar("fitting");
