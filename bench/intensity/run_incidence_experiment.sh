@@ -6,8 +6,8 @@
 # Usage: bench/intensity/run_incidence_experiment.sh [BUILD_DIR [WORK_DIR]]
 #   BUILD_DIR  a host build with footing-collect, footing-world-scan and
 #              footing-incidence-experiment built (default build/host)
-#   WORK_DIR   where the readings (~1.5 GB) and results go (default /tmp/footing-incidence)
-# Deterministic: every reading comes from the scenarios' seeds. About 5 minutes of CPU.
+#   WORK_DIR   where the readings (~0.7 GB) and results go (default /tmp/footing-incidence)
+# Deterministic: every reading comes from the scenarios' seeds. About 4 minutes of CPU.
 # Part L repeats the main comparison in a world whose four materials are all Lambertian
 # (incidence_weight 1: the strongest incidence dependence a diffuse surface has), from
 # scenario copies with a laser: section added (bench/README.md), written to WORK_DIR.
