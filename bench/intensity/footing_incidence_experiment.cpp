@@ -20,7 +20,8 @@ using namespace footing::intensity::bench;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: footing-incidence-experiment --train A.csv[,B.csv...] --test C.csv[,D.csv...] [options]
+constexpr const char* kUsage =
+    R"(usage: footing-incidence-experiment --train A.csv[,B.csv...] --test C.csv[,D.csv...] [options]
 
 Trains the paper's range-only intensity model and a model keyed on (range bin, incidence
 bin) -- one range-only model per incidence bin, chosen by each point's incidence -- on the
@@ -71,8 +72,8 @@ struct Columns {
   std::vector<std::uint32_t> segment;
 };
 
-bool load(const std::vector<std::string>& files, const ColumnSpec& spec, bool add_materials, std::size_t segment_size,
-          std::vector<std::string>& names, Columns& c) {
+bool load(const std::vector<std::string>& files, const ColumnSpec& spec, bool add_materials,
+          std::size_t segment_size, std::vector<std::string>& names, Columns& c) {
   std::uint32_t next_segment = 0;
   for (const auto& path : files) {
     auto t = load_readings(path, spec);
@@ -81,7 +82,8 @@ bool load(const std::vector<std::string>& files, const ColumnSpec& spec, bool ad
       return false;
     }
     if (!t->has_incidence) {
-      std::fprintf(stderr, "footing-incidence-experiment: %s: no '%s' column\n", path.c_str(), spec.incidence.c_str());
+      std::fprintf(stderr, "footing-incidence-experiment: %s: no '%s' column\n", path.c_str(),
+                   spec.incidence.c_str());
       return false;
     }
     std::vector<std::uint16_t> map(t->material_names.size());
@@ -125,11 +127,12 @@ bool load(const std::vector<std::string>& files, const ColumnSpec& spec, bool ad
 }
 
 void print_score(const char* name, const Score& s, const std::vector<std::string>& names) {
-  std::printf("%-18s points %7zu probability %.4f (balanced %.4f)  segments %6zu likelihood %.4f (balanced %.4f)  "
-              "coverage %.4f labelled-accuracy %.4f  backed-off %.4f\n",
-              name, s.points, s.point_accuracy(), s.balanced_point_accuracy(), s.segments, s.segment_accuracy(),
-              s.balanced_segment_accuracy(), s.coverage(), s.labelled_accuracy(),
-              Score::ratio(s.points_fallback, s.points));
+  std::printf(
+      "%-18s points %7zu probability %.4f (balanced %.4f)  segments %6zu likelihood %.4f (balanced %.4f)  "
+      "coverage %.4f labelled-accuracy %.4f  backed-off %.4f\n",
+      name, s.points, s.point_accuracy(), s.balanced_point_accuracy(), s.segments, s.segment_accuracy(),
+      s.balanced_segment_accuracy(), s.coverage(), s.labelled_accuracy(),
+      Score::ratio(s.points_fallback, s.points));
   for (std::size_t m = 0; m < names.size(); ++m) {
     std::printf("    %-10s points %8zu  probability %.4f  segments %6zu  likelihood %.4f\n", names[m].c_str(),
                 s.mat_points[m], Score::ratio(s.mat_points_correct[m], s.mat_points[m]), s.mat_segments[m],
@@ -170,7 +173,8 @@ int main(int argc, char** argv) {
       !number("max-fit-samples", opt.max_fit_samples, [](std::uint32_t v) { return v >= 16; }) ||
       !number("segment-size", segment_size, [](std::size_t v) { return v >= 1; }) ||
       !number("incidence-bins", k, [](std::size_t v) { return v >= 1 && v <= 64; }) ||
-      !number("incidence-noise-deg", noise_deg, [](double v) { return v >= 0.0; }) || !number("seed", seed, any) ||
+      !number("incidence-noise-deg", noise_deg, [](double v) { return v >= 0.0; }) ||
+      !number("seed", seed, any) ||
       !number("min-margin", copt.min_likelihood_margin_nats, [](double v) { return v >= 0.0; })) {
     return usage_error("bad option value");
   }
@@ -185,7 +189,8 @@ int main(int argc, char** argv) {
   std::printf("test readings:\n");
   if (!load(split(*args.get("test")), spec, false, segment_size, names, test_c)) return 1;
   if (names.size() > kMaxMaterials) {
-    std::fprintf(stderr, "footing-incidence-experiment: %zu materials, at most %zu\n", names.size(), kMaxMaterials);
+    std::fprintf(stderr, "footing-incidence-experiment: %zu materials, at most %zu\n", names.size(),
+                 kMaxMaterials);
     return 1;
   }
 
@@ -221,7 +226,8 @@ int main(int argc, char** argv) {
     const double hi = b == edges.size() ? 90.0 : edges[b] * 180.0 / std::numbers::pi;
     std::printf(" [%.1f,%.1f) %zu readings;", lo, hi, keyed->training_counts()[b]);
   }
-  std::printf("\ntest incidence noise %.1f deg; min margin %.1f nats\n", noise_deg, copt.min_likelihood_margin_nats);
+  std::printf("\ntest incidence noise %.1f deg; min margin %.1f nats\n", noise_deg,
+              copt.min_likelihood_margin_nats);
   std::vector<std::pair<std::int8_t, float>> la, lb;
   const Score a = evaluate(*range_only, test, &la);
   const Score b = evaluate(*keyed, test, &lb);
@@ -240,10 +246,12 @@ int main(int argc, char** argv) {
     only_keyed += (rb && !ra) ? 1 : 0;
     only_range += (ra && !rb) ? 1 : 0;
   }
-  std::printf("difference (keyed - range-only): probability %+.4f (balanced %+.4f), likelihood %+.4f (balanced %+.4f); "
-              "segments right only with keyed %zu, only with range-only %zu\n",
-              b.point_accuracy() - a.point_accuracy(), b.balanced_point_accuracy() - a.balanced_point_accuracy(),
-              b.segment_accuracy() - a.segment_accuracy(), b.balanced_segment_accuracy() - a.balanced_segment_accuracy(),
-              only_keyed, only_range);
+  std::printf(
+      "difference (keyed - range-only): probability %+.4f (balanced %+.4f), likelihood %+.4f (balanced "
+      "%+.4f); "
+      "segments right only with keyed %zu, only with range-only %zu\n",
+      b.point_accuracy() - a.point_accuracy(), b.balanced_point_accuracy() - a.balanced_point_accuracy(),
+      b.segment_accuracy() - a.segment_accuracy(),
+      b.balanced_segment_accuracy() - a.balanced_segment_accuracy(), only_keyed, only_range);
   return 0;
 }

@@ -98,10 +98,11 @@ bool KeyedModel::log_densities(float range_m, float intensity, float incidence_r
   return false;
 }
 
-Score evaluate(const KeyedModel& model, const TestSet& t, std::vector<std::pair<std::int8_t, float>>* labels) {
+Score evaluate(const KeyedModel& model, const TestSet& t,
+               std::vector<std::pair<std::int8_t, float>>* labels) {
   const std::size_t mats = model.material_count();
-  const std::size_t n = std::min({t.range_m.size(), t.intensity.size(), t.incidence_rad.size(), t.truth.size(),
-                                  t.segment.size()});
+  const std::size_t n = std::min(
+      {t.range_m.size(), t.intensity.size(), t.incidence_rad.size(), t.truth.size(), t.segment.size()});
   Score s;
   s.mat_points.assign(mats, 0);
   s.mat_points_correct.assign(mats, 0);

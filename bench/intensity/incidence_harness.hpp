@@ -63,7 +63,8 @@ class KeyedModel {
   [[nodiscard]] const ClassifierOptions& options() const noexcept { return options_; }
 
  private:
-  KeyedModel(Classifier range_only, ClassifierOptions options) : range_only_(std::move(range_only)), options_(options) {}
+  KeyedModel(Classifier range_only, ClassifierOptions options)
+      : range_only_(std::move(range_only)), options_(options) {}
   IncidenceEdges edges_;
   Classifier range_only_;
   std::vector<std::optional<Classifier>> per_bin_;
@@ -87,7 +88,7 @@ struct Score {
   std::size_t points_unknown = 0;   // no candidate material at all
   std::size_t points_fallback = 0;  // some material backed off to range-only (keyed run)
   std::size_t segments = 0;
-  std::size_t segments_correct = 0;  // likelihood, threshold 0: the best material
+  std::size_t segments_correct = 0;   // likelihood, threshold 0: the best material
   std::size_t segments_labelled = 0;  // margin >= options.min_likelihood_margin_nats
   std::size_t segments_labelled_correct = 0;
   // Per true material: points, correct points, segments, correct segments.
@@ -101,11 +102,14 @@ struct Score {
   }
   // Means over the materials present in the test set (the scenes' mix of materials is
   // arbitrary: concrete is more than half of their points, metal 3 %).
-  [[nodiscard]] double balanced_point_accuracy() const noexcept { return balanced(mat_points_correct, mat_points); }
+  [[nodiscard]] double balanced_point_accuracy() const noexcept {
+    return balanced(mat_points_correct, mat_points);
+  }
   [[nodiscard]] double balanced_segment_accuracy() const noexcept {
     return balanced(mat_segments_correct, mat_segments);
   }
-  static double balanced(const std::vector<std::size_t>& right, const std::vector<std::size_t>& all) noexcept {
+  static double balanced(const std::vector<std::size_t>& right,
+                         const std::vector<std::size_t>& all) noexcept {
     double sum = 0.0;
     std::size_t n = 0;
     for (std::size_t m = 0; m < all.size() && m < right.size(); ++m) {

@@ -129,8 +129,8 @@ TEST_CASE("incidence bins do not help where intensity does not depend on inciden
   const Data train = make(false, 20000, 5);
   const Data test = make(false, 4000, 6);
   const auto range_only = KeyedModel::train(train.input(), train.incidence_rad, {}, options());
-  const auto keyed =
-      KeyedModel::train(train.input(), train.incidence_rad, quantile_edges(train.incidence_rad, 4), options());
+  const auto keyed = KeyedModel::train(train.input(), train.incidence_rad,
+                                       quantile_edges(train.incidence_rad, 4), options());
   REQUIRE(range_only.has_value());
   REQUIRE(keyed.has_value());
   REQUIRE(keyed->bins() == 4);
@@ -146,13 +146,16 @@ TEST_CASE("a material unknown in an incidence cell backs off to its range-only d
   Data train = make(false, 20000, 7);
   Data kept;
   for (std::size_t i = 0; i < train.range_m.size(); ++i) {
-    if (train.material[i] == 1 && static_cast<double>(train.incidence_rad[i]) >= 40.0 * std::numbers::pi / 180.0) continue;
+    if (train.material[i] == 1 &&
+        static_cast<double>(train.incidence_rad[i]) >= 40.0 * std::numbers::pi / 180.0)
+      continue;
     kept.range_m.push_back(train.range_m[i]);
     kept.intensity.push_back(train.intensity[i]);
     kept.incidence_rad.push_back(train.incidence_rad[i]);
     kept.material.push_back(train.material[i]);
   }
-  const auto keyed = KeyedModel::train(kept.input(), kept.incidence_rad, {40.0 * std::numbers::pi / 180.0}, options());
+  const auto keyed =
+      KeyedModel::train(kept.input(), kept.incidence_rad, {40.0 * std::numbers::pi / 180.0}, options());
   REQUIRE(keyed.has_value());
   std::array<double, kMaxMaterials> lp{};
   bool backed_off = false;
