@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -41,6 +42,7 @@ namespace {
 
 constexpr std::size_t kLaserSteps = 1081;             // UTM-30LX steps 0..1080
 constexpr std::size_t kMaxReplayRecordsPerCycle = 4096;  // keeps a fast replay's cycle bounded
+[[maybe_unused]] constexpr std::string_view kSimWorldStartNote = "sim world_start_ns=";
 
 Nanoseconds period_from_hz(double hz) noexcept {
   return static_cast<Nanoseconds>(std::llround(static_cast<double>(kNsPerS) / hz));
@@ -318,6 +320,12 @@ Status CompositionRoot::build_devices(std::string* error) {
     }
     laser_device = link;
     FOOTING_LOG(log_, LogLevel::info, "sim.laser", "simulated Hokuyo on a pty", {"device", link.c_str()});
+    if (record_channels_.events != nullptr) {
+      // A replay needs the world's time origin to give the same poses (odometry).
+      const std::string note = std::string(kSimWorldStartNote) + std::to_string(sim_->world_start_ns());
+      (void)record_channels_.events->submit(platform::StreamId::annotation, clock_.now_ns(),
+                                            std::as_bytes(std::span<const char>(note.data(), note.size())));
+    }
   }
 #endif
   std::unique_ptr<hal::hokuyo::ByteTransport> transport;
@@ -622,6 +630,19 @@ void CompositionRoot::dispatch_replay(const platform::Record& rec) noexcept {
       if (rec.payload.size() != sizeof p) break;
       std::memcpy(&p, rec.payload.data(), sizeof p);
       if (p.line_role == 1) on_index_edge({p.rising != 0 ? hal::Edge::rising : hal::Edge::falling, p.kernel_stamp_ns});
+      break;
+    }
+    case platform::StreamId::annotation: {
+#ifdef FOOTING_DAEMON_SIM_WORLD
+      const std::string_view text(reinterpret_cast<const char*>(rec.payload.data()), rec.payload.size());
+      if (sim_ && text.starts_with(kSimWorldStartNote)) {
+        Nanoseconds t0 = 0;
+        const auto digits = text.substr(kSimWorldStartNote.size());
+        if (std::from_chars(digits.data(), digits.data() + digits.size(), t0).ec == std::errc{}) {
+          sim_->set_world_start_ns(t0);
+        }
+      }
+#endif
       break;
     }
     default: break;

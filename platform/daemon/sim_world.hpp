@@ -42,6 +42,8 @@ class SimWorld {
   // The robot's true pose as odometry would report it.
   [[nodiscard]] const geometry::PoseSource& poses() const noexcept { return *poses_; }
   [[nodiscard]] Nanoseconds world_start_ns() const noexcept { return t0_ns_; }
+  // Replay: the recorded run's world origin, so poses match the recorded stamps.
+  void set_world_start_ns(Nanoseconds t0_ns) noexcept { t0_ns_ = t0_ns; }
 
  private:
   SimWorld() = default;

@@ -16,7 +16,7 @@ footing_add_test(daemon_record SOURCES test_record.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_health SOURCES test_health.cpp LIBS footing::platform LABELS daemon)
 footing_add_test(daemon_loop SOURCES test_daemon_loop.cpp
-  LIBS footing::daemon footing_test_alloc_counter LABELS daemon)
+  LIBS footing::daemon footing::hal_sim footing_test_alloc_counter LABELS daemon)
 
 # The program itself, as a child process (under the emulator in cross builds).
 footing_add_test(footingd SOURCES test_footingd.cpp LIBS footing::platform LABELS daemon)

@@ -13,6 +13,7 @@
 #include "alloc_counter.hpp"
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
+#include "footing/hal/sim/sim_scip_sensor.hpp"
 #include "footing/hal/simulated_can_bus.hpp"
 #include "footing/locomotion_if/codec.hpp"
 #include "footing/platform/config.hpp"
@@ -94,6 +95,93 @@ TEST_CASE("after warm-up the loop allocates nothing per cycle", "[daemon][alloc]
   CHECK(r.health().camera_losses == 1);
   CHECK(r.health().laser_losses == 1);
   CHECK(r.health().laser_recoveries == 1);
+}
+
+namespace {
+
+// A recording put together from the simulated HAL's parts: the simulated sensor's SCIP
+// bytes while it streams ME (a deterministic pattern of ranges), YUYV frames at 4 fps
+// and a tilt index event every 2 s, as footingd --record would have stored them.
+void write_sim_recording(const fs::path& dir, int seconds) {
+  auto w = RecordWriter::open({dir, 64ULL << 20, 16ULL << 20});
+  REQUIRE(w.has_value());
+  footing::hal::sim::PatternRangeSource source;
+  footing::hal::sim::SimScipSensor sensor(footing::hal::sim::SimSensorModel{}, source);
+  const std::string start = "BM\nME0000108001000\n";  // sim.yaml's window: steps 0..1080, cluster 1
+  sensor.receive(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(start.data()), start.size()));
+  const Nanoseconds t0 = 5 * kNsPerS;
+  std::vector<std::uint8_t> bytes, frame(sizeof(CameraFramePayloadHeader) + 640U * 480U * 2U);
+  CameraFramePayloadHeader h;
+  h.width = 640;
+  h.height = 480;
+  h.fourcc = 0x56595559U;  // 'YUYV'
+  h.bytes_per_line = 1280;
+  for (int ms = 0; ms <= seconds * 1000; ms += 5) {
+    const Nanoseconds t = t0 + ms * kNsPerMs;
+    sensor.advance_to_ms(ms);
+    bytes.clear();
+    if (sensor.take_output(bytes) > 0) REQUIRE((*w)->write(StreamId::scip_bytes, t, std::as_bytes(std::span(bytes))));
+    if (ms % 250 == 0) {
+      h.sequence = static_cast<std::uint32_t>(ms / 250);
+      std::memcpy(frame.data(), &h, sizeof h);
+      for (std::size_t i = sizeof h; i < frame.size(); ++i) {
+        const std::size_t p = (i - sizeof h) / 2;  // a few blocks of colour that drift per frame
+        frame[i] = static_cast<std::uint8_t>(((p % 640) / 80 * 37 + (p / 640) / 60 * 23 + h.sequence * 3) % 200 + 30);
+      }
+      REQUIRE((*w)->write(StreamId::camera_frame, t, std::as_bytes(std::span(frame))));
+    }
+    if (ms % 2000 == 100) {
+      GpioEventPayload g;
+      g.line_role = 1;
+      g.rising = 1;
+      g.kernel_stamp_ns = t;
+      REQUIRE((*w)->write(StreamId::gpio_event, t, std::as_bytes(std::span(&g, 1))));
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("replaying through the whole pipeline (driver, decode, segmentation, classifier, CAN) allocates "
+          "nothing per cycle after warm-up",
+          "[daemon][alloc][replay]") {
+  const fs::path dir = fs::temp_directory_path() / ("footing-alloc-replay-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  write_sim_recording(dir, 12);
+  DaemonConfig cfg = sim_config();
+  SimulatedClock clock(kNsPerS);
+  NullFd null;
+  Logger log(clock, {.level = LogLevel::debug, .stderr_fd = null.fd});
+  auto root = CompositionRoot::build(cfg, clock, log, {.replay_dir = dir, .replay_speed = 1.0});
+  REQUIRE(root.has_value());
+  CompositionRoot& r = **root;
+  REQUIRE(r.pipeline() != nullptr);
+  auto cycle = [&] {
+    clock.advance_ns(r.period_ns());
+    r.run_cycle(clock.now_ns());
+  };
+  for (int i = 0; i < 60; ++i) cycle();  // warm-up: 3 s, a tilt cycle and several frames
+
+  footing::test::AllocationCounter counter;
+  std::uint64_t worst = 0, allocating_cycles = 0;
+  int cycles = 0;
+  while (!r.replay_finished() && cycles < 400) {
+    counter.mark();
+    cycle();
+    worst = std::max(worst, counter.allocations());
+    allocating_cycles += counter.allocations() > 0 ? 1U : 0U;
+    ++cycles;
+  }
+  CHECK(r.replay_finished());
+  CHECK(worst == 0);
+  CHECK(allocating_cycles == 0);
+  const auto& pc = r.pipeline()->counters();
+  CHECK(pc.scans > 400);          // 12 s at 40 Hz, decoded by the real driver
+  CHECK(pc.images >= 40);         // 4 fps
+  INFO("scans " << pc.scans << " without tilt " << pc.scans_without_tilt << " points " << pc.points << " dropped " << pc.points_dropped << " laser_only " << pc.laser_only_lines);
+  CHECK(pc.points_labelled > 0);  // placed by the tilt model, projected, classified
+  CHECK(pc.frames_sent > 400);    // TerrainZones after every scan, and the heartbeat
+  fs::remove_all(dir);
 }
 
 TEST_CASE("laser lost: unknown labels in the heartbeat; camera lost: degraded; both recover", "[daemon]") {

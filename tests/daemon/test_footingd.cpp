@@ -15,7 +15,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -199,7 +201,15 @@ TEST_CASE("footingd --help, --version and bad arguments", "[footingd]") {
   CHECK(contains(missing.err_text, "/nonexistent.yaml: cannot open"));
 }
 
-TEST_CASE("footingd --record writes a recording that --replay plays to its end", "[footingd]") {
+// The line of `site` in a log, without its time stamp (the rest must match run to run).
+std::string log_line(const std::string& log, const std::string& site) {
+  const auto at = log.find("site=" + site + " ");
+  if (at == std::string::npos) return {};
+  return log.substr(at, log.find('\n', at) - at);
+}
+
+TEST_CASE("footingd --record writes a recording that --replay plays to its end, the same every time",
+          "[footingd][replay]") {
   if (FOOTING_UNDER_EMULATION) {
     WARN("skipped under qemu-user: multi-threaded test programs hang there on this machine");
     return;
@@ -207,8 +217,11 @@ TEST_CASE("footingd --record writes a recording that --replay plays to its end",
   const fs::path dir = fs::temp_directory_path() / ("footing-rec-cli-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   {
+    // Record until the gait selector on the bus has seen a real terrain label: by then
+    // scans, tilt index events and camera frames have all gone through the pipeline.
     Child c({"--config", (kExamples / "sim.yaml").string(), "--record", dir.string()});
-    REQUIRE(c.pump_until([&] { return contains(c.err_text, "site=daemon.ready"); }));
+    const std::regex labelled("site=terrain.zones [^\n]*near=(grass|sand|concrete|metal)");
+    REQUIRE(c.pump_until([&] { return std::regex_search(c.err_text, labelled); }, 60'000));
     ::kill(c.pid, SIGTERM);
     CHECK(c.wait_exit() == 0);
     CHECK(contains(c.err_text, "site=record.start"));
@@ -221,11 +234,32 @@ TEST_CASE("footingd --record writes a recording that --replay plays to its end",
   const std::string note(reinterpret_cast<const char*>(rec.payload.data()), rec.payload.size());
   CHECK(contains(note, "footingd "));
   CHECK(contains(note, "sim.yaml"));
+  std::map<footing::platform::StreamId, int> streams;
+  int records = 1;
+  while (*(*r)->next(rec)) {
+    ++streams[rec.stream];
+    ++records;
+  }
+  CHECK(streams[footing::platform::StreamId::scip_bytes] > 0);
+  CHECK(streams[footing::platform::StreamId::camera_frame] > 0);
+  CHECK(streams[footing::platform::StreamId::gpio_event] > 0);
+  CHECK((*r)->counters().corrupt == 0);
 
-  Child replay({"--config", (kExamples / "sim.yaml").string(), "--replay", dir.string(), "--speed", "0"});
-  CHECK(replay.wait_exit() == 0);
-  INFO(replay.err_text);
-  CHECK(contains(replay.err_text, "site=replay.end msg=\"end of the recording\" records=1 corrupt=0"));
-  CHECK(contains(replay.err_text, "replay_records=1"));
+  // Twice, as fast as possible: the same records, the same labels, the same CAN frames.
+  std::string summary[2], digest[2];
+  for (int run = 0; run < 2; ++run) {
+    Child replay({"--config", (kExamples / "sim.yaml").string(), "--replay", dir.string(), "--speed", "0"});
+    CHECK(replay.wait_exit() == 0);
+    INFO(replay.err_text);
+    CHECK(contains(replay.err_text, "site=replay.end msg=\"end of the recording\" records=" +
+                                        std::to_string(records) + " corrupt=0"));
+    summary[run] = log_line(replay.err_text, "pipeline.summary");
+    digest[run] = log_line(replay.err_text, "can.digest");
+    CHECK_FALSE(contains(summary[run], " scans=0 "));
+    CHECK_FALSE(contains(summary[run], " labelled=0 "));
+    CHECK_FALSE(digest[run].empty());
+  }
+  CHECK(summary[0] == summary[1]);
+  CHECK(digest[0] == digest[1]);
   fs::remove_all(dir);
 }
