@@ -87,7 +87,6 @@ inline float weight_of(std::uint32_t q) noexcept {
 // quantum) is implicit in the bucket an element sits in, so 32-bit elements suffice while
 // codes fit 21 bits (images up to 2^19 pixels, 640x480 included): half the memory traffic
 // of (quantum, code) pairs.
-constexpr std::uint32_t kNarrowCodeBits = 32 - kRadixLowBits;
 constexpr std::uint32_t kNoEdge = kMaxQuantum + 1;  // sorts into the extra last high bucket
 constexpr std::size_t kSmallBucket = 256;  // elements; below this std::sort beats counting
 
@@ -98,8 +97,10 @@ constexpr std::size_t kSmallBucket = 256;  // elements; below this std::sort bea
 // (low, code) order is the order of the element values.
 template <typename Element>
 struct EdgeSort {
-  std::uint32_t code_bits;
-  Element code_mask;
+  // Fixed, so shifts and masks are immediates; narrow elements are used only while codes
+  // fit these bits.
+  static constexpr std::uint32_t code_bits = 8 * sizeof(Element) - kRadixLowBits;
+  static constexpr Element code_mask = (Element{1} << code_bits) - 1U;
 
   // quanta: in code order; high_end: their high digits' counts, kRadixHighBuckets + 1 of
   // them. Leaves sorted[] in (quantum, code) order; bucket h spans [high_end[h-1],
@@ -148,7 +149,7 @@ struct EdgeSort {
 // not merge are written, in order, to `rejected` for the min_size pass: an edge inside a
 // component stays inside, so only these can join later. Returns their count.
 template <typename Element>
-std::size_t merge_in_order(const EdgeSort<Element>& sort, const Element* sorted,
+std::size_t merge_in_order(const Element* sorted,
                            const std::uint32_t* high_end, const std::ptrdiff_t* offset, float k,
                            Node* node, std::uint32_t* rejected) noexcept {
   std::size_t rejected_count = 0;
@@ -160,13 +161,13 @@ std::size_t merge_in_order(const EdgeSort<Element>& sort, const Element* sorted,
       // Edges come in weight order, so their pixels are scattered over the image: fetch
       // the pixels of an edge a few iterations ahead (__builtin_prefetch is a hint only).
       if (i + kPrefetchDistance < edge_count) {
-        const auto ahead = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance] & sort.code_mask);
+        const auto ahead = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance] & EdgeSort<Element>::code_mask);
         const std::ptrdiff_t pa = static_cast<std::ptrdiff_t>(ahead / kDirections);
         __builtin_prefetch(node + pa);
         __builtin_prefetch(node + pa + offset[ahead % kDirections]);
         // Second stage: the pixels fetched half-way back are in cache now; fetch their
         // parents (mostly the roots).
-        const auto mid = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance / 2] & sort.code_mask);
+        const auto mid = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance / 2] & EdgeSort<Element>::code_mask);
         const std::ptrdiff_t pm = static_cast<std::ptrdiff_t>(mid / kDirections);
         const std::int32_t up_p = node[pm].up;
         const std::int32_t up_o = node[pm + offset[mid % kDirections]].up;
@@ -174,8 +175,8 @@ std::size_t merge_in_order(const EdgeSort<Element>& sort, const Element* sorted,
         __builtin_prefetch(node + std::max(up_o, 0));
       }
       const Element e = sorted[i];
-      const auto code = static_cast<std::uint32_t>(e & sort.code_mask);
-      const float weight = weight_of(high_bits | static_cast<std::uint32_t>(e >> sort.code_bits));
+      const auto code = static_cast<std::uint32_t>(e & EdgeSort<Element>::code_mask);
+      const float weight = weight_of(high_bits | static_cast<std::uint32_t>(e >> EdgeSort<Element>::code_bits));
       const auto p = static_cast<std::int32_t>(code / kDirections);
       const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
       const std::int32_t a = find_root(node, p);
@@ -202,7 +203,7 @@ FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height)
   smooth_.resize(3 * n);
   quanta_.resize(codes);
   histogram_.resize(kRadixLowBuckets + kRadixHighBuckets + 1);
-  if (std::bit_width(codes - 1) <= kNarrowCodeBits) {
+  if (std::bit_width(codes - 1) <= EdgeSort<std::uint32_t>::code_bits) {
     narrow_scratch_.resize(codes);
   } else {
     wide_scratch_.resize(codes);
@@ -298,20 +299,19 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
   Node* node = node_.data();
   std::fill(node, node + n, Node{-1, params.k});
   const std::size_t codes = kDirections * n;
-  const auto code_bits = static_cast<std::uint32_t>(std::bit_width(codes - 1));
   std::uint32_t* rejected = nullptr;
   std::size_t rejected_count = 0;
   if (!narrow_scratch_.empty()) {
     // The quanta are read only by the first pass: the second writes over them.
-    const EdgeSort<std::uint32_t> sort{code_bits, (1U << code_bits) - 1U};
+    const EdgeSort<std::uint32_t> sort;
     sort.run(quanta, codes, high_end, low_count, narrow_scratch_.data(), quanta);
     rejected = narrow_scratch_.data();
-    rejected_count = merge_in_order(sort, quanta, high_end, offset, params.k, node, rejected);
+    rejected_count = merge_in_order(quanta, high_end, offset, params.k, node, rejected);
   } else {
-    const EdgeSort<std::uint64_t> sort{code_bits, (std::uint64_t{1} << code_bits) - 1U};
+    const EdgeSort<std::uint64_t> sort;
     sort.run(quanta, codes, high_end, low_count, wide_scratch_.data(), wide_sorted_.data());
     rejected = quanta;
-    rejected_count = merge_in_order(sort, wide_sorted_.data(), high_end, offset, params.k, node, rejected);
+    rejected_count = merge_in_order(wide_sorted_.data(), high_end, offset, params.k, node, rejected);
   }
 
   // 5. Join components smaller than min_size along the remaining edges, same order.
