@@ -25,10 +25,39 @@ GaussianKernel make_gaussian_kernel(float sigma) noexcept {
 
 namespace {
 
-// out[x] = sum_i tap[|i|] * in[x+i] over a row padded by `r` clamped values on each side.
-// Written as a loop over x per tap so the compiler vectorises it.
-void convolve_padded(const float* __restrict padded, int width, const GaussianKernel& kernel,
-                     float* __restrict out) noexcept {
+// The convolutions sum in the same order whatever the radius (centre tap, then the pairs
+// at +-1, +-2, ...), so the specialised and the generic loops give identical floats.
+//
+// Radius known at compile time (the common small sigmas): every tap of one output stays
+// in registers and the loop over x vectorises, instead of a pass over the row per tap.
+template <int R>
+void convolve_row_fixed(const float* __restrict padded, int width, const GaussianKernel& kernel,
+                        float* __restrict out) noexcept {
+  for (int x = 0; x < width; ++x) {
+    float acc = kernel.tap[0] * padded[x + R];
+    for (int i = 1; i <= R; ++i) {
+      acc += kernel.tap[static_cast<std::size_t>(i)] * (padded[x + R - i] + padded[x + R + i]);
+    }
+    out[x] = acc;
+  }
+}
+
+// rows[R - i] and rows[R + i] are the input rows at -i and +i (clamped by the caller).
+template <int R>
+void convolve_column_fixed(const float* const* rows, int width, const GaussianKernel& kernel,
+                           float* __restrict out) noexcept {
+  for (int x = 0; x < width; ++x) {
+    float acc = kernel.tap[0] * rows[R][x];
+    for (int i = 1; i <= R; ++i) {
+      acc += kernel.tap[static_cast<std::size_t>(i)] * (rows[R - i][x] + rows[R + i][x]);
+    }
+    out[x] = acc;
+  }
+}
+
+// Any radius: one pass over the row per tap (each pass vectorises).
+void convolve_row(const float* __restrict padded, int width, const GaussianKernel& kernel,
+                  float* __restrict out) noexcept {
   const int r = kernel.taps - 1;
   const float t0 = kernel.tap[0];
   for (int x = 0; x < width; ++x) out[x] = t0 * padded[x + r];
@@ -40,6 +69,37 @@ void convolve_padded(const float* __restrict padded, int width, const GaussianKe
   }
 }
 
+void convolve_column(const float* const* rows, int width, const GaussianKernel& kernel,
+                     float* __restrict out) noexcept {
+  const int r = kernel.taps - 1;
+  const float t0 = kernel.tap[0];
+  const float* __restrict centre = rows[r];
+  for (int x = 0; x < width; ++x) out[x] = t0 * centre[x];
+  for (int i = 1; i <= r; ++i) {
+    const float ti = kernel.tap[static_cast<std::size_t>(i)];
+    const float* __restrict up = rows[r - i];
+    const float* __restrict down = rows[r + i];
+    for (int x = 0; x < width; ++x) out[x] += ti * (up[x] + down[x]);
+  }
+}
+
+struct Convolvers {
+  void (*row)(const float*, int, const GaussianKernel&, float*) noexcept;
+  void (*column)(const float* const*, int, const GaussianKernel&, float*) noexcept;
+};
+
+// The radius is ceil(4 sigma): 1..4 covers sigma up to 1, among them the default 0.8 and
+// the scikit-image comparison's 0.5.
+Convolvers convolvers(int radius) noexcept {
+  switch (radius) {
+    case 1: return {convolve_row_fixed<1>, convolve_column_fixed<1>};
+    case 2: return {convolve_row_fixed<2>, convolve_column_fixed<2>};
+    case 3: return {convolve_row_fixed<3>, convolve_column_fixed<3>};
+    case 4: return {convolve_row_fixed<4>, convolve_column_fixed<4>};
+    default: return {convolve_row, convolve_column};
+  }
+}
+
 }  // namespace
 
 void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& kernel,
@@ -48,6 +108,7 @@ void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& k
   const int h = image.height;
   const int r = kernel.taps - 1;
   const auto uw = static_cast<std::size_t>(w);
+  const Convolvers conv = convolvers(r);
   // Horizontal pass into tmp.
   for (int y = 0; y < h; ++y) {
     const std::uint8_t* src = image.row(y) + channel;
@@ -58,20 +119,15 @@ void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& k
       row_buffer[i] = first;
       row_buffer[w + r + i] = last;
     }
-    convolve_padded(row_buffer, w, kernel, tmp + static_cast<std::size_t>(y) * uw);
+    conv.row(row_buffer, w, kernel, tmp + static_cast<std::size_t>(y) * uw);
   }
   // Vertical pass, whole rows at a time, rows clamped at the borders.
-  const float t0 = kernel.tap[0];
+  std::array<const float*, 2 * kMaxKernelTaps> rows{};
   for (int y = 0; y < h; ++y) {
-    float* __restrict dst = out + static_cast<std::size_t>(y) * uw;
-    const float* __restrict c = tmp + static_cast<std::size_t>(y) * uw;
-    for (int x = 0; x < w; ++x) dst[x] = t0 * c[x];
-    for (int i = 1; i <= r; ++i) {
-      const float ti = kernel.tap[static_cast<std::size_t>(i)];
-      const float* __restrict up = tmp + static_cast<std::size_t>(std::max(y - i, 0)) * uw;
-      const float* __restrict down = tmp + static_cast<std::size_t>(std::min(y + i, h - 1)) * uw;
-      for (int x = 0; x < w; ++x) dst[x] += ti * (up[x] + down[x]);
+    for (int i = -r; i <= r; ++i) {
+      rows[static_cast<std::size_t>(i + r)] = tmp + static_cast<std::size_t>(std::clamp(y + i, 0, h - 1)) * uw;
     }
+    conv.column(rows.data(), w, kernel, out + static_cast<std::size_t>(y) * uw);
   }
 }
 
