@@ -88,7 +88,7 @@ inline float weight_of(std::uint32_t q) noexcept {
 // codes fit 21 bits (images up to 2^19 pixels, 640x480 included): half the memory traffic
 // of (quantum, code) pairs.
 constexpr std::uint32_t kNoEdge = kMaxQuantum + 1;  // sorts into the extra last high bucket
-constexpr std::size_t kSmallBucket = 256;  // elements; below this std::sort beats counting
+constexpr std::size_t kSmallBucket = 64;  // elements; below this insertion beats counting
 
 // MSD radix sort in two passes: by the high digit into buckets, then each bucket by the
 // low digit. The high digit varies slowly over the image (it is mostly the exponent), so
@@ -124,9 +124,13 @@ struct EdgeSort {
 
   void sort_bucket(const Element* in, std::size_t count, std::uint32_t* low_count,
                    Element* out) const noexcept {
-    if (count < kSmallBucket) {
-      std::copy(in, in + count, out);
-      std::sort(out, out + count);
+    if (count < kSmallBucket) {  // insertion sort
+      for (std::size_t i = 0; i < count; ++i) {
+        const Element e = in[i];
+        std::size_t j = i;
+        for (; j > 0 && out[j - 1] > e; --j) out[j] = out[j - 1];
+        out[j] = e;
+      }
       return;
     }
     std::fill(low_count, low_count + kRadixLowBuckets, 0U);
