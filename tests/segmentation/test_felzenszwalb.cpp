@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <random>
+#include <utility>
 
 #include "footing/segmentation/felzenszwalb.hpp"
 #include "reference_felzenszwalb.hpp"
@@ -129,6 +130,33 @@ TEST_CASE("sigma 0 gives exactly the reference program's partition") {
         CHECK(same_partition(ours.label, ref));
       }
     }
+  }
+}
+
+TEST_CASE("images of one row, one column or one pixel give the reference program's partition") {
+  // Every pixel on a border: the edges that would leave the image must never be used.
+  for (auto [w, h] : {std::pair{1, 1}, std::pair{1, 9}, std::pair{9, 1}, std::pair{2, 3}, std::pair{3, 2}}) {
+    const ImageRgb8 img = palette_blocks(w, h, 7);
+    for (int min_size : {0, 2}) {
+      const auto ours = run(img, {0.0F, 300.0F, min_size});
+      INFO(w << "x" << h << " min_size " << min_size);
+      CHECK(same_partition(ours.label, reference_segment(img, 300.0, min_size)));
+      CHECK(ours.segment_count >= 1);
+    }
+  }
+}
+
+TEST_CASE("a segmenter built for large images (64-bit sort elements) gives the same labels") {
+  // Up to 2^19 pixels the sort packs an edge into 32 bits; a larger construction size
+  // switches to 64-bit elements for every image. Both must order edges identically.
+  const ImageRgb8 img = noisy_blocks(96, 64, 21, 6, 30);
+  FelzenszwalbSegmenter narrow(96, 64), wide(1024, 520);
+  auto ln = narrow.make_labels(), lw = wide.make_labels();
+  for (const FelzenszwalbParams& p : {FelzenszwalbParams{0.8F, 300.0F, 20}, FelzenszwalbParams{0.0F, 150.0F, 0}}) {
+    REQUIRE(narrow.segment(img, p, ln));
+    REQUIRE(wide.segment(img, p, lw));
+    CHECK(ln.label == lw.label);
+    CHECK(ln.segment_count == lw.segment_count);
   }
 }
 
