@@ -39,6 +39,8 @@ can:
 perception:
   segmenter: felzenszwalb
   classifier: likelihood
+  # model_file: terrain.model    # required to run on the robot: footing-train's output
+  #                              # (docs/intensity-model.md); footingd refuses to start without it
   felzenszwalb: {sigma: 0.8, k: 300, min_size: 50}
 
 realtime:
@@ -63,3 +65,9 @@ health:
 record:
   max_bytes: 4294967296          # 4 GiB for the whole recording directory
   segment_bytes: 67108864        # 64 MiB per segment file
+
+mount:                           # measured on the robot (robot frame: x forward, z up, metres)
+  tilt_axis_m: [0.10, 0.0, 0.38]
+  laser_offset_m: [0.0, 0.0, 0.0]
+  camera_position_m: [0.12, 0.0, 0.45]
+  camera_rpy_deg: [0.0, 35.0, 0.0]  # pitch 35 degrees down
