@@ -4,16 +4,18 @@
 // Every benchmark also reports vs_baseline = its time / the time of a plain comparison-sort
 // Felzenszwalb (the structure of the authors' program: float edges, std::sort, union by
 // rank) on the same image, measured at start-up of the same run, and budget = its time /
-// its target (10 ms, 15 ms, 1 ms on one core here).
+// its target (10 ms, 15 ms, 1 ms on one core here). These counters use the thread's CPU
+// time, like the targets (one core): on the shared machine wall time also counts the
+// time other processes hold the core.
 //
 // Image: FOOTING_BENCH_IMAGE or scikit-image's astronaut.png when installed (scaled to
 // cover 640x480, centre-cropped), else a synthetic image of noisy blocks.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <numeric>
 #include <random>
 #include <string>
@@ -144,6 +146,13 @@ std::size_t reference_felzenszwalb(const ImageRgb8& img, float sigma, float k, i
   return count;
 }
 
+// CPU time of the calling thread, in milliseconds.
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
 const ImageRgb8& image() {
   static const ImageRgb8 img = bench_image();
   return img;
@@ -153,9 +162,9 @@ double baseline_ms() {
   static const double ms = [] {
     std::vector<double> t;
     for (int i = 0; i < 5; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = thread_cpu_ms();
       benchmark::DoNotOptimize(reference_felzenszwalb(image(), 0.8F, 300.0F, 50));
-      t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      t.push_back(thread_cpu_ms() - t0);
     }
     std::sort(t.begin(), t.end());
     return t[2];
@@ -163,14 +172,14 @@ double baseline_ms() {
   return ms;
 }
 
-// Reports vs_baseline and budget from the wall time spent inside the loop body.
+// Reports ms, vs_baseline and budget from the thread CPU time spent inside the loop body.
 struct Timer {
   benchmark::State& state;
   double target_ms;
   double total_ms = 0;
-  std::chrono::steady_clock::time_point t0{};
-  void start() { t0 = std::chrono::steady_clock::now(); }
-  void stop() { total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(); }
+  double t0 = 0;
+  void start() { t0 = thread_cpu_ms(); }
+  void stop() { total_ms += thread_cpu_ms() - t0; }
   ~Timer() {
     const double per = total_ms / double(std::max<benchmark::IterationCount>(state.iterations(), 1));
     state.counters["ms"] = per;
