@@ -312,3 +312,50 @@ can:
   CHECK(cfg.error().size() == 1);
   CHECK(has_error(cfg.error(), "camera.white_balance", 7, "1000 is out of range [2000, 10000] (or auto)"));
 }
+
+TEST_CASE("mount vectors and the sim section", "[config]") {
+  auto ok = load(std::string(kMinimal) + R"(mount:
+  tilt_axis_m: [0.2, 0.0, 0.4]
+  camera_rpy_deg: [0, 30, 0x0]
+sim:
+  scene: sidewalk2
+  camera_source: still
+  monitor: false
+)");
+  REQUIRE_FALSE(ok.has_value());  // 0x0 is an integer string, not a real: refused
+  INFO(all(ok.error()));
+  CHECK(has_error(ok.error(), "mount.camera_rpy_deg[2]", 0, "expected a number"));
+
+  auto good = load(std::string(kMinimal) + R"(mount:
+  tilt_axis_m: [0.2, 0.0, 0.4]
+  camera_rpy_deg: [0, 30, 5]
+sim:
+  scene: sidewalk2
+  camera_source: still
+  monitor: false
+)");
+  REQUIRE(good.has_value());
+  CHECK(good->mount.tilt_axis_m == std::array<double, 3>{0.2, 0.0, 0.4});
+  CHECK(good->mount.camera_rpy_deg == std::array<double, 3>{0.0, 30.0, 5.0});
+  CHECK(good->mount.laser_offset_m == std::array<double, 3>{0.0, 0.0, 0.0});  // default
+  CHECK(good->sim.scene == "sidewalk2");
+  CHECK(good->sim.camera_source == SimCameraSource::still);
+  CHECK_FALSE(good->sim.monitor);
+
+  auto bad = load(std::string(kMinimal) + R"(mount:
+  tilt_axis_m: [0.2, 0.0]
+  camera_rpy_deg: [0, 400, 0]
+sim:
+  camera_source: photo
+  laser_link: relative/path
+  training_per_material: 10
+)");
+  REQUIRE_FALSE(bad.has_value());
+  const auto& errors = bad.error();
+  INFO(all(errors));
+  CHECK(has_error(errors, "mount.tilt_axis_m", 0, "expected a list of 3 numbers, got 2 items"));
+  CHECK(has_error(errors, "mount.camera_rpy_deg", 0, "within [-360, 360]"));
+  CHECK(has_error(errors, "sim.camera_source", 0, "render | still"));
+  CHECK(has_error(errors, "sim.laser_link", 0, "absolute path"));
+  CHECK(has_error(errors, "sim.training_per_material", 0, "out of range"));
+}
