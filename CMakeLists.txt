@@ -17,7 +17,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(FOOTING_WERROR "Treat warnings as errors" OFF)
 option(FOOTING_BUILD_TESTS "Build the unit tests" ON)
-option(FOOTING_BUILD_BENCH "Build the benchmarks and the HIL bench" ON)
+option(FOOTING_BUILD_BENCH "Build the benchmarks and the HIL bench's tests" ON)
 option(FOOTING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer, no recovery" OFF)
 option(FOOTING_BUILD_HOSTED "Build hal/, platform/ and the tools (OFF: only the portable libraries)" ON)
 
@@ -46,7 +46,9 @@ if(FOOTING_BUILD_HOSTED)
   add_subdirectory(platform)
 endif()
 # bench/ before tests/, so that tests of bench libraries can see whether they are built.
-if(FOOTING_BUILD_BENCH AND FOOTING_BUILD_HOSTED)
+# The simulated world (bench/world, bench/hil) is built in every hosted build: footingd's
+# simulated devices use it. FOOTING_BUILD_BENCH adds the benchmarks and the bench's tests.
+if(FOOTING_BUILD_HOSTED)
   add_subdirectory(bench)
 endif()
 if(FOOTING_BUILD_TESTS)

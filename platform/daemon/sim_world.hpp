@@ -2,8 +2,8 @@
 // (bench/world): the simulated Hokuyo speaking SCIP on a pseudo-terminal (the real
 // driver opens it like a USB device), a camera rendering the scene through the real
 // YUYV/MJPEG decode code, and the tilt unit's index switch on the host clock. World
-// time 0 is when the simulated sensor starts. Only in builds with the bench
-// (FOOTING_BUILD_BENCH); elsewhere the composition root refuses `sim` laser/camera.
+// time 0 is when the simulated sensor starts. Every hosted build has it, cross builds
+// too: the robot's own computer can run the demo.
 #pragma once
 
 #include <memory>

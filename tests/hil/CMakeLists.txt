@@ -1,12 +1,12 @@
-# The bench is built on hosted host builds only (bench/ is skipped in cross and asan presets).
-if(TARGET footing_bench_hil)
+# The bench's tests run in the host presets only (FOOTING_BUILD_BENCH is off in asan and cross).
+if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
   footing_add_test(hil SOURCES test_sim_link.cpp LIBS footing::bench_hil)
 endif()
 
 # The whole bench, short: one moving scenario, Color + likelihood, every fault kind. The
 # tool exits non-zero when a fault is not counted, not noticed in time, not recovered
 # from, or when a scan built from corrupted bytes reached the pipeline.
-if(TARGET footing-bench)
+if(FOOTING_BUILD_BENCH AND TARGET footing-bench)
   add_test(NAME bench_faults
     COMMAND footing-bench --scenario outdoor1 --segmenter color --classifier likelihood --duration 5
             --faults "checksum@1.0,corrupt@1.2,drop@1.4:2,unplug@1.6:0.4,camera-stall@2.4:0.7,bus-off@3.2:0.2"

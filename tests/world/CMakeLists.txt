@@ -1,7 +1,6 @@
-# The simulated world of the HIL bench (bench/world). Built only where the bench is.
-# tests/ is configured before bench/, so the library target does not exist yet here:
-# the guard asks whether bench/ will be added, and the link resolves at generate time.
-if(TARGET footing_bench_world OR (FOOTING_BUILD_BENCH AND FOOTING_BUILD_HOSTED))
+# The simulated world of the HIL bench (bench/world): built in every hosted build, tested
+# where the bench is (FOOTING_BUILD_BENCH: not in the asan and cross presets).
+if(FOOTING_BUILD_BENCH AND TARGET footing_bench_world)
   footing_add_test(world
     SOURCES test_scene.cpp test_raycast.cpp test_laser.cpp test_camera.cpp test_collect.cpp
     LIBS footing::bench_world footing::platform
@@ -9,7 +8,7 @@ if(TARGET footing_bench_world OR (FOOTING_BUILD_BENCH AND FOOTING_BUILD_HOSTED))
 endif()
 
 # The tools: usage, a bad scenario's message, a small collection.
-if(TARGET footing_bench_world OR (FOOTING_BUILD_BENCH AND FOOTING_BUILD_HOSTED))
+if(FOOTING_BUILD_BENCH AND TARGET footing_bench_world)
   add_test(NAME world_tool_help COMMAND $<TARGET_FILE:footing-collect> --help)
   set_tests_properties(world_tool_help PROPERTIES LABELS "unit;bench" PASS_REGULAR_EXPRESSION "usage: footing-collect")
   add_test(NAME world_tool_bad_scenario
