@@ -229,7 +229,6 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
 }
 
 Status CompositionRoot::build_pipeline(RunOptions& options, std::string* error) {
-  (void)options;
   const bool sim_sensors = config_.laser.backend == platform::Backend::sim ||
                            config_.camera.backend == platform::Backend::sim;
   DeviceGeometry geometry;
@@ -288,6 +287,8 @@ Status CompositionRoot::build_pipeline(RunOptions& options, std::string* error) 
   pc.streaming.felzenszwalb = {static_cast<float>(config_.perception.felzenszwalb_sigma),
                                static_cast<float>(config_.perception.felzenszwalb_k),
                                config_.perception.felzenszwalb_min_size};
+  // Live, the camera thread segments; a replay segments in the loop.
+  pc.streaming.segment_images = !options.replay_dir.empty() || options.devices != Devices::live;
   pc.method = method_of(config_.perception.classifier);
   pc.health = config_.health;
   pc.camera_enabled = config_.camera.enabled && config_.perception.segmenter == platform::Segmenter::felzenszwalb;
@@ -346,7 +347,8 @@ Status CompositionRoot::build_devices(std::string* error) {
   hokuyo_ = scanner.get();
   backends_.laser = std::move(scanner);
 
-  if (config_.camera.enabled) {
+  // laser_only segmentation needs no camera at all.
+  if (config_.camera.enabled && pipeline_->config().camera_enabled) {
     if (config_.camera.backend == platform::Backend::sim) {
 #ifdef FOOTING_DAEMON_SIM_WORLD
       backends_.camera = sim_->make_camera(clock_, config_.camera, config_.sim.camera_source);
@@ -437,8 +439,11 @@ Status CompositionRoot::start_devices(std::string* error) {
     segmentation::FelzenszwalbSegmenter* segmenter = camera_segmenter_.get();
     const segmentation::FelzenszwalbParams params =
         pipeline_ ? pipeline_->config().streaming.felzenszwalb : segmentation::FelzenszwalbParams{};
+    const Nanoseconds segment_period_ns = period_from_hz(config_.perception.segment_fps);
     camera_thread_.start(
-        "footing-camera", [this, camera, cam_started, segmenter, params](Nanoseconds timeout_ns) -> Result<bool> {
+        "footing-camera",
+        [this, camera, cam_started, segmenter, params, segment_period_ns,
+         next_segment_ns = Nanoseconds{0}](Nanoseconds timeout_ns) mutable -> Result<bool> {
           if (!*cam_started) {
             if (auto s = camera->start(); !s) return fail(s.error());
             *cam_started = true;
@@ -446,9 +451,21 @@ Status CompositionRoot::start_devices(std::string* error) {
           CameraFrame& slot = frames_.producer_slot();
           auto r = camera->read_frame(slot.image, timeout_ns);
           if (!r || !*r) return r;
-          // Segmenting here keeps Felzenszwalb (tens of ms) off the scan path.
-          slot.segmented = segmenter != nullptr && segmenter->segment(slot.image, params, slot.segments).has_value();
-          if (slot.segmented) frames_segmented_.fetch_add(1, std::memory_order_relaxed);
+          if (segmenter == nullptr) {
+            slot.segmented = false;
+            return frames_.publish();
+          }
+          // Every frame is read (the device's queue never overruns) but only
+          // perception.segment_fps of them are segmented and handed on: Felzenszwalb
+          // costs tens of ms a frame, and here it stays off the scan path.
+          if (slot.image.stamp_ns < next_segment_ns) {
+            frames_skipped_.fetch_add(1, std::memory_order_relaxed);
+            return false;
+          }
+          next_segment_ns = std::max(next_segment_ns + segment_period_ns, slot.image.stamp_ns);
+          slot.segmented = segmenter->segment(slot.image, params, slot.segments).has_value();
+          if (!slot.segmented) return false;  // cannot happen for a valid frame; not handed on
+          frames_segmented_.fetch_add(1, std::memory_order_relaxed);
           return frames_.publish();
         },
         *wake_, config_.realtime.camera, config_.realtime.enabled);
@@ -852,6 +869,7 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
     FOOTING_LOG(log_, LogLevel::info, "pipeline.summary", "terrain pipeline", {"scans", pc.scans},
                 {"scans_without_tilt", pc.scans_without_tilt}, {"images", pc.images}, {"points", pc.points},
                 {"labelled", pc.points_labelled}, {"images_segmented_by_camera_thread", frames_segmented_.load()},
+                {"camera_frames_not_segmented", frames_skipped_.load()},
                 {"frames_sent", pc.frames_sent}, {"frames_failed", pc.frames_failed},
                 {"latency_p50_ms", f.latency_p50_ms}, {"latency_p99_ms", f.latency_p99_ms},
                 {"latency_max_ms", f.latency_max_ms});
@@ -872,7 +890,8 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
     }
   }
   FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping", {"signal", signal_name(stop.stop_signal())},
-              {"cycles", counters_.cycles}, {"heartbeats", counters_.heartbeats},
+              {"cycles", counters_.cycles},
+              {"heartbeats", pipeline_ ? pipeline_->counters().status_built : counters_.heartbeats},
               {"overruns", counters_.cycle_overruns}, {"replay_records", counters_.replay_records});
   if (recorder_) {
     recorder_->stop();

@@ -112,6 +112,7 @@ Result<intensity::IntensityModel> SimWorld::train_model(int per_material, std::s
 
 Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {
   hal::sim::SimSensorModel model;
+  model.sent_history = 4;  // footingd runs for hours: keep no history to speak of
   source_ = std::make_unique<bench::hil::WorldRangeSource>(*world_, 64);
   sensor_ = std::make_unique<hal::sim::SimScipSensor>(model, *source_);
   source_->attach(*sensor_, model.initial_stamp_ms);

@@ -123,6 +123,7 @@ void read_perception(Section s, PerceptionConfig& c) {
             {"probability_vote", ClassifierMethod::probability_vote},
             {"likelihood", ClassifierMethod::likelihood}});
   s.path("model_file", c.model_file);
+  s.real("segment_fps", c.segment_fps, 1.0, 120.0);
   if (Section f = s.section("felzenszwalb"); f.present()) {
     f.real("sigma", c.felzenszwalb_sigma, 0.0, 10.0);
     f.real("k", c.felzenszwalb_k, 1.0, 100000.0);

@@ -17,7 +17,7 @@ StreamingTerrainClassifier::StreamingTerrainClassifier(const geometry::CameraMod
     : config_(config),
       width_(camera.width_px()),
       height_(camera.height_px()),
-      felzenszwalb_(camera.width_px(), camera.height_px()),
+      felzenszwalb_(config.segment_images ? camera.width_px() : 1, config.segment_images ? camera.height_px() : 1),
       labels_(felzenszwalb_.make_labels()),
       projector_(camera, config.max_points_per_line),
       pool_range_(config.max_points_per_image),
@@ -31,7 +31,10 @@ StreamingTerrainClassifier::StreamingTerrainClassifier(const geometry::CameraMod
       line_pixel_(config.max_points_per_line),
       line_label_(config.max_points_per_line),
       range_scratch_(config.max_evidence_per_segment),
-      intensity_scratch_(config.max_evidence_per_segment) {}
+      intensity_scratch_(config.max_evidence_per_segment) {
+  // Segments made elsewhere are copied in: room for a whole image either way.
+  labels_.label.reserve(pixel_count(camera));
+}
 
 Status StreamingTerrainClassifier::on_image(const ImageRgb8& image) noexcept {
   if (image.width != width_ || image.height != height_) return fail(Error::invalid_argument);

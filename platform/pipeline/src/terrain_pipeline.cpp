@@ -211,6 +211,7 @@ void TerrainPipeline::poll(Nanoseconds now_ns, hal::CanBus& bus, bool zones_now)
     }
   };
   if (status_due) {
+    ++counters_.status_built;
     emit(transmitter_.make(status_, f));
     next_status_ns_ = std::max(next_status_ns_ + config_.status_period_ns, now_ns);
   }

@@ -97,6 +97,9 @@ struct PerceptionConfig {
   double felzenszwalb_sigma = 0.8;         // 0..10 (0 = no smoothing)
   double felzenszwalb_k = 300.0;           // 1..100000
   int felzenszwalb_min_size = 50;          // 1..1000000 pixels
+  // Camera frames segmented per second, at most (1..120). Streaming labels update at scan
+  // rate from the newest segmented frame; the paper used one image per tilt sweep.
+  double segment_fps = 10.0;
 };
 
 struct ThreadRealtime {

@@ -243,6 +243,7 @@ class CompositionRoot {
   AcquisitionThread camera_thread_;
   std::unique_ptr<segmentation::FelzenszwalbSegmenter> camera_segmenter_;  // the camera thread's
   std::atomic<std::uint64_t> frames_segmented_{0};
+  std::atomic<std::uint64_t> frames_skipped_{0};  // read, but past perception.segment_fps
   hal::hokuyo::HokuyoScanner* hokuyo_ = nullptr;  // backends_.laser, for its counters
   bool laser_started_ = false;   // written by the laser thread, read after it joined
   bool camera_started_ = false;  // same, camera thread

@@ -69,6 +69,7 @@ struct TerrainPipelineCounters {
   std::uint64_t points_dropped = 0;       // steps not turned into points (error code, range, ...)
   std::uint64_t laser_only_lines = 0;     // lines classified without the camera
   std::uint64_t frames_sent = 0;
+  std::uint64_t status_built = 0;         // PerceptionStatus (heartbeat) frames made
   std::uint64_t frames_failed = 0;        // `send` reported an error
   std::uint64_t messages_rejected = 0;    // the transmitter refused a value (a bug if > 0)
 };

@@ -48,6 +48,9 @@ struct SimSensorModel {
   std::uint32_t initial_stamp_ms = 0;  // sensor clock at time 0 (set near 2^24 to test the wrap)
   bool has_tm = true;
   bool has_intensity = true;           // false: ME answers 0E (like an URG-04LX)
+  // Scans kept in sent() for tests to compare with; older ones are forgotten (a
+  // long-running simulation, footingd's, keeps only a few).
+  std::size_t sent_history = static_cast<std::size_t>(-1);
 };
 
 enum class SimFault : std::uint8_t {
@@ -95,7 +98,9 @@ class SimScipSensor {
   // Answer the next command starting with `cmd` (two letters) with `status` instead.
   void override_next(std::string_view cmd, std::string_view status);
 
-  [[nodiscard]] const std::vector<SentScan>& sent() const noexcept { return sent_; }
+  // The last model().sent_history scans sent, oldest first; sent_total() counts them all.
+  [[nodiscard]] const std::deque<SentScan>& sent() const noexcept { return sent_; }
+  [[nodiscard]] std::uint64_t sent_total() const noexcept { return sent_total_; }
   [[nodiscard]] const SimCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] bool streaming() const noexcept { return streaming_; }
   [[nodiscard]] std::uint32_t stamp_ms() const noexcept;
@@ -127,7 +132,8 @@ class SimScipSensor {
   bool rb_armed_ = false;
   std::deque<SimFault> faults_;
   std::deque<std::pair<std::string, std::string>> overrides_;
-  std::vector<SentScan> sent_;
+  std::deque<SentScan> sent_;
+  std::uint64_t sent_total_ = 0;
   SimCounters counters_;
 };
 
