@@ -26,19 +26,21 @@ constexpr std::size_t kRadixLowBuckets = std::size_t{1} << kRadixLowBits;
 constexpr std::uint32_t kRadixHighBits = 21 - kRadixLowBits;
 constexpr std::size_t kRadixHighBuckets = std::size_t{1} << kRadixHighBits;  // + 1 for kNoEdge
 constexpr std::size_t kPrefetchDistance = 16;  // edges; tuned on 640x480 photos
-constexpr std::size_t kDirections = 4;
-constexpr std::uint32_t kUnlabelled = ~0U;  // right, down, down-right, up-right: each edge once
+constexpr std::size_t kDirections = 4;  // right, down, down-right, up-right: each edge once
+constexpr std::uint32_t kUnlabelled = ~0U;
 
 std::size_t as_index(int v) noexcept { return static_cast<std::size_t>(v); }
 
 // Union-find over one 8-byte node per pixel. A root keeps its size and threshold in its
 // own node, so the merge test reads the cache line that find has just brought in (a
-// separate per-root array cost a cache miss per tested edge).
+// separate per-root array cost a cache miss per tested edge; 4-byte nodes with the sizes
+// apart were slower too: a miss per join).
 //
 // Trees stay shallow (union by size, and each find points its pixel at the root): on
-// photos about 16% of finds start at a root, 67% one step below, 15% two. Branching on
-// that depth is mispredicted about every third find, so the first two steps are taken
-// with selects and only deeper paths loop (path halving).
+// photos about 16% of finds start at a root, 67% one step below, 15% two. The first two
+// steps are written straight (as selects; GCC 12 still branches) and only deeper paths
+// loop (path halving): 4% faster than the loop alone. Forcing selects with masks gained
+// nothing, and writing on every find (branch-free compression) lost.
 inline std::int32_t find_deep(Node* node, std::int32_t x) noexcept {
   for (;;) {
     const std::int32_t up = node[x].up;
@@ -94,7 +96,9 @@ constexpr std::size_t kSmallBucket = 64;  // elements; below this insertion beat
 // low digit. The high digit varies slowly over the image (it is mostly the exponent), so
 // the first pass writes to few places at a time; each bucket's pass runs in cache.
 // Stable: within a bucket elements stay in code order before the low-digit pass, and
-// (low, code) order is the order of the element values.
+// (low, code) order is the order of the element values. (Against an LSD sort of the same
+// elements, low digit first, it saved a few percent: the low digit is noise, so its pass
+// scatters to all 2048 buckets at once.)
 template <typename Element>
 struct EdgeSort {
   // Fixed, so shifts and masks are immediates; narrow elements are used only while codes
@@ -152,6 +156,10 @@ struct EdgeSort {
 // Greedy merging in weight order over the sorted edges (EdgeSort::run). Edges that do
 // not merge are written, in order, to `rejected` for the min_size pass: an edge inside a
 // component stays inside, so only these can join later. Returns their count.
+// This loop is most of segment()'s time, bound by the latency of the finds' dependent
+// loads rather than by instructions. Branch-free variants (stores that write back
+// unchanged values, or go to a dummy node, when an edge does not merge) were 3 to 10%
+// slower: every edge then stores to its roots and later finds wait on those stores.
 template <typename Element>
 std::size_t merge_in_order(const Element* sorted,
                            const std::uint32_t* high_end, const std::ptrdiff_t* offset, float k,

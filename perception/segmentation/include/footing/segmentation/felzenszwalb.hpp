@@ -8,12 +8,13 @@
 //     w <= Int(B) + k/|B|; the merged component's Int is w;
 //   * then one pass over the same edge order joins any pair where a side has < min_size
 //     pixels.
-// Speed: the edges are ordered by a stable two-pass radix sort on a 21-bit key that orders
-// like the weight with a relative precision of 2^-16 (the top bits of its float; coarser
-// keys, e.g. 1/4096 grey level, change the result: the greedy merge is chaotic), so edges
-// with equal keys keep their generation order (row-major pixels; right, down, down-right,
-// up-right) and the output is deterministic. Merge tests use the quantised weight; docs/segmentation.md gives the
-// agreement with scikit-image that this buys.
+// Speed: the edges are ordered by a stable two-pass (MSD) radix sort on a 21-bit key that
+// orders like the weight with a relative precision of 2^-16 (the top bits of its float;
+// coarser keys, e.g. 1/4096 grey level, change the result: the greedy merge is chaotic),
+// so edges with equal keys keep their generation order (row-major pixels; right, down,
+// down-right, up-right) and the output is deterministic. Merge tests use the quantised
+// weight; docs/segmentation.md gives the agreement with scikit-image that this buys and
+// the measured costs.
 #pragma once
 
 #include <array>
@@ -56,8 +57,8 @@ struct UnionFindNode {
 
 class FelzenszwalbSegmenter {
  public:
-  // Allocates every work buffer for images up to max_width x max_height (about 100 bytes
-  // per pixel). Not real-time: call at start-up.
+  // Allocates every work buffer for images up to max_width x max_height (about 56 bytes
+  // per pixel up to 2^19 pixels, about 104 above). Not real-time: call at start-up.
   FelzenszwalbSegmenter(int max_width, int max_height);
 
   // invalid_argument when sigma, k or min_size are outside their documented ranges.
