@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """footingd on the simulated HAL: scan-to-CAN latency, memory and CPU (issue #9).
 
-Runs footingd twice from configurations derived from platform/packaging/examples/sim.yaml
+Runs footingd twice (SCHED_FIFO as on the robot unless --no-realtime) from configurations
+derived from platform/packaging/examples/sim.yaml
 (a standing scene, the simulated Hokuyo at its 40 scans/s, the simulated camera at
 30 frames/s with camera_source: still):
 
@@ -12,8 +13,7 @@ Per run, after a warm-up and over a measured interval of --seconds:
   - latency p50/p99/max (ms) from footingd's `site=pipeline.summary` line at SIGINT
     (footingd's histogram covers the whole run, warm-up included);
   - VmRSS (median of 1 s samples over the interval) and VmHWM just before SIGINT, also
-    less an estimate of the simulated Hokuyo's history of sent scans (hal/sim keeps every
-    scan it sent: ~0.35 MB/s of growth that is the simulation's, not the daemon's), and
+    less the simulated Hokuyo's short history of sent scans (simulation memory), and
     footing-world-scan's memory (the simulated world in a process of its own);
   - CPU: utime+stime of every thread (/proc/PID/task/*/stat) at the start and the end of
     the interval, as a fraction of one core; "daemon" = every thread except "sim-hokuyo"
@@ -57,7 +57,7 @@ class BenchError(Exception):
 
 # ---------------------------------------------------------------- configurations
 
-def derive_config(base_path, variant, scene, fps, camera_timeout_ms, link, training):
+def derive_config(base_path, variant, scene, fps, camera_timeout_ms, link, training, realtime=True):
     """The base configuration with the benchmark's overrides, as a dict."""
     try:
         import yaml  # python3-yaml (Debian) / PyYAML
@@ -83,6 +83,12 @@ def derive_config(base_path, variant, scene, fps, camera_timeout_ms, link, train
     if training is not None:
         sim["training_per_material"] = training
     c.pop("record", None)
+    if realtime:
+        # As on the robot (robot.yaml): SCHED_FIFO for the acquisition threads and the
+        # loop, so the figures are the daemon's, not the shared machine's other load.
+        c["realtime"] = {"enabled": True,
+                         "threads": {"laser": {"priority": 80}, "pipeline": {"priority": 60},
+                                     "camera": {"priority": 40}}}
     return c, yaml.safe_dump(c, sort_keys=False)
 
 
@@ -165,10 +171,13 @@ class StderrReader(threading.Thread):
 
 # ---------------------------------------------------------------- one run
 
+SIM_SENT_HISTORY = 4  # footingd's simulated sensor keeps its last 4 sent scans (sim_world.cpp)
+
+
 def sim_history_bytes_per_scan(config):
-    """hal/sim's SimScipSensor keeps every scan it sent (SentScan: range and intensity as
-    uint32 per step, for the tests' ground truth) for the life of the process: about
-    8.7 kB a scan, 0.35 MB/s at 40 scans/s. That is the simulation's memory, not the
+    """hal/sim's SimScipSensor keeps its last sent scans (SentScan: range and intensity
+    as uint32 per step, for the tests' ground truth): about 8.7 kB a scan, at most
+    SIM_SENT_HISTORY of them in footingd. That is the simulation's memory, not the
     daemon's; the figures are also given without it."""
     laser = config.get("laser", {})
     steps = int(laser.get("last_step", 1080)) - int(laser.get("first_step", 0)) + 1
@@ -279,7 +288,7 @@ def run_once(footingd, name, config, config_text, workdir, args):
     images_per_s = int(summary.get("images", 0)) / running_s
     cam_cores = per_thread.get("footing-camera", {}).get("cores", 0.0)
     camera_ms_per_frame = cam_cores / images_per_s * 1000.0 if images_per_s > 0 else None
-    history_mb = int(summary["scans"]) * sim_history_bytes_per_scan(config) / 1048576.0
+    history_mb = min(int(summary["scans"]), SIM_SENT_HISTORY) * sim_history_bytes_per_scan(config) / 1048576.0
     warnings = [l for l in reader.lines if "level=warn" in l or "level=error" in l]
     stopping = next((logfmt(l) for l in reversed(reader.lines) if "site=daemon.stopping" in l), {})
     num = lambda d, k: float(d[k]) if k in d else None
@@ -419,8 +428,7 @@ def print_table(runs, load_start, load_end, args, world):
         print(f"simulated world alone (footing-world-scan, {args.scene}): VmRSS {world['vmrss_mb']} MB, "
               f"VmHWM {world['vmhwm_mb']} MB (includes that program's own binary and libraries)")
     if cam:
-        print("note: VmRSS grows ~0.35 MB/s in every run: hal/sim's SimScipSensor keeps every scan it sent "
-              "(sent()); 'less history' subtracts an estimate of it (scans x 8.7 kB).")
+        print(f"note: 'less history' subtracts the simulated sensor's kept scans ({SIM_SENT_HISTORY} x 8.7 kB).")
         print("note: footing-camera includes the simulated camera's YUYV encode of the still frame "
               "(simulation cost counted against the daemon); latency covers the whole run.")
 
@@ -443,6 +451,9 @@ def main():
     ap.add_argument("--base-config", default=str(DEFAULT_BASE), help="configuration to derive from (default sim.yaml)")
     ap.add_argument("--runs", default="camera,laser-only",
                     help="comma-separated subset of camera,laser-only (default both)")
+    ap.add_argument("--realtime", action=argparse.BooleanOptionalAction, default=True,
+                    help="SCHED_FIFO priorities as robot.yaml sets them (default on; --no-realtime: "
+                         "normal scheduling, at the mercy of the machine's other load)")
     ap.add_argument("--json", metavar="FILE", help="also write every figure as JSON")
     ap.add_argument("--keep", metavar="DIR", help="keep the configurations and footingd's stderr in DIR")
     ap.add_argument("--world-scan", metavar="PATH", default="auto",
@@ -473,7 +484,7 @@ def main():
         for name in runs_wanted:
             cfg, text = derive_config(args.base_config, "camera" if name == "camera" else "laser",
                                     args.scene, args.fps, args.camera_timeout_ms,
-                                    str(workdir / f"{name}-hokuyo.pty"), args.training)
+                                    str(workdir / f"{name}-hokuyo.pty"), args.training, args.realtime)
             runs[name] = run_once(footingd, name, cfg, text, workdir, args)
             runs[name]["config_text"] = text
     except BenchError as e:
