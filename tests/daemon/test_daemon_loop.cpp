@@ -102,7 +102,7 @@ namespace {
 // A recording put together from the simulated HAL's parts: the simulated sensor's SCIP
 // bytes while it streams ME (a deterministic pattern of ranges), YUYV frames at 4 fps
 // and a tilt index event every 2 s, as footingd --record would have stored them.
-void write_sim_recording(const fs::path& dir, int seconds) {
+void write_sim_recording(const fs::path& dir, int seconds, int index_until_ms = 1 << 30) {
   auto w = RecordWriter::open({dir, 64ULL << 20, 16ULL << 20});
   REQUIRE(w.has_value());
   footing::hal::sim::PatternRangeSource source;
@@ -130,7 +130,7 @@ void write_sim_recording(const fs::path& dir, int seconds) {
       }
       REQUIRE((*w)->write(StreamId::camera_frame, t, std::as_bytes(std::span(frame))));
     }
-    if (ms % 2000 == 100) {
+    if (ms % 2000 == 100 && ms < index_until_ms) {
       GpioEventPayload g;
       g.line_role = 1;
       g.rising = 1;
@@ -161,6 +161,7 @@ TEST_CASE("replaying through the whole pipeline (driver, decode, segmentation, c
     r.run_cycle(clock.now_ns());
   };
   for (int i = 0; i < 60; ++i) cycle();  // warm-up: 3 s, a tilt cycle and several frames
+  CHECK(r.pipeline()->last_status().tilt == loco::Health::ok);
 
   footing::test::AllocationCounter counter;
   std::uint64_t worst = 0, allocating_cycles = 0;
@@ -181,6 +182,32 @@ TEST_CASE("replaying through the whole pipeline (driver, decode, segmentation, c
   INFO("scans " << pc.scans << " without tilt " << pc.scans_without_tilt << " points " << pc.points << " dropped " << pc.points_dropped << " laser_only " << pc.laser_only_lines);
   CHECK(pc.points_labelled > 0);  // placed by the tilt model, projected, classified
   CHECK(pc.frames_sent > 400);    // TerrainZones after every scan, and the heartbeat
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a tilt switch that stops firing makes the tilt unit a fault in the heartbeat", "[daemon][replay]") {
+  const fs::path dir = fs::temp_directory_path() / ("footing-tilt-stale-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  write_sim_recording(dir, 10, /*index_until_ms=*/3000);  // index events at 0.1 s and 2.1 s only
+  SimulatedClock clock(kNsPerS);
+  NullFd null;
+  Logger log(clock, {.level = LogLevel::debug, .stderr_fd = null.fd});
+  auto root = CompositionRoot::build(sim_config(), clock, log, {.replay_dir = dir, .replay_speed = 1.0});
+  REQUIRE(root.has_value());
+  CompositionRoot& r = **root;
+  auto run_until_s = [&](double s) {
+    while (!r.replay_finished() && r.pipeline_now_ns(clock.now_ns()) < 5 * kNsPerS + static_cast<Nanoseconds>(s * 1e9)) {
+      clock.advance_ns(r.period_ns());
+      r.run_cycle(clock.now_ns());
+    }
+  };
+  run_until_s(3.0);
+  CHECK(r.pipeline()->last_status().tilt == loco::Health::ok);
+  const auto without_tilt = r.pipeline()->counters().scans_without_tilt;
+  run_until_s(9.5);  // more than two nods (2 s each) after the last index event
+  CHECK(r.pipeline()->last_status().tilt == loco::Health::fault);
+  CHECK(r.pipeline()->last_status().state == loco::PerceptionState::fault);
+  CHECK(r.pipeline()->counters().scans_without_tilt > without_tilt + 40);  // scans are not placed blind
   fs::remove_all(dir);
 }
 

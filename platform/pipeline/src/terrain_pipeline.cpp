@@ -171,7 +171,9 @@ void TerrainPipeline::build_messages(Nanoseconds now_ns) noexcept {
 
   status_.laser = health_of(true, health_.laser_ok);
   status_.camera = health_of(config_.camera_enabled, health_.camera_ok);
-  status_.tilt = tilt_model_.counters().index_events > 0 ? loco::Health::ok : loco::Health::fault;
+  // The tilt unit is healthy while its model can place a scan taken now: the index
+  // switch fired within the model's horizon (a stuck servo or a broken switch goes stale).
+  status_.tilt = tilt_model_.angle_at(now_ns).has_value() ? loco::Health::ok : loco::Health::fault;
   // CAN health follows recent trouble, not the lifetime total: degraded while errors
   // keep arriving, ok again after can_quiet_ns without a new one.
   if (health_.can_errors != can_errors_seen_) {
