@@ -5,7 +5,8 @@ add_library(footing_bench_hil STATIC
   src/sim_link_transport.cpp
   src/world_range_source.cpp
   src/bench_run.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/scene_setup.cpp)
 add_library(footing::bench_hil ALIAS footing_bench_hil)
 target_include_directories(footing_bench_hil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(footing_bench_hil

@@ -3,11 +3,10 @@
 #include <cmath>
 #include <optional>
 
-#include "footing/bench/world/collect.hpp"
+#include "footing/bench/hil/scene_setup.hpp"
 #include "footing/bench/world/scene.hpp"
 #include "footing/daemon/index_tap.hpp"
 #include "footing/hal/simulated_camera.hpp"
-#include "footing/intensity/train.hpp"
 
 namespace footing::daemon {
 namespace world = bench::world;
@@ -58,56 +57,15 @@ Result<std::unique_ptr<SimWorld>> SimWorld::create(const platform::DaemonConfig&
   std::unique_ptr<SimWorld> w(new SimWorld());
   w->t0_ns_ = now_ns;
   w->world_ = std::make_unique<world::World>(*scene);
-  const world::Scene& s = w->world_->scene();
-  DeviceGeometry& g = w->geometry_;
-  g.intrinsics.width_px = cam.width_px;
-  g.intrinsics.height_px = cam.height_px;
-  g.intrinsics.fx_px = cam.fx;
-  g.intrinsics.fy_px = cam.fy;
-  g.intrinsics.cx_px = cam.cx;
-  g.intrinsics.cy_px = cam.cy;
-  g.intrinsics.distortion = {cam.distortion.k1, cam.distortion.k2, cam.distortion.p1, cam.distortion.p2,
-                             cam.distortion.k3};
-  g.camera_from_robot = (w->world_->camera_pose(0).inverse() * w->world_->robot_pose(0)).cast<float>();
-  g.laser_mount.robot_from_tilt_base = Eigen::Isometry3f::Identity();
-  g.laser_mount.robot_from_tilt_base.translation() = Eigen::Vector3f(
-      static_cast<float>(s.sensor.tilt_axis_m.x), static_cast<float>(s.sensor.tilt_axis_m.y),
-      static_cast<float>(s.sensor.tilt_axis_m.z));
-  g.laser_mount.tilted_from_scanner = Eigen::Isometry3f::Identity();
-  g.laser_mount.tilted_from_scanner.translation() = Eigen::Vector3f(
-      static_cast<float>(s.sensor.laser_offset_m.x), static_cast<float>(s.sensor.laser_offset_m.y),
-      static_cast<float>(s.sensor.laser_offset_m.z));
-  g.tilt.min_angle_rad = s.tilt.min_rad;
-  g.tilt.max_angle_rad = s.tilt.max_rad;
-  g.tilt.period_ns = static_cast<Nanoseconds>(std::llround(s.tilt.period_s * 1e9));
-  g.tilt.index_phase = 0.05;
+  const bench::hil::SceneGeometry g = bench::hil::scene_geometry(*w->world_);
+  w->geometry_ = {g.intrinsics, g.camera_from_robot, g.laser_mount, g.tilt};
   w->poses_ = std::make_unique<WorldPoses>(*w->world_, w->t0_ns_);
   return w;
 }
 
 Result<intensity::IntensityModel> SimWorld::train_model(int per_material, std::string* error) const {
-  std::vector<float> range, inten;
-  std::vector<std::uint16_t> mat;
-  const auto n = static_cast<std::size_t>(per_material) * 4;
-  range.reserve(n);
-  inten.reserve(n);
-  mat.reserve(n);
-  world::CollectOptions co;
-  co.per_material = static_cast<std::uint64_t>(per_material);
-  co.seed = world_->scene().seed * 7919U + 13U;
-  const auto sink = [&](const world::Reading& r) {
-    range.push_back(r.range_m);
-    inten.push_back(r.intensity);
-    mat.push_back(static_cast<std::uint16_t>(static_cast<int>(r.material) - 1));  // grass=0 .. metal=3
-  };
-  if (!world::collect_readings(world_->scene().laser, co, sink)) {
-    if (error != nullptr) *error = "collecting training readings from the scene failed";
-    return fail(Error::invalid_argument);
-  }
-  const std::vector<std::string> names = {"grass", "sand", "concrete", "metal"};
-  auto model = intensity::train(intensity::TrainingInput{range, inten, mat, names}, intensity::TrainingOptions{});
-  if (!model && error != nullptr) *error = std::string("training failed: ") + std::string(to_string(model.error()));
-  return model;
+  return bench::hil::train_scene_model(world_->scene(), static_cast<std::uint64_t>(per_material), world_->scene().seed,
+                                       error);
 }
 
 Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {

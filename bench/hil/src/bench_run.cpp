@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "footing/bench/hil/report.hpp"
+#include "footing/bench/hil/scene_setup.hpp"
 #include "footing/bench/hil/sim_link_transport.hpp"
 #include "footing/bench/hil/world_range_source.hpp"
 #include "footing/bench/world/collect.hpp"
@@ -147,45 +148,6 @@ void score(ComboResult& r, TerrainClass label, TerrainClass truth) noexcept {
   }
 }
 
-Result<intensity::IntensityModel> train_model(const world::Scene& scene, const BenchOptions& o, std::string* error) {
-  std::vector<float> range, inten;
-  std::vector<std::uint16_t> mat;
-  const std::size_t n = static_cast<std::size_t>(o.training_per_material) * 4;
-  range.reserve(n);
-  inten.reserve(n);
-  mat.reserve(n);
-  world::CollectOptions co;
-  co.per_material = o.training_per_material;
-  co.seed = o.seed * 7919U + 13U;
-  const auto sink = [&](const world::Reading& r) {
-    range.push_back(r.range_m);
-    inten.push_back(r.intensity);
-    mat.push_back(static_cast<std::uint16_t>(static_cast<int>(r.material) - 1));  // grass=0 .. metal=3
-  };
-  if (!world::collect_readings(scene.laser, co, sink)) {
-    if (error) *error = "collecting training readings failed";
-    return fail(Error::invalid_argument);
-  }
-  const std::vector<std::string> names = {"grass", "sand", "concrete", "metal"};
-  intensity::TrainingInput in{range, inten, mat, names};
-  auto model = intensity::train(in, intensity::TrainingOptions{});
-  if (!model && error) *error = std::string("training failed: ") + std::string(to_string(model.error()));
-  return model;
-}
-
-geometry::CameraIntrinsics intrinsics_of(const world::CameraMount& c) {
-  geometry::CameraIntrinsics in;
-  in.width_px = c.width_px;
-  in.height_px = c.height_px;
-  in.fx_px = c.fx;
-  in.fy_px = c.fy;
-  in.cx_px = c.cx;
-  in.cy_px = c.cy;
-  in.distortion = {c.distortion.k1, c.distortion.k2, c.distortion.p1, c.distortion.p2, c.distortion.k3};
-  return in;
-}
-
-
 }  // namespace
 
 Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOptions& o, std::string* error) {
@@ -196,7 +158,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
   ScenarioResult res;
   res.scenario = scene.name;
 
-  auto model = train_model(scene, o, error);
+  auto model = train_scene_model(scene, o.training_per_material, o.seed, error);
   if (!model) return fail(model.error());
   const intensity::Classifier classifier(*model);
 
@@ -226,26 +188,17 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
   loco::GaitSelector selector;
 
   // --- the on-board pipeline
-  auto cam_model = geometry::CameraModel::create(intrinsics_of(cm));
+  const SceneGeometry geometry = scene_geometry(world);
+  auto cam_model = geometry::CameraModel::create(geometry.intrinsics);
   if (!cam_model) {
     if (error) *error = "camera intrinsics invalid";
     return fail(cam_model.error());
   }
   const WorldPoses poses(world, t0);
   platform::TerrainPipelineConfig pc;
-  pc.camera_from_robot = (world.camera_pose(0).inverse() * world.robot_pose(0)).cast<float>();
-  pc.laser_mount.robot_from_tilt_base = Eigen::Isometry3f::Identity();
-  pc.laser_mount.robot_from_tilt_base.translation() =
-      Eigen::Vector3f(static_cast<float>(scene.sensor.tilt_axis_m.x), static_cast<float>(scene.sensor.tilt_axis_m.y),
-                      static_cast<float>(scene.sensor.tilt_axis_m.z));
-  pc.laser_mount.tilted_from_scanner = Eigen::Isometry3f::Identity();
-  pc.laser_mount.tilted_from_scanner.translation() = Eigen::Vector3f(
-      static_cast<float>(scene.sensor.laser_offset_m.x), static_cast<float>(scene.sensor.laser_offset_m.y),
-      static_cast<float>(scene.sensor.laser_offset_m.z));
-  pc.tilt.min_angle_rad = scene.tilt.min_rad;
-  pc.tilt.max_angle_rad = scene.tilt.max_rad;
-  pc.tilt.period_ns = static_cast<Nanoseconds>(std::llround(scene.tilt.period_s * 1e9));
-  pc.tilt.index_phase = 0.05;
+  pc.camera_from_robot = geometry.camera_from_robot;
+  pc.laser_mount = geometry.laser_mount;
+  pc.tilt = geometry.tilt;
   pc.streaming.max_points_per_line = 1081;
   pc.method = intensity::Method::likelihood;
   if (o.classifiers.size() == 1 && o.classifiers[0] != BenchClassifier::simple) pc.method = method_of(o.classifiers[0]);
