@@ -25,7 +25,7 @@ constexpr std::uint32_t kRadixLowBits = 11;
 constexpr std::size_t kRadixLowBuckets = std::size_t{1} << kRadixLowBits;
 constexpr std::uint32_t kRadixHighBits = 21 - kRadixLowBits;
 constexpr std::size_t kRadixHighBuckets = std::size_t{1} << kRadixHighBits;  // + 1 for kNoEdge
-constexpr std::size_t kPrefetchDistance = 16;  // edges; tuned on 640x480 photos
+constexpr std::size_t kPrefetchDistance = 16;  // edges; 8, 12 and 24 measured slower
 constexpr std::size_t kDirections = 4;  // right, down, down-right, up-right: each edge once
 constexpr std::uint32_t kUnlabelled = ~0U;
 
@@ -39,7 +39,7 @@ std::size_t as_index(int v) noexcept { return static_cast<std::size_t>(v); }
 // Trees stay shallow (union by size, and each find points its pixel at the root): on
 // photos about 16% of finds start at a root, 67% one step below, 15% two. The first two
 // steps are written straight (as selects; GCC 12 still branches) and only deeper paths
-// loop (path halving): 4% faster than the loop alone. Forcing selects with masks gained
+// loop (path halving): 4% faster than the loop alone. Forcing selects with masks here gained
 // nothing, and writing on every find (branch-free compression) lost.
 inline std::int32_t find_deep(Node* node, std::int32_t x) noexcept {
   for (;;) {
@@ -153,47 +153,80 @@ struct EdgeSort {
   }
 };
 
+// (v < 0 ? if_negative : otherwise) by masks: GCC 12 compiles the ?: form to jumps here.
+inline std::int32_t select_negative(std::int32_t v, std::int32_t if_negative,
+                                    std::int32_t otherwise) noexcept {
+  const std::int32_t all_ones_if_negative = v >> 31;  // arithmetic shift (C++20)
+  return (if_negative & all_ones_if_negative) | (otherwise & ~all_ones_if_negative);
+}
+
+// Two steps up from x without branches or stores: the root when x is at most two steps
+// below it (98% of finds on photos), else an ancestor of x.
+inline std::int32_t walk_two(const Node* node, std::int32_t x) noexcept {
+  const std::int32_t up0 = node[x].up;
+  const std::int32_t x1 = select_negative(up0, x, up0);
+  const std::int32_t up1 = node[x1].up;
+  return select_negative(up1, x1, up1);
+}
+
 // Greedy merging in weight order over the sorted edges (EdgeSort::run). Edges that do
 // not merge are written, in order, to `rejected` for the min_size pass: an edge inside a
 // component stays inside, so only these can join later. Returns their count.
-// This loop is most of segment()'s time, bound by the latency of the finds' dependent
-// loads rather than by instructions. Branch-free variants (stores that write back
-// unchanged values, or go to a dummy node, when an edge does not merge) were 3 to 10%
-// slower: every edge then stores to its roots and later finds wait on those stores.
+//
+// This loop is most of segment()'s time, bound by the latency of dependent loads (pixel,
+// parent, root) and of the branches waiting on them, not by instructions. So the roots
+// of an edge are looked up kAhead edges early by walk_two, and when the edge's turn
+// comes one load checks them: an ancestor that is still a root is still the root (joins
+// only turn roots into children; compression keeps a node in its tree). Stale or deeper
+// ones fall back to find_root and point the pixel at its root. The pixels themselves are
+// prefetched kPrefetchDistance edges ahead.
+// Branch-free merging (stores that write back unchanged values, or go to a dummy node,
+// when an edge does not merge) was 3 to 10% slower: every edge then stores to its roots
+// and later loads wait on those stores.
 template <typename Element>
 std::size_t merge_in_order(const Element* sorted,
                            const std::uint32_t* high_end, const std::ptrdiff_t* offset, float k,
                            Node* node, std::uint32_t* rejected) noexcept {
+  constexpr std::size_t kAhead = 4;  // edges; 2, 8 and 12 measured slower
+  constexpr Element mask = EdgeSort<Element>::code_mask;
   std::size_t rejected_count = 0;
   const std::size_t edge_count = high_end[kRadixHighBuckets - 1];  // kNoEdge codes follow
+  std::int32_t ahead_a[kAhead] = {};
+  std::int32_t ahead_b[kAhead] = {};
+  auto speculate = [&](std::size_t j) noexcept {
+    const auto code = static_cast<std::uint32_t>(sorted[j] & mask);
+    const auto p = static_cast<std::int32_t>(code / kDirections);
+    ahead_a[j % kAhead] = walk_two(node, p);
+    ahead_b[j % kAhead] = walk_two(node, static_cast<std::int32_t>(p + offset[code % kDirections]));
+  };
+  for (std::size_t j = 0; j < std::min(kAhead, edge_count); ++j) speculate(j);
+  // Edges come in weight order, so their pixels are scattered over the image.
   std::size_t i = 0;
   for (std::uint32_t high = 0; high < kRadixHighBuckets; ++high) {
     const std::uint32_t high_bits = high << kRadixLowBits;
     for (const std::size_t end = high_end[high]; i < end; ++i) {
-      // Edges come in weight order, so their pixels are scattered over the image: fetch
-      // the pixels of an edge a few iterations ahead (__builtin_prefetch is a hint only).
       if (i + kPrefetchDistance < edge_count) {
-        const auto ahead = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance] & EdgeSort<Element>::code_mask);
-        const std::ptrdiff_t pa = static_cast<std::ptrdiff_t>(ahead / kDirections);
-        __builtin_prefetch(node + pa);
-        __builtin_prefetch(node + pa + offset[ahead % kDirections]);
-        // Second stage: the pixels fetched half-way back are in cache now; fetch their
-        // parents (mostly the roots).
-        const auto mid = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance / 2] & EdgeSort<Element>::code_mask);
-        const std::ptrdiff_t pm = static_cast<std::ptrdiff_t>(mid / kDirections);
-        const std::int32_t up_p = node[pm].up;
-        const std::int32_t up_o = node[pm + offset[mid % kDirections]].up;
-        __builtin_prefetch(node + std::max(up_p, 0));
-        __builtin_prefetch(node + std::max(up_o, 0));
+        const auto far = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance] & mask);
+        const std::ptrdiff_t pf = static_cast<std::ptrdiff_t>(far / kDirections);
+        __builtin_prefetch(node + pf);
+        __builtin_prefetch(node + pf + offset[far % kDirections]);
       }
+      std::int32_t a = ahead_a[i % kAhead];
+      std::int32_t b = ahead_b[i % kAhead];
+      if (i + kAhead < edge_count) speculate(i + kAhead);
       const Element e = sorted[i];
-      const auto code = static_cast<std::uint32_t>(e & EdgeSort<Element>::code_mask);
-      const float weight = weight_of(high_bits | static_cast<std::uint32_t>(e >> EdgeSort<Element>::code_bits));
-      const auto p = static_cast<std::int32_t>(code / kDirections);
-      const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
-      const std::int32_t a = find_root(node, p);
-      const std::int32_t b = find_root(node, o);
+      const auto code = static_cast<std::uint32_t>(e & mask);
+      if (node[a].up >= 0) [[unlikely]] {
+        a = find_root(node, a);
+        node[code / kDirections].up = a;  // keep the tree flat for the two-step walks
+      }
+      if (node[b].up >= 0) [[unlikely]] {
+        b = find_root(node, b);
+        node[static_cast<std::ptrdiff_t>(code / kDirections) + offset[code % kDirections]].up = b;
+      }
       if (a == b) continue;
+      const auto low = static_cast<std::uint32_t>(e >> EdgeSort<Element>::code_bits);
+      const float weight = weight_of(high_bits | low);
       if (weight <= node[a].threshold && weight <= node[b].threshold) {
         const std::int32_t c = join(node, a, b);
         node[c].threshold = weight + k / static_cast<float>(size_of(node, c));

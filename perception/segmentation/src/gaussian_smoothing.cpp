@@ -125,7 +125,8 @@ void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& k
   std::array<const float*, 2 * kMaxKernelTaps> rows{};
   for (int y = 0; y < h; ++y) {
     for (int i = -r; i <= r; ++i) {
-      rows[static_cast<std::size_t>(i + r)] = tmp + static_cast<std::size_t>(std::clamp(y + i, 0, h - 1)) * uw;
+      const auto row = static_cast<std::size_t>(std::clamp(y + i, 0, h - 1));
+      rows[static_cast<std::size_t>(i + r)] = tmp + row * uw;
     }
     conv.column(rows.data(), w, kernel, out + static_cast<std::size_t>(y) * uw);
   }
