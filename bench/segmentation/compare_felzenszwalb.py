@@ -96,6 +96,8 @@ def main():
     ap.add_argument("--peer-repeat", type=int, default=3, help="runs per photo for the peers")
     ap.add_argument("--quick", action="store_true", help=f"only {QUICK_PHOTOS}, no timing of peers")
     ap.add_argument("--max-vi", type=float, default=0.05, help="fail when VI exceeds this (bits)")
+    ap.add_argument("--save-crops", metavar="DIR",
+                    help="also write each 640x480 crop to DIR/NAME.ppm (inputs for bench/segmentation/ab/ab.sh)")
     args = ap.parse_args()
 
     try:
@@ -128,6 +130,9 @@ def main():
             ppm = os.path.join(tmp, "in.ppm")
             pgm = os.path.join(tmp, "labels.pgm")
             cv2.imwrite(ppm, img[..., ::-1])
+            if args.save_crops:
+                os.makedirs(args.save_crops, exist_ok=True)
+                cv2.imwrite(os.path.join(args.save_crops, os.path.splitext(name)[0] + ".ppm"), img[..., ::-1])
             cmd = [args.footing_segment, ppm, "--labels", pgm, "--sigma", str(args.sigma),
                    "--k", str(args.k), "--min-size", str(args.min_size), "--repeat", str(args.repeat)]
             out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
