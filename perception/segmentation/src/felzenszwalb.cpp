@@ -160,13 +160,18 @@ inline std::int32_t select_negative(std::int32_t v, std::int32_t if_negative,
   return (if_negative & all_ones_if_negative) | (otherwise & ~all_ones_if_negative);
 }
 
-// Two steps up from x without branches or stores: the root when x is at most two steps
-// below it (98% of finds on photos), else an ancestor of x.
-inline std::int32_t walk_two(const Node* node, std::int32_t x) noexcept {
+// Two steps up from x without branches: the root when x is at most two steps below it
+// (about 98% of finds on photos), else an ancestor of x; x is pointed at what was found
+// (a root keeps its value). That store's address is known early, so unlike stores to
+// roots it does not hold up later loads; without it trees deepen, and the min_size pass
+// and the numbering took 2 ms more on a 640x480 photo (7% of the whole).
+inline std::int32_t walk_two(Node* node, std::int32_t x) noexcept {
   const std::int32_t up0 = node[x].up;
   const std::int32_t x1 = select_negative(up0, x, up0);
   const std::int32_t up1 = node[x1].up;
-  return select_negative(up1, x1, up1);
+  const std::int32_t r = select_negative(up1, x1, up1);
+  node[x].up = select_negative(up0, up0, r);
+  return r;
 }
 
 // Greedy merging in weight order over the sorted edges (EdgeSort::run). Edges that do
