@@ -41,7 +41,7 @@ struct StreamingConfig {
   std::size_t max_evidence_per_segment = 256;  // a segment is classified from its newest points
   std::size_t min_points = 10;
   segmentation::FelzenszwalbParams felzenszwalb{0.8F, 300.0F, 50};
-  // false: images arrive segmented (on_segmented_image) and the ~30 MB of Felzenszwalb
+  // false: images arrive segmented (on_segmented_image) and the ~17 MB (640x480) of Felzenszwalb
   // work buffers are not allocated; on_image() then refuses (invalid_argument).
   bool segment_images = true;
   geometry::OcclusionMargin occlusion{};
