@@ -395,10 +395,7 @@ Status CompositionRoot::build_devices(std::string* error) {
     index_line_ = std::move(line);
     index_tap_ = std::make_unique<IndexTap>(*index_line_);
     hal::tilt::TiltConfig tc;
-    tc.profile = pipeline_ ? hal::tilt::TiltProfile{} : hal::tilt::TiltProfile{};
-    tc.profile.min_angle_rad = config_.tilt.min_angle_deg * 3.14159265358979323846 / 180.0;
-    tc.profile.max_angle_rad = config_.tilt.max_angle_deg * 3.14159265358979323846 / 180.0;
-    tc.profile.period_ns = period_from_hz(1.0 / config_.tilt.period_s);
+    tc.profile = pipeline_->config().tilt;  // the servo nods as the pipeline's model expects
     tc.pwm_chip = static_cast<unsigned>(config_.tilt.pwm_chip);
     tc.pwm_channel = static_cast<unsigned>(config_.tilt.pwm_channel);
     backends_.tilt = std::make_unique<hal::tilt::SysfsTiltUnit>(std::move(tc), *index_tap_, clock_);
