@@ -40,9 +40,11 @@ void CanMonitor::poll(Nanoseconds now_ns) noexcept {
     for (std::size_t i = 0; i < f.len; ++i) fnv(digest_, f.data[i]);
     // The wire stamps a frame when its transmission ends, which can be a little after
     // `now_ns`: a stamp from the future would look ancient to the receiver's age check.
-    (void)receiver_.on_frame(f.id, f.extended, f.data.data(), f.len, ms(std::clamp(f.stamp_ns, t0_ns_, now_ns)));
+    (void)receiver_.on_frame(f.id, f.extended, f.data.data(), f.len,
+                             ms(std::clamp(f.stamp_ns, t0_ns_, now_ns)));
   }
-  if (const loco::TerrainZones* z = receiver_.zones(ms(now_ns)); z != nullptr && (!have_zones_ || !same(*z, last_zones_))) {
+  if (const loco::TerrainZones* z = receiver_.zones(ms(now_ns));
+      z != nullptr && (!have_zones_ || !same(*z, last_zones_))) {
     last_zones_ = *z;
     have_zones_ = true;
     using loco::Band;
@@ -63,9 +65,9 @@ void CanMonitor::poll(Nanoseconds now_ns) noexcept {
     decided_ = true;
     last_reason_ = d.reason;
     last_active_ = d.active_class;
-    FOOTING_LOG(log_, platform::LogLevel::info, "gait.decision", "gait selector", {"gait", loco::to_string(d.params.gait)},
-                {"class", loco::to_string(d.active_class)}, {"reason", loco::to_string(d.reason)},
-                {"fallback", d.fallback});
+    FOOTING_LOG(log_, platform::LogLevel::info, "gait.decision", "gait selector",
+                {"gait", loco::to_string(d.params.gait)}, {"class", loco::to_string(d.active_class)},
+                {"reason", loco::to_string(d.reason)}, {"fallback", d.fallback});
   }
 }
 

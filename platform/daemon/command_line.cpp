@@ -39,7 +39,8 @@ std::expected<CommandLine, std::string> parse_command_line(std::span<const std::
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string_view a = args[i];
     auto value = [&](std::string_view name) -> std::expected<std::string_view, std::string> {
-      if (i + 1 >= args.size() || args[i + 1].empty()) return std::unexpected(std::string(name) + " needs a value");
+      if (i + 1 >= args.size() || args[i + 1].empty())
+        return std::unexpected(std::string(name) + " needs a value");
       return args[++i];
     };
     if (a == "--help" || a == "-h") {
@@ -73,7 +74,8 @@ std::expected<CommandLine, std::string> parse_command_line(std::span<const std::
       if (!v) return std::unexpected(v.error());
       double s = 0.0;
       const auto r = std::from_chars(v->data(), v->data() + v->size(), s);
-      if (r.ec != std::errc{} || r.ptr != v->data() + v->size() || !std::isfinite(s) || s < 0.0 || s > 1000.0) {
+      if (r.ec != std::errc{} || r.ptr != v->data() + v->size() || !std::isfinite(s) || s < 0.0 ||
+          s > 1000.0) {
         return std::unexpected("--speed: \"" + std::string(*v) + "\" is not a number in [0, 1000]");
       }
       cl.replay_speed = s;
@@ -90,7 +92,8 @@ std::expected<CommandLine, std::string> parse_command_line(std::span<const std::
     return cl;
   }
   if (!have_config) return std::unexpected("--config FILE is required");
-  if (!cl.record_dir.empty() && !cl.replay_dir.empty()) return std::unexpected("--record and --replay exclude each other");
+  if (!cl.record_dir.empty() && !cl.replay_dir.empty())
+    return std::unexpected("--record and --replay exclude each other");
   if (have_speed && cl.replay_dir.empty()) return std::unexpected("--speed applies to --replay only");
   return cl;
 }

@@ -1,34 +1,22 @@
 #include "footing/daemon/composition_root.hpp"
 
+// CompositionRoot, part 1: build(), the loop (run, run_cycle), the heartbeat, the stop
+// summary and the overlay. Part 2 (composition_devices.cpp) sets up the pipeline and the
+// devices, part 3 (composition_replay.cpp) the replay.
+#include "footing/daemon/composition_root.hpp"
+
 #include <algorithm>
-#include <cmath>
-#include <charconv>
 #include <cstring>
-#include <fstream>
-#include <iterator>
-#include <unistd.h>
 #include <span>
 #include <string>
+#include <vector>
 
+#include "composition_detail.hpp"
 #include "footing/daemon/can_monitor.hpp"
-#include "footing/daemon/device_geometry.hpp"
-#include "footing/platform/image_io.hpp"
-#include "footing/hal/gpio/gpiod_lines.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/simulated_can_bus.hpp"
 #include "footing/hal/socketcan_bus.hpp"
-#include "footing/hal/tilt/sysfs_tilt_unit.hpp"
-#include "footing/hal/v4l2_camera.hpp"
-#include "footing/intensity/classifier.hpp"
-#include "footing/intensity/model_codec.hpp"
-
-#ifdef FOOTING_DAEMON_SIM_WORLD
-#include "sim_world.hpp"
-#else
-namespace footing::daemon {
-class SimWorld {};  // this build has no simulated world (FOOTING_BUILD_BENCH=OFF)
-}  // namespace footing::daemon
-#endif
+#include "footing/platform/image_io.hpp"
 
 #ifndef FOOTING_VERSION
 #define FOOTING_VERSION "unknown"
@@ -37,42 +25,9 @@ class SimWorld {};  // this build has no simulated world (FOOTING_BUILD_BENCH=OF
 namespace footing::daemon {
 
 using platform::LogLevel;
+using namespace detail;
 
 namespace {
-
-constexpr std::size_t kLaserSteps = 1081;             // UTM-30LX steps 0..1080
-constexpr std::size_t kMaxReplayRecordsPerCycle = 4096;  // keeps a fast replay's cycle bounded
-[[maybe_unused]] constexpr std::string_view kSimWorldStartNote = "sim world_start_ns=";
-
-Nanoseconds period_from_hz(double hz) noexcept {
-  return static_cast<Nanoseconds>(std::llround(static_cast<double>(kNsPerS) / hz));
-}
-
-intensity::Method method_of(platform::ClassifierMethod m) noexcept {
-  switch (m) {
-    case platform::ClassifierMethod::simple: return intensity::Method::simple;
-    case platform::ClassifierMethod::probability: return intensity::Method::probability;
-    case platform::ClassifierMethod::majority: return intensity::Method::majority;
-    case platform::ClassifierMethod::probability_vote: return intensity::Method::probability_vote;
-    case platform::ClassifierMethod::likelihood: return intensity::Method::likelihood;
-  }
-  return intensity::Method::likelihood;
-}
-
-Result<intensity::IntensityModel> load_model(const std::filesystem::path& file, std::string* error) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    if (error != nullptr) *error = file.string() + ": cannot open";
-    return fail(Error::io_error);
-  }
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto m = intensity::decode_model(bytes);
-  if (!m) {
-    if (error != nullptr) *error = file.string() + ": " + m.error().message;
-    return fail(m.error().code);
-  }
-  return std::move(*m);
-}
 
 const char* signal_name(int sig) noexcept {
   switch (sig) {
@@ -84,7 +39,8 @@ const char* signal_name(int sig) noexcept {
 
 }  // namespace
 
-CompositionRoot::CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log)
+CompositionRoot::CompositionRoot(const platform::DaemonConfig& config, const Clock& clock,
+                                 platform::Logger& log)
     : config_(config),
       clock_(clock),
       log_(log),
@@ -130,8 +86,9 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     root->backends_.can = std::make_unique<hal::SocketCanBus>(std::move(can_config));
   }
   if (auto s = root->backends_.can->open(); !s) {
-    FOOTING_LOG(log, LogLevel::error, "can.open", "cannot open the CAN bus", {"interface", config.can.interface},
-                {"backend", to_string(config.can.backend)}, {"error", to_string(s.error())});
+    FOOTING_LOG(log, LogLevel::error, "can.open", "cannot open the CAN bus",
+                {"interface", config.can.interface}, {"backend", to_string(config.can.backend)},
+                {"error", to_string(s.error())});
     return fail(s.error());
   }
   if (config.can.backend == platform::Backend::sim && config.sim.monitor) {
@@ -142,13 +99,14 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
   if (options.devices != Devices::none || !options.replay_dir.empty()) {
     if (options.devices == Devices::none) options.devices = Devices::pipeline;  // a replay needs it
     if (auto s = root->build_pipeline(options, &why); !s) {
-      FOOTING_LOG(log, LogLevel::error, "pipeline.build", "cannot build the terrain pipeline", {"why", why.c_str()},
-                  {"error", to_string(s.error())});
+      FOOTING_LOG(log, LogLevel::error, "pipeline.build", "cannot build the terrain pipeline",
+                  {"why", why.c_str()}, {"error", to_string(s.error())});
       return fail(s.error());
     }
   }
 
-  const std::filesystem::path record_dir = !options.record_dir.empty() ? options.record_dir : config.record.dir;
+  const std::filesystem::path record_dir =
+      !options.record_dir.empty() ? options.record_dir : config.record.dir;
   if (!record_dir.empty() && !options.replay_dir.empty()) return fail(Error::invalid_argument);
   if (!record_dir.empty()) {
     auto w = platform::RecordWriter::open({record_dir, config.record.max_bytes, config.record.segment_bytes});
@@ -163,9 +121,9 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     root->recorder_ = std::make_unique<platform::Recorder>(std::move(*w));
     // Buffers: SCIP reads are fragments of at most a few KiB; a camera frame is at most
     // YUYV's 2 bytes per pixel plus its header; events are 16 bytes.
-    const auto frame_bytes = static_cast<std::size_t>(config.camera.width) *
-                                 static_cast<std::size_t>(config.camera.height) * 2U +
-                             sizeof(platform::CameraFramePayloadHeader);
+    const auto frame_bytes =
+        static_cast<std::size_t>(config.camera.width) * static_cast<std::size_t>(config.camera.height) * 2U +
+        sizeof(platform::CameraFramePayloadHeader);
     root->record_channels_.laser = &root->recorder_->add_channel(64, 16 * 1024);
     root->record_channels_.camera =
         &root->recorder_->add_channel(static_cast<std::size_t>(config.queues.frames) + 2U, frame_bytes);
@@ -184,8 +142,9 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     }
     root->replay_ = std::move(*r);
     root->replay_speed_ = options.replay_speed;
-    FOOTING_LOG(log, LogLevel::info, "replay.start", "replaying a recording", {"dir", options.replay_dir.c_str()},
-                {"segments", root->replay_->segment_count()}, {"speed", options.replay_speed});
+    FOOTING_LOG(log, LogLevel::info, "replay.start", "replaying a recording",
+                {"dir", options.replay_dir.c_str()}, {"segments", root->replay_->segment_count()},
+                {"speed", options.replay_speed});
     if (root->pipeline_) {
       // The same driver decodes the recorded bytes, in listen mode (no handshake).
       auto transport = std::make_unique<ReplayTransport>();
@@ -195,7 +154,8 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
       hc.last_step = static_cast<std::uint16_t>(config.laser.last_step);
       hc.cluster = static_cast<std::uint16_t>(config.laser.cluster);
       hc.with_intensity = config.laser.command == platform::LaserCommand::me;
-      root->replay_scanner_ = std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), root->replay_clock_, hc);
+      root->replay_scanner_ =
+          std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), root->replay_clock_, hc);
       hal::hokuyo::SensorInfo utm30;  // until the recording's PP reply says otherwise
       utm30.dmin_mm = 23;
       utm30.dmax_mm = 60000;
@@ -228,270 +188,19 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
   return root;
 }
 
-Status CompositionRoot::build_pipeline(RunOptions& options, std::string* error) {
-  const bool sim_sensors = config_.laser.backend == platform::Backend::sim ||
-                           config_.camera.backend == platform::Backend::sim;
-  DeviceGeometry geometry;
-  if (sim_sensors) {
-#ifdef FOOTING_DAEMON_SIM_WORLD
-    auto w = SimWorld::create(config_, clock_.now_ns(), error);
-    if (!w) return fail(w.error());
-    sim_ = std::move(*w);
-    geometry = sim_->geometry();
-    FOOTING_LOG(log_, LogLevel::info, "sim.world", "simulated devices: geometry from the scene",
-                {"scene", sim_->scene().name.c_str()}, {"seed", config_.sim.seed});
-#else
-    if (error != nullptr) *error = "this build has no simulated world (FOOTING_BUILD_BENCH=OFF): use linux backends";
-    return fail(Error::unsupported);
-#endif
-  } else {
-    auto g = geometry_from_config(config_, error);
-    if (!g) return fail(g.error());
-    geometry = *g;
-  }
-  if (!config_.perception.model_file.empty()) {
-    auto m = load_model(config_.perception.model_file, error);
-    if (!m) return fail(m.error());
-    model_ = std::make_unique<intensity::IntensityModel>(std::move(*m));
-  } else {
-#ifdef FOOTING_DAEMON_SIM_WORLD
-    if (!sim_) {
-      if (error != nullptr) *error = "perception.model_file is required";
-      return fail(Error::invalid_argument);
-    }
-    const Nanoseconds t = clock_.now_ns();
-    auto m = sim_->train_model(config_.sim.training_per_material, error);
-    if (!m) return fail(m.error());
-    model_ = std::make_unique<intensity::IntensityModel>(std::move(*m));
-    FOOTING_LOG(log_, LogLevel::info, "model.train", "no model_file: trained from the simulated scene",
-                {"per_material", config_.sim.training_per_material},
-                {"ms", static_cast<double>(clock_.now_ns() - t) / 1e6});
-#else
-    if (error != nullptr) *error = "perception.model_file is required";
-    return fail(Error::invalid_argument);
-#endif
-  }
-  classifier_ = std::make_unique<intensity::Classifier>(*model_);
-  auto cam = geometry::CameraModel::create(geometry.intrinsics);
-  if (!cam) {
-    if (error != nullptr) *error = "camera intrinsics are invalid";
-    return fail(cam.error());
-  }
-  camera_model_ = std::make_unique<geometry::CameraModel>(*cam);
-
-  platform::TerrainPipelineConfig pc;
-  pc.camera_from_robot = geometry.camera_from_robot;
-  pc.laser_mount = geometry.laser_mount;
-  pc.tilt = geometry.tilt;
-  pc.streaming.max_points_per_line = kLaserSteps;
-  pc.streaming.felzenszwalb = {static_cast<float>(config_.perception.felzenszwalb_sigma),
-                               static_cast<float>(config_.perception.felzenszwalb_k),
-                               config_.perception.felzenszwalb_min_size};
-  // Live, the camera thread segments; a replay segments in the loop.
-  pc.streaming.segment_images = !options.replay_dir.empty() || options.devices != Devices::live;
-  pc.method = method_of(config_.perception.classifier);
-  pc.health = config_.health;
-  pc.camera_enabled = config_.camera.enabled && config_.perception.segmenter == platform::Segmenter::felzenszwalb;
-  pc.can_base_id = static_cast<std::uint16_t>(config_.can.base_id);
-  pc.zones_period_ns = period_from_hz(config_.can.terrain_hz);
-  pc.status_period_ns = period_from_hz(config_.can.heartbeat_hz);
-  const geometry::PoseSource* odometry = nullptr;
-#ifdef FOOTING_DAEMON_SIM_WORLD
-  if (sim_) odometry = &sim_->poses();
-#endif
-  pipeline_ = std::make_unique<platform::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
-  return ok();
-}
-
-Status CompositionRoot::build_devices(std::string* error) {
-  auto w = platform::WakeEvent::create();
-  if (!w) {
-    if (error != nullptr) *error = "eventfd failed";
-    return fail(w.error());
-  }
-  wake_ = std::move(*w);
-  std::string laser_device = config_.laser.device;
-#ifdef FOOTING_DAEMON_SIM_WORLD
-  if (config_.laser.backend == platform::Backend::sim) {
-    std::string link = config_.sim.laser_link;
-    if (link.empty()) link = "/tmp/footingd-sim-hokuyo-" + std::to_string(::getpid());
-    if (auto s = sim_->serve_laser(link, clock_.now_ns()); !s) {
-      if (error != nullptr) *error = "cannot serve the simulated Hokuyo on a pty at " + link;
-      return s;
-    }
-    laser_device = link;
-    FOOTING_LOG(log_, LogLevel::info, "sim.laser", "simulated Hokuyo on a pty", {"device", link.c_str()});
-    if (record_channels_.events != nullptr) {
-      // A replay needs the world's time origin to give the same poses (odometry).
-      const std::string note = std::string(kSimWorldStartNote) + std::to_string(sim_->world_start_ns());
-      (void)record_channels_.events->submit(platform::StreamId::annotation, clock_.now_ns(),
-                                            std::as_bytes(std::span<const char>(note.data(), note.size())));
-    }
-  }
-#endif
-  std::unique_ptr<hal::hokuyo::ByteTransport> transport;
-  if (config_.laser.backend == platform::Backend::linux_device && config_.laser.tcp) {
-    transport = std::make_unique<hal::hokuyo::TcpTransport>(config_.laser.host, config_.laser.port);
-  } else {
-    transport = std::make_unique<hal::hokuyo::SerialTransport>(laser_device);
-  }
-  if (record_channels_.laser != nullptr) {
-    transport = std::make_unique<RecordingTransport>(std::move(transport), *record_channels_.laser, clock_);
-  }
-  hal::hokuyo::HokuyoConfig hc;
-  hc.first_step = static_cast<std::uint16_t>(config_.laser.first_step);
-  hc.last_step = static_cast<std::uint16_t>(config_.laser.last_step);
-  hc.cluster = static_cast<std::uint16_t>(config_.laser.cluster);
-  hc.with_intensity = config_.laser.command == platform::LaserCommand::me;
-  auto scanner = std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), clock_, hc);
-  hokuyo_ = scanner.get();
-  backends_.laser = std::move(scanner);
-
-  // laser_only segmentation needs no camera at all.
-  if (config_.camera.enabled && pipeline_->config().camera_enabled) {
-    if (config_.camera.backend == platform::Backend::sim) {
-#ifdef FOOTING_DAEMON_SIM_WORLD
-      backends_.camera = sim_->make_camera(clock_, config_.camera, config_.sim.camera_source);
-#endif
-    } else {
-      hal::V4l2CameraConfig vc;
-      vc.device = config_.camera.device;
-      vc.width_px = config_.camera.width;
-      vc.height_px = config_.camera.height;
-      vc.frame_rate_hz = config_.camera.fps;
-      vc.formats = config_.camera.pixel_format == platform::PixelFormat::mjpeg
-                       ? std::vector<hal::PixelFormat>{hal::PixelFormat::mjpeg, hal::PixelFormat::yuyv}
-                       : std::vector<hal::PixelFormat>{hal::PixelFormat::yuyv, hal::PixelFormat::mjpeg};
-      if (config_.camera.exposure_us > 0) {
-        vc.auto_exposure = false;
-        vc.exposure_100us = config_.camera.exposure_us / 100;
-      }
-      if (config_.camera.white_balance_k > 0) {
-        vc.auto_white_balance = false;
-        vc.white_balance_k = config_.camera.white_balance_k;
-      }
-      backends_.camera = std::make_unique<hal::V4l2Camera>(std::move(vc), clock_);
-    }
-    if (backends_.camera && camera_tap_) backends_.camera->set_raw_observer(camera_tap_.get());
-  }
-
-  if (config_.tilt.backend == platform::Backend::sim) {
-#ifdef FOOTING_DAEMON_SIM_WORLD
-    if (sim_) index_line_ = sim_->make_index_line(clock_);
-#endif
-    if (!index_line_) {
-      if (error != nullptr) *error = "the simulated tilt unit needs the simulated world";
-      return fail(Error::unsupported);
-    }
-    index_tap_ = std::make_unique<IndexTap>(*index_line_);
-  } else {
-    auto line = std::make_unique<hal::gpio::GpiodInput>(
-        hal::gpio::GpioLineConfig{config_.tilt.gpio_chip, std::to_string(config_.tilt.index_line), false, "footingd"});
-    if (auto s = line->open(); !s) {
-      if (error != nullptr) *error = "cannot open the tilt index line " + config_.tilt.gpio_chip + ":" +
-                                     std::to_string(config_.tilt.index_line);
-      return s;
-    }
-    index_line_ = std::move(line);
-    index_tap_ = std::make_unique<IndexTap>(*index_line_);
-    hal::tilt::TiltConfig tc;
-    tc.profile = pipeline_->config().tilt;  // the servo nods as the pipeline's model expects
-    tc.pwm_chip = static_cast<unsigned>(config_.tilt.pwm_chip);
-    tc.pwm_channel = static_cast<unsigned>(config_.tilt.pwm_channel);
-    backends_.tilt = std::make_unique<hal::tilt::SysfsTiltUnit>(std::move(tc), *index_tap_, clock_);
-  }
-  return ok();
-}
-
-Status CompositionRoot::start_devices(std::string* error) {
-  if (backends_.tilt) {
-    if (auto s = backends_.tilt->start(); !s) {
-      if (error != nullptr) *error = "the tilt servo did not start (PWM sysfs)";
-      return s;
-    }
-  }
-  // The laser: its driver starts on its own thread, so a sensor that is not there yet
-  // (USB enumeration) does not hold up the heartbeat; it retries with backoff.
-  hal::LaserScanner* laser = backends_.laser.get();
-  bool* started = &laser_started_;
-  laser_thread_.start(
-      "footing-laser", [this, laser, started](Nanoseconds timeout_ns) -> Result<bool> {
-        if (!*started) {
-          if (auto s = laser->start(); !s) return fail(s.error());
-          *started = true;
-        }
-        LaserScan& slot = scans_.producer_slot();
-        auto r = laser->read_scan(slot, timeout_ns);
-        if (!r || !*r) return r;
-        return scans_.publish();
-      },
-      *wake_, config_.realtime.laser, config_.realtime.enabled);
-  if (backends_.camera) {
-    hal::Camera* camera = backends_.camera.get();
-    bool* cam_started = &camera_started_;
-    if (pipeline_ && pipeline_->config().camera_enabled) {
-      camera_segmenter_ =
-          std::make_unique<segmentation::FelzenszwalbSegmenter>(config_.camera.width, config_.camera.height);
-    }
-    segmentation::FelzenszwalbSegmenter* segmenter = camera_segmenter_.get();
-    const segmentation::FelzenszwalbParams params =
-        pipeline_ ? pipeline_->config().streaming.felzenszwalb : segmentation::FelzenszwalbParams{};
-    const Nanoseconds segment_period_ns = period_from_hz(config_.perception.segment_fps);
-    camera_thread_.start(
-        "footing-camera",
-        [this, camera, cam_started, segmenter, params, segment_period_ns,
-         next_segment_ns = Nanoseconds{0}](Nanoseconds timeout_ns) mutable -> Result<bool> {
-          if (!*cam_started) {
-            if (auto s = camera->start(); !s) return fail(s.error());
-            *cam_started = true;
-          }
-          CameraFrame& slot = frames_.producer_slot();
-          auto r = camera->read_frame(slot.image, timeout_ns);
-          if (!r || !*r) return r;
-          if (segmenter == nullptr) {
-            slot.segmented = false;
-            return frames_.publish();
-          }
-          // Every frame is read (the device's queue never overruns) but only
-          // perception.segment_fps of them are segmented and handed on: Felzenszwalb
-          // costs tens of ms a frame, and here it stays off the scan path.
-          if (slot.image.stamp_ns < next_segment_ns) {
-            frames_skipped_.fetch_add(1, std::memory_order_relaxed);
-            return false;
-          }
-          next_segment_ns = std::max(next_segment_ns + segment_period_ns, slot.image.stamp_ns);
-          slot.segmented = segmenter->segment(slot.image, params, slot.segments).has_value();
-          if (!slot.segmented) return false;  // cannot happen for a valid frame; not handed on
-          frames_segmented_.fetch_add(1, std::memory_order_relaxed);
-          return frames_.publish();
-        },
-        *wake_, config_.realtime.camera, config_.realtime.enabled);
-  }
-  (void)error;
-  return ok();
-}
-
-void CompositionRoot::stop_devices() noexcept {
-  laser_thread_.stop();
-  camera_thread_.stop();
-  if (backends_.laser && laser_started_) backends_.laser->stop();
-  if (backends_.camera && camera_started_) backends_.camera->stop();
-  if (backends_.tilt) backends_.tilt->stop();
-  laser_started_ = camera_started_ = false;
-}
-
 Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::string* error) const {
   if (!pipeline_ || last_image_ == nullptr) {
     if (error != nullptr) *error = "no camera image reached the pipeline";
     return fail(Error::not_connected);
   }
   const ImageRgb8& src = *last_image_;
-  std::vector<TerrainClass> labels(static_cast<std::size_t>(src.width) * static_cast<std::size_t>(src.height));
+  std::vector<TerrainClass> labels(static_cast<std::size_t>(src.width) *
+                                   static_cast<std::size_t>(src.height));
   pipeline_->streaming().render(labels);
   ImageRgb8 out = src;
   // Half-tinted so the picture stays readable: the colours of docs/bench.md's overlays.
-  static constexpr std::array<std::array<int, 3>, kTerrainClassCount> kTint = {{
-      {0, 0, 0}, {40, 220, 40}, {250, 210, 40}, {235, 235, 235}, {40, 90, 250}}};
+  static constexpr std::array<std::array<int, 3>, kTerrainClassCount> kTint = {
+      {{0, 0, 0}, {40, 220, 40}, {250, 210, 40}, {235, 235, 235}, {40, 90, 250}}};
   for (int y = 0; y < src.height; ++y) {
     for (int x = 0; x < src.width; ++x) {
       const TerrainClass c = labels[static_cast<std::size_t>(y) * static_cast<std::size_t>(src.width) +
@@ -502,7 +211,8 @@ Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::st
         continue;
       }
       const auto& t = kTint[static_cast<std::size_t>(c)];
-      for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>((p[k] + t[static_cast<std::size_t>(k)]) / 2);
+      for (int k = 0; k < 3; ++k)
+        p[k] = static_cast<std::uint8_t>((p[k] + t[static_cast<std::size_t>(k)]) / 2);
     }
   }
   if (auto w = platform::write_png(file.string(), out); !w) {
@@ -559,118 +269,6 @@ Nanoseconds CompositionRoot::pipeline_now_ns(Nanoseconds host_now_ns) const noex
   return replay_ ? replay_now_ns_ : host_now_ns;
 }
 
-void CompositionRoot::deliver_replay(Nanoseconds now_ns) noexcept {
-  for (std::size_t n = 0; n < kMaxReplayRecordsPerCycle && !replay_finished_; ++n) {
-    if (!replay_pending_) {
-      auto more = replay_->next(replay_record_);
-      if (!more || !*more) {
-        replay_finished_ = true;
-        if (replay_transport_ != nullptr) {
-          replay_transport_->finish();
-          drain_replay_laser();
-        }
-        const auto c = replay_->counters();
-        FOOTING_LOG(log_, LogLevel::info, "replay.end", "end of the recording", {"records", c.records},
-                    {"corrupt", c.corrupt}, {"truncated", c.truncated}, {"resyncs", c.resyncs},
-                    {"read_error", !more.has_value()});
-        return;
-      }
-      replay_pending_ = true;
-      if (!replay_started_) {
-        replay_started_ = true;
-        replay_first_stamp_ns_ = replay_record_.stamp_ns;
-        replay_start_ns_ = now_ns;
-      }
-    }
-    const Nanoseconds due =
-        platform::replay_due_ns(replay_first_stamp_ns_, replay_start_ns_, replay_record_.stamp_ns, replay_speed_);
-    if (due > now_ns) return;
-    replay_pending_ = false;
-    // Pipeline time follows the recorded stamps, so results do not depend on the speed.
-    replay_now_ns_ = std::max(replay_now_ns_, replay_record_.stamp_ns);
-    ++counters_.replay_records;
-    const auto id = static_cast<std::size_t>(replay_record_.stream);
-    ++counters_.replay_by_stream[id < counters_.replay_by_stream.size() ? id : 0];
-    if (pipeline_) dispatch_replay(replay_record_);
-  }
-}
-
-void CompositionRoot::dispatch_replay(const platform::Record& rec) noexcept {
-  replay_clock_.set_ns(rec.stamp_ns);
-  switch (rec.stream) {
-    case platform::StreamId::scip_bytes:
-      (void)replay_transport_->push(rec.payload);
-      drain_replay_laser();
-      break;
-    case platform::StreamId::camera_frame: {
-      platform::CameraFramePayloadHeader h;
-      if (rec.payload.size() < sizeof h) {
-        ++replay_frame_errors_;
-        break;
-      }
-      std::memcpy(&h, rec.payload.data(), sizeof h);
-      const auto* bytes = reinterpret_cast<const std::uint8_t*>(rec.payload.data() + sizeof h);
-      const std::span<const std::uint8_t> data(bytes, rec.payload.size() - sizeof h);
-      hal::PixelFormat format{};
-      if (h.width != replay_frame_.width || h.height != replay_frame_.height || !hal::pixel_format_of(h.fourcc, format)) {
-        ++replay_frame_errors_;
-        break;
-      }
-      Status st = fail(Error::unsupported);
-      const std::size_t stride = h.bytes_per_line != 0 ? h.bytes_per_line
-                                 : format == hal::PixelFormat::rgb24 ? 3U * h.width
-                                                                     : 2U * h.width;
-      switch (format) {
-        case hal::PixelFormat::yuyv: st = hal::yuyv_to_rgb8(data, stride, replay_frame_); break;
-        case hal::PixelFormat::rgb24: st = hal::rgb24_to_rgb8(data, stride, replay_frame_); break;
-        case hal::PixelFormat::mjpeg: st = replay_mjpeg_->decode(data, replay_frame_); break;
-      }
-      if (!st) {
-        ++replay_frame_errors_;
-        break;
-      }
-      replay_frame_.stamp_ns = rec.stamp_ns;
-      replay_frame_.sequence = h.sequence;
-      ++counters_.frames_consumed;
-      camera_seen_ = true;
-      health_.on_camera_frame(rec.stamp_ns);
-      ++frames_to_pipeline_;
-      pipeline_->on_image(replay_frame_);
-      last_image_ = &replay_frame_;
-      break;
-    }
-    case platform::StreamId::gpio_event: {
-      platform::GpioEventPayload p;
-      if (rec.payload.size() != sizeof p) break;
-      std::memcpy(&p, rec.payload.data(), sizeof p);
-      if (p.line_role == 1) on_index_edge({p.rising != 0 ? hal::Edge::rising : hal::Edge::falling, p.kernel_stamp_ns});
-      break;
-    }
-    case platform::StreamId::annotation: {
-#ifdef FOOTING_DAEMON_SIM_WORLD
-      const std::string_view text(reinterpret_cast<const char*>(rec.payload.data()), rec.payload.size());
-      if (sim_ && text.starts_with(kSimWorldStartNote)) {
-        Nanoseconds t0 = 0;
-        const auto digits = text.substr(kSimWorldStartNote.size());
-        if (std::from_chars(digits.data(), digits.data() + digits.size(), t0).ec == std::errc{}) {
-          sim_->set_world_start_ns(t0);
-        }
-      }
-#endif
-      break;
-    }
-    default: break;
-  }
-}
-
-void CompositionRoot::drain_replay_laser() noexcept {
-  for (;;) {
-    auto r = replay_scanner_->read_scan(replay_scan_, 0);
-    if (!r || !*r) return;
-    process_scan(replay_scan_, replay_now_ns_, /*live=*/false);
-  }
-}
-
 void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
   ++counters_.cycles;
   if (replay_) deliver_replay(now_ns);
@@ -705,14 +303,14 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
   }
   health_.on_can(backends_.can->counters(), backends_.can->state());
   if (pipeline_) {
-    const std::uint64_t dropped_scans =
-        scans_.overruns() + (hokuyo_ != nullptr ? hokuyo_->counters().scans_dropped : 0) +
-        (replay_scanner_ ? replay_scanner_->counters().scans_dropped : 0);
-    const std::uint64_t dropped_frames =
-        frames_.overruns() + frames_.discarded() +
-        (backends_.camera ? backends_.camera->counters().frames_dropped + backends_.camera->counters().decode_errors
-                          : 0) +
-        replay_frame_errors_;
+    const std::uint64_t dropped_scans = scans_.overruns() +
+                                        (hokuyo_ != nullptr ? hokuyo_->counters().scans_dropped : 0) +
+                                        (replay_scanner_ ? replay_scanner_->counters().scans_dropped : 0);
+    const std::uint64_t dropped_frames = frames_.overruns() + frames_.discarded() +
+                                         (backends_.camera ? backends_.camera->counters().frames_dropped +
+                                                                 backends_.camera->counters().decode_errors
+                                                           : 0) +
+                                         replay_frame_errors_;
     pipeline_->set_dropped_totals(dropped_scans, dropped_frames);
     pipeline_->on_can(backends_.can->counters(), backends_.can->state());
     pipeline_->poll(t, *backends_.can);
@@ -820,7 +418,8 @@ void CompositionRoot::send_heartbeat() noexcept {
 
 int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& notify) {
   if (!notify.ready()) {
-    FOOTING_LOG(log_, LogLevel::warn, "daemon.notify", "sd_notify READY=1 failed", {"errors", notify.errors()});
+    FOOTING_LOG(log_, LogLevel::warn, "daemon.notify", "sd_notify READY=1 failed",
+                {"errors", notify.errors()});
   }
   FOOTING_LOG(log_, LogLevel::info, "daemon.ready", "footingd running", {"version", FOOTING_VERSION},
               {"period_ms", static_cast<double>(period_ns_) / static_cast<double>(kNsPerMs)},
@@ -852,8 +451,8 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
     next += period_ns_;
     if (next <= t - period_ns_) {
       ++counters_.cycle_overruns;
-      FOOTING_LOG(log_, LogLevel::warn, "daemon.overrun", "cycle started late", {"late_ms", (t - next) / kNsPerMs},
-                  {"overruns", counters_.cycle_overruns});
+      FOOTING_LOG(log_, LogLevel::warn, "daemon.overrun", "cycle started late",
+                  {"late_ms", (t - next) / kNsPerMs}, {"overruns", counters_.cycle_overruns});
       next = t + period_ns_;
     }
     if (replay_finished_) break;
@@ -865,16 +464,17 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
     const auto& pc = pipeline_->counters();
     FOOTING_LOG(log_, LogLevel::info, "pipeline.summary", "terrain pipeline", {"scans", pc.scans},
                 {"scans_without_tilt", pc.scans_without_tilt}, {"images", pc.images}, {"points", pc.points},
-                {"labelled", pc.points_labelled}, {"images_segmented_by_camera_thread", frames_segmented_.load()},
-                {"camera_frames_not_segmented", frames_skipped_.load()},
-                {"frames_sent", pc.frames_sent}, {"frames_failed", pc.frames_failed},
-                {"latency_p50_ms", f.latency_p50_ms}, {"latency_p99_ms", f.latency_p99_ms},
-                {"latency_max_ms", f.latency_max_ms});
+                {"labelled", pc.points_labelled},
+                {"images_segmented_by_camera_thread", frames_segmented_.load()},
+                {"camera_frames_not_segmented", frames_skipped_.load()}, {"frames_sent", pc.frames_sent},
+                {"frames_failed", pc.frames_failed}, {"latency_p50_ms", f.latency_p50_ms},
+                {"latency_p99_ms", f.latency_p99_ms}, {"latency_max_ms", f.latency_max_ms});
   }
   if (monitor_) {
     monitor_->poll(clock_.now_ns());
-    FOOTING_LOG(log_, LogLevel::info, "can.digest", "frames seen by the gait selector", {"frames", monitor_->frames()},
-                {"fnv1a", monitor_->digest()}, {"gait_switches", monitor_->gait_switches()});
+    FOOTING_LOG(log_, LogLevel::info, "can.digest", "frames seen by the gait selector",
+                {"frames", monitor_->frames()}, {"fnv1a", monitor_->digest()},
+                {"gait_switches", monitor_->gait_switches()});
   }
   if (!overlay_png_.empty()) {
     std::string why;
@@ -882,12 +482,12 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
       FOOTING_LOG(log_, LogLevel::info, "overlay.written", "terrain labels over the last image",
                   {"file", overlay_png_.c_str()});
     } else {
-      FOOTING_LOG(log_, LogLevel::warn, "overlay.failed", "no overlay written", {"file", overlay_png_.c_str()},
-                  {"why", why.c_str()});
+      FOOTING_LOG(log_, LogLevel::warn, "overlay.failed", "no overlay written",
+                  {"file", overlay_png_.c_str()}, {"why", why.c_str()});
     }
   }
-  FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping", {"signal", signal_name(stop.stop_signal())},
-              {"cycles", counters_.cycles},
+  FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping",
+              {"signal", signal_name(stop.stop_signal())}, {"cycles", counters_.cycles},
               {"heartbeats", pipeline_ ? pipeline_->counters().status_built : counters_.heartbeats},
               {"overruns", counters_.cycle_overruns}, {"replay_records", counters_.replay_records});
   if (recorder_) {

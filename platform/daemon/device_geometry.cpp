@@ -7,15 +7,16 @@
 
 namespace footing::daemon {
 
-Eigen::Isometry3d robot_from_camera_optical(const Eigen::Vector3d& position_m, const Eigen::Vector3d& rpy_rad) {
+Eigen::Isometry3d robot_from_camera_optical(const Eigen::Vector3d& position_m,
+                                            const Eigen::Vector3d& rpy_rad) {
   Eigen::Matrix3d body_from_optical;
   body_from_optical << 0, 0, 1,  //
       -1, 0, 0,                  //
       0, -1, 0;
-  const Eigen::Matrix3d robot_from_body =
-      (Eigen::AngleAxisd(rpy_rad.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy_rad.y(), Eigen::Vector3d::UnitY()) *
-       Eigen::AngleAxisd(rpy_rad.x(), Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
+  const Eigen::Matrix3d robot_from_body = (Eigen::AngleAxisd(rpy_rad.z(), Eigen::Vector3d::UnitZ()) *
+                                           Eigen::AngleAxisd(rpy_rad.y(), Eigen::Vector3d::UnitY()) *
+                                           Eigen::AngleAxisd(rpy_rad.x(), Eigen::Vector3d::UnitX()))
+                                              .toRotationMatrix();
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translate(position_m);
   pose.rotate(robot_from_body * body_from_optical);

@@ -28,7 +28,8 @@ int check_config(const daemon::CommandLine& cl) {
     return 0;
   }
   for (const auto& e : cfg.error()) std::fprintf(stderr, "%s\n", platform::format(e).c_str());
-  std::fprintf(stderr, "%s: %zu error%s\n", cl.config.c_str(), cfg.error().size(), cfg.error().size() == 1 ? "" : "s");
+  std::fprintf(stderr, "%s: %zu error%s\n", cl.config.c_str(), cfg.error().size(),
+               cfg.error().size() == 1 ? "" : "s");
   return 1;
 }
 
@@ -46,8 +47,8 @@ bool setup_realtime(const platform::RealtimeConfig& rt, platform::Logger& log) {
     FOOTING_LOG(log, LogLevel::error, "realtime.pipeline", r.error().message);
     return false;
   }
-  FOOTING_LOG(log, LogLevel::info, "realtime.ok", "real-time scheduling set", {"priority", rt.pipeline.priority},
-              {"cpu", rt.pipeline.cpu}, {"mlock", rt.lock_memory});
+  FOOTING_LOG(log, LogLevel::info, "realtime.ok", "real-time scheduling set",
+              {"priority", rt.pipeline.priority}, {"cpu", rt.pipeline.cpu}, {"mlock", rt.lock_memory});
   return true;
 }
 

@@ -18,7 +18,8 @@ namespace {
 class WorldPoses final : public geometry::PoseSource {
  public:
   WorldPoses(const world::World& w, const Nanoseconds& t0) : world_(w), t0_(t0) {}
-  [[nodiscard]] std::optional<Eigen::Isometry3f> world_from_robot(Nanoseconds stamp_ns) const noexcept override {
+  [[nodiscard]] std::optional<Eigen::Isometry3f> world_from_robot(
+      Nanoseconds stamp_ns) const noexcept override {
     return world_.robot_pose(stamp_ns - t0_).cast<float>();
   }
 
@@ -64,8 +65,8 @@ Result<std::unique_ptr<SimWorld>> SimWorld::create(const platform::DaemonConfig&
 }
 
 Result<intensity::IntensityModel> SimWorld::train_model(int per_material, std::string* error) const {
-  return bench::hil::train_scene_model(world_->scene(), static_cast<std::uint64_t>(per_material), world_->scene().seed,
-                                       error);
+  return bench::hil::train_scene_model(world_->scene(), static_cast<std::uint64_t>(per_material),
+                                       world_->scene().seed, error);
 }
 
 Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {
@@ -93,13 +94,14 @@ std::unique_ptr<hal::Camera> SimWorld::make_camera(const Clock& clock, const pla
   if (source == platform::SimCameraSource::still) {
     // One rendering, reused: keeps the simulation's cost out of a benchmark.
     auto still = std::make_shared<ImageRgb8>();
-    return std::make_unique<hal::SimulatedCamera>(clock, cc, [w, t0, still](Nanoseconds stamp_ns, ImageRgb8& out) {
-      if (still->width == 0) {
-        still->resize(out.width, out.height);
-        w->render(stamp_ns - *t0, *still);
-      }
-      std::copy(still->data.begin(), still->data.end(), out.data.begin());
-    });
+    return std::make_unique<hal::SimulatedCamera>(
+        clock, cc, [w, t0, still](Nanoseconds stamp_ns, ImageRgb8& out) {
+          if (still->width == 0) {
+            still->resize(out.width, out.height);
+            w->render(stamp_ns - *t0, *still);
+          }
+          std::copy(still->data.begin(), still->data.end(), out.data.begin());
+        });
   }
   return std::make_unique<hal::SimulatedCamera>(
       clock, cc, [w, t0](Nanoseconds stamp_ns, ImageRgb8& out) { w->render(stamp_ns - *t0, out); });
@@ -114,7 +116,8 @@ std::unique_ptr<hal::GpioInput> SimWorld::make_index_line(const Clock& clock) co
   // The world's nod starts at its minimum at world time 0; the switch fires at phase 0.05.
   const Nanoseconds period = geometry_.tilt.period_ns;
   return std::make_unique<ClockedIndexLine>(
-      clock, t0_ns_ + static_cast<Nanoseconds>(geometry_.tilt.index_phase * static_cast<double>(period)), period);
+      clock, t0_ns_ + static_cast<Nanoseconds>(geometry_.tilt.index_phase * static_cast<double>(period)),
+      period);
 }
 
 }  // namespace footing::daemon

@@ -61,8 +61,10 @@ Result<intensity::IntensityModel> train_scene_model(const world::Scene& scene, s
     return fail(Error::invalid_argument);
   }
   const std::vector<std::string> names = {"grass", "sand", "concrete", "metal"};
-  auto model = intensity::train(intensity::TrainingInput{range, inten, mat, names}, intensity::TrainingOptions{});
-  if (!model && error != nullptr) *error = std::string("training failed: ") + std::string(to_string(model.error()));
+  auto model =
+      intensity::train(intensity::TrainingInput{range, inten, mat, names}, intensity::TrainingOptions{});
+  if (!model && error != nullptr)
+    *error = std::string("training failed: ") + std::string(to_string(model.error()));
   return model;
 }
 

@@ -26,7 +26,7 @@ namespace footing::daemon {
 
 struct AcquisitionCounters {
   std::atomic<std::uint64_t> published{0};
-  std::atomic<std::uint64_t> errors{0};        // steps that returned an error
+  std::atomic<std::uint64_t> errors{0};  // steps that returned an error
   std::atomic<std::uint64_t> idles{0};
   std::atomic<bool> realtime_refused{false};
 };

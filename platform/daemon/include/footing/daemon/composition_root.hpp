@@ -27,10 +27,14 @@
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/laser_scan.hpp"
+#include "footing/daemon/acquisition_thread.hpp"
+#include "footing/daemon/index_tap.hpp"
+#include "footing/daemon/latency_histogram.hpp"
+#include "footing/daemon/stream_taps.hpp"
 #include "footing/hal/camera.hpp"
-#include "footing/hal/pixel_convert.hpp"
 #include "footing/hal/can_bus.hpp"
 #include "footing/hal/laser_scanner.hpp"
+#include "footing/hal/pixel_convert.hpp"
 #include "footing/hal/tilt_unit.hpp"
 #include "footing/locomotion_if/contract.hpp"
 #include "footing/locomotion_if/transmitter.hpp"
@@ -44,10 +48,6 @@
 #include "footing/platform/sd_notify.hpp"
 #include "footing/platform/terrain_pipeline.hpp"
 #include "footing/segmentation/felzenszwalb.hpp"
-#include "footing/daemon/acquisition_thread.hpp"
-#include "footing/daemon/index_tap.hpp"
-#include "footing/daemon/latency_histogram.hpp"
-#include "footing/daemon/stream_taps.hpp"
 
 namespace footing::hal {
 class SimulatedCanWire;
@@ -78,25 +78,25 @@ struct CameraFrame {
 
 // What the heartbeat frame will carry (the CAN encoding belongs to locomotion_if).
 struct Heartbeat {
-  std::uint32_t sequence = 0;          // increments per heartbeat, wraps
+  std::uint32_t sequence = 0;  // increments per heartbeat, wraps
   platform::PerceptionMode mode = platform::PerceptionMode::no_laser;
   bool degraded = true;
   bool labels_unknown = true;
   bool can_bus_off = false;
   std::uint64_t can_errors = 0;
-  Nanoseconds stamp_ns = 0;            // pipeline time it was built
+  Nanoseconds stamp_ns = 0;  // pipeline time it was built
 };
 
 struct LoopCounters {
   std::uint64_t cycles = 0;
-  std::uint64_t cycle_overruns = 0;    // cycles that started a full period late
-  std::uint64_t wait_errors = 0;       // the stop-signal wait failed
-  std::uint64_t heartbeats = 0;        // heartbeats built
-  std::uint64_t heartbeats_sent = 0;   // accepted by the CAN backend
-  std::uint64_t can_send_errors = 0;   // refused by the CAN backend or the encoder
+  std::uint64_t cycle_overruns = 0;   // cycles that started a full period late
+  std::uint64_t wait_errors = 0;      // the stop-signal wait failed
+  std::uint64_t heartbeats = 0;       // heartbeats built
+  std::uint64_t heartbeats_sent = 0;  // accepted by the CAN backend
+  std::uint64_t can_send_errors = 0;  // refused by the CAN backend or the encoder
   std::uint64_t scans_consumed = 0;
   std::uint64_t frames_consumed = 0;
-  std::uint64_t replay_records = 0;    // records delivered from --replay
+  std::uint64_t replay_records = 0;                 // records delivered from --replay
   std::array<std::uint64_t, 6> replay_by_stream{};  // index: StreamId 1..5, 0 = other
 };
 
@@ -115,12 +115,12 @@ enum class Devices : std::uint8_t {
 };
 
 struct RunOptions {
-  std::filesystem::path record_dir{};  // --record (else record.dir); empty: not recording
-  std::filesystem::path replay_dir{};  // --replay; empty: live devices
-  double replay_speed = 1.0;           // 0: as fast as possible
-  std::string config_name{};           // for the recording's annotation
-  Devices devices = Devices::none;     // footingd: live (a replay never starts devices)
-  std::filesystem::path overlay_png{}; // written at the end of run()
+  std::filesystem::path record_dir{};   // --record (else record.dir); empty: not recording
+  std::filesystem::path replay_dir{};   // --replay; empty: live devices
+  double replay_speed = 1.0;            // 0: as fast as possible
+  std::string config_name{};            // for the recording's annotation
+  Devices devices = Devices::none;      // footingd: live (a replay never starts devices)
+  std::filesystem::path overlay_png{};  // written at the end of run()
 };
 
 // Scan-to-CAN latency and the pipeline's figures, for the benchmark and the stop line.
@@ -137,8 +137,9 @@ class CompositionRoot {
   // Builds from a validated configuration. `clock` is the host's clock (a
   // SimulatedClock in tests); `log` must outlive the root. Error::io_error when the
   // recording or the replay directory cannot be opened.
-  static Result<std::unique_ptr<CompositionRoot>> build(const platform::DaemonConfig& config, const Clock& clock,
-                                                        platform::Logger& log, RunOptions options);
+  static Result<std::unique_ptr<CompositionRoot>> build(const platform::DaemonConfig& config,
+                                                        const Clock& clock, platform::Logger& log,
+                                                        RunOptions options);
   ~CompositionRoot();
   CompositionRoot(const CompositionRoot&) = delete;
   CompositionRoot& operator=(const CompositionRoot&) = delete;
@@ -216,11 +217,11 @@ class CompositionRoot {
   double replay_speed_ = 1.0;
   bool replay_started_ = false;
   bool replay_finished_ = false;
-  bool replay_pending_ = false;        // replay_record_ read but not yet due
+  bool replay_pending_ = false;  // replay_record_ read but not yet due
   platform::Record replay_record_;
   Nanoseconds replay_first_stamp_ns_ = 0;
   Nanoseconds replay_start_ns_ = 0;
-  Nanoseconds replay_now_ns_ = 0;      // stamp of the last delivered record
+  Nanoseconds replay_now_ns_ = 0;  // stamp of the last delivered record
 
   // The pipeline and what it needs (Devices::pipeline and live).
   std::unique_ptr<SimWorld> sim_;
@@ -245,8 +246,8 @@ class CompositionRoot {
   std::atomic<std::uint64_t> frames_segmented_{0};
   std::atomic<std::uint64_t> frames_skipped_{0};  // read, but past perception.segment_fps
   hal::hokuyo::HokuyoScanner* hokuyo_ = nullptr;  // backends_.laser, for its counters
-  bool laser_started_ = false;   // written by the laser thread, read after it joined
-  bool camera_started_ = false;  // same, camera thread
+  bool laser_started_ = false;                    // written by the laser thread, read after it joined
+  bool camera_started_ = false;                   // same, camera thread
   // Replay into the pipeline: the driver decodes the recorded bytes (listen mode).
   ReplayTransport* replay_transport_ = nullptr;  // owned by replay_scanner_
   std::unique_ptr<hal::hokuyo::HokuyoScanner> replay_scanner_;

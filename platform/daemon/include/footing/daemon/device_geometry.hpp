@@ -28,6 +28,7 @@ Result<DeviceGeometry> geometry_from_config(const platform::DaemonConfig& config
 
 // robot <- camera optical frame from a position and roll/pitch/yaw (ZYX, pitch down
 // positive) of a camera body frame whose x axis is the view direction.
-Eigen::Isometry3d robot_from_camera_optical(const Eigen::Vector3d& position_m, const Eigen::Vector3d& rpy_rad);
+Eigen::Isometry3d robot_from_camera_optical(const Eigen::Vector3d& position_m,
+                                            const Eigen::Vector3d& rpy_rad);
 
 }  // namespace footing::daemon

@@ -1,0 +1,23 @@
+// What composition_root.cpp, composition_devices.cpp and composition_replay.cpp share:
+// the one class CompositionRoot, defined in three files by purpose (the loop, the device
+// set-up, the replay). Private to footing::daemon.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <string_view>
+
+#include "footing/core/clock.hpp"
+#include "sim_world.hpp"
+
+namespace footing::daemon::detail {
+
+constexpr std::size_t kLaserSteps = 1081;                // UTM-30LX steps 0..1080
+constexpr std::size_t kMaxReplayRecordsPerCycle = 4096;  // keeps a fast replay's cycle bounded
+constexpr std::string_view kSimWorldStartNote = "sim world_start_ns=";
+
+inline Nanoseconds period_from_hz(double hz) noexcept {
+  return static_cast<Nanoseconds>(std::llround(static_cast<double>(kNsPerS) / hz));
+}
+
+}  // namespace footing::daemon::detail
