@@ -2,7 +2,9 @@
 // everything above) so percentiles cost no allocation and no sorting in the loop.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "footing/core/clock.hpp"
@@ -15,8 +17,10 @@ class LatencyHistogram {
   static constexpr std::size_t kBins = 5000;
 
   void add(Nanoseconds latency_ns) noexcept {
-    const auto bin = latency_ns <= 0 ? 0 : static_cast<std::uint64_t>(latency_ns / kBinNs);
-    ++bins_[bin < kBins ? bin : kBins - 1];
+    const auto bin = latency_ns <= 0
+                         ? std::size_t{0}
+                         : static_cast<std::size_t>(std::min<Nanoseconds>(latency_ns / kBinNs, kBins - 1));
+    ++bins_[bin];
     ++count_;
     if (latency_ns > max_ns_) max_ns_ = latency_ns;
   }
