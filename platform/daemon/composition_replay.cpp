@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "composition_detail.hpp"
+#include "footing/daemon/can_monitor.hpp"
 
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 
@@ -51,6 +52,7 @@ void CompositionRoot::deliver_replay(Nanoseconds now_ns) noexcept {
     const auto id = static_cast<std::size_t>(replay_record_.stream);
     ++counters_.replay_by_stream[id < counters_.replay_by_stream.size() ? id : 0];
     if (pipeline_) dispatch_replay(replay_record_);
+    if (monitor_) monitor_->poll(replay_now_ns_);
   }
 }
 

@@ -78,7 +78,11 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
 
   // CAN: the heartbeat goes out from the first cycle, whatever the sensors do.
   if (config.can.backend == platform::Backend::sim) {
-    root->sim_can_wire_ = std::make_unique<hal::SimulatedCanWire>(clock);
+    // A replay's frames carry the recorded time, so the gait selector listening on the
+    // bus decides on the same clock as it did live.
+    const Clock& bus_clock =
+        options.replay_dir.empty() ? clock : static_cast<const Clock&>(root->replay_clock_);
+    root->sim_can_wire_ = std::make_unique<hal::SimulatedCanWire>(bus_clock);
     root->backends_.can = std::make_unique<hal::SimulatedCanBus>(*root->sim_can_wire_, 64);
   } else {
     hal::SocketCanConfig can_config;
@@ -339,7 +343,7 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
                 {"degraded", h.degraded});
   }
 
-  if (monitor_) monitor_->poll(now_ns);
+  if (monitor_ && !replay_) monitor_->poll(now_ns);  // a replay polls it after each record
   // The heartbeat is always built and sent, whatever the sensors do: by the pipeline
   // (PerceptionStatus at heartbeat_hz) when there is one, else here.
   if (pipeline_) {
@@ -471,7 +475,7 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
                 {"latency_p99_ms", f.latency_p99_ms}, {"latency_max_ms", f.latency_max_ms});
   }
   if (monitor_) {
-    monitor_->poll(clock_.now_ns());
+    monitor_->poll(replay_ ? replay_now_ns_ : clock_.now_ns());
     FOOTING_LOG(log_, LogLevel::info, "can.digest", "frames seen by the gait selector",
                 {"frames", monitor_->frames()}, {"fnv1a", monitor_->digest()},
                 {"gait_switches", monitor_->gait_switches()});
