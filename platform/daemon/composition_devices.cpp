@@ -57,7 +57,7 @@ Result<intensity::IntensityModel> load_model(const std::filesystem::path& file, 
 
 }  // namespace
 
-Status CompositionRoot::build_pipeline(RunOptions& options, std::string* error) {
+Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* error) {
   const bool sim_sensors =
       config_.laser.backend == platform::Backend::sim || config_.camera.backend == platform::Backend::sim;
   DeviceGeometry geometry;
@@ -154,12 +154,8 @@ Status CompositionRoot::build_devices(std::string* error) {
   if (record_channels_.laser != nullptr) {
     transport = std::make_unique<RecordingTransport>(std::move(transport), *record_channels_.laser, clock_);
   }
-  hal::hokuyo::HokuyoConfig hc;
-  hc.first_step = static_cast<std::uint16_t>(config_.laser.first_step);
-  hc.last_step = static_cast<std::uint16_t>(config_.laser.last_step);
-  hc.cluster = static_cast<std::uint16_t>(config_.laser.cluster);
-  hc.with_intensity = config_.laser.command == platform::LaserCommand::me;
-  auto scanner = std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), clock_, hc);
+  auto scanner = std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), clock_,
+                                                              hokuyo_config(config_.laser));
   hokuyo_ = scanner.get();
   backends_.laser = std::move(scanner);
 
@@ -243,13 +239,12 @@ Status CompositionRoot::start_devices(std::string* error) {
   if (backends_.camera) {
     hal::Camera* camera = backends_.camera.get();
     bool* cam_started = &camera_started_;
-    if (pipeline_ && pipeline_->config().camera_enabled) {
-      camera_segmenter_ =
-          std::make_unique<segmentation::FelzenszwalbSegmenter>(config_.camera.width, config_.camera.height);
-    }
+    // The camera exists only for camera-guided segmentation (build_devices), and the live
+    // pipeline takes its frames segmented: the camera thread segments them.
+    camera_segmenter_ =
+        std::make_unique<segmentation::FelzenszwalbSegmenter>(config_.camera.width, config_.camera.height);
     segmentation::FelzenszwalbSegmenter* segmenter = camera_segmenter_.get();
-    const segmentation::FelzenszwalbParams params =
-        pipeline_ ? pipeline_->config().streaming.felzenszwalb : segmentation::FelzenszwalbParams{};
+    const segmentation::FelzenszwalbParams params = pipeline_->config().streaming.felzenszwalb;
     const Nanoseconds segment_period_ns = period_from_hz(config_.perception.segment_fps);
     camera_thread_.start(
         "footing-camera",
@@ -262,10 +257,6 @@ Status CompositionRoot::start_devices(std::string* error) {
           CameraFrame& slot = frames_.producer_slot();
           auto r = camera->read_frame(slot.image, timeout_ns);
           if (!r || !*r) return r;
-          if (segmenter == nullptr) {
-            slot.segmented = false;
-            return frames_.publish();
-          }
           // Every frame is read (the device's queue never overruns) but only
           // perception.segment_fps of them are segmented and handed on: Felzenszwalb
           // costs tens of ms a frame, and here it stays off the scan path.

@@ -96,7 +96,6 @@ void CompositionRoot::dispatch_replay(const platform::Record& rec) noexcept {
       ++counters_.frames_consumed;
       camera_seen_ = true;
       health_.on_camera_frame(rec.stamp_ns);
-      ++frames_to_pipeline_;
       pipeline_->on_image(replay_frame_);
       last_image_ = &replay_frame_;
       break;

@@ -153,22 +153,10 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
       // The same driver decodes the recorded bytes, in listen mode (no handshake).
       auto transport = std::make_unique<ReplayTransport>();
       root->replay_transport_ = transport.get();
-      hal::hokuyo::HokuyoConfig hc;
-      hc.first_step = static_cast<std::uint16_t>(config.laser.first_step);
-      hc.last_step = static_cast<std::uint16_t>(config.laser.last_step);
-      hc.cluster = static_cast<std::uint16_t>(config.laser.cluster);
-      hc.with_intensity = config.laser.command == platform::LaserCommand::me;
-      root->replay_scanner_ =
-          std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), root->replay_clock_, hc);
-      hal::hokuyo::SensorInfo utm30;  // until the recording's PP reply says otherwise
-      utm30.dmin_mm = 23;
-      utm30.dmax_mm = 60000;
-      utm30.ares = 1440;
-      utm30.amin = 0;
-      utm30.amax = 1080;
-      utm30.afrt = 540;
-      utm30.scan_rpm = 2400;
-      if (auto s = root->replay_scanner_->listen(utm30); !s) {
+      root->replay_scanner_ = std::make_unique<hal::hokuyo::HokuyoScanner>(
+          std::move(transport), root->replay_clock_, hokuyo_config(config.laser));
+      // A UTM-30LX until the recording's PP reply says otherwise.
+      if (auto s = root->replay_scanner_->listen(hal::hokuyo::utm30lx_parameters()); !s) {
         FOOTING_LOG(log, LogLevel::error, "replay.laser", "the laser window does not fit the sensor",
                     {"error", to_string(s.error())});
         return fail(s.error());
@@ -300,7 +288,6 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
     camera_seen_ = true;
     health_.on_camera_frame(frame->image.stamp_ns);
     if (pipeline_) {
-      ++frames_to_pipeline_;
       pipeline_->on_image(frame->image, frame->segmented ? &frame->segments : nullptr);
       last_image_ = &frame->image;
     }
@@ -310,11 +297,9 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
     const std::uint64_t dropped_scans = scans_.overruns() +
                                         (hokuyo_ != nullptr ? hokuyo_->counters().scans_dropped : 0) +
                                         (replay_scanner_ ? replay_scanner_->counters().scans_dropped : 0);
-    const std::uint64_t dropped_frames = frames_.overruns() + frames_.discarded() +
-                                         (backends_.camera ? backends_.camera->counters().frames_dropped +
-                                                                 backends_.camera->counters().decode_errors
-                                                           : 0) +
-                                         replay_frame_errors_;
+    const hal::CameraCounters cam = backends_.camera ? backends_.camera->counters() : hal::CameraCounters{};
+    const std::uint64_t dropped_frames = frames_.overruns() + frames_.discarded() + cam.frames_dropped +
+                                         cam.decode_errors + replay_frame_errors_;
     pipeline_->set_dropped_totals(dropped_scans, dropped_frames);
     pipeline_->on_can(backends_.can->counters(), backends_.can->state());
     pipeline_->poll(t, *backends_.can);
@@ -498,7 +483,10 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
     recorder_->stop();
     FOOTING_LOG(log_, LogLevel::info, "record.stop", "recording closed", {"records", recorder_->written()},
                 {"write_errors", recorder_->write_errors()},
-                {"segments_deleted", recorder_->writer().counters().segments_deleted});
+                {"segments_deleted", recorder_->writer().counters().segments_deleted},
+                {"dropped_laser", record_channels_.laser->dropped()},
+                {"dropped_camera", record_channels_.camera->dropped() + camera_tap_->oversized()},
+                {"dropped_events", record_channels_.events->dropped()});
   }
   return status;
 }

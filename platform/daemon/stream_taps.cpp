@@ -31,9 +31,7 @@ void CameraRecordTap::on_raw_frame(const hal::RawFrame& frame) noexcept {
   h.bytes_per_line = static_cast<std::uint32_t>(frame.bytes_per_line);
   const std::size_t total = sizeof h + frame.size;
   if (total > scratch_.size()) {
-    // Too big for the channel's buffers: let the channel count the refusal.
-    (void)channel_.submit(platform::StreamId::camera_frame, frame.stamp_ns,
-                          std::span<const std::byte>(scratch_.data(), scratch_.size() + 1));
+    ++oversized_;  // bigger than the channel's buffers (sized from camera.width/height)
     return;
   }
   std::memcpy(scratch_.data(), &h, sizeof h);

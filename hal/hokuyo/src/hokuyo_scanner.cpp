@@ -185,7 +185,7 @@ Status HokuyoScanner::recover_abnormal() {
   return fail(Error::device_error);
 }
 
-Status HokuyoScanner::start_stream() {
+Status HokuyoScanner::prepare_stream_command() {
   const std::uint32_t first = config_.first_step.value_or(static_cast<std::uint16_t>(info_.amin));
   const std::uint32_t last = config_.last_step.value_or(static_cast<std::uint16_t>(info_.amax));
   if (first < info_.amin || last > info_.amax || first > last) return fail(Error::invalid_argument);
@@ -194,11 +194,16 @@ Status HokuyoScanner::start_stream() {
   last_ = static_cast<std::uint16_t>(last);
   std::array<char, 24> buf{};
   // MD/ME: start, end, cluster, scan interval 0, number of scans 00 (endless).
-  const int n = std::snprintf(buf.data(), buf.size(), "%s%04u%04u%02u000",
-                              config_.with_intensity ? "ME" : "MD", first, last,
-                              static_cast<unsigned>(config_.cluster));
+  const int n =
+      std::snprintf(buf.data(), buf.size(), "%s%04u%04u%02u000", config_.with_intensity ? "ME" : "MD", first,
+                    last, static_cast<unsigned>(config_.cluster));
   stream_cmd_ = buf;
   stream_cmd_len_ = static_cast<std::size_t>(n);
+  return ok();
+}
+
+Status HokuyoScanner::start_stream() {
+  if (auto s = prepare_stream_command(); !s) return s;
   const std::string_view cmd(stream_cmd_.data(), stream_cmd_len_);
   for (int attempt = 0; attempt < 2; ++attempt) {
     auto r = command(cmd, config_.command_timeout_ns);
@@ -269,17 +274,7 @@ Status HokuyoScanner::listen(const SensorInfo& assumed) {
   model_.reset();
   // The window and the stream command this configuration would send, so that the
   // recorded stream's echo is recognised as ours.
-  const std::uint32_t first = config_.first_step.value_or(static_cast<std::uint16_t>(info_.amin));
-  const std::uint32_t last = config_.last_step.value_or(static_cast<std::uint16_t>(info_.amax));
-  if (first < info_.amin || last > info_.amax || first > last) return fail(Error::invalid_argument);
-  if ((last - first) / config_.cluster + 1 > config_.max_steps) return fail(Error::capacity_exceeded);
-  first_ = static_cast<std::uint16_t>(first);
-  last_ = static_cast<std::uint16_t>(last);
-  std::array<char, 24> buf{};
-  const int n = std::snprintf(buf.data(), buf.size(), "%s%04u%04u%02u000", config_.with_intensity ? "ME" : "MD",
-                              first, last, static_cast<unsigned>(config_.cluster));
-  stream_cmd_ = buf;
-  stream_cmd_len_ = static_cast<std::size_t>(n);
+  if (auto s = prepare_stream_command(); !s) return s;
   started_ = connected_ = streaming_ = true;
   last_scan_ns_ = clock_.now_ns();
   return ok();
@@ -325,9 +320,8 @@ bool HokuyoScanner::convert_scan(LaserScan& out) {
   const Nanoseconds step_ns = info_.step_period_ns();
   // The stamp marks the start of the sweep at step 0; our first step comes later. With a
   // frozen stamp the sensor's clock says nothing: fall back on the arrival time.
-  const Nanoseconds sweep_ns = (frozen || !model_.synced())
-                                   ? block_start_ns_ - info_.scan_period_ns()
-                                   : model_.to_host_ns(stamp_ms);
+  const Nanoseconds sweep_ns =
+      (frozen || !model_.synced()) ? block_start_ns_ - info_.scan_period_ns() : model_.to_host_ns(stamp_ms);
   out.scan_index = counters_.scans_ok.load(std::memory_order_relaxed);
   out.sensor_stamp_ms = stamp_ms;
   out.host_stamp_ns = sweep_ns + static_cast<Nanoseconds>(first_) * step_ns;
@@ -343,8 +337,8 @@ bool HokuyoScanner::convert_scan(LaserScan& out) {
     const auto step = static_cast<std::uint32_t>(first_ + i * config_.cluster);
     s.step = static_cast<std::uint16_t>(step);
     // A cluster's value belongs to the middle of the steps it merges.
-    s.angle_rad = static_cast<float>(info_.angle_rad(step) +
-                                     half_cluster * 2.0 * 3.14159265358979323846 / static_cast<double>(info_.ares));
+    s.angle_rad = static_cast<float>(info_.angle_rad(step) + half_cluster * 2.0 * 3.14159265358979323846 /
+                                                                 static_cast<double>(info_.ares));
     const std::uint32_t r = v.range_mm[i];
     if (r < info_.dmin_mm) {
       s.error_code = r == 0 ? kRangeCodeZero : static_cast<std::uint16_t>(std::min<std::uint32_t>(r, 0xFFFE));
@@ -395,11 +389,12 @@ Result<bool> HokuyoScanner::read_scan(LaserScan& out, Nanoseconds timeout_ns) {
           if (r.echo.starts_with("PP") || r.echo.starts_with("VV") || r.echo.starts_with("II")) {
             (void)apply_info_lines(r.lines, info_);
           }
-          if (echo_matches(r.echo, stream_cmd) && classify_status(stream_cmd.substr(0, 2), r.status) !=
-                                                      ScipStatusClass::ok &&
-              classify_status(stream_cmd.substr(0, 2), r.status) != ScipStatusClass::resumed) {
-            note_status_error(stream_cmd, {r.status[0], r.status[1]});
-            counters_.scans_dropped.fetch_add(1, std::memory_order_relaxed);
+          if (echo_matches(r.echo, stream_cmd)) {
+            const ScipStatusClass cls = classify_status(stream_cmd.substr(0, 2), r.status);
+            if (cls != ScipStatusClass::ok && cls != ScipStatusClass::resumed) {
+              note_status_error(stream_cmd, {r.status[0], r.status[1]});
+              counters_.scans_dropped.fetch_add(1, std::memory_order_relaxed);
+            }
           }
           continue;
         }

@@ -336,7 +336,6 @@ void SimScipSensor::emit_scan() {
   }
   ++counters_.scans_sent;
   sent_.push_back(std::move(s));
-  ++sent_total_;
   if (sent_.size() > model_.sent_history) sent_.pop_front();
   if (remaining_ > 0 && --remaining_ == 0) streaming_ = false;
 }

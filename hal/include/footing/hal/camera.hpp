@@ -19,7 +19,7 @@ struct CameraCounters {
   std::uint64_t reopens = 0;         // successful reopens after a stall or a vanished device
 };
 
-// A frame as the device delivered it, before decoding (for recording). `bytes` is valid
+// A frame as the device delivered it, before decoding (for recording). `data` is valid
 // only during the call.
 struct RawFrame {
   int width = 0;

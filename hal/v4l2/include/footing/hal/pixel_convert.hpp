@@ -28,7 +28,7 @@ enum class PixelFormat : std::uint8_t {
   return "unknown";
 }
 
-// The V4L2 fourcc of a format ('YUYV', 'MJPG', 'RGB3'), and back (nullopt: unknown).
+// The V4L2 fourcc of a format ('YUYV', 'MJPG', 'RGB3'), and back (false: unknown).
 [[nodiscard]] constexpr std::uint32_t fourcc_of(PixelFormat f) noexcept {
   auto code = [](char a, char b, char c, char d) {
     return static_cast<std::uint32_t>(static_cast<unsigned char>(a)) |

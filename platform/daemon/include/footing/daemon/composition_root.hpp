@@ -188,7 +188,7 @@ class CompositionRoot {
   void drain_replay_laser() noexcept;
   void process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept;
   void on_index_edge(const hal::GpioEvent& ev) noexcept;
-  Status build_pipeline(RunOptions& options, std::string* error);
+  Status build_pipeline(const RunOptions& options, std::string* error);
   Status build_devices(std::string* error);
   Status start_devices(std::string* error);
 
@@ -234,7 +234,6 @@ class CompositionRoot {
   std::unique_ptr<platform::TerrainPipeline> pipeline_;
   LatencyHistogram latency_;
   std::uint64_t index_events_ = 0;
-  std::uint64_t frames_to_pipeline_ = 0;
   // Live devices.
   std::unique_ptr<hal::GpioInput> index_line_;
   std::unique_ptr<IndexTap> index_tap_;

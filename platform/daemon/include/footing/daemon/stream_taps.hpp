@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -48,11 +49,17 @@ class CameraRecordTap final : public hal::RawFrameObserver {
  public:
   explicit CameraRecordTap(platform::RecordChannel& channel);
   void on_raw_frame(const hal::RawFrame& frame) noexcept override;
+  // Frames not recorded because they exceed the channel's buffers (the channel's
+  // dropped() counts the ones refused for a full channel).
+  [[nodiscard]] std::uint64_t oversized() const noexcept {
+    return oversized_.load(std::memory_order_relaxed);
+  }
 
  private:
   platform::RecordChannel& channel_;
   std::span<std::byte> scratch_;  // header + frame, sized to the channel's max payload
   std::unique_ptr<std::byte[]> storage_;
+  std::atomic<std::uint64_t> oversized_{0};  // written by the camera thread, read at stop
 };
 
 class ReplayTransport final : public hal::hokuyo::ByteTransport {

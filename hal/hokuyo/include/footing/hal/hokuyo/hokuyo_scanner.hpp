@@ -105,6 +105,8 @@ class HokuyoScanner final : public LaserScanner {
   Status identify();
   void sync_time();
   Status recover_abnormal();
+  // The window and the ME/MD command of this configuration (start_stream and listen).
+  Status prepare_stream_command();
   Status start_stream();
   void lose_connection(bool timed_out);
   // Pulls bytes into rx_, stamping their arrival. 0 when nothing came within timeout.

@@ -32,6 +32,20 @@ struct SensorInfo {
   [[nodiscard]] std::int64_t step_period_ns() const noexcept;
 };
 
+// A UTM-30LX's PP parameters (its data sheet), for decoding a recording before the
+// recording's own PP reply is seen.
+[[nodiscard]] inline SensorInfo utm30lx_parameters() {
+  SensorInfo s;
+  s.dmin_mm = 23;
+  s.dmax_mm = 60000;
+  s.ares = 1440;
+  s.amin = 0;
+  s.amax = 1080;
+  s.afrt = 540;
+  s.scan_rpm = 2400;
+  return s;
+}
+
 // Applies the lines of a VV, PP or II reply (payloads as ScipReplyView::lines gives them).
 // Unknown keys are ignored; returns false when a numeric PP field does not parse.
 bool apply_info_lines(std::span<const std::string_view> lines, SensorInfo& info);

@@ -98,9 +98,9 @@ class SimScipSensor {
   // Answer the next command starting with `cmd` (two letters) with `status` instead.
   void override_next(std::string_view cmd, std::string_view status);
 
-  // The last model().sent_history scans sent, oldest first; sent_total() counts them all.
+  // The last model().sent_history scans sent, oldest first (counters().scans_sent counts
+  // them all).
   [[nodiscard]] const std::deque<SentScan>& sent() const noexcept { return sent_; }
-  [[nodiscard]] std::uint64_t sent_total() const noexcept { return sent_total_; }
   [[nodiscard]] const SimCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] bool streaming() const noexcept { return streaming_; }
   [[nodiscard]] std::uint32_t stamp_ms() const noexcept;
@@ -133,7 +133,6 @@ class SimScipSensor {
   std::deque<SimFault> faults_;
   std::deque<std::pair<std::string, std::string>> overrides_;
   std::deque<SentScan> sent_;
-  std::uint64_t sent_total_ = 0;
   SimCounters counters_;
 };
 
