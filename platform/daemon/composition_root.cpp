@@ -370,7 +370,7 @@ loco::PerceptionStatus CompositionRoot::perception_status() const noexcept {
              : h.camera_ok           ? loco::Health::ok
              : camera_seen_          ? loco::Health::fault
                                      : loco::Health::absent;
-  m.tilt = backends_.tilt ? loco::Health::ok : loco::Health::absent;  // health once wired
+  m.tilt = backends_.tilt ? loco::Health::ok : loco::Health::absent;  // no pipeline: no tilt model to ask
   if (h.can_bus_off) {
     m.can = loco::Health::fault;
   } else if (backends_.can && backends_.can->state() != hal::CanBusState::error_active) {
@@ -378,7 +378,7 @@ loco::PerceptionStatus CompositionRoot::perception_status() const noexcept {
   } else {
     m.can = loco::Health::ok;
   }
-  m.processing_latency_ms = 0;  // set by the pipeline once wired
+  m.processing_latency_ms = 0;  // no pipeline: nothing is processed
   m.dropped_laser_scans_total = static_cast<std::uint16_t>(scans_.overruns() % loco::kDroppedTotalModulo);
   m.dropped_camera_frames_total = static_cast<std::uint16_t>(frames_.overruns() % loco::kDroppedTotalModulo);
   return m;
