@@ -18,6 +18,7 @@
 #include <map>
 #include <optional>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -149,12 +150,36 @@ struct FakeSystemd {
 
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
+// sim.yaml with the smallest training set the schema allows. Training 60000 samples per
+// material takes ~18 s under qemu-user (0.5 s natively) and doubles on a loaded machine,
+// which is longer than a signal test should wait for "ready"; the model's quality does not
+// matter there.
+fs::path quick_sim_config() {
+  std::ifstream in(kExamples / "sim.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string training = "training_per_material: 60000";
+  const std::string calibration = "calibration_file: camera_info_640x480.yaml";
+  const auto t = yaml.find(training);
+  REQUIRE(t != std::string::npos);  // sim.yaml changed: update this test
+  yaml.replace(t, training.size(), "training_per_material: 1000");
+  const auto c = yaml.find(calibration);
+  REQUIRE(c != std::string::npos);
+  yaml.replace(c, calibration.size(),
+               "calibration_file: " + (kExamples / "camera_info_640x480.yaml").string());
+  const fs::path path = fs::temp_directory_path() / ("footing-quick-sim-" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(path) << yaml;
+  return path;
+}
+
 }  // namespace
 
 TEST_CASE("footingd stops cleanly on SIGTERM and SIGINT", "[footingd]") {
+  const fs::path config = quick_sim_config();
   for (int sig : {SIGTERM, SIGINT}) {
     FakeSystemd systemd;
-    Child c({"--config", (kExamples / "sim.yaml").string()}, systemd.name);
+    Child c({"--config", config.string()}, systemd.name);
     REQUIRE(c.pump_until([&] { return contains(c.err_text, "site=daemon.ready"); }));
     CHECK(systemd.receive() == "READY=1");
     REQUIRE(::kill(c.pid, sig) == 0);
@@ -164,6 +189,7 @@ TEST_CASE("footingd stops cleanly on SIGTERM and SIGINT", "[footingd]") {
                                    std::string(sig == SIGTERM ? "SIGTERM" : "SIGINT")));
     CHECK(systemd.receive() == "STOPPING=1");
   }
+  fs::remove(config);
 }
 
 TEST_CASE("footingd --check-config prints OK or every error", "[footingd]") {
