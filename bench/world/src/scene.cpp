@@ -12,10 +12,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#ifndef FOOTING_SCENARIO_DIR
-#define FOOTING_SCENARIO_DIR "bench/scenarios"
-#endif
-
 namespace footing::bench::world {
 namespace {
 
@@ -498,20 +494,22 @@ SceneResult<Scene> load_scene_file(const std::string& path) {
   return s;
 }
 
-std::string scenario_directory() { return FOOTING_SCENARIO_DIR; }
-
 SceneResult<Scene> load_scenario(const std::string& name_or_path) {
   const bool is_name = name_or_path.find('/') == std::string::npos && !name_or_path.ends_with(".yaml") &&
                        !name_or_path.ends_with(".yml");
   if (!is_name) return load_scene_file(name_or_path);
-  auto s = load_scene_file(scenario_directory() + "/" + name_or_path + ".yaml");
-  if (!s && s.error().code == Error::io_error) {
-    std::string names;
-    for (auto n : kBuiltinScenarios) names += (names.empty() ? "" : ", ") + std::string(n);
-    return std::unexpected(SceneError{Error::invalid_argument,
-                                      "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"});
+  for (const BuiltinScenario& b : builtin_scenarios()) {
+    if (b.name != name_or_path) continue;
+    auto s = parse_scene(b.yaml);
+    if (!s) {
+      return std::unexpected(SceneError{s.error().code, "built-in scenario " + name_or_path + ": " + s.error().message});
+    }
+    return s;
   }
-  return s;
+  std::string names;
+  for (auto n : kBuiltinScenarios) names += (names.empty() ? "" : ", ") + std::string(n);
+  return std::unexpected(
+      SceneError{Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"});
 }
 
 }  // namespace footing::bench::world

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -162,11 +163,15 @@ SceneResult<Scene> load_scene_file(const std::string& path);
 // Value checks (counts, ranges, finite numbers), messages with key paths.
 SceneResult<void> validate_scene(const Scene& scene);
 
-// The directory of the built-in scenarios (bench/scenarios, set at build time).
-std::string scenario_directory();
+// A built-in scenario: bench/scenarios/<name>.yaml, compiled into the program, so that
+// it needs no source tree at run time (an installed or cross-built footingd).
+struct BuiltinScenario {
+  std::string_view name;
+  std::string_view yaml;
+};
+std::span<const BuiltinScenario> builtin_scenarios() noexcept;
 
-// A name without '/' or ".yaml" is a built-in scenario (<scenario_directory>/<name>.yaml);
-// anything else is a path.
+// A name without '/' or ".yaml" is a built-in scenario; anything else is a path.
 SceneResult<Scene> load_scenario(const std::string& name_or_path);
 
 // The built-in scenario names: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3.

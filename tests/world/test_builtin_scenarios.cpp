@@ -1,0 +1,31 @@
+// The built-in scenarios live in the programs, not in files beside them.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "footing/bench/world/scene.hpp"
+
+using namespace footing::bench::world;
+
+TEST_CASE("the built-in scenarios are compiled in: the same as their files, no source tree needed",
+          "[world][scene]") {
+  // bench/scenarios holds exactly the names in kBuiltinScenarios, and each compiled-in text
+  // is its file's (a stale generated table would differ).
+  REQUIRE(builtin_scenarios().size() == kBuiltinScenarios.size());
+  for (auto name : kBuiltinScenarios) {
+    INFO(name);
+    std::filesystem::path file = std::filesystem::path(FOOTING_SOURCE_DIR) / "bench" / "scenarios" / name;
+    file += ".yaml";
+    std::ifstream in(file, std::ios::binary);
+    REQUIRE(in);
+    std::ostringstream file_text;
+    file_text << in.rdbuf();
+    const BuiltinScenario* b = nullptr;
+    for (const auto& s : builtin_scenarios()) b = s.name == name ? &s : b;
+    REQUIRE(b != nullptr);
+    CHECK(b->yaml == file_text.str());
+  }
+}
