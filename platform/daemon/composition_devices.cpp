@@ -2,17 +2,15 @@
 // config.*.backend, and their acquisition threads. See composition_root.hpp.
 #include "footing/daemon/composition_root.hpp"
 
-#include <algorithm>
-#include <charconv>
-#include <cstring>
-#include <string>
-#include <string_view>
-
 #include <unistd.h>
+
+#include <algorithm>
 #include <fstream>
 #include <iterator>
-#include "composition_detail.hpp"
+#include <string>
+#include <vector>
 
+#include "composition_detail.hpp"
 #include "footing/daemon/device_geometry.hpp"
 #include "footing/hal/gpio/gpiod_lines.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"

@@ -11,7 +11,6 @@
 
 #include "composition_detail.hpp"
 #include "footing/daemon/can_monitor.hpp"
-
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 
 namespace footing::daemon {
@@ -78,16 +77,10 @@ void CompositionRoot::dispatch_replay(const platform::Record& rec) noexcept {
         ++replay_frame_errors_;
         break;
       }
-      Status st = fail(Error::unsupported);
-      const std::size_t stride = h.bytes_per_line != 0               ? h.bytes_per_line
-                                 : format == hal::PixelFormat::rgb24 ? 3U * h.width
-                                                                     : 2U * h.width;
-      switch (format) {
-        case hal::PixelFormat::yuyv: st = hal::yuyv_to_rgb8(data, stride, replay_frame_); break;
-        case hal::PixelFormat::rgb24: st = hal::rgb24_to_rgb8(data, stride, replay_frame_); break;
-        case hal::PixelFormat::mjpeg: st = replay_mjpeg_->decode(data, replay_frame_); break;
-      }
-      if (!st) {
+      const std::size_t stride = h.bytes_per_line != 0
+                                     ? h.bytes_per_line
+                                     : hal::packed_stride_bytes(format, static_cast<int>(h.width));
+      if (!hal::decode_frame(format, data, stride, *replay_mjpeg_, replay_frame_)) {
         ++replay_frame_errors_;
         break;
       }

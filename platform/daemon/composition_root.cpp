@@ -1,5 +1,3 @@
-#include "footing/daemon/composition_root.hpp"
-
 // CompositionRoot, part 1: build(), the loop (run, run_cycle), the heartbeat, the stop
 // summary and the overlay. Part 2 (composition_devices.cpp) sets up the pipeline and the
 // devices, part 3 (composition_replay.cpp) the replay.
@@ -460,7 +458,7 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
                 {"latency_p99_ms", f.latency_p99_ms}, {"latency_max_ms", f.latency_max_ms});
   }
   if (monitor_) {
-    monitor_->poll(replay_ ? replay_now_ns_ : clock_.now_ns());
+    monitor_->poll(pipeline_now_ns(clock_.now_ns()));
     FOOTING_LOG(log_, LogLevel::info, "can.digest", "frames seen by the gait selector",
                 {"frames", monitor_->frames()}, {"fnv1a", monitor_->digest()},
                 {"gait_switches", monitor_->gait_switches()});

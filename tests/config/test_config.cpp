@@ -314,26 +314,17 @@ can:
 }
 
 TEST_CASE("mount vectors and the sim section", "[config]") {
-  auto ok = load(std::string(kMinimal) + R"(mount:
-  tilt_axis_m: [0.2, 0.0, 0.4]
-  camera_rpy_deg: [0, 30, 0x0]
-sim:
-  scene: sidewalk2
-  camera_source: still
-  monitor: false
-)");
-  REQUIRE_FALSE(ok.has_value());  // 0x0 is an integer string, not a real: refused
-  INFO(all(ok.error()));
-  CHECK(has_error(ok.error(), "mount.camera_rpy_deg[2]", 0, "expected a number"));
+  // The same mount and sim sections, with the camera's yaw written as `yaw`.
+  auto with_yaw = [](const std::string& yaw) {
+    return load(std::string(kMinimal) + "mount:\n  tilt_axis_m: [0.2, 0.0, 0.4]\n  camera_rpy_deg: [0, 30, " +
+                yaw + "]\nsim:\n  scene: sidewalk2\n  camera_source: still\n  monitor: false\n");
+  };
+  auto hex = with_yaw("0x0");
+  REQUIRE_FALSE(hex.has_value());  // 0x0 is an integer string, not a real: refused
+  INFO(all(hex.error()));
+  CHECK(has_error(hex.error(), "mount.camera_rpy_deg[2]", 0, "expected a number"));
 
-  auto good = load(std::string(kMinimal) + R"(mount:
-  tilt_axis_m: [0.2, 0.0, 0.4]
-  camera_rpy_deg: [0, 30, 5]
-sim:
-  scene: sidewalk2
-  camera_source: still
-  monitor: false
-)");
+  auto good = with_yaw("5");
   REQUIRE(good.has_value());
   CHECK(good->mount.tilt_axis_m == std::array<double, 3>{0.2, 0.0, 0.4});
   CHECK(good->mount.camera_rpy_deg == std::array<double, 3>{0.0, 30.0, 5.0});

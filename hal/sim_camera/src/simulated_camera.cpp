@@ -76,13 +76,7 @@ Result<bool> SimulatedCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_n
               .data = wire.data(),
               .size = wire.size()});
   if (out.width != config_.width || out.height != config_.height) out.resize(config_.width, config_.height);
-  Status decoded = fail(Error::unsupported);
-  switch (config_.format) {
-    case PixelFormat::yuyv: decoded = yuyv_to_rgb8(wire, encoder_.stride_bytes(), out); break;
-    case PixelFormat::rgb24: decoded = rgb24_to_rgb8(wire, encoder_.stride_bytes(), out); break;
-    case PixelFormat::mjpeg: decoded = decoder_.decode(wire, out); break;
-  }
-  if (!decoded) {
+  if (!decode_frame(config_.format, wire, encoder_.stride_bytes(), decoder_, out)) {
     ++counters_.decode_errors;
     return false;
   }

@@ -91,6 +91,16 @@ Status MjpegDecoder::decode(std::span<const std::uint8_t> jpeg, ImageRgb8& out) 
   return ok();
 }
 
+Status decode_frame(PixelFormat format, std::span<const std::uint8_t> src, std::size_t stride_bytes,
+                    MjpegDecoder& mjpeg, ImageRgb8& out) noexcept {
+  switch (format) {
+    case PixelFormat::yuyv: return yuyv_to_rgb8(src, stride_bytes, out);
+    case PixelFormat::rgb24: return rgb24_to_rgb8(src, stride_bytes, out);
+    case PixelFormat::mjpeg: return mjpeg.decode(src, out);
+  }
+  return fail(Error::unsupported);
+}
+
 std::uint32_t SequenceTracker::observe(std::uint32_t sequence) noexcept {
   std::uint32_t lost = 0;
   if (have_last_) {

@@ -189,9 +189,9 @@ Status V4l2Camera::open_and_stream() {
   negotiated_.width_px = config_.width_px;
   negotiated_.height_px = config_.height_px;
   negotiated_.bytes_per_line = fmt.fmt.pix.bytesperline;
-  if (negotiated_.bytes_per_line == 0U && negotiated_.format != PixelFormat::mjpeg) {
+  if (negotiated_.bytes_per_line == 0U) {
     negotiated_.bytes_per_line =
-        static_cast<std::uint32_t>(config_.width_px) * (negotiated_.format == PixelFormat::yuyv ? 2U : 3U);
+        static_cast<std::uint32_t>(packed_stride_bytes(negotiated_.format, config_.width_px));
   }
 
   // 4. Frame rate, where the device lets us choose it.
@@ -355,11 +355,7 @@ Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
                 .stamp_ns = stamp_ns,
                 .data = bytes.data(),
                 .size = bytes.size()});
-    switch (negotiated_.format) {
-      case PixelFormat::yuyv: converted = yuyv_to_rgb8(bytes, negotiated_.bytes_per_line, out); break;
-      case PixelFormat::rgb24: converted = rgb24_to_rgb8(bytes, negotiated_.bytes_per_line, out); break;
-      case PixelFormat::mjpeg: converted = mjpeg_.decode(bytes, out); break;
-    }
+    converted = decode_frame(negotiated_.format, bytes, negotiated_.bytes_per_line, mjpeg_, out);
   }
   if (xioctl(fd_, VIDIOC_QBUF, &buf) < 0) {
     const int err = errno;

@@ -84,6 +84,24 @@ class MjpegDecoder {
   void* handle_ = nullptr;  // tjhandle
 };
 
+// Bytes per row of a tightly packed frame (YUYV 2, RGB24 3 per pixel; MJPEG has no rows:
+// 0): the stride to assume when the device or a recording gives none.
+[[nodiscard]] constexpr std::size_t packed_stride_bytes(PixelFormat f, int width) noexcept {
+  const auto w = static_cast<std::size_t>(width < 0 ? 0 : width);
+  switch (f) {
+    case PixelFormat::yuyv: return 2U * w;
+    case PixelFormat::rgb24: return 3U * w;
+    case PixelFormat::mjpeg: return 0;
+  }
+  return 0;
+}
+
+// One frame as the device delivers it into `out` (already sized): the conversion of the
+// V4L2 camera, the simulated camera and a replay alike. `stride_bytes` is ignored for
+// MJPEG. Errors as yuyv_to_rgb8, rgb24_to_rgb8 and MjpegDecoder::decode give them.
+Status decode_frame(PixelFormat format, std::span<const std::uint8_t> src, std::size_t stride_bytes,
+                    MjpegDecoder& mjpeg, ImageRgb8& out) noexcept;
+
 // Counts frames lost between consecutive V4L2 sequence numbers (a 32-bit counter that
 // wraps). The first frame after reset() counts no loss; a sequence that goes backwards
 // (the driver restarted its count) counts no loss and restarts tracking. O(1).
