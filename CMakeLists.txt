@@ -45,10 +45,11 @@ if(FOOTING_BUILD_HOSTED)
   add_subdirectory(hal)
   add_subdirectory(platform)
 endif()
-# bench/ before tests/, so that tests of bench libraries can see whether they are built.
-# The simulated world (bench/world, bench/hil) is built in every hosted build: footingd's
-# simulated devices use it. FOOTING_BUILD_BENCH adds the benchmarks and the bench's tests.
+# sim/ and bench/ before tests/, so that tests of their libraries can see whether they
+# are built. The simulator (sim/) is built in every hosted build: footingd's simulated
+# devices use it. FOOTING_BUILD_BENCH adds the benchmarks and the bench's tests.
 if(FOOTING_BUILD_HOSTED)
+  add_subdirectory(sim)
   add_subdirectory(bench)
 endif()
 if(FOOTING_BUILD_TESTS)

@@ -21,8 +21,8 @@ build=$(cd "${1:-$src/build/host}" && pwd)
 work=${2:-/tmp/footing-incidence}
 mkdir -p "$work"
 cd "$work"
-collect=$build/bench/world/tools/footing-collect
-scan=$build/bench/world/tools/footing-world-scan
+collect=$build/sim/world/tools/footing-collect
+scan=$build/sim/world/tools/footing-world-scan
 exp=$build/bench/intensity/footing-incidence-experiment
 to_readings=$src/bench/intensity/scan_to_readings.py
 for t in "$collect" "$scan" "$exp"; do
@@ -73,7 +73,7 @@ run D2_uniform_to_scenes --train col_uniform_train.csv --test "$all" --segment-c
 mkdir -p lambert
 for s in "${scenes[@]}"; do
   {
-    cat "$src/bench/scenarios/$s.yaml"
+    cat "$src/sim/scenarios/$s.yaml"
     printf 'laser:\n  materials:\n'
     for m in grass sand concrete metal; do printf '    %s: {incidence_weight: 1.0}\n' "$m"; done
   } >"lambert/$s.yaml"

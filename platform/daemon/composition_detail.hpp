@@ -10,7 +10,7 @@
 #include "footing/core/clock.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/platform/config.hpp"
-#include "sim_world.hpp"
+#include "footing/sim/devices/sim_world.hpp"
 
 namespace footing::daemon::detail {
 

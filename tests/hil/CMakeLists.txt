@@ -1,6 +1,6 @@
 # The bench's tests run in the host presets only (FOOTING_BUILD_BENCH is off in asan and cross).
-if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
-  footing_add_test(hil SOURCES test_sim_link.cpp LIBS footing::bench_hil)
+if(FOOTING_BUILD_BENCH AND TARGET footing_sim_devices)
+  footing_add_test(hil SOURCES test_sim_link.cpp LIBS footing::sim_devices)
 endif()
 
 # The whole bench, short: one moving scenario, Color + likelihood, every fault kind. The

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "footing/bench/hil/sim_link_transport.hpp"
-#include "footing/bench/hil/world_range_source.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
+#include "footing/sim/devices/sim_link_transport.hpp"
+#include "footing/sim/devices/world_range_source.hpp"
 
 using namespace footing;
 using namespace footing::bench;

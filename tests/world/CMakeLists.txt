@@ -1,14 +1,14 @@
-# The simulated world of the HIL bench (bench/world): built in every hosted build, tested
+# The simulated world of the simulator (sim/world): built in every hosted build, tested
 # where the bench is (FOOTING_BUILD_BENCH: not in the asan and cross presets).
-if(FOOTING_BUILD_BENCH AND TARGET footing_bench_world)
+if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
   footing_add_test(world
     SOURCES test_scene.cpp test_builtin_scenarios.cpp test_raycast.cpp test_laser.cpp test_camera.cpp test_collect.cpp
-    LIBS footing::bench_world footing::platform
+    LIBS footing::sim_world footing::platform
     LABELS bench)
 endif()
 
 # The tools: usage, a bad scenario's message, a small collection.
-if(FOOTING_BUILD_BENCH AND TARGET footing_bench_world)
+if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
   add_test(NAME world_tool_help COMMAND $<TARGET_FILE:footing-collect> --help)
   set_tests_properties(world_tool_help PROPERTIES LABELS "unit;bench" PASS_REGULAR_EXPRESSION "usage: footing-collect")
   add_test(NAME world_tool_bad_scenario

@@ -6,18 +6,18 @@
 #include <sstream>
 #include <string>
 
-#include "footing/bench/world/scene.hpp"
+#include "footing/sim/world/scene.hpp"
 
 using namespace footing::bench::world;
 
 TEST_CASE("the built-in scenarios are compiled in: the same as their files, no source tree needed",
           "[world][scene]") {
-  // bench/scenarios holds exactly the names in kBuiltinScenarios, and each compiled-in text
+  // sim/scenarios holds exactly the names in kBuiltinScenarios, and each compiled-in text
   // is its file's (a stale generated table would differ).
   REQUIRE(builtin_scenarios().size() == kBuiltinScenarios.size());
   for (auto name : kBuiltinScenarios) {
     INFO(name);
-    std::filesystem::path file = std::filesystem::path(FOOTING_SOURCE_DIR) / "bench" / "scenarios" / name;
+    std::filesystem::path file = std::filesystem::path(FOOTING_SOURCE_DIR) / "sim" / "scenarios" / name;
     file += ".yaml";
     std::ifstream in(file, std::ios::binary);
     REQUIRE(in);

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "footing/bench/world/world.hpp"
 #include "footing/platform/image_io.hpp"
+#include "footing/sim/world/world.hpp"
 #include "world_fixtures.hpp"
 
 using namespace footing::bench::world;

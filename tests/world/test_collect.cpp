@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "footing/bench/world/collect.hpp"
+#include "footing/sim/world/collect.hpp"
 
 using namespace footing::bench::world;
 using footing::TerrainClass;

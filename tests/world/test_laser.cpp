@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "footing/bench/world/laser_model.hpp"
-#include "footing/bench/world/world.hpp"
+#include "footing/sim/world/laser_model.hpp"
+#include "footing/sim/world/world.hpp"
 #include "world_fixtures.hpp"
 
 using namespace footing::bench::world;

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "footing/bench/world/world.hpp"
+#include "footing/sim/world/world.hpp"
 #include "world_fixtures.hpp"
 
 using namespace footing::bench::world;

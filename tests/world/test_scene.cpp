@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "footing/bench/world/scene.hpp"
+#include "footing/sim/world/scene.hpp"
 #include "world_fixtures.hpp"
 
 using namespace footing::bench::world;

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "footing/bench/world/scene.hpp"
-#include "footing/bench/world/world.hpp"
+#include "footing/sim/world/scene.hpp"
+#include "footing/sim/world/world.hpp"
 
 namespace footing::bench::world::test {
 

@@ -10,10 +10,6 @@
 #include <unordered_map>
 
 #include "footing/bench/hil/report.hpp"
-#include "footing/bench/hil/scene_setup.hpp"
-#include "footing/bench/hil/sim_link_transport.hpp"
-#include "footing/bench/hil/world_range_source.hpp"
-#include "footing/bench/world/world.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/sim/sim_scip_sensor.hpp"
 #include "footing/hal/simulated_camera.hpp"
@@ -24,6 +20,10 @@
 #include "footing/pipeline/intensity_classifier.hpp"
 #include "footing/platform/candump_log.hpp"
 #include "footing/platform/terrain_pipeline.hpp"
+#include "footing/sim/devices/scene_setup.hpp"
+#include "footing/sim/devices/sim_link_transport.hpp"
+#include "footing/sim/devices/world_range_source.hpp"
+#include "footing/sim/world/world.hpp"
 
 namespace footing::bench::hil {
 

@@ -10,7 +10,7 @@
 
 #include "footing/bench/hil/bench_run.hpp"
 #include "footing/bench/hil/report.hpp"
-#include "footing/bench/world/scene.hpp"
+#include "footing/sim/world/scene.hpp"
 
 using namespace footing;
 using namespace footing::bench;

@@ -40,7 +40,7 @@ logging:
 
 # The simulated world the sim backends see (docs/configuration.md, "sim").
 sim:
-  scene: outdoor1            # a bench scenario (bench/scenarios) or a scene file
+  scene: outdoor1            # a built-in scenario (sim/scenarios) or a scene file
   seed: 1
   training_per_material: 60000   # no perception.model_file: trained from the scene at start
   camera_source: render

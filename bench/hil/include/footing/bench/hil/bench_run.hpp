@@ -3,7 +3,7 @@
 // paper's evaluation (every segmenter x classifier on each tilt sweep, batch Algorithm 1)
 // scored against the world's ground truth.
 //
-//   world (bench/world) --ray cast--> SimScipSensor --SCIP bytes--> HokuyoScanner (real)
+//   world (sim/world) --ray cast--> SimScipSensor --SCIP bytes--> HokuyoScanner (real)
 //   world --render--> SimulatedCamera --YUYV/MJPEG--> V4L2 decode code (real)
 //   world tilt profile --index events--> tilt model (hal/tilt, real)
 //   TerrainPipeline --E2E frames--> SimulatedCanBus --> TerrainReceiver + GaitSelector
@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "footing/bench/world/scene.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/hal/pixel_convert.hpp"
 #include "footing/pipeline/batch.hpp"
+#include "footing/sim/world/scene.hpp"
 
 namespace footing::bench::hil {
 

@@ -1,0 +1,123 @@
+#include "footing/sim/devices/sim_world.hpp"
+
+#include <cmath>
+#include <optional>
+
+#include "footing/daemon/index_tap.hpp"
+#include "footing/hal/simulated_camera.hpp"
+#include "footing/sim/devices/scene_setup.hpp"
+#include "footing/sim/world/scene.hpp"
+
+namespace footing::daemon {
+namespace world = bench::world;
+
+namespace {
+
+// Reads the world's pose through a pointer to the world-time origin, which moves when
+// the simulated sensor starts.
+class WorldPoses final : public geometry::PoseSource {
+ public:
+  WorldPoses(const world::World& w, const Nanoseconds& t0) : world_(w), t0_(t0) {}
+  [[nodiscard]] std::optional<Eigen::Isometry3f> world_from_robot(
+      Nanoseconds stamp_ns) const noexcept override {
+    return world_.robot_pose(stamp_ns - t0_).cast<float>();
+  }
+
+ private:
+  const world::World& world_;
+  const Nanoseconds& t0_;
+};
+
+hal::PixelFormat pixel_format(platform::PixelFormat f) {
+  return f == platform::PixelFormat::mjpeg ? hal::PixelFormat::mjpeg : hal::PixelFormat::yuyv;
+}
+
+}  // namespace
+
+SimWorld::~SimWorld() {
+  if (server_) server_->stop();
+}
+
+Result<std::unique_ptr<SimWorld>> SimWorld::create(const platform::DaemonConfig& config, Nanoseconds now_ns,
+                                                   std::string* error) {
+  auto scene = world::load_scenario(config.sim.scene);
+  if (!scene) {
+    if (error != nullptr) *error = "sim.scene: " + scene.error().message;
+    return fail(scene.error().code);
+  }
+  scene->seed ^= config.sim.seed * 0x9E3779B97F4A7C15ULL;
+  const world::CameraMount& cam = scene->sensor.camera;
+  if (config.camera.width != cam.width_px || config.camera.height != cam.height_px) {
+    if (error != nullptr) {
+      *error = "camera.width/height " + std::to_string(config.camera.width) + "x" +
+               std::to_string(config.camera.height) + " differ from the scene's camera " +
+               std::to_string(cam.width_px) + "x" + std::to_string(cam.height_px);
+    }
+    return fail(Error::invalid_argument);
+  }
+  std::unique_ptr<SimWorld> w(new SimWorld());
+  w->t0_ns_ = now_ns;
+  w->world_ = std::make_unique<world::World>(*scene);
+  const bench::hil::SceneGeometry g = bench::hil::scene_geometry(*w->world_);
+  w->geometry_ = {g.intrinsics, g.camera_from_robot, g.laser_mount, g.tilt};
+  w->poses_ = std::make_unique<WorldPoses>(*w->world_, w->t0_ns_);
+  return w;
+}
+
+Result<intensity::IntensityModel> SimWorld::train_model(int per_material, std::string* error) const {
+  return bench::hil::train_scene_model(world_->scene(), static_cast<std::uint64_t>(per_material),
+                                       world_->scene().seed, error);
+}
+
+Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {
+  hal::sim::SimSensorModel model;
+  model.sent_history = 4;  // footingd runs for hours: keep no history to speak of
+  source_ = std::make_unique<bench::hil::WorldRangeSource>(*world_, 64);
+  sensor_ = std::make_unique<hal::sim::SimScipSensor>(model, *source_);
+  source_->attach(*sensor_, model.initial_stamp_ms);
+  t0_ns_ = now_ns;  // the server's sensor clock starts now
+  auto server = hal::sim::SimScipServer::serve_pty(*sensor_, link);
+  if (!server) return fail(server.error());
+  server_ = std::move(*server);
+  link_ = link;
+  return ok();
+}
+
+std::unique_ptr<hal::Camera> SimWorld::make_camera(const Clock& clock, const platform::CameraConfig& camera,
+                                                   platform::SimCameraSource source) const {
+  hal::SimulatedCameraConfig cc{.width = camera.width,
+                                .height = camera.height,
+                                .fps = static_cast<double>(camera.fps),
+                                .format = pixel_format(camera.pixel_format)};
+  const world::World* w = world_.get();
+  const Nanoseconds* t0 = &t0_ns_;
+  if (source == platform::SimCameraSource::still) {
+    // One rendering, reused: keeps the simulation's cost out of a benchmark.
+    auto still = std::make_shared<ImageRgb8>();
+    return std::make_unique<hal::SimulatedCamera>(
+        clock, cc, [w, t0, still](Nanoseconds stamp_ns, ImageRgb8& out) {
+          if (still->width == 0) {
+            still->resize(out.width, out.height);
+            w->render(stamp_ns - *t0, *still);
+          }
+          std::copy(still->data.begin(), still->data.end(), out.data.begin());
+        });
+  }
+  return std::make_unique<hal::SimulatedCamera>(
+      clock, cc, [w, t0](Nanoseconds stamp_ns, ImageRgb8& out) { w->render(stamp_ns - *t0, out); });
+}
+
+}  // namespace footing::daemon
+
+namespace footing::daemon {
+namespace world = bench::world;
+
+std::unique_ptr<hal::GpioInput> SimWorld::make_index_line(const Clock& clock) const {
+  // The world's nod starts at its minimum at world time 0; the switch fires at phase 0.05.
+  const Nanoseconds period = geometry_.tilt.period_ns;
+  return std::make_unique<ClockedIndexLine>(
+      clock, t0_ns_ + static_cast<Nanoseconds>(geometry_.tilt.index_phase * static_cast<double>(period)),
+      period);
+}
+
+}  // namespace footing::daemon

@@ -1,0 +1,181 @@
+// A simulated scene: the ground (material patches over a gentle height field), obstacles,
+// the sensor head's mounting, the tilt profile, the robot's path and the lighting.
+// Parsed from YAML (format in bench/README.md); every error names the key path
+// ("patches[2].polygon: needs at least 3 points").
+//
+// Frames (all right-handed, metres, radians):
+//   world  x east/forward, y left, z up; the ground is z = height(x, y).
+//   robot  origin on the ground under the robot's centre (plus bobbing), x forward,
+//          y left, z up; heading is the yaw of robot x from world x.
+//   tilt   origin on the tilt axis (sensor.tilt_axis_m in the robot frame), rotated by
+//          the tilt angle about +y: a positive tilt pitches the scan plane nose-down.
+//   laser  origin at sensor.laser_offset_m in the tilt frame, x = step AFRT (front),
+//          y left; the scan plane is laser z = 0.
+//   camera body: position/rpy relative to the robot (positive pitch looks down);
+//          optical: z along the view, x right, y down (pixel u right, v down).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "footing/core/error.hpp"
+#include "footing/core/terrain_class.hpp"
+#include "footing/sim/world/laser_model.hpp"
+
+namespace footing::bench::world {
+
+struct Vec2 {
+  double x = 0.0, y = 0.0;
+};
+struct Vec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+
+// One term of the height field: amplitude * sin(2 pi (d . p) / wavelength + phase), d the
+// unit vector at direction_rad from world x.
+struct HeightWave {
+  double amplitude_m = 0.0;
+  double wavelength_m = 1.0;
+  double direction_rad = 0.0;
+  double phase_rad = 0.0;
+};
+
+struct Ground {
+  TerrainClass default_material = TerrainClass::concrete;  // where no patch covers
+  double base_height_m = 0.0;
+  Vec2 slope = {};                // dz/dx, dz/dy of a plane under the waves
+  std::vector<HeightWave> waves;  // summed on top of the plane
+  double edge_roughness_m = 0.0;  // patch boundaries wander by up to about this much
+};
+
+// A region of one material. Later patches paint over earlier ones.
+struct Patch {
+  TerrainClass material = TerrainClass::grass;
+  std::vector<Vec2> polygon;  // world x/y, >= 3 points, either winding
+};
+
+enum class ObstacleShape : std::uint8_t { box, cylinder };
+
+// Standing on the ground at center_m; its base reaches below the lowest ground nearby.
+struct Obstacle {
+  ObstacleShape shape = ObstacleShape::box;
+  TerrainClass material = TerrainClass::concrete;
+  Vec2 center_m = {};
+  Vec3 size_m = {0.2, 0.2, 0.2};  // box: x, y, height (before yaw)
+  double yaw_rad = 0.0;           // box only
+  double radius_m = 0.1;          // cylinder only
+  double height_m = 0.2;          // cylinder only (box uses size_m.z)
+};
+
+// plumb_bob (OpenCV/ROS) distortion of normalised image coordinates.
+struct Distortion {
+  double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
+};
+
+struct CameraMount {
+  Vec3 position_m = {0.10, 0.0, 0.42};  // in the robot frame
+  Vec3 rpy_rad = {0.0, 0.45, 0.0};      // roll, pitch (down positive), yaw; ZYX order
+  int width_px = 640;
+  int height_px = 480;
+  double fx = 530.0, fy = 530.0, cx = 319.5, cy = 239.5;
+  Distortion distortion = {-0.12, 0.03, 0.0005, -0.0003, 0.0};
+  double noise_sigma = 2.0;  // pixel noise, 8-bit units
+};
+
+struct SensorMount {
+  Vec3 tilt_axis_m = {0.10, 0.0, 0.38};   // in the robot frame; the paper: 38 cm up
+  Vec3 laser_offset_m = {0.0, 0.0, 0.0};  // laser origin in the tilt frame
+  CameraMount camera;
+};
+
+enum class TiltProfile : std::uint8_t { triangle, sine };
+
+struct Tilt {
+  double min_rad = 0.15;   // least nose-down
+  double max_rad = 0.75;   // most nose-down
+  double period_s = 2.0;   // a full min -> max -> min cycle
+  TiltProfile profile = TiltProfile::triangle;
+};
+
+struct Bobbing {
+  double amplitude_m = 0.0;   // vertical, peak
+  double frequency_hz = 0.0;  // step frequency
+  double pitch_amplitude_rad = 0.0;
+};
+
+struct RobotPath {
+  Vec2 start_m = {};
+  double heading_rad = 0.0;
+  double speed_mps = 0.0;        // 0: standing (Sidewalk sets); 0.75 (Outdoor sets)
+  double yaw_rate_radps = 0.0;   // 0: straight line
+  Bobbing bobbing;
+};
+
+// Ground regions without direct sun (a tree's or a building's shadow).
+struct Shade {
+  std::vector<Vec2> polygon;
+  double strength = 0.7;  // fraction of direct sun removed, 0..1
+};
+
+struct Lighting {
+  double sun_azimuth_rad = 0.8;    // from world x, counter-clockwise
+  double sun_elevation_rad = 0.9;  // above the horizon, > 0
+  double sun_intensity = 0.8;      // direct light on a surface facing the sun
+  double ambient = 0.45;           // sky light
+  double exposure = 1.0;           // camera gain
+  double cloud_period_s = 0.0;     // > 0: the sun dims and returns with this period
+  double cloud_depth = 0.0;        // fraction of direct sun removed at the darkest, 0..1
+  std::vector<Shade> shade;
+};
+
+struct Scene {
+  std::string name = "unnamed";
+  std::uint64_t seed = 1;
+  Ground ground;
+  std::vector<Patch> patches;
+  std::vector<Obstacle> obstacles;
+  SensorMount sensor;
+  Tilt tilt;
+  RobotPath robot;
+  Lighting lighting;
+  LaserModel laser = default_laser_model();
+};
+
+// A scene error for humans: code plus "key.path[i]: what is wrong".
+struct SceneError {
+  Error code = Error::parse_error;
+  std::string message;
+};
+template <typename T>
+using SceneResult = std::expected<T, SceneError>;
+
+// Parses YAML text. Unknown keys are errors (typos do not silently fall back to
+// defaults). Calls validate_scene. Allocates; not for the real-time loop.
+SceneResult<Scene> parse_scene(std::string_view yaml_text);
+
+// Reads and parses a file; errors are prefixed with the path.
+SceneResult<Scene> load_scene_file(const std::string& path);
+
+// Value checks (counts, ranges, finite numbers), messages with key paths.
+SceneResult<void> validate_scene(const Scene& scene);
+
+// A built-in scenario: sim/scenarios/<name>.yaml, compiled into the program, so that
+// it needs no source tree at run time (an installed or cross-built footingd).
+struct BuiltinScenario {
+  std::string_view name;
+  std::string_view yaml;
+};
+std::span<const BuiltinScenario> builtin_scenarios() noexcept;
+
+// A name without '/' or ".yaml" is a built-in scenario; anything else is a path.
+SceneResult<Scene> load_scenario(const std::string& name_or_path);
+
+// The built-in scenario names: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3.
+inline constexpr std::array<std::string_view, 5> kBuiltinScenarios = {
+    "sidewalk1", "sidewalk2", "outdoor1", "outdoor2", "outdoor3"};
+
+}  // namespace footing::bench::world

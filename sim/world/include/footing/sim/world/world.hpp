@@ -1,0 +1,171 @@
+// The simulated world: ray casting, the laser's view, the camera's view, ground truth.
+// Built from a validated Scene. After construction every method is const, allocates
+// nothing (render/scan write into caller buffers) and is safe to call from several
+// threads at once. Random numbers are derived from (scene seed, time stamp), so a call's
+// output depends only on its arguments, never on call order.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "footing/core/clock.hpp"
+#include "footing/core/error.hpp"
+#include "footing/core/image.hpp"
+#include "footing/core/terrain_class.hpp"
+#include "footing/sim/world/scene.hpp"
+
+namespace footing::bench::world {
+
+// The first surface along a ray.
+struct Hit {
+  double range_m = 0.0;          // distance from the ray origin
+  TerrainClass material = TerrainClass::unknown;
+  double incidence_rad = 0.0;    // angle between the ray and the surface normal, 0..pi/2
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   // world frame
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); // world frame, facing the ray
+  int obstacle = -1;             // index into Scene::obstacles, -1 for the ground
+};
+
+// Which steps a scan covers and how fast the mirror turns. Defaults: UTM-30LX, the full
+// 270 degrees (steps 0..1080, AFRT 540, 1440 steps per turn = 0.25 degrees, 25 ms a turn).
+struct ScanGeometry {
+  std::uint16_t first_step = 0;
+  std::uint16_t last_step = 1080;
+  std::uint16_t front_step = 540;     // AFRT: the step looking along laser x
+  std::uint16_t steps_per_rev = 1440; // ARES
+  Nanoseconds scan_period_ns = 25 * kNsPerMs;
+  // The tilt servo keeps moving during a scan: step i sees tilt_rad + rate * (its time -
+  // t). 0 holds the tilt for the whole scan (at 0.6 rad/s that is off by up to 0.9 deg).
+  double tilt_rate_radps = 0.0;
+
+  [[nodiscard]] std::size_t step_count() const noexcept {
+    return last_step >= first_step ? static_cast<std::size_t>(last_step - first_step) + 1U : 0U;
+  }
+  // Counter-clockwise from laser x (the SCIP convention: larger steps turn left).
+  [[nodiscard]] double step_angle_rad(std::uint32_t step) const noexcept;
+  [[nodiscard]] Nanoseconds step_period_ns() const noexcept {
+    return scan_period_ns / static_cast<Nanoseconds>(steps_per_rev);
+  }
+};
+
+// One simulated step: what the sensor reports plus the ground truth behind it.
+struct SimulatedReturn {
+  std::uint32_t range_mm_or_code = 0;  // >= kScipDminMm: range in mm; else a SCIP error code
+  std::uint32_t intensity = 0;         // raw units; 0 when nothing returned
+  TerrainClass truth = TerrainClass::unknown;  // material hit (unknown: no surface)
+  float true_range_m = 0.0F;           // noise-free range; NaN when nothing was hit
+  float incidence_rad = 0.0F;          // NaN when nothing was hit
+  float x_m = 0.0F, y_m = 0.0F, z_m = 0.0F;  // true hit point, world frame (NaN: none)
+};
+
+// TerrainClass per pixel, row-major; unknown where a pixel sees no surface (sky).
+struct LabelImage {
+  int width = 0;
+  int height = 0;
+  std::vector<TerrainClass> labels;
+  void resize(int w, int h) {
+    width = w;
+    height = h;
+    labels.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), TerrainClass::unknown);
+  }
+  [[nodiscard]] TerrainClass at(int x, int y) const noexcept {
+    return labels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+  }
+};
+
+// plumb_bob on normalised coordinates (x/z, y/z): distorted = f(undistorted).
+Eigen::Vector2d distort_normalized(const Distortion& d, const Eigen::Vector2d& p) noexcept;
+// The inverse by fixed-point iteration (as OpenCV's undistortPoints); exact to ~1e-9 for
+// the mild distortion of a webcam lens.
+Eigen::Vector2d undistort_normalized(const Distortion& d, const Eigen::Vector2d& p) noexcept;
+
+class World {
+ public:
+  // Precondition: validate_scene(scene) succeeded. Allocates the camera's ray table
+  // (width x height unit vectors).
+  explicit World(Scene scene);
+
+  [[nodiscard]] const Scene& scene() const noexcept { return scene_; }
+
+  // Ground surface. O(waves) per call; material O(patches * polygon size).
+  [[nodiscard]] double ground_height_m(double x_m, double y_m) const noexcept;
+  [[nodiscard]] Eigen::Vector3d ground_normal(double x_m, double y_m) const noexcept;
+  [[nodiscard]] TerrainClass ground_material(double x_m, double y_m) const noexcept;
+
+  // The first surface along origin + s * direction for 0 < s <= max_range_m, or nullopt.
+  // `direction` need not be unit length. The height field is marched with steps bounded
+  // by its Lipschitz constant, then bisected to 0.1 mm (docs/simulation.md).
+  [[nodiscard]] std::optional<Hit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                        double max_range_m = 30.0) const noexcept;
+
+  // Poses at time t (ns since the start of the scene).
+  [[nodiscard]] Eigen::Isometry3d robot_pose(Nanoseconds t_ns) const noexcept;
+  // The scene's tilt profile (the bench's tilt servo may use it).
+  [[nodiscard]] double tilt_at_rad(Nanoseconds t_ns) const noexcept;
+  // world <- laser for a tilt angle at time t.
+  [[nodiscard]] Eigen::Isometry3d laser_pose(Nanoseconds t_ns, double tilt_rad) const noexcept;
+  // world <- camera optical frame (z along the view, x right, y down).
+  [[nodiscard]] Eigen::Isometry3d camera_pose(Nanoseconds t_ns) const noexcept;
+
+  // One scan starting at t_ns (the time of first_step; step i at t + i * step period, with
+  // the robot pose of that instant and tilt_rad + geometry.tilt_rate_radps * i * step period).
+  // out.size() must equal geometry.step_count(), else invalid_argument. No allocation.
+  Status scan(Nanoseconds t_ns, float tilt_rad, std::span<SimulatedReturn> out,
+              const ScanGeometry& geometry = {}) const noexcept;
+
+  // Camera: pixel (u right, v down; pixel centres at integers) of a world point, with
+  // distortion; nullopt behind the camera or outside the image.
+  [[nodiscard]] std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& point_world,
+                                                       Nanoseconds t_ns) const noexcept;
+  // Unit ray of pixel (u, v) in the optical frame (undistorted).
+  [[nodiscard]] Eigen::Vector3d pixel_ray(double u, double v) const noexcept;
+
+  // Renders the camera's view at t_ns into `image` (resized to the camera size if it is
+  // not already) and, if given, the label image. Sets stamp_ns. threads > 1 renders bands
+  // of rows on that many threads (started and joined in the call: allocates); the output
+  // does not depend on the thread count.
+  void render(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels = nullptr, unsigned threads = 1) const;
+  // Rows [row_begin, row_end) only; image and labels must already have the camera's size.
+  void render_rows(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels, int row_begin, int row_end) const;
+
+  // The linear-light colour (0..1 per channel, before lighting) of a material at a world
+  // point, for a pixel footprint of footprint_m (textures fade finer detail).
+  [[nodiscard]] Eigen::Vector3d albedo(TerrainClass material, double x_m, double y_m, double footprint_m) const noexcept;
+  // Light falling on a surface point with normal n at time t: ambient + direct (sun, shade
+  // polygons, obstacle shadows, clouds).
+  [[nodiscard]] double irradiance(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                                  Nanoseconds t_ns) const noexcept;
+
+ private:
+  struct PolygonIndex {
+    double min_x, min_y, max_x, max_y;
+  };
+  [[nodiscard]] std::optional<Hit> cast_ground(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                               double max_s) const noexcept;
+  [[nodiscard]] std::optional<Hit> cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
+                                                 const Eigen::Vector3d& d, double max_s) const noexcept;
+  [[nodiscard]] double wave_height(double x_m, double y_m) const noexcept;
+
+  Scene scene_;
+  double wave_bound_m_ = 0.0;     // sum of |amplitude|
+  double wave_slope_bound_ = 0.0; // sum of |amplitude| * 2 pi / wavelength
+  std::vector<PolygonIndex> patch_bounds_;
+  std::vector<PolygonIndex> shade_bounds_;
+  struct WaveTerm {
+    double amplitude_m, k_radpm, cos_dir, sin_dir, phase_rad;
+  };
+  struct ObstacleCache {
+    double base_m, top_m, cos_yaw, sin_yaw, radius_m;  // radius_m: of the bounding circle
+  };
+  std::vector<WaveTerm> waves_;           // precomputed from Scene::ground.waves
+  std::vector<ObstacleCache> obstacle_;   // per Scene::obstacles entry
+  std::vector<Eigen::Vector3f> pixel_rays_;  // optical frame, row-major
+  Eigen::Vector3d sun_dir_ = Eigen::Vector3d::UnitZ();
+};
+
+}  // namespace footing::bench::world

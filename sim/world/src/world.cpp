@@ -1,0 +1,458 @@
+// Geometry of the simulated world: poses, the height field, ray casting and the laser.
+#include "footing/sim/world/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "noise.hpp"
+
+namespace footing::bench::world {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+double seconds(Nanoseconds t_ns) noexcept { return static_cast<double>(t_ns) * 1e-9; }
+
+bool inside(const std::vector<Vec2>& poly, double x, double y) noexcept {
+  bool in = false;
+  const std::size_t n = poly.size();
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[j];
+    if ((a.y > y) != (b.y > y) && x < (b.x - a.x) * (y - a.y) / (b.y - a.y) + a.x) in = !in;
+  }
+  return in;
+}
+
+Eigen::Matrix3d rpy(const Vec3& r) noexcept {
+  return (Eigen::AngleAxisd(r.z, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(r.x, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// Optical frame (z view, x right, y down) expressed in the camera body frame (x view, y left, z up).
+Eigen::Matrix3d body_from_optical() noexcept {
+  Eigen::Matrix3d m;
+  m << 0, 0, 1,  //
+      -1, 0, 0,  //
+      0, -1, 0;
+  return m;
+}
+
+Eigen::Vector3d to_eigen(const Vec3& v) noexcept { return {v.x, v.y, v.z}; }
+
+}  // namespace
+
+double ScanGeometry::step_angle_rad(std::uint32_t step) const noexcept {
+  return (static_cast<double>(step) - static_cast<double>(front_step)) * kTwoPi / static_cast<double>(steps_per_rev);
+}
+
+Eigen::Vector2d distort_normalized(const Distortion& d, const Eigen::Vector2d& p) noexcept {
+  const double x = p.x();
+  const double y = p.y();
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+  return {x * radial + 2.0 * d.p1 * x * y + d.p2 * (r2 + 2.0 * x * x),
+          y * radial + d.p1 * (r2 + 2.0 * y * y) + 2.0 * d.p2 * x * y};
+}
+
+Eigen::Vector2d undistort_normalized(const Distortion& d, const Eigen::Vector2d& p) noexcept {
+  Eigen::Vector2d u = p;
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector2d err = distort_normalized(d, u) - p;
+    u -= err;
+    if (err.squaredNorm() < 1e-24) break;
+  }
+  return u;
+}
+
+World::World(Scene scene) : scene_(std::move(scene)) {
+  for (const auto& w : scene_.ground.waves) {
+    wave_bound_m_ += std::abs(w.amplitude_m);
+    wave_slope_bound_ += std::abs(w.amplitude_m) * kTwoPi / w.wavelength_m;
+    waves_.push_back({w.amplitude_m, kTwoPi / w.wavelength_m, std::cos(w.direction_rad), std::sin(w.direction_rad),
+                      w.phase_rad});
+  }
+  auto bounds = [](const std::vector<Vec2>& poly) {
+    PolygonIndex b{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (const auto& p : poly) {
+      b.min_x = std::min(b.min_x, p.x);
+      b.min_y = std::min(b.min_y, p.y);
+      b.max_x = std::max(b.max_x, p.x);
+      b.max_y = std::max(b.max_y, p.y);
+    }
+    return b;
+  };
+  for (const auto& p : scene_.patches) patch_bounds_.push_back(bounds(p.polygon));
+  for (const auto& s : scene_.lighting.shade) shade_bounds_.push_back(bounds(s.polygon));
+  const Ground& g = scene_.ground;
+  for (const auto& o : scene_.obstacles) {
+    const double extent = o.shape == ObstacleShape::box ? 0.5 * std::hypot(o.size_m.x, o.size_m.y) : o.radius_m;
+    const double plane = g.base_height_m + g.slope.x * o.center_m.x + g.slope.y * o.center_m.y;
+    const double base = plane - wave_bound_m_ - (std::abs(g.slope.x) + std::abs(g.slope.y)) * extent - 0.01;
+    const double top = ground_height_m(o.center_m.x, o.center_m.y) +
+                       (o.shape == ObstacleShape::box ? o.size_m.z : o.height_m);
+    obstacle_.push_back({base, top, std::cos(o.yaw_rad), std::sin(o.yaw_rad), extent});
+  }
+  const CameraMount& cam = scene_.sensor.camera;
+  pixel_rays_.resize(static_cast<std::size_t>(cam.width_px) * static_cast<std::size_t>(cam.height_px));
+  for (int v = 0; v < cam.height_px; ++v) {
+    for (int u = 0; u < cam.width_px; ++u) {
+      pixel_rays_[static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width_px) + static_cast<std::size_t>(u)] =
+          pixel_ray(u, v).cast<float>();
+    }
+  }
+  const Lighting& l = scene_.lighting;
+  sun_dir_ = {std::cos(l.sun_elevation_rad) * std::cos(l.sun_azimuth_rad),
+              std::cos(l.sun_elevation_rad) * std::sin(l.sun_azimuth_rad), std::sin(l.sun_elevation_rad)};
+}
+
+double World::wave_height(double x_m, double y_m) const noexcept {
+  double h = 0.0;
+  for (const auto& w : waves_) h += w.amplitude_m * std::sin(w.k_radpm * (w.cos_dir * x_m + w.sin_dir * y_m) + w.phase_rad);
+  return h;
+}
+
+double World::ground_height_m(double x_m, double y_m) const noexcept {
+  const Ground& g = scene_.ground;
+  return g.base_height_m + g.slope.x * x_m + g.slope.y * y_m + wave_height(x_m, y_m);
+}
+
+Eigen::Vector3d World::ground_normal(double x_m, double y_m) const noexcept {
+  const Ground& g = scene_.ground;
+  double gx = g.slope.x;
+  double gy = g.slope.y;
+  for (const auto& w : waves_) {
+    const double d = w.amplitude_m * w.k_radpm * std::cos(w.k_radpm * (w.cos_dir * x_m + w.sin_dir * y_m) + w.phase_rad);
+    gx += d * w.cos_dir;
+    gy += d * w.sin_dir;
+  }
+  return Eigen::Vector3d(-gx, -gy, 1.0).normalized();
+}
+
+TerrainClass World::ground_material(double x_m, double y_m) const noexcept {
+  const double r = scene_.ground.edge_roughness_m;
+  if (r > 0.0) {
+    // Boundaries wander: look the material up at a point displaced by smooth noise.
+    x_m += r * (2.0 * detail::value_noise(x_m * 4.0, y_m * 4.0, scene_.seed ^ 0xED6EULL) - 1.0);
+    y_m += r * (2.0 * detail::value_noise(x_m * 4.0, y_m * 4.0, scene_.seed ^ 0xED6FULL) - 1.0);
+  }
+  for (std::size_t i = scene_.patches.size(); i-- > 0;) {
+    const PolygonIndex& b = patch_bounds_[i];
+    if (x_m < b.min_x || x_m > b.max_x || y_m < b.min_y || y_m > b.max_y) continue;
+    if (inside(scene_.patches[i].polygon, x_m, y_m)) return scene_.patches[i].material;
+  }
+  return scene_.ground.default_material;
+}
+
+std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_s) const noexcept {
+  const Ground& g = scene_.ground;
+  const double a = wave_bound_m_;
+  // f(s) = height of the ray above the ground = F0 + F1 s - waves(s); |waves| <= a.
+  const double f0 = o.z() - (g.base_height_m + g.slope.x * o.x() + g.slope.y * o.y());
+  const double f1 = d.z() - (g.slope.x * d.x() + g.slope.y * d.y());
+  double s_lo = 0.0;
+  double s_hi = max_s;
+  if (f0 > a) {
+    if (f1 >= 0.0) return std::nullopt;
+    s_lo = (f0 - a) / -f1;
+  }
+  // Past s_hi the ray is below (or, rising, above) every wave; the margin covers rounding.
+  if (f1 < 0.0) s_hi = std::min(s_hi, (f0 + a) / -f1 + 1e-6);
+  else if (f1 > 0.0) s_hi = std::min(s_hi, (a - f0) / f1);
+  if (s_lo > max_s || s_hi < s_lo) return std::nullopt;
+
+  // Each wave along the ray: amplitude * sin(alpha + beta s).
+  struct Term {
+    double amp, alpha, beta;
+  };
+  std::array<Term, 16> terms{};
+  std::size_t nterms = 0;
+  for (const auto& w : waves_) {
+    if (nterms == terms.size()) break;  // validate_scene allows at most 16
+    terms[nterms++] = {w.amplitude_m, w.k_radpm * (w.cos_dir * o.x() + w.sin_dir * o.y()) + w.phase_rad,
+                       w.k_radpm * (w.cos_dir * d.x() + w.sin_dir * d.y())};
+  }
+  auto f = [&](double s) {
+    double h = f0 + f1 * s;
+    for (std::size_t i = 0; i < nterms; ++i) h -= terms[i].amp * std::sin(terms[i].alpha + terms[i].beta * s);
+    return h;
+  };
+  // Lipschitz bound of f: no root within f(s) / lipschitz of a point where f(s) > 0.
+  const double lipschitz = std::abs(f1) + wave_slope_bound_ * std::hypot(d.x(), d.y()) + 1e-12;
+  // At least 1 cm a step: two crossings 1 cm apart would need a wave far steeper than
+  // validate_scene allows; the bracket is refined below anyway.
+  constexpr double kMinStep = 1e-2;
+
+  double s = s_lo;
+  double fs = f(s);
+  if (fs < 0.0) {
+    if (s_lo == 0.0) return std::nullopt;  // the origin is under the ground
+    fs = 0.0;
+  }
+  double s_next = s;
+  double f_next = fs;
+  bool bracketed = fs <= 1e-12;  // on the surface already (a plane met exactly at s_lo)
+  for (int it = 0; it < 4096 && !bracketed; ++it) {
+    if (s >= s_hi) return std::nullopt;
+    s_next = std::min(s + std::max(fs / lipschitz, kMinStep), s_hi);
+    f_next = f(s_next);
+    if (f_next <= 0.0) {
+      bracketed = true;
+      break;
+    }
+    s = s_next;
+    fs = f_next;
+  }
+  if (!bracketed) return std::nullopt;
+  double root = s;
+  if (fs > 1e-12) {
+    // Illinois false position on [s, s_next] with f(s) > 0 >= f(s_next).
+    double lo = s, flo = fs, hi = s_next, fhi = f_next;
+    int side = 0;
+    root = hi;
+    for (int it = 0; it < 60; ++it) {
+      root = (lo * fhi - hi * flo) / (fhi - flo);
+      const double fr = f(root);
+      if (std::abs(fr) < 1e-9 || hi - lo < 1e-7) break;
+      if (fr > 0.0) {
+        lo = root;
+        flo = fr;
+        if (side == 1) fhi *= 0.5;
+        side = 1;
+      } else {
+        hi = root;
+        fhi = fr;
+        if (side == -1) flo *= 0.5;
+        side = -1;
+      }
+    }
+  }
+  if (root > max_s) return std::nullopt;
+  Hit hit;
+  hit.range_m = root;
+  hit.point = o + root * d;
+  hit.normal = ground_normal(hit.point.x(), hit.point.y());
+  hit.material = ground_material(hit.point.x(), hit.point.y());
+  return hit;
+}
+
+std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                        double max_s) const noexcept {
+  const Obstacle& ob = scene_.obstacles[i];
+  const double base = obstacle_[i].base_m;
+  const double top = obstacle_[i].top_m;
+  // Quick reject: the part of the ray inside the obstacle's z slab must come within its
+  // bounding circle's square in x/y.
+  double s0 = 0.0;
+  double s1 = max_s;
+  if (std::abs(d.z()) > 1e-12) {
+    const double a = (base - o.z()) / d.z();
+    const double b = (top - o.z()) / d.z();
+    s0 = std::max(s0, std::min(a, b));
+    s1 = std::min(s1, std::max(a, b));
+  } else if (o.z() < base || o.z() > top) {
+    return std::nullopt;
+  }
+  if (s1 < s0) return std::nullopt;
+  const double reach = obstacle_[i].radius_m;
+  const double xa = o.x() + s0 * d.x(), xb = o.x() + s1 * d.x();
+  const double ya = o.y() + s0 * d.y(), yb = o.y() + s1 * d.y();
+  if (std::max(xa, xb) < ob.center_m.x - reach || std::min(xa, xb) > ob.center_m.x + reach ||
+      std::max(ya, yb) < ob.center_m.y - reach || std::min(ya, yb) > ob.center_m.y + reach)
+    return std::nullopt;
+  Hit hit;
+  hit.obstacle = static_cast<int>(i);
+  hit.material = ob.material;
+  if (ob.shape == ObstacleShape::box) {
+    const double c = obstacle_[i].cos_yaw;
+    const double sn = obstacle_[i].sin_yaw;
+    // Ray in the box frame (x along the box's yaw).
+    const Eigen::Vector3d lo_(c * (o.x() - ob.center_m.x) + sn * (o.y() - ob.center_m.y),
+                              -sn * (o.x() - ob.center_m.x) + c * (o.y() - ob.center_m.y), o.z());
+    const Eigen::Vector3d ld(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y(), d.z());
+    const Eigen::Vector3d bmin(-0.5 * ob.size_m.x, -0.5 * ob.size_m.y, base);
+    const Eigen::Vector3d bmax(0.5 * ob.size_m.x, 0.5 * ob.size_m.y, top);
+    double t_enter = -std::numeric_limits<double>::infinity();
+    double t_exit = std::numeric_limits<double>::infinity();
+    int axis = -1;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(ld[k]) < 1e-15) {
+        if (lo_[k] < bmin[k] || lo_[k] > bmax[k]) return std::nullopt;
+        continue;
+      }
+      double t1 = (bmin[k] - lo_[k]) / ld[k];
+      double t2 = (bmax[k] - lo_[k]) / ld[k];
+      if (t1 > t2) std::swap(t1, t2);
+      if (t1 > t_enter) {
+        t_enter = t1;
+        axis = k;
+      }
+      t_exit = std::min(t_exit, t2);
+    }
+    if (axis < 0 || t_enter > t_exit || t_enter <= 0.0 || t_enter > max_s) return std::nullopt;
+    Eigen::Vector3d ln = Eigen::Vector3d::Zero();
+    ln[axis] = ld[axis] > 0.0 ? -1.0 : 1.0;
+    hit.range_m = t_enter;
+    hit.normal = {c * ln.x() - sn * ln.y(), sn * ln.x() + c * ln.y(), ln.z()};
+  } else {
+    const double ox = o.x() - ob.center_m.x;
+    const double oy = o.y() - ob.center_m.y;
+    const double r = ob.radius_m;
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+    const double qa = d.x() * d.x() + d.y() * d.y();
+    if (qa > 1e-15) {
+      const double qb = 2.0 * (ox * d.x() + oy * d.y());
+      const double qc = ox * ox + oy * oy - r * r;
+      const double disc = qb * qb - 4.0 * qa * qc;
+      if (disc >= 0.0) {
+        const double t = (-qb - std::sqrt(disc)) / (2.0 * qa);
+        const double z = o.z() + t * d.z();
+        if (t > 0.0 && z >= base && z <= top) {
+          best = t;
+          n = Eigen::Vector3d(ox + t * d.x(), oy + t * d.y(), 0.0) / r;
+        }
+      }
+    }
+    if (std::abs(d.z()) > 1e-15) {
+      const double t = (top - o.z()) / d.z();
+      const double x = ox + t * d.x();
+      const double y = oy + t * d.y();
+      if (t > 0.0 && t < best && x * x + y * y <= r * r && d.z() < 0.0) {
+        best = t;
+        n = Eigen::Vector3d::UnitZ();
+      }
+    }
+    if (!(best <= max_s)) return std::nullopt;
+    hit.range_m = best;
+    hit.normal = n;
+  }
+  hit.point = o + hit.range_m * d;
+  return hit;
+}
+
+std::optional<Hit> World::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                               double max_range_m) const noexcept {
+  const double len = direction.norm();
+  if (!(len > 0.0) || !std::isfinite(len)) return std::nullopt;
+  const Eigen::Vector3d d = direction / len;
+  std::optional<Hit> best;
+  double limit = max_range_m;
+  for (std::size_t i = 0; i < scene_.obstacles.size(); ++i) {
+    if (auto h = cast_obstacle(i, origin, d, limit)) {
+      limit = h->range_m;
+      best = h;
+    }
+  }
+  if (auto h = cast_ground(origin, d, limit)) best = h;
+  if (best) {
+    if (best->normal.dot(d) > 0.0) best->normal = -best->normal;
+    best->incidence_rad = std::acos(std::clamp(-best->normal.dot(d), 0.0, 1.0));
+  }
+  return best;
+}
+
+Eigen::Isometry3d World::robot_pose(Nanoseconds t_ns) const noexcept {
+  const RobotPath& r = scene_.robot;
+  const double t = seconds(t_ns);
+  const double yaw = r.heading_rad + r.yaw_rate_radps * t;
+  double x = r.start_m.x;
+  double y = r.start_m.y;
+  if (std::abs(r.yaw_rate_radps) < 1e-9) {
+    x += r.speed_mps * t * std::cos(r.heading_rad);
+    y += r.speed_mps * t * std::sin(r.heading_rad);
+  } else {
+    const double radius = r.speed_mps / r.yaw_rate_radps;
+    x += radius * (std::sin(yaw) - std::sin(r.heading_rad));
+    y -= radius * (std::cos(yaw) - std::cos(r.heading_rad));
+  }
+  const double phase = kTwoPi * r.bobbing.frequency_hz * t;
+  const double z = ground_height_m(x, y) + r.bobbing.amplitude_m * std::sin(phase);
+  // Pitch leads the heave by a quarter step: the body rocks as the legs change over.
+  const double pitch = r.bobbing.pitch_amplitude_rad * std::cos(phase);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translate(Eigen::Vector3d(x, y, z));
+  pose.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()));
+  return pose;
+}
+
+double World::tilt_at_rad(Nanoseconds t_ns) const noexcept {
+  const Tilt& tl = scene_.tilt;
+  const double phase = std::fmod(seconds(t_ns) / tl.period_s, 1.0);
+  const double p = phase < 0.0 ? phase + 1.0 : phase;
+  const double w = tl.profile == TiltProfile::triangle ? (p < 0.5 ? 2.0 * p : 2.0 - 2.0 * p)
+                                                       : 0.5 - 0.5 * std::cos(kTwoPi * p);
+  return tl.min_rad + (tl.max_rad - tl.min_rad) * w;
+}
+
+Eigen::Isometry3d World::laser_pose(Nanoseconds t_ns, double tilt_rad) const noexcept {
+  Eigen::Isometry3d pose = robot_pose(t_ns);
+  pose.translate(to_eigen(scene_.sensor.tilt_axis_m));
+  pose.rotate(Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitY()));
+  pose.translate(to_eigen(scene_.sensor.laser_offset_m));
+  return pose;
+}
+
+Eigen::Isometry3d World::camera_pose(Nanoseconds t_ns) const noexcept {
+  const CameraMount& cam = scene_.sensor.camera;
+  Eigen::Isometry3d pose = robot_pose(t_ns);
+  pose.translate(to_eigen(cam.position_m));
+  pose.rotate(rpy(cam.rpy_rad) * body_from_optical());
+  return pose;
+}
+
+Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimulatedReturn> out,
+                   const ScanGeometry& geometry) const noexcept {
+  if (out.size() != geometry.step_count() || geometry.steps_per_rev == 0) return fail(Error::invalid_argument);
+  Rng rng(scene_.seed, mix64(static_cast<std::uint64_t>(t_ns)) ^ 0x1A5E4ULL);
+  const Nanoseconds step_ns = geometry.step_period_ns();
+  const double max_range = scene_.laser.max_range_m;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto step = static_cast<std::uint32_t>(geometry.first_step + i);
+    const Nanoseconds dt_ns = static_cast<Nanoseconds>(i) * step_ns;
+    const double tilt = static_cast<double>(tilt_rad) + geometry.tilt_rate_radps * static_cast<double>(dt_ns) * 1e-9;
+    const Eigen::Isometry3d pose = laser_pose(t_ns + dt_ns, tilt);
+    const double a = geometry.step_angle_rad(step);
+    const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
+    SimulatedReturn& r = out[i];
+    const auto hit = cast(pose.translation(), dir, max_range + 0.5);
+    if (!hit) {
+      r = SimulatedReturn{kScipNoObject, 0, TerrainClass::unknown, kNaN, kNaN, kNaN, kNaN, kNaN};
+      continue;
+    }
+    const LaserSample s = sample_return(scene_.laser, hit->material, hit->range_m, hit->incidence_rad, rng);
+    r.range_mm_or_code = s.range_mm_or_code;
+    r.intensity = s.intensity;
+    r.truth = hit->material;
+    r.true_range_m = static_cast<float>(hit->range_m);
+    r.incidence_rad = static_cast<float>(hit->incidence_rad);
+    r.x_m = static_cast<float>(hit->point.x());
+    r.y_m = static_cast<float>(hit->point.y());
+    r.z_m = static_cast<float>(hit->point.z());
+  }
+  return ok();
+}
+
+std::optional<Eigen::Vector2d> World::project(const Eigen::Vector3d& point_world, Nanoseconds t_ns) const noexcept {
+  const CameraMount& cam = scene_.sensor.camera;
+  const Eigen::Vector3d p = camera_pose(t_ns).inverse() * point_world;
+  if (p.z() <= 1e-6) return std::nullopt;
+  const Eigen::Vector2d dn = distort_normalized(cam.distortion, {p.x() / p.z(), p.y() / p.z()});
+  const Eigen::Vector2d px(cam.fx * dn.x() + cam.cx, cam.fy * dn.y() + cam.cy);
+  if (px.x() < -0.5 || px.y() < -0.5 || px.x() > cam.width_px - 0.5 || px.y() > cam.height_px - 0.5)
+    return std::nullopt;
+  return px;
+}
+
+Eigen::Vector3d World::pixel_ray(double u, double v) const noexcept {
+  const CameraMount& cam = scene_.sensor.camera;
+  const Eigen::Vector2d n = undistort_normalized(cam.distortion, {(u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy});
+  return Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
+}
+
+}  // namespace footing::bench::world

@@ -1,0 +1,109 @@
+// footing-world-scan: runs the simulated laser over a scenario for a while and reports how fast
+// it simulates; optionally writes every step with its ground truth as CSV.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "footing/sim/world/world.hpp"
+
+namespace fw = footing::bench::world;
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: footing-world-scan --scenario NAME|FILE [options]
+
+Simulates UTM-30LX scans (1081 steps, 40 scans/s) with the scenario's tilt profile and
+robot path, and prints the simulation speed and per-material statistics.
+
+  --scenario NAME|FILE  built-in scenario (sidewalk1 ... outdoor3) or a scene YAML file
+  --seconds S           simulated time (default 2)
+  --out STEPS.csv       every step: t_s,step,tilt_rad,range_mm_or_code,intensity,truth,
+                        x_m,y_m,z_m,true_range_m,incidence_rad (world frame, ground truth)
+  --help                this text
+
+Exit status 0 on success, 1 on a bad scene or file, 2 on bad usage.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fw::tools::Args args(argc, argv, {"--scenario", "--seconds", "--out"}, {});
+  if (args.help()) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  const double seconds = args.number<double>("--seconds", 2.0);
+  if (!args.error().empty() || !args.has("--scenario") || !(seconds > 0.0)) {
+    std::fprintf(stderr, "footing-world-scan: %s\n%s",
+                 args.error().empty() ? "--scenario is required and --seconds must be > 0" : args.error().c_str(),
+                 kUsage);
+    return 2;
+  }
+  auto scene = fw::load_scenario(args.get("--scenario"));
+  if (!scene) {
+    std::fprintf(stderr, "footing-world-scan: %s\n", scene.error().message.c_str());
+    return 1;
+  }
+  const fw::World world(std::move(*scene));
+  std::FILE* out = nullptr;
+  if (args.has("--out")) {
+    out = std::fopen(args.get("--out").c_str(), "wb");
+    if (out == nullptr) {
+      std::fprintf(stderr, "footing-world-scan: %s: cannot open for writing\n", args.get("--out").c_str());
+      return 1;
+    }
+    std::fputs("t_s,step,tilt_rad,range_mm_or_code,intensity,truth,x_m,y_m,z_m,true_range_m,incidence_rad\n", out);
+  }
+  const fw::ScanGeometry geometry;
+  std::vector<fw::SimulatedReturn> steps(geometry.step_count());
+  const auto scans = static_cast<long>(std::ceil(seconds * 40.0));
+  std::array<unsigned long long, footing::kTerrainClassCount> valid{}, errors{};
+  std::array<double, footing::kTerrainClassCount> intensity_sum{};
+  unsigned long long no_object = 0;
+  double sim_s = 0.0;
+  for (long k = 0; k < scans; ++k) {
+    const footing::Nanoseconds t = k * geometry.scan_period_ns;
+    const auto tilt = static_cast<float>(world.tilt_at_rad(t));
+    const auto start = std::chrono::steady_clock::now();
+    (void)world.scan(t, tilt, steps, geometry);
+    sim_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const auto& r = steps[i];
+      const auto c = static_cast<std::size_t>(r.truth);
+      if (r.truth == footing::TerrainClass::unknown) {
+        ++no_object;
+      } else if (r.range_mm_or_code >= fw::kScipDminMm) {
+        ++valid[c];
+        intensity_sum[c] += r.intensity;
+      } else {
+        ++errors[c];
+      }
+      if (out != nullptr) {
+        std::fprintf(out, "%.6f,%zu,%.5f,%u,%u,%s,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                     static_cast<double>(t + static_cast<footing::Nanoseconds>(i) * geometry.step_period_ns()) * 1e-9,
+                     i + geometry.first_step, static_cast<double>(tilt), r.range_mm_or_code, r.intensity,
+                     std::string(to_string(r.truth)).c_str(), static_cast<double>(r.x_m), static_cast<double>(r.y_m),
+                     static_cast<double>(r.z_m), static_cast<double>(r.true_range_m),
+                     static_cast<double>(r.incidence_rad));
+      }
+    }
+  }
+  if (out != nullptr && std::fclose(out) != 0) {
+    std::fprintf(stderr, "footing-world-scan: write failed\n");
+    return 1;
+  }
+  const double sim_time_s = static_cast<double>(scans) * 0.025;
+  std::printf("%s: %ld scans x %zu steps (%.2f s of sensor time) simulated in %.3f s: %.1fx real time, %.1f us/step\n",
+              world.scene().name.c_str(), scans, steps.size(), sim_time_s, sim_s, sim_time_s / sim_s,
+              sim_s * 1e6 / static_cast<double>(static_cast<std::size_t>(scans) * steps.size()));
+  std::printf("no object: %llu steps\n", no_object);
+  for (auto m : footing::kMaterials) {
+    const auto c = static_cast<std::size_t>(m);
+    std::printf("%-8s valid %8llu  error codes %7llu  mean intensity %7.1f\n", std::string(to_string(m)).c_str(),
+                valid[c], errors[c], valid[c] ? intensity_sum[c] / static_cast<double>(valid[c]) : 0.0);
+  }
+  return 0;
+}
