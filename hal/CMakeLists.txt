@@ -4,7 +4,7 @@
 footing_library(hal_interfaces MODULE hal ALLOWED core PUBLIC_LIBS footing::core)
 
 set(backends "")
-foreach(part hokuyo tilt gpio v4l2 socketcan sim sim_can sim_camera)
+foreach(part pixel_format hokuyo tilt gpio v4l2 socketcan sim sim_can sim_camera)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
     list(APPEND backends footing::hal_${part})

@@ -4,9 +4,9 @@
 file(GLOB platform_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 footing_library(platform MODULE platform
   ALLOWED core perception hal locomotion_if
-  EXTERNAL footing_dep::png footing_dep::yaml_cpp footing_dep::boost
+  EXTERNAL footing_dep::png footing_dep::yaml_cpp footing_dep::boost footing_dep::eigen
   SOURCES ${platform_sources}
-  PUBLIC_LIBS footing::core footing::hal_interfaces footing_dep::boost
+  PUBLIC_LIBS footing::core footing::hal_interfaces footing::perception_geometry footing_dep::boost
   PRIVATE_LIBS footing_dep::png footing_dep::yaml_cpp)
 
 foreach(part pipeline daemon)

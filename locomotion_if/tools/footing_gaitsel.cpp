@@ -22,7 +22,7 @@
 #include "footing/locomotion_if/receiver.hpp"
 #include "footing/platform/candump_log.hpp"
 #if FOOTING_GAITSEL_HAVE_SOCKETCAN
-#include "footing/hal/socketcan_bus.hpp"
+#include "footing/hal/socketcan/socketcan_bus.hpp"
 #include "footing/platform/monotonic_clock.hpp"
 #endif
 

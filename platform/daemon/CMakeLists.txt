@@ -8,8 +8,7 @@ set(daemon_allowed core perception hal locomotion_if platform sim)
 footing_library(daemon MODULE platform
   ALLOWED ${daemon_allowed}
   SOURCES ${daemon_sources}
-  PUBLIC_LIBS footing::platform footing::hal footing::locomotion_if footing::terrain_pipeline
-  PRIVATE_LIBS footing::geometry_camera_info)
+  PUBLIC_LIBS footing::platform footing::hal footing::locomotion_if footing::terrain_pipeline)
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 target_link_libraries(footing_daemon PRIVATE footing::sim_devices)
 

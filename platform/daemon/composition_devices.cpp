@@ -15,7 +15,7 @@
 #include "footing/hal/gpio/gpiod_lines.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/tilt/sysfs_tilt_unit.hpp"
-#include "footing/hal/v4l2_camera.hpp"
+#include "footing/hal/v4l2/v4l2_camera.hpp"
 #include "footing/intensity/classifier.hpp"
 #include "footing/intensity/model_codec.hpp"
 

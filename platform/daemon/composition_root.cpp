@@ -12,8 +12,8 @@
 #include "composition_detail.hpp"
 #include "footing/daemon/can_monitor.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
-#include "footing/hal/simulated_can_bus.hpp"
-#include "footing/hal/socketcan_bus.hpp"
+#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/socketcan/socketcan_bus.hpp"
 #include "footing/platform/image_io.hpp"
 
 #ifndef FOOTING_VERSION

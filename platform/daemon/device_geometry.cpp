@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "camera_info_yaml.hpp"
+#include "footing/platform/camera_info_yaml.hpp"
 
 namespace footing::daemon {
 

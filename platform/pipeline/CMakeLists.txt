@@ -5,5 +5,5 @@
 footing_library(terrain_pipeline MODULE platform
   ALLOWED core perception hal locomotion_if platform
   SOURCES src/terrain_pipeline.cpp
-  PUBLIC_LIBS footing::platform footing::perception footing::hal_interfaces footing::hal_tilt
+  PUBLIC_LIBS footing::platform footing::perception footing::hal_interfaces
               footing::locomotion_if)

@@ -9,5 +9,5 @@ footing_library(sim_devices MODULE sim ALLOWED core perception hal
     src/sim_link_transport.cpp
     src/world_range_source.cpp
     src/scene_setup.cpp
-  PUBLIC_LIBS footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_tilt
+  PUBLIC_LIBS footing::sim_world footing::hal_hokuyo footing::hal_sim footing::perception_tilt
               footing::perception_geometry footing::perception_intensity footing::core)

@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "footing/hal/pixel_convert.hpp"
+#include "footing/hal/pixel_format/pixel_convert.hpp"
 
 using footing::Error;
 using footing::ImageRgb8;

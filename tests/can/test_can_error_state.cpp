@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 #include <linux/can/error.h>
 
-#include "footing/hal/can_error_state.hpp"
+#include "footing/hal/socketcan/can_error_state.hpp"
 
 using footing::Nanoseconds;
 using footing::hal::CanBusState;

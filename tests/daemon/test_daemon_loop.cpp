@@ -14,7 +14,7 @@
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
 #include "footing/hal/sim/sim_scip_sensor.hpp"
-#include "footing/hal/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/simulated_can_bus.hpp"
 #include "footing/locomotion_if/codec.hpp"
 #include "footing/platform/config.hpp"
 

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "camera_info_yaml.hpp"
+#include "footing/platform/camera_info_yaml.hpp"
 
 using footing::geometry::tools::parse_camera_info;
 

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <string>
 
-#include "footing/hal/socketcan_bus.hpp"
+#include "footing/hal/socketcan/socketcan_bus.hpp"
 #include "footing/platform/candump_log.hpp"
 #include "guest_support.hpp"
 

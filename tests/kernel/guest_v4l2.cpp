@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "footing/hal/v4l2_camera.hpp"
+#include "footing/hal/v4l2/v4l2_camera.hpp"
 #include "footing/platform/image_io.hpp"
 #include "footing/platform/monotonic_clock.hpp"
 #include "guest_support.hpp"

@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "footing/hal/simulated_camera.hpp"
+#include "footing/hal/sim_camera/simulated_camera.hpp"
 
 using namespace footing;
 using namespace footing::hal;

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "footing/hal/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/simulated_can_bus.hpp"
 
 using namespace footing;
 using namespace footing::hal;

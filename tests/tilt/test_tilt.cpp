@@ -14,7 +14,7 @@
 
 #include "footing/hal/sim/scripted_gpio.hpp"
 #include "footing/hal/tilt/sysfs_tilt_unit.hpp"
-#include "footing/hal/tilt/tilt_model.hpp"
+#include "footing/tilt/tilt_model.hpp"
 
 using namespace footing;
 using namespace footing::hal;

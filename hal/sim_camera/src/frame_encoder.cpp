@@ -1,4 +1,4 @@
-#include "footing/hal/frame_encoder.hpp"
+#include "footing/hal/sim_camera/frame_encoder.hpp"
 
 #include <turbojpeg.h>
 

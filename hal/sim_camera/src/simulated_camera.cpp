@@ -1,4 +1,4 @@
-#include "footing/hal/simulated_camera.hpp"
+#include "footing/hal/sim_camera/simulated_camera.hpp"
 
 #include <algorithm>
 #include <cmath>

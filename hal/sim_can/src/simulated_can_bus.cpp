@@ -1,4 +1,4 @@
-#include "footing/hal/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/simulated_can_bus.hpp"
 
 #include <algorithm>
 

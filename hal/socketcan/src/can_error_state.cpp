@@ -1,4 +1,4 @@
-#include "footing/hal/can_error_state.hpp"
+#include "footing/hal/socketcan/can_error_state.hpp"
 
 #include <linux/can/error.h>
 

@@ -1,4 +1,4 @@
-#include "footing/hal/socketcan_bus.hpp"
+#include "footing/hal/socketcan/socketcan_bus.hpp"
 
 #include <linux/can.h>
 #include <linux/can/error.h>

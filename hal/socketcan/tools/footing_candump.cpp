@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "footing/hal/socketcan_bus.hpp"
+#include "footing/hal/socketcan/socketcan_bus.hpp"
 #include "footing/platform/candump_log.hpp"
 
 namespace {

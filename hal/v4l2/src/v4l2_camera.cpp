@@ -1,4 +1,4 @@
-#include "footing/hal/v4l2_camera.hpp"
+#include "footing/hal/v4l2/v4l2_camera.hpp"
 
 #include <fcntl.h>
 #include <linux/videodev2.h>

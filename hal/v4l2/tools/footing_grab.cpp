@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-#include "footing/hal/v4l2_camera.hpp"
+#include "footing/hal/v4l2/v4l2_camera.hpp"
 #include "footing/platform/image_io.hpp"
 #include "footing/platform/monotonic_clock.hpp"
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string_view>
 
-#include "camera_info_yaml.hpp"
+#include "footing/platform/camera_info_yaml.hpp"
 
 int main(int argc, char** argv) {
   constexpr const char* kUsage =

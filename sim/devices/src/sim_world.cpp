@@ -4,7 +4,7 @@
 #include <optional>
 
 #include "footing/daemon/index_tap.hpp"
-#include "footing/hal/simulated_camera.hpp"
+#include "footing/hal/sim_camera/simulated_camera.hpp"
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/world/scene.hpp"
 

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "footing/hal/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/simulated_can_bus.hpp"
 #include "footing/locomotion_if/gait_selector.hpp"
 #include "footing/locomotion_if/receiver.hpp"
 #include "footing/platform/log.hpp"

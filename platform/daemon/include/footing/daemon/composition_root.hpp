@@ -34,7 +34,7 @@
 #include "footing/hal/camera.hpp"
 #include "footing/hal/can_bus.hpp"
 #include "footing/hal/laser_scanner.hpp"
-#include "footing/hal/pixel_convert.hpp"
+#include "footing/hal/pixel_format/pixel_convert.hpp"
 #include "footing/hal/tilt_unit.hpp"
 #include "footing/locomotion_if/contract.hpp"
 #include "footing/locomotion_if/transmitter.hpp"

@@ -11,8 +11,8 @@
 #include "footing/core/error.hpp"
 #include "footing/geometry/camera_model.hpp"
 #include "footing/geometry/tilted_laser.hpp"
-#include "footing/hal/tilt/tilt_model.hpp"
 #include "footing/platform/config.hpp"
+#include "footing/tilt/tilt_model.hpp"
 
 namespace footing::daemon {
 

@@ -30,7 +30,6 @@
 #include "footing/geometry/camera_model.hpp"
 #include "footing/geometry/tilted_laser.hpp"
 #include "footing/hal/can_bus.hpp"
-#include "footing/hal/tilt/tilt_model.hpp"
 #include "footing/intensity/classifier.hpp"
 #include "footing/locomotion_if/contract.hpp"
 #include "footing/locomotion_if/transmitter.hpp"
@@ -38,6 +37,7 @@
 #include "footing/pipeline/intensity_classifier.hpp"
 #include "footing/pipeline/streaming.hpp"
 #include "footing/platform/health.hpp"
+#include "footing/tilt/tilt_model.hpp"
 
 namespace footing::platform {
 

@@ -16,7 +16,7 @@
 
 #include "footing/core/image.hpp"
 #include "footing/core/terrain_class.hpp"
-#include "footing/hal/pixel_convert.hpp"
+#include "footing/hal/pixel_format/pixel_convert.hpp"
 #include "footing/pipeline/batch.hpp"
 #include "footing/sim/world/scene.hpp"
 

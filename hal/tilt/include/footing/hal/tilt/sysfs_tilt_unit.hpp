@@ -11,8 +11,8 @@
 #include "footing/core/clock.hpp"
 #include "footing/core/error.hpp"
 #include "footing/hal/gpio.hpp"
-#include "footing/hal/tilt/tilt_model.hpp"
 #include "footing/hal/tilt_unit.hpp"
+#include "footing/tilt/tilt_model.hpp"
 
 namespace footing::hal::tilt {
 

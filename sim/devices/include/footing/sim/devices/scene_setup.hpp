@@ -11,9 +11,9 @@
 #include "footing/core/error.hpp"
 #include "footing/geometry/camera_model.hpp"
 #include "footing/geometry/tilted_laser.hpp"
-#include "footing/hal/tilt/tilt_model.hpp"
 #include "footing/intensity/model.hpp"
 #include "footing/sim/world/world.hpp"
+#include "footing/tilt/tilt_model.hpp"
 
 namespace footing::bench::hil {
 

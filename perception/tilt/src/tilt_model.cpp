@@ -1,4 +1,4 @@
-#include "footing/hal/tilt/tilt_model.hpp"
+#include "footing/tilt/tilt_model.hpp"
 
 #include <cmath>
 

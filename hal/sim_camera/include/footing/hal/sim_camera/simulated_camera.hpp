@@ -11,8 +11,8 @@
 
 #include "footing/core/clock.hpp"
 #include "footing/hal/camera.hpp"
-#include "footing/hal/frame_encoder.hpp"
-#include "footing/hal/pixel_convert.hpp"
+#include "footing/hal/pixel_format/pixel_convert.hpp"
+#include "footing/hal/sim_camera/frame_encoder.hpp"
 
 namespace footing::hal {
 

@@ -9,7 +9,7 @@
 
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
-#include "footing/hal/pixel_convert.hpp"
+#include "footing/hal/pixel_format/pixel_convert.hpp"
 
 namespace footing::hal {
 

@@ -16,7 +16,7 @@
 
 #include "footing/core/counters.hpp"
 #include "footing/hal/can_bus.hpp"
-#include "footing/hal/can_error_state.hpp"
+#include "footing/hal/socketcan/can_error_state.hpp"
 
 namespace footing::hal {
 

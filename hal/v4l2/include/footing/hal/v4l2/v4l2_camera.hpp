@@ -21,7 +21,7 @@
 #include "footing/core/clock.hpp"
 #include "footing/core/counters.hpp"
 #include "footing/hal/camera.hpp"
-#include "footing/hal/pixel_convert.hpp"
+#include "footing/hal/pixel_format/pixel_convert.hpp"
 
 namespace footing::hal {
 

@@ -3,7 +3,7 @@
 // "%YAML:1.0" header and !!opencv-matrix nodes). Keys read (docs/file-formats.md):
 // image_width, image_height, camera_matrix.data (3x3 row-major), distortion_model
 // (plumb_bob or absent), distortion_coefficients.data (5 values; 4 or 8 accepted,
-// extra rational terms must be 0). Tool-side: perception gets the plain struct.
+// extra rational terms must be 0). Platform code (it reads files): perception gets the plain struct.
 #pragma once
 
 #include <expected>

@@ -1,4 +1,4 @@
-#include "camera_info_yaml.hpp"
+#include "footing/platform/camera_info_yaml.hpp"
 
 #include <fstream>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "footing/hal/pixel_convert.hpp"
+#include "footing/hal/pixel_format/pixel_convert.hpp"
 
 #include <turbojpeg.h>
 
