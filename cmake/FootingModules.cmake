@@ -5,17 +5,47 @@
 
 set_property(GLOBAL PROPERTY FOOTING_MODULES "")
 
-# footing_module(<target> <module> ALLOWED <module>...): declare that library <target>
-# belongs to <module> and may link only the listed modules (plus footing_dep:: targets
-# in FOOTING_ALLOWED_DEPS_<module>).
+# footing_module(<target> <module> ALLOWED <module>... [EXTERNAL footing_dep::x...]): declare
+# that library <target> belongs to <module> and may link only the listed modules (plus
+# the footing_dep:: targets listed in EXTERNAL). Every library of the project must be
+# declared: footing_check_module_deps() refuses one that is not.
 function(footing_module target module)
-  cmake_parse_arguments(ARG "" "" "ALLOWED" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "ALLOWED;EXTERNAL" ${ARGN})
   set_property(TARGET ${target} PROPERTY FOOTING_MODULE ${module})
   set_property(TARGET ${target} PROPERTY FOOTING_ALLOWED "${module};${ARG_ALLOWED}")
+  if(ARG_EXTERNAL)
+    set_property(TARGET ${target} PROPERTY FOOTING_ALLOWED_EXTERNAL "${ARG_EXTERNAL}")
+  endif()
   set_property(GLOBAL APPEND PROPERTY FOOTING_MODULES ${target})
 endfunction()
 
+# Every target defined in directory `dir` and below (imported targets and aliases are not
+# in BUILDSYSTEM_TARGETS, so footing_dep:: never shows up here).
+function(_footing_targets_below dir out)
+  get_property(found DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub IN LISTS subdirs)
+    _footing_targets_below(${sub} below)
+    list(APPEND found ${below})
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+
 function(footing_check_module_deps)
+  # 1. Every library is declared. footing_warnings carries compile flags only.
+  _footing_targets_below(${CMAKE_SOURCE_DIR} all_targets)
+  foreach(t IN LISTS all_targets)
+    get_target_property(type ${t} TYPE)
+    if(NOT type MATCHES "^(STATIC|SHARED|MODULE|OBJECT|INTERFACE)_LIBRARY$" OR t STREQUAL "footing_warnings")
+      continue()
+    endif()
+    get_target_property(module ${t} FOOTING_MODULE)
+    if(NOT module)
+      message(FATAL_ERROR "module rule: library ${t} belongs to no module: declare it with "
+                          "footing_library(... MODULE m) or footing_module(${t} m ALLOWED ...)")
+    endif()
+  endforeach()
+  # 2. Every link follows its library's declaration.
   get_property(targets GLOBAL PROPERTY FOOTING_MODULES)
   foreach(t IN LISTS targets)
     get_target_property(allowed ${t} FOOTING_ALLOWED)

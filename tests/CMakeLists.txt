@@ -5,6 +5,10 @@
 add_library(footing_catch_main STATIC support/catch_main.cpp)
 target_link_libraries(footing_catch_main PUBLIC footing_dep::catch2)
 target_compile_definitions(footing_catch_main PUBLIC CATCH_CONFIG_FAST_COMPILE)
+# Test support libraries form the module `test`: they may link anything, nothing links them
+# but tests (docs/architecture.md).
+set(FOOTING_TEST_ALLOWED core locomotion_if perception hal sim platform tools bench)
+footing_module(footing_catch_main test ALLOWED ${FOOTING_TEST_ALLOWED} EXTERNAL footing_dep::catch2)
 
 
 set(FOOTING_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -2,15 +2,12 @@
 # (the real Hokuyo driver on the simulated sensor's SCIP bytes, the simulated camera's
 # YUYV/MJPEG frames, the simulated CAN bus) against the simulated world's ground truth
 # (sim/), and the scoring and report.
-add_library(footing_bench_hil STATIC
-  src/bench_run.cpp
-  src/report.cpp)
-add_library(footing::bench_hil ALIAS footing_bench_hil)
-target_include_directories(footing_bench_hil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(footing_bench_hil
-  PUBLIC footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
-         footing::hal_sim_can footing::terrain_pipeline footing::platform footing::core
-  PRIVATE footing_warnings)
+footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if platform sim
+  SOURCES
+    src/bench_run.cpp
+    src/report.cpp
+  PUBLIC_LIBS footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
+              footing::hal_sim_can footing::terrain_pipeline footing::platform footing::core)
 
 add_executable(footing-bench tools/footing_bench.cpp)
 target_link_libraries(footing-bench PRIVATE footing::bench_hil footing_warnings)

@@ -14,6 +14,7 @@ if(TARGET footing_intensity_tool_support)
   target_include_directories(footing_incidence_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(footing_incidence_harness PUBLIC footing::perception_intensity footing::core
     PRIVATE footing_warnings)
+  footing_module(footing_incidence_harness bench ALLOWED core perception)
   add_executable(footing-incidence-experiment footing_incidence_experiment.cpp)
   target_link_libraries(footing-incidence-experiment PRIVATE footing_incidence_harness
     footing_intensity_tool_support footing_warnings)

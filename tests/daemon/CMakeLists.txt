@@ -5,6 +5,7 @@
 add_library(footing_test_alloc_counter STATIC alloc_counter.cpp)
 target_include_directories(footing_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(footing_test_alloc_counter PRIVATE footing_warnings)
+footing_module(footing_test_alloc_counter test ALLOWED ${FOOTING_TEST_ALLOWED})
 
 footing_add_test(daemon_queue SOURCES test_queue.cpp
   LIBS footing::platform footing_dep::boost footing_test_alloc_counter Threads::Threads LABELS daemon)

@@ -4,6 +4,7 @@ set_target_properties(loco_c_api_user PROPERTIES C_STANDARD 99 C_STANDARD_REQUIR
 target_compile_options(loco_c_api_user PRIVATE -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion
   $<$<BOOL:${FOOTING_WERROR}>:-Werror>)
 target_link_libraries(loco_c_api_user PUBLIC footing::locomotion_if)
+footing_module(loco_c_api_user test ALLOWED ${FOOTING_TEST_ALLOWED})
 
 footing_add_test(locomotion_if
   SOURCES test_crc8.cpp test_codec.cpp test_receiver.cpp test_gait_selector.cpp test_c_api.cpp

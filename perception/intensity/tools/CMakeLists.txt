@@ -6,6 +6,8 @@ add_library(footing_intensity_tool_support STATIC
 target_include_directories(footing_intensity_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(footing_intensity_tool_support PUBLIC footing::perception_intensity footing::core
   PRIVATE footing_warnings)
+# Tool code: library code may not link it (only tools, benchmarks and tests).
+footing_module(footing_intensity_tool_support tools ALLOWED core perception)
 
 foreach(tool train classify make_readings)
   string(REPLACE "_" "-" exe footing-${tool})
