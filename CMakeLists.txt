@@ -6,8 +6,11 @@ project(footing VERSION 0.1.0 LANGUAGES C CXX)
 #   footing::core          <- nothing but the C++ standard library (no OS headers)
 #   footing::locomotion_if <- nothing (freestanding C++17: no heap, no exceptions)
 #   footing::perception    <- core, Eigen, Boost headers
-#   footing::hal           <- core, Linux
-#   footing::platform      <- everything
+#   footing::hal           <- core, perception (pure logic), Linux
+#   footing::sim           <- core, perception, hal (the simulator; FOOTING_WITH_SIM)
+#   footing::platform      <- core, perception, hal, locomotion_if; sim only through
+#                             footing::daemon_sim (the device factory's simulated family)
+#   bench, tools, test     <- anything below them; no library links them
 
 set(CMAKE_CXX_STANDARD 23)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +23,10 @@ option(FOOTING_BUILD_TESTS "Build the unit tests" ON)
 option(FOOTING_BUILD_BENCH "Build the benchmarks and the HIL bench's tests" ON)
 option(FOOTING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer, no recovery" OFF)
 option(FOOTING_BUILD_HOSTED "Build hal/, platform/ and the tools (OFF: only the portable libraries)" ON)
+option(FOOTING_WITH_SIM "Build the simulator (sim/) and footingd's sim backends (OFF: a footingd without them)" ON)
+if(FOOTING_BUILD_BENCH AND FOOTING_BUILD_HOSTED AND NOT FOOTING_WITH_SIM)
+  message(FATAL_ERROR "FOOTING_BUILD_BENCH=ON needs FOOTING_WITH_SIM=ON: the bench runs on the simulator")
+endif()
 
 find_program(FOOTING_CCACHE ccache)
 if(FOOTING_CCACHE)
@@ -46,9 +53,10 @@ if(FOOTING_BUILD_HOSTED)
   add_subdirectory(platform)
 endif()
 # sim/ and bench/ before tests/, so that tests of their libraries can see whether they
-# are built. The simulator (sim/) is built in every hosted build: footingd's simulated
-# devices use it. FOOTING_BUILD_BENCH adds the benchmarks and the bench's tests.
-if(FOOTING_BUILD_HOSTED)
+# are built. The simulator (sim/) is in every hosted build with FOOTING_WITH_SIM (the
+# default): footingd's simulated devices use it. FOOTING_BUILD_BENCH adds the benchmarks
+# and the bench's tests.
+if(FOOTING_BUILD_HOSTED AND FOOTING_WITH_SIM)
   add_subdirectory(sim)
   add_subdirectory(bench)
 endif()

@@ -8,9 +8,9 @@
 #include <string_view>
 
 #include "footing/core/clock.hpp"
+#include "footing/daemon/sim_devices.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/platform/config.hpp"
-#include "footing/sim/devices/sim_world.hpp"
 
 namespace footing::daemon::detail {
 

@@ -60,12 +60,12 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
       config_.laser.backend == platform::Backend::sim || config_.camera.backend == platform::Backend::sim;
   DeviceGeometry geometry;
   if (sim_sensors) {
-    auto w = SimWorld::create(config_, clock_.now_ns(), error);
+    auto w = make_sim_devices(config_, clock_.now_ns(), error);
     if (!w) return fail(w.error());
     sim_ = std::move(*w);
     geometry = sim_->geometry();
     FOOTING_LOG(log_, LogLevel::info, "sim.world", "simulated devices: geometry from the scene",
-                {"scene", sim_->scene().name.c_str()}, {"seed", config_.sim.seed});
+                {"scene", sim_->scene_name().c_str()}, {"seed", config_.sim.seed});
   } else {
     auto g = geometry_from_config(config_, error);
     if (!g) return fail(g.error());
@@ -186,7 +186,11 @@ Status CompositionRoot::build_devices(std::string* error) {
   if (config_.tilt.backend == platform::Backend::sim) {
     if (sim_) index_line_ = sim_->make_index_line(clock_);
     if (!index_line_) {
-      if (error != nullptr) *error = "the simulated tilt unit needs the simulated world";
+      if (error != nullptr) {
+        *error = sim_devices_built_in() ? "the simulated tilt unit needs the simulated world"
+                                        : "tilt.backend: sim needs the simulator, and this footingd was built "
+                                          "without it (FOOTING_WITH_SIM=OFF)";
+      }
       return fail(Error::unsupported);
     }
     index_tap_ = std::make_unique<IndexTap>(*index_line_);

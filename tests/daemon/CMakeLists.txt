@@ -16,15 +16,27 @@ footing_add_test(daemon_runtime SOURCES test_runtime.cpp
 footing_add_test(daemon_record SOURCES test_record.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_health SOURCES test_health.cpp LIBS footing::platform LABELS daemon)
-footing_add_test(daemon_loop SOURCES test_daemon_loop.cpp
-  LIBS footing::daemon footing::hal_sim footing_test_alloc_counter LABELS daemon)
+# The loop and the program run on sim.yaml: they need the simulator. A footingd built
+# without it (FOOTING_WITH_SIM=OFF) must refuse sim.yaml, saying why.
+set(daemon_sim_tests "")
+if(FOOTING_WITH_SIM)
+  footing_add_test(daemon_loop SOURCES test_daemon_loop.cpp
+    LIBS footing::daemon footing::hal_sim footing_test_alloc_counter LABELS daemon)
 
-# The program itself, as a child process (under the emulator in cross builds).
-footing_add_test(footingd SOURCES test_footingd.cpp LIBS footing::platform LABELS daemon)
-add_dependencies(test_footingd footingd)
-target_compile_definitions(test_footingd PRIVATE
-  FOOTINGD_PATH="$<TARGET_FILE:footingd>"
-  FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},|>")
+  # The program itself, as a child process (under the emulator in cross builds).
+  footing_add_test(footingd SOURCES test_footingd.cpp LIBS footing::platform LABELS daemon)
+  add_dependencies(test_footingd footingd)
+  target_compile_definitions(test_footingd PRIVATE
+    FOOTINGD_PATH="$<TARGET_FILE:footingd>"
+    FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},|>")
+  list(APPEND daemon_sim_tests footingd)
+else()
+  add_test(NAME footingd_refuses_sim
+    COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:footingd>
+            --config ${CMAKE_SOURCE_DIR}/platform/packaging/examples/sim.yaml)
+  set_tests_properties(footingd_refuses_sim PROPERTIES LABELS "unit;daemon" TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "built without it \\(FOOTING_WITH_SIM=OFF\\)")
+endif()
 footing_add_test(daemon_recorder SOURCES test_record_queue.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
 
@@ -36,7 +48,7 @@ set_tests_properties(footingd_install PROPERTIES LABELS "unit;daemon")
 
 # qemu-user on the CI machine hangs multi-threaded test programs: the threaded cases skip
 # themselves in cross builds (they run natively and under ASan).
-foreach(t daemon_queue daemon_runtime daemon_recorder footingd)
+foreach(t daemon_queue daemon_runtime daemon_recorder ${daemon_sim_tests})
   if(CMAKE_CROSSCOMPILING)
     target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=1)
   else()

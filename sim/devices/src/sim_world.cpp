@@ -3,12 +3,9 @@
 #include <cmath>
 #include <optional>
 
-#include "footing/daemon/index_tap.hpp"
-#include "footing/hal/sim_camera/simulated_camera.hpp"
-#include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/world/scene.hpp"
 
-namespace footing::daemon {
+namespace footing::sim {
 namespace world = bench::world;
 
 namespace {
@@ -28,29 +25,25 @@ class WorldPoses final : public geometry::PoseSource {
   const Nanoseconds& t0_;
 };
 
-hal::PixelFormat pixel_format(platform::PixelFormat f) {
-  return f == platform::PixelFormat::mjpeg ? hal::PixelFormat::mjpeg : hal::PixelFormat::yuyv;
-}
-
 }  // namespace
 
 SimWorld::~SimWorld() {
   if (server_) server_->stop();
 }
 
-Result<std::unique_ptr<SimWorld>> SimWorld::create(const platform::DaemonConfig& config, Nanoseconds now_ns,
+Result<std::unique_ptr<SimWorld>> SimWorld::create(const SimWorldConfig& config, Nanoseconds now_ns,
                                                    std::string* error) {
-  auto scene = world::load_scenario(config.sim.scene);
+  auto scene = world::load_scenario(config.scene);
   if (!scene) {
     if (error != nullptr) *error = "sim.scene: " + scene.error().message;
     return fail(scene.error().code);
   }
-  scene->seed ^= config.sim.seed * 0x9E3779B97F4A7C15ULL;
+  scene->seed ^= config.seed * 0x9E3779B97F4A7C15ULL;
   const world::CameraMount& cam = scene->sensor.camera;
-  if (config.camera.width != cam.width_px || config.camera.height != cam.height_px) {
+  if (config.camera_width_px != cam.width_px || config.camera_height_px != cam.height_px) {
     if (error != nullptr) {
-      *error = "camera.width/height " + std::to_string(config.camera.width) + "x" +
-               std::to_string(config.camera.height) + " differ from the scene's camera " +
+      *error = "camera.width/height " + std::to_string(config.camera_width_px) + "x" +
+               std::to_string(config.camera_height_px) + " differ from the scene's camera " +
                std::to_string(cam.width_px) + "x" + std::to_string(cam.height_px);
     }
     return fail(Error::invalid_argument);
@@ -58,8 +51,7 @@ Result<std::unique_ptr<SimWorld>> SimWorld::create(const platform::DaemonConfig&
   std::unique_ptr<SimWorld> w(new SimWorld());
   w->t0_ns_ = now_ns;
   w->world_ = std::make_unique<world::World>(*scene);
-  const bench::hil::SceneGeometry g = bench::hil::scene_geometry(*w->world_);
-  w->geometry_ = {g.intrinsics, g.camera_from_robot, g.laser_mount, g.tilt};
+  w->geometry_ = bench::hil::scene_geometry(*w->world_);
   w->poses_ = std::make_unique<WorldPoses>(*w->world_, w->t0_ns_);
   return w;
 }
@@ -83,15 +75,11 @@ Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {
   return ok();
 }
 
-std::unique_ptr<hal::Camera> SimWorld::make_camera(const Clock& clock, const platform::CameraConfig& camera,
-                                                   platform::SimCameraSource source) const {
-  hal::SimulatedCameraConfig cc{.width = camera.width,
-                                .height = camera.height,
-                                .fps = static_cast<double>(camera.fps),
-                                .format = pixel_format(camera.pixel_format)};
+std::unique_ptr<hal::Camera> SimWorld::make_camera(const Clock& clock, const hal::SimulatedCameraConfig& cc,
+                                                   CameraSource source) const {
   const world::World* w = world_.get();
   const Nanoseconds* t0 = &t0_ns_;
-  if (source == platform::SimCameraSource::still) {
+  if (source == CameraSource::still) {
     // One rendering, reused: keeps the simulation's cost out of a benchmark.
     auto still = std::make_shared<ImageRgb8>();
     return std::make_unique<hal::SimulatedCamera>(
@@ -107,17 +95,4 @@ std::unique_ptr<hal::Camera> SimWorld::make_camera(const Clock& clock, const pla
       clock, cc, [w, t0](Nanoseconds stamp_ns, ImageRgb8& out) { w->render(stamp_ns - *t0, out); });
 }
 
-}  // namespace footing::daemon
-
-namespace footing::daemon {
-namespace world = bench::world;
-
-std::unique_ptr<hal::GpioInput> SimWorld::make_index_line(const Clock& clock) const {
-  // The world's nod starts at its minimum at world time 0; the switch fires at phase 0.05.
-  const Nanoseconds period = geometry_.tilt.period_ns;
-  return std::make_unique<ClockedIndexLine>(
-      clock, t0_ns_ + static_cast<Nanoseconds>(geometry_.tilt.index_phase * static_cast<double>(period)),
-      period);
-}
-
-}  // namespace footing::daemon
+}  // namespace footing::sim

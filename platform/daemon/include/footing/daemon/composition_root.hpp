@@ -58,7 +58,7 @@ class HokuyoScanner;
 
 namespace footing::daemon {
 
-class SimWorld;
+class SimDevices;
 
 // The configured devices. Null until their backends are wired (see docs/daemon.md).
 struct Backends {
@@ -224,7 +224,7 @@ class CompositionRoot {
   Nanoseconds replay_now_ns_ = 0;  // stamp of the last delivered record
 
   // The pipeline and what it needs (Devices::pipeline and live).
-  std::unique_ptr<SimWorld> sim_;
+  std::unique_ptr<SimDevices> sim_;  // the simulated devices (any backend sim), else null
   std::unique_ptr<class CanMonitor> monitor_;
   std::filesystem::path overlay_png_;
   const ImageRgb8* last_image_ = nullptr;  // the newest image given to the pipeline

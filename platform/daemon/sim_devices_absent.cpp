@@ -1,0 +1,20 @@
+// The device factory's simulated family in a footingd built without the simulator
+// (FOOTING_WITH_SIM=OFF, e.g. a robot image): every `sim` laser or camera backend is
+// refused at start-up with a message that says why.
+#include "footing/daemon/sim_devices.hpp"
+
+namespace footing::daemon {
+
+bool sim_devices_built_in() noexcept { return false; }
+
+Result<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& /*config*/,
+                                                     Nanoseconds /*now_ns*/, std::string* error) {
+  if (error != nullptr) {
+    *error =
+        "backend: sim needs the simulator, and this footingd was built without it (FOOTING_WITH_SIM=OFF); "
+        "use the linux backends or a build with the simulator";
+  }
+  return fail(Error::unsupported);
+}
+
+}  // namespace footing::daemon
