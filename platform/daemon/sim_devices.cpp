@@ -36,14 +36,16 @@ class WorldDevices final : public SimDevices {
                                         .fps = static_cast<double>(camera.fps),
                                         .format = pixel_format(camera.pixel_format)};
     return world_->make_camera(
-        clock, cc, source == platform::SimCameraSource::still ? sim::CameraSource::still : sim::CameraSource::render);
+        clock, cc,
+        source == platform::SimCameraSource::still ? sim::CameraSource::still : sim::CameraSource::render);
   }
   std::unique_ptr<hal::GpioInput> make_index_line(const Clock& clock) const override {
     // The world's nod starts at its minimum at world time 0; the switch fires at phase 0.05.
     const Nanoseconds period = geometry_.tilt.period_ns;
     return std::make_unique<ClockedIndexLine>(
         clock,
-        world_->world_start_ns() + static_cast<Nanoseconds>(geometry_.tilt.index_phase * static_cast<double>(period)),
+        world_->world_start_ns() +
+            static_cast<Nanoseconds>(geometry_.tilt.index_phase * static_cast<double>(period)),
         period);
   }
   [[nodiscard]] const geometry::PoseSource& poses() const noexcept override { return world_->poses(); }
@@ -57,7 +59,9 @@ class WorldDevices final : public SimDevices {
 
 }  // namespace
 
-bool sim_devices_built_in() noexcept { return true; }
+bool sim_devices_built_in() noexcept {
+  return true;
+}
 
 Result<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& config, Nanoseconds now_ns,
                                                      std::string* error) {

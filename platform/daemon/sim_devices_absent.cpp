@@ -5,7 +5,9 @@
 
 namespace footing::daemon {
 
-bool sim_devices_built_in() noexcept { return false; }
+bool sim_devices_built_in() noexcept {
+  return false;
+}
 
 Result<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& /*config*/,
                                                      Nanoseconds /*now_ns*/, std::string* error) {

@@ -28,9 +28,9 @@ namespace footing::sim {
 // What the world is built from. Error messages name footingd's keys (sim.scene,
 // camera.width/height), the only configuration this is built from.
 struct SimWorldConfig {
-  std::string scene;       // a built-in scenario name or a scene file
-  std::uint64_t seed = 1;  // mixed into the scene's own seed
-  int camera_width_px = 0;   // must equal the scene's camera
+  std::string scene;        // a built-in scenario name or a scene file
+  std::uint64_t seed = 1;   // mixed into the scene's own seed
+  int camera_width_px = 0;  // must equal the scene's camera
   int camera_height_px = 0;
 };
 
