@@ -9,20 +9,20 @@
 #include "footing/sim/devices/world_range_source.hpp"
 
 using namespace footing;
-using namespace footing::bench;
+using namespace footing::sim;
 
 namespace {
 struct Rig {
   world::World world{world::load_scenario("sidewalk1").value()};
-  hil::WorldRangeSource source{world};
+  WorldRangeSource source{world};
   hal::sim::SimScipSensor sensor{hal::sim::SimSensorModel{}, source};
   SimulatedClock clock{1'000 * kNsPerS};
-  hil::SimLinkTransport* link = nullptr;
+  SimLinkTransport* link = nullptr;
   std::unique_ptr<hal::hokuyo::HokuyoScanner> scanner;
 
   Rig() {
     source.attach(sensor, 0);
-    auto t = std::make_unique<hil::SimLinkTransport>(sensor, clock, clock.now_ns());
+    auto t = std::make_unique<SimLinkTransport>(sensor, clock, clock.now_ns());
     link = t.get();
     hal::hokuyo::HokuyoConfig cfg;
     cfg.first_step = 300;

@@ -8,7 +8,7 @@
 
 #include "footing/sim/world/scene.hpp"
 
-using namespace footing::bench::world;
+using namespace footing::sim::world;
 
 TEST_CASE("the built-in scenarios are compiled in: the same as their files, no source tree needed",
           "[world][scene]") {

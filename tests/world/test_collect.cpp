@@ -5,7 +5,7 @@
 
 #include "footing/sim/world/collect.hpp"
 
-using namespace footing::bench::world;
+using namespace footing::sim::world;
 using footing::TerrainClass;
 
 TEST_CASE("collection gives readings per material across the range", "[world][collect]") {

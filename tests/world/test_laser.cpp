@@ -9,7 +9,7 @@
 #include "footing/sim/world/world.hpp"
 #include "world_fixtures.hpp"
 
-using namespace footing::bench::world;
+using namespace footing::sim::world;
 using footing::TerrainClass;
 
 namespace {

@@ -3,7 +3,7 @@
 #include "footing/sim/world/scene.hpp"
 #include "world_fixtures.hpp"
 
-using namespace footing::bench::world;
+using namespace footing::sim::world;
 using footing::TerrainClass;
 
 namespace {

@@ -7,7 +7,7 @@
 #include "footing/sim/world/scene.hpp"
 #include "footing/sim/world/world.hpp"
 
-namespace footing::bench::world::test {
+namespace footing::sim::world::test {
 
 // Flat ground at z = 0 (concrete unless `ground` says otherwise), a small camera, no
 // obstacles, no noise in the camera.
@@ -31,4 +31,4 @@ inline Scene parse_or_die(const std::string& yaml) {
   return *s;
 }
 
-}  // namespace footing::bench::world::test
+}  // namespace footing::sim::world::test

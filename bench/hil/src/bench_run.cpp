@@ -27,6 +27,13 @@
 
 namespace footing::bench::hil {
 
+// The simulator's device adapters (sim/devices).
+using sim::scene_geometry;
+using sim::SceneGeometry;
+using sim::SimLinkTransport;
+using sim::train_scene_model;
+using sim::WorldRangeSource;
+
 const char* to_string(BenchClassifier c) noexcept {
   switch (c) {
     case BenchClassifier::simple: return "simple";

@@ -14,6 +14,7 @@
 
 using namespace footing;
 using namespace footing::bench;
+namespace world = footing::sim::world;
 
 namespace {
 

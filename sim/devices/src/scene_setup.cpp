@@ -6,7 +6,7 @@
 #include "footing/intensity/train.hpp"
 #include "footing/sim/world/collect.hpp"
 
-namespace footing::bench::hil {
+namespace footing::sim {
 
 namespace {
 
@@ -68,4 +68,4 @@ Result<intensity::IntensityModel> train_scene_model(const world::Scene& scene, s
   return model;
 }
 
-}  // namespace footing::bench::hil
+}  // namespace footing::sim

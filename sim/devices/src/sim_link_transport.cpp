@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-namespace footing::bench::hil {
+namespace footing::sim {
 
 SimLinkTransport::SimLinkTransport(hal::sim::SimScipSensor& sensor, SimulatedClock& clock, Nanoseconds time_zero_ns,
                                    Nanoseconds step_ns)
@@ -84,4 +84,4 @@ Status SimLinkTransport::write(std::span<const std::uint8_t> bytes, Nanoseconds 
   return ok();
 }
 
-}  // namespace footing::bench::hil
+}  // namespace footing::sim

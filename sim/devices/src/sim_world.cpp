@@ -6,7 +6,6 @@
 #include "footing/sim/world/scene.hpp"
 
 namespace footing::sim {
-namespace world = bench::world;
 
 namespace {
 
@@ -51,20 +50,20 @@ Result<std::unique_ptr<SimWorld>> SimWorld::create(const SimWorldConfig& config,
   std::unique_ptr<SimWorld> w(new SimWorld());
   w->t0_ns_ = now_ns;
   w->world_ = std::make_unique<world::World>(*scene);
-  w->geometry_ = bench::hil::scene_geometry(*w->world_);
+  w->geometry_ = scene_geometry(*w->world_);
   w->poses_ = std::make_unique<WorldPoses>(*w->world_, w->t0_ns_);
   return w;
 }
 
 Result<intensity::IntensityModel> SimWorld::train_model(int per_material, std::string* error) const {
-  return bench::hil::train_scene_model(world_->scene(), static_cast<std::uint64_t>(per_material),
+  return train_scene_model(world_->scene(), static_cast<std::uint64_t>(per_material),
                                        world_->scene().seed, error);
 }
 
 Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {
   hal::sim::SimSensorModel model;
   model.sent_history = 4;  // footingd runs for hours: keep no history to speak of
-  source_ = std::make_unique<bench::hil::WorldRangeSource>(*world_, 64);
+  source_ = std::make_unique<WorldRangeSource>(*world_, 64);
   sensor_ = std::make_unique<hal::sim::SimScipSensor>(model, *source_);
   source_->attach(*sensor_, model.initial_stamp_ms);
   t0_ns_ = now_ns;  // the server's sensor clock starts now

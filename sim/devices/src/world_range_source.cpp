@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace footing::bench::hil {
+namespace footing::sim {
 
 WorldRangeSource::WorldRangeSource(const world::World& world, std::size_t history)
     : world_(world), history_(std::max<std::size_t>(history, 1)) {
@@ -59,4 +59,4 @@ const ScanTruth* WorldRangeSource::truth_for_stamp(std::uint32_t stamp_ms) const
   return nullptr;
 }
 
-}  // namespace footing::bench::hil
+}  // namespace footing::sim

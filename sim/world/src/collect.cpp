@@ -7,7 +7,7 @@
 
 #include "footing/sim/world/world.hpp"
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 
 Status collect_readings(const LaserModel& laser, const CollectOptions& o,
                         const std::function<void(const Reading&)>& sink, CollectStats* stats) {
@@ -82,4 +82,4 @@ std::size_t format_reading_csv(const Reading& r, char* buf) noexcept {
   return static_cast<std::size_t>(p - buf);
 }
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

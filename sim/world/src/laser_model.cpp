@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 
 std::string_view to_string(NoiseFamily f) noexcept {
   switch (f) {
@@ -123,4 +123,4 @@ LaserSample sample_return(const LaserModel& m, TerrainClass c, double range_m, d
   return s;
 }
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

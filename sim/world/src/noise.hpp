@@ -8,7 +8,7 @@
 
 #include "footing/sim/world/random.hpp"
 
-namespace footing::bench::world::detail {
+namespace footing::sim::world::detail {
 
 inline double lattice(std::int64_t ix, std::int64_t iy, std::uint64_t seed) noexcept {
   const auto ux = static_cast<std::uint64_t>(ix) * 0x9E3779B185EBCA87ULL;
@@ -54,4 +54,4 @@ inline double fbm(double x, double y, std::uint64_t seed, double base_frequency,
   return sum / norm * 1.6;
 }
 
-}  // namespace footing::bench::world::detail
+}  // namespace footing::sim::world::detail

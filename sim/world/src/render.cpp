@@ -10,7 +10,7 @@
 #include "footing/sim/world/world.hpp"
 #include "noise.hpp"
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 namespace {
 
 using detail::fbm;
@@ -218,4 +218,4 @@ void World::render_rows(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels, 
   }
 }
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

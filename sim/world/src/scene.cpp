@@ -12,7 +12,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 namespace {
 
 struct KeyError {
@@ -512,4 +512,4 @@ SceneResult<Scene> load_scenario(const std::string& name_or_path) {
       SceneError{Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"});
 }
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

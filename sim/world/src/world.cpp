@@ -8,7 +8,7 @@
 
 #include "noise.hpp"
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -455,4 +455,4 @@ Eigen::Vector3d World::pixel_ray(double u, double v) const noexcept {
   return Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
 }
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-namespace footing::bench::world::tools {
+namespace footing::sim::world::tools {
 
 class Args {
  public:
@@ -70,4 +70,4 @@ class Args {
   bool help_ = false;
 };
 
-}  // namespace footing::bench::world::tools
+}  // namespace footing::sim::world::tools

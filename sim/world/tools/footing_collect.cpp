@@ -6,7 +6,7 @@
 #include "args.hpp"
 #include "footing/sim/world/collect.hpp"
 
-namespace fw = footing::bench::world;
+namespace fw = footing::sim::world;
 
 namespace {
 

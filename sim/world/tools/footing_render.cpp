@@ -9,7 +9,7 @@
 #include "footing/platform/image_io.hpp"
 #include "footing/sim/world/world.hpp"
 
-namespace fw = footing::bench::world;
+namespace fw = footing::sim::world;
 
 namespace {
 

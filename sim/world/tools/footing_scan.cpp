@@ -9,7 +9,7 @@
 #include "args.hpp"
 #include "footing/sim/world/world.hpp"
 
-namespace fw = footing::bench::world;
+namespace fw = footing::sim::world;
 
 namespace {
 

@@ -22,6 +22,8 @@
 
 namespace footing::bench::hil {
 
+namespace world = sim::world;  // the simulator (sim/world)
+
 // A classifier of the bench's table: simple is per point (Algorithm 2, no segments);
 // the others label whole segments.
 enum class BenchClassifier : std::uint8_t { simple, majority, probability_vote, likelihood };

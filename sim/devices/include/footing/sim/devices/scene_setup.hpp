@@ -15,7 +15,7 @@
 #include "footing/sim/world/world.hpp"
 #include "footing/tilt/tilt_model.hpp"
 
-namespace footing::bench::hil {
+namespace footing::sim {
 
 struct SceneGeometry {
   geometry::CameraIntrinsics intrinsics;
@@ -34,4 +34,4 @@ SceneGeometry scene_geometry(const world::World& world);
 Result<intensity::IntensityModel> train_scene_model(const world::Scene& scene, std::uint64_t per_material,
                                                     std::uint64_t seed, std::string* error);
 
-}  // namespace footing::bench::hil
+}  // namespace footing::sim

@@ -21,7 +21,7 @@
 #include "footing/hal/hokuyo/transport.hpp"
 #include "footing/hal/sim/sim_scip_sensor.hpp"
 
-namespace footing::bench::hil {
+namespace footing::sim {
 
 struct SimLinkCounters {
   std::uint64_t disconnects = 0;  // link drops (injected or from the sensor's fault)
@@ -64,4 +64,4 @@ class SimLinkTransport final : public hal::hokuyo::ByteTransport {
   SimLinkCounters counters_{};
 };
 
-}  // namespace footing::bench::hil
+}  // namespace footing::sim

@@ -44,8 +44,8 @@ class SimWorld {
                                                   std::string* error);
   ~SimWorld();
 
-  [[nodiscard]] const bench::hil::SceneGeometry& geometry() const noexcept { return geometry_; }
-  [[nodiscard]] const bench::world::Scene& scene() const noexcept { return world_->scene(); }
+  [[nodiscard]] const SceneGeometry& geometry() const noexcept { return geometry_; }
+  [[nodiscard]] const world::Scene& scene() const noexcept { return world_->scene(); }
   // Trains an intensity model from readings of the scene's laser model.
   Result<intensity::IntensityModel> train_model(int per_material, std::string* error) const;
   // Serves the simulated sensor on a pty whose symlink is `link`; world time 0 = now_ns.
@@ -61,12 +61,12 @@ class SimWorld {
 
  private:
   SimWorld() = default;
-  std::unique_ptr<bench::world::World> world_;
-  std::unique_ptr<bench::hil::WorldRangeSource> source_;
+  std::unique_ptr<world::World> world_;
+  std::unique_ptr<WorldRangeSource> source_;
   std::unique_ptr<hal::sim::SimScipSensor> sensor_;
   std::unique_ptr<hal::sim::SimScipServer> server_;
   std::unique_ptr<geometry::PoseSource> poses_;
-  bench::hil::SceneGeometry geometry_;
+  SceneGeometry geometry_;
   Nanoseconds t0_ns_ = 0;
   std::string link_;
 };

@@ -12,7 +12,7 @@
 #include "footing/hal/sim/sim_scip_sensor.hpp"
 #include "footing/sim/world/world.hpp"
 
-namespace footing::bench::hil {
+namespace footing::sim {
 
 // The ground truth of one emitted scan.
 struct ScanTruth {
@@ -52,4 +52,4 @@ class WorldRangeSource final : public hal::sim::RangeSource {
   std::uint64_t scans_cast_ = 0;
 };
 
-}  // namespace footing::bench::hil
+}  // namespace footing::sim

@@ -14,7 +14,7 @@
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/scene.hpp"
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 
 enum class CollectGeometry : std::uint8_t {
   // The sensor at a height in [min_height_m, max_height_m] (never above the range), over
@@ -60,4 +60,4 @@ inline constexpr std::string_view kReadingsCsvHeader = "range_m,intensity,materi
 // Formats one CSV line (no newline) into buf; returns the length. buf must hold 64 bytes.
 std::size_t format_reading_csv(const Reading& r, char* buf) noexcept;
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

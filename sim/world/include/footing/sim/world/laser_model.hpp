@@ -11,7 +11,7 @@
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/random.hpp"
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 
 // SCIP 2.0 reports errors in place of a range (values below DMIN = 23 mm).
 inline constexpr std::uint32_t kScipNoObject = 0;      // nothing returned within 30 m
@@ -86,4 +86,4 @@ struct LaserSample {
 LaserSample sample_return(const LaserModel& m, TerrainClass c, double range_m, double incidence_rad,
                           Rng& rng) noexcept;
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

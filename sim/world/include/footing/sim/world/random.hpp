@@ -12,7 +12,7 @@
 #include <numbers>
 #include <random>
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 
 // splitmix64 finaliser: mixes a 64-bit value into a well-spread one. Used to derive
 // independent seeds for independent streams (per scan, per frame, per material).
@@ -85,4 +85,4 @@ class Rng {
   bool has_spare_ = false;
 };
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

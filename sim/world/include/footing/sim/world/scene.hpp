@@ -26,7 +26,7 @@
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/laser_model.hpp"
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 
 struct Vec2 {
   double x = 0.0, y = 0.0;
@@ -178,4 +178,4 @@ SceneResult<Scene> load_scenario(const std::string& name_or_path);
 inline constexpr std::array<std::string_view, 5> kBuiltinScenarios = {
     "sidewalk1", "sidewalk2", "outdoor1", "outdoor2", "outdoor3"};
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world

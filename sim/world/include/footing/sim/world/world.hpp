@@ -19,7 +19,7 @@
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/scene.hpp"
 
-namespace footing::bench::world {
+namespace footing::sim::world {
 
 // The first surface along a ray.
 struct Hit {
@@ -168,4 +168,4 @@ class World {
   Eigen::Vector3d sun_dir_ = Eigen::Vector3d::UnitZ();
 };
 
-}  // namespace footing::bench::world
+}  // namespace footing::sim::world
