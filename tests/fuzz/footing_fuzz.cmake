@@ -11,10 +11,11 @@
 
 # A clang++ that builds a libFuzzer binary using <expected> (probe compiled once).
 function(footing_fuzz_find_compiler)
-  if(DEFINED CACHE{FOOTING_FUZZ_CXX})
-    return()
+  if(FOOTING_FUZZ_CXX)
+    message(STATUS "fuzzers: built with ${FOOTING_FUZZ_CXX}")
+    return()  # probed before; an empty result is probed again (clang 16 may be installed since)
   endif()
-  find_program(FOOTING_FUZZ_CXX_CANDIDATE NAMES clang++-19 clang++-18 clang++-17 clang++-16 clang++)
+  find_program(FOOTING_FUZZ_CXX_CANDIDATE NAMES clang++-19 clang++-18 clang++-17 clang++-16 clang++ NO_CACHE)
   set(found "")
   if(FOOTING_FUZZ_CXX_CANDIDATE)
     set(dir ${CMAKE_BINARY_DIR}/CMakeFiles/footing_fuzz_probe)
@@ -39,7 +40,7 @@ function(footing_fuzz_find_compiler)
   else()
     message(STATUS "fuzzers: skipped (no clang++ 16+ with libFuzzer; scripts/setup installs clang-16)")
   endif()
-  set(FOOTING_FUZZ_CXX "${found}" CACHE STRING "clang++ used for the libFuzzer targets (empty: none)")
+  set(FOOTING_FUZZ_CXX "${found}" CACHE STRING "clang++ used for the libFuzzer targets (empty: none)" FORCE)
 endfunction()
 
 # libstdc++ 12 guards <expected> with __cpp_concepts >= 202002L; clang 16 implements what
@@ -51,6 +52,8 @@ if(FOOTING_WERROR)
   list(APPEND FOOTING_FUZZ_CFLAGS -Werror)
 endif()
 footing_fuzz_find_compiler()
+# Symbolised stacks in findings (any llvm-symbolizer reads clang 16's DWARF).
+find_program(FOOTING_FUZZ_SYMBOLIZER NAMES llvm-symbolizer-16 llvm-symbolizer)
 set_property(GLOBAL PROPERTY FOOTING_FUZZ_MANIFEST "")
 
 function(footing_add_fuzzer name)
@@ -111,12 +114,15 @@ function(footing_add_fuzzer name)
       -DFINDINGS=${findings} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/ctest_${name} -DSECONDS=${ARG_SECONDS}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
   set_tests_properties(fuzz_${name} PROPERTIES LABELS "fuzz" TIMEOUT 120)
+  if(FOOTING_FUZZ_SYMBOLIZER)
+    set_tests_properties(fuzz_${name} PROPERTIES ENVIRONMENT ASAN_SYMBOLIZER_PATH=${FOOTING_FUZZ_SYMBOLIZER})
+  endif()
   set_property(GLOBAL APPEND PROPERTY FOOTING_FUZZ_MANIFEST
-    "${name}\t${bin}\t${ARG_SEEDS}\t${ARG_DICT}\t${ARG_MAX_LEN}\t${findings}")
+    "${name}|${bin}|${ARG_SEEDS}|${ARG_DICT}|${ARG_MAX_LEN}|${findings}")
 endfunction()
 
 # fuzzers.txt: one line per fuzzer (name, binary, seeds, dictionary, max_len, findings),
-# tab-separated, read by scripts/fuzz.
+# separated by '|' (fields may be empty), read by scripts/fuzz.
 function(footing_fuzz_manifest)
   get_property(lines GLOBAL PROPERTY FOOTING_FUZZ_MANIFEST)
   string(REPLACE ";" "\n" text "${lines}")

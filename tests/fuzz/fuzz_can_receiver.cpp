@@ -79,8 +79,8 @@ DecodeStatus decode_as(MessageKind k, const std::uint8_t* d, std::size_t len, st
 
 bool same_counters(const ChannelCounters& a, const ChannelCounters& b) {
   return a.accepted == b.accepted && a.syncing == b.syncing && a.lost == b.lost && a.repeated == b.repeated &&
-         a.out_of_sequence == b.out_of_sequence && a.wrong_length == b.wrong_length && a.bad_crc == b.bad_crc &&
-         a.invalid_value == b.invalid_value && a.timeouts == b.timeouts;
+         a.out_of_sequence == b.out_of_sequence && a.wrong_length == b.wrong_length &&
+         a.bad_crc == b.bad_crc && a.invalid_value == b.invalid_value && a.timeouts == b.timeouts;
 }
 
 void expire(Shadow& s, std::uint16_t timeout_ms, std::uint32_t now) {
@@ -104,7 +104,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint16_t base = rx.base_id();
   if (base + kMessageCount - 1 > kMaxStandardId) std::abort();
   if (rx.base_id_rejected() != (cfg.base_id > kMaxStandardId - (kMessageCount - 1))) std::abort();
-  const std::uint8_t max_delta = cfg.max_counter_delta < 1 ? 1 : (cfg.max_counter_delta > 14 ? 14 : cfg.max_counter_delta);
+  const std::uint8_t max_delta =
+      cfg.max_counter_delta < 1 ? 1 : (cfg.max_counter_delta > 14 ? 14 : cfg.max_counter_delta);
 
   Shadow sh[kMessageCount];
   std::uint32_t not_ours = 0;
@@ -124,7 +125,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if ((flags & 2U) != 0 && ours) frame[0] = e2e_crc(kMessages[id - base].data_id, frame);
     if ((flags & 4U) != 0) {
       rx.poll(now);
-      for (int k = 0; k < kMessageCount; ++k) expire(sh[k], rx.monitor(static_cast<MessageKind>(k)).timeout_ms(), now);
+      for (int k = 0; k < kMessageCount; ++k)
+        expire(sh[k], rx.monitor(static_cast<MessageKind>(k)).timeout_ms(), now);
     }
     std::vector<std::uint8_t> buf(frame, frame + (len < kFrameLen ? len : kFrameLen));
     buf.resize(len, 0xA5);  // lengths 9: one byte more than a frame holds

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "footing/platform/config.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace footing::platform;
@@ -63,8 +64,7 @@ void check_ok(const DaemonConfig& c) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  g_dir = fs::temp_directory_path() / ("footing-fuzz-config-" + std::to_string(::getpid()));
-  fs::create_directories(g_dir);
+  g_dir = footing::fuzz::make_scratch_dir(fs::temp_directory_path(), "footing-fuzz-config-");
   write(g_dir / "camera_info_640x480.yaml", kCameraInfo);
   write(g_dir / "terrain.model", "FTIM");  // the schema only checks that it exists
   std::atexit([] {

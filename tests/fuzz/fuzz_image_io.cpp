@@ -54,18 +54,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       fill(g_out, nullptr, 0);
       if (!write_ppm(g_out_path, *img)) std::abort();
       const auto back = read_image(g_out_path);
-      if (!back || back->width != img->width || back->height != img->height || back->data != img->data) std::abort();
+      if (!back || back->width != img->width || back->height != img->height || back->data != img->data)
+        std::abort();
     }
   } else if (img.error().message.empty()) {
     std::abort();
   }
   if (const auto pgm = read_pgm(g_in_path)) {
     if (pgm->width <= 0 || pgm->height <= 0) std::abort();
-    if (pgm->data.size() != static_cast<std::size_t>(pgm->width) * static_cast<std::size_t>(pgm->height)) std::abort();
+    if (pgm->data.size() != static_cast<std::size_t>(pgm->width) * static_cast<std::size_t>(pgm->height))
+      std::abort();
     fill(g_out, nullptr, 0);
     if (!write_pgm16(g_out_path, *pgm)) std::abort();
     const auto back = read_pgm(g_out_path);
-    if (!back || back->width != pgm->width || back->height != pgm->height || back->data != pgm->data) std::abort();
+    if (!back || back->width != pgm->width || back->height != pgm->height || back->data != pgm->data)
+      std::abort();
   } else if (pgm.error().message.empty()) {
     std::abort();
   }

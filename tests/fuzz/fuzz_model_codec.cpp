@@ -26,7 +26,8 @@ void check(std::span<const std::uint8_t> file) {
   }
   if (model->materials.empty() || model->materials.size() > kMaxMaterials) std::abort();
   if (model->bin_count == 0 || model->bin_count > kMaxBins) std::abort();
-  if (!(model->bin_m > 0.0) || !std::isfinite(model->bin_m) || !std::isfinite(model->range_lo_m)) std::abort();
+  if (!(model->bin_m > 0.0) || !std::isfinite(model->bin_m) || !std::isfinite(model->range_lo_m))
+    std::abort();
   for (const MaterialModel& m : model->materials) {
     if (m.name.empty() || m.bins.size() != model->bin_count) std::abort();
   }

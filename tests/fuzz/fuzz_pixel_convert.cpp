@@ -31,7 +31,8 @@ std::vector<std::uint8_t> make_jpeg(int w, int h) {
   tjhandle t = tjInitCompress();
   unsigned char* buf = nullptr;
   unsigned long size = 0;
-  if (t == nullptr || tjCompress2(t, rgb.data(), w, w * 3, h, TJPF_RGB, &buf, &size, TJSAMP_420, 90, 0) != 0) std::abort();
+  if (t == nullptr || tjCompress2(t, rgb.data(), w, w * 3, h, TJPF_RGB, &buf, &size, TJSAMP_420, 90, 0) != 0)
+    std::abort();
   std::vector<std::uint8_t> out(buf, buf + size);
   tjFree(buf);
   tjDestroy(t);
@@ -61,7 +62,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int h = 1 + data[2] % 64;
   const std::size_t packed = packed_stride_bytes(format, w);
   const long long adj = static_cast<long long>(data[3]) - 8;
-  const std::size_t stride = adj < 0 && static_cast<std::size_t>(-adj) > packed ? 0 : packed + static_cast<std::size_t>(adj);
+  const std::size_t stride =
+      adj < 0 && static_cast<std::size_t>(-adj) > packed ? 0 : packed + static_cast<std::size_t>(adj);
   const std::span<const std::uint8_t> src(data + 4, size - 4);
 
   ImageRgb8 out;
@@ -84,7 +86,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (static_cast<bool>(st) != expect_ok(format, src.size(), stride, w, h)) std::abort();
   if (st && format == PixelFormat::rgb24) {
     for (int y = 0; y < h; ++y) {
-      if (std::memcmp(out.row(y), src.data() + static_cast<std::size_t>(y) * stride, 3U * static_cast<std::size_t>(w)) != 0) {
+      if (std::memcmp(out.row(y), src.data() + static_cast<std::size_t>(y) * stride,
+                      3U * static_cast<std::size_t>(w)) != 0) {
         std::abort();
       }
     }

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "footing/platform/record.hpp"
+#include "scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace footing::platform;
@@ -27,8 +28,7 @@ fs::path g_segment;
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const fs::path base = fs::is_directory("/dev/shm") ? fs::path("/dev/shm") : fs::temp_directory_path();
-  g_dir = base / ("footing-fuzz-record-" + std::to_string(::getpid()));
-  fs::create_directories(g_dir);
+  g_dir = footing::fuzz::make_scratch_dir(base, "footing-fuzz-record-");
   g_segment = g_dir / "footing-000000000001.frec";
   std::atexit([] {
     std::error_code ec;

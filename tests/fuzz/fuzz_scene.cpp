@@ -15,7 +15,9 @@ using namespace footing::bench::world;
 
 // scene.cpp's load_scenario() looks names up in the table generated from bench/scenarios
 // at build time; the fuzzer never calls it, so an empty table stands in.
-std::span<const BuiltinScenario> footing::bench::world::builtin_scenarios() noexcept { return {}; }
+std::span<const BuiltinScenario> footing::bench::world::builtin_scenarios() noexcept {
+  return {};
+}
 
 namespace {
 

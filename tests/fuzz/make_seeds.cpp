@@ -58,8 +58,8 @@ std::vector<std::uint8_t> jpeg_of(const ImageRgb8& img, int subsamp) {
   tjhandle h = tjInitCompress();
   unsigned char* buf = nullptr;
   unsigned long size = 0;
-  if (tjCompress2(h, img.data.data(), img.width, static_cast<int>(img.stride_bytes), img.height, TJPF_RGB, &buf, &size,
-                  subsamp, 50, 0) != 0) {
+  if (tjCompress2(h, img.data.data(), img.width, static_cast<int>(img.stride_bytes), img.height, TJPF_RGB,
+                  &buf, &size, subsamp, 50, 0) != 0) {
     std::fprintf(stderr, "make_seeds: %s\n", tjGetErrorStr2(h));
     std::exit(1);
   }
@@ -113,7 +113,9 @@ int main(int argc, char** argv) {
   const ImageRgb8 img = test_image(6, 4);
   const fs::path tmp = fs::temp_directory_path() / "footing-make-seeds";
   fs::create_directories(tmp);
-  if (!platform::write_png((tmp / "a.png").string(), img) || !platform::write_ppm((tmp / "a.ppm").string(), img)) return 1;
+  if (!platform::write_png((tmp / "a.png").string(), img) ||
+      !platform::write_ppm((tmp / "a.ppm").string(), img))
+    return 1;
   platform::ImageU16 labels{5, 3, {0, 1, 1, 2, 2, 0, 1, 65535, 2, 2, 3, 3, 3, 4, 4}};
   if (!platform::write_pgm16((tmp / "a.pgm").string(), labels)) return 1;
   write_file(seeds / "image_io" / "rgb_6x4.png", read_file(tmp / "a.png"));
@@ -127,7 +129,8 @@ int main(int argc, char** argv) {
   // (tests/fuzz/fuzz_pixel_convert.cpp).
   {
     std::vector<std::uint8_t> yuyv = {0, 7, 3, 8};  // 8x4, packed
-    for (int i = 0; i < 8 * 4 * 2; ++i) yuyv.push_back(static_cast<std::uint8_t>(i % 2 ? 128 + i : 16 + 3 * i));
+    for (int i = 0; i < 8 * 4 * 2; ++i)
+      yuyv.push_back(static_cast<std::uint8_t>(i % 2 ? 128 + i : 16 + 3 * i));
     write_file(seeds / "pixel_convert" / "yuyv_8x4", yuyv);
     std::vector<std::uint8_t> padded = {0, 5, 2, 12};  // 6x3, 4 bytes of row padding
     for (int i = 0; i < (12 + 4) * 3; ++i) padded.push_back(static_cast<std::uint8_t>(i * 7));
@@ -135,7 +138,8 @@ int main(int argc, char** argv) {
     std::vector<std::uint8_t> rgb = {2, 3, 1, 8};  // 4x2 RGB24
     for (int i = 0; i < 4 * 2 * 3; ++i) rgb.push_back(static_cast<std::uint8_t>(i * 11));
     write_file(seeds / "pixel_convert" / "rgb24_4x2", rgb);
-    for (const auto& [name, subsamp] : {std::pair{"mjpeg_16x8_420", TJSAMP_420}, std::pair{"mjpeg_16x8_422", TJSAMP_422}}) {
+    for (const auto& [name, subsamp] :
+         {std::pair{"mjpeg_16x8_420", TJSAMP_420}, std::pair{"mjpeg_16x8_422", TJSAMP_422}}) {
       std::vector<std::uint8_t> mj = {1, 15, 7, 8};
       const auto j = jpeg_of(test_image(16, 8), subsamp);
       mj.insert(mj.end(), j.begin(), j.end());
@@ -158,7 +162,8 @@ int main(int argc, char** argv) {
     put(platform::StreamId::annotation, 1'000, "fuzz seed");
     put(platform::StreamId::scip_bytes, 2'000, "MD0000108001000\n00P\n");
     put(platform::StreamId::can_rx, 3'000, "(0.000003) can0 120#0011223344556677");
-    put(platform::StreamId::gpio_event, 4'000, std::string_view("\x01\x01\0\0\0\0\0\0\xa0\x0f\0\0\0\0\0\0", 16));
+    put(platform::StreamId::gpio_event, 4'000,
+        std::string_view("\x01\x01\0\0\0\0\0\0\xa0\x0f\0\0\0\0\0\0", 16));
     w->reset();
     write_file(seeds / "record_reader" / "four_records.frec", read_file(dir / "footing-000000000001.frec"));
     fs::remove_all(dir);
