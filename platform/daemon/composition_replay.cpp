@@ -50,7 +50,7 @@ void CompositionRoot::deliver_replay(Nanoseconds now_ns) noexcept {
     ++counters_.replay_records;
     const auto id = static_cast<std::size_t>(replay_record_.stream);
     ++counters_.replay_by_stream[id < counters_.replay_by_stream.size() ? id : 0];
-    if (pipeline_) dispatch_replay(replay_record_);
+    dispatch_replay(replay_record_);
     if (monitor_) monitor_->poll(replay_now_ns_);
   }
 }
@@ -87,8 +87,6 @@ void CompositionRoot::dispatch_replay(const platform::Record& rec) noexcept {
       replay_frame_.stamp_ns = rec.stamp_ns;
       replay_frame_.sequence = h.sequence;
       ++counters_.frames_consumed;
-      camera_seen_ = true;
-      health_.on_camera_frame(rec.stamp_ns);
       pipeline_->on_image(replay_frame_);
       last_image_ = &replay_frame_;
       break;

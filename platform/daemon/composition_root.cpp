@@ -1,10 +1,10 @@
-// CompositionRoot, part 1: build(), the loop (run, run_cycle), the heartbeat, the stop
-// summary and the overlay. Part 2 (composition_devices.cpp) sets up the pipeline and the
-// devices, part 3 (composition_replay.cpp) the replay.
+// CompositionRoot, part 1: build(), the loop (run, run_cycle), the health and CAN
+// transition log lines, the stop summary and the overlay. Part 2
+// (composition_devices.cpp) sets up the pipeline and the devices, part 3
+// (composition_replay.cpp) the replay.
 #include "footing/daemon/composition_root.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <span>
 #include <string>
 #include <vector>
@@ -58,13 +58,10 @@ CompositionRoot::CompositionRoot(const platform::DaemonConfig& config, const Clo
                                             static_cast<std::size_t>(config.camera.height),
                                         0U);
                 return f;
-              }),
-      health_(config.health, config.camera.enabled),
-      transmitter_(static_cast<std::uint16_t>(config.can.base_id)) {
-  // The loop runs at the faster of the two CAN rates; the heartbeat goes every
-  // 1/heartbeat_hz on the cycle at or after it is due.
+              }) {
+  // The loop runs at the faster of the two CAN rates; the pipeline sends the heartbeat
+  // every 1/heartbeat_hz on the cycle at or after it is due.
   period_ns_ = period_from_hz(std::max(config.can.heartbeat_hz, config.can.terrain_hz));
-  heartbeat_period_ns_ = period_from_hz(config.can.heartbeat_hz);
 }
 
 CompositionRoot::~CompositionRoot() = default;
@@ -93,18 +90,17 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                 {"error", to_string(s.error())});
     return fail(s.error());
   }
+  root->can_sink_ = std::make_unique<platform::CanBusFrameSink>(*root->backends_.can);
   if (config.can.backend == platform::Backend::sim && config.sim.monitor) {
     root->monitor_ = std::make_unique<CanMonitor>(*root->sim_can_wire_, log);
   }
   root->overlay_png_ = options.overlay_png;
   std::string why;
-  if (options.devices != Devices::none || !options.replay_dir.empty()) {
-    if (options.devices == Devices::none) options.devices = Devices::pipeline;  // a replay needs it
-    if (auto s = root->build_pipeline(options, &why); !s) {
-      FOOTING_LOG(log, LogLevel::error, "pipeline.build", "cannot build the terrain pipeline",
-                  {"why", why.c_str()}, {"error", to_string(s.error())});
-      return fail(s.error());
-    }
+  if (!options.replay_dir.empty()) options.devices = Devices::pipeline;  // a replay never starts devices
+  if (auto s = root->build_pipeline(options, &why); !s) {
+    FOOTING_LOG(log, LogLevel::error, "pipeline.build", "cannot build the terrain pipeline",
+                {"why", why.c_str()}, {"error", to_string(s.error())});
+    return fail(s.error());
   }
 
   const std::filesystem::path record_dir =
@@ -147,7 +143,7 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     FOOTING_LOG(log, LogLevel::info, "replay.start", "replaying a recording",
                 {"dir", options.replay_dir.c_str()}, {"segments", root->replay_->segment_count()},
                 {"speed", options.replay_speed});
-    if (root->pipeline_) {
+    {
       // The same driver decodes the recorded bytes, in listen mode (no handshake).
       auto transport = std::make_unique<ReplayTransport>();
       root->replay_transport_ = transport.get();
@@ -179,7 +175,7 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
 }
 
 Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::string* error) const {
-  if (!pipeline_ || last_image_ == nullptr) {
+  if (last_image_ == nullptr) {
     if (error != nullptr) *error = "no camera image reached the pipeline";
     return fail(Error::not_connected);
   }
@@ -214,10 +210,8 @@ Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::st
 
 PipelineFigures CompositionRoot::figures() const noexcept {
   PipelineFigures f;
-  if (pipeline_) {
-    f.scans = pipeline_->counters().scans;
-    f.frames = pipeline_->counters().images;
-  }
+  f.scans = pipeline_->counters().scans;
+  f.frames = pipeline_->counters().images;
   f.index_events = index_events_;
   f.latency_samples = latency_.count();
   f.latency_p50_ms = latency_.quantile_ms(0.50);
@@ -229,7 +223,7 @@ PipelineFigures CompositionRoot::figures() const noexcept {
 void CompositionRoot::on_index_edge(const hal::GpioEvent& ev) noexcept {
   if (ev.edge != hal::Edge::rising) return;
   ++index_events_;
-  if (pipeline_) pipeline_->on_index_event(ev.stamp_ns);
+  pipeline_->on_index_event(ev.stamp_ns);
   if (record_channels_.events != nullptr) {
     platform::GpioEventPayload p;
     p.line_role = 1;
@@ -242,11 +236,9 @@ void CompositionRoot::on_index_edge(const hal::GpioEvent& ev) noexcept {
 
 void CompositionRoot::process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept {
   ++counters_.scans_consumed;
-  laser_seen_ = true;
-  health_.on_laser_scan(scan.host_stamp_ns);
   (void)pipeline_->on_scan(scan);
   pipeline_->on_can(backends_.can->counters(), backends_.can->state());
-  pipeline_->poll(t, *backends_.can, /*zones_now=*/true);
+  pipeline_->poll(t, *can_sink_, /*zones_now=*/true);
   if (live && !scan.steps.empty()) {
     // From the scan's last step to its TerrainZones frame handed to the CAN backend.
     const Nanoseconds lat = clock_.now_ns() - scan.step_stamp_ns(scan.steps.size() - 1);
@@ -272,40 +264,36 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
     }
     index_tap_->drain([this](const hal::GpioEvent& ev) { on_index_edge(ev); });
   }
-  if (pipeline_) {
-    // Every scan, in order: each line is evidence for the segments it hits.
-    while (const LaserScan* scan = scans_.consume()) process_scan(*scan, t, /*live=*/true);
-    scans_.release();
-  } else if (const LaserScan* scan = scans_.consume_latest()) {
-    ++counters_.scans_consumed;
-    laser_seen_ = true;
-    health_.on_laser_scan(scan->host_stamp_ns);
-  }
+  // Every scan, in order: each line is evidence for the segments it hits.
+  while (const LaserScan* scan = scans_.consume()) process_scan(*scan, t, /*live=*/true);
+  scans_.release();
   if (const CameraFrame* frame = frames_.consume_latest()) {
     ++counters_.frames_consumed;
-    camera_seen_ = true;
-    health_.on_camera_frame(frame->image.stamp_ns);
-    if (pipeline_) {
-      pipeline_->on_image(frame->image, frame->segmented ? &frame->segments : nullptr);
-      last_image_ = &frame->image;
-    }
+    pipeline_->on_image(frame->image, frame->segmented ? &frame->segments : nullptr);
+    last_image_ = &frame->image;
   }
-  health_.on_can(backends_.can->counters(), backends_.can->state());
-  if (pipeline_) {
-    const std::uint64_t dropped_scans = scans_.overruns() +
-                                        (hokuyo_ != nullptr ? hokuyo_->counters().scans_dropped : 0) +
-                                        (replay_scanner_ ? replay_scanner_->counters().scans_dropped : 0);
-    const hal::CameraCounters cam = backends_.camera ? backends_.camera->counters() : hal::CameraCounters{};
-    const std::uint64_t dropped_frames = frames_.overruns() + frames_.discarded() + cam.frames_dropped +
-                                         cam.decode_errors + replay_frame_errors_;
-    pipeline_->set_dropped_totals(dropped_scans, dropped_frames);
-    pipeline_->on_can(backends_.can->counters(), backends_.can->state());
-    pipeline_->poll(t, *backends_.can);
-  }
+  const std::uint64_t dropped_scans = scans_.overruns() +
+                                      (hokuyo_ != nullptr ? hokuyo_->counters().scans_dropped : 0) +
+                                      (replay_scanner_ ? replay_scanner_->counters().scans_dropped : 0);
+  const hal::CameraCounters cam = backends_.camera ? backends_.camera->counters() : hal::CameraCounters{};
+  const std::uint64_t dropped_frames = frames_.overruns() + frames_.discarded() + cam.frames_dropped +
+                                       cam.decode_errors + replay_frame_errors_;
+  pipeline_->set_dropped_totals(dropped_scans, dropped_frames);
+  pipeline_->on_can(backends_.can->counters(), backends_.can->state());
+  // The heartbeat is always built and sent, whatever the sensors do: the pipeline sends
+  // PerceptionStatus at heartbeat_hz (and the zones at terrain_hz) when due.
+  pipeline_->poll(t, *can_sink_);
+  log_transitions();
 
-  health_status_ = health_.evaluate(t);
-  const platform::HealthStatus& h = health_status_;
-  if (h.laser_changed) {
+  if (monitor_ && !replay_) monitor_->poll(now_ns);  // a replay polls it after each record
+}
+
+void CompositionRoot::log_transitions() noexcept {
+  // Health is the pipeline's (the heartbeat's source): laser and camera losses and
+  // recoveries, and the perception mode, each logged once when it changes.
+  const platform::HealthStatus& h = pipeline_->health();
+  const bool first = !health_reported_;
+  if (!first && h.laser_ok != reported_health_.laser_ok) {
     if (h.laser_ok) {
       FOOTING_LOG(log_, LogLevel::info, "health.laser", "laser recovered", {"losses", h.laser_losses});
     } else {
@@ -313,7 +301,7 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
                   {"timeout_ms", config_.health.laser_timeout_ms}, {"losses", h.laser_losses});
     }
   }
-  if (h.camera_changed) {
+  if (!first && h.camera_ok != reported_health_.camera_ok) {
     if (h.camera_ok) {
       FOOTING_LOG(log_, LogLevel::info, "health.camera", "camera recovered", {"losses", h.camera_losses});
     } else {
@@ -321,86 +309,30 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
                   {"timeout_ms", config_.health.camera_timeout_ms}, {"losses", h.camera_losses});
     }
   }
-  if (h.mode_changed) {
+  if (first || h.mode != reported_health_.mode) {
     FOOTING_LOG(log_, LogLevel::info, "health.mode", "perception mode", {"mode", to_string(h.mode)},
                 {"degraded", h.degraded});
   }
-
-  if (monitor_ && !replay_) monitor_->poll(now_ns);  // a replay polls it after each record
-  // The heartbeat is always built and sent, whatever the sensors do: by the pipeline
-  // (PerceptionStatus at heartbeat_hz) when there is one, else here.
-  if (pipeline_) {
-    heartbeat_.mode = pipeline_->health().mode;
-    heartbeat_.degraded = pipeline_->health().degraded;
-    heartbeat_.labels_unknown = pipeline_->health().labels_unknown;
-    heartbeat_.stamp_ns = t;
-    return;
+  // CAN as the heartbeat reports it: refused frames and bus errors (degraded), bus-off
+  // (fault); frames refused in between are counted, never dropped silently.
+  const loco::Health can = pipeline_->last_status().can;
+  if (!first && can != reported_can_) {
+    const auto& pc = pipeline_->counters();
+    const hal::CanCounters bus = backends_.can->counters();
+    if (can == loco::Health::ok) {
+      FOOTING_LOG(log_, LogLevel::info, "can.health", "CAN healthy again",
+                  {"frames_failed", pc.frames_failed}, {"tx_dropped", bus.tx_dropped},
+                  {"bus_off", bus.bus_off});
+    } else {
+      FOOTING_LOG(log_, LogLevel::warn, "can.health", "CAN trouble: frames refused or bus errors",
+                  {"health", loco::to_string(can)}, {"frames_failed", pc.frames_failed},
+                  {"tx_dropped", bus.tx_dropped}, {"error_frames", bus.error_frames},
+                  {"bus_off", bus.bus_off});
+    }
   }
-  if (counters_.heartbeats == 0 || t >= next_heartbeat_ns_) {
-    heartbeat_.sequence += 1;
-    heartbeat_.mode = h.mode;
-    heartbeat_.degraded = h.degraded;
-    heartbeat_.labels_unknown = h.labels_unknown;
-    heartbeat_.can_bus_off = h.can_bus_off;
-    heartbeat_.can_errors = h.can_errors;
-    heartbeat_.stamp_ns = t;
-    ++counters_.heartbeats;
-    next_heartbeat_ns_ = (counters_.heartbeats == 1 ? t : next_heartbeat_ns_) + heartbeat_period_ns_;
-    if (next_heartbeat_ns_ <= t) next_heartbeat_ns_ = t + heartbeat_period_ns_;
-    send_heartbeat();
-  }
-}
-
-loco::PerceptionStatus CompositionRoot::perception_status() const noexcept {
-  const platform::HealthStatus& h = health_status_;
-  loco::PerceptionStatus m;
-  if (!laser_seen_) {
-    m.state = loco::PerceptionState::starting;
-  } else if (!h.laser_ok) {
-    m.state = loco::PerceptionState::fault;  // labels unknown
-  } else if (h.degraded) {
-    m.state = loco::PerceptionState::degraded;
-  } else {
-    m.state = loco::PerceptionState::ok;
-  }
-  m.laser = h.laser_ok ? loco::Health::ok : (laser_seen_ ? loco::Health::fault : loco::Health::absent);
-  m.camera = !config_.camera.enabled ? loco::Health::absent
-             : h.camera_ok           ? loco::Health::ok
-             : camera_seen_          ? loco::Health::fault
-                                     : loco::Health::absent;
-  m.tilt = backends_.tilt ? loco::Health::ok : loco::Health::absent;  // no pipeline: no tilt model to ask
-  if (h.can_bus_off) {
-    m.can = loco::Health::fault;
-  } else if (backends_.can && backends_.can->state() != hal::CanBusState::error_active) {
-    m.can = loco::Health::degraded;
-  } else {
-    m.can = loco::Health::ok;
-  }
-  m.processing_latency_ms = 0;  // no pipeline: nothing is processed
-  m.dropped_laser_scans_total = static_cast<std::uint16_t>(scans_.overruns() % loco::kDroppedTotalModulo);
-  m.dropped_camera_frames_total = static_cast<std::uint16_t>(frames_.overruns() % loco::kDroppedTotalModulo);
-  return m;
-}
-
-void CompositionRoot::send_heartbeat() noexcept {
-  loco::TxFrame tx;
-  if (!transmitter_.make(perception_status(), tx)) {
-    ++counters_.can_send_errors;
-    FOOTING_LOG(log_, LogLevel::error, "can.heartbeat", "heartbeat refused by the encoder",
-                {"rejected", transmitter_.rejected()});
-    return;
-  }
-  hal::CanFrame frame;
-  frame.id = tx.id;
-  frame.len = tx.len;
-  std::memcpy(frame.data.data(), tx.data, tx.len);
-  if (auto s = backends_.can->send(frame); !s) {
-    ++counters_.can_send_errors;
-    FOOTING_LOG(log_, LogLevel::warn, "can.heartbeat", "heartbeat not sent", {"error", to_string(s.error())},
-                {"errors", counters_.can_send_errors});
-    return;
-  }
-  ++counters_.heartbeats_sent;
+  reported_health_ = h;
+  reported_can_ = can;
+  health_reported_ = true;
 }
 
 int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& notify) {
@@ -446,7 +378,7 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
   }
   (void)notify.stopping();
   stop_devices();
-  if (pipeline_) {
+  {
     const PipelineFigures f = figures();
     const auto& pc = pipeline_->counters();
     FOOTING_LOG(log_, LogLevel::info, "pipeline.summary", "terrain pipeline", {"scans", pc.scans},
@@ -475,8 +407,8 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
   }
   FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping",
               {"signal", signal_name(stop.stop_signal())}, {"cycles", counters_.cycles},
-              {"heartbeats", pipeline_ ? pipeline_->counters().status_built : counters_.heartbeats},
-              {"overruns", counters_.cycle_overruns}, {"replay_records", counters_.replay_records});
+              {"heartbeats", pipeline_->counters().status_built}, {"overruns", counters_.cycle_overruns},
+              {"replay_records", counters_.replay_records});
   if (recorder_) {
     recorder_->stop();
     FOOTING_LOG(log_, LogLevel::info, "record.stop", "recording closed", {"records", recorder_->written()},

@@ -1,6 +1,8 @@
 // The composition root's loop on a SimulatedClock: zero allocations per cycle after
 // warm-up (the global allocator is replaced), health transitions, the heartbeat always
-// sent, and replay of a recording at any speed with the same results.
+// sent, and replay of a recording at any speed with the same results. Every case runs
+// the path footingd ships: the terrain pipeline is the one producer of what goes on the
+// bus, fed here through the acquisition queues or from a recording through the driver.
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
@@ -49,11 +51,50 @@ void produce_scan(CompositionRoot& root, Nanoseconds stamp_ns, std::uint64_t ind
   (void)root.scans().publish();
 }
 
+// As the camera thread hands frames on: segmented (here into one segment).
 void produce_frame(CompositionRoot& root, Nanoseconds stamp_ns) {
-  ImageRgb8& f = root.frames().producer_slot().image;
+  footing::daemon::CameraFrame& slot = root.frames().producer_slot();
+  ImageRgb8& f = slot.image;
   f.stamp_ns = stamp_ns;
   f.data[0] = static_cast<std::uint8_t>(stamp_ns);
+  slot.segments.segment_count = 1;
+  slot.segmented = true;
   (void)root.frames().publish();
+}
+
+// The other node on the simulated bus: what the gait controller receives, decoded.
+struct GaitControllerNode {
+  GaitControllerNode(hal::SimulatedCanWire& wire, std::uint32_t base_id) : bus(wire, 4096), base(base_id) {
+    REQUIRE(bus.open());
+  }
+  // Takes every frame off the bus; the newest of each message is kept.
+  void drain() {
+    hal::CanFrame f;
+    while (*bus.receive(f, 0)) {
+      if (f.id == base + 2U) {
+        REQUIRE(loco::decode(f.data.data(), f.len, status) == loco::DecodeStatus::ok);
+        ++statuses;
+      } else if (f.id == base) {
+        REQUIRE(loco::decode(f.data.data(), f.len, zones) == loco::DecodeStatus::ok);
+        ++zone_frames;
+      }
+    }
+  }
+  hal::SimulatedCanBus bus;
+  std::uint32_t base;
+  loco::PerceptionStatus status{};
+  loco::TerrainZones zones{};
+  int statuses = 0;
+  int zone_frames = 0;
+};
+
+bool all_unknown(const loco::TerrainZones& z) {
+  for (const auto& band : z.zone) {
+    for (const auto& side : band) {
+      if (side.terrain_class != loco::TerrainClass::unknown) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -63,9 +104,10 @@ TEST_CASE("after warm-up the loop allocates nothing per cycle", "[daemon][alloc]
   SimulatedClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.level = LogLevel::debug, .stderr_fd = null.fd});
-  auto root = CompositionRoot::build(cfg, clock, log, {});
+  auto root = CompositionRoot::build(cfg, clock, log, {.devices = footing::daemon::Devices::pipeline});
   REQUIRE(root.has_value());
   CompositionRoot& r = **root;
+  REQUIRE(r.pipeline() != nullptr);
   const Nanoseconds period = r.period_ns();
   CHECK(period == 50 * kNsPerMs);  // terrain_hz 20
 
@@ -101,8 +143,15 @@ namespace {
 
 // A recording put together from the simulated HAL's parts: the simulated sensor's SCIP
 // bytes while it streams ME (a deterministic pattern of ranges), YUYV frames at 4 fps
-// and a tilt index event every 2 s, as footingd --record would have stored them.
-void write_sim_recording(const fs::path& dir, int seconds, int index_until_ms = 1 << 30) {
+// and a tilt index event every 2 s, as footingd --record would have stored them. A
+// sensor is silent during its gap [from_ms, to_ms) (the laser's bytes are not stored, as
+// when the cable is pulled: the driver has to find the next scan).
+struct Gap {
+  int from_ms = 0, to_ms = 0;
+  [[nodiscard]] bool covers(int ms) const { return ms >= from_ms && ms < to_ms; }
+};
+void write_sim_recording(const fs::path& dir, int seconds, int index_until_ms = 1 << 30, Gap laser_gap = {},
+                         Gap camera_gap = {}) {
   auto w = RecordWriter::open({dir, 64ULL << 20, 16ULL << 20});
   REQUIRE(w.has_value());
   footing::hal::sim::PatternRangeSource source;
@@ -120,8 +169,9 @@ void write_sim_recording(const fs::path& dir, int seconds, int index_until_ms = 
     const Nanoseconds t = t0 + ms * kNsPerMs;
     sensor.advance_to_ms(ms);
     bytes.clear();
-    if (sensor.take_output(bytes) > 0) REQUIRE((*w)->write(StreamId::scip_bytes, t, std::as_bytes(std::span(bytes))));
-    if (ms % 250 == 0) {
+    if (sensor.take_output(bytes) > 0 && !laser_gap.covers(ms))
+      REQUIRE((*w)->write(StreamId::scip_bytes, t, std::as_bytes(std::span(bytes))));
+    if (ms % 250 == 0 && !camera_gap.covers(ms)) {
       h.sequence = static_cast<std::uint32_t>(ms / 250);
       std::memcpy(frame.data(), &h, sizeof h);
       for (std::size_t i = sizeof h; i < frame.size(); ++i) {
@@ -211,41 +261,84 @@ TEST_CASE("a tilt switch that stops firing makes the tilt unit a fault in the he
   fs::remove_all(dir);
 }
 
-TEST_CASE("laser lost: unknown labels in the heartbeat; camera lost: degraded; both recover", "[daemon]") {
-  const DaemonConfig cfg = sim_config();
+TEST_CASE(
+    "replayed through the driver: starting, ok, camera lost -> degraded, laser lost -> fault with unknown "
+    "zones, and ok again, on the bus as the pipeline says",
+    "[daemon][replay][can]") {
+  const fs::path dir = fs::temp_directory_path() / ("footing-degraded-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  write_sim_recording(dir, 12, 1 << 30, /*laser_gap=*/{7000, 9000}, /*camera_gap=*/{3000, 5000});
+  const DaemonConfig cfg = sim_config();  // laser and camera timeouts 500 ms
   SimulatedClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.stderr_fd = null.fd});
-  auto root = CompositionRoot::build(cfg, clock, log, {});
+  auto root = CompositionRoot::build(cfg, clock, log, {.replay_dir = dir, .replay_speed = 1.0});
   REQUIRE(root.has_value());
   CompositionRoot& r = **root;
-  auto step = [&](bool laser, bool camera, int cycles) {
-    for (int i = 0; i < cycles; ++i) {
+  REQUIRE(r.sim_can_wire() != nullptr);
+  GaitControllerNode gait(*r.sim_can_wire(), static_cast<std::uint32_t>(cfg.can.base_id));
+  const auto& st = r.pipeline()->last_status();
+  auto run_until_s = [&](double s) {
+    while (!r.replay_finished() &&
+           r.pipeline_now_ns(clock.now_ns()) < 5 * kNsPerS + static_cast<Nanoseconds>(s * 1e9)) {
       clock.advance_ns(r.period_ns());
-      if (laser) produce_scan(r, clock.now_ns(), 0);
-      if (camera) produce_frame(r, clock.now_ns());
       r.run_cycle(clock.now_ns());
+      gait.drain();
     }
+    // What the gait controller got is what the pipeline built.
+    CHECK(gait.status.state == st.state);
+    CHECK(gait.status.laser == st.laser);
+    CHECK(gait.status.camera == st.camera);
+    CHECK(gait.status.tilt == st.tilt);
+    CHECK(gait.status.can == st.can);
   };
-  step(false, false, 1);
-  CHECK(r.last_heartbeat().labels_unknown);  // a heartbeat even before any sensor
-  CHECK(r.counters().heartbeats == 1);
-  step(true, true, 10);
-  CHECK(r.last_heartbeat().mode == PerceptionMode::normal);
-  CHECK_FALSE(r.last_heartbeat().degraded);
-  step(true, false, 20);  // 1 s without frames, timeout 500 ms
-  CHECK(r.last_heartbeat().mode == PerceptionMode::laser_only);
-  CHECK(r.last_heartbeat().degraded);
-  CHECK_FALSE(r.last_heartbeat().labels_unknown);
-  step(false, false, 20);
-  CHECK(r.last_heartbeat().mode == PerceptionMode::no_laser);
-  CHECK(r.last_heartbeat().labels_unknown);
-  const std::uint64_t beats = r.counters().heartbeats;
-  step(false, false, 20);  // 1 s at heartbeat_hz 10: ten more heartbeats regardless
-  CHECK(r.counters().heartbeats == beats + 10);
-  step(true, true, 2);
-  CHECK(r.last_heartbeat().mode == PerceptionMode::normal);
-  CHECK(r.last_heartbeat().sequence == r.counters().heartbeats);
+
+  run_until_s(0.05);  // before the first index event: nothing labelled yet
+  CHECK(gait.statuses >= 1);
+  CHECK(gait.status.state == loco::PerceptionState::starting);
+  CHECK(gait.status.tilt == loco::Health::fault);
+  run_until_s(2.9);
+  CHECK(gait.status.state == loco::PerceptionState::ok);
+  CHECK(gait.status.laser == loco::Health::ok);
+  CHECK(gait.status.camera == loco::Health::ok);
+  CHECK(gait.status.tilt == loco::Health::ok);
+  CHECK(gait.status.can == loco::Health::ok);
+  CHECK(r.health().mode == PerceptionMode::normal);
+
+  run_until_s(4.9);  // camera silent since 3.0 s
+  CHECK(gait.status.state == loco::PerceptionState::degraded);
+  CHECK(gait.status.camera == loco::Health::fault);
+  CHECK(gait.status.laser == loco::Health::ok);
+  CHECK(r.health().mode == PerceptionMode::laser_only);
+  CHECK(r.pipeline()->counters().laser_only_lines > 0);
+  CHECK_FALSE(all_unknown(gait.zones));  // laser-only labels still go out
+
+  run_until_s(6.9);
+  CHECK(gait.status.state == loco::PerceptionState::ok);
+  CHECK(r.health().camera_losses == 1);
+  CHECK(r.health().camera_recoveries == 1);
+
+  // Laser silent since 7.0 s. Pipeline time is the recorded stamps, which now come only
+  // every 250 ms (camera frames): 8.6 s stops at the frame of 8.75 s, before the laser's
+  // bytes return at 9.0 s.
+  run_until_s(8.6);
+  CHECK(r.health().laser_age_ns > 1500 * kNsPerMs);
+  CHECK(gait.status.state == loco::PerceptionState::fault);
+  CHECK(gait.status.laser == loco::Health::fault);
+  CHECK(r.health().mode == PerceptionMode::no_laser);
+  // Blind: the zones built now are all unknown. (The periodic TerrainZones are not
+  // checked on the bus here: after a run of scans at 40 Hz the pipeline's zone schedule
+  // is ahead of time and the periodic zones pause; see docs/daemon.md, "Not done".)
+  CHECK(all_unknown(r.pipeline()->last_zones()));
+
+  run_until_s(11.9);  // the driver found the stream again
+  CHECK(gait.status.state == loco::PerceptionState::ok);
+  CHECK(gait.status.laser == loco::Health::ok);
+  CHECK(r.health().laser_losses == 1);
+  CHECK(r.health().laser_recoveries == 1);
+  CHECK_FALSE(all_unknown(gait.zones));
+  CHECK(r.pipeline()->counters().frames_failed == 0);
+  fs::remove_all(dir);
 }
 
 TEST_CASE("a recording replays completely, in order, with identical results at any speed", "[daemon][replay]") {
@@ -326,69 +419,85 @@ TEST_CASE("command line: modes, values and refusals", "[daemon][cli]") {
   CHECK(parse({"--frobnicate"}).error() == "unknown argument \"--frobnicate\"");
 }
 
-TEST_CASE("the heartbeat goes out on CAN at heartbeat_hz and says what health says", "[daemon][can]") {
+TEST_CASE(
+    "the heartbeat goes out on CAN at heartbeat_hz whatever the sensors do, and a bus-off is counted "
+    "and reported",
+    "[daemon][can]") {
   const DaemonConfig cfg = sim_config();
   SimulatedClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.stderr_fd = null.fd});
-  auto root = CompositionRoot::build(cfg, clock, log, {});
+  auto root = CompositionRoot::build(cfg, clock, log, {.devices = footing::daemon::Devices::pipeline});
   REQUIRE(root.has_value());
   CompositionRoot& r = **root;
   REQUIRE(r.sim_can_wire() != nullptr);
-  hal::SimulatedCanBus gait_selector(*r.sim_can_wire(), 256);  // the other node on the wire
-  REQUIRE(gait_selector.open());
+  GaitControllerNode gait(*r.sim_can_wire(), static_cast<std::uint32_t>(cfg.can.base_id));
 
-  auto run = [&](bool laser, bool camera, int cycles) {
+  std::uint64_t index = 0;
+  Nanoseconds next_index_ns = 0;  // the tilt switch fires from the first cycle that has it
+  auto run = [&](bool laser, bool camera, bool tilt, int cycles) {
+    gait.statuses = 0;
     for (int i = 0; i < cycles; ++i) {
       clock.advance_ns(r.period_ns());
-      if (laser) produce_scan(r, clock.now_ns(), 0);
+      if (laser) produce_scan(r, clock.now_ns(), index++);
       if (camera) produce_frame(r, clock.now_ns());
+      if (tilt && clock.now_ns() >= next_index_ns) {
+        r.on_index_edge({hal::Edge::rising, clock.now_ns()});
+        next_index_ns = clock.now_ns() + 2 * kNsPerS;  // the scene's nod
+      }
       r.run_cycle(clock.now_ns());
+      gait.drain();
     }
   };
-  auto last_status = [&](int& frames) {
-    loco::PerceptionStatus st;
-    hal::CanFrame f;
-    frames = 0;
-    while (*gait_selector.receive(f, 0)) {
-      CHECK(f.id == cfg.can.base_id + 2U);  // PerceptionStatus
-      CHECK(loco::decode(f.data.data(), f.len, st) == loco::DecodeStatus::ok);
-      ++frames;
-    }
-    return st;
-  };
-  int frames = 0;
-  run(false, false, 20);  // 1 s, no sensors at all
-  loco::PerceptionStatus st = last_status(frames);
-  CHECK(frames == 10);    // 10 Hz regardless
-  CHECK(st.state == loco::PerceptionState::starting);
-  CHECK(st.laser == loco::Health::absent);
+  run(false, false, false, 2);   // the first heartbeats
+  run(false, false, false, 20);  // 1 s, no sensors at all
+  CHECK(gait.statuses == 10);    // 10 Hz regardless
+  CHECK(gait.status.state == loco::PerceptionState::starting);
+  CHECK(gait.status.laser == loco::Health::fault);  // configured and silent
+  CHECK(gait.status.camera == loco::Health::fault);
+  CHECK(gait.status.tilt == loco::Health::fault);
+  CHECK(gait.status.can == loco::Health::ok);
+  CHECK(r.health().labels_unknown);
+  CHECK(all_unknown(gait.zones));
 
-  run(true, true, 20);
-  st = last_status(frames);
-  CHECK(frames == 10);
-  CHECK(st.state == loco::PerceptionState::ok);
-  CHECK(st.laser == loco::Health::ok);
-  CHECK(st.camera == loco::Health::ok);
-  CHECK(st.can == loco::Health::ok);
+  run(true, true, true, 20);
+  CHECK(gait.statuses == 10);
+  CHECK(gait.status.laser == loco::Health::ok);
+  CHECK(gait.status.camera == loco::Health::ok);
+  CHECK(gait.status.tilt == loco::Health::ok);
+  CHECK(r.health().mode == PerceptionMode::normal);
+  CHECK_FALSE(r.health().degraded);
 
-  run(true, false, 20);   // camera lost
-  st = last_status(frames);
-  CHECK(st.state == loco::PerceptionState::degraded);
-  CHECK(st.camera == loco::Health::fault);
+  run(true, false, true, 20);  // camera lost: 1 s without frames, timeout 500 ms
+  CHECK(gait.statuses == 10);
+  CHECK(gait.status.camera == loco::Health::fault);
+  CHECK(r.health().mode == PerceptionMode::laser_only);
+  CHECK(r.health().degraded);
+  CHECK_FALSE(r.health().labels_unknown);
 
-  run(false, false, 20);  // laser lost
-  st = last_status(frames);
-  CHECK(st.state == loco::PerceptionState::fault);
-  CHECK(st.laser == loco::Health::fault);
+  run(false, false, true, 20);  // laser lost
+  CHECK(gait.statuses == 10);
+  CHECK(gait.status.laser == loco::Health::fault);
+  CHECK(r.health().mode == PerceptionMode::no_laser);
+  CHECK(r.health().labels_unknown);
+  CHECK(all_unknown(gait.zones));
 
-  // Bus-off: the heartbeats in between are counted as send errors, then it recovers.
+  // Bus-off for 300 ms: every frame refused in between is counted, none goes silently;
+  // the heartbeat says fault at once, degraded for a second after, then ok.
   r.sim_can_wire()->inject_bus_off(300 * kNsPerMs);
-  const std::uint64_t errors_before = r.counters().can_send_errors;
-  run(true, true, 20);
-  CHECK(r.counters().can_send_errors > errors_before);
-  st = last_status(frames);
-  CHECK(frames >= 6);
-  CHECK(st.state == loco::PerceptionState::ok);
-  CHECK(r.counters().heartbeats == r.counters().heartbeats_sent + r.counters().can_send_errors);
+  const auto& pc = r.pipeline()->counters();
+  const std::uint64_t failed_before = pc.frames_failed;
+  run(true, true, true, 4);
+  CHECK(gait.statuses == 0);  // nothing gets through
+  CHECK(r.pipeline()->last_status().can == loco::Health::fault);
+  CHECK(pc.frames_failed > failed_before);
+  CHECK(r.can_bus().counters().tx_dropped == pc.frames_failed);
+  run(true, true, true, 6);
+  CHECK(gait.statuses >= 1);
+  CHECK(gait.status.can == loco::Health::degraded);  // the first heartbeats after it
+  run(true, true, true, 24);                         // 1.2 s without trouble
+  CHECK(gait.statuses == 12);
+  CHECK(gait.status.can == loco::Health::ok);
+  CHECK(r.health().mode == PerceptionMode::normal);
+  CHECK(pc.messages_rejected == 0);
 }

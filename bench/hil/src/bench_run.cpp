@@ -23,6 +23,7 @@
 #include "footing/locomotion_if/receiver.hpp"
 #include "footing/pipeline/intensity_classifier.hpp"
 #include "footing/platform/candump_log.hpp"
+#include "footing/platform/frame_sink.hpp"
 #include "footing/platform/terrain_pipeline.hpp"
 
 namespace footing::bench::hil {
@@ -182,6 +183,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
   hal::SimulatedCanBus tx(wire, 16), rx(wire, 1024);
   (void)tx.open();
   (void)rx.open();
+  platform::CanBusFrameSink tx_sink(tx);  // the pipeline's frames onto the bus, as in footingd
   loco::TerrainReceiver receiver;
   loco::GaitSelector selector;
 
@@ -363,7 +365,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
     if (!got) {
       clock.advance_ns(10 * kNsPerMs);  // reconnecting: the driver waits out its backoff on our clock
       onboard.on_can(tx.counters(), tx.state());
-      onboard.poll(clock.now_ns(), tx);  // the heartbeat goes on without the laser
+      onboard.poll(clock.now_ns(), tx_sink);  // the heartbeat goes on without the laser
     } else if (*got) {
       ++res.scans;
       const auto* truth = source.truth_for_stamp(static_cast<std::uint32_t>(scan.sensor_stamp_ms));
@@ -393,7 +395,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
       onboard.on_can(tx.counters(), tx.state());
       onboard.set_dropped_totals(scanner.counters().scans_dropped,
                                  camera.counters().frames_dropped + camera.counters().decode_errors);
-      onboard.poll(clock.now_ns(), tx);
+      onboard.poll(clock.now_ns(), tx_sink);
       const auto wall_b = Clock::now();
       res.latency_ms.push_back(std::chrono::duration<double, std::milli>(wall_b - wall_a).count());
 
@@ -421,7 +423,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
       }
     } else {
       onboard.on_can(tx.counters(), tx.state());
-      onboard.poll(clock.now_ns(), tx);
+      onboard.poll(clock.now_ns(), tx_sink);
     }
 
     // Fault reactions, judged on what the heartbeat says.

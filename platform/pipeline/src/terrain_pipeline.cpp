@@ -13,14 +13,6 @@ loco::Health health_of(bool present, bool ok) noexcept {
   return ok ? loco::Health::ok : loco::Health::fault;
 }
 
-hal::CanFrame to_can(const loco::TxFrame& f) noexcept {
-  hal::CanFrame out;
-  out.id = f.id;
-  out.len = f.len;
-  std::copy(f.data, f.data + f.len, out.data.begin());
-  return out;
-}
-
 }  // namespace
 
 TerrainPipeline::TerrainPipeline(const TerrainPipelineConfig& config, const geometry::CameraModel& camera,
@@ -175,9 +167,13 @@ void TerrainPipeline::build_messages(Nanoseconds now_ns) noexcept {
   // switch fired within the model's horizon (a stuck servo or a broken switch goes stale).
   status_.tilt = tilt_model_.angle_at(now_ns).has_value() ? loco::Health::ok : loco::Health::fault;
   // CAN health follows recent trouble, not the lifetime total: degraded while errors
-  // keep arriving, ok again after can_quiet_ns without a new one.
-  if (health_.can_errors != can_errors_seen_) {
-    can_errors_seen_ = health_.can_errors;
+  // keep arriving, ok again after can_quiet_ns without a new one. Trouble is what the
+  // bus counts (drops, error frames, bus-off entries, receive overflows) and every frame
+  // the sink refused (a bus counts its refusals as drops too; a sink that is no bus may
+  // not, and is not trusted to).
+  const std::uint64_t can_trouble = health_.can_errors + counters_.frames_failed;
+  if (can_trouble != can_errors_seen_) {
+    can_errors_seen_ = can_trouble;
     last_can_error_ns_ = now_ns;
   }
   const bool recent_can_errors = can_errors_seen_ > 0 && now_ns - last_can_error_ns_ < config_.can_quiet_ns;
@@ -195,7 +191,7 @@ void TerrainPipeline::build_messages(Nanoseconds now_ns) noexcept {
   status_.dropped_camera_frames_total = static_cast<std::uint16_t>(dropped_frames_ % loco::kDroppedTotalModulo);
 }
 
-void TerrainPipeline::poll(Nanoseconds now_ns, hal::CanBus& bus, bool zones_now) noexcept {
+void TerrainPipeline::poll(Nanoseconds now_ns, FrameSink& sink, bool zones_now) noexcept {
   const bool zones_due = zones_now || now_ns >= next_zones_ns_;
   const bool status_due = now_ns >= next_status_ns_;
   if (!zones_due && !status_due) return;
@@ -206,7 +202,7 @@ void TerrainPipeline::poll(Nanoseconds now_ns, hal::CanBus& bus, bool zones_now)
       ++counters_.messages_rejected;
       return;
     }
-    if (bus.send(to_can(f))) {
+    if (sink.send(f)) {
       ++counters_.frames_sent;
     } else {
       ++counters_.frames_failed;

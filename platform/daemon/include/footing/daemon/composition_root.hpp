@@ -10,7 +10,9 @@
 // SpscPool and waking the loop; the loop thread (run()) takes every queued scan in
 // order and the newest frame, feeds the pipeline and publishes on CAN: TerrainZones and
 // TerrainChange after every scan and at can.terrain_hz, PerceptionStatus (the
-// heartbeat) at can.heartbeat_hz whatever the sensors do.
+// heartbeat) at can.heartbeat_hz whatever the sensors do. Every frame on the bus is the
+// pipeline's (its one producer of PerceptionStatus); the root only logs what the
+// pipeline's health and heartbeat say.
 //
 // Lifecycle: build() allocates everything (pools sized from `queues.*`, images at the
 // camera's size); run_cycle() then allocates nothing, throws nothing and never blocks;
@@ -37,8 +39,8 @@
 #include "footing/hal/pixel_convert.hpp"
 #include "footing/hal/tilt_unit.hpp"
 #include "footing/locomotion_if/contract.hpp"
-#include "footing/locomotion_if/transmitter.hpp"
 #include "footing/platform/config.hpp"
+#include "footing/platform/frame_sink.hpp"
 #include "footing/platform/health.hpp"
 #include "footing/platform/log.hpp"
 #include "footing/platform/queue.hpp"
@@ -76,24 +78,10 @@ struct CameraFrame {
   bool segmented = false;
 };
 
-// What the heartbeat frame will carry (the CAN encoding belongs to locomotion_if).
-struct Heartbeat {
-  std::uint32_t sequence = 0;  // increments per heartbeat, wraps
-  platform::PerceptionMode mode = platform::PerceptionMode::no_laser;
-  bool degraded = true;
-  bool labels_unknown = true;
-  bool can_bus_off = false;
-  std::uint64_t can_errors = 0;
-  Nanoseconds stamp_ns = 0;  // pipeline time it was built
-};
-
 struct LoopCounters {
   std::uint64_t cycles = 0;
   std::uint64_t cycle_overruns = 0;   // cycles that started a full period late
   std::uint64_t wait_errors = 0;      // the stop-signal wait failed
-  std::uint64_t heartbeats = 0;       // heartbeats built
-  std::uint64_t heartbeats_sent = 0;  // accepted by the CAN backend
-  std::uint64_t can_send_errors = 0;  // refused by the CAN backend or the encoder
   std::uint64_t scans_consumed = 0;
   std::uint64_t frames_consumed = 0;
   std::uint64_t replay_records = 0;                 // records delivered from --replay
@@ -107,10 +95,10 @@ struct RecordChannels {
   platform::RecordChannel* events = nullptr;  // gpio_event, tilt_event (the loop thread)
 };
 
-// How much build() wires.
+// How much build() wires. Both run the same pipeline, health and CAN path.
 enum class Devices : std::uint8_t {
-  none,      // queues, health, CAN and the heartbeat only; tests feed the queues
-  pipeline,  // also the terrain pipeline (model, geometry); tests feed the queues
+  pipeline,  // CAN and the terrain pipeline (model, geometry), no devices: tests feed the
+             // queues and on_index_edge(); a replay feeds them from the recording
   live,      // also the configured devices and their acquisition threads (footingd)
 };
 
@@ -119,7 +107,7 @@ struct RunOptions {
   std::filesystem::path replay_dir{};   // --replay; empty: live devices
   double replay_speed = 1.0;            // 0: as fast as possible
   std::string config_name{};            // for the recording's annotation
-  Devices devices = Devices::none;      // footingd: live (a replay never starts devices)
+  Devices devices = Devices::pipeline;  // footingd: live (a replay never starts devices)
   std::filesystem::path overlay_png{};  // written at the end of run()
 };
 
@@ -148,8 +136,9 @@ class CompositionRoot {
   // READY=1 first and STOPPING=1 last. Returns the process exit status.
   int run(platform::StopSignals& stop, platform::SdNotifier& notify);
 
-  // One cycle at host time now_ns: consumes the newest scan and frame, updates health
-  // (logging transitions), delivers due replay records, builds the heartbeat when due.
+  // One cycle at host time now_ns: delivers due replay records, consumes every queued
+  // scan and the newest frame, lets the pipeline send what is due (the heartbeat at
+  // heartbeat_hz) and logs the health and CAN transitions it reports.
   // No allocation, no exceptions, no blocking.
   void run_cycle(Nanoseconds now_ns) noexcept;
 
@@ -157,8 +146,10 @@ class CompositionRoot {
   // Producer side of the acquisition queues (the acquisition threads', or a test's).
   platform::SpscPool<LaserScan>& scans() noexcept { return scans_; }
   platform::SpscPool<CameraFrame>& frames() noexcept { return frames_; }
-  [[nodiscard]] const platform::HealthStatus& health() const noexcept { return health_status_; }
-  [[nodiscard]] const Heartbeat& last_heartbeat() const noexcept { return heartbeat_; }
+  // A rising edge of the tilt index switch (the loop's tap, the replay, or a test's).
+  void on_index_edge(const hal::GpioEvent& ev) noexcept;
+  // The pipeline's health as of its last evaluation (the heartbeat's source).
+  [[nodiscard]] const platform::HealthStatus& health() const noexcept { return pipeline_->health(); }
   [[nodiscard]] const LoopCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] bool replaying() const noexcept { return replay_ != nullptr; }
   [[nodiscard]] bool replay_finished() const noexcept { return replay_finished_; }
@@ -168,11 +159,9 @@ class CompositionRoot {
   // is on (tests attach a listening node to it; null for linux).
   [[nodiscard]] hal::CanBus& can_bus() noexcept { return *backends_.can; }
   [[nodiscard]] hal::SimulatedCanWire* sim_can_wire() noexcept { return sim_can_wire_.get(); }
-  // The heartbeat as the contract carries it (pure; exposed for tests).
-  [[nodiscard]] loco::PerceptionStatus perception_status() const noexcept;
   [[nodiscard]] const RecordChannels& record_channels() const noexcept { return record_channels_; }
   [[nodiscard]] platform::Recorder* recorder() noexcept { return recorder_.get(); }
-  // The terrain pipeline (null with Devices::none).
+  // The terrain pipeline (never null after build()).
   [[nodiscard]] const platform::TerrainPipeline* pipeline() const noexcept { return pipeline_.get(); }
   [[nodiscard]] PipelineFigures figures() const noexcept;
   // Stops the acquisition threads (run() does at its end; idempotent).
@@ -187,30 +176,25 @@ class CompositionRoot {
   void dispatch_replay(const platform::Record& record) noexcept;
   void drain_replay_laser() noexcept;
   void process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept;
-  void on_index_edge(const hal::GpioEvent& ev) noexcept;
+  void log_transitions() noexcept;
   Status build_pipeline(const RunOptions& options, std::string* error);
   Status build_devices(std::string* error);
   Status start_devices(std::string* error);
-
-  void send_heartbeat() noexcept;
 
   platform::DaemonConfig config_;
   const Clock& clock_;
   platform::Logger& log_;
   std::unique_ptr<hal::SimulatedCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
+  std::unique_ptr<platform::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
   platform::SpscPool<LaserScan> scans_;
   platform::SpscPool<CameraFrame> frames_;
-  platform::HealthMonitor health_;
-  loco::TerrainTransmitter transmitter_;
-  bool laser_seen_ = false;
-  bool camera_seen_ = false;
-  platform::HealthStatus health_status_;
-  Heartbeat heartbeat_;
   LoopCounters counters_;
   Nanoseconds period_ns_ = 0;
-  Nanoseconds heartbeat_period_ns_ = 0;
-  Nanoseconds next_heartbeat_ns_ = 0;
+  // What log_transitions() last reported (transitions are logged once, not per cycle).
+  bool health_reported_ = false;
+  platform::HealthStatus reported_health_{};
+  loco::Health reported_can_ = loco::Health::ok;
   std::unique_ptr<platform::Recorder> recorder_;
   RecordChannels record_channels_;
   std::unique_ptr<platform::RecordReader> replay_;
@@ -223,7 +207,7 @@ class CompositionRoot {
   Nanoseconds replay_start_ns_ = 0;
   Nanoseconds replay_now_ns_ = 0;  // stamp of the last delivered record
 
-  // The pipeline and what it needs (Devices::pipeline and live).
+  // The pipeline and what it needs.
   std::unique_ptr<SimWorld> sim_;
   std::unique_ptr<class CanMonitor> monitor_;
   std::filesystem::path overlay_png_;

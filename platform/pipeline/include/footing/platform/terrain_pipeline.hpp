@@ -6,12 +6,15 @@
 //                                          -> each point's segment gets its evidence and is
 //                                             classified again (streaming Algorithm 1)
 //                                          -> labels written into the terrain map
-//   poll(now, bus)      at fixed rates     -> TerrainZones, TerrainChange, PerceptionStatus
-//                                             frames (E2E-protected) handed to `send`
+//   poll(now, sink)     at fixed rates     -> TerrainZones, TerrainChange, PerceptionStatus
+//                                             frames (E2E-protected) handed to a FrameSink
 //
-// Degraded modes (health from platform/health): camera stale -> laser-only segmentation
-// (7-step patches of each scan line, classified together) and the degraded flag; laser
-// stale -> every zone unknown and state fault; the heartbeat is always sent.
+// The one producer of what the gait controller is told: footingd and the bench send
+// only what this class builds. Degraded modes (health from platform/health): camera
+// stale -> laser-only segmentation (7-step patches of each scan line, classified
+// together) and state degraded; laser or tilt stale -> every zone unknown and state
+// fault; the heartbeat is always sent. The rules for each field of PerceptionStatus are
+// in docs/can-contract.md ("What the heartbeat says") and in build_messages().
 //
 // Real-time contract: the constructor allocates everything; every other call allocates
 // nothing, throws nothing and never blocks. Not thread-safe: one owner thread.
@@ -37,6 +40,7 @@
 #include "footing/mapping/terrain_grid.hpp"
 #include "footing/pipeline/intensity_classifier.hpp"
 #include "footing/pipeline/streaming.hpp"
+#include "footing/platform/frame_sink.hpp"
 #include "footing/platform/health.hpp"
 
 namespace footing::platform {
@@ -54,7 +58,7 @@ struct TerrainPipelineConfig {
   std::uint16_t can_base_id = loco::kDefaultBaseId;
   Nanoseconds zones_period_ns = 100 * kNsPerMs;
   Nanoseconds status_period_ns = 100 * kNsPerMs;
-  Nanoseconds can_quiet_ns = 1 * kNsPerS;  // CAN healthy again after this long without errors
+  Nanoseconds can_quiet_ns = 1 * kNsPerS;  // CAN healthy again after this long without errors or refusals
   int laser_only_patch_steps = 7;  // the paper's Laser segmenter patch, along one line
   float confidence_full_nats = 20.0F;  // likelihood margin that maps to 100 % confidence
 };
@@ -70,7 +74,7 @@ struct TerrainPipelineCounters {
   std::uint64_t laser_only_lines = 0;     // lines classified without the camera
   std::uint64_t frames_sent = 0;
   std::uint64_t status_built = 0;         // PerceptionStatus (heartbeat) frames made
-  std::uint64_t frames_failed = 0;        // `send` reported an error
+  std::uint64_t frames_failed = 0;        // the sink refused the frame (CAN trouble in the heartbeat)
   std::uint64_t messages_rejected = 0;    // the transmitter refused a value (a bug if > 0)
 };
 
@@ -95,7 +99,7 @@ class TerrainPipeline {
   void on_image(const ImageRgb8& image, const segmentation::SegmentLabels* segments = nullptr) noexcept;
   [[nodiscard]] const TerrainPipelineConfig& config() const noexcept { return config_; }
   LineResult on_scan(const LaserScan& scan) noexcept;
-  // Bus health for the heartbeat.
+  // Bus health for the heartbeat (the backend's cumulative counters and its state).
   void on_can(const hal::CanCounters& counters, hal::CanBusState state) noexcept;
   // Processing latency to report (measured by the caller: scan arrival to frame queued).
   void set_latency_ms(std::uint16_t latency_ms) noexcept { latency_ms_ = latency_ms; }
@@ -103,11 +107,11 @@ class TerrainPipeline {
     dropped_scans_ = laser_scans;
     dropped_frames_ = camera_frames;
   }
-  // Sends every message that is due at now_ns on `bus` (a refused send is counted, and
-  // the bus counts its own drops). zones_now: send TerrainZones and TerrainChange now
-  // (footingd does after each scan, so a scan's effect is on the bus at once), whatever
-  // their period says.
-  void poll(Nanoseconds now_ns, hal::CanBus& bus, bool zones_now = false) noexcept;
+  // Hands every message that is due at now_ns to `sink` (a refused frame is counted in
+  // frames_failed and makes CAN degraded in the next heartbeat). zones_now: send
+  // TerrainZones and TerrainChange now (footingd does after each scan, so a scan's
+  // effect is on the bus at once), whatever their period says.
+  void poll(Nanoseconds now_ns, FrameSink& sink, bool zones_now = false) noexcept;
 
   [[nodiscard]] const TerrainPipelineCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const mapping::TerrainGrid& grid() const noexcept { return grid_; }
