@@ -7,8 +7,9 @@ target_link_libraries(footing_catch_main PUBLIC footing_dep::catch2)
 target_compile_definitions(footing_catch_main PUBLIC CATCH_CONFIG_FAST_COMPILE)
 
 
+# The project's own test data (real captures, with provenance): in the repository, so a bare
+# clone runs every test.
 set(FOOTING_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
-get_filename_component(FOOTING_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 
 function(footing_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -16,7 +17,7 @@ function(footing_add_test name)
   target_link_libraries(test_${name} PRIVATE footing_catch_main footing_warnings ${ARG_LIBS})
   target_compile_definitions(test_${name} PRIVATE
     FOOTING_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    FOOTING_SHARED_DIR="${FOOTING_SHARED_DIR}")
+    FOOTING_TEST_DATA_DIR="${FOOTING_TEST_DATA_DIR}")
   target_precompile_headers(test_${name} PRIVATE <catch2/catch.hpp>)
   add_test(NAME ${name} COMMAND test_${name})
   set_tests_properties(${name} PROPERTIES LABELS "unit;${ARG_LABELS}")

@@ -47,9 +47,9 @@ if(FOOTING_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
   add_custom_target(fuzz_scip_parser ALL DEPENDS ${fuzz_bin})
   add_executable(hokuyo_capture_to_stream fuzz/capture_to_stream.cpp)
   target_link_libraries(hokuyo_capture_to_stream PRIVATE footing_warnings)
-  target_compile_definitions(hokuyo_capture_to_stream PRIVATE FOOTING_SHARED_DIR="${FOOTING_SHARED_DIR}")
+  target_compile_definitions(hokuyo_capture_to_stream PRIVATE FOOTING_TEST_DATA_DIR="${FOOTING_TEST_DATA_DIR}")
   add_test(NAME hokuyo_fuzz_parser
-    COMMAND ${CMAKE_COMMAND} -DFUZZER=${fuzz_bin} -DCONVERT=$<TARGET_FILE:hokuyo_capture_to_stream> -DCAPTURES=${FOOTING_SHARED_DIR}/data/hokuyo
+    COMMAND ${CMAKE_COMMAND} -DFUZZER=${fuzz_bin} -DCONVERT=$<TARGET_FILE:hokuyo_capture_to_stream> -DCAPTURES=${FOOTING_TEST_DATA_DIR}/hokuyo
       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_work -DSECONDS=5 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(hokuyo_fuzz_parser PROPERTIES LABELS "fuzz" TIMEOUT 120)

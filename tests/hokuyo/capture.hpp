@@ -1,5 +1,5 @@
-// Reads the real Hokuyo captures in FOOTING_SHARED_DIR/data/hokuyo (layout in the README
-// there: records of 4-byte seconds, 4-byte microseconds, 4-byte length, all big-endian,
+// Reads the real Hokuyo captures carried in tests/data/hokuyo (FOOTING_TEST_DATA_DIR; layout
+// and provenance in the README there: records of 4-byte seconds, 4-byte microseconds, 4-byte length, all big-endian,
 // then the payload).
 #pragma once
 
@@ -21,8 +21,8 @@ struct CaptureRecord {
 
 inline std::string capture_path(const std::string& name) {
   // Built with append: GCC 12 warns (falsely) about operator+ on string literals here.
-  std::string p = FOOTING_SHARED_DIR;
-  p.append("/data/hokuyo/");
+  std::string p = FOOTING_TEST_DATA_DIR;
+  p.append("/hokuyo/");
   p.append(name);
   return p;
 }
@@ -30,9 +30,8 @@ inline std::string capture_path(const std::string& name) {
 inline std::vector<CaptureRecord> read_capture_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) {
-    // The captures live in shared/ beside the checkout (FOOTING_SHARED_DIR); say so
-    // rather than fail later on an empty byte stream.
-    std::fprintf(stderr, "capture not found: %s (shared/ must sit beside the checkout)\n", path.c_str());
+    // Say which file is missing rather than fail later on an empty byte stream.
+    std::fprintf(stderr, "capture not found: %s (tests/data/hokuyo in the source tree)\n", path.c_str());
   }
   const std::vector<std::uint8_t> d((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   std::vector<CaptureRecord> out;
