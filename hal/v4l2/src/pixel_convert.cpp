@@ -17,8 +17,12 @@ Status check_source(std::size_t src_bytes, std::size_t stride, std::size_t min_s
     return fail(Error::invalid_argument);
   }
   if (stride < min_stride) return fail(Error::invalid_argument);
-  // The last row needs only its pixels, not the full stride.
-  if (src_bytes < stride * static_cast<std::size_t>(out.height - 1) + min_stride) return fail(Error::truncated);
+  // The last row needs only its pixels, not the full stride. The stride comes from a
+  // device or a recording: compare by division, as stride * (height - 1) can overflow a
+  // 32-bit size_t (armhf) and pass a short buffer.
+  if (src_bytes < min_stride) return fail(Error::truncated);
+  const auto rows_before_last = static_cast<std::size_t>(out.height - 1);
+  if (rows_before_last > 0 && stride > (src_bytes - min_stride) / rows_before_last) return fail(Error::truncated);
   return ok();
 }
 

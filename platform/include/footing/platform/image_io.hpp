@@ -20,8 +20,16 @@ struct ImageIoError {
 template <typename T>
 using IoResult = std::expected<T, ImageIoError>;
 
-// Reads an 8-bit RGB image from PNG (grey, palette, alpha are converted) or P6 PPM,
-// chosen by the file's magic bytes, not its name.
+// Largest image any reader accepts, checked against the file's header before anything is
+// allocated (a 120-byte PNG may declare 100000 x 100000): at most kMaxImageSide pixels a
+// side and kMaxImagePixels in all (8192 x 4096, 96 MiB as RGB; a UVC camera's largest
+// mode is 4096 x 2160). Larger is Error::capacity_exceeded. docs/file-formats.md, "Images".
+inline constexpr int kMaxImageSide = 8192;
+inline constexpr std::uint64_t kMaxImagePixels = 8192ULL * 4096ULL;
+
+// Reads an 8-bit RGB image from PNG (grey, palette and 16-bit are converted, alpha is
+// dropped) or P6 PPM, chosen by the file's magic bytes, not its name. Every libpng error
+// and warning-turned-error is a value here (never a longjmp or abort out of this call).
 IoResult<ImageRgb8> read_image(const std::string& path);
 
 IoResult<void> write_png(const std::string& path, const ImageRgb8& image);
@@ -36,7 +44,7 @@ struct ImageU16 {
 
 // P5 PGM with maxval 65535 (big-endian samples, as netpbm specifies).
 IoResult<void> write_pgm16(const std::string& path, const ImageU16& image);
-// Reads P5 PGM with any maxval from 1 to 65535.
+// Reads P5 PGM with any maxval from 1 to 65535 (size limits as read_image).
 IoResult<ImageU16> read_pgm(const std::string& path);
 
 }  // namespace footing::platform
