@@ -85,6 +85,17 @@ TEST_CASE("YUYV refuses short buffers, odd widths and short strides") {
   CHECK(footing::hal::yuyv_to_rgb8(buf, 8, unsized).error() == Error::invalid_argument);
 }
 
+TEST_CASE("a stride whose product with the height wraps size_t is refused, not read past") {
+  // A recording's bytes_per_line is whatever the file says: stride * (height - 1) used to
+  // wrap to a small number and pass the length check.
+  ImageRgb8 out;
+  out.resize(4, 3);
+  auto buf = yuyv_fill(4, 3, 8, 16, 128, 16, 128);
+  const std::size_t wraps = (static_cast<std::size_t>(-1) / 2) + 1;  // x 2 rows = 0 mod 2^N
+  CHECK(footing::hal::yuyv_to_rgb8(buf, wraps, out).error() == Error::truncated);
+  CHECK(footing::hal::rgb24_to_rgb8(buf, wraps, out).error() == Error::truncated);
+}
+
 TEST_CASE("RGB24 is copied row by row") {
   ImageRgb8 out;
   out.resize(2, 2);
