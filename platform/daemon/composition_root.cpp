@@ -74,6 +74,34 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                                                                 RunOptions options) {
   std::unique_ptr<CompositionRoot> root(new CompositionRoot(config, clock, log));
 
+  // A recording that cannot be replayed is refused first, before seconds of set-up.
+  if (!options.replay_dir.empty()) {
+    auto r = platform::RecordReader::open(options.replay_dir);
+    if (!r) {
+      FOOTING_LOG(log, LogLevel::error, "replay.open", "cannot open the recording",
+                  {"dir", options.replay_dir.c_str()}, {"error", to_string(r.error())});
+      return fail(r.error());
+    }
+    if ((*r)->segment_count() == 0) {
+      FOOTING_LOG(log, LogLevel::error, "replay.open",
+                  "no segment file (footing-NNNNNNNNNNNN.frec) in the recording",
+                  {"dir", options.replay_dir.c_str()});
+      return fail(Error::invalid_argument);
+    }
+    if ((*r)->readable_segment_count() == 0) {
+      for (const platform::SegmentReport& seg : (*r)->segments()) {
+        FOOTING_LOG(log, LogLevel::error, "replay.segment", "segment file skipped whole",
+                    {"file", seg.path.c_str()}, {"fault", platform::to_string(seg.fault)},
+                    {"bytes", seg.file_bytes}, {"version", seg.version});
+      }
+      FOOTING_LOG(log, LogLevel::error, "replay.open", "no readable segment in the recording",
+                  {"dir", options.replay_dir.c_str()}, {"segments", (*r)->segment_count()});
+      return fail(Error::parse_error);
+    }
+    root->replay_ = std::move(*r);
+    root->replay_dir_ = options.replay_dir;
+  }
+
   // CAN: the heartbeat goes out from the first cycle, whatever the sensors do.
   if (config.can.backend == platform::Backend::sim) {
     // A replay's frames carry the recorded time, so the gait selector listening on the
@@ -136,17 +164,10 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                 {"max_bytes", config.record.max_bytes}, {"segment_bytes", config.record.segment_bytes});
   }
   if (!options.replay_dir.empty()) {
-    auto r = platform::RecordReader::open(options.replay_dir);
-    if (!r) {
-      FOOTING_LOG(log, LogLevel::error, "replay.open", "cannot open the recording",
-                  {"dir", options.replay_dir.c_str()}, {"error", to_string(r.error())});
-      return fail(r.error());
-    }
-    root->replay_ = std::move(*r);
     root->replay_speed_ = options.replay_speed;
     FOOTING_LOG(log, LogLevel::info, "replay.start", "replaying a recording",
                 {"dir", options.replay_dir.c_str()}, {"segments", root->replay_->segment_count()},
-                {"speed", options.replay_speed});
+                {"bad_segments", root->replay_->counters().bad_segments}, {"speed", options.replay_speed});
     if (root->pipeline_) {
       // The same driver decodes the recorded bytes, in listen mode (no handshake).
       auto transport = std::make_unique<ReplayTransport>();
@@ -446,6 +467,17 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
   }
   (void)notify.stopping();
   stop_devices();
+  if (replay_finished_ && replay_->counters().records == 0) {
+    FOOTING_LOG(log_, LogLevel::error, "replay.empty", "no good record in the recording",
+                {"dir", replay_dir_.c_str()});
+    status = 1;
+  } else if (replay_finished_ && replay_damaged()) {
+    // The pipeline saw what was good; the exit status says the recording was not whole.
+    FOOTING_LOG(log_, LogLevel::error, "replay.damaged",
+                "parts of the recording were refused (replay.segment, replay.refused above)",
+                {"dir", replay_dir_.c_str()});
+    status = 1;
+  }
   if (pipeline_) {
     const PipelineFigures f = figures();
     const auto& pc = pipeline_->counters();

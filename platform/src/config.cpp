@@ -192,7 +192,7 @@ void read_mount(Section s, MountConfig& c) {
 void read_sim(Section s, SimConfig& c) {
   s.string("scene", c.scene, 1, 4095);
   s.integer("seed", c.seed, 0, std::numeric_limits<std::int64_t>::max());
-  s.integer("training_per_material", c.training_per_material, 1000, 5'000'000);
+  s.integer("training_per_material", c.training_per_material, 25'000, 5'000'000);
   s.choice("camera_source", c.camera_source, {{"render", SimCameraSource::render}, {"still", SimCameraSource::still}});
   s.string("laser_link", c.laser_link, 0, 255);
   s.boolean("monitor", c.monitor);

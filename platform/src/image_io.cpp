@@ -85,8 +85,9 @@ IoResult<PnmHeader> read_pnm_header(std::istream& in, const std::string& path) {
   constexpr std::uint64_t kFieldMax = 1ULL << 32;  // larger is out of range whatever it is
   std::uint64_t wv = 0, hv = 0, mvv = 0;
   if (!parse_field(w, kFieldMax, wv) || !parse_field(ht, kFieldMax, hv) || !parse_field(mv, kFieldMax, mvv)) {
-    return io_fail(Error::parse_error, path, "netpbm header field '" + w + " " + ht + " " + mv +
-                                                 "' is not three decimal numbers (width height maxval)");
+    return io_fail(Error::parse_error, path,
+                   "netpbm header field '" + w + " " + ht + " " + mv +
+                       "' is not three decimal numbers (width height maxval)");
   }
   if (auto ok = check_size(path, "netpbm", wv, hv); !ok) return std::unexpected(ok.error());
   if (mvv < 1 || mvv > 65535) {
@@ -105,10 +106,12 @@ IoResult<ImageRgb8> read_ppm(const std::string& path) {
   if (!h) return std::unexpected(h.error());
   if (h->magic != "P6") return io_fail(Error::unsupported, path, "not a binary PPM (P6)");
   if (h->maxval != 255) return io_fail(Error::unsupported, path, "PPM maxval must be 255");
-  const std::uint64_t need = std::uint64_t{3} * static_cast<std::uint64_t>(h->width) * static_cast<std::uint64_t>(h->height);
+  const std::uint64_t need =
+      std::uint64_t{3} * static_cast<std::uint64_t>(h->width) * static_cast<std::uint64_t>(h->height);
   if (const std::uint64_t have = bytes_left(in); have < need) {
-    return io_fail(Error::truncated, path, "PPM pixel data ends early: " + std::to_string(have) + " of " +
-                                               std::to_string(need) + " bytes");
+    return io_fail(
+        Error::truncated, path,
+        "PPM pixel data ends early: " + std::to_string(have) + " of " + std::to_string(need) + " bytes");
   }
   ImageRgb8 img;
   img.resize(h->width, h->height);
@@ -121,8 +124,8 @@ IoResult<ImageRgb8> read_ppm(const std::string& path) {
 
 // ---- PNG through libpng's full API, so that its own limits can be set. libpng reports
 // errors by calling png_error_fn, which must not return: it longjmps back to the setjmp
-// of the png_guarded_* step that called libpng. The guarded steps below are C-style (no object with a destructor lives
-// in a frame the longjmp skips), which is what makes setjmp/longjmp defined in C++.
+// of the png_guarded_* step that called libpng. The guarded steps below are C-style (no object with a
+// destructor lives in a frame the longjmp skips), which is what makes setjmp/longjmp defined in C++.
 struct PngState {
   png_structp png = nullptr;
   png_infop info = nullptr;
@@ -134,7 +137,8 @@ struct PngState {
 extern "C" void png_error_fn(png_structp png, png_const_charp msg) {
   auto* st = static_cast<PngState*>(png_get_error_ptr(png));
   if (st->warning[0] != '\0') {
-    std::snprintf(st->message, sizeof st->message, "%s (%s)", msg != nullptr ? msg : "libpng error", st->warning);
+    std::snprintf(st->message, sizeof st->message, "%s (%s)", msg != nullptr ? msg : "libpng error",
+                  st->warning);
   } else {
     std::snprintf(st->message, sizeof st->message, "%s", msg != nullptr ? msg : "libpng error");
   }
@@ -208,16 +212,20 @@ IoResult<ImageRgb8> read_png(const std::string& path) {
   if (auto ok = check_png_ihdr(f.get(), path); !ok) return std::unexpected(ok.error());
   // libpng refuses a larger IHDR itself (before our check sees it), and no ancillary chunk
   // (iCCP, zTXt, ...) may inflate past 8 MiB.
-  png_set_user_limits(st.png, static_cast<png_uint_32>(kMaxImageSide), static_cast<png_uint_32>(kMaxImageSide));
+  png_set_user_limits(st.png, static_cast<png_uint_32>(kMaxImageSide),
+                      static_cast<png_uint_32>(kMaxImageSide));
   png_set_chunk_malloc_max(st.png, 8U << 20);
-  if (!png_guarded_header(st, f.get())) return io_fail(Error::parse_error, path, std::string("PNG: ") + st.message);
+  if (!png_guarded_header(st, f.get()))
+    return io_fail(Error::parse_error, path, std::string("PNG: ") + st.message);
   if (auto ok = check_size(path, "PNG", st.width, st.height); !ok) return std::unexpected(ok.error());
-  if (!png_guarded_transforms(st)) return io_fail(Error::unsupported, path, std::string("PNG: ") + st.message);
+  if (!png_guarded_transforms(st))
+    return io_fail(Error::unsupported, path, std::string("PNG: ") + st.message);
   ImageRgb8 img;
   img.resize(static_cast<int>(st.width), static_cast<int>(st.height));
   std::vector<png_bytep> rows(st.height);
   for (png_uint_32 y = 0; y < st.height; ++y) rows[y] = img.row(static_cast<int>(y));
-  if (!png_guarded_rows(st, rows.data())) return io_fail(Error::parse_error, path, std::string("PNG: ") + st.message);
+  if (!png_guarded_rows(st, rows.data()))
+    return io_fail(Error::parse_error, path, std::string("PNG: ") + st.message);
   return img;
 }
 
@@ -284,8 +292,9 @@ IoResult<ImageU16> read_pgm(const std::string& path) {
   const std::size_t count = static_cast<std::size_t>(h->width) * static_cast<std::size_t>(h->height);
   const std::size_t bytes_per = h->maxval > 255 ? 2 : 1;
   if (const std::uint64_t have = bytes_left(in); have < static_cast<std::uint64_t>(count) * bytes_per) {
-    return io_fail(Error::truncated, path, "PGM pixel data ends early: " + std::to_string(have) + " of " +
-                                               std::to_string(count * bytes_per) + " bytes");
+    return io_fail(Error::truncated, path,
+                   "PGM pixel data ends early: " + std::to_string(have) + " of " +
+                       std::to_string(count * bytes_per) + " bytes");
   }
   std::vector<unsigned char> buf(count * bytes_per);
   in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(buf.size()));

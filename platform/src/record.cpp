@@ -212,23 +212,86 @@ Status RecordWriter::flush() noexcept {
 
 // ---------------------------------------------------------------- reader
 
+std::string_view to_string(SegmentFault f) noexcept {
+  switch (f) {
+    case SegmentFault::none: return "none";
+    case SegmentFault::not_regular: return "not_regular";
+    case SegmentFault::unreadable: return "unreadable";
+    case SegmentFault::short_header: return "short_header";
+    case SegmentFault::bad_magic: return "bad_magic";
+    case SegmentFault::bad_version: return "bad_version";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// Classifies a segment's header as it is on disk: the fault, or none.
+SegmentFault check_header(const fs::path& path, std::uint64_t file_bytes, std::uint16_t& version) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return SegmentFault::unreadable;
+  std::byte h[RecordWriter::kHeaderBytes];
+  std::size_t got = 0;
+  while (got < sizeof h) {
+    const ssize_t n = ::read(fd, h + got, sizeof h - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      return n < 0 ? SegmentFault::unreadable : SegmentFault::short_header;
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  if (std::memcmp(h, kMagic, sizeof kMagic) != 0) return SegmentFault::bad_magic;
+  version = get_u16(h + 8);
+  if (version != kVersion) return SegmentFault::bad_version;
+  if (get_u16(h + 10) > file_bytes) return SegmentFault::short_header;  // a longer header that is not there
+  return SegmentFault::none;
+}
+
+}  // namespace
+
+void RecordReader::count_fault(SegmentReport& r, SegmentFault f) noexcept {
+  r.fault = f;
+  ++counters_.bad_segments;
+  switch (f) {
+    case SegmentFault::not_regular: ++counters_.not_regular; break;
+    case SegmentFault::unreadable: ++counters_.unreadable; break;
+    case SegmentFault::short_header: ++counters_.short_header; break;
+    case SegmentFault::bad_magic: ++counters_.bad_magic; break;
+    case SegmentFault::bad_version: ++counters_.bad_version; break;
+    case SegmentFault::none: break;
+  }
+}
+
 Result<std::unique_ptr<RecordReader>> RecordReader::open(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return fail(Error::io_error);
   std::unique_ptr<RecordReader> r(new RecordReader());
-  std::vector<std::pair<std::uint64_t, fs::path>> found;
   std::uint64_t largest = 0;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::uint64_t index = segment_index(entry.path().filename().string());
-    if (index == 0 || !entry.is_regular_file(ec)) continue;
-    found.emplace_back(index, entry.path());
-    largest = std::max<std::uint64_t>(largest, entry.file_size(ec));
+    if (index == 0) continue;
+    SegmentReport rep;
+    rep.path = entry.path();
+    rep.index = index;
+    std::error_code fec;
+    if (entry.is_regular_file(fec)) {
+      rep.file_bytes = entry.file_size(fec);
+      if (fec) rep.file_bytes = 0;
+      largest = std::max(largest, rep.file_bytes);
+    } else {
+      rep.fault = SegmentFault::not_regular;
+    }
+    r->reports_.push_back(std::move(rep));
   }
   if (ec) return fail(Error::io_error);
-  std::sort(found.begin(), found.end());
-  for (auto& [index, path] : found) {
-    r->indices_.push_back(index);
-    r->segments_.push_back(std::move(path));
+  std::sort(r->reports_.begin(), r->reports_.end(),
+            [](const SegmentReport& a, const SegmentReport& b) { return a.index < b.index; });
+  for (SegmentReport& rep : r->reports_) {
+    const SegmentFault f =
+        rep.fault != SegmentFault::none ? rep.fault : check_header(rep.path, rep.file_bytes, rep.version);
+    if (f != SegmentFault::none) r->count_fault(rep, f);
   }
   // The buffer holds the largest possible record contiguously, plus a read chunk.
   const std::uint64_t record_max = std::min<std::uint64_t>(largest, RecordWriter::kMaxPayload + RecordWriter::kRecordOverhead);
@@ -238,6 +301,19 @@ Result<std::unique_ptr<RecordReader>> RecordReader::open(const fs::path& dir) {
 
 RecordReader::~RecordReader() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+std::size_t RecordReader::readable_segment_count() const noexcept {
+  return static_cast<std::size_t>(std::count_if(reports_.begin(), reports_.end(), [](const SegmentReport& r) {
+    return r.fault == SegmentFault::none;
+  }));
+}
+
+const SegmentReport* RecordReader::segment(std::uint64_t index) const noexcept {
+  for (const SegmentReport& r : reports_) {
+    if (r.index == index) return &r;
+  }
+  return nullptr;
 }
 
 bool RecordReader::ensure(std::size_t n) noexcept {
@@ -262,24 +338,41 @@ bool RecordReader::ensure(std::size_t n) noexcept {
 }
 
 bool RecordReader::open_next_segment() noexcept {
-  while (next_segment_ < segments_.size()) {
-    const std::size_t i = next_segment_++;
-    fd_ = ::open(segments_[i].c_str(), O_RDONLY | O_CLOEXEC);
+  while (next_segment_ < reports_.size()) {
+    SegmentReport& rep = reports_[next_segment_++];
+    if (rep.fault != SegmentFault::none) continue;  // refused at open(), counted there
+    fd_ = ::open(rep.path.c_str(), O_RDONLY | O_CLOEXEC);
     pos_ = end_ = 0;
     if (fd_ < 0) {
-      ++counters_.bad_segments;
+      count_fault(rep, SegmentFault::unreadable);
       continue;
     }
-    if (!ensure(RecordWriter::kHeaderBytes) || std::memcmp(buf_.data() + pos_, kMagic, sizeof kMagic) != 0 ||
-        get_u16(buf_.data() + pos_ + 8) != kVersion) {
-      ++counters_.bad_segments;
+    // Checked again: the file may have changed since open().
+    SegmentFault f = SegmentFault::none;
+    if (!ensure(RecordWriter::kHeaderBytes)) {
+      f = read_error_ ? SegmentFault::unreadable : SegmentFault::short_header;
+    } else if (std::memcmp(buf_.data() + pos_, kMagic, sizeof kMagic) != 0) {
+      f = SegmentFault::bad_magic;
+    } else if (get_u16(buf_.data() + pos_ + 8) != kVersion) {
+      f = SegmentFault::bad_version;
+    } else {
+      // A longer header (a later minor revision) is skipped, but it must be there:
+      // otherwise pos_ would pass end_.
+      const std::size_t header =
+          std::max<std::size_t>(get_u16(buf_.data() + pos_ + 10), RecordWriter::kHeaderBytes);
+      if (!ensure(header)) {
+        f = read_error_ ? SegmentFault::unreadable : SegmentFault::short_header;
+      } else {
+        pos_ += header;
+      }
+    }
+    if (f != SegmentFault::none) {
+      count_fault(rep, f);
       ::close(fd_);
       fd_ = -1;
       continue;
     }
-    pos_ += get_u16(buf_.data() + pos_ + 10) < RecordWriter::kHeaderBytes ? RecordWriter::kHeaderBytes
-                                                                           : get_u16(buf_.data() + pos_ + 10);
-    current_index_ = indices_[i];
+    current_ = &rep;
     return true;
   }
   return false;
@@ -289,9 +382,13 @@ Result<bool> RecordReader::next(Record& out) noexcept {
   for (;;) {
     if (read_error_) return fail(Error::io_error);
     if (fd_ < 0 && !open_next_segment()) return false;
+    SegmentReport& seg = *current_;
     if (!ensure(kRecordHeader)) {
       if (read_error_) return fail(Error::io_error);
-      if (end_ > pos_) ++counters_.truncated;
+      if (end_ > pos_) {
+        ++counters_.truncated;
+        ++seg.truncated;
+      }
       ::close(fd_);
       fd_ = -1;
       continue;
@@ -300,6 +397,7 @@ Result<bool> RecordReader::next(Record& out) noexcept {
     if (get_u32(h) != kSync) {
       // Lost sync: search forward, byte by byte, for the next sync word.
       ++counters_.resyncs;
+      ++seg.resyncs;
       bool found = false;
       while (ensure(4)) {
         if (get_u32(buf_.data() + pos_) == kSync) {
@@ -308,9 +406,11 @@ Result<bool> RecordReader::next(Record& out) noexcept {
         }
         ++pos_;
         ++counters_.skipped_bytes;
+        ++seg.skipped_bytes;
       }
       if (!found) {
         counters_.skipped_bytes += end_ - pos_;
+        seg.skipped_bytes += end_ - pos_;
         if (read_error_) return fail(Error::io_error);
         ::close(fd_);
         fd_ = -1;
@@ -320,6 +420,8 @@ Result<bool> RecordReader::next(Record& out) noexcept {
     const std::uint32_t len = get_u32(h + 8);
     if (len > RecordWriter::kMaxPayload) {
       ++counters_.corrupt;
+      ++counters_.oversize;
+      ++seg.oversize;
       ++pos_;  // the next pass resynchronises
       continue;
     }
@@ -327,6 +429,7 @@ Result<bool> RecordReader::next(Record& out) noexcept {
     if (!ensure(total)) {
       if (read_error_) return fail(Error::io_error);
       ++counters_.truncated;
+      ++seg.truncated;
       ::close(fd_);
       fd_ = -1;
       continue;
@@ -336,6 +439,8 @@ Result<bool> RecordReader::next(Record& out) noexcept {
     const std::uint32_t stored = get_u32(h + kRecordHeader + len);
     if (record_crc32(std::span<const std::byte>(h + 4, kRecordHeader - 4), payload) != stored) {
       ++counters_.corrupt;
+      ++counters_.crc_mismatch;
+      ++seg.crc_mismatch;
       pos_ += total;  // trust the length once; a wrong one shows up as lost sync next
       continue;
     }
@@ -343,9 +448,10 @@ Result<bool> RecordReader::next(Record& out) noexcept {
     out.flags = get_u16(h + 6);
     out.stamp_ns = static_cast<Nanoseconds>(get_u64(h + 12));
     out.payload = payload;
-    out.segment = current_index_;
+    out.segment = seg.index;
     pos_ += total;
     ++counters_.records;
+    ++seg.records;
     return true;
   }
 }

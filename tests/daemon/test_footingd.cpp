@@ -150,7 +150,8 @@ struct FakeSystemd {
 
 bool contains(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
-// sim.yaml with the smallest training set the schema allows. Training 60000 samples per
+// sim.yaml with the smallest training set the schema allows (25000: fewer train a model
+// footingd refuses as too thin). Training 60000 samples per
 // material takes ~18 s under qemu-user (0.5 s natively) and doubles on a loaded machine,
 // which is longer than a signal test should wait for "ready"; the model's quality does not
 // matter there.
@@ -163,7 +164,7 @@ fs::path quick_sim_config() {
   const std::string calibration = "calibration_file: camera_info_640x480.yaml";
   const auto t = yaml.find(training);
   REQUIRE(t != std::string::npos);  // sim.yaml changed: update this test
-  yaml.replace(t, training.size(), "training_per_material: 1000");
+  yaml.replace(t, training.size(), "training_per_material: 25000");
   const auto c = yaml.find(calibration);
   REQUIRE(c != std::string::npos);
   yaml.replace(c, calibration.size(),

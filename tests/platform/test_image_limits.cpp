@@ -24,9 +24,12 @@ std::string temp_path(const std::string& name) {
 }
 
 void write_file(const std::string& path, const Bytes& b) {
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
 }
-void write_file(const std::string& path, const std::string& s) { std::ofstream(path, std::ios::binary) << s; }
+void write_file(const std::string& path, const std::string& s) {
+  std::ofstream(path, std::ios::binary) << s;
+}
 
 std::uint32_t crc32(const std::uint8_t* p, std::size_t n) {
   std::uint32_t c = 0xFFFFFFFFU;
@@ -68,8 +71,8 @@ Bytes zlib_stored(const Bytes& raw) {
 }
 
 // A PNG with the given IHDR and scanlines (each already starting with its filter byte).
-Bytes make_png(std::uint32_t w, std::uint32_t h, std::uint8_t depth, std::uint8_t colour, const Bytes& scanlines,
-               const std::vector<std::pair<const char*, Bytes>>& extra = {}) {
+Bytes make_png(std::uint32_t w, std::uint32_t h, std::uint8_t depth, std::uint8_t colour,
+               const Bytes& scanlines, const std::vector<std::pair<const char*, Bytes>>& extra = {}) {
   Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   Bytes ihdr;
   be32(ihdr, w);
@@ -96,7 +99,8 @@ TEST_CASE("a PNG header declaring a huge image is refused before allocation", "[
   struct Case {
     std::uint32_t w, h;
   };
-  for (const Case c : {Case{100000, 100000}, Case{20000, 20000}, Case{8193, 1}, Case{1, 8193}, Case{8192, 4097}}) {
+  for (const Case c :
+       {Case{100000, 100000}, Case{20000, 20000}, Case{8193, 1}, Case{1, 8193}, Case{8192, 4097}}) {
     const auto path = temp_path("huge.png");
     write_file(path, make_png(c.w, c.h, 8, 2, {}));  // 57 bytes: IHDR and IEND only
     const auto r = fp::read_image(path);
@@ -136,7 +140,8 @@ TEST_CASE("a PPM or PGM header declaring a huge image is refused before allocati
   CHECK(g.error().code == Error::truncated);
 
   // Fields must be whole decimal numbers.
-  for (const char* bad : {"P6 12abc 4 255\n", "P6 -4 4 255\n", "P6 4 4 99999999999999999999\n", "P6 0 4 255\n"}) {
+  for (const char* bad :
+       {"P6 12abc 4 255\n", "P6 -4 4 255\n", "P6 4 4 99999999999999999999\n", "P6 0 4 255\n"}) {
     write_file(path, std::string(bad) + std::string(48, 'x'));
     r = fp::read_image(path);
     INFO(bad);
@@ -153,8 +158,8 @@ TEST_CASE("PNG colour types convert to 8-bit RGB", "[image][png]") {
     CHECK(r->data == Bytes{10, 10, 10, 200, 200, 200});
   }
   SECTION("palette with transparency: alpha dropped") {
-    const auto r = read_bytes("pal.png", make_png(2, 1, 8, 3, {0, 1, 0},
-                                                  {{"PLTE", {1, 2, 3, 250, 251, 252}}, {"tRNS", {0, 128}}}));
+    const auto r = read_bytes(
+        "pal.png", make_png(2, 1, 8, 3, {0, 1, 0}, {{"PLTE", {1, 2, 3, 250, 251, 252}}, {"tRNS", {0, 128}}}));
     REQUIRE(r.has_value());
     CHECK(r->data == Bytes{250, 251, 252, 1, 2, 3});
   }

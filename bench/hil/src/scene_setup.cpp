@@ -1,9 +1,11 @@
 #include "footing/bench/hil/scene_setup.hpp"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "footing/bench/world/collect.hpp"
+#include "footing/intensity/model_check.hpp"
 #include "footing/intensity/train.hpp"
 
 namespace footing::bench::hil {
@@ -63,8 +65,18 @@ Result<intensity::IntensityModel> train_scene_model(const world::Scene& scene, s
   const std::vector<std::string> names = {"grass", "sand", "concrete", "metal"};
   auto model =
       intensity::train(intensity::TrainingInput{range, inten, mat, names}, intensity::TrainingOptions{});
-  if (!model && error != nullptr)
-    *error = std::string("training failed: ") + std::string(to_string(model.error()));
+  if (!model) {
+    if (error != nullptr) *error = std::string("training failed: ") + std::string(to_string(model.error()));
+    return model;
+  }
+  // The same checks a model file gets: too few readings train a model that labels nothing.
+  if (auto c = intensity::check_model(*model); !c) {
+    if (error != nullptr) {
+      *error = "the model trained from " + std::to_string(per_material) + " readings per material of scene " +
+               scene.name + " is refused: " + c.error().message;
+    }
+    return fail(c.error().code);
+  }
   return model;
 }
 

@@ -2,6 +2,8 @@
 // written byte by byte in little-endian order so the file is the same on every target.
 #include "footing/intensity/model_codec.hpp"
 
+#include "footing/intensity/model_check.hpp"
+
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -157,12 +159,7 @@ std::expected<IntensityModel, ModelError> decode_model(std::span<const std::uint
   model.max_borrow_bins = r.u32();
   const std::uint32_t materials = r.u32();
   if (!r.ok()) return refuse(Error::truncated, "payload ends inside the grid description");
-  if (!std::isfinite(model.range_lo_m) || model.range_lo_m < 0.0 || !(model.bin_m > 0.0) || !std::isfinite(model.bin_m)) {
-    return refuse(Error::invalid_argument, "bad grid: range_lo_m and bin_m must be finite, bin_m > 0");
-  }
-  if (model.bin_count == 0 || model.bin_count > kMaxBins) {
-    return refuse(Error::invalid_argument, "bin_count " + std::to_string(model.bin_count) + " outside 1.." + std::to_string(kMaxBins));
-  }
+  if (auto g = check_grid(model); !g) return std::unexpected(g.error());
   if (materials == 0 || materials > kMaxMaterials) {
     return refuse(Error::invalid_argument, "material count " + std::to_string(materials) + " outside 1.." + std::to_string(kMaxMaterials));
   }
@@ -201,17 +198,10 @@ std::expected<IntensityModel, ModelError> decode_model(std::span<const std::uint
         return refuse(Error::invalid_argument, where + "unknown family " + std::to_string(family));
       }
       b.dist.family = static_cast<Family>(family);
-      if (b.valid) {
-        if (!is_valid(b.dist)) {
-          return refuse(Error::invalid_argument, where + std::string(to_string(b.dist.family)) +
-                                                     " parameters are NaN, infinite or a non-positive scale/shape");
-        }
-        if (!std::isfinite(b.mean) || !std::isfinite(b.stddev) || b.stddev < 0.0 || !std::isfinite(b.ks)) {
-          return refuse(Error::invalid_argument, where + "mean, stddev or ks is not finite");
-        }
-      }
     }
   }
+  // A good CRC says the bytes are as written, not that the writer was right.
+  if (auto c = check_model(model); !c) return std::unexpected(c.error());
   return model;
 }
 

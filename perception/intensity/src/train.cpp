@@ -1,6 +1,8 @@
 // Training: bin by range with a counting sort, then fit every bin of every material.
 #include "footing/intensity/train.hpp"
 
+#include "footing/intensity/model_check.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -42,6 +44,12 @@ BinModel fit_bin(std::span<const float> pool, std::uint32_t n_own, std::uint16_t
     bin.valid = true;
   }
   return bin;
+}
+
+// A fit the loader would refuse (model_check.hpp: e.g. a standard deviation of 0 when
+// every reading is equal) is no fit: the bin stays unknown.
+void drop_implausible(BinModel& bin, const IntensityModel& model) {
+  if (bin.valid && implausible_bin(bin, model) != nullptr) bin.valid = false;
 }
 
 }  // namespace
@@ -133,6 +141,7 @@ Result<IntensityModel> train(const TrainingInput& in, const TrainingOptions& opt
         if (pooled >= opt.min_per_bin) {
           const std::span<const float> pool(sorted.data() + off[a], pooled);
           mat.bins[b] = fit_bin(pool, count(b), static_cast<std::uint16_t>(k), opt.max_fit_samples, scratch);
+          drop_implausible(mat.bins[b], model);
           break;
         }
       }

@@ -8,6 +8,7 @@
 
 #include "args.hpp"
 #include "files.hpp"
+#include "footing/intensity/model_check.hpp"
 #include "footing/intensity/model_codec.hpp"
 #include "footing/intensity/train.hpp"
 #include "footing/platform/image_io.hpp"
@@ -124,6 +125,13 @@ int main(int argc, char** argv) {
   bar.finish();
   if (!model) {
     std::fprintf(stderr, "footing-train: training failed: %s\n", std::string(to_string(model.error())).c_str());
+    return 1;
+  }
+  // Nothing is written that the loader would refuse (model_check.hpp): e.g. training from
+  // one row gives a model without a fitted bin.
+  if (auto c = check_model(*model); !c) {
+    std::fprintf(stderr, "footing-train: %s: no usable model from these readings: %s\n",
+                 readings_path->c_str(), c.error().message.c_str());
     return 1;
   }
   const auto t2 = std::chrono::steady_clock::now();

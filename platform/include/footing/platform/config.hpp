@@ -159,7 +159,8 @@ struct SimConfig {
   std::string scene = "outdoor1";  // a built-in bench scenario name or a scene file
   std::uint64_t seed = 1;          // the world's noise
   // Without perception.model_file the model is trained at start from this many readings
-  // per material collected in the scene's laser model, 1000..5'000'000.
+  // per material collected in the scene's laser model, 25'000..5'000'000 (fewer train a
+  // model too thin to classify: docs/intensity-model.md, "Model checks").
   int training_per_material = 60'000;
   // render: every frame is rendered from the world (costly: ~0.2 s a frame here);
   // still: the first rendered frame is reused (a standing robot; benchmarks).

@@ -7,7 +7,8 @@
 // starts a new segment when the current one would pass `segment_bytes`, and keeps the
 // whole directory under `max_bytes` by deleting the oldest segments. RecordReader
 // iterates the records of every segment in index order, refusing corrupt ones (bad CRC,
-// bad sync, impossible length, truncated tail) with a count instead of an error.
+// bad sync, impossible length, truncated tail) and bad segment files (not a file, short,
+// wrong magic or version) with a named count per segment instead of an error.
 //
 // Allocation: open() allocates (segment table, read buffer); write() and next() do not.
 // Blocking: write() and next() do file I/O, so they belong on a recorder/replay thread,
@@ -20,6 +21,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "footing/core/clock.hpp"
@@ -129,18 +131,57 @@ struct Record {
 };
 
 struct RecordReaderCounters {
-  std::uint64_t records = 0;       // good records returned
-  std::uint64_t corrupt = 0;       // records refused: CRC mismatch or impossible length
-  std::uint64_t resyncs = 0;       // times the reader lost the sync word and searched for it
-  std::uint64_t skipped_bytes = 0; // bytes passed over while resynchronising
-  std::uint64_t truncated = 0;     // segments that ended inside a record
-  std::uint64_t bad_segments = 0;  // files with a wrong magic or version (skipped whole)
+  std::uint64_t records = 0;        // good records returned
+  std::uint64_t corrupt = 0;        // records refused: crc_mismatch + oversize
+  std::uint64_t crc_mismatch = 0;   // records whose CRC-32 did not match
+  std::uint64_t oversize = 0;       // records declaring a payload over kMaxPayload
+  std::uint64_t resyncs = 0;        // times the reader lost the sync word and searched for it
+  std::uint64_t skipped_bytes = 0;  // bytes passed over while resynchronising
+  std::uint64_t truncated = 0;      // segments that ended inside a record
+  std::uint64_t bad_segments = 0;   // files skipped whole: the five below together
+  std::uint64_t not_regular = 0;    // a segment's name on a directory or other non-file
+  std::uint64_t unreadable = 0;     // open(2) or read(2) of the header failed
+  std::uint64_t short_header = 0;   // shorter than the segment header (an empty file too)
+  std::uint64_t bad_magic = 0;      // the first 8 bytes are not the magic (random bytes too)
+  std::uint64_t bad_version = 0;    // another format version
+};
+
+// Why a whole segment file was skipped.
+enum class SegmentFault : std::uint8_t {
+  none,
+  not_regular,
+  unreadable,
+  short_header,
+  bad_magic,
+  bad_version
+};
+[[nodiscard]] std::string_view to_string(SegmentFault f) noexcept;
+
+// One file named like a segment, and what reading it refused (the replay logs these).
+struct SegmentReport {
+  std::filesystem::path path;
+  std::uint64_t index = 0;
+  SegmentFault fault = SegmentFault::none;  // not none: skipped whole
+  std::uint16_t version = 0;                // as found, for bad_version
+  std::uint64_t file_bytes = 0;
+  std::uint64_t records = 0;
+  std::uint64_t crc_mismatch = 0;
+  std::uint64_t oversize = 0;
+  std::uint64_t resyncs = 0;
+  std::uint64_t skipped_bytes = 0;
+  std::uint64_t truncated = 0;  // 0 or 1: the segment ended inside a record
+  // Something was refused in it (a truncated tail alone, what a power cut leaves, is not).
+  [[nodiscard]] bool damaged() const noexcept {
+    return fault != SegmentFault::none || crc_mismatch != 0 || oversize != 0 || resyncs != 0;
+  }
 };
 
 class RecordReader {
  public:
-  // Lists the directory's segments (sorted by index). Error::io_error if it is not a
-  // readable directory. An empty directory is a recording with no records.
+  // Lists the directory's segments (sorted by index) and checks each one's header, so a
+  // bad one is known (segments(), counters()) before the first record. Error::io_error
+  // if it is not a readable directory. An empty directory is a recording with no records
+  // (the replay refuses it).
   static Result<std::unique_ptr<RecordReader>> open(const std::filesystem::path& dir);
   ~RecordReader();
   RecordReader(const RecordReader&) = delete;
@@ -150,18 +191,24 @@ class RecordReader {
   // Error::io_error only when a read system call fails.
   Result<bool> next(Record& out) noexcept;
   [[nodiscard]] RecordReaderCounters counters() const noexcept { return counters_; }
-  [[nodiscard]] std::size_t segment_count() const noexcept { return segments_.size(); }
+  // Every file named like a segment, in index order (faulty ones included).
+  [[nodiscard]] std::span<const SegmentReport> segments() const noexcept { return reports_; }
+  [[nodiscard]] std::size_t segment_count() const noexcept { return reports_.size(); }
+  // Segments whose header was good at open().
+  [[nodiscard]] std::size_t readable_segment_count() const noexcept;
+  // The report of the segment with this index (Record::segment), or null.
+  [[nodiscard]] const SegmentReport* segment(std::uint64_t index) const noexcept;
 
  private:
   RecordReader() = default;
   bool open_next_segment() noexcept;
   // Buffered reads from fd_: fills buf_[pos_..end_).
   bool ensure(std::size_t n) noexcept;
+  void count_fault(SegmentReport& r, SegmentFault f) noexcept;
 
-  std::vector<std::filesystem::path> segments_;
-  std::vector<std::uint64_t> indices_;
+  std::vector<SegmentReport> reports_;
   std::size_t next_segment_ = 0;
-  std::uint64_t current_index_ = 0;
+  SegmentReport* current_ = nullptr;
   int fd_ = -1;
   bool read_error_ = false;
   std::vector<std::byte> buf_;  // capacity fixed at open

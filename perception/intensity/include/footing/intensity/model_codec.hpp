@@ -26,7 +26,8 @@ struct ModelError {
 // Refuses, with code and message: truncated (file shorter than its header says),
 // parse_error (bad magic, trailing bytes, a bad name), version_mismatch (another format
 // version), checksum_mismatch (CRC), invalid_argument (non-positive bin width, too many
-// materials or bins, an unknown family, NaN or non-positive scale/shape in a valid bin).
+// materials or bins, an unknown family, and whatever check_model() (model_check.hpp)
+// refuses: an implausible grid or fitted bin, a model too thin to classify).
 [[nodiscard]] std::expected<IntensityModel, ModelError> decode_model(std::span<const std::uint8_t> bytes);
 
 }  // namespace footing::intensity

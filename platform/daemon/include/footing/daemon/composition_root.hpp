@@ -100,6 +100,22 @@ struct LoopCounters {
   std::array<std::uint64_t, 6> replay_by_stream{};  // index: StreamId 1..5, 0 = other
 };
 
+// Why a replayed record (good CRC) was not given to the pipeline. Counted per reason with
+// the first segment it came from, logged at the end of the replay (site replay.refused);
+// any of them makes the replay exit 1. docs/file-formats.md, "Recordings".
+enum class ReplayRefusal : std::uint8_t {
+  camera_header,   // camera_frame payload shorter than its 16-byte header
+  camera_size,     // width x height not the configured camera's
+  camera_format,   // fourcc not YUYV, MJPG or RGB3
+  camera_stride,   // bytes per line impossible for the width (or an odd YUYV width)
+  camera_data,     // frame bytes too short for the size, or a JPEG that does not decode
+  gpio_size,       // gpio_event payload not 16 bytes
+  gpio_content,    // gpio_event with a line role other than 1..3 or rising not 0/1
+  unknown_stream,  // a stream id this build does not know
+};
+inline constexpr std::size_t kReplayRefusalCount = 8;
+[[nodiscard]] std::string_view to_string(ReplayRefusal r) noexcept;
+
 // Where the acquisition threads hand their raw reads for --record (null: not recording).
 struct RecordChannels {
   platform::RecordChannel* laser = nullptr;   // scip_bytes, one channel per producer thread
@@ -162,6 +178,12 @@ class CompositionRoot {
   [[nodiscard]] const LoopCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] bool replaying() const noexcept { return replay_ != nullptr; }
   [[nodiscard]] bool replay_finished() const noexcept { return replay_finished_; }
+  // Replayed records refused, by ReplayRefusal.
+  [[nodiscard]] const std::array<std::uint64_t, kReplayRefusalCount>& replay_refused() const noexcept {
+    return replay_refused_;
+  }
+  // Something in the recording was refused: a segment file, a record, a record's content.
+  [[nodiscard]] bool replay_damaged() const noexcept;
   // The time the pipeline sees: the host clock live, the recorded stamps in replay.
   [[nodiscard]] Nanoseconds pipeline_now_ns(Nanoseconds host_now_ns) const noexcept;
   // The CAN backend (always present) and, with `can.backend: sim`, the simulated wire it
@@ -186,6 +208,9 @@ class CompositionRoot {
   void deliver_replay(Nanoseconds now_ns) noexcept;
   void dispatch_replay(const platform::Record& record) noexcept;
   void drain_replay_laser() noexcept;
+  void dispatch_camera_frame(const platform::Record& record) noexcept;
+  void refuse_replay(ReplayRefusal why, const platform::Record& record) noexcept;
+  void log_replay_end(bool read_error) noexcept;
   void process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept;
   void on_index_edge(const hal::GpioEvent& ev) noexcept;
   Status build_pipeline(const RunOptions& options, std::string* error);
@@ -254,7 +279,10 @@ class CompositionRoot {
   LaserScan replay_scan_;
   ImageRgb8 replay_frame_;
   std::unique_ptr<hal::MjpegDecoder> replay_mjpeg_;
-  std::uint64_t replay_frame_errors_ = 0;
+  std::uint64_t replay_frame_errors_ = 0;  // camera refusals together (health counts them)
+  std::array<std::uint64_t, kReplayRefusalCount> replay_refused_{};
+  std::array<std::uint64_t, kReplayRefusalCount> replay_refused_segment_{};  // first one's index
+  std::filesystem::path replay_dir_;
 };
 
 }  // namespace footing::daemon

@@ -30,7 +30,8 @@ inline constexpr double kSimIndexPhase = 0.05;
 SceneGeometry scene_geometry(const world::World& world);
 
 // grass, sand, concrete, metal from `per_material` readings each (seed derived from
-// `seed`). Error with a message when collecting or training fails.
+// `seed`). Error with a message when collecting or training fails, or when the model
+// fails intensity::check_model (too few readings: too thin to classify).
 Result<intensity::IntensityModel> train_scene_model(const world::Scene& scene, std::uint64_t per_material,
                                                     std::uint64_t seed, std::string* error);
 
