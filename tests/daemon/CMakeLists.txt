@@ -12,7 +12,7 @@ footing_add_test(daemon_log SOURCES test_log.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_runtime SOURCES test_runtime.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
-footing_add_test(daemon_record SOURCES test_record.cpp
+footing_add_test(daemon_record SOURCES test_record.cpp test_record_faults.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_health SOURCES test_health.cpp LIBS footing::platform LABELS daemon)
 footing_add_test(daemon_loop SOURCES test_daemon_loop.cpp

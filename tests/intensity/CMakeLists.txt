@@ -1,4 +1,4 @@
-footing_add_test(intensity SOURCES test_distribution.cpp test_train.cpp test_model_codec.cpp test_classifier.cpp alloc_counter.cpp
+footing_add_test(intensity SOURCES test_distribution.cpp test_train.cpp test_model_codec.cpp test_model_check.cpp test_classifier.cpp alloc_counter.cpp
   LIBS footing::perception_intensity footing_dep::boost)
 # The header-only sampler shared with the tools' synthetic readings (tools/draw.hpp); the
 # tools themselves are not linked (they are not built in cross builds).
@@ -21,4 +21,12 @@ if(TARGET footing-incidence-experiment)
     COMMAND footing-incidence-experiment --train ${CMAKE_CURRENT_BINARY_DIR}/no_such.csv --test x.csv)
   set_tests_properties(intensity_incidence_tool_missing_file PROPERTIES LABELS "unit;bench"
     PASS_REGULAR_EXPRESSION "no_such.csv: cannot open for reading")
+endif()
+
+# footing-train refuses a model too thin to classify (one row; a sparse set).
+if(TARGET footing-train)
+  add_test(NAME intensity_train_too_thin
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/footing_train_thin.sh $<TARGET_FILE:footing-train>
+      ${CMAKE_CURRENT_BINARY_DIR}/train_thin ${CMAKE_CROSSCOMPILING_EMULATOR})
+  set_tests_properties(intensity_train_too_thin PROPERTIES LABELS "unit;tools")
 endif()
