@@ -24,6 +24,13 @@ add_dependencies(test_footingd footingd)
 target_compile_definitions(test_footingd PRIVATE
   FOOTINGD_PATH="$<TARGET_FILE:footingd>"
   FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},|>")
+# Bad recordings, model files and training sizes refused by the program (issue 18).
+footing_add_test(footingd_inputs SOURCES test_footingd_inputs.cpp
+  LIBS footing::platform footing::perception_intensity LABELS daemon)
+add_dependencies(test_footingd_inputs footingd)
+target_compile_definitions(test_footingd_inputs PRIVATE
+  FOOTINGD_PATH="$<TARGET_FILE:footingd>"
+  FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},|>")
 footing_add_test(daemon_recorder SOURCES test_record_queue.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
 
@@ -35,7 +42,7 @@ set_tests_properties(footingd_install PROPERTIES LABELS "unit;daemon")
 
 # qemu-user on the CI machine hangs multi-threaded test programs: the threaded cases skip
 # themselves in cross builds (they run natively and under ASan).
-foreach(t daemon_queue daemon_runtime daemon_recorder footingd)
+foreach(t daemon_queue daemon_runtime daemon_recorder footingd footingd_inputs)
   if(CMAKE_CROSSCOMPILING)
     target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=1)
   else()
