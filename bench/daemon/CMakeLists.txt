@@ -4,7 +4,7 @@
 if(TARGET footingd AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME daemon_bench_smoke
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_daemon_bench.py $<TARGET_FILE:footingd>
-            --seconds 3 --warmup 1 --training 10000 --world-scan none --no-realtime
+            --seconds 3 --warmup 1 --training 25000 --world-scan none --no-realtime
             --json ${CMAKE_CURRENT_BINARY_DIR}/daemon_bench_smoke.json)
   set_tests_properties(daemon_bench_smoke PROPERTIES LABELS "bench" TIMEOUT 90 RUN_SERIAL TRUE)
 endif()
