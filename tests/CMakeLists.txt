@@ -11,8 +11,9 @@ set(FOOTING_TEST_ALLOWED core locomotion_if perception hal sim platform tools be
 footing_module(footing_catch_main test ALLOWED ${FOOTING_TEST_ALLOWED} EXTERNAL footing_dep::catch2)
 
 
+# The project's own test data (real captures, with provenance): in the repository, so a bare
+# clone runs every test.
 set(FOOTING_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
-get_filename_component(FOOTING_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
 
 function(footing_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -20,7 +21,7 @@ function(footing_add_test name)
   target_link_libraries(test_${name} PRIVATE footing_catch_main footing_warnings ${ARG_LIBS})
   target_compile_definitions(test_${name} PRIVATE
     FOOTING_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    FOOTING_SHARED_DIR="${FOOTING_SHARED_DIR}")
+    FOOTING_TEST_DATA_DIR="${FOOTING_TEST_DATA_DIR}")
   target_precompile_headers(test_${name} PRIVATE <catch2/catch.hpp>)
   add_test(NAME ${name} COMMAND test_${name})
   set_tests_properties(${name} PROPERTIES LABELS "unit;${ARG_LABELS}")

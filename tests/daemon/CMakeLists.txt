@@ -13,7 +13,7 @@ footing_add_test(daemon_log SOURCES test_log.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_runtime SOURCES test_runtime.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
-footing_add_test(daemon_record SOURCES test_record.cpp
+footing_add_test(daemon_record SOURCES test_record.cpp test_record_faults.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_health SOURCES test_health.cpp LIBS footing::platform LABELS daemon)
 # The loop and the program run on sim.yaml: they need the simulator. A footingd built
@@ -29,7 +29,14 @@ if(FOOTING_WITH_SIM)
   target_compile_definitions(test_footingd PRIVATE
     FOOTINGD_PATH="$<TARGET_FILE:footingd>"
     FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},|>")
-  list(APPEND daemon_sim_tests footingd)
+  # Bad recordings, model files and training sizes refused by the program (issue 18).
+  footing_add_test(footingd_inputs SOURCES test_footingd_inputs.cpp
+    LIBS footing::platform footing::perception_intensity LABELS daemon)
+  add_dependencies(test_footingd_inputs footingd)
+  target_compile_definitions(test_footingd_inputs PRIVATE
+    FOOTINGD_PATH="$<TARGET_FILE:footingd>"
+    FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},|>")
+  list(APPEND daemon_sim_tests footingd footingd_inputs)
 else()
   add_test(NAME footingd_refuses_sim
     COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:footingd>
