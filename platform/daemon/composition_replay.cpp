@@ -134,8 +134,6 @@ void CompositionRoot::dispatch_camera_frame(const platform::Record& rec) noexcep
   replay_frame_.stamp_ns = rec.stamp_ns;
   replay_frame_.sequence = h.sequence;
   ++counters_.frames_consumed;
-  camera_seen_ = true;
-  health_.on_camera_frame(rec.stamp_ns);
   pipeline_->on_image(replay_frame_);
   last_image_ = &replay_frame_;
 }
