@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "footing/core/time_math.hpp"
+
 namespace footing::daemon {
 
 namespace {
@@ -28,8 +30,18 @@ CanMonitor::CanMonitor(hal::SimulatedCanWire& wire, platform::Logger& log) : bus
 }
 
 void CanMonitor::poll(Nanoseconds now_ns) noexcept {
-  if (t0_ns_ < 0) t0_ns_ = now_ns;
-  const auto ms = [this](Nanoseconds t) { return static_cast<std::uint32_t>((t - t0_ns_) / kNsPerMs); };
+  // now_ns may be a recorded stamp (a replay): no arithmetic here may overflow for any
+  // value, so differences saturate and the frame clamp never inverts its bounds.
+  if (!started_) {
+    started_ = true;
+    t0_ns_ = now_ns;
+  }
+  const Nanoseconds latest_ns = std::max(now_ns, t0_ns_);
+  // The receiver counts milliseconds modulo 2^32 (locomotion_if's clock); the conversion
+  // of the non-negative difference to uint32_t wraps, as intended.
+  const auto ms = [this](Nanoseconds t) {
+    return static_cast<std::uint32_t>(std::max<Nanoseconds>(saturating_sub_ns(t, t0_ns_), 0) / kNsPerMs);
+  };
   hal::CanFrame f;
   for (;;) {
     auto r = bus_.receive(f, 0);
@@ -41,7 +53,7 @@ void CanMonitor::poll(Nanoseconds now_ns) noexcept {
     // The wire stamps a frame when its transmission ends, which can be a little after
     // `now_ns`: a stamp from the future would look ancient to the receiver's age check.
     (void)receiver_.on_frame(f.id, f.extended, f.data.data(), f.len,
-                             ms(std::clamp(f.stamp_ns, t0_ns_, now_ns)));
+                             ms(std::clamp(f.stamp_ns, t0_ns_, latest_ns)));
   }
   if (const loco::TerrainZones* z = receiver_.zones(ms(now_ns));
       z != nullptr && (!have_zones_ || !same(*z, last_zones_))) {
@@ -59,7 +71,7 @@ void CanMonitor::poll(Nanoseconds now_ns) noexcept {
                 {"near_conf_pct", z->at(Band::near, Side::left).confidence_pct});
   }
   if (now_ns < next_decision_ns_) return;
-  next_decision_ns_ = now_ns + 20 * kNsPerMs;
+  next_decision_ns_ = saturating_add_ns(now_ns, 20 * kNsPerMs);
   const loco::GaitDecision d = selector_.update(receiver_, ms(now_ns));
   if (!decided_ || d.reason != last_reason_ || d.active_class != last_active_) {
     decided_ = true;

@@ -1,7 +1,10 @@
 #include "footing/platform/candump_log.hpp"
 
-#include <charconv>
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
+
+#include "footing/core/time_math.hpp"
 
 namespace footing::platform {
 namespace {
@@ -23,7 +26,8 @@ bool valid_fd_len(std::size_t n) noexcept {
 }  // namespace
 
 std::string format_candump_line(const hal::CanFrame& frame, std::string_view iface, Nanoseconds stamp_ns) {
-  const Nanoseconds us_total = stamp_ns / kNsPerUs;
+  // candump's stamp has no sign: a stamp before the epoch is written as 0.
+  const Nanoseconds us_total = std::max<Nanoseconds>(stamp_ns, 0) / kNsPerUs;
   char head[48];
   std::snprintf(head, sizeof head, "(%lld.%06lld) ", static_cast<long long>(us_total / 1'000'000),
                 static_cast<long long>(us_total % 1'000'000));
@@ -55,18 +59,29 @@ Result<CandumpRecord> parse_candump_line(std::string_view line) {
   if (line.size() < 4 || line.front() != '(') return fail(Error::parse_error);
   const auto close = line.find(')');
   const auto dot = line.find('.');
-  if (close == std::string_view::npos || dot == std::string_view::npos || dot > close) return fail(Error::parse_error);
-  long long sec = 0;
-  long long usec = 0;
+  if (close == std::string_view::npos || dot == std::string_view::npos || dot > close)
+    return fail(Error::parse_error);
   const auto sec_txt = line.substr(1, dot - 1);
   const auto usec_txt = line.substr(dot + 1, close - dot - 1);
-  if (usec_txt.size() != 6) return fail(Error::parse_error);
-  if (std::from_chars(sec_txt.data(), sec_txt.data() + sec_txt.size(), sec).ptr != sec_txt.data() + sec_txt.size() ||
-      std::from_chars(usec_txt.data(), usec_txt.data() + usec_txt.size(), usec).ptr != usec_txt.data() + usec_txt.size() ||
-      sec < 0) {
-    return fail(Error::parse_error);
-  }
-  rec.stamp_ns = static_cast<Nanoseconds>(sec) * kNsPerS + static_cast<Nanoseconds>(usec) * kNsPerUs;
+  // Digits only (no sign, no blanks): from_chars took "-00001" as a number and left a
+  // field too long for it at 0. The microseconds are exactly 6 digits, as candump
+  // writes them; the seconds any number of digits, at most kMaxStampSeconds.
+  const auto all_digits = [](std::string_view t) {
+    for (char c : t)
+      if (c < '0' || c > '9') return false;
+    return !t.empty();
+  };
+  if (usec_txt.size() != 6 || !all_digits(sec_txt) || !all_digits(usec_txt)) return fail(Error::parse_error);
+  const auto value = [](std::string_view t) {
+    std::int64_t v = 0;
+    for (char c : t) v = v * 10 + (c - '0');  // callers pass <= 10 digits: fits
+    return v;
+  };
+  auto sec_digits = sec_txt.substr(std::min(sec_txt.find_first_not_of('0'), sec_txt.size()));
+  if (sec_digits.size() > 10) return fail(Error::out_of_range);
+  const auto stamp = stamp_from_seconds_micros(value(sec_digits), value(usec_txt));
+  if (!stamp) return fail(Error::out_of_range);
+  rec.stamp_ns = *stamp;
   // " iface "
   auto rest = line.substr(close + 1);
   if (rest.empty() || rest.front() != ' ') return fail(Error::parse_error);

@@ -339,9 +339,17 @@ Result<bool> RecordReader::next(Record& out) noexcept {
       pos_ += total;  // trust the length once; a wrong one shows up as lost sync next
       continue;
     }
+    const auto stamp_ns = static_cast<Nanoseconds>(get_u64(h + 12));
+    if (!stamp_in_range(stamp_ns)) {
+      // A good CRC over an impossible stamp (a writer bug or a crafted file): the replay
+      // adds periods to stamps, so it gets none outside +-kMaxStampNs (core/time_math.hpp).
+      ++counters_.corrupt;
+      pos_ += total;
+      continue;
+    }
     out.stream = static_cast<StreamId>(get_u16(h + 4));
     out.flags = get_u16(h + 6);
-    out.stamp_ns = static_cast<Nanoseconds>(get_u64(h + 12));
+    out.stamp_ns = stamp_ns;
     out.payload = payload;
     out.segment = current_index_;
     pos_ += total;

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -236,4 +237,42 @@ TEST_CASE("record CRC is the IEEE CRC-32", "[record]") {
   const auto b = bytes_of("123456789");
   CHECK(record_crc32(b, {}) == 0xCBF43926U);
   CHECK(record_crc32(std::span<const std::byte>(b).first(4), std::span<const std::byte>(b).subspan(4)) == 0xCBF43926U);
+}
+
+// Issue 18: a record with a good CRC and the stamp INT64_MAX overflowed in the replay's
+// CAN monitor. Stamps outside +-kMaxStampNs (core/time_math.hpp) are refused as corrupt.
+TEST_CASE("records with a valid CRC but an impossible stamp are refused and counted", "[record]") {
+  TempDir dir("stamps");
+  {
+    auto w = RecordWriter::open({dir.path, 1 << 20, 64 << 10});
+    REQUIRE(w.has_value());
+    REQUIRE((*w)->write(StreamId::annotation, 1, bytes_of("first")));
+    REQUIRE((*w)->write(StreamId::can_rx, std::numeric_limits<Nanoseconds>::max(), bytes_of("max")));
+    REQUIRE((*w)->write(StreamId::can_rx, std::numeric_limits<Nanoseconds>::min(), bytes_of("min")));
+    REQUIRE((*w)->write(StreamId::can_rx, kMaxStampNs + 1, bytes_of("just over")));
+    REQUIRE((*w)->write(StreamId::annotation, kMaxStampNs, bytes_of("largest")));
+    REQUIRE((*w)->write(StreamId::annotation, -kMaxStampNs, bytes_of("smallest")));
+  }
+  auto r = RecordReader::open(dir.path);
+  REQUIRE(r.has_value());
+  Record rec;
+  std::vector<std::string> got;
+  while (true) {
+    auto more = (*r)->next(rec);
+    REQUIRE(more.has_value());
+    if (!*more) break;
+    got.push_back(text_of(rec.payload));
+  }
+  CHECK(got == std::vector<std::string>{"first", "largest", "smallest"});
+  CHECK((*r)->counters().corrupt == 3);
+  CHECK((*r)->counters().resyncs == 0);
+}
+
+TEST_CASE("replay pacing saturates instead of overflowing", "[record]") {
+  constexpr Nanoseconds kMax = std::numeric_limits<Nanoseconds>::max();
+  constexpr Nanoseconds kMin = std::numeric_limits<Nanoseconds>::min();
+  CHECK(replay_due_ns(kMin, 0, kMax, 1.0) == kMax);
+  CHECK(replay_due_ns(kMax, 0, kMin, 1.0) == kMin);
+  CHECK(replay_due_ns(0, kMax, kMax, 0.5) == kMax);
+  CHECK(replay_due_ns(0, 10, kMax, 1e-300) == kMax);
 }

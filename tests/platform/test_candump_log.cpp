@@ -1,5 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "footing/core/time_math.hpp"
 #include "footing/platform/candump_log.hpp"
 
 using footing::platform::format_candump_line;
@@ -54,4 +59,40 @@ TEST_CASE("malformed candump lines are refused") {
     INFO(bad);
     CHECK_FALSE(parse_candump_line(bad).has_value());
   }
+}
+
+// Issue 18: the stamp field came from outside and was multiplied by 1e9 unchecked.
+TEST_CASE("candump stamps are range-checked, never overflow and never read as 0") {
+  using footing::Error;
+  const auto stamp_error = [](const std::string& stamp) {
+    auto r = parse_candump_line("(" + stamp + ") can0 123#00");
+    return r ? std::string("ok") : std::string(footing::to_string(r.error()));
+  };
+  // seconds * 1e9 overflowed int64 from 9223372037 s on (UB), and a field too long for
+  // from_chars was silently 0.
+  CHECK(stamp_error("9223372037.000000") == "out_of_range");
+  CHECK(stamp_error("9223372036.854775") == "out_of_range");
+  CHECK(stamp_error("99999999999999999999999999.000000") == "out_of_range");
+  CHECK(stamp_error("4000000001.000000") == "out_of_range");
+  // Signs, blanks and short or long microsecond fields are not candump's format.
+  for (const char* bad : {"1.-00001", "1.+00001", "-1.000000", "+1.000000", " 1.000000", "1.00000 ",
+                          "1.0000001", "1.00001", ".000000", "1.00000a", "0x1.000000"}) {
+    INFO(bad);
+    CHECK(stamp_error(bad) == "parse_error");
+  }
+  // The largest accepted stamp, and leading zeros (still a number of seconds).
+  auto max = parse_candump_line("(4000000000.000000) can0 123#00");
+  REQUIRE(max.has_value());
+  CHECK(max->stamp_ns == footing::kMaxStampNs);
+  auto zeros = parse_candump_line("(000000000000000000001.000002) can0 123#00");
+  REQUIRE(zeros.has_value());
+  CHECK(zeros->stamp_ns == 1'000'002'000);
+}
+
+TEST_CASE("a negative stamp is formatted as 0, never with a signed microsecond field") {
+  footing::hal::CanFrame f;
+  f.id = 0x123;
+  CHECK(format_candump_line(f, "can0", -1'000).starts_with("(0.000000) "));
+  CHECK(format_candump_line(f, "can0", std::numeric_limits<std::int64_t>::min()).starts_with("(0.000000) "));
+  CHECK(parse_candump_line(format_candump_line(f, "can0", -5)).has_value());
 }

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -134,4 +135,55 @@ TEST_CASE("sysfs tilt unit commands the profile and answers from index events") 
   ::rmdir(chan.c_str());
   ::rmdir((root + "/pwmchip0").c_str());
   ::rmdir(root.c_str());
+}
+
+// Issue 18: a scene with tilt.period_s: 1e-300 gave a zero period, and stamps near the
+// int64 limits overflowed the model's differences. Any profile and any stamps are safe.
+TEST_CASE("tilt model: any period and any stamps, no overflow, no infinite phase") {
+  TiltProfile p;
+  p.min_angle_rad = 0.0;
+  p.max_angle_rad = 0.5;
+  p.period_ns =
+      GENERATE(Nanoseconds{0}, Nanoseconds{-5}, Nanoseconds{1}, std::numeric_limits<Nanoseconds>::max());
+  TiltModel model(p);
+  CHECK(model.profile().period_ns >= TiltProfile::kMinPeriodNs);
+  CHECK(model.profile().period_ns <= TiltProfile::kMaxPeriodNs);
+  constexpr Nanoseconds kMax = std::numeric_limits<Nanoseconds>::max();
+  constexpr Nanoseconds kMin = std::numeric_limits<Nanoseconds>::min();
+  for (Nanoseconds t : {kMin, Nanoseconds{0}, kMax, kMin, kMax - 1, Nanoseconds{-1}}) {
+    model.add_index(t);
+    for (Nanoseconds q : {kMin, Nanoseconds{0}, kMax, t}) {
+      const auto a = model.angle_at(q);
+      if (a) CHECK(std::isfinite(*a));
+    }
+  }
+  CHECK(model.counters().restarts >= 4);
+}
+
+TEST_CASE("tilt model: a sweep near the end of the stamp range reads like one at 0") {
+  TiltProfile p;
+  p.min_angle_rad = 0.0;
+  p.max_angle_rad = 30.0 * kDeg;
+  p.period_ns = 2 * kNsPerS;
+  const Nanoseconds base = std::numeric_limits<Nanoseconds>::max() - 100 * kNsPerS;
+  TiltModel near_zero(p);
+  TiltModel near_max(p);
+  for (int k = 0; k < 20; ++k) {
+    near_zero.add_index(k * p.period_ns);
+    near_max.add_index(base + k * p.period_ns);
+  }
+  for (Nanoseconds s = 0; s < p.period_ns; s += 37 * kNsPerMs) {
+    const auto a = near_zero.angle_at(19 * p.period_ns + s);
+    const auto b = near_max.angle_at(base + 19 * p.period_ns + s);
+    REQUIRE(a.has_value());
+    REQUIRE(b.has_value());
+    CHECK(*b == Approx(*a).margin(1e-5));
+  }
+  // Long after the last event: stale, not an overflowed difference.
+  CHECK(near_max.angle_at(std::numeric_limits<Nanoseconds>::max()).error() == Error::stale);
+  CHECK(near_max.angle_at(std::numeric_limits<Nanoseconds>::min()).error() == Error::stale);
+  // A silence of more than kMaxGapCycles starts afresh and counts the missed cycles.
+  near_zero.add_index(19 * p.period_ns + 5000 * p.period_ns);
+  CHECK(near_zero.counters().restarts == 1);
+  CHECK(near_zero.counters().missed >= 4998);
 }

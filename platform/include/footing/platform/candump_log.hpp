@@ -27,12 +27,16 @@ struct CandumpRecord {
   bool remote = false;       // "#R" remote transmission request
 };
 
-// Formats one line without a trailing newline. Allocates (a tool-side function).
+// Formats one line without a trailing newline (a negative stamp is written as 0). Allocates (a tool-side
+// function).
 std::string format_candump_line(const hal::CanFrame& frame, std::string_view iface, Nanoseconds stamp_ns);
 
-// Parses one line (a trailing '\n' or '\r\n' is allowed). Error::parse_error for
-// anything malformed: bad stamp, id too long, odd number of data digits, > 8 bytes of
-// classic data, > 64 of FD data, or an FD length that is not a valid FD length.
+// Parses one line (a trailing '\n' or '\r\n' is allowed). The stamp is
+// "(SECONDS.MICROS)": decimal digits, a dot, exactly 6 decimal digits, no sign, no
+// blanks. Error::out_of_range for seconds above kMaxStampSeconds (4e9 s, ~126 years;
+// footing/core/time_math.hpp). Error::parse_error for anything else malformed: bad
+// stamp, id too long, odd number of data digits, > 8 bytes of classic data, > 64 of FD
+// data, or an FD length that is not a valid FD length.
 Result<CandumpRecord> parse_candump_line(std::string_view line);
 
 }  // namespace footing::platform

@@ -24,6 +24,7 @@
 
 #include "footing/core/clock.hpp"
 #include "footing/core/error.hpp"
+#include "footing/core/time_math.hpp"
 
 namespace footing::platform {
 
@@ -130,7 +131,7 @@ struct Record {
 
 struct RecordReaderCounters {
   std::uint64_t records = 0;       // good records returned
-  std::uint64_t corrupt = 0;       // records refused: CRC mismatch or impossible length
+  std::uint64_t corrupt = 0;       // records refused: bad CRC, impossible length or stamp
   std::uint64_t resyncs = 0;       // times the reader lost the sync word and searched for it
   std::uint64_t skipped_bytes = 0; // bytes passed over while resynchronising
   std::uint64_t truncated = 0;     // segments that ended inside a record
@@ -174,11 +175,12 @@ class RecordReader {
 // `stamp_ns` is due, given the first record's stamp and the replay's start time.
 // Pure; the replay's *results* do not depend on it, because the pipeline is driven by
 // the recorded stamps, not by the time of delivery.
-constexpr Nanoseconds replay_due_ns(Nanoseconds first_stamp_ns, Nanoseconds start_ns, Nanoseconds stamp_ns,
-                                    double speed) noexcept {
+// Saturates instead of overflowing for any stamps.
+inline Nanoseconds replay_due_ns(Nanoseconds first_stamp_ns, Nanoseconds start_ns, Nanoseconds stamp_ns,
+                                 double speed) noexcept {
   if (!(speed > 0.0)) return start_ns;
-  const double offset = static_cast<double>(stamp_ns - first_stamp_ns) / speed;
-  return start_ns + static_cast<Nanoseconds>(offset);
+  const double offset = static_cast<double>(saturating_sub_ns(stamp_ns, first_stamp_ns)) / speed;
+  return saturating_add_ns(start_ns, saturating_ns_from_double(offset));
 }
 
 // CRC-32 (IEEE 802.3, the zlib/PNG polynomial) as used in the records.

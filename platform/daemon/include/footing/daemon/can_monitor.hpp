@@ -20,7 +20,8 @@ namespace footing::daemon {
 class CanMonitor {
  public:
   CanMonitor(hal::SimulatedCanWire& wire, platform::Logger& log);
-  // Receives what is on the bus and decides at most every 20 ms. now_ns: host clock.
+  // Receives what is on the bus and decides at most every 20 ms. now_ns: host clock, or
+  // a replay's recorded stamps (any value: the arithmetic saturates).
   void poll(Nanoseconds now_ns) noexcept;
   [[nodiscard]] std::uint64_t frames() const noexcept { return frames_; }
   [[nodiscard]] std::uint64_t digest() const noexcept { return digest_; }
@@ -36,7 +37,8 @@ class CanMonitor {
   loco::DecisionReason last_reason_ = loco::DecisionReason::no_heartbeat;
   loco::TerrainClass last_active_ = loco::TerrainClass::unknown;
   bool decided_ = false;
-  Nanoseconds t0_ns_ = -1;
+  bool started_ = false;
+  Nanoseconds t0_ns_ = 0;
   Nanoseconds next_decision_ns_ = 0;
   std::uint64_t frames_ = 0;
   std::uint64_t digest_ = 0xcbf29ce484222325ULL;  // FNV-1a offset basis
