@@ -42,3 +42,7 @@ foreach(t daemon_queue daemon_runtime daemon_recorder footingd)
     target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=0)
   endif()
 endforeach()
+
+# Issue 18's input surfaces at the daemon: stamps the CAN monitor gets from a replay.
+footing_add_test(daemon_input SOURCES test_input_stamps.cpp
+  LIBS footing::daemon footing::hal_sim LABELS "daemon;input")
