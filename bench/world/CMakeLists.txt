@@ -23,6 +23,6 @@ add_library(footing::bench_world ALIAS footing_bench_world)
 target_include_directories(footing_bench_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(footing_bench_world
   PUBLIC footing::core footing_dep::eigen
-  PRIVATE footing_dep::yaml_cpp Threads::Threads footing_warnings)
+  PRIVATE footing::platform footing_dep::yaml_cpp Threads::Threads footing_warnings)
 
 add_subdirectory(tools)

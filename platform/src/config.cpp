@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "config_schema.hpp"
+#include "footing/platform/yaml_document.hpp"
 
 namespace footing::platform {
 
@@ -250,13 +251,13 @@ std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view ya
   Context ctx;
   ctx.file = std::string(file_name);
   ctx.base_dir = base_dir;
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    ctx.error_plain(e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
+  auto doc = parse_yaml_document(yaml, kMaxConfigYamlBytes);
+  if (!doc) {
+    const auto& e = doc.error();
+    ctx.error_plain(e.line, e.column, "", e.line > 0 ? "YAML syntax error: " + e.message : e.message);
     return std::unexpected(std::move(ctx.errors));
   }
+  const YAML::Node root = *doc;
   try {
     return load_node(ctx, root);
   } catch (const YAML::Exception& e) {  // defensive: the schema never indexes a wrong node kind
@@ -266,16 +267,11 @@ std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view ya
 }
 
 std::expected<DaemonConfig, ConfigErrors> load_config_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    std::error_code ec(errno, std::generic_category());
-    return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", "cannot open: " + ec.message()}});
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
+  auto text = read_text_file_capped(file, kMaxConfigYamlBytes);
+  if (!text) return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", text.error().message}});
   fs::path base = file.parent_path();
   if (base.empty()) base = ".";
-  return load_config_string(text.str(), file.string(), base);
+  return load_config_string(*text, file.string(), base);
 }
 
 std::string_view to_string(Backend b) noexcept {

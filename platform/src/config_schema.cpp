@@ -1,5 +1,7 @@
 #include "config_schema.hpp"
 
+#include "footing/platform/yaml_document.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -55,25 +57,23 @@ void Context::error(const std::string& in_file, const YAML::Mark& mark, std::str
 }
 
 std::optional<YAML::Node> Context::load_other(const fs::path& p, const Section& from, std::string_view key) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream buffer;
-  if (in) buffer << in.rdbuf();
-  if (!in) {
-    error(from.file(), from.mark_of(key), from.key_path(key), "cannot read " + p.string());
-    return std::nullopt;
-  }
-  const std::string text = buffer.str();
-  try {
-    YAML::Node n = YAML::Load(text);
-    if (!n.IsMap()) {
-      error(p.string(), n.Mark(), "", "expected a YAML map at the top (referenced by " + from.key_path(key) + ")");
-      return std::nullopt;
+  auto doc = load_yaml_file(p, kMaxConfigYamlBytes);
+  if (!doc) {
+    const YamlError& e = doc.error();
+    if (e.line == 0) {
+      error(from.file(), from.mark_of(key), from.key_path(key), p.string() + ": " + e.message);
+    } else {
+      errors.push_back({p.string(), e.line, e.column, "",
+                        "YAML syntax error: " + e.message + " (referenced by " + from.key_path(key) + ")"});
     }
-    return n;
-  } catch (const YAML::Exception& e) {
-    error(p.string(), e.mark, "", "YAML syntax error: " + e.msg + " (referenced by " + from.key_path(key) + ")");
     return std::nullopt;
   }
+  if (!doc->IsMap()) {
+    error(p.string(), doc->Mark(), "",
+          "expected a YAML map at the top (referenced by " + from.key_path(key) + ")");
+    return std::nullopt;
+  }
+  return *doc;
 }
 
 Section::Section(Context& ctx, YAML::Node node, std::string path, std::string file, YAML::Mark parent_mark)

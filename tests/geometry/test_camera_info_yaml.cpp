@@ -90,3 +90,57 @@ TEST_CASE("camera_info errors name the file, the line and the field") {
   REQUIRE_FALSE(e4);
   CHECK(e4.error().message.find("broken.yaml:") == 0);
 }
+
+namespace {
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string s = kRos;
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+// (std::string(kRos) + "..." trips g++ 12's -Warray-bounds false positive.)
+std::string ros_plus(const char* tail) {
+  std::string s(kRos);
+  s.append(tail);
+  return s;
+}
+
+std::string error_of(const std::string& yaml) {
+  const auto r = parse_camera_info(yaml, "cam.yaml");
+  REQUIRE_FALSE(r);
+  return r.error().message;
+}
+
+}  // namespace
+
+// Issue 18: fx = 1e308 and k1 = 1e300 were accepted (finite, positive).
+TEST_CASE("camera_info values outside a real camera's range are refused by field") {
+  CHECK(error_of(with("520.1, 0, 322.5", "1e308, 0, 322.5"))
+            .starts_with("cam.yaml:7: camera_matrix.data: fx 1e+308"));
+  CHECK(error_of(with("515.2, 238", "0.001, 238")).find("camera_matrix.data: fy") != std::string::npos);
+  CHECK(error_of(with("322.5, 0, 515.2", "9999, 0, 515.2")).find("camera_matrix.data: cx 9999") !=
+        std::string::npos);
+  CHECK(error_of(with("-0.28, 0.07", "1e300, 0.07"))
+            .starts_with("cam.yaml:12: distortion_coefficients.data: k1"));
+  CHECK(error_of(with("0.0012, -0.0007", "5, -0.0007")).find("distortion_coefficients.data: p1 5") !=
+        std::string::npos);
+  CHECK(error_of(with("-0.0007, 0]", "-0.0007, .nan]")).find("distortion_coefficients.data") !=
+        std::string::npos);
+  CHECK(error_of(with("0, 0, 1]\ndistortion_model", "0, 0, 2]\ndistortion_model"))
+            .find("not a camera matrix") != std::string::npos);
+  CHECK(error_of(with("image_width: 640", "image_width: 1000000"))
+            .starts_with("cam.yaml:1: image_width: must be in"));
+  CHECK(error_of(with("image_height: 480", "image_height: 0"))
+            .starts_with("cam.yaml:2: image_height: must be in"));
+}
+
+// Issue 18: YAML that is not one YAML document was accepted.
+TEST_CASE("camera_info YAML is one complete document") {
+  CHECK(error_of(ros_plus("---\nimage_width: 320\n")).starts_with("cam.yaml:"));
+  CHECK(error_of(ros_plus("---\n[unclosed\n")).starts_with("cam.yaml:"));
+  CHECK(error_of(ros_plus("camera_name: \"front\n")).find("unterminated quoted string") != std::string::npos);
+  CHECK(error_of(ros_plus("camera_name: 'front\n\n")).find("cam.yaml:21:14: yaml: unterminated") == 0);
+  CHECK(error_of(std::string(1024 * 1024 + 1, '#')).find("larger than the limit") != std::string::npos);
+}

@@ -21,3 +21,8 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_bench_world)
   set_tests_properties(world_tool_collect PROPERTIES LABELS "unit;bench"
     PASS_REGULAR_EXPRESSION "metal +600 readings")
 endif()
+
+# Issue 18's scene input limits: in every hosted build, so the asan preset runs them.
+if(TARGET footing_bench_world)
+  footing_add_test(world_input SOURCES test_scene_limits.cpp LIBS footing::bench_world LABELS "input")
+endif()

@@ -24,7 +24,7 @@ patches:
 
 TEST_CASE("scene errors name the key path", "[world][scene]") {
   CHECK(error_of(std::string(kPatches) + "  - {material: metal, polygon: [[0, 0], [1, 1]]}\n") ==
-        "patches[2].polygon: needs at least 3 points");
+        "patches[2].polygon: needs at least 3 points, got 2");
   CHECK(error_of("patches:\n  - {material: lava, polygon: [[0, 0], [1, 0], [1, 1]]}\n") ==
         "patches[0].material: unknown material 'lava' (expected grass, sand, concrete or metal)");
   CHECK(error_of("patches:\n  - {polygon: [[0, 0], [1, 0], [1, 1]]}\n") == "patches[0].material: is required");
@@ -32,14 +32,14 @@ TEST_CASE("scene errors name the key path", "[world][scene]") {
         "patches[0].polygon[1]: must be a list of 2 numbers");
   CHECK(error_of("robot: {sped_mps: 0.75}\n").starts_with("robot.sped_mps: unknown key"));
   CHECK(error_of("tilt: {period_s: fast}\n") == "tilt.period_s: must be a number");
-  CHECK(error_of("tilt: {period_s: -1}\n") == "tilt.period_s: must be > 0");
+  CHECK(error_of("tilt: {period_s: -1}\n") == "tilt.period_s: must be in [0.2, 60]");
   CHECK(error_of("tilt: {min_rad: 0.5, max_rad: 0.2}\n").starts_with("tilt.max_rad: must be in"));
   CHECK(error_of("ground:\n  waves:\n    - {amplitude_m: 0.01, wavelength_m: 0}\n")
             .starts_with("ground.waves[0].wavelength_m: must be in"));
   CHECK(error_of("obstacles:\n  - {shape: cone, material: metal, center_m: [0, 0]}\n") ==
         "obstacles[0].shape: unknown shape 'cone' (expected box or cylinder)");
   CHECK(error_of("obstacles:\n  - {shape: cylinder, material: metal, center_m: [0, 0], radius_m: 0}\n") ==
-        "obstacles[0].radius_m: must be > 0");
+        "obstacles[0].radius_m: must be > 0 and <= 100");
   CHECK(error_of("lighting:\n  shade:\n    - {polygon: [[0, 0], [1, 0], [1, 1]], strength: 2}\n")
             .starts_with("lighting.shade[0].strength: must be in"));
   CHECK(error_of("laser:\n  materials:\n    metal: {noise: cauchy}\n") ==
@@ -103,5 +103,5 @@ TEST_CASE("the five built-in scenarios load", "[world][scene]") {
   CHECK(missing.error().message.starts_with("no built-in scenario 'sidewalk9'"));
   const auto no_file = load_scenario("/nonexistent/scene.yaml");
   REQUIRE_FALSE(no_file.has_value());
-  CHECK(no_file.error().message == "/nonexistent/scene.yaml: cannot open");
+  CHECK(no_file.error().message == "/nonexistent/scene.yaml: cannot open: No such file or directory");
 }

@@ -3,14 +3,16 @@
 // SceneError at the boundary, so each reader below stays a straight line.
 #include "footing/bench/world/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <numbers>
 #include <sstream>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
+
+#include "footing/platform/yaml_document.hpp"
 
 namespace footing::bench::world {
 namespace {
@@ -335,6 +337,36 @@ Scene read_scene(const YAML::Node& root) {
   return s;
 }
 
+// Orientation of c relative to the line a->b: > 0 left, < 0 right, 0 on it. Exact
+// enough: coordinates are bounded by kSceneExtentM, so the products cannot overflow.
+double cross(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+bool on_segment(const Vec2& a, const Vec2& b, const Vec2& c) {  // c, collinear with a-b
+  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
+         c.y <= std::max(a.y, b.y);
+}
+
+// Closed segments a-b and c-d share a point.
+bool segments_touch(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
+  return (d1 == 0 && on_segment(c, d, a)) || (d2 == 0 && on_segment(c, d, b)) ||
+         (d3 == 0 && on_segment(a, b, c)) || (d4 == 0 && on_segment(a, b, d));
+}
+
+// Neighbouring edges a-b and c-d (sharing one corner) fold back onto each other.
+bool collinear_overlap(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  if (cross(a, b, c) != 0 || cross(a, b, d) != 0) return false;
+  // On one line: they overlap in more than the shared corner when the far ends point the
+  // same way from it.
+  const Vec2& shared = (b.x == c.x && b.y == c.y) ? b : a;
+  const Vec2& e1 = (&shared == &b) ? a : b;
+  const Vec2& e2 = (c.x == shared.x && c.y == shared.y) ? d : c;
+  return (e1.x - shared.x) * (e2.x - shared.x) + (e1.y - shared.y) * (e2.y - shared.y) > 0;
+}
+
 // Value checks, collected as the first failure.
 class Checker {
  public:
@@ -354,12 +386,51 @@ class Checker {
   void finite(double v, const std::string& path) {
     if (!std::isfinite(v)) first(path, "must be finite");
   }
-  void polygon(const std::vector<Vec2>& p, const std::string& path) {
-    if (p.size() < 3) first(path, "needs at least 3 points");
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      finite(p[i].x, index(path, i));
-      finite(p[i].y, index(path, i));
+  // A length in (0, kMaxObstacleSizeM].
+  void size(double v, const std::string& path) {
+    if (!(v > 0.0 && v <= kMaxObstacleSizeM)) {
+      std::ostringstream s;
+      s << "must be > 0 and <= " << kMaxObstacleSizeM;
+      first(path, s.str());
     }
+  }
+  void position(const Vec2& v, const std::string& path) {
+    within(v.x, -kSceneExtentM, kSceneExtentM, path + "[0]");
+    within(v.y, -kSceneExtentM, kSceneExtentM, path + "[1]");
+  }
+  // A simple polygon: 3..kMaxPolygonPoints points inside the scene's extent, no repeated
+  // consecutive point, no two edges crossing or touching (other than neighbours at their
+  // shared corner), so inside/outside is well defined. O(n^2) on <= 1000 points.
+  void polygon(const std::vector<Vec2>& p, const std::string& path) {
+    if (p.size() < 3) return first(path, "needs at least 3 points, got " + std::to_string(p.size()));
+    if (p.size() > kMaxPolygonPoints) {
+      return first(
+          path, "has " + std::to_string(p.size()) + " points, at most " + std::to_string(kMaxPolygonPoints));
+    }
+    const std::size_t before = message_.size();
+    for (std::size_t i = 0; i < p.size(); ++i) position(p[i], index(path, i));
+    if (message_.size() != before) return;
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& a = p[i];
+      const Vec2& b = p[(i + 1) % n];
+      if (a.x == b.x && a.y == b.y) return first(index(path, (i + 1) % n), "repeats the point before it");
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const bool neighbours = j == i + 1 || (i == 0 && j == n - 1);
+        if (neighbours ? collinear_overlap(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])
+                       : segments_touch(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) {
+          return first(path,
+                       "intersects itself (edges " + std::to_string(i) + " and " + std::to_string(j) + ")");
+        }
+      }
+    }
+    double twice_area = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      twice_area += p[i].x * p[(i + 1) % n].y - p[(i + 1) % n].x * p[i].y;
+    }
+    if (twice_area == 0.0) first(path, "has no area (all points on a line)");
   }
   void that(bool cond, const std::string& path, const std::string& what) {
     if (!cond) first(path, what);
@@ -381,8 +452,33 @@ class Checker {
 SceneResult<void> validate_scene(const Scene& s) {
   Checker c;
   constexpr double kHalfPi = std::numbers::pi / 2.0;
+  c.that(!s.name.empty() && s.name.size() <= kMaxSceneNameBytes, "name",
+         "must be 1.." + std::to_string(kMaxSceneNameBytes) + " bytes");
+  c.that(std::none_of(s.name.begin(), s.name.end(),
+                      [](char ch) { return static_cast<unsigned char>(ch) < 0x20; }),
+         "name", "must not contain control characters");
+  c.that(s.patches.size() <= kMaxPatches, "patches", "at most " + std::to_string(kMaxPatches) + " patches");
+  c.that(s.obstacles.size() <= kMaxObstacles, "obstacles",
+         "at most " + std::to_string(kMaxObstacles) + " obstacles");
+  c.that(s.lighting.shade.size() <= kMaxShades, "lighting.shade",
+         "at most " + std::to_string(kMaxShades) + " shade polygons");
+  std::size_t points = 0;
+  const auto count = [&c, &points](const std::vector<Vec2>& polygon, const std::string& path) {
+    points += polygon.size();
+    c.that(polygon.size() <= kMaxPolygonPoints, path,
+           "has " + std::to_string(polygon.size()) + " points, at most " + std::to_string(kMaxPolygonPoints));
+  };
+  for (std::size_t i = 0; i < s.patches.size(); ++i)
+    count(s.patches[i].polygon, key(index("patches", i), "polygon"));
+  for (std::size_t i = 0; i < s.lighting.shade.size(); ++i) {
+    count(s.lighting.shade[i].polygon, key(index("lighting.shade", i), "polygon"));
+  }
+  c.that(points <= kMaxScenePolygonPoints, "patches",
+         "all polygons together have " + std::to_string(points) + " points, at most " +
+             std::to_string(kMaxScenePolygonPoints));
+  if (auto r = c.result(); !r) return r;  // the per-polygon checks below are O(n^2)
   c.that(s.ground.default_material != TerrainClass::unknown, "ground.default_material", "must be a material");
-  c.finite(s.ground.base_height_m, "ground.base_height_m");
+  c.within(s.ground.base_height_m, -kSceneExtentM, kSceneExtentM, "ground.base_height_m");
   c.within(s.ground.slope.x, -0.5, 0.5, "ground.slope[0]");
   c.within(s.ground.slope.y, -0.5, 0.5, "ground.slope[1]");
   c.within(s.ground.edge_roughness_m, 0.0, 0.5, "ground.edge_roughness_m");
@@ -403,23 +499,32 @@ SceneResult<void> validate_scene(const Scene& s) {
     const auto p = index("obstacles", i);
     const Obstacle& o = s.obstacles[i];
     c.that(o.material != TerrainClass::unknown, key(p, "material"), "must be a material");
-    c.finite(o.center_m.x, key(p, "center_m[0]"));
-    c.finite(o.center_m.y, key(p, "center_m[1]"));
+    c.position(o.center_m, key(p, "center_m"));
     if (o.shape == ObstacleShape::box) {
-      c.positive(o.size_m.x, key(p, "size_m[0]"));
-      c.positive(o.size_m.y, key(p, "size_m[1]"));
-      c.positive(o.size_m.z, key(p, "size_m[2]"));
+      c.size(o.size_m.x, key(p, "size_m[0]"));
+      c.size(o.size_m.y, key(p, "size_m[1]"));
+      c.size(o.size_m.z, key(p, "size_m[2]"));
     } else {
-      c.positive(o.radius_m, key(p, "radius_m"));
-      c.positive(o.height_m, key(p, "height_m"));
+      c.size(o.radius_m, key(p, "radius_m"));
+      c.size(o.height_m, key(p, "height_m"));
     }
   }
   const CameraMount& cam = s.sensor.camera;
+  const auto head = [&c](const Vec3& v, const std::string& path) {  // on the robot: within 10 m
+    c.within(v.x, -10.0, 10.0, path + "[0]");
+    c.within(v.y, -10.0, 10.0, path + "[1]");
+    c.within(v.z, -10.0, 10.0, path + "[2]");
+  };
+  head(s.sensor.tilt_axis_m, "sensor.tilt_axis_m");
+  head(s.sensor.laser_offset_m, "sensor.laser_offset_m");
+  head(cam.position_m, "sensor.camera.position_m");
   c.within(s.sensor.tilt_axis_m.z, 0.02, 5.0, "sensor.tilt_axis_m[2]");
   c.within(cam.width_px, 8, 4096, "sensor.camera.width_px");
   c.within(cam.height_px, 8, 4096, "sensor.camera.height_px");
-  c.positive(cam.fx, "sensor.camera.fx");
-  c.positive(cam.fy, "sensor.camera.fy");
+  // Focal lengths relative to the image (as camera_info): 0.05..50 times its larger side.
+  const double side = std::max(cam.width_px, cam.height_px);
+  c.within(cam.fx, 0.05 * side, 50.0 * side, "sensor.camera.fx");
+  c.within(cam.fy, 0.05 * side, 50.0 * side, "sensor.camera.fy");
   c.within(cam.cx, 0.0, cam.width_px, "sensor.camera.cx");
   c.within(cam.cy, 0.0, cam.height_px, "sensor.camera.cy");
   c.within(cam.distortion.k1, -1.0, 1.0, "sensor.camera.distortion.k1");
@@ -430,7 +535,10 @@ SceneResult<void> validate_scene(const Scene& s) {
   c.within(cam.noise_sigma, 0.0, 64.0, "sensor.camera.noise_sigma");
   c.within(s.tilt.min_rad, -kHalfPi, kHalfPi, "tilt.min_rad");
   c.within(s.tilt.max_rad, s.tilt.min_rad, kHalfPi, "tilt.max_rad");
-  c.positive(s.tilt.period_s, "tilt.period_s");
+  // The tilt model's range (hal/tilt TiltProfile::kMinPeriodNs..kMaxPeriodNs), as the
+  // configuration's tilt.period_s: 1e-300 became a zero period that overflowed later.
+  c.within(s.tilt.period_s, 0.2, 60.0, "tilt.period_s");
+  c.position(s.robot.start_m, "robot.start_m");
   c.within(s.robot.speed_mps, 0.0, 5.0, "robot.speed_mps");
   c.within(s.robot.yaw_rate_radps, -3.0, 3.0, "robot.yaw_rate_radps");
   c.within(s.robot.bobbing.amplitude_m, 0.0, 0.2, "robot.bobbing.amplitude_m");
@@ -441,7 +549,8 @@ SceneResult<void> validate_scene(const Scene& s) {
   c.within(l.sun_intensity, 0.0, 10.0, "lighting.sun_intensity");
   c.within(l.ambient, 0.0, 10.0, "lighting.ambient");
   c.within(l.exposure, 0.01, 100.0, "lighting.exposure");
-  c.non_negative(l.cloud_period_s, "lighting.cloud_period_s");
+  c.that(l.cloud_period_s == 0.0 || (l.cloud_period_s >= 0.1 && l.cloud_period_s <= 3600.0),
+         "lighting.cloud_period_s", "must be 0 (no clouds) or in [0.1, 3600]");
   c.within(l.cloud_depth, 0.0, 1.0, "lighting.cloud_depth");
   for (std::size_t i = 0; i < l.shade.size(); ++i) {
     const auto p = index("lighting.shade", i);
@@ -469,10 +578,19 @@ SceneResult<void> validate_scene(const Scene& s) {
 }
 
 SceneResult<Scene> parse_scene(std::string_view yaml_text) {
+  // One guarded reader for every YAML file (size cap, UTF-8, one document, closed quotes).
+  auto doc = platform::parse_yaml_document(yaml_text, platform::kMaxSceneYamlBytes);
+  if (!doc) {
+    const platform::YamlError& e = doc.error();
+    return std::unexpected(SceneError{e.code, e.line > 0 ? "line " + std::to_string(e.line) + ", column " +
+                                                               std::to_string(e.column) + ": " + e.message
+                                                         : e.message});
+  }
   Scene s;
   try {
-    const YAML::Node root = YAML::Load(std::string(yaml_text));
-    if (!root || root.IsNull()) return std::unexpected(SceneError{Error::parse_error, "(top level): empty document"});
+    const YAML::Node root = *doc;
+    if (!root || root.IsNull())
+      return std::unexpected(SceneError{Error::parse_error, "(top level): empty document"});
     s = read_scene(root);
   } catch (const KeyError& e) {
     return std::unexpected(SceneError{Error::parse_error, e.message});
@@ -485,11 +603,11 @@ SceneResult<Scene> parse_scene(std::string_view yaml_text) {
 }
 
 SceneResult<Scene> load_scene_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::unexpected(SceneError{Error::io_error, path + ": cannot open"});
-  std::ostringstream text;
-  text << in.rdbuf();
-  auto s = parse_scene(text.str());
+  auto text = platform::read_text_file_capped(path, platform::kMaxSceneYamlBytes);
+  if (!text) {
+    return std::unexpected(SceneError{text.error().code, path + ": " + text.error().message});
+  }
+  auto s = parse_scene(*text);
   if (!s) return std::unexpected(SceneError{s.error().code, path + ": " + s.error().message});
   return s;
 }

@@ -1,14 +1,20 @@
 #include "camera_info_yaml.hpp"
 
-#include <fstream>
-#include <sstream>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
+#include "footing/platform/yaml_document.hpp"
+
 namespace footing::geometry::tools {
 
 namespace {
+
+constexpr int kMaxImageSidePx = 8192;
 
 std::unexpected<LoadError> error_at(const std::string& source, const YAML::Mark& mark,
                                     const std::string& field, const std::string& what) {
@@ -34,13 +40,47 @@ std::expected<std::vector<double>, LoadError> matrix_data(const YAML::Node& root
   return values;
 }
 
+// The ranges a real calibration falls in (docs/reliability.md, "camera_info"):
+// focal lengths 0.05..50 times the image's larger side (a fisheye to a long telephoto),
+// the principal point on the image, |k1|, |k2|, |k3| <= 10 and |p1|, |p2| <= 1.
+struct IntrinsicsProblem {
+  std::string field;
+  std::string message;
+  bool in_distortion = false;
+};
+
+std::optional<IntrinsicsProblem> check_intrinsics(const CameraIntrinsics& in) {
+  char buf[160];
+  const double side = std::max(in.width_px, in.height_px);
+  const auto outside = [&](double v, double lo, double hi, const char* what, bool distortion) {
+    if (std::isfinite(v) && v >= lo && v <= hi) return std::optional<IntrinsicsProblem>();
+    std::snprintf(buf, sizeof buf, "%s %g is outside [%g, %g]", what, v, lo, hi);
+    return std::optional<IntrinsicsProblem>(IntrinsicsProblem{
+        distortion ? "distortion_coefficients.data" : "camera_matrix.data", buf, distortion});
+  };
+  for (auto p :
+       {outside(in.fx_px, 0.05 * side, 50.0 * side, "fx", false),
+        outside(in.fy_px, 0.05 * side, 50.0 * side, "fy", false),
+        outside(in.cx_px, 0.0, in.width_px, "cx", false), outside(in.cy_px, 0.0, in.height_px, "cy", false),
+        outside(in.distortion[0], -10.0, 10.0, "k1", true),
+        outside(in.distortion[1], -10.0, 10.0, "k2", true), outside(in.distortion[2], -1.0, 1.0, "p1", true),
+        outside(in.distortion[3], -1.0, 1.0, "p2", true),
+        outside(in.distortion[4], -10.0, 10.0, "k3", true)}) {
+    if (p) return p;
+  }
+  return std::nullopt;
+}
+
 std::expected<int, LoadError> positive_int(const YAML::Node& root, const std::string& key,
                                            const std::string& source) {
   const YAML::Node n = root[key];
   if (!n) return error_at(source, root.Mark(), key, "missing");
   try {
     const int v = n.as<int>();
-    if (v <= 0) return error_at(source, n.Mark(), key, "must be positive, got " + n.Scalar());
+    if (v <= 0 || v > kMaxImageSidePx) {
+      return error_at(source, n.Mark(), key,
+                      "must be in [1, " + std::to_string(kMaxImageSidePx) + "], got " + n.Scalar());
+    }
     return v;
   } catch (const YAML::Exception&) {
     return error_at(source, n.Mark(), key, "not an integer: " + n.Scalar());
@@ -55,12 +95,14 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
   // cv::FileStorage writes a "%YAML:1.0" directive that yaml-cpp rejects; blank it out
   // (keeping the line so that line numbers stay right).
   if (body.rfind("%YAML:", 0) == 0) body.replace(0, body.find('\n'), "");
-  YAML::Node root;
-  try {
-    root = YAML::Load(body);
-  } catch (const YAML::ParserException& e) {
-    return error_at(source_name, e.mark, "yaml", e.msg);
+  // The one guarded YAML reader (size cap, UTF-8, one document, closed quotes).
+  auto doc = platform::parse_yaml_document(body, platform::kMaxConfigYamlBytes);
+  if (!doc) {
+    const platform::YamlError& e = doc.error();
+    const std::string where = e.line > 0 ? ":" + std::to_string(e.line) + ":" + std::to_string(e.column) : "";
+    return std::unexpected(LoadError{source_name + where + ": yaml: " + e.message});
   }
+  const YAML::Node root = *doc;
   if (!root.IsMap()) return error_at(source_name, root.Mark(), "document", "not a mapping");
 
   CameraIntrinsics in;
@@ -81,9 +123,14 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
   in.cx_px = (*k)[2];
   in.fy_px = (*k)[4];
   in.cy_px = (*k)[5];
-  if (!(in.fx_px > 0.0 && in.fy_px > 0.0)) {
-    return error_at(source_name, root["camera_matrix"].Mark(), "camera_matrix.data",
-                    "focal lengths must be positive");
+  if ((*k)[3] != 0.0 || (*k)[6] != 0.0 || (*k)[7] != 0.0 || (*k)[8] != 1.0) {
+    return error_at(source_name, root["camera_matrix"]["data"].Mark(), "camera_matrix.data",
+                    "not a camera matrix [fx s cx, 0 fy cy, 0 0 1]");
+  }
+  if (auto problem = check_intrinsics(in)) {
+    return error_at(source_name,
+                    root[problem->in_distortion ? "distortion_coefficients" : "camera_matrix"]["data"].Mark(),
+                    problem->field, problem->message);
   }
 
   if (const YAML::Node model = root["distortion_model"]; model && model.Scalar() != "plumb_bob") {
@@ -104,6 +151,10 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
       }
     }
     for (std::size_t i = 0; i < 5 && i < d->size(); ++i) in.distortion[i] = (*d)[i];
+    if (auto problem = check_intrinsics(in)) {
+      return error_at(source_name, root["distortion_coefficients"]["data"].Mark(), problem->field,
+                      problem->message);
+    }
   }
   if (!CameraModel::create(in)) {
     return error_at(source_name, root.Mark(), "camera_matrix", "not a valid camera");
@@ -112,11 +163,9 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
 }
 
 std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return std::unexpected(LoadError{path + ": cannot open"});
-  std::ostringstream s;
-  s << f.rdbuf();
-  return parse_camera_info(s.str(), path);
+  auto text = platform::read_text_file_capped(path, platform::kMaxConfigYamlBytes);
+  if (!text) return std::unexpected(LoadError{path + ": " + text.error().message});
+  return parse_camera_info(*text, path);
 }
 
 }  // namespace footing::geometry::tools

@@ -145,6 +145,18 @@ struct Scene {
   LaserModel laser = default_laser_model();
 };
 
+// What validate_scene accepts beyond each field's own range (docs/reliability.md): a
+// scene is a patch of the world around the robot, not the planet, and its polygons are
+// drawn by hand or a tool, not sampled. Files are at most 512 KiB (the YAML reader's cap).
+inline constexpr double kSceneExtentM = 1000.0;                // |x|, |y| of points, centres, start
+inline constexpr std::size_t kMaxPolygonPoints = 1000;         // per patch or shade polygon
+inline constexpr std::size_t kMaxScenePolygonPoints = 20'000;  // all polygons together
+inline constexpr std::size_t kMaxPatches = 256;
+inline constexpr std::size_t kMaxShades = 64;
+inline constexpr std::size_t kMaxObstacles = 256;
+inline constexpr double kMaxObstacleSizeM = 100.0;  // box sides, cylinder height and radius
+inline constexpr std::size_t kMaxSceneNameBytes = 128;
+
 // A scene error for humans: code plus "key.path[i]: what is wrong".
 struct SceneError {
   Error code = Error::parse_error;

@@ -1,0 +1,142 @@
+// Issue 18: scenes the loader accepted although nothing sensible could come of them:
+// self-intersecting or 2-point polygons, 1e300-sized boxes, a 100,000-point polygon
+// (more than a minute), tilt.period_s: 1e-300, and YAML that is not one document.
+// Every case is refused with the file and the key path (or line:column), quickly.
+// Built in every hosted build, so the asan preset runs it.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "footing/bench/world/scene.hpp"
+
+using namespace footing::bench::world;
+
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  const auto s = parse_scene(yaml);
+  REQUIRE_FALSE(s.has_value());
+  return s.error().message;
+}
+
+std::string patch(const std::string& polygon) {
+  return "patches:\n  - {material: grass, polygon: " + polygon + "}\n";
+}
+
+std::string polygon_of(std::size_t n) {  // a regular n-gon, radius 10 m
+  std::string s = "[";
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = 6.283185307179586 * static_cast<double>(i) / static_cast<double>(n);
+    s += (i ? ", [" : "[") + std::to_string(10.0 * std::cos(a)) + ", " + std::to_string(10.0 * std::sin(a)) +
+         "]";
+  }
+  return s + "]";
+}
+
+}  // namespace
+
+TEST_CASE("scene polygons must be simple, small and inside the world", "[world][input]") {
+  CHECK(error_of(patch("[[0, 0], [1, 1]]")) == "patches[0].polygon: needs at least 3 points, got 2");
+  // A bow tie: edges 0 and 2 cross.
+  CHECK(error_of(patch("[[0, 0], [1, 1], [1, 0], [0, 1]]")) ==
+        "patches[0].polygon: intersects itself (edges 0 and 2)");
+  // A figure eight through a shared corner, and an edge folding back onto the one before.
+  CHECK(error_of(patch("[[0, 0], [1, 1], [2, 0], [2, 2], [1, 1], [0, 2]]"))
+            .starts_with("patches[0].polygon: intersects"));
+  CHECK(error_of(patch("[[0, 0], [2, 0], [1, 0], [1, 1]]"))
+            .starts_with("patches[0].polygon: intersects itself"));
+  CHECK(error_of(patch("[[0, 0], [1, 0], [1, 0], [1, 1]]")) ==
+        "patches[0].polygon[2]: repeats the point before it");
+  CHECK(error_of(patch("[[0, 0], [1, 1], [2, 2]]")).starts_with("patches[0].polygon: intersects itself"));
+  CHECK(error_of(patch("[[0, 0], [1e300, 0], [0, 1]]"))
+            .starts_with("patches[0].polygon[1][0]: must be in [-1000, 1000]"));
+  CHECK(error_of("lighting:\n  shade:\n    - {polygon: [[0, 0], [1, 1], [1, 0], [0, 1]]}\n")
+            .starts_with("lighting.shade[0].polygon: intersects itself"));
+  // 1000 points are fine; 1001 are refused by count, before the O(n^2) check.
+  CHECK(parse_scene(patch(polygon_of(1000))).has_value());
+  CHECK(error_of(patch(polygon_of(1001))) == "patches[0].polygon: has 1001 points, at most 1000");
+}
+
+TEST_CASE("a 100,000-point polygon is refused at once, not after a minute", "[world][input]") {
+  // As text, even written as tightly as YAML allows, it is over the scene file cap.
+  std::string tight = "patches:\n  - {material: grass, polygon: [";
+  for (int i = 0; i < 100'000; ++i) tight += "[0,0],";
+  tight += "[1,1]]}\n";
+  const auto r = parse_scene(tight);
+  REQUIRE_FALSE(r.has_value());
+  CHECK(r.error().code == footing::Error::capacity_exceeded);
+  CHECK(r.error().message.starts_with("larger than the limit of 524288 bytes"));
+  // Built in memory (past the YAML reader): refused by count before the O(n^2) check.
+  Scene s;
+  s.patches.push_back({footing::TerrainClass::sand, std::vector<Vec2>(100'000, Vec2{1.0, 2.0})});
+  const auto v = validate_scene(s);
+  REQUIRE_FALSE(v.has_value());
+  CHECK(v.error().message == "patches[0].polygon: has 100000 points, at most 1000");
+  // 21 polygons of 1000 points each are fine one by one, not together.
+  Scene many;
+  for (int i = 0; i < 21; ++i) many.patches.push_back({footing::TerrainClass::sand, std::vector<Vec2>(1000)});
+  const auto m = validate_scene(many);
+  REQUIRE_FALSE(m.has_value());
+  CHECK(m.error().message == "patches: all polygons together have 21000 points, at most 20000");
+}
+
+TEST_CASE("scene obstacles and positions are bounded", "[world][input]") {
+  CHECK(error_of("obstacles:\n  - {material: metal, center_m: [0, 0], size_m: [1e300, 1, 1]}\n") ==
+        "obstacles[0].size_m[0]: must be > 0 and <= 100");
+  CHECK(error_of("obstacles:\n  - {material: metal, center_m: [1e300, 0]}\n")
+            .starts_with("obstacles[0].center_m[0]: must be in"));
+  CHECK(error_of("obstacles:\n  - {shape: cylinder, material: metal, center_m: [0, 0], height_m: 1e9}\n") ==
+        "obstacles[0].height_m: must be > 0 and <= 100");
+  CHECK(error_of("robot: {start_m: [5000, 0]}\n").starts_with("robot.start_m[0]: must be in"));
+  CHECK(error_of("sensor: {laser_offset_m: [0, 1e300, 0]}\n")
+            .starts_with("sensor.laser_offset_m[1]: must be in"));
+  CHECK(error_of("ground: {base_height_m: 1e300}\n").starts_with("ground.base_height_m: must be in"));
+  CHECK(error_of("sensor:\n  camera: {fx: 1e308}\n").starts_with("sensor.camera.fx: must be in"));
+  CHECK(error_of("lighting: {cloud_period_s: 1e-300}\n").starts_with("lighting.cloud_period_s: must be 0"));
+}
+
+TEST_CASE("tilt.period_s is a servo's period, not 1e-300", "[world][input]") {
+  CHECK(error_of("tilt: {period_s: 1e-300}\n") == "tilt.period_s: must be in [0.2, 60]");
+  CHECK(error_of("tilt: {period_s: 1e300}\n") == "tilt.period_s: must be in [0.2, 60]");
+  CHECK(parse_scene("tilt: {period_s: 0.2}\n").has_value());
+  CHECK(parse_scene("tilt: {period_s: 60}\n").has_value());
+}
+
+TEST_CASE("scene names are UTF-8 text without control characters", "[world][input]") {
+  CHECK(error_of("name: \"caf\xC3\"\n").starts_with("line 1, column 11: not UTF-8"));
+  CHECK(error_of("name: \"a\\x01b\"\n") == "name: must not contain control characters");
+  CHECK(error_of("name: \"\"\n").starts_with("name: must be 1..128 bytes"));
+  CHECK(parse_scene("name: \"caf\xC3\xA9\"\n")->name == "caf\xC3\xA9");
+}
+
+TEST_CASE("a scene file is one complete YAML document", "[world][input]") {
+  CHECK(error_of("name: a\n---\nname: b\n").starts_with("line 2, column 1: a second YAML document"));
+  CHECK(error_of("name: a\n---\n[unclosed\n").starts_with("line "));
+  CHECK(error_of("name: a\n--- ]]]\n").starts_with("line "));
+  CHECK(error_of("seed: 3\nname: \"never closed\n").find("unterminated quoted string") != std::string::npos);
+  CHECK(error_of("seed: 3\nname: 'never closed\n\n").starts_with("line 2, column 7: unterminated"));
+  // Quotes that close are fine, escapes included.
+  CHECK(parse_scene("name: \"a \\\" b\"\n")->name == "a \" b");
+  CHECK(parse_scene("name: 'it''s'\n")->name == "it's");
+}
+
+TEST_CASE("scene files are capped in size before they are read", "[world][input]") {
+  const auto path =
+      std::filesystem::temp_directory_path() / ("footing-big-scene-" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::ofstream f(path, std::ios::binary);
+    f << "patches:\n";
+    const std::string item = "  - {material: sand, polygon: [[0, 0], [1, 0], [1, 1]]}\n";
+    for (std::size_t n = 0; n < (1U << 20) / item.size(); ++n) f << item;
+  }
+  const auto s = load_scene_file(path.string());
+  std::filesystem::remove(path);
+  REQUIRE_FALSE(s.has_value());
+  CHECK(s.error().code == footing::Error::capacity_exceeded);
+  CHECK(s.error().message.starts_with(path.string() + ": larger than the limit of 524288 bytes"));
+}
