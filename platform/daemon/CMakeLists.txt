@@ -3,7 +3,7 @@
 # The simulated devices come from bench/world and bench/hil, which every hosted build
 # has (bench/ is added after platform/: the targets resolve at generate time).
 set(daemon_sources command_line.cpp composition_root.cpp composition_devices.cpp composition_replay.cpp acquisition_thread.cpp stream_taps.cpp device_geometry.cpp
-  can_monitor.cpp sim_world.cpp)
+  can_monitor.cpp sim_world.cpp startup_inputs.cpp)
 set(daemon_allowed core perception hal locomotion_if platform)
 footing_library(daemon MODULE platform
   ALLOWED ${daemon_allowed}

@@ -12,12 +12,12 @@
 
 #include "composition_detail.hpp"
 #include "footing/daemon/device_geometry.hpp"
+#include "footing/daemon/startup_inputs.hpp"
 #include "footing/hal/gpio/gpiod_lines.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/tilt/sysfs_tilt_unit.hpp"
 #include "footing/hal/v4l2_camera.hpp"
 #include "footing/intensity/classifier.hpp"
-#include "footing/intensity/model_codec.hpp"
 
 namespace footing::daemon {
 
@@ -37,49 +37,21 @@ intensity::Method method_of(platform::ClassifierMethod m) noexcept {
   return intensity::Method::likelihood;
 }
 
-Result<intensity::IntensityModel> load_model(const std::filesystem::path& file, std::string* error) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    if (error != nullptr) *error = file.string() + ": cannot open";
-    return fail(Error::io_error);
-  }
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                        std::istreambuf_iterator<char>());
-  auto m = intensity::decode_model(bytes);
-  if (!m) {
-    if (error != nullptr) *error = file.string() + ": " + m.error().message;
-    return fail(m.error().code);
-  }
-  return std::move(*m);
-}
-
 }  // namespace
 
 Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* error) {
-  const bool sim_sensors =
-      config_.laser.backend == platform::Backend::sim || config_.camera.backend == platform::Backend::sim;
-  DeviceGeometry geometry;
-  if (sim_sensors) {
-    auto w = SimWorld::create(config_, clock_.now_ns(), error);
-    if (!w) return fail(w.error());
-    sim_ = std::move(*w);
-    geometry = sim_->geometry();
+  // What comes from files is loaded by the code --check-config runs (startup_inputs.hpp).
+  auto inputs = load_startup_inputs(config_, clock_.now_ns(), error);
+  if (!inputs) return fail(inputs.error());
+  const DeviceGeometry geometry = inputs->geometry;
+  sim_ = std::move(inputs->sim);
+  if (sim_) {
     FOOTING_LOG(log_, LogLevel::info, "sim.world", "simulated devices: geometry from the scene",
                 {"scene", sim_->scene().name.c_str()}, {"seed", config_.sim.seed});
-  } else {
-    auto g = geometry_from_config(config_, error);
-    if (!g) return fail(g.error());
-    geometry = *g;
   }
-  if (!config_.perception.model_file.empty()) {
-    auto m = load_model(config_.perception.model_file, error);
-    if (!m) return fail(m.error());
-    model_ = std::make_unique<intensity::IntensityModel>(std::move(*m));
+  if (inputs->model) {
+    model_ = std::move(inputs->model);
   } else {
-    if (!sim_) {
-      if (error != nullptr) *error = "perception.model_file is required";
-      return fail(Error::invalid_argument);
-    }
     const Nanoseconds t = clock_.now_ns();
     auto m = sim_->train_model(config_.sim.training_per_material, error);
     if (!m) return fail(m.error());
@@ -89,11 +61,8 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
                 {"ms", static_cast<double>(clock_.now_ns() - t) / 1e6});
   }
   classifier_ = std::make_unique<intensity::Classifier>(*model_);
-  auto cam = geometry::CameraModel::create(geometry.intrinsics);
-  if (!cam) {
-    if (error != nullptr) *error = "camera intrinsics are invalid";
-    return fail(cam.error());
-  }
+  auto cam = geometry::CameraModel::create(geometry.intrinsics);  // checked by load_startup_inputs
+  if (!cam) return fail(cam.error());
   camera_model_ = std::make_unique<geometry::CameraModel>(*cam);
 
   platform::TerrainPipelineConfig pc;

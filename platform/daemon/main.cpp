@@ -1,10 +1,12 @@
 // footingd: Footing's on-board daemon. See `footingd --help` and docs/daemon.md.
 #include <cstdio>
+#include <string>
 #include <string_view>
 #include <vector>
 
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
+#include "footing/daemon/startup_inputs.hpp"
 #include "footing/platform/config.hpp"
 #include "footing/platform/log.hpp"
 #include "footing/platform/monotonic_clock.hpp"
@@ -24,6 +26,13 @@ using platform::LogLevel;
 int check_config(const daemon::CommandLine& cl) {
   auto cfg = platform::load_config_file(cl.config);
   if (cfg) {
+    // What start-up loads from the files the configuration names, with start-up's code.
+    platform::MonotonicClock clock;
+    std::string why;
+    if (auto in = daemon::load_startup_inputs(*cfg, clock.now_ns(), &why); !in) {
+      std::fprintf(stderr, "%s: %s\n%s: 1 error\n", cl.config.c_str(), why.c_str(), cl.config.c_str());
+      return 1;
+    }
     std::printf("%s: OK\n", cl.config.c_str());
     return 0;
   }

@@ -193,9 +193,13 @@ TEST_CASE("footingd stops cleanly on SIGTERM and SIGINT", "[footingd]") {
 }
 
 TEST_CASE("footingd --check-config prints OK or every error", "[footingd]") {
-  Child good({"--check-config", (kExamples / "robot.yaml").string()});
+  Child good({"--check-config", (kExamples / "sim.yaml").string()});
   CHECK(good.wait_exit() == 0);
-  CHECK(contains(good.out_text, "robot.yaml: OK"));
+  CHECK(contains(good.out_text, "sim.yaml: OK"));
+  // The robot example names no model file yet: start-up would refuse it, so the check does.
+  Child robot({"--check-config", (kExamples / "robot.yaml").string()});
+  CHECK(robot.wait_exit() == 1);
+  CHECK(contains(robot.err_text, "robot.yaml: perception.model_file is required"));
 
   const fs::path bad = fs::temp_directory_path() / ("footing-bad-" + std::to_string(::getpid()) + ".yaml");
   {
@@ -287,5 +291,74 @@ TEST_CASE("footingd --record writes a recording that --replay plays to its end, 
   }
   CHECK(summary[0] == summary[1]);
   CHECK(digest[0] == digest[1]);
+  fs::remove_all(dir);
+}
+
+// Issue 18: --check-config said OK and then start-up refused. The check now runs the
+// loading code start-up runs (daemon/startup_inputs.hpp); each case exits 1 naming the
+// file, and the field or line where there is one.
+TEST_CASE("footingd --check-config loads what start-up loads", "[footingd][input]") {
+  const fs::path dir = fs::temp_directory_path() / ("footing-check-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return (dir / name).string();
+  };
+  const std::string cal = (kExamples / "camera_info_640x480.yaml").string();
+  int configs = 0;
+  const auto sim_config = [&](const std::string& extra) {
+    return write("sim" + std::to_string(++configs) + ".yaml",
+                 "laser: {backend: sim}\ncamera: {backend: sim, calibration_file: " + cal +
+                     "}\ncan: {backend: sim}\n" + extra);
+  };
+  struct Case {
+    std::string name, config, expect;
+  };
+  const std::string garbage = write("garbage.model", std::string("\x01\x02garbage, not a model\xff", 24));
+  const std::string period = write("period.yaml", "name: fast\ntilt: {period_s: 1e-300}\n");
+  const std::string quote =
+      write("quote.yaml", "name: x\nseed: 3\nlighting: {ambient: 0.4}\nname2: \"open\n");
+  const std::string two = write("two.yaml", "name: x\n---\n[unclosed\n");
+  const std::string utf8 = write("utf8.yaml", "name: \"caf\xC3\"\n");
+  const std::string polygon =
+      write("polygon.yaml", "patches:\n  - {material: sand, polygon: [[0, 0], [1, 1], [1, 0], [0, 1]]}\n");
+  const std::string fx = write("cam.yaml", [&] {
+    std::ifstream in(cal);
+    std::stringstream s;
+    s << in.rdbuf();
+    std::string t = s.str();
+    const auto at = t.find("data: [");
+    REQUIRE(at != std::string::npos);
+    return t.replace(at + 7, t.find(',', at) - at - 7, "1e308");
+  }());
+  const std::vector<Case> cases = {
+      {"garbage model", sim_config("perception: {model_file: " + garbage + "}\n"),
+       "perception.model_file: " + garbage + ": "},
+      {"missing scene", sim_config("sim: {scene: " + (dir / "none.yaml").string() + "}\n"),
+       "sim.scene: " + (dir / "none.yaml").string() + ": cannot open"},
+      {"unknown scene", sim_config("sim: {scene: nonesuch}\n"), "sim.scene: no built-in scenario 'nonesuch'"},
+      {"tiny period", sim_config("sim: {scene: " + period + "}\n"),
+       "sim.scene: " + period + ": tilt.period_s: must be in"},
+      {"open quote", sim_config("sim: {scene: " + quote + "}\n"),
+       "sim.scene: " + quote + ": line 4, column 8: unterminated"},
+      {"second document", sim_config("sim: {scene: " + two + "}\n"), "sim.scene: " + two + ": line "},
+      {"non-UTF-8 name", sim_config("sim: {scene: " + utf8 + "}\n"),
+       "sim.scene: " + utf8 + ": line 1, column 11: not UTF-8"},
+      {"self-intersecting", sim_config("sim: {scene: " + polygon + "}\n"),
+       "sim.scene: " + polygon + ": patches[0].polygon: intersects itself"},
+      {"fx 1e308",
+       write("robot.yaml",
+             "laser: {backend: linux, device: /dev/null}\ncamera: {backend: linux, calibration_file: " + fx +
+                 "}\ncan: {backend: linux}\nperception: {model_file: " + garbage + "}\n"),
+       fx + ":10: camera_matrix.data: fx 1e+308 is outside"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    Child child({"--check-config", c.config});
+    CHECK(child.wait_exit() == 1);
+    INFO(child.err_text);
+    CHECK(contains(child.err_text, c.config + ": " + c.expect));
+    CHECK_FALSE(contains(child.out_text, "OK"));
+  }
   fs::remove_all(dir);
 }
