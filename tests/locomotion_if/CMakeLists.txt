@@ -27,3 +27,21 @@ if(NOT CMAKE_CROSSCOMPILING AND FOOTING_BUILD_HOSTED)
             $<TARGET_FILE:loco_dbc_peer> $<TARGET_FILE:footing-gaitsel> ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(locomotion_if_gaitsel_log PROPERTIES LABELS "tool")
 endif()
+
+# Issue 18: a candump stamp too large for 64-bit nanoseconds (UB before), one too long
+# to parse (read as 0 before) and negative microseconds: each an error with the line.
+if(TARGET footing-gaitsel)
+  foreach(case "big;(1.000000) vcan0 120#00\\n(9223372037.000000) vcan0 120#00\\n;:2: not a candump log line (out_of_range)"
+               "long;(99999999999999999999999.000000) vcan0 120#00\\n;:1: not a candump log line (out_of_range)"
+               "negative;(1.-00001) vcan0 120#00\\n;:1: not a candump log line (parse_error)")
+    list(GET case 0 name)
+    list(GET case 1 body)
+    list(GET case 2 expect)
+    add_test(NAME locomotion_if_gaitsel_stamp_${name}
+      COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:footing-gaitsel> "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
+              -DINPUT_FILE=${CMAKE_CURRENT_BINARY_DIR}/stamp-${name}.log "-DINPUT_TEXT=${body}"
+              "-DARGS=--log;@FILE@" "-DEXPECT=@FILE@${expect}"
+              -P ${CMAKE_SOURCE_DIR}/tests/support/expect_tool_error.cmake)
+    set_tests_properties(locomotion_if_gaitsel_stamp_${name} PROPERTIES LABELS "unit;input")
+  endforeach()
+endif()
