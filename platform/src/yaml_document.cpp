@@ -119,8 +119,10 @@ std::optional<YamlError> unterminated_quote(const YAML::Node& root, std::string_
         value.reset(kv.second);
       }
       if (!key.IsDefined()) return std::nullopt;
-      next.reset((value.IsDefined() && !value.Mark().is_null() && value.Mark().pos >= key.Mark().pos) ? value
-                                                                                                      : key);
+      // A key with no value ("b:" or a lone key at the end) leaves the key last.
+      const bool value_last = value.IsDefined() && !value.IsNull() && !value.Mark().is_null() &&
+                              value.Mark().pos >= key.Mark().pos;
+      next.reset(value_last ? value : key);
     } else if (n.IsSequence()) {
       if (n.size() == 0) return std::nullopt;
       next.reset(n[n.size() - 1]);
