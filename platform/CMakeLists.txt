@@ -1,12 +1,14 @@
 # platform/: clocks, threads, queues, configuration, logging, file formats, the
 # composition root and the on-board daemon. Everything that touches Linux and is not
 # a device lives here.
+add_subdirectory(io)
+
 file(GLOB platform_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 footing_library(platform MODULE platform
-  ALLOWED core perception hal locomotion_if
+  ALLOWED core perception hal locomotion_if platform_io
   EXTERNAL footing_dep::png footing_dep::yaml_cpp footing_dep::boost footing_dep::eigen
   SOURCES ${platform_sources}
-  PUBLIC_LIBS footing::core footing::hal_interfaces footing::perception_geometry footing_dep::boost
+  PUBLIC_LIBS footing::core footing::platform_io footing::hal_interfaces footing::perception_geometry footing_dep::boost
   PRIVATE_LIBS footing_dep::png footing_dep::yaml_cpp)
 
 foreach(part pipeline daemon)

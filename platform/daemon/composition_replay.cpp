@@ -85,7 +85,7 @@ bool CompositionRoot::replay_damaged() const noexcept {
 void CompositionRoot::log_replay_end(bool read_error) noexcept {
   const auto c = replay_->counters();
   FOOTING_LOG(log_, LogLevel::info, "replay.end", "end of the recording", {"records", c.records},
-              {"corrupt", c.corrupt}, {"crc_mismatch", c.crc_mismatch}, {"oversize", c.oversize},
+              {"corrupt", c.corrupt}, {"crc_mismatch", c.crc_mismatch}, {"oversize", c.oversize}, {"bad_stamp", c.bad_stamp},
               {"truncated", c.truncated}, {"resyncs", c.resyncs}, {"skipped_bytes", c.skipped_bytes},
               {"bad_segments", c.bad_segments}, {"not_regular", c.not_regular}, {"unreadable", c.unreadable},
               {"short_header", c.short_header}, {"bad_magic", c.bad_magic}, {"bad_version", c.bad_version},

@@ -12,7 +12,7 @@ add_custom_command(
   COMMENT "Compiling in the built-in scenarios"
   VERBATIM)
 
-footing_library(sim_world MODULE sim ALLOWED core
+footing_library(sim_world MODULE sim ALLOWED core platform_io
   EXTERNAL footing_dep::eigen footing_dep::yaml_cpp
   SOURCES
     ${footing_builtin_scenarios_cpp}
@@ -22,6 +22,6 @@ footing_library(sim_world MODULE sim ALLOWED core
     src/render.cpp
     src/collect.cpp
   PUBLIC_LIBS footing::core footing_dep::eigen
-  PRIVATE_LIBS footing_dep::yaml_cpp Threads::Threads)
+  PRIVATE_LIBS footing::platform_io footing_dep::yaml_cpp Threads::Threads)
 
 add_subdirectory(tools)

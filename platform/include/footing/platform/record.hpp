@@ -26,6 +26,7 @@
 
 #include "footing/core/clock.hpp"
 #include "footing/core/error.hpp"
+#include "footing/core/time_math.hpp"
 
 namespace footing::platform {
 
@@ -132,9 +133,10 @@ struct Record {
 
 struct RecordReaderCounters {
   std::uint64_t records = 0;        // good records returned
-  std::uint64_t corrupt = 0;        // records refused: crc_mismatch + oversize
+  std::uint64_t corrupt = 0;        // records refused: crc_mismatch + oversize + bad_stamp
   std::uint64_t crc_mismatch = 0;   // records whose CRC-32 did not match
   std::uint64_t oversize = 0;       // records declaring a payload over kMaxPayload
+  std::uint64_t bad_stamp = 0;      // good CRC, stamp outside +-kMaxStampNs (core/time_math.hpp)
   std::uint64_t resyncs = 0;        // times the reader lost the sync word and searched for it
   std::uint64_t skipped_bytes = 0;  // bytes passed over while resynchronising
   std::uint64_t truncated = 0;      // segments that ended inside a record
@@ -167,12 +169,13 @@ struct SegmentReport {
   std::uint64_t records = 0;
   std::uint64_t crc_mismatch = 0;
   std::uint64_t oversize = 0;
+  std::uint64_t bad_stamp = 0;
   std::uint64_t resyncs = 0;
   std::uint64_t skipped_bytes = 0;
   std::uint64_t truncated = 0;  // 0 or 1: the segment ended inside a record
   // Something was refused in it (a truncated tail alone, what a power cut leaves, is not).
   [[nodiscard]] bool damaged() const noexcept {
-    return fault != SegmentFault::none || crc_mismatch != 0 || oversize != 0 || resyncs != 0;
+    return fault != SegmentFault::none || crc_mismatch != 0 || oversize != 0 || bad_stamp != 0 || resyncs != 0;
   }
 };
 
@@ -221,11 +224,12 @@ class RecordReader {
 // `stamp_ns` is due, given the first record's stamp and the replay's start time.
 // Pure; the replay's *results* do not depend on it, because the pipeline is driven by
 // the recorded stamps, not by the time of delivery.
-constexpr Nanoseconds replay_due_ns(Nanoseconds first_stamp_ns, Nanoseconds start_ns, Nanoseconds stamp_ns,
-                                    double speed) noexcept {
+// Saturates instead of overflowing for any stamps.
+inline Nanoseconds replay_due_ns(Nanoseconds first_stamp_ns, Nanoseconds start_ns, Nanoseconds stamp_ns,
+                                 double speed) noexcept {
   if (!(speed > 0.0)) return start_ns;
-  const double offset = static_cast<double>(stamp_ns - first_stamp_ns) / speed;
-  return start_ns + static_cast<Nanoseconds>(offset);
+  const double offset = static_cast<double>(saturating_sub_ns(stamp_ns, first_stamp_ns)) / speed;
+  return saturating_add_ns(start_ns, saturating_ns_from_double(offset));
 }
 
 // CRC-32 (IEEE 802.3, the zlib/PNG polynomial) as used in the records.
