@@ -11,7 +11,7 @@
 
 #include "footing/core/time_math.hpp"
 #include "footing/daemon/can_monitor.hpp"
-#include "footing/hal/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/simulated_can_bus.hpp"
 #include "footing/platform/log.hpp"
 
 using namespace footing;

@@ -14,7 +14,7 @@
 #include <span>
 #include <vector>
 
-#include "footing/hal/pixel_convert.hpp"
+#include "footing/hal/pixel_format/pixel_convert.hpp"
 
 using namespace footing;
 using namespace footing::hal;
