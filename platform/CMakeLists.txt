@@ -9,7 +9,7 @@ footing_library(platform MODULE platform
   PUBLIC_LIBS footing::core footing::hal_interfaces footing_dep::boost
   PRIVATE_LIBS footing_dep::png footing_dep::yaml_cpp)
 
-foreach(part pipeline daemon)
+foreach(part tool pipeline daemon)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
