@@ -5,8 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -18,6 +16,7 @@
 #include "footing/hal/v4l2_camera.hpp"
 #include "footing/intensity/classifier.hpp"
 #include "footing/intensity/model_codec.hpp"
+#include "footing/platform/read_file.hpp"
 
 namespace footing::daemon {
 
@@ -38,14 +37,12 @@ intensity::Method method_of(platform::ClassifierMethod m) noexcept {
 }
 
 Result<intensity::IntensityModel> load_model(const std::filesystem::path& file, std::string* error) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    if (error != nullptr) *error = file.string() + ": cannot open";
-    return fail(Error::io_error);
+  const auto content = platform::read_file(file);
+  if (!content) {
+    if (error != nullptr) *error = content.error().message();
+    return fail(content.error().code);
   }
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                        std::istreambuf_iterator<char>());
-  auto m = intensity::decode_model(bytes);
+  auto m = intensity::decode_model(platform::as_bytes(*content));
   if (!m) {
     if (error != nullptr) *error = file.string() + ": " + m.error().message;
     return fail(m.error().code);

@@ -5,15 +5,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <limits>
-#include <sstream>
 #include <system_error>
 #include <tuple>
 #include <utility>
 
 #include "config_schema.hpp"
+#include "footing/platform/read_file.hpp"
 
 namespace footing::platform {
 
@@ -266,16 +265,11 @@ std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view ya
 }
 
 std::expected<DaemonConfig, ConfigErrors> load_config_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    std::error_code ec(errno, std::generic_category());
-    return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", "cannot open: " + ec.message()}});
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
+  auto text = read_file(file);
+  if (!text) return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", text.error().reason}});
   fs::path base = file.parent_path();
   if (base.empty()) base = ".";
-  return load_config_string(text.str(), file.string(), base);
+  return load_config_string(*text, file.string(), base);
 }
 
 std::string_view to_string(Backend b) noexcept {

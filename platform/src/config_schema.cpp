@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <system_error>
+
+#include "footing/platform/read_file.hpp"
 
 namespace footing::platform::config_detail {
 
@@ -55,14 +55,12 @@ void Context::error(const std::string& in_file, const YAML::Mark& mark, std::str
 }
 
 std::optional<YAML::Node> Context::load_other(const fs::path& p, const Section& from, std::string_view key) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream buffer;
-  if (in) buffer << in.rdbuf();
-  if (!in) {
-    error(from.file(), from.mark_of(key), from.key_path(key), "cannot read " + p.string());
+  const auto read = read_file(p);
+  if (!read) {
+    error(from.file(), from.mark_of(key), from.key_path(key), read.error().message());
     return std::nullopt;
   }
-  const std::string text = buffer.str();
+  const std::string& text = *read;
   try {
     YAML::Node n = YAML::Load(text);
     if (!n.IsMap()) {

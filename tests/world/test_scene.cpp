@@ -103,5 +103,5 @@ TEST_CASE("the five built-in scenarios load", "[world][scene]") {
   CHECK(missing.error().message.starts_with("no built-in scenario 'sidewalk9'"));
   const auto no_file = load_scenario("/nonexistent/scene.yaml");
   REQUIRE_FALSE(no_file.has_value());
-  CHECK(no_file.error().message == "/nonexistent/scene.yaml: cannot open");
+  CHECK(no_file.error().message == "/nonexistent/scene.yaml: cannot open: No such file or directory");
 }

@@ -4,13 +4,14 @@
 #include "footing/bench/world/scene.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
 #include <numbers>
 #include <sstream>
 #include <string>
 
 #include <yaml-cpp/yaml.h>
+
+#include "footing/platform/read_file.hpp"
 
 namespace footing::bench::world {
 namespace {
@@ -485,11 +486,9 @@ SceneResult<Scene> parse_scene(std::string_view yaml_text) {
 }
 
 SceneResult<Scene> load_scene_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::unexpected(SceneError{Error::io_error, path + ": cannot open"});
-  std::ostringstream text;
-  text << in.rdbuf();
-  auto s = parse_scene(text.str());
+  const auto text = platform::read_file(path);
+  if (!text) return std::unexpected(SceneError{text.error().code, text.error().message()});
+  auto s = parse_scene(*text);
   if (!s) return std::unexpected(SceneError{s.error().code, path + ": " + s.error().message});
   return s;
 }

@@ -1,10 +1,10 @@
 #include "camera_info_yaml.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+
+#include "footing/platform/read_file.hpp"
 
 namespace footing::geometry::tools {
 
@@ -112,11 +112,9 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
 }
 
 std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return std::unexpected(LoadError{path + ": cannot open"});
-  std::ostringstream s;
-  s << f.rdbuf();
-  return parse_camera_info(s.str(), path);
+  const auto text = platform::read_file(path);
+  if (!text) return std::unexpected(LoadError{text.error().message()});
+  return parse_camera_info(*text, path);
 }
 
 }  // namespace footing::geometry::tools
