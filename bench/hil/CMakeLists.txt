@@ -15,4 +15,4 @@ target_link_libraries(footing_bench_hil
   PRIVATE footing_warnings)
 
 add_executable(footing-bench tools/footing_bench.cpp)
-target_link_libraries(footing-bench PRIVATE footing::bench_hil footing_warnings)
+target_link_libraries(footing-bench PRIVATE footing::bench_hil footing::tool footing_warnings)

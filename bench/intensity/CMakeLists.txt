@@ -16,5 +16,5 @@ if(TARGET footing_intensity_tool_support)
     PRIVATE footing_warnings)
   add_executable(footing-incidence-experiment footing_incidence_experiment.cpp)
   target_link_libraries(footing-incidence-experiment PRIVATE footing_incidence_harness
-    footing_intensity_tool_support footing_warnings)
+    footing_intensity_tool_support footing::tool footing_warnings)
 endif()

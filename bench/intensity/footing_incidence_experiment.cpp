@@ -2,14 +2,18 @@
 // intensity model on one set of readings and scores both on another (issue #3,
 // docs/intensity-model.md, "Incidence angle").
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "args.hpp"
+#include "footing/tool/run_tool.hpp"
 #include "incidence_harness.hpp"
 #include "readings.hpp"
 
@@ -20,37 +24,70 @@ using namespace footing::intensity::bench;
 
 namespace {
 
-constexpr const char* kUsage =
-    R"(usage: footing-incidence-experiment --train A.csv[,B.csv...] --test C.csv[,D.csv...] [options]
+constexpr const char* kDescription =
+    "Trains the paper's range-only intensity model and a model keyed on (range bin, incidence bin) -- one "
+    "range-only model per incidence bin, chosen by each point's incidence -- on the training readings, and "
+    "prints both models' accuracy on the test readings: per point (probability) and per segment (likelihood, "
+    "the library's rule). docs/intensity-model.md, \"Incidence angle\", has the measurement and the "
+    "commands.\nBoth files need range_m, intensity, material and incidence_rad columns (footing-collect writes "
+    "them; bench/intensity/scan_to_readings.py converts footing-world-scan output).";
 
-Trains the paper's range-only intensity model and a model keyed on (range bin, incidence
-bin) -- one range-only model per incidence bin, chosen by each point's incidence -- on the
-training readings, and prints both models' accuracy on the test readings: per point
-(probability) and per segment (likelihood, the library's rule). docs/intensity-model.md,
-"Incidence angle", has the measurement and the commands.
+struct Options {
+  std::string train, test;
+  std::optional<std::string> segment_column, edges_deg;
+  TrainingOptions training;
+  ClassifierOptions classifier;
+  std::size_t segment_size = 20, k = 4;
+  double noise_deg = 0.0;
+  std::uint64_t seed = 1;
+};
 
-Both files need range_m, intensity, material and incidence_rad columns (footing-collect
-writes them; bench/intensity/scan_to_readings.py converts footing-world-scan output).
-
-  --train LIST             comma-separated training CSVs
-  --test LIST              comma-separated test CSVs (materials must occur in training)
-  --segment-column NAME    rows with the same value form a segment (per test file);
-                           without it, each run of N consecutive rows of one material is one
-  --segment-size N         N for the above (default 20)
-  --incidence-bins K       K incidence bins at the training incidence's quantiles (default 4)
-  --incidence-edges-deg L  explicit interior bin edges in degrees, e.g. 60,75,82 (overrides K)
-  --incidence-noise-deg S  add N(0, S) degrees to the test incidence, as an estimate from
-                           the cloud's normals would be off (default 0: the true angle)
-  --seed N                 seed of that noise (default 1)
-  --bin-m W, --min-per-bin N, --max-borrow-bins K, --max-fit-samples S
-                           training options, as footing-train (defaults 0.01, 500, 5, 2048)
-  --min-margin NATS        likelihood threshold for the coverage column (default 2)
-  --help                   this text
-)";
-
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "footing-incidence-experiment: %s\n%s", msg.c_str(), kUsage);
-  return 2;
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--train", o.train, "comma-separated training CSVs")->type_name("A.csv[,B.csv...]")->required();
+  app.add_option("--test", o.test, "comma-separated test CSVs (materials must occur in training)")
+      ->type_name("C.csv[,D.csv...]")
+      ->required();
+  app.add_option("--segment-column", o.segment_column,
+                 "rows with the same value form a segment (per test file); without it, each run of N "
+                 "consecutive rows of one material is one")
+      ->type_name("NAME");
+  app.add_option("--segment-size", o.segment_size, "N for the above")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--incidence-bins", o.k, "K incidence bins at the training incidence's quantiles")
+      ->type_name("K")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_option("--incidence-edges-deg", o.edges_deg,
+                 "explicit interior bin edges in degrees, e.g. 60,75,82 (overrides K)")
+      ->type_name("L");
+  app.add_option("--incidence-noise-deg", o.noise_deg,
+                 "add N(0, S) degrees to the test incidence, as an estimate from the cloud's normals would be off "
+                 "(0: the true angle)")
+      ->type_name("S")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of that noise")->type_name("N")->capture_default_str();
+  app.add_option("--bin-m", o.training.bin_m, "training option, as footing-train")
+      ->type_name("W")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--min-per-bin", o.training.min_per_bin, "training option, as footing-train")
+      ->type_name("N")
+      ->check(CLI::Range(std::uint32_t{2}, std::numeric_limits<std::uint32_t>::max()))
+      ->capture_default_str();
+  app.add_option("--max-borrow-bins", o.training.max_borrow_bins, "training option, as footing-train")
+      ->type_name("K")
+      ->capture_default_str();
+  app.add_option("--max-fit-samples", o.training.max_fit_samples, "training option, as footing-train")
+      ->type_name("S")
+      ->check(CLI::Range(std::uint32_t{16}, std::numeric_limits<std::uint32_t>::max()))
+      ->capture_default_str();
+  app.add_option("--min-margin", o.classifier.min_likelihood_margin_nats, "likelihood threshold for the coverage column")
+      ->type_name("NATS")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -140,54 +177,22 @@ void print_score(const char* name, const Score& s, const std::vector<std::string
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const Args args = parse_args(argc, argv,
-                               {"train", "test", "segment-column", "segment-size", "incidence-bins",
-                                "incidence-edges-deg", "incidence-noise-deg", "seed", "bin-m", "min-per-bin",
-                                "max-borrow-bins", "max-fit-samples", "min-margin"});
-  if (args.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.error.empty()) return usage_error(args.error);
-  if (!args.get("train") || !args.get("test")) return usage_error("--train and --test are required");
-
-  TrainingOptions opt;
-  ClassifierOptions copt;
-  std::size_t segment_size = 20, k = 4;
-  double noise_deg = 0.0;
-  std::uint64_t seed = 1;
-  const auto number = [&](const char* name, auto& out, auto ok) {
-    const auto v = args.get(name);
-    if (!v) return true;
-    if (parse_number(*v, out) && ok(out)) return true;
-    std::fprintf(stderr, "footing-incidence-experiment: bad value for --%s: '%s'\n", name, v->c_str());
-    return false;
-  };
-  const auto any = [](auto) { return true; };
-  if (!number("bin-m", opt.bin_m, [](double v) { return v > 0.0; }) ||
-      !number("min-per-bin", opt.min_per_bin, [](std::uint32_t v) { return v >= 2; }) ||
-      !number("max-borrow-bins", opt.max_borrow_bins, any) ||
-      !number("max-fit-samples", opt.max_fit_samples, [](std::uint32_t v) { return v >= 16; }) ||
-      !number("segment-size", segment_size, [](std::size_t v) { return v >= 1; }) ||
-      !number("incidence-bins", k, [](std::size_t v) { return v >= 1 && v <= 64; }) ||
-      !number("incidence-noise-deg", noise_deg, [](double v) { return v >= 0.0; }) ||
-      !number("seed", seed, any) ||
-      !number("min-margin", copt.min_likelihood_margin_nats, [](double v) { return v >= 0.0; })) {
-    return usage_error("bad option value");
-  }
+int experiment(const Options& o) {
+  const TrainingOptions& opt = o.training;
+  const ClassifierOptions& copt = o.classifier;
+  const std::size_t segment_size = o.segment_size, k = o.k;
+  const double noise_deg = o.noise_deg;
+  const std::uint64_t seed = o.seed;
 
   ColumnSpec spec;
   std::vector<std::string> names;
   Columns train_c, test_c;
   std::printf("training readings:\n");
-  if (!load(split(*args.get("train")), spec, true, segment_size, names, train_c)) return 1;
+  if (!load(split(o.train), spec, true, segment_size, names, train_c)) return 1;
   spec.require_material = true;
-  if (const auto v = args.get("segment-column")) spec.segment = *v;
+  if (o.segment_column) spec.segment = *o.segment_column;
   std::printf("test readings:\n");
-  if (!load(split(*args.get("test")), spec, false, segment_size, names, test_c)) return 1;
+  if (!load(split(o.test), spec, false, segment_size, names, test_c)) return 1;
   if (names.size() > kMaxMaterials) {
     std::fprintf(stderr, "footing-incidence-experiment: %zu materials, at most %zu\n", names.size(),
                  kMaxMaterials);
@@ -195,10 +200,13 @@ int main(int argc, char** argv) {
   }
 
   IncidenceEdges edges;
-  if (const auto v = args.get("incidence-edges-deg")) {
-    for (const auto& e : split(*v)) {
+  if (o.edges_deg) {
+    for (const auto& e : split(*o.edges_deg)) {
       double deg = 0.0;
-      if (!parse_number(e, deg)) return usage_error("--incidence-edges-deg: not a number: '" + e + "'");
+      const auto r = std::from_chars(e.data(), e.data() + e.size(), deg);
+      if (r.ec != std::errc{} || r.ptr != e.data() + e.size()) {
+        throw tool::UsageError("--incidence-edges-deg: not a number: '" + e + "'");
+      }
       edges.push_back(deg * std::numbers::pi / 180.0);
     }
   } else {
@@ -254,4 +262,13 @@ int main(int argc, char** argv) {
       b.segment_accuracy() - a.segment_accuracy(),
       b.balanced_segment_accuracy() - a.balanced_segment_accuracy(), only_keyed, only_range);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return tool::run_tool(
+      argc, argv, "footing-incidence-experiment", kDescription, [&](CLI::App& app) { define_options(app, o); },
+      [&] { return experiment(o); });
 }

@@ -21,6 +21,7 @@
 #include "footing/locomotion_if/gait_selector.hpp"
 #include "footing/locomotion_if/receiver.hpp"
 #include "footing/platform/candump_log.hpp"
+#include "footing/tool/run_tool.hpp"
 #if FOOTING_GAITSEL_HAVE_SOCKETCAN
 #include "footing/hal/socketcan_bus.hpp"
 #include "footing/platform/monotonic_clock.hpp"
@@ -32,27 +33,6 @@ using namespace footing::loco;
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
-
-void usage(std::FILE* to) {
-  std::fputs(
-      "usage: footing-gaitsel (--can IFACE | --log FILE) [options]\n"
-      "Decodes the Footing terrain messages (TerrainZones, TerrainChange, PerceptionStatus;\n"
-      "locomotion_if/footing.dbc) and runs the reference gait selector on them.\n"
-      "  --can IFACE        live frames from a SocketCAN interface (can0, vcan0, ...)\n"
-      "  --log FILE         a candump log: '(seconds.micros) iface ID#DATA' per line, as written\n"
-      "                     by 'candump -l' or footing-candump; '-' reads standard input\n"
-      "  --base-id HEX      base identifier of the three messages (default 120)\n"
-      "  --tick-ms MS       selector period in log/monotonic time (default 50)\n"
-      "  --every-decision   print the decision at every tick, not only when it changes\n"
-      "  --quiet-frames     do not print decoded frames\n"
-      "Output, one line each:\n"
-      "  <t_s> rx <Message> ctr=<n> <verdict> <signals...>   a frame of ours\n"
-      "  <t_s> gait <gait> class=<c> reason=<r> desired=<c>/<pct>% step=<m> duty=<f> speed<=<m/s>\n"
-      "Malformed log lines are reported on standard error with their line number and counted.\n"
-      "A summary with every counter goes to standard error at the end.\n"
-      "Exit status: 0 ok, 1 runtime error (or malformed lines), 2 usage.\n",
-      to);
-}
 
 bool parse_ul(const char* s, unsigned long& out, int base) {
   char* end = nullptr;
@@ -69,6 +49,22 @@ struct Options {
   bool every_decision = false;
   bool quiet_frames = false;
 };
+
+void define_options(CLI::App& app, Options& o, std::string& base_id_hex) {
+  app.add_option("--can", o.can_iface, "live frames from a SocketCAN interface (can0, vcan0, ...)")
+      ->type_name("IFACE");
+  app.add_option("--log", o.log_path,
+                 "a candump log: '(seconds.micros) iface ID#DATA' per line, as written by 'candump -l' or "
+                 "footing-candump; '-' reads standard input")
+      ->type_name("FILE");
+  app.add_option("--base-id", base_id_hex, "base identifier of the three messages (default 120)")->type_name("HEX");
+  app.add_option("--tick-ms", o.tick_ms, "selector period in log/monotonic time")
+      ->type_name("MS")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  app.add_flag("--every-decision", o.every_decision, "print the decision at every tick, not only when it changes");
+  app.add_flag("--quiet-frames", o.quiet_frames, "do not print decoded frames");
+}
 
 const char* kMessageNames[kMessageCount] = {kMessages[0].name, kMessages[1].name, kMessages[2].name};
 
@@ -291,54 +287,33 @@ int run_can(const Options& o) {
 #endif
 }
 
+int run(Options& o, const std::string& base_id_hex) {
+  if (!base_id_hex.empty()) {
+    unsigned long v = 0;
+    if (!parse_ul(base_id_hex.c_str(), v, 16) || v > kMaxStandardId - (kMessageCount - 1)) {
+      throw footing::tool::UsageError("--base-id wants a hex id 0..7FD, got '" + base_id_hex + "'");
+    }
+    o.base_id = static_cast<uint16_t>(v);
+  }
+  if (o.can_iface.empty() == o.log_path.empty()) {
+    throw footing::tool::UsageError("give exactly one of --can IFACE or --log FILE");
+  }
+  return o.log_path.empty() ? run_can(o) : run_log(o);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "footing-gaitsel: %s needs a value (see --help)\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    unsigned long v = 0;
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--can") {
-      o.can_iface = value("--can");
-    } else if (a == "--log") {
-      o.log_path = value("--log");
-    } else if (a == "--base-id") {
-      const char* s = value("--base-id");
-      if (!parse_ul(s, v, 16) || v > kMaxStandardId - (kMessageCount - 1)) {
-        std::fprintf(stderr, "footing-gaitsel: --base-id wants a hex id 0..7FD, got '%s'\n", s);
-        return 2;
-      }
-      o.base_id = static_cast<uint16_t>(v);
-    } else if (a == "--tick-ms") {
-      const char* s = value("--tick-ms");
-      if (!parse_ul(s, v, 10) || v == 0 || v > 10000) {
-        std::fprintf(stderr, "footing-gaitsel: --tick-ms wants 1..10000, got '%s'\n", s);
-        return 2;
-      }
-      o.tick_ms = static_cast<uint32_t>(v);
-    } else if (a == "--every-decision") {
-      o.every_decision = true;
-    } else if (a == "--quiet-frames") {
-      o.quiet_frames = true;
-    } else {
-      std::fprintf(stderr, "footing-gaitsel: unknown argument '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-  }
-  if (o.can_iface.empty() == o.log_path.empty()) {
-    std::fprintf(stderr, "footing-gaitsel: give exactly one of --can IFACE or --log FILE\n");
-    usage(stderr);
-    return 2;
-  }
-  return o.log_path.empty() ? run_can(o) : run_log(o);
+  std::string base_id_hex;
+  return footing::tool::run_tool(
+      argc, argv, "footing-gaitsel",
+      "Decodes the Footing terrain messages (TerrainZones, TerrainChange, PerceptionStatus; "
+      "locomotion_if/footing.dbc) and runs the reference gait selector on them; give exactly one of --can or "
+      "--log.\nOutput, one line each:\n"
+      "  <t_s> rx <Message> ctr=<n> <verdict> <signals...>   a frame of ours\n"
+      "  <t_s> gait <gait> class=<c> reason=<r> desired=<c>/<pct>% step=<m> duty=<f> speed<=<m/s>\n"
+      "Malformed log lines are reported on standard error with their line number and counted (exit status 1). "
+      "A summary with every counter goes to standard error at the end.",
+      [&](CLI::App& app) { define_options(app, o, base_id_hex); }, [&] { return run(o, base_id_hex); });
 }

@@ -9,12 +9,12 @@ footing_library(daemon MODULE platform
   ALLOWED ${daemon_allowed}
   SOURCES ${daemon_sources}
   PUBLIC_LIBS footing::platform footing::hal footing::locomotion_if footing::terrain_pipeline
-  PRIVATE_LIBS footing::geometry_camera_info)
+  PRIVATE_LIBS footing::geometry_camera_info footing::tool)
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 target_link_libraries(footing_daemon PRIVATE footing::bench_hil)
 
 add_executable(footingd main.cpp)
-target_link_libraries(footingd PRIVATE footing::daemon footing::platform footing_warnings)
+target_link_libraries(footingd PRIVATE footing::daemon footing::platform footing::tool footing_warnings)
 target_compile_definitions(footingd PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/../packaging/CMakeLists.txt OPTIONAL)

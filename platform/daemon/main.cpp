@@ -1,7 +1,5 @@
 // footingd: Footing's on-board daemon. See `footingd --help` and docs/daemon.md.
 #include <cstdio>
-#include <string_view>
-#include <vector>
 
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
@@ -11,6 +9,7 @@
 #include "footing/platform/realtime.hpp"
 #include "footing/platform/realtime_signals.hpp"
 #include "footing/platform/sd_notify.hpp"
+#include "footing/tool/run_tool.hpp"
 
 #ifndef FOOTING_VERSION
 #define FOOTING_VERSION "unknown"
@@ -91,17 +90,12 @@ int run(const daemon::CommandLine& cl) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string_view> args(argv + 1, argv + argc);
-  auto cl = daemon::parse_command_line(args);
-  if (!cl) {
-    std::fprintf(stderr, "footingd: %s\ntry: footingd --help\n", cl.error().c_str());
-    return 2;
-  }
-  switch (cl->mode) {
-    case daemon::CommandLine::Mode::help: std::fputs(daemon::usage().data(), stdout); return 0;
-    case daemon::CommandLine::Mode::version: std::printf("footingd %s\n", FOOTING_VERSION); return 0;
-    case daemon::CommandLine::Mode::check_config: return check_config(*cl);
-    case daemon::CommandLine::Mode::run: break;
-  }
-  return run(*cl);
+  daemon::CommandLineOptions options;
+  return tool::run_tool(
+      argc, argv, "footingd", "", [&](CLI::App& app) { daemon::define_options(app, options); },
+      [&] {
+        auto cl = daemon::finish(options);
+        if (!cl) throw tool::UsageError(cl.error());
+        return cl->mode == daemon::CommandLine::Mode::check_config ? check_config(*cl) : run(*cl);
+      });
 }

@@ -221,7 +221,8 @@ TEST_CASE("footingd --help, --version and bad arguments", "[footingd]") {
   CHECK(contains(version.out_text, "footingd "));
   Child bogus({"--frobnicate"});
   CHECK(bogus.wait_exit() == 2);
-  CHECK(contains(bogus.err_text, "unknown argument \"--frobnicate\""));
+  CHECK(contains(bogus.err_text, "footingd: The following argument was not expected: --frobnicate"));
+  CHECK(contains(bogus.err_text, "run with --help"));
   Child missing({"--config", "/nonexistent.yaml"});
   CHECK(missing.wait_exit() == 1);
   CHECK(contains(missing.err_text, "/nonexistent.yaml: cannot open"));

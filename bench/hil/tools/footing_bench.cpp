@@ -3,117 +3,87 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
 #include "footing/bench/hil/bench_run.hpp"
 #include "footing/bench/hil/report.hpp"
 #include "footing/bench/world/scene.hpp"
+#include "footing/tool/run_tool.hpp"
 
 using namespace footing;
 using namespace footing::bench;
 
 namespace {
 
-void usage(std::FILE* out) {
-  std::fprintf(out,
-               "usage: footing-bench --scenario NAME|FILE.yaml|all [--segmenter laser|intensity|cloud|color]\n"
-               "                     [--classifier simple|majority|probability-vote|likelihood]\n"
-               "                     [--faults SPEC] [--seed N] [--duration S] [--camera yuyv|mjpeg]\n"
-               "                     --report DIR\n\n"
-               "Runs the on-board pipeline through the simulated HAL (real Hokuyo driver on SCIP bytes,\n"
-               "real camera decode, simulated CAN) on a scenario and scores it against ground truth.\n"
-               "--scenario may be given several times; 'all' runs the five built-in scenarios\n"
-               "(sidewalk1 sidewalk2 outdoor1 outdoor2 outdoor3). Without --segmenter/--classifier\n"
-               "every combination is evaluated (the paper's Figs. 3-7).\n"
-               "--faults: comma-separated KIND@SECONDS[:ARG], KIND one of corrupt, checksum, drop\n"
-               "  (ARG: scans affected), unplug, camera-stall, bus-off (ARG: duration in s, default 0.5).\n"
-               "Exit status: 0 when every fault assertion passed, 1 when one failed, 2 on bad usage.\n");
+struct Options {
+  std::vector<std::string> scenarios, segmenters, classifiers;
+  std::string report_dir, faults, camera;
+  hil::BenchOptions bench;
+};
+
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--scenario", o.scenarios,
+                 "a built-in scenario, a scene file or 'all' (the five built-in scenarios: sidewalk1 sidewalk2 "
+                 "outdoor1 outdoor2 outdoor3); repeatable")
+      ->type_name("NAME|FILE.yaml|all")
+      ->allow_extra_args(false)
+      ->required();
+  app.add_option("--segmenter", o.segmenters, "repeatable; default: every segmenter")
+      ->type_name("laser|intensity|cloud|color")
+      ->allow_extra_args(false)
+      ->check(CLI::IsMember({"laser", "intensity", "cloud", "color"}));
+  app.add_option("--classifier", o.classifiers, "repeatable; default: every classifier")
+      ->type_name("simple|majority|probability-vote|likelihood")
+      ->allow_extra_args(false)
+      ->check(CLI::IsMember({"simple", "majority", "probability-vote", "likelihood"}));
+  app.add_option("--faults", o.faults,
+                 "comma-separated KIND@SECONDS[:ARG], KIND one of corrupt, checksum, drop (ARG: scans affected), "
+                 "unplug, camera-stall, bus-off (ARG: duration in s, default 0.5)")
+      ->type_name("SPEC");
+  app.add_option("--seed", o.bench.seed, "random seed")->type_name("N")->capture_default_str();
+  app.add_option("--duration", o.bench.duration_s, "simulated seconds per scenario")
+      ->type_name("S")
+      ->capture_default_str();
+  app.add_option("--camera", o.camera, "the simulated camera's pixel format")
+      ->type_name("yuyv|mjpeg")
+      ->check(CLI::IsMember({"yuyv", "mjpeg"}));
+  app.add_option("--report", o.report_dir, "where the tables, overlays, CAN traces and fault report go")
+      ->type_name("DIR")
+      ->required();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_bench(const Options& o) {
   std::vector<std::string> scenarios;
-  std::string report_dir, faults;
-  hil::BenchOptions opt;
-  bool seg_given = false, cls_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "footing-bench: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--scenario") {
-      const std::string s = value();
-      if (s == "all") {
-        for (const auto n : world::kBuiltinScenarios) scenarios.emplace_back(n);
-      } else {
-        scenarios.push_back(s);
-      }
-    } else if (a == "--segmenter") {
-      const std::string s = value();
-      if (!seg_given) opt.segmenters.clear();
-      seg_given = true;
-      if (s == "laser") opt.segmenters.push_back(pipeline::SegmenterKind::laser);
-      else if (s == "intensity") opt.segmenters.push_back(pipeline::SegmenterKind::intensity);
-      else if (s == "cloud") opt.segmenters.push_back(pipeline::SegmenterKind::cloud);
-      else if (s == "color") opt.segmenters.push_back(pipeline::SegmenterKind::color);
-      else {
-        std::fprintf(stderr, "footing-bench: --segmenter: unknown '%s'\n", s.c_str());
-        return 2;
-      }
-    } else if (a == "--classifier") {
-      const std::string s = value();
-      if (!cls_given) opt.classifiers.clear();
-      cls_given = true;
-      if (s == "simple") opt.classifiers.push_back(hil::BenchClassifier::simple);
-      else if (s == "majority") opt.classifiers.push_back(hil::BenchClassifier::majority);
-      else if (s == "probability-vote") opt.classifiers.push_back(hil::BenchClassifier::probability_vote);
-      else if (s == "likelihood") opt.classifiers.push_back(hil::BenchClassifier::likelihood);
-      else {
-        std::fprintf(stderr, "footing-bench: --classifier: unknown '%s'\n", s.c_str());
-        return 2;
-      }
-    } else if (a == "--faults") {
-      faults = value();
-    } else if (a == "--seed") {
-      opt.seed = std::strtoull(value().c_str(), nullptr, 10);
-    } else if (a == "--duration") {
-      opt.duration_s = std::strtod(value().c_str(), nullptr);
-    } else if (a == "--camera") {
-      const std::string s = value();
-      if (s == "yuyv") opt.camera_format = hal::PixelFormat::yuyv;
-      else if (s == "mjpeg") opt.camera_format = hal::PixelFormat::mjpeg;
-      else {
-        std::fprintf(stderr, "footing-bench: --camera: unknown '%s'\n", s.c_str());
-        return 2;
-      }
-    } else if (a == "--report") {
-      report_dir = value();
+  for (const std::string& s : o.scenarios) {
+    if (s == "all") {
+      for (const auto n : world::kBuiltinScenarios) scenarios.emplace_back(n);
     } else {
-      std::fprintf(stderr, "footing-bench: unknown argument '%s' (see --help)\n", a.c_str());
-      return 2;
+      scenarios.push_back(s);
     }
   }
-  if (scenarios.empty() || report_dir.empty()) {
-    usage(stderr);
-    return 2;
+  const std::string& report_dir = o.report_dir;
+  const std::string& faults = o.faults;
+  hil::BenchOptions opt = o.bench;
+  if (!o.segmenters.empty()) opt.segmenters.clear();
+  for (const std::string& s : o.segmenters) {
+    if (s == "laser") opt.segmenters.push_back(pipeline::SegmenterKind::laser);
+    if (s == "intensity") opt.segmenters.push_back(pipeline::SegmenterKind::intensity);
+    if (s == "cloud") opt.segmenters.push_back(pipeline::SegmenterKind::cloud);
+    if (s == "color") opt.segmenters.push_back(pipeline::SegmenterKind::color);
   }
+  if (!o.classifiers.empty()) opt.classifiers.clear();
+  for (const std::string& s : o.classifiers) {
+    if (s == "simple") opt.classifiers.push_back(hil::BenchClassifier::simple);
+    if (s == "majority") opt.classifiers.push_back(hil::BenchClassifier::majority);
+    if (s == "probability-vote") opt.classifiers.push_back(hil::BenchClassifier::probability_vote);
+    if (s == "likelihood") opt.classifiers.push_back(hil::BenchClassifier::likelihood);
+  }
+  if (o.camera == "yuyv") opt.camera_format = hal::PixelFormat::yuyv;
+  if (o.camera == "mjpeg") opt.camera_format = hal::PixelFormat::mjpeg;
   std::string err;
   auto parsed = hil::parse_faults(faults, &err);
-  if (!parsed) {
-    std::fprintf(stderr, "footing-bench: %s\n", err.c_str());
-    return 2;
-  }
+  if (!parsed) throw tool::UsageError(err);
   opt.faults = *parsed;
   opt.progress = isatty(STDERR_FILENO) != 0;
 
@@ -154,4 +124,16 @@ int main(int argc, char** argv) {
   std::printf("report: %s (metrics.csv, table.md, chart.png, overlays, CAN traces, faults.md)\n", report_dir.c_str());
   if (!opt.faults.empty()) std::printf("faults: %d assertion(s) failed\n", failed);
   return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return tool::run_tool(
+      argc, argv, "footing-bench",
+      "Runs the on-board pipeline through the simulated HAL (real Hokuyo driver on SCIP bytes, real camera "
+      "decode, simulated CAN) on a scenario and scores it against ground truth. Without --segmenter/--classifier "
+      "every combination is evaluated (the paper's Figs. 3-7). Exit status 1 also when a fault assertion failed.",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return run_bench(o); });
 }

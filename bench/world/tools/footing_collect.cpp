@@ -1,72 +1,58 @@
 // footing-collect: labelled laser readings per material, in footing-train's CSV format.
 #include <chrono>
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 
-#include "args.hpp"
 #include "footing/bench/world/collect.hpp"
+#include "footing/tool/run_tool.hpp"
 
 namespace fw = footing::bench::world;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: footing-collect --scenario NAME|FILE --out READINGS.csv [options]
+struct Options {
+  std::string scenario;
+  std::string out;
+  fw::CollectOptions collect;
+  std::optional<std::uint64_t> seed;
+  std::string geometry = "ground";
+};
 
-Simulates the paper's data collection: for each of grass, sand, concrete and metal, a
-UTM-30LX over a large patch of that material reports readings across ranges and
-incidence angles. The scenario supplies the laser model, the sensor height and the seed.
-Output: CSV with header range_m,intensity,material,incidence_rad (docs/file-formats.md).
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--scenario", o.scenario, "built-in scenario (sidewalk1 ... outdoor3) or a scene YAML file")
+      ->type_name("NAME|FILE")
+      ->required();
+  app.add_option("--out", o.out, "output file ('-' for standard output)")->type_name("READINGS.csv")->required();
+  app.add_option("--per-material", o.collect.per_material, "valid readings per material")
+      ->type_name("N")
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "override the scene's seed")->type_name("S");
+  app.add_option("--min-range", o.collect.min_range_m, "shortest range in metres")->type_name("M")->capture_default_str();
+  app.add_option("--max-range", o.collect.max_range_m, "longest range in metres")->type_name("M")->capture_default_str();
+  app.add_option("--geometry", o.geometry,
+                 "ground: sensor 0.2 m .. (tilt axis height + 0.12 m) above the ground, so incidence follows "
+                 "range as on the robot; uniform: incidence uniform in 0..85 degrees at every range")
+      ->type_name("ground|uniform")
+      ->check(CLI::IsMember({"ground", "uniform"}))
+      ->capture_default_str();
+}
 
-  --scenario NAME|FILE   built-in scenario (sidewalk1 ... outdoor3) or a scene YAML file
-  --out READINGS.csv     output file ('-' for standard output)
-  --per-material N       valid readings per material (default 1000000)
-  --seed S               override the scene's seed
-  --min-range M          shortest range in metres (default 0.3)
-  --max-range M          longest range in metres (default 5.0)
-  --geometry ground|uniform
-                         ground (default): sensor 0.2 m .. (tilt axis height + 0.12 m)
-                         above the ground, so incidence follows range as on the robot;
-                         uniform: incidence uniform in 0..85 degrees at every range
-  --help                 this text
-
-Exit status 0 on success, 1 on a bad scene or file, 2 on bad usage.
-)";
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  fw::tools::Args args(argc, argv,
-                       {"--scenario", "--out", "--per-material", "--seed", "--min-range", "--max-range", "--geometry"},
-                       {});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  fw::CollectOptions opt;
-  opt.per_material = args.number<std::uint64_t>("--per-material", opt.per_material);
-  opt.min_range_m = args.number<double>("--min-range", opt.min_range_m);
-  opt.max_range_m = args.number<double>("--max-range", opt.max_range_m);
-  const auto seed = args.number<std::uint64_t>("--seed", 0);
-  const std::string geometry = args.get("--geometry", "ground");
-  if (args.error().empty() && geometry != "ground" && geometry != "uniform") {
-    std::fprintf(stderr, "footing-collect: --geometry must be ground or uniform, not '%s'\n", geometry.c_str());
-    return 2;
-  }
-  if (!args.error().empty() || !args.has("--scenario") || !args.has("--out")) {
-    std::fprintf(stderr, "footing-collect: %s\n%s",
-                 args.error().empty() ? "--scenario and --out are required" : args.error().c_str(), kUsage);
-    return 2;
-  }
+int collect(const Options& o) {
+  fw::CollectOptions opt = o.collect;
+  const std::string& geometry = o.geometry;
   opt.geometry = geometry == "uniform" ? fw::CollectGeometry::uniform : fw::CollectGeometry::ground;
-  auto scene = fw::load_scenario(args.get("--scenario"));
+  auto scene = fw::load_scenario(o.scenario);
   if (!scene) {
     std::fprintf(stderr, "footing-collect: %s\n", scene.error().message.c_str());
     return 1;
   }
-  opt.seed = args.has("--seed") ? seed : scene->seed;
+  opt.seed = o.seed ? *o.seed : scene->seed;
   opt.max_height_m = scene->sensor.tilt_axis_m.z + 0.12;
   opt.min_height_m = std::min(0.2, opt.min_range_m);
-  const std::string out_path = args.get("--out");
+  const std::string& out_path = o.out;
   std::FILE* out = out_path == "-" ? stdout : std::fopen(out_path.c_str(), "wb");
   if (out == nullptr) {
     std::fprintf(stderr, "footing-collect: %s: cannot open for writing\n", out_path.c_str());
@@ -106,4 +92,17 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "footing-collect: %s in %.2f s\n", out_path.c_str(), s);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "footing-collect",
+      "Simulates the paper's data collection: for each of grass, sand, concrete and metal, a UTM-30LX over a "
+      "large patch of that material reports readings across ranges and incidence angles. The scenario supplies "
+      "the laser model, the sensor height and the seed. Output: CSV with header "
+      "range_m,intensity,material,incidence_rad (docs/file-formats.md).",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return collect(o); });
 }

@@ -2,38 +2,59 @@
 // labels) to PNG.
 #include <chrono>
 #include <ctime>
+#include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 
-#include "args.hpp"
 #include "footing/bench/world/world.hpp"
 #include "footing/platform/image_io.hpp"
+#include "footing/tool/run_tool.hpp"
 
 namespace fw = footing::bench::world;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: footing-render --scenario NAME|FILE --out FRAME.png [options]
+struct Options {
+  std::string scenario;
+  std::string out;
+  std::optional<std::string> labels;
+  std::optional<std::string> label_ids;
+  double time_s = 0.0;
+  int frames = 1;
+  double fps = 5.0;
+  std::optional<std::uint64_t> seed;
+  unsigned threads = 1;
+};
 
-Renders the camera image the simulated world shows at a time, with lens distortion,
-procedural textures and the scene's sun and shade.
-
-  --scenario NAME|FILE  built-in scenario (sidewalk1, sidewalk2, outdoor1, outdoor2,
-                        outdoor3) or a scene YAML file
-  --out FRAME.png       rendered colour image (PNG)
-  --labels LABELS.png   ground truth per pixel, paper colours: green grass, yellow sand,
-                        blue concrete, red metal, black unknown (sky)
-  --label-ids IDS.pgm   ground truth as TerrainClass values (16-bit PGM, 0..4)
-  --time S              scene time in seconds (default 0)
-  --frames N            render N frames from --time on, --fps apart (default 1); the
-                        files get -000, -001, ... before their extension
-  --fps F               frames per second of scene time for --frames (default 5)
-  --seed S              override the scene's seed
-  --threads N           render with N threads (default 1; the image is the same)
-  --help                this text
-
-Prints the render time. Exit status 0 on success, 1 on a bad scene or file, 2 on bad usage.
-)";
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--scenario", o.scenario,
+                 "built-in scenario (sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3) or a scene YAML file")
+      ->type_name("NAME|FILE")
+      ->required();
+  app.add_option("--out", o.out, "rendered colour image (PNG)")->type_name("FRAME.png")->required();
+  app.add_option("--labels", o.labels,
+                 "ground truth per pixel, paper colours: green grass, yellow sand, blue concrete, red metal, "
+                 "black unknown (sky)")
+      ->type_name("LABELS.png");
+  app.add_option("--label-ids", o.label_ids, "ground truth as TerrainClass values (16-bit PGM, 0..4)")
+      ->type_name("IDS.pgm");
+  app.add_option("--time", o.time_s, "scene time in seconds")->type_name("S")->capture_default_str();
+  app.add_option("--frames", o.frames,
+                 "render N frames from --time on, --fps apart; the files get -000, -001, ... before their "
+                 "extension")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--fps", o.fps, "frames per second of scene time for --frames")
+      ->type_name("F")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "override the scene's seed")->type_name("S");
+  app.add_option("--threads", o.threads, "render with N threads (the image is the same)")
+      ->type_name("N")
+      ->capture_default_str();
+}
 
 void paint_label(footing::TerrainClass c, std::uint8_t* px) {
   switch (c) {
@@ -45,34 +66,17 @@ void paint_label(footing::TerrainClass c, std::uint8_t* px) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  fw::tools::Args args(argc, argv, {"--scenario", "--out", "--labels", "--label-ids", "--time", "--seed", "--frames", "--fps", "--threads"}, {});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  const double time_s = args.number<double>("--time", 0.0);
-  const auto seed = args.number<std::uint64_t>("--seed", 0);
-  const int frames = args.number<int>("--frames", 1);
-  const unsigned threads = args.number<unsigned>("--threads", 1U);
-  const double fps = args.number<double>("--fps", 5.0);
-  if (args.error().empty() && (frames < 1 || !(fps > 0.0))) {
-    std::fprintf(stderr, "footing-render: --frames must be >= 1 and --fps > 0\n");
-    return 2;
-  }
-  if (!args.error().empty() || !args.has("--scenario") || !args.has("--out")) {
-    std::fprintf(stderr, "footing-render: %s\n%s", args.error().empty() ? "--scenario and --out are required"
-                                                                         : args.error().c_str(), kUsage);
-    return 2;
-  }
-  auto scene = fw::load_scenario(args.get("--scenario"));
+int render(const Options& o) {
+  const double time_s = o.time_s;
+  const int frames = o.frames;
+  const unsigned threads = o.threads;
+  const double fps = o.fps;
+  auto scene = fw::load_scenario(o.scenario);
   if (!scene) {
     std::fprintf(stderr, "footing-render: %s\n", scene.error().message.c_str());
     return 1;
   }
-  if (args.has("--seed")) scene->seed = seed;
+  if (o.seed) scene->seed = *o.seed;
   const fw::World world(std::move(*scene));
   footing::ImageRgb8 image;
   fw::LabelImage labels;
@@ -97,28 +101,39 @@ int main(int argc, char** argv) {
     image.sequence = static_cast<std::uint64_t>(i);
     std::printf("rendered %s at t=%.3f s: %dx%d in %.1f ms (%.1f ms CPU)\n", world.scene().name.c_str(), frame_s,
                 image.width, image.height, ms, cpu_ms);
-    if (auto r = footing::platform::write_png(numbered(args.get("--out"), i), image); !r) {
+    if (auto r = footing::platform::write_png(numbered(o.out, i), image); !r) {
       std::fprintf(stderr, "footing-render: %s\n", r.error().message.c_str());
       return 1;
     }
-    if (args.has("--labels")) {
+    if (o.labels) {
       footing::ImageRgb8 colour;
       colour.resize(labels.width, labels.height);
       for (int y = 0; y < labels.height; ++y)
         for (int x = 0; x < labels.width; ++x) paint_label(labels.at(x, y), colour.pixel(x, y));
-      if (auto r = footing::platform::write_png(numbered(args.get("--labels"), i), colour); !r) {
+      if (auto r = footing::platform::write_png(numbered(*o.labels, i), colour); !r) {
         std::fprintf(stderr, "footing-render: %s\n", r.error().message.c_str());
         return 1;
       }
     }
-    if (args.has("--label-ids")) {
+    if (o.label_ids) {
       footing::platform::ImageU16 ids{labels.width, labels.height, {}};
       for (auto c : labels.labels) ids.data.push_back(static_cast<std::uint16_t>(c));
-      if (auto r = footing::platform::write_pgm16(numbered(args.get("--label-ids"), i), ids); !r) {
+      if (auto r = footing::platform::write_pgm16(numbered(*o.label_ids, i), ids); !r) {
         std::fprintf(stderr, "footing-render: %s\n", r.error().message.c_str());
         return 1;
       }
     }
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "footing-render",
+      "Renders the camera image the simulated world shows at a time, with lens distortion, procedural textures "
+      "and the scene's sun and shade. Prints the render time.",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return render(o); });
 }

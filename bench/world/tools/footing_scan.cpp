@@ -2,57 +2,49 @@
 // it simulates; optionally writes every step with its ground truth as CSV.
 #include <chrono>
 #include <cmath>
+#include <array>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "args.hpp"
 #include "footing/bench/world/world.hpp"
+#include "footing/tool/run_tool.hpp"
 
 namespace fw = footing::bench::world;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: footing-world-scan --scenario NAME|FILE [options]
+struct Options {
+  std::string scenario;
+  double seconds = 2.0;
+  std::optional<std::string> out;
+};
 
-Simulates UTM-30LX scans (1081 steps, 40 scans/s) with the scenario's tilt profile and
-robot path, and prints the simulation speed and per-material statistics.
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--scenario", o.scenario, "built-in scenario (sidewalk1 ... outdoor3) or a scene YAML file")
+      ->type_name("NAME|FILE")
+      ->required();
+  app.add_option("--seconds", o.seconds, "simulated time")->type_name("S")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--out", o.out,
+                 "every step: t_s,step,tilt_rad,range_mm_or_code,intensity,truth,x_m,y_m,z_m,true_range_m,"
+                 "incidence_rad (world frame, ground truth)")
+      ->type_name("STEPS.csv");
+}
 
-  --scenario NAME|FILE  built-in scenario (sidewalk1 ... outdoor3) or a scene YAML file
-  --seconds S           simulated time (default 2)
-  --out STEPS.csv       every step: t_s,step,tilt_rad,range_mm_or_code,intensity,truth,
-                        x_m,y_m,z_m,true_range_m,incidence_rad (world frame, ground truth)
-  --help                this text
-
-Exit status 0 on success, 1 on a bad scene or file, 2 on bad usage.
-)";
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  fw::tools::Args args(argc, argv, {"--scenario", "--seconds", "--out"}, {});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  const double seconds = args.number<double>("--seconds", 2.0);
-  if (!args.error().empty() || !args.has("--scenario") || !(seconds > 0.0)) {
-    std::fprintf(stderr, "footing-world-scan: %s\n%s",
-                 args.error().empty() ? "--scenario is required and --seconds must be > 0" : args.error().c_str(),
-                 kUsage);
-    return 2;
-  }
-  auto scene = fw::load_scenario(args.get("--scenario"));
+int scan(const Options& o) {
+  const double seconds = o.seconds;
+  auto scene = fw::load_scenario(o.scenario);
   if (!scene) {
     std::fprintf(stderr, "footing-world-scan: %s\n", scene.error().message.c_str());
     return 1;
   }
   const fw::World world(std::move(*scene));
   std::FILE* out = nullptr;
-  if (args.has("--out")) {
-    out = std::fopen(args.get("--out").c_str(), "wb");
+  if (o.out) {
+    out = std::fopen(o.out->c_str(), "wb");
     if (out == nullptr) {
-      std::fprintf(stderr, "footing-world-scan: %s: cannot open for writing\n", args.get("--out").c_str());
+      std::fprintf(stderr, "footing-world-scan: %s: cannot open for writing\n", o.out->c_str());
       return 1;
     }
     std::fputs("t_s,step,tilt_rad,range_mm_or_code,intensity,truth,x_m,y_m,z_m,true_range_m,incidence_rad\n", out);
@@ -106,4 +98,15 @@ int main(int argc, char** argv) {
                 valid[c], errors[c], valid[c] ? intensity_sum[c] / static_cast<double>(valid[c]) : 0.0);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "footing-world-scan",
+      "Simulates UTM-30LX scans (1081 steps, 40 scans/s) with the scenario's tilt profile and robot path, and "
+      "prints the simulation speed and per-material statistics.",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return scan(o); });
 }

@@ -14,6 +14,7 @@
 
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/platform/monotonic_clock.hpp"
+#include "footing/tool/run_tool.hpp"
 
 using namespace footing;
 using namespace footing::hal::hokuyo;
@@ -23,38 +24,40 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-constexpr const char* kUsage =
-    "usage: footing-scan (--device PATH | --host HOST[:PORT]) [--info] [--count N]\n"
-    "                    [--distance-only] [--first STEP --last STEP] [--cluster N]\n"
-    "                    [--out FILE.csv|FILE.pcd] [--timeout-s S]\n"
-    "\n"
-    "Reads scans from a Hokuyo laser scanner speaking SCIP 2.0 (UTM-30LX and kin).\n"
-    "  --device PATH      USB serial device, e.g. /dev/ttyACM0\n"
-    "  --host HOST[:PORT] Ethernet model (default port 10940), e.g. 192.168.0.10\n"
-    "  --info             print the VV, PP and II fields; exits after that unless\n"
-    "                     --count or --out is given too\n"
-    "  --count N          exit 0 once N good scans are written (default: until Ctrl-C)\n"
-    "  --distance-only    MD instead of ME (no intensity)\n"
-    "  --first/--last     angular window in sensor steps (default AMIN..AMAX)\n"
-    "  --cluster N        merge N adjacent steps into one value (default 1)\n"
-    "  --out FILE         .csv: one row per step of every scan; .pcd: the last scan as a\n"
-    "                     PCL point cloud (x y z intensity in the scan plane). Default:\n"
-    "                     CSV on stdout\n"
-    "  --timeout-s S      give up (exit 1) after S seconds without reaching --count\n"
-    "On exit it reports scans written, dropped lines and reconnects on stderr.\n"
-    "Exit status: 0 done, 1 sensor or I/O failure, 2 bad usage.\n";
+struct Options {
+  std::string device, host, out;
+  bool info = false;
+  bool distance_only = false;
+  long count = 0;
+  long timeout_s = 0;
+  HokuyoConfig cfg;
+};
 
-int usage_error(const char* msg) {
-  std::fprintf(stderr, "footing-scan: %s\n(see footing-scan --help)\n", msg);
-  return 2;
-}
-
-std::optional<long> to_long(const char* s) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s, &end, 10);
-  if (errno != 0 || end == s || *end != '\0') return std::nullopt;
-  return v;
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--device", o.device, "USB serial device, e.g. /dev/ttyACM0")->type_name("PATH");
+  app.add_option("--host", o.host, "Ethernet model (default port 10940), e.g. 192.168.0.10")
+      ->type_name("HOST[:PORT]");
+  app.add_flag("--info", o.info,
+               "print the VV, PP and II fields; exits after that unless --count or --out is given too");
+  app.add_option("--count", o.count, "exit 0 once N good scans are written (default: until Ctrl-C)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--distance-only", o.distance_only, "MD instead of ME (no intensity)");
+  app.add_option("--first", o.cfg.first_step, "first step of the angular window (default AMIN; with --last)")
+      ->type_name("STEP");
+  app.add_option("--last", o.cfg.last_step, "last step of the angular window (default AMAX; with --first)")
+      ->type_name("STEP");
+  app.add_option("--cluster", o.cfg.cluster, "merge N adjacent steps into one value")
+      ->type_name("N")
+      ->check(CLI::Range(1, 99))
+      ->capture_default_str();
+  app.add_option("--out", o.out,
+                 ".csv: one row per step of every scan; .pcd: the last scan as a PCL point cloud (x y z "
+                 "intensity in the scan plane). Default: CSV on stdout")
+      ->type_name("FILE.csv|FILE.pcd");
+  app.add_option("--timeout-s", o.timeout_s, "give up (exit 1) after S seconds without reaching --count")
+      ->type_name("S")
+      ->check(CLI::PositiveNumber);
 }
 
 void print_info(const SensorInfo& i) {
@@ -104,71 +107,28 @@ bool write_pcd(const std::string& path, const LaserScan& s) {
   return std::fclose(f) == 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::string device, host, out;
+int scan(Options& o) {
+  std::string& device = o.device;
+  std::string& host = o.host;
+  const std::string& out = o.out;
+  const bool info = o.info;
+  const long count = o.count;
+  const long timeout_s = o.timeout_s;
+  HokuyoConfig& cfg = o.cfg;
+  cfg.with_intensity = !o.distance_only;
   std::uint16_t port = TcpTransport::kDefaultPort;
-  bool info = false;
-  long count = 0;
-  long timeout_s = 0;
-  HokuyoConfig cfg;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "footing-scan: %s needs a value\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--device") {
-      device = value("--device");
-    } else if (a == "--host") {
-      host = value("--host");
-      if (const auto colon = host.rfind(':'); colon != std::string::npos) {
-        const auto p = to_long(host.c_str() + colon + 1);
-        if (!p || *p <= 0 || *p > 65535) return usage_error("bad port in --host");
-        port = static_cast<std::uint16_t>(*p);
-        host.resize(colon);
-      }
-    } else if (a == "--info") {
-      info = true;
-    } else if (a == "--count") {
-      const auto v = to_long(value("--count"));
-      if (!v || *v <= 0) return usage_error("--count needs a positive number");
-      count = *v;
-    } else if (a == "--distance-only") {
-      cfg.with_intensity = false;
-    } else if (a == "--first" || a == "--last" || a == "--cluster") {
-      const auto v = to_long(value(argv[i]));
-      if (!v || *v < 0 || *v > 65535) return usage_error("bad step number");
-      if (a == "--first") cfg.first_step = static_cast<std::uint16_t>(*v);
-      if (a == "--last") cfg.last_step = static_cast<std::uint16_t>(*v);
-      if (a == "--cluster") {
-        if (*v < 1 || *v > 99) return usage_error("--cluster must be 1..99");
-        cfg.cluster = static_cast<std::uint16_t>(*v);
-      }
-    } else if (a == "--out") {
-      out = value("--out");
-    } else if (a == "--timeout-s") {
-      const auto v = to_long(value("--timeout-s"));
-      if (!v || *v <= 0) return usage_error("--timeout-s needs a positive number");
-      timeout_s = *v;
-    } else {
-      std::fprintf(stderr, "footing-scan: unknown argument '%s'\n(see footing-scan --help)\n", argv[i]);
-      return 2;
-    }
+  if (const auto colon = host.rfind(':'); colon != std::string::npos) {
+    const auto p = to_long(host.c_str() + colon + 1);
+    if (!p || *p <= 0 || *p > 65535) throw tool::UsageError("bad port in --host");
+    port = static_cast<std::uint16_t>(*p);
+    host.resize(colon);
   }
-  if (device.empty() == host.empty()) return usage_error("give exactly one of --device or --host");
-  if (cfg.first_step.has_value() != cfg.last_step.has_value()) return usage_error("--first and --last go together");
+  if (device.empty() == host.empty()) throw tool::UsageError("give exactly one of --device or --host");
+  if (cfg.first_step.has_value() != cfg.last_step.has_value()) throw tool::UsageError("--first and --last go together");
   const bool pcd = out.size() > 4 && out.compare(out.size() - 4, 4, ".pcd") == 0;
   const bool csv = !pcd;
   if (!out.empty() && !pcd && !(out.size() > 4 && out.compare(out.size() - 4, 4, ".csv") == 0)) {
-    return usage_error("--out must end in .csv or .pcd");
+    throw tool::UsageError("--out must end in .csv or .pcd");
   }
 
   std::signal(SIGINT, on_signal);
@@ -246,4 +206,15 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(c.status_errors), static_cast<unsigned long long>(c.reconnects),
                static_cast<unsigned long long>(c.timeouts), static_cast<unsigned long long>(c.frozen_stamps));
   return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return tool::run_tool(
+      argc, argv, "footing-scan",
+      "Reads scans from a Hokuyo laser scanner speaking SCIP 2.0 (UTM-30LX and kin): give exactly one of "
+      "--device or --host. On exit it reports scans written, dropped lines and reconnects on stderr.",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return scan(o); });
 }

@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "footing/hal/sim/sim_scip_server.hpp"
+#include "footing/tool/run_tool.hpp"
 
 using namespace footing;
 using namespace footing::hal::sim;
@@ -21,83 +22,42 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-constexpr const char* kUsage =
-    "usage: footing-sim-hokuyo (--pty LINK | --tcp PORT) [--port-file FILE] [--duration-s S]\n"
-    "                          [--stamp-start MS] [--no-tm] [--fault-every K]\n"
-    "\n"
-    "Serves a simulated UTM-30LX speaking SCIP 2.0 until Ctrl-C (or --duration-s).\n"
-    "  --pty LINK        create a pseudo-terminal and a symlink LINK to it (use it as\n"
-    "                    footing-scan --device LINK)\n"
-    "  --tcp PORT        listen on 127.0.0.1:PORT (0: any free port)\n"
-    "  --port-file FILE  write the TCP port number to FILE once listening\n"
-    "  --duration-s S    stop after S seconds\n"
-    "  --stamp-start MS  sensor clock at start (16777000 shows the 24-bit wrap soon)\n"
-    "  --no-tm           refuse TM (time sync) with 0E, like older firmware\n"
-    "  --fault-every K   corrupt every K-th scan: a flipped bit, a bad checksum, a\n"
-    "                    truncated line, in turn\n"
-    "On exit it prints what it sent and injected on stderr.\n";
-
-std::optional<long> to_long(const char* s) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s, &end, 10);
-  if (errno != 0 || end == s || *end != '\0') return std::nullopt;
-  return v;
-}
-
-int usage_error(const char* msg) {
-  std::fprintf(stderr, "footing-sim-hokuyo: %s\n(see footing-sim-hokuyo --help)\n", msg);
-  return 2;
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string pty, port_file;
   std::optional<long> tcp;
   long duration_s = 0, fault_every = 0;
+  std::optional<long> stamp_start_ms;
+  bool no_tm = false;
+};
+
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--pty", o.pty,
+                 "create a pseudo-terminal and a symlink LINK to it (use it as footing-scan --device LINK)")
+      ->type_name("LINK");
+  app.add_option("--tcp", o.tcp, "listen on 127.0.0.1:PORT (0: any free port)")
+      ->type_name("PORT")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--port-file", o.port_file, "write the TCP port number to FILE once listening")->type_name("FILE");
+  app.add_option("--duration-s", o.duration_s, "stop after S seconds")->type_name("S")->check(CLI::NonNegativeNumber);
+  app.add_option("--stamp-start", o.stamp_start_ms, "sensor clock at start (16777000 shows the 24-bit wrap soon)")
+      ->type_name("MS")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--no-tm", o.no_tm, "refuse TM (time sync) with 0E, like older firmware");
+  app.add_option("--fault-every", o.fault_every,
+                 "corrupt every K-th scan: a flipped bit, a bad checksum, a truncated line, in turn")
+      ->type_name("K")
+      ->check(CLI::NonNegativeNumber);
+}
+
+int serve(const Options& o) {
+  const std::string& pty = o.pty;
+  const std::string& port_file = o.port_file;
+  const std::optional<long>& tcp = o.tcp;
+  const long duration_s = o.duration_s, fault_every = o.fault_every;
   SimSensorModel model;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "footing-sim-hokuyo: %s needs a value\n", argv[i]);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto number = [&]() -> long {
-      const auto v = to_long(value());
-      if (!v || *v < 0) {
-        std::fprintf(stderr, "footing-sim-hokuyo: %s needs a number >= 0\n", argv[i - 1]);
-        std::exit(2);
-      }
-      return *v;
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--pty") {
-      pty = value();
-    } else if (a == "--tcp") {
-      tcp = number();
-      if (*tcp > 65535) return usage_error("--tcp port must be 0..65535");
-    } else if (a == "--port-file") {
-      port_file = value();
-    } else if (a == "--duration-s") {
-      duration_s = number();
-    } else if (a == "--stamp-start") {
-      model.initial_stamp_ms = static_cast<std::uint32_t>(number() & 0xFFFFFF);
-    } else if (a == "--no-tm") {
-      model.has_tm = false;
-    } else if (a == "--fault-every") {
-      fault_every = number();
-    } else {
-      std::fprintf(stderr, "footing-sim-hokuyo: unknown argument '%s'\n(see footing-sim-hokuyo --help)\n", argv[i]);
-      return 2;
-    }
-  }
-  if (pty.empty() == !tcp.has_value()) return usage_error("give exactly one of --pty or --tcp");
+  if (o.stamp_start_ms) model.initial_stamp_ms = static_cast<std::uint32_t>(*o.stamp_start_ms & 0xFFFFFF);
+  if (o.no_tm) model.has_tm = false;
+  if (pty.empty() == !tcp.has_value()) throw tool::UsageError("give exactly one of --pty or --tcp");
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -145,4 +105,15 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.scans_sent),
                static_cast<unsigned long long>(c.faults_injected), static_cast<unsigned long long>(c.unknown_commands));
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return tool::run_tool(
+      argc, argv, "footing-sim-hokuyo",
+      "Serves a simulated UTM-30LX speaking SCIP 2.0 until Ctrl-C (or --duration-s), on a pty (--pty) or a "
+      "loopback TCP port (--tcp): give exactly one. On exit it prints what it sent and injected on stderr.",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return serve(o); });
 }

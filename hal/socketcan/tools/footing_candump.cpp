@@ -7,30 +7,16 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "footing/hal/socketcan_bus.hpp"
 #include "footing/platform/candump_log.hpp"
+#include "footing/tool/run_tool.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
-
-void usage(std::FILE* to) {
-  std::fputs(
-      "usage: footing-candump IFACE [--log FILE] [--count N] [--timeout-ms MS] [--filter ID:MASK]...\n"
-      "Prints every frame received on the SocketCAN interface IFACE (e.g. can0, vcan0) as a\n"
-      "candump log line '(seconds.micros) IFACE ID#DATA' (stamps: the host's monotonic clock).\n"
-      "  --log FILE       write the lines to FILE instead of standard output\n"
-      "  --count N        exit after N frames (error frames included)\n"
-      "  --timeout-ms MS  exit with status 3 when no frame arrives for MS milliseconds\n"
-      "  --filter ID:MASK receive only ids with (id & MASK) == (ID & MASK), hex; an ID of more\n"
-      "                   than 3 digits is a 29-bit id. Repeatable.\n"
-      "  --no-errors      do not receive controller error frames\n"
-      "Bus state changes and a summary (frames, error frames, kernel drops, bus-off entries and\n"
-      "recoveries) go to standard error. Exit status: 0 ok, 1 runtime error, 2 usage, 3 timeout.\n",
-      to);
-}
 
 bool parse_u64(const char* s, unsigned long long& out, int base) {
   char* end = nullptr;
@@ -39,65 +25,48 @@ bool parse_u64(const char* s, unsigned long long& out, int base) {
   return errno == 0 && end != s && *end == '\0';
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   footing::hal::SocketCanConfig config;
   std::string log_path;
   unsigned long long count = 0;
   unsigned long long timeout_ms = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "footing-candump: %s needs a value\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--log") {
-      log_path = value("--log");
-    } else if (a == "--count") {
-      if (!parse_u64(value("--count"), count, 10) || count == 0) {
-        std::fprintf(stderr, "footing-candump: --count needs a positive integer\n");
-        return 2;
-      }
-    } else if (a == "--timeout-ms") {
-      if (!parse_u64(value("--timeout-ms"), timeout_ms, 10) || timeout_ms == 0) {
-        std::fprintf(stderr, "footing-candump: --timeout-ms needs a positive integer\n");
-        return 2;
-      }
-    } else if (a == "--filter") {
-      const std::string spec = value("--filter");
-      const auto colon = spec.find(':');
-      unsigned long long id = 0;
-      unsigned long long mask = 0;
-      if (colon == std::string::npos || !parse_u64(spec.substr(0, colon).c_str(), id, 16) ||
-          !parse_u64(spec.substr(colon + 1).c_str(), mask, 16) || id > 0x1FFFFFFFULL) {
-        std::fprintf(stderr, "footing-candump: --filter wants ID:MASK in hex, got '%s'\n", spec.c_str());
-        return 2;
-      }
-      config.filters.push_back({static_cast<std::uint32_t>(id), static_cast<std::uint32_t>(mask),
-                                colon > 3, false});
-    } else if (a == "--no-errors") {
-      config.receive_error_frames = false;
-    } else if (!a.empty() && a.front() == '-') {
-      std::fprintf(stderr, "footing-candump: unknown option '%s' (see --help)\n", argv[i]);
-      return 2;
-    } else if (config.interface.empty()) {
-      config.interface = argv[i];
-    } else {
-      std::fprintf(stderr, "footing-candump: one interface only ('%s' is extra)\n", argv[i]);
-      return 2;
+  std::vector<std::string> filters;
+  bool no_errors = false;
+};
+
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("IFACE", o.config.interface, "the SocketCAN interface (e.g. can0, vcan0)")->required();
+  app.add_option("--log", o.log_path, "write the lines to FILE instead of standard output")->type_name("FILE");
+  app.add_option("--count", o.count, "exit after N frames (error frames included)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--timeout-ms", o.timeout_ms, "exit with status 3 when no frame arrives for MS milliseconds")
+      ->type_name("MS")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--filter", o.filters,
+                 "receive only ids with (id & MASK) == (ID & MASK), hex; an ID of more than 3 digits is a 29-bit "
+                 "id. Repeatable.")
+      ->type_name("ID:MASK")
+      ->allow_extra_args(false);  // one ID:MASK per --filter, so IFACE after it stays IFACE
+  app.add_flag("--no-errors", o.no_errors, "do not receive controller error frames");
+}
+
+int dump(Options& o) {
+  footing::hal::SocketCanConfig& config = o.config;
+  const std::string& log_path = o.log_path;
+  const unsigned long long count = o.count;
+  const unsigned long long timeout_ms = o.timeout_ms;
+  for (const std::string& spec : o.filters) {
+    const auto colon = spec.find(':');
+    unsigned long long id = 0;
+    unsigned long long mask = 0;
+    if (colon == std::string::npos || !parse_u64(spec.substr(0, colon).c_str(), id, 16) ||
+        !parse_u64(spec.substr(colon + 1).c_str(), mask, 16) || id > 0x1FFFFFFFULL) {
+      throw footing::tool::UsageError("--filter wants ID:MASK in hex, got '" + spec + "'");
     }
+    config.filters.push_back({static_cast<std::uint32_t>(id), static_cast<std::uint32_t>(mask), colon > 3, false});
   }
-  if (config.interface.empty()) {
-    usage(stderr);
-    return 2;
-  }
+  if (o.no_errors) config.receive_error_frames = false;
   config.enable_fd = true;
 
   std::FILE* out = stdout;
@@ -164,4 +133,17 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(c.rx_overflow), static_cast<unsigned long long>(c.bus_off),
                static_cast<unsigned long long>(c.recoveries), footing::hal::to_string(bus.state()));
   return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "footing-candump",
+      "Prints every frame received on the SocketCAN interface IFACE as a candump log line '(seconds.micros) "
+      "IFACE ID#DATA' (stamps: the host's monotonic clock). Bus state changes and a summary (frames, error "
+      "frames, kernel drops, bus-off entries and recoveries) go to standard error. Exit status 3: timeout "
+      "(--timeout-ms).",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return dump(o); });
 }

@@ -12,104 +12,61 @@
 #include "footing/hal/v4l2_camera.hpp"
 #include "footing/platform/image_io.hpp"
 #include "footing/platform/monotonic_clock.hpp"
+#include "footing/tool/run_tool.hpp"
 
 namespace {
 
-void usage(std::FILE* to) {
-  std::fputs(
-      "usage: footing-grab --device PATH [--count N] [--out DIR] [--format F] [--size WxH] [--fps R]\n"
-      "                    [--buffers N] [--timeout-ms MS]\n"
-      "Streams from the V4L2 capture device PATH (e.g. /dev/video0) with Footing's V4L2 driver.\n"
-      "  --count N       frames to grab (default 1)\n"
-      "  --out DIR       save each frame as DIR/frame-SEQUENCE.png (8-bit RGB); DIR is created\n"
-      "  --format F      yuyv, mjpeg or rgb24 (default: the first of yuyv, mjpeg, rgb24 offered)\n"
-      "  --size WxH      frame size (default 640x480)\n"
-      "  --fps R         frame rate asked for (default 30)\n"
-      "  --buffers N     mmap buffers (default 4)\n"
-      "  --timeout-ms MS give up when no frame arrives for MS milliseconds (default 5000)\n"
-      "Prints the negotiated device, format, size and rate, then one line per frame:\n"
-      "  frame SEQUENCE stamp_ns STAMP dt_ms INTERVAL [saved FILE]\n"
-      "and a summary with the frames dropped (sequence gaps) and decode errors.\n"
-      "Exit status: 0 ok, 1 device or file error, 2 usage, 3 timeout.\n",
-      to);
-}
-
-bool parse_int(const char* s, long& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtol(s, &end, 10);
-  return errno == 0 && end != s && *end == '\0';
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   footing::hal::V4l2CameraConfig config;
   long count = 1;
   long timeout_ms = 5000;
   std::string out_dir;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "footing-grab: %s needs a value\n", argv[i]);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto positive = [&](long& dst) {
-      const char* v = value();
-      if (!parse_int(v, dst) || dst <= 0) {
-        std::fprintf(stderr, "footing-grab: %s needs a positive integer, got '%s'\n", argv[i - 1], v);
-        std::exit(2);
-      }
-    };
-    long n = 0;
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--device") {
-      config.device = value();
-    } else if (a == "--count") {
-      positive(count);
-    } else if (a == "--out") {
-      out_dir = value();
-    } else if (a == "--timeout-ms") {
-      positive(timeout_ms);
-    } else if (a == "--fps") {
-      positive(n);
-      config.frame_rate_hz = static_cast<int>(n);
-    } else if (a == "--buffers") {
-      positive(n);
-      config.buffer_count = static_cast<int>(n);
-    } else if (a == "--format") {
-      const std::string_view f = value();
-      if (f == "yuyv") config.formats = {footing::hal::PixelFormat::yuyv};
-      else if (f == "mjpeg") config.formats = {footing::hal::PixelFormat::mjpeg};
-      else if (f == "rgb24") config.formats = {footing::hal::PixelFormat::rgb24};
-      else {
-        std::fprintf(stderr, "footing-grab: --format is yuyv, mjpeg or rgb24, not '%s'\n", argv[i]);
-        return 2;
-      }
-    } else if (a == "--size") {
-      const char* v = value();
-      int w = 0;
-      int h = 0;
-      char extra = 0;
-      if (std::sscanf(v, "%dx%d%c", &w, &h, &extra) != 2 || w <= 0 || h <= 0) {
-        std::fprintf(stderr, "footing-grab: --size wants WxH (e.g. 640x480), got '%s'\n", v);
-        return 2;
-      }
-      config.width_px = w;
-      config.height_px = h;
-    } else {
-      std::fprintf(stderr, "footing-grab: unknown argument '%s' (see --help)\n", argv[i]);
-      return 2;
+  std::string format;
+  std::string size;
+};
+
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--device", o.config.device, "the V4L2 capture device, e.g. /dev/video0")
+      ->type_name("PATH")
+      ->required();
+  app.add_option("--count", o.count, "frames to grab")->type_name("N")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--out", o.out_dir, "save each frame as DIR/frame-SEQUENCE.png (8-bit RGB); DIR is created")
+      ->type_name("DIR");
+  app.add_option("--format", o.format, "yuyv, mjpeg or rgb24 (default: the first of yuyv, mjpeg, rgb24 offered)")
+      ->type_name("F")
+      ->check(CLI::IsMember({"yuyv", "mjpeg", "rgb24"}));
+  app.add_option("--size", o.size, "frame size (default 640x480)")->type_name("WxH");
+  app.add_option("--fps", o.config.frame_rate_hz, "frame rate asked for")
+      ->type_name("R")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--buffers", o.config.buffer_count, "mmap buffers")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--timeout-ms", o.timeout_ms, "give up when no frame arrives for MS milliseconds")
+      ->type_name("MS")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+int grab(Options& o) {
+  footing::hal::V4l2CameraConfig& config = o.config;
+  const long count = o.count;
+  const long timeout_ms = o.timeout_ms;
+  const std::string& out_dir = o.out_dir;
+  if (o.format == "yuyv") config.formats = {footing::hal::PixelFormat::yuyv};
+  if (o.format == "mjpeg") config.formats = {footing::hal::PixelFormat::mjpeg};
+  if (o.format == "rgb24") config.formats = {footing::hal::PixelFormat::rgb24};
+  if (!o.size.empty()) {
+    int w = 0;
+    int h = 0;
+    char extra = 0;
+    if (std::sscanf(o.size.c_str(), "%dx%d%c", &w, &h, &extra) != 2 || w <= 0 || h <= 0) {
+      throw footing::tool::UsageError("--size wants WxH (e.g. 640x480), got '" + o.size + "'");
     }
-  }
-  if (config.device.empty()) {
-    std::fprintf(stderr, "footing-grab: --device is required (see --help)\n");
-    return 2;
+    config.width_px = w;
+    config.height_px = h;
   }
   if (!out_dir.empty() && ::mkdir(out_dir.c_str(), 0755) != 0 && errno != EEXIST) {
     std::fprintf(stderr, "footing-grab: cannot create %s: %s\n", out_dir.c_str(), std::strerror(errno));
@@ -180,4 +137,16 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(c.camera.reopens));
   camera.stop();
   return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "footing-grab",
+      "Streams from the V4L2 capture device PATH with Footing's V4L2 driver. Prints the negotiated device, "
+      "format, size and rate, then one line per frame: 'frame SEQUENCE stamp_ns STAMP dt_ms INTERVAL [saved "
+      "FILE]', and a summary with the frames dropped (sequence gaps) and decode errors. Exit status 3: timeout.",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return grab(o); });
 }

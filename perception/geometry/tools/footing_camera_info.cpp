@@ -1,26 +1,17 @@
 // footing-camera-info CAMERA.yaml: loads a camera_info calibration (ROS or OpenCV YAML),
 // prints the intrinsics and checks that projection and unprojection round-trip over the
 // image (the worst pixel error is printed; exit 1 above 0.01 px).
+#include <algorithm>
 #include <cstdio>
-#include <string_view>
+#include <string>
 
 #include "camera_info_yaml.hpp"
+#include "footing/tool/run_tool.hpp"
 
-int main(int argc, char** argv) {
-  constexpr const char* kUsage =
-      "usage: footing-camera-info CAMERA.yaml\n"
-      "Loads a camera_info calibration file (ROS camera_calibration or OpenCV YAML, plumb_bob\n"
-      "distortion), prints it and the worst pixel error of unproject+project over a grid of\n"
-      "the image. Exit 0 when the round trip is within 0.01 px, 1 otherwise or on errors.\n";
-  if (argc == 2 && (std::string_view(argv[1]) == "--help" || std::string_view(argv[1]) == "-h")) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (argc != 2) {
-    std::fputs(kUsage, stderr);
-    return 2;
-  }
-  const auto in = footing::geometry::tools::load_camera_info(argv[1]);
+namespace {
+
+int check_camera_info(const std::string& path) {
+  const auto in = footing::geometry::tools::load_camera_info(path);
   if (!in) {
     std::fprintf(stderr, "footing-camera-info: %s\n", in.error().message.c_str());
     return 1;
@@ -41,4 +32,17 @@ int main(int argc, char** argv) {
   }
   std::printf("round_trip_max_px=%.5f\n", static_cast<double>(worst));
   return worst <= 0.01F ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  return footing::tool::run_tool(
+      argc, argv, "footing-camera-info",
+      "Loads a camera_info calibration file (ROS camera_calibration or OpenCV YAML, plumb_bob distortion), prints "
+      "it and the worst pixel error of unproject+project over a grid of the image. Exit 0 when the round trip is "
+      "within 0.01 px, 1 otherwise or on errors.",
+      [&](CLI::App& app) { app.add_option("CAMERA", path, "the calibration file")->type_name("CAMERA.yaml")->required(); },
+      [&] { return check_camera_info(path); });
 }

@@ -10,5 +10,5 @@ target_link_libraries(footing_intensity_tool_support PUBLIC footing::perception_
 foreach(tool train classify make_readings)
   string(REPLACE "_" "-" exe footing-${tool})
   add_executable(${exe} footing_${tool}.cpp)
-  target_link_libraries(${exe} PRIVATE footing_intensity_tool_support footing::platform footing_warnings)
+  target_link_libraries(${exe} PRIVATE footing_intensity_tool_support footing::platform footing::tool footing_warnings)
 endforeach()

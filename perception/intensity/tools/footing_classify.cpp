@@ -3,14 +3,15 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "args.hpp"
 #include "csv.hpp"
-#include "files.hpp"
 #include "footing/intensity/classifier.hpp"
 #include "footing/intensity/model_codec.hpp"
+#include "footing/platform/read_file.hpp"
+#include "footing/tool/run_tool.hpp"
 #include "readings.hpp"
 
 using namespace footing;
@@ -19,28 +20,47 @@ using namespace footing::intensity::tools;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: footing-classify --model MODEL --readings FILE.csv --method METHOD [options]
+constexpr const char* kDescription = "Labels readings with a trained intensity model (docs/intensity-model.md).";
 
-Labels readings with a trained intensity model (docs/intensity-model.md).
+struct Options {
+  std::string model_path;
+  std::string readings_path;
+  std::string method_name;
+  std::optional<std::string> segment_column;
+  std::optional<std::string> out;
+  ClassifierOptions classifier;
+  ColumnSpec spec;
+};
 
-  --model MODEL          model file written by footing-train
-  --readings FILE.csv    header row with at least range_m and intensity; with a
-                         material column, prints accuracy and a confusion matrix
-  --method METHOD        simple | probability (per point),
-                         majority | probability-vote | likelihood (per segment)
-  --segment-column NAME  rows with the same value form a segment; every row gets its
-                         segment's label (needed by the segment methods)
-  --min-margin NATS      likelihood: unknown below this margin (default 2); with a
-                         material column the tool prints coverage and accuracy for a
-                         range of thresholds, to calibrate it
-  --out PRED.csv         the input rows with an added 'predicted' column
-  --range-column NAME, --intensity-column NAME, --material-column NAME
-  --help                 this text
-)";
-
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "footing-classify: %s\n%s", msg.c_str(), kUsage);
-  return 2;
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--model", o.model_path, "model file written by footing-train")->type_name("MODEL")->required();
+  app.add_option("--readings", o.readings_path,
+                 "header row with at least range_m and intensity; with a material column, prints accuracy and a "
+                 "confusion matrix")
+      ->type_name("FILE.csv")
+      ->required();
+  app.add_option("--method", o.method_name,
+                 "simple | probability (per point), majority | probability-vote | likelihood (per segment)")
+      ->type_name("METHOD")
+      ->required();
+  app.add_option("--segment-column", o.segment_column,
+                 "rows with the same value form a segment; every row gets its segment's label (needed by the "
+                 "segment methods)")
+      ->type_name("NAME");
+  app.add_option("--min-margin", o.classifier.min_likelihood_margin_nats,
+                 "likelihood: unknown below this margin; with a material column the tool prints coverage and "
+                 "accuracy for a range of thresholds, to calibrate it")
+      ->type_name("NATS")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--out", o.out, "the input rows with an added 'predicted' column")->type_name("PRED.csv");
+  app.add_option("--range-column", o.spec.range, "name of the range column")->type_name("NAME")->capture_default_str();
+  app.add_option("--intensity-column", o.spec.intensity, "name of the intensity column")
+      ->type_name("NAME")
+      ->capture_default_str();
+  app.add_option("--material-column", o.spec.material, "name of the material column")
+      ->type_name("NAME")
+      ->capture_default_str();
 }
 
 int fail_msg(const std::string& msg) {
@@ -85,43 +105,25 @@ bool write_predictions(const std::string& in, const std::string& out, const std:
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const Args args = parse_args(argc, argv,
-                               {"model", "readings", "method", "segment-column", "min-margin", "out", "range-column",
-                                "intensity-column", "material-column"});
-  if (args.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.error.empty()) return usage_error(args.error);
-  const auto model_path = args.get("model");
-  const auto readings_path = args.get("readings");
-  const auto method_name = args.get("method");
-  if (!model_path || !readings_path || !method_name) return usage_error("--model, --readings and --method are required");
-  const auto method = method_from_string(*method_name);
-  if (!method) return usage_error("unknown method '" + *method_name + "'");
+int classify(const Options& o) {
+  const auto method = method_from_string(o.method_name);
+  if (!method) throw footing::tool::UsageError("unknown method '" + o.method_name + "'");
   const bool segment_method = *method == Method::majority || *method == Method::probability_vote || *method == Method::likelihood;
-  const auto segment_column = args.get("segment-column");
-  if (segment_method && !segment_column) return usage_error("method '" + *method_name + "' needs --segment-column");
-  ClassifierOptions copt;
-  if (const auto v = args.get("min-margin"); v && (!parse_number(*v, copt.min_likelihood_margin_nats) || copt.min_likelihood_margin_nats < 0.0)) {
-    return usage_error("--min-margin must be a number >= 0, got '" + *v + "'");
+  const auto& segment_column = o.segment_column;
+  if (segment_method && !segment_column) {
+    throw footing::tool::UsageError("method '" + o.method_name + "' needs --segment-column");
   }
+  const ClassifierOptions& copt = o.classifier;
 
-  const auto bytes = read_bytes(*model_path);
-  if (!bytes) return fail_msg(bytes.error());
-  const auto model = decode_model(*bytes);
-  if (!model) return fail_msg(*model_path + ": " + std::string(to_string(model.error().code)) + ": " + model.error().message);
+  const auto bytes = platform::read_file(o.model_path);
+  if (!bytes) return fail_msg(bytes.error().message());
+  const auto model = decode_model(platform::as_bytes(*bytes));
+  if (!model) return fail_msg(o.model_path + ": " + std::string(to_string(model.error().code)) + ": " + model.error().message);
 
-  ColumnSpec spec;
+  ColumnSpec spec = o.spec;
   spec.require_material = false;
   if (segment_column) spec.segment = *segment_column;
-  if (const auto v = args.get("range-column")) spec.range = *v;
-  if (const auto v = args.get("intensity-column")) spec.intensity = *v;
-  if (const auto v = args.get("material-column")) spec.material = *v;
-  const auto table = load_readings(*readings_path, spec);
+  const auto table = load_readings(o.readings_path, spec);
   if (!table) return fail_msg(table.error());
 
   // True materials must be ones the model knows, or accuracy would be meaningless.
@@ -131,8 +133,8 @@ int main(int argc, char** argv) {
     if (!m) {
       std::size_t row = 0;
       while (table->material[row] != i) ++row;
-      return fail_msg(*readings_path + ":" + std::to_string(table->line_of_row[row]) + ": material '" +
-                      table->material_names[i] + "' is not in the model " + *model_path);
+      return fail_msg(o.readings_path + ":" + std::to_string(table->line_of_row[row]) + ": material '" +
+                      table->material_names[i] + "' is not in the model " + o.model_path);
     }
     truth_index[i] = static_cast<int>(*m);
   }
@@ -183,7 +185,7 @@ int main(int argc, char** argv) {
   std::size_t unknown = 0;
   for (const std::int8_t l : label) unknown += l < 0 ? 1 : 0;
   std::printf("%zu rows%s, method %s: %zu labelled, %zu unknown", n,
-              segment_column ? (" in " + std::to_string(segments) + " segments").c_str() : "", method_name->c_str(),
+              segment_column ? (" in " + std::to_string(segments) + " segments").c_str() : "", o.method_name.c_str(),
               n - unknown, unknown);
   if (segment_column) std::printf(" (%zu points outside every material's trained range or non-finite)", skipped_points);
   std::printf("; classified in %.2f ms\n", ms);
@@ -226,12 +228,21 @@ int main(int argc, char** argv) {
     }
   }
 
-  if (const auto out = args.get("out")) {
+  if (const auto& out = o.out) {
     std::vector<std::string> names;
     for (const auto& m : model->materials) names.push_back(m.name);
     std::string error;
-    if (!write_predictions(*readings_path, *out, names, label, error)) return fail_msg(error);
+    if (!write_predictions(o.readings_path, *out, names, label, error)) return fail_msg(error);
     std::printf("wrote %s\n", out->c_str());
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "footing-classify", kDescription, [&](CLI::App& app) { define_options(app, o); },
+      [&] { return classify(o); });
 }

@@ -3,14 +3,16 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 
-#include "args.hpp"
 #include "files.hpp"
 #include "footing/intensity/model_codec.hpp"
 #include "footing/intensity/train.hpp"
 #include "footing/platform/image_io.hpp"
+#include "footing/tool/run_tool.hpp"
 #include "plot.hpp"
 #include "progress.hpp"
 #include "readings.hpp"
@@ -21,29 +23,53 @@ using namespace footing::intensity::tools;
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: footing-train --readings FILE.csv --out MODEL [options]
+constexpr const char* kDescription =
+    "Fits the distance-binned intensity model (docs/intensity-model.md) to labelled readings.";
 
-Fits the distance-binned intensity model (docs/intensity-model.md) to labelled readings.
+struct Options {
+  std::string readings_path;
+  std::string out_path;
+  std::optional<std::string> summary;
+  std::optional<std::string> plot;
+  TrainingOptions training;
+  ColumnSpec spec;
+};
 
-  --readings FILE.csv   header row with at least range_m, intensity, material columns
-                        (optional incidence_rad: validated, then ignored -- keying on it
-                        did not help, docs/intensity-model.md "Incidence angle"; any
-                        other columns are ignored)
-  --out MODEL           model file to write (format: docs/file-formats.md)
-  --bin-m W             range bin width in metres (default 0.01)
-  --min-per-bin N       readings a bin needs to be fitted (default 500)
-  --max-borrow-bins K   a sparse bin may pool up to K neighbours each side (default 5)
-  --max-fit-samples S   subsample for the iterative fits and KS (default 2048)
-  --summary FILE.csv    one row per material and fitted bin
-  --plot FILE.png       mean intensity against range with a 1-sd band per material
-  --range-column NAME, --intensity-column NAME, --material-column NAME
-                        other column names (defaults range_m, intensity, material)
-  --help                this text
-)";
-
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "footing-train: %s\n%s", msg.c_str(), kUsage);
-  return 2;
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("--readings", o.readings_path,
+                 "header row with at least range_m, intensity, material columns (optional incidence_rad: "
+                 "validated, then ignored -- keying on it did not help, docs/intensity-model.md \"Incidence "
+                 "angle\"; any other columns are ignored)")
+      ->type_name("FILE.csv")
+      ->required();
+  app.add_option("--out", o.out_path, "model file to write (format: docs/file-formats.md)")
+      ->type_name("MODEL")
+      ->required();
+  app.add_option("--bin-m", o.training.bin_m, "range bin width in metres")
+      ->type_name("W")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--min-per-bin", o.training.min_per_bin, "readings a bin needs to be fitted")
+      ->type_name("N")
+      ->check(CLI::Range(std::uint32_t{2}, std::numeric_limits<std::uint32_t>::max()))
+      ->capture_default_str();
+  app.add_option("--max-borrow-bins", o.training.max_borrow_bins, "a sparse bin may pool up to K neighbours each side")
+      ->type_name("K")
+      ->capture_default_str();
+  app.add_option("--max-fit-samples", o.training.max_fit_samples, "subsample for the iterative fits and KS")
+      ->type_name("S")
+      ->check(CLI::Range(std::uint32_t{16}, std::numeric_limits<std::uint32_t>::max()))
+      ->capture_default_str();
+  app.add_option("--summary", o.summary, "one row per material and fitted bin")->type_name("FILE.csv");
+  app.add_option("--plot", o.plot, "mean intensity against range with a 1-sd band per material")
+      ->type_name("FILE.png");
+  app.add_option("--range-column", o.spec.range, "name of the range column")->type_name("NAME")->capture_default_str();
+  app.add_option("--intensity-column", o.spec.intensity, "name of the intensity column")
+      ->type_name("NAME")
+      ->capture_default_str();
+  app.add_option("--material-column", o.spec.material, "name of the material column")
+      ->type_name("NAME")
+      ->capture_default_str();
 }
 
 bool write_summary(const std::string& path, const IntensityModel& model) {
@@ -62,55 +88,26 @@ bool write_summary(const std::string& path, const IntensityModel& model) {
   return std::fclose(f) == 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const Args args = parse_args(argc, argv,
-                               {"readings", "out", "bin-m", "min-per-bin", "max-borrow-bins", "max-fit-samples",
-                                "summary", "plot", "range-column", "intensity-column", "material-column"});
-  if (args.help) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  if (!args.error.empty()) return usage_error(args.error);
-  const auto readings_path = args.get("readings");
-  const auto out_path = args.get("out");
-  if (!readings_path || !out_path) return usage_error("--readings and --out are required");
-
-  TrainingOptions opt;
-  if (const auto v = args.get("bin-m"); v && (!parse_number(*v, opt.bin_m) || !(opt.bin_m > 0.0))) {
-    return usage_error("--bin-m must be a positive number of metres, got '" + *v + "'");
-  }
-  if (const auto v = args.get("min-per-bin"); v && (!parse_number(*v, opt.min_per_bin) || opt.min_per_bin < 2)) {
-    return usage_error("--min-per-bin must be an integer >= 2, got '" + *v + "'");
-  }
-  if (const auto v = args.get("max-borrow-bins"); v && !parse_number(*v, opt.max_borrow_bins)) {
-    return usage_error("--max-borrow-bins must be an integer >= 0, got '" + *v + "'");
-  }
-  if (const auto v = args.get("max-fit-samples"); v && (!parse_number(*v, opt.max_fit_samples) || opt.max_fit_samples < 16)) {
-    return usage_error("--max-fit-samples must be an integer >= 16, got '" + *v + "'");
-  }
-  ColumnSpec spec;
-  if (const auto v = args.get("range-column")) spec.range = *v;
-  if (const auto v = args.get("intensity-column")) spec.intensity = *v;
-  if (const auto v = args.get("material-column")) spec.material = *v;
+int train_model(const Options& o) {
+  TrainingOptions opt = o.training;
+  const ColumnSpec& spec = o.spec;
 
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  auto table = load_readings(*readings_path, spec);
+  auto table = load_readings(o.readings_path, spec);
   if (!table) {
     std::fprintf(stderr, "footing-train: %s\n", table.error().c_str());
     return 1;
   }
   if (table->material_names.size() > kMaxMaterials) {
-    std::fprintf(stderr, "footing-train: %s: %zu materials, a model holds at most %zu\n", readings_path->c_str(),
+    std::fprintf(stderr, "footing-train: %s: %zu materials, a model holds at most %zu\n", o.readings_path.c_str(),
                  table->material_names.size(), kMaxMaterials);
     return 1;
   }
   const auto t1 = std::chrono::steady_clock::now();
   const std::clock_t c1 = std::clock();
   std::printf("read %zu readings of %zu materials from %s (%zu blank lines skipped)\n", table->rows(),
-              table->material_names.size(), readings_path->c_str(), table->blank_lines);
+              table->material_names.size(), o.readings_path.c_str(), table->blank_lines);
   if (table->has_incidence) {
     std::printf("incidence_rad present and ignored: keying the model on (range, incidence) was measured not to "
                 "help on the robot's geometry (docs/intensity-model.md, \"Incidence angle\"; "
@@ -130,15 +127,15 @@ int main(int argc, char** argv) {
   const std::clock_t c2 = std::clock();
 
   const auto bytes = encode_model(*model);
-  if (auto w = write_bytes(*out_path, bytes); !w) {
+  if (auto w = write_bytes(o.out_path, bytes); !w) {
     std::fprintf(stderr, "footing-train: %s\n", w.error().c_str());
     return 1;
   }
-  if (const auto s = args.get("summary"); s && !write_summary(*s, *model)) {
+  if (const auto& s = o.summary; s && !write_summary(*s, *model)) {
     std::fprintf(stderr, "footing-train: %s: cannot write summary\n", s->c_str());
     return 1;
   }
-  if (const auto p = args.get("plot")) {
+  if (const auto& p = o.plot) {
     if (auto w = platform::write_png(*p, plot_curves(*model)); !w) {
       std::fprintf(stderr, "footing-train: %s\n", w.error().message.c_str());
       return 1;
@@ -168,7 +165,16 @@ int main(int argc, char** argv) {
   }
   const auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   const auto cpu = [](std::clock_t a, std::clock_t b) { return static_cast<double>(b - a) / CLOCKS_PER_SEC; };
-  std::printf("wrote %s (%zu bytes); read %.2f s (cpu %.2f s), fit %.2f s (cpu %.2f s)\n", out_path->c_str(),
+  std::printf("wrote %s (%zu bytes); read %.2f s (cpu %.2f s), fit %.2f s (cpu %.2f s)\n", o.out_path.c_str(),
               bytes.size(), sec(t0, t1), cpu(c0, c1), sec(t1, t2), cpu(c1, c2));
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "footing-train", kDescription, [&](CLI::App& app) { define_options(app, o); },
+      [&] { return train_model(o); });
 }

@@ -4,44 +4,42 @@
 // Writes segment ids as a 16-bit PGM (docs/file-formats.md); --repeat N segments N times
 // and prints "segment_ms median=... min=..." (segmentation only, not file I/O).
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "footing/platform/image_io.hpp"
 #include "footing/segmentation/felzenszwalb.hpp"
+#include "footing/tool/run_tool.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: footing-segment INPUT.png|INPUT.ppm --labels OUT.pgm [--sigma 0.8] [--k 300]\n"
-    "                       [--min-size 50] [--overlay OUT.png] [--repeat N]\n"
-    "Felzenszwalb-Huttenlocher colour segmentation (8-neighbour graph, reference semantics).\n"
-    "  --labels OUT.pgm   segment ids, 16-bit binary PGM (P5, maxval 65535); an error if\n"
-    "                     there are more than 65536 segments\n"
-    "  --sigma S          Gaussian smoothing in pixels, 0..8 (default 0.8)\n"
-    "  --k K              threshold scale in grey levels, > 0 (default 300)\n"
-    "  --min-size N       smallest segment in pixels (default 50)\n"
-    "  --overlay OUT.png  the image with segment boundaries drawn in red\n"
-    "  --repeat N         segment N times and print 'segment_ms median=... min=...'\n"
-    "Prints 'segments=<count> width=<w> height=<h>'.\n";
+struct Options {
+  std::string input, labels_path, overlay_path;
+  footing::segmentation::FelzenszwalbParams params;
+  int repeat = 0;
+};
 
-template <typename T>
-std::optional<T> parse_number(std::string_view s) {
-  T v{};
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc{} || ptr != s.data() + s.size()) return std::nullopt;
-  return v;
-}
-
-int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "footing-segment: %s\n%s", msg.c_str(), kUsage);
-  return 2;
+void define_options(CLI::App& app, Options& o) {
+  app.add_option("INPUT", o.input, "the image (PNG or binary PPM)")->type_name("INPUT.png|INPUT.ppm")->required();
+  app.add_option("--labels", o.labels_path,
+                 "segment ids, 16-bit binary PGM (P5, maxval 65535); an error if there are more than 65536 "
+                 "segments")
+      ->type_name("OUT.pgm")
+      ->required();
+  app.add_option("--sigma", o.params.sigma, "Gaussian smoothing in pixels, 0..8")
+      ->type_name("S")
+      ->capture_default_str();
+  app.add_option("--k", o.params.k, "threshold scale in grey levels, > 0")->type_name("K")->capture_default_str();
+  app.add_option("--min-size", o.params.min_size, "smallest segment in pixels")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--overlay", o.overlay_path, "the image with segment boundaries drawn in red")->type_name("OUT.png");
+  app.add_option("--repeat", o.repeat, "segment N times and print 'segment_ms median=... min=...'")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
 }
 
 // Red where a pixel's right or lower neighbour is in another segment.
@@ -64,50 +62,14 @@ footing::ImageRgb8 make_overlay(const footing::ImageRgb8& image,
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::string input, labels_path, overlay_path;
-  footing::segmentation::FelzenszwalbParams params;
-  int repeat = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&]() -> std::optional<std::string_view> {
-      if (i + 1 >= argc) return std::nullopt;
-      return std::string_view(argv[++i]);
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (a == "--labels" || a == "--overlay" || a == "--sigma" || a == "--k" ||
-               a == "--min-size" || a == "--repeat") {
-      const auto v = value();
-      if (!v) return usage_error(std::string(a) + " needs a value");
-      if (a == "--labels") {
-        labels_path = *v;
-      } else if (a == "--overlay") {
-        overlay_path = *v;
-      } else if (a == "--sigma" || a == "--k") {
-        const auto f = parse_number<float>(*v);
-        if (!f) return usage_error(std::string(a) + ": not a number: " + std::string(*v));
-        (a == "--sigma" ? params.sigma : params.k) = *f;
-      } else {
-        const auto n = parse_number<int>(*v);
-        if (!n || *n < 0) return usage_error(std::string(a) + ": not a count: " + std::string(*v));
-        (a == "--min-size" ? params.min_size : repeat) = *n;
-      }
-    } else if (!a.empty() && a[0] == '-') {
-      return usage_error("unknown option " + std::string(a));
-    } else if (input.empty()) {
-      input = a;
-    } else {
-      return usage_error("more than one input image");
-    }
-  }
-  if (input.empty()) return usage_error("no input image");
-  if (labels_path.empty()) return usage_error("--labels OUT.pgm is required");
+int segment(const Options& o) {
+  const std::string& input = o.input;
+  const std::string& labels_path = o.labels_path;
+  const std::string& overlay_path = o.overlay_path;
+  const footing::segmentation::FelzenszwalbParams& params = o.params;
+  const int repeat = o.repeat;
   if (!footing::segmentation::FelzenszwalbSegmenter::validate(params)) {
-    return usage_error("--sigma must be in 0..8, --k > 0, --min-size >= 0");
+    throw footing::tool::UsageError("--sigma must be in 0..8, --k > 0, --min-size >= 0");
   }
 
   auto image = footing::platform::read_image(input);
@@ -163,4 +125,15 @@ int main(int argc, char** argv) {
     std::printf("segment_ms median=%.3f min=%.3f\n", median, sorted.front());
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "footing-segment",
+      "Felzenszwalb-Huttenlocher colour segmentation (8-neighbour graph, reference semantics) of one image. "
+      "Prints 'segments=<count> width=<w> height=<h>'.",
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return segment(o); });
 }
