@@ -32,7 +32,9 @@ namespace {
 using namespace footing::loco;
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 bool parse_ul(const char* s, unsigned long& out, int base) {
   char* end = nullptr;
@@ -51,18 +53,21 @@ struct Options {
 };
 
 void define_options(CLI::App& app, Options& o, std::string& base_id_hex) {
+  footing::tool::set_usage(app, "usage: footing-gaitsel (--can IFACE | --log FILE) [options]");
   app.add_option("--can", o.can_iface, "live frames from a SocketCAN interface (can0, vcan0, ...)")
       ->type_name("IFACE");
   app.add_option("--log", o.log_path,
                  "a candump log: '(seconds.micros) iface ID#DATA' per line, as written by 'candump -l' or "
                  "footing-candump; '-' reads standard input")
       ->type_name("FILE");
-  app.add_option("--base-id", base_id_hex, "base identifier of the three messages (default 120)")->type_name("HEX");
+  app.add_option("--base-id", base_id_hex, "base identifier of the three messages (default 120)")
+      ->type_name("HEX");
   app.add_option("--tick-ms", o.tick_ms, "selector period in log/monotonic time")
       ->type_name("MS")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
-  app.add_flag("--every-decision", o.every_decision, "print the decision at every tick, not only when it changes");
+  app.add_flag("--every-decision", o.every_decision,
+               "print the decision at every tick, not only when it changes");
   app.add_flag("--quiet-frames", o.quiet_frames, "do not print decoded frames");
 }
 
@@ -71,8 +76,9 @@ const char* kMessageNames[kMessageCount] = {kMessages[0].name, kMessages[1].name
 void print_zones(const TerrainZones& z) {
   const char* band[] = {"near", "mid", "far"};
   for (unsigned b = 0; b < kBandCount; ++b) {
-    std::printf(" %s=%s:%u/%s:%u", band[b], to_string(z.zone[b][0].terrain_class), z.zone[b][0].confidence_pct,
-                to_string(z.zone[b][1].terrain_class), z.zone[b][1].confidence_pct);
+    std::printf(" %s=%s:%u/%s:%u", band[b], to_string(z.zone[b][0].terrain_class),
+                z.zone[b][0].confidence_pct, to_string(z.zone[b][1].terrain_class),
+                z.zone[b][1].confidence_pct);
   }
 }
 
@@ -89,8 +95,9 @@ void print_change(const TerrainChange& c) {
 
 void print_status(const PerceptionStatus& s) {
   std::printf(" state=%s laser=%s tilt=%s camera=%s can=%s latency=%ums dropped_scans=%u dropped_frames=%u",
-              to_string(s.state), to_string(s.laser), to_string(s.tilt), to_string(s.camera), to_string(s.can),
-              s.processing_latency_ms, s.dropped_laser_scans_total, s.dropped_camera_frames_total);
+              to_string(s.state), to_string(s.laser), to_string(s.tilt), to_string(s.camera),
+              to_string(s.can), s.processing_latency_ms, s.dropped_laser_scans_total,
+              s.dropped_camera_frames_total);
 }
 
 class Runner {
@@ -149,15 +156,17 @@ class Runner {
   }
 
   void summary() const {
-    std::fprintf(stderr, "footing-gaitsel: %llu frames not ours, %llu error frames, %llu stamps going back, %u switches\n",
-                 static_cast<unsigned long long>(rx_.not_ours()), error_frames_, stamps_backwards_, sel_.switches());
+    std::fprintf(
+        stderr,
+        "footing-gaitsel: %llu frames not ours, %llu error frames, %llu stamps going back, %u switches\n",
+        static_cast<unsigned long long>(rx_.not_ours()), error_frames_, stamps_backwards_, sel_.switches());
     for (uint8_t k = 0; k < kMessageCount; ++k) {
       const ChannelCounters& c = rx_.monitor(static_cast<MessageKind>(k)).counters();
       std::fprintf(stderr,
                    "footing-gaitsel: %s accepted=%u syncing=%u lost=%u repeated=%u out_of_sequence=%u "
                    "wrong_length=%u bad_crc=%u invalid_value=%u timeouts=%u\n",
-                   kMessageNames[k], c.accepted, c.syncing, c.lost, c.repeated, c.out_of_sequence, c.wrong_length,
-                   c.bad_crc, c.invalid_value, c.timeouts);
+                   kMessageNames[k], c.accepted, c.syncing, c.lost, c.repeated, c.out_of_sequence,
+                   c.wrong_length, c.bad_crc, c.invalid_value, c.timeouts);
     }
   }
 
@@ -182,8 +191,9 @@ class Runner {
     const bool differs = !printed_ || d.active_class != last_.active_class || d.reason != last_.reason;
     if (differs || opt_.every_decision) {
       std::printf("%s gait %s class=%s reason=%s desired=%s/%u%% step=%.3fm duty=%.2f speed<=%.2fm/s%s\n",
-                  stamp(t_ns).c_str(), to_string(d.params.gait), d.fallback ? "fallback" : to_string(d.active_class),
-                  to_string(d.reason), to_string(d.desired_class), d.desired_confidence_pct,
+                  stamp(t_ns).c_str(), to_string(d.params.gait),
+                  d.fallback ? "fallback" : to_string(d.active_class), to_string(d.reason),
+                  to_string(d.desired_class), d.desired_confidence_pct,
                   static_cast<double>(d.params.step_height_m), static_cast<double>(d.params.duty_factor),
                   static_cast<double>(d.params.speed_limit_m_per_s), d.changed ? " CHANGED" : "");
       printed_ = true;
@@ -225,8 +235,9 @@ int run_log(const Options& o) {
     auto rec = footing::platform::parse_candump_line(line);
     if (!rec) {
       ++malformed;
-      std::fprintf(stderr, "footing-gaitsel: %s:%lu: not a candump log line (%s), skipped: %s\n", o.log_path.c_str(),
-                   line_no, std::string(footing::to_string(rec.error())).c_str(), line.c_str());
+      std::fprintf(stderr, "footing-gaitsel: %s:%lu: not a candump log line (%s), skipped: %s\n",
+                   o.log_path.c_str(), line_no, std::string(footing::to_string(rec.error())).c_str(),
+                   line.c_str());
       continue;
     }
     if (rec->remote) {
@@ -236,8 +247,8 @@ int run_log(const Options& o) {
     run.frame(rec->frame, rec->stamp_ns);
   }
   run.summary();
-  std::fprintf(stderr, "footing-gaitsel: %lu lines, %lu malformed (skipped), %lu remote requests (skipped)\n", line_no,
-               malformed, remote);
+  std::fprintf(stderr, "footing-gaitsel: %lu lines, %lu malformed (skipped), %lu remote requests (skipped)\n",
+               line_no, malformed, remote);
   std::fflush(stdout);
   return malformed != 0 ? 1 : 0;
 }
@@ -281,7 +292,8 @@ int run_can(const Options& o) {
                static_cast<unsigned long long>(c.rx_ok), static_cast<unsigned long long>(c.rx_overflow));
   return status;
 #else
-  std::fprintf(stderr, "footing-gaitsel: --can %s: built without SocketCAN (hal/socketcan absent); use --log\n",
+  std::fprintf(stderr,
+               "footing-gaitsel: --can %s: built without SocketCAN (hal/socketcan absent); use --log\n",
                o.can_iface.c_str());
   return 1;
 #endif
@@ -313,7 +325,8 @@ int main(int argc, char** argv) {
       "--log.\nOutput, one line each:\n"
       "  <t_s> rx <Message> ctr=<n> <verdict> <signals...>   a frame of ours\n"
       "  <t_s> gait <gait> class=<c> reason=<r> desired=<c>/<pct>% step=<m> duty=<f> speed<=<m/s>\n"
-      "Malformed log lines are reported on standard error with their line number and counted (exit status 1). "
+      "Malformed log lines are reported on standard error with their line number and counted (exit status "
+      "1). "
       "A summary with every counter goes to standard error at the end.",
       [&](CLI::App& app) { define_options(app, o, base_id_hex); }, [&] { return run(o, base_id_hex); });
 }

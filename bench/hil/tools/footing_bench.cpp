@@ -23,23 +23,25 @@ struct Options {
 };
 
 void define_options(CLI::App& app, Options& o) {
-  app.add_option("--scenario", o.scenarios,
-                 "a built-in scenario, a scene file or 'all' (the five built-in scenarios: sidewalk1 sidewalk2 "
-                 "outdoor1 outdoor2 outdoor3); repeatable")
+  app.add_option(
+         "--scenario", o.scenarios,
+         "a built-in scenario, a scene file or 'all' (the five built-in scenarios: sidewalk1 sidewalk2 "
+         "outdoor1 outdoor2 outdoor3); repeatable")
       ->type_name("NAME|FILE.yaml|all")
       ->allow_extra_args(false)
       ->required();
   app.add_option("--segmenter", o.segmenters, "repeatable; default: every segmenter")
       ->type_name("laser|intensity|cloud|color")
       ->allow_extra_args(false)
-      ->check(CLI::IsMember({"laser", "intensity", "cloud", "color"}));
+      ->check(tool::one_of({"laser", "intensity", "cloud", "color"}));
   app.add_option("--classifier", o.classifiers, "repeatable; default: every classifier")
       ->type_name("simple|majority|probability-vote|likelihood")
       ->allow_extra_args(false)
-      ->check(CLI::IsMember({"simple", "majority", "probability-vote", "likelihood"}));
-  app.add_option("--faults", o.faults,
-                 "comma-separated KIND@SECONDS[:ARG], KIND one of corrupt, checksum, drop (ARG: scans affected), "
-                 "unplug, camera-stall, bus-off (ARG: duration in s, default 0.5)")
+      ->check(tool::one_of({"simple", "majority", "probability-vote", "likelihood"}));
+  app.add_option(
+         "--faults", o.faults,
+         "comma-separated KIND@SECONDS[:ARG], KIND one of corrupt, checksum, drop (ARG: scans affected), "
+         "unplug, camera-stall, bus-off (ARG: duration in s, default 0.5)")
       ->type_name("SPEC");
   app.add_option("--seed", o.bench.seed, "random seed")->type_name("N")->capture_default_str();
   app.add_option("--duration", o.bench.duration_s, "simulated seconds per scenario")
@@ -47,7 +49,7 @@ void define_options(CLI::App& app, Options& o) {
       ->capture_default_str();
   app.add_option("--camera", o.camera, "the simulated camera's pixel format")
       ->type_name("yuyv|mjpeg")
-      ->check(CLI::IsMember({"yuyv", "mjpeg"}));
+      ->check(tool::one_of({"yuyv", "mjpeg"}));
   app.add_option("--report", o.report_dir, "where the tables, overlays, CAN traces and fault report go")
       ->type_name("DIR")
       ->required();
@@ -107,9 +109,10 @@ int run_bench(const Options& o) {
         best_name = std::string(hil::to_string(c.segmenter)) + "+" + hil::to_string(c.classifier);
       }
     }
-    std::printf("%-10s best %-28s %5.1f %%  streaming %5.1f %%  latency p99 %.2f ms  (%.1f s simulated, %.1f s)\n",
-                r->scenario.c_str(), best_name.c_str(), 100.0 * best, 100.0 * r->streaming.accuracy(),
-                hil::percentile(r->latency_ms, 99), r->simulated_s, r->wall_s);
+    std::printf(
+        "%-10s best %-28s %5.1f %%  streaming %5.1f %%  latency p99 %.2f ms  (%.1f s simulated, %.1f s)\n",
+        r->scenario.c_str(), best_name.c_str(), 100.0 * best, 100.0 * r->streaming.accuracy(),
+        hil::percentile(r->latency_ms, 99), r->simulated_s, r->wall_s);
     results.push_back(std::move(*r));
   }
   if (!hil::write_report(report_dir, results, opt, &err)) {
@@ -121,7 +124,8 @@ int run_bench(const Options& o) {
     for (const auto& f : r.faults) failed += f.passed ? 0 : 1;
     if (r.corrupted_scans_used > 0) ++failed;
   }
-  std::printf("report: %s (metrics.csv, table.md, chart.png, overlays, CAN traces, faults.md)\n", report_dir.c_str());
+  std::printf("report: %s (metrics.csv, table.md, chart.png, overlays, CAN traces, faults.md)\n",
+              report_dir.c_str());
   if (!opt.faults.empty()) std::printf("faults: %d assertion(s) failed\n", failed);
   return failed == 0 ? 0 : 1;
 }
@@ -133,7 +137,9 @@ int main(int argc, char** argv) {
   return tool::run_tool(
       argc, argv, "footing-bench",
       "Runs the on-board pipeline through the simulated HAL (real Hokuyo driver on SCIP bytes, real camera "
-      "decode, simulated CAN) on a scenario and scores it against ground truth. Without --segmenter/--classifier "
-      "every combination is evaluated (the paper's Figs. 3-7). Exit status 1 also when a fault assertion failed.",
+      "decode, simulated CAN) on a scenario and scores it against ground truth. Without "
+      "--segmenter/--classifier "
+      "every combination is evaluated (the paper's Figs. 3-7). Exit status 1 also when a fault assertion "
+      "failed.",
       [&](CLI::App& app) { define_options(app, o); }, [&] { return run_bench(o); });
 }

@@ -1,6 +1,6 @@
 // footing-collect: labelled laser readings per material, in footing-train's CSV format.
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -25,18 +25,24 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--scenario", o.scenario, "built-in scenario (sidewalk1 ... outdoor3) or a scene YAML file")
       ->type_name("NAME|FILE")
       ->required();
-  app.add_option("--out", o.out, "output file ('-' for standard output)")->type_name("READINGS.csv")->required();
+  app.add_option("--out", o.out, "output file ('-' for standard output)")
+      ->type_name("READINGS.csv")
+      ->required();
   app.add_option("--per-material", o.collect.per_material, "valid readings per material")
       ->type_name("N")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "override the scene's seed")->type_name("S");
-  app.add_option("--min-range", o.collect.min_range_m, "shortest range in metres")->type_name("M")->capture_default_str();
-  app.add_option("--max-range", o.collect.max_range_m, "longest range in metres")->type_name("M")->capture_default_str();
+  app.add_option("--min-range", o.collect.min_range_m, "shortest range in metres")
+      ->type_name("M")
+      ->capture_default_str();
+  app.add_option("--max-range", o.collect.max_range_m, "longest range in metres")
+      ->type_name("M")
+      ->capture_default_str();
   app.add_option("--geometry", o.geometry,
                  "ground: sensor 0.2 m .. (tilt axis height + 0.12 m) above the ground, so incidence follows "
                  "range as on the robot; uniform: incidence uniform in 0..85 degrees at every range")
       ->type_name("ground|uniform")
-      ->check(CLI::IsMember({"ground", "uniform"}))
+      ->check(footing::tool::one_of({"ground", "uniform"}))
       ->capture_default_str();
 }
 
@@ -76,7 +82,8 @@ int collect(const Options& o) {
     return 1;
   }
   if (!status) {
-    std::fprintf(stderr, "footing-collect: invalid range or height interval (min-range %.3f, max-range %.3f)\n",
+    std::fprintf(stderr,
+                 "footing-collect: invalid range or height interval (min-range %.3f, max-range %.3f)\n",
                  opt.min_range_m, opt.max_range_m);
     return 2;
   }
@@ -87,8 +94,9 @@ int collect(const Options& o) {
   const auto s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (auto m : footing::kMaterials) {
     const auto i = static_cast<std::size_t>(m);
-    std::fprintf(stderr, "%-8s %10llu readings, %8llu dropped as error codes\n", std::string(to_string(m)).c_str(),
-                 static_cast<unsigned long long>(stats.readings[i]), static_cast<unsigned long long>(stats.dropped[i]));
+    std::fprintf(stderr, "%-8s %10llu readings, %8llu dropped as error codes\n",
+                 std::string(to_string(m)).c_str(), static_cast<unsigned long long>(stats.readings[i]),
+                 static_cast<unsigned long long>(stats.dropped[i]));
   }
   std::fprintf(stderr, "footing-collect: %s in %.2f s\n", out_path.c_str(), s);
   return 0;
@@ -101,7 +109,8 @@ int main(int argc, char** argv) {
   return footing::tool::run_tool(
       argc, argv, "footing-collect",
       "Simulates the paper's data collection: for each of grass, sand, concrete and metal, a UTM-30LX over a "
-      "large patch of that material reports readings across ranges and incidence angles. The scenario supplies "
+      "large patch of that material reports readings across ranges and incidence angles. The scenario "
+      "supplies "
       "the laser model, the sensor height and the seed. Output: CSV with header "
       "range_m,intensity,material,incidence_rad (docs/file-formats.md).",
       [&](CLI::App& app) { define_options(app, o); }, [&] { return collect(o); });

@@ -22,7 +22,9 @@ using namespace footing::hal::hokuyo;
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 struct Options {
   std::string device, host, out;
@@ -34,6 +36,10 @@ struct Options {
 };
 
 void define_options(CLI::App& app, Options& o) {
+  tool::set_usage(app,
+                  "usage: footing-scan (--device PATH | --host HOST[:PORT]) [--info] [--count N]\n"
+                  "                    [--distance-only] [--first STEP --last STEP] [--cluster N]\n"
+                  "                    [--out FILE.csv|FILE.pcd] [--timeout-s S]");
   app.add_option("--device", o.device, "USB serial device, e.g. /dev/ttyACM0")->type_name("PATH");
   app.add_option("--host", o.host, "Ethernet model (default port 10940), e.g. 192.168.0.10")
       ->type_name("HOST[:PORT]");
@@ -60,13 +66,21 @@ void define_options(CLI::App& app, Options& o) {
       ->check(CLI::PositiveNumber);
 }
 
+std::optional<long> to_long(const char* s) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s, &end, 10);
+  if (errno != 0 || end == s || *end != '\0') return std::nullopt;
+  return v;
+}
+
 void print_info(const SensorInfo& i) {
   std::printf("VEND: %s\nPROD: %s\nFIRM: %s\nPROT: %s\nSERI: %s\n", i.vendor.c_str(), i.product.c_str(),
               i.firmware.c_str(), i.protocol.c_str(), i.serial.c_str());
   std::printf("MODL: %s\nDMIN: %u\nDMAX: %u\nARES: %u\nAMIN: %u\nAMAX: %u\nAFRT: %u\nSCAN: %u\n",
               i.model.c_str(), i.dmin_mm, i.dmax_mm, i.ares, i.amin, i.amax, i.afrt, i.scan_rpm);
-  std::printf("LASR: %s\nSCSP: %s\nMESM: %s\nSBPS: %s\nTIME: %s\nSTAT: %s\n", i.laser.c_str(), i.speed.c_str(),
-              i.mode.c_str(), i.bitrate.c_str(), i.time.c_str(), i.state.c_str());
+  std::printf("LASR: %s\nSCSP: %s\nMESM: %s\nSBPS: %s\nTIME: %s\nSTAT: %s\n", i.laser.c_str(),
+              i.speed.c_str(), i.mode.c_str(), i.bitrate.c_str(), i.time.c_str(), i.state.c_str());
 }
 
 void write_csv_rows(std::FILE* f, const LaserScan& s) {
@@ -124,7 +138,8 @@ int scan(Options& o) {
     host.resize(colon);
   }
   if (device.empty() == host.empty()) throw tool::UsageError("give exactly one of --device or --host");
-  if (cfg.first_step.has_value() != cfg.last_step.has_value()) throw tool::UsageError("--first and --last go together");
+  if (cfg.first_step.has_value() != cfg.last_step.has_value())
+    throw tool::UsageError("--first and --last go together");
   const bool pcd = out.size() > 4 && out.compare(out.size() - 4, 4, ".pcd") == 0;
   const bool csv = !pcd;
   if (!out.empty() && !pcd && !(out.size() > 4 && out.compare(out.size() - 4, 4, ".csv") == 0)) {
@@ -144,10 +159,11 @@ int scan(Options& o) {
   HokuyoScanner scanner(std::move(transport), clock, cfg);
   if (auto s = scanner.start(); !s) {
     const auto st = scanner.last_status_error();
-    std::fprintf(stderr, "footing-scan: cannot start %s: %s", where.c_str(), std::string(to_string(s.error())).c_str());
+    std::fprintf(stderr, "footing-scan: cannot start %s: %s", where.c_str(),
+                 std::string(to_string(s.error())).c_str());
     if (st.code[0] != 0) {
-      std::fprintf(stderr, " (sensor answered %c%c to %c%c: %s)", st.code[0], st.code[1], st.cmd[0], st.cmd[1],
-                   std::string(st.name).c_str());
+      std::fprintf(stderr, " (sensor answered %c%c to %c%c: %s)", st.code[0], st.code[1], st.cmd[0],
+                   st.cmd[1], std::string(st.name).c_str());
     }
     std::fprintf(stderr, "\n");
     return 1;
@@ -179,7 +195,8 @@ int scan(Options& o) {
   int rc = 0;
   while (g_stop == 0 && (count == 0 || written < count)) {
     if (give_up != 0 && clock.now_ns() > give_up) {
-      std::fprintf(stderr, "footing-scan: timed out after %ld s with %ld of %ld scans\n", timeout_s, written, count);
+      std::fprintf(stderr, "footing-scan: timed out after %ld s with %ld of %ld scans\n", timeout_s, written,
+                   count);
       rc = 1;
       break;
     }
@@ -198,13 +215,14 @@ int scan(Options& o) {
     rc = 1;
   }
   const auto c = scanner.counters();
-  std::fprintf(stderr,
-               "footing-scan: %ld scans written; dropped scans %llu, bad checksums %llu, truncated lines %llu, "
-               "status errors %llu, reconnects %llu, timeouts %llu, frozen stamps %llu\n",
-               written, static_cast<unsigned long long>(c.scans_dropped),
-               static_cast<unsigned long long>(c.bad_checksums), static_cast<unsigned long long>(c.truncated_lines),
-               static_cast<unsigned long long>(c.status_errors), static_cast<unsigned long long>(c.reconnects),
-               static_cast<unsigned long long>(c.timeouts), static_cast<unsigned long long>(c.frozen_stamps));
+  std::fprintf(
+      stderr,
+      "footing-scan: %ld scans written; dropped scans %llu, bad checksums %llu, truncated lines %llu, "
+      "status errors %llu, reconnects %llu, timeouts %llu, frozen stamps %llu\n",
+      written, static_cast<unsigned long long>(c.scans_dropped),
+      static_cast<unsigned long long>(c.bad_checksums), static_cast<unsigned long long>(c.truncated_lines),
+      static_cast<unsigned long long>(c.status_errors), static_cast<unsigned long long>(c.reconnects),
+      static_cast<unsigned long long>(c.timeouts), static_cast<unsigned long long>(c.frozen_stamps));
   return rc;
 }
 

@@ -20,7 +20,9 @@ using namespace footing::hal::sim;
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
+void on_signal(int) {
+  g_stop = 1;
+}
 
 struct Options {
   std::string pty, port_file;
@@ -31,15 +33,22 @@ struct Options {
 };
 
 void define_options(CLI::App& app, Options& o) {
+  tool::set_usage(app,
+                  "usage: footing-sim-hokuyo (--pty LINK | --tcp PORT) [--port-file FILE] [--duration-s S]\n"
+                  "                          [--stamp-start MS] [--no-tm] [--fault-every K]");
   app.add_option("--pty", o.pty,
                  "create a pseudo-terminal and a symlink LINK to it (use it as footing-scan --device LINK)")
       ->type_name("LINK");
   app.add_option("--tcp", o.tcp, "listen on 127.0.0.1:PORT (0: any free port)")
       ->type_name("PORT")
       ->check(CLI::Range(0, 65535));
-  app.add_option("--port-file", o.port_file, "write the TCP port number to FILE once listening")->type_name("FILE");
-  app.add_option("--duration-s", o.duration_s, "stop after S seconds")->type_name("S")->check(CLI::NonNegativeNumber);
-  app.add_option("--stamp-start", o.stamp_start_ms, "sensor clock at start (16777000 shows the 24-bit wrap soon)")
+  app.add_option("--port-file", o.port_file, "write the TCP port number to FILE once listening")
+      ->type_name("FILE");
+  app.add_option("--duration-s", o.duration_s, "stop after S seconds")
+      ->type_name("S")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--stamp-start", o.stamp_start_ms,
+                 "sensor clock at start (16777000 shows the 24-bit wrap soon)")
       ->type_name("MS")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--no-tm", o.no_tm, "refuse TM (time sync) with 0E, like older firmware");
@@ -66,8 +75,8 @@ int serve(const Options& o) {
   auto server = tcp ? SimScipServer::serve_tcp(sensor, static_cast<std::uint16_t>(*tcp))
                     : SimScipServer::serve_pty(sensor, pty);
   if (!server) {
-    std::fprintf(stderr, "footing-sim-hokuyo: cannot serve: %s (%s)\n", std::string(to_string(server.error())).c_str(),
-                 std::strerror(errno));
+    std::fprintf(stderr, "footing-sim-hokuyo: cannot serve: %s (%s)\n",
+                 std::string(to_string(server.error())).c_str(), std::strerror(errno));
     return 1;
   }
   if (tcp) {
@@ -101,9 +110,12 @@ int serve(const Options& o) {
   }
   (*server)->stop();
   const auto c = sensor.counters();
-  std::fprintf(stderr, "footing-sim-hokuyo: %llu commands, %llu scans sent, %llu faults injected, %llu unknown commands\n",
-               static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.scans_sent),
-               static_cast<unsigned long long>(c.faults_injected), static_cast<unsigned long long>(c.unknown_commands));
+  std::fprintf(
+      stderr,
+      "footing-sim-hokuyo: %llu commands, %llu scans sent, %llu faults injected, %llu unknown commands\n",
+      static_cast<unsigned long long>(c.commands), static_cast<unsigned long long>(c.scans_sent),
+      static_cast<unsigned long long>(c.faults_injected),
+      static_cast<unsigned long long>(c.unknown_commands));
   return 0;
 }
 

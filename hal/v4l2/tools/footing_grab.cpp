@@ -29,12 +29,16 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--device", o.config.device, "the V4L2 capture device, e.g. /dev/video0")
       ->type_name("PATH")
       ->required();
-  app.add_option("--count", o.count, "frames to grab")->type_name("N")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--count", o.count, "frames to grab")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--out", o.out_dir, "save each frame as DIR/frame-SEQUENCE.png (8-bit RGB); DIR is created")
       ->type_name("DIR");
-  app.add_option("--format", o.format, "yuyv, mjpeg or rgb24 (default: the first of yuyv, mjpeg, rgb24 offered)")
-      ->type_name("F")
-      ->check(CLI::IsMember({"yuyv", "mjpeg", "rgb24"}));
+  app.add_option("--format", o.format,
+                 "yuyv, mjpeg or rgb24 (default: the first of yuyv, mjpeg, rgb24 offered)")
+      ->type_name("yuyv|mjpeg|rgb24")
+      ->check(footing::tool::one_of({"yuyv", "mjpeg", "rgb24"}));
   app.add_option("--size", o.size, "frame size (default 640x480)")->type_name("WxH");
   app.add_option("--fps", o.config.frame_rate_hz, "frame rate asked for")
       ->type_name("R")
@@ -81,8 +85,8 @@ int grab(Options& o) {
     return 1;
   }
   const auto& n = camera.negotiated();
-  std::printf("device %s driver %s card \"%s\" bus %s\n", n.device_path.c_str(), n.driver.c_str(), n.card.c_str(),
-              n.bus_info.c_str());
+  std::printf("device %s driver %s card \"%s\" bus %s\n", n.device_path.c_str(), n.driver.c_str(),
+              n.card.c_str(), n.bus_info.c_str());
   std::printf("format %s %dx%d bytes_per_line %u rate_hz %.3f buffers %d stamps %s\n",
               footing::hal::to_string(n.format), n.width_px, n.height_px, n.bytes_per_line, n.frame_rate_hz,
               n.buffers, n.monotonic_stamps ? "monotonic" : "dequeue-time");
@@ -133,7 +137,8 @@ int grab(Options& o) {
   std::printf("summary frames %llu dropped %llu decode_errors %llu stalls %llu reopens %llu\n",
               static_cast<unsigned long long>(c.camera.frames_ok),
               static_cast<unsigned long long>(c.camera.frames_dropped),
-              static_cast<unsigned long long>(c.camera.decode_errors), static_cast<unsigned long long>(c.camera.stalls),
+              static_cast<unsigned long long>(c.camera.decode_errors),
+              static_cast<unsigned long long>(c.camera.stalls),
               static_cast<unsigned long long>(c.camera.reopens));
   camera.stop();
   return status;
@@ -147,6 +152,7 @@ int main(int argc, char** argv) {
       argc, argv, "footing-grab",
       "Streams from the V4L2 capture device PATH with Footing's V4L2 driver. Prints the negotiated device, "
       "format, size and rate, then one line per frame: 'frame SEQUENCE stamp_ns STAMP dt_ms INTERVAL [saved "
-      "FILE]', and a summary with the frames dropped (sequence gaps) and decode errors. Exit status 3: timeout.",
+      "FILE]', and a summary with the frames dropped (sequence gaps) and decode errors. Exit status 3: "
+      "timeout.",
       [&](CLI::App& app) { define_options(app, o); }, [&] { return grab(o); });
 }

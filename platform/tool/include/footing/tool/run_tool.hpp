@@ -15,8 +15,15 @@
 // by an uncaught exception (std::terminate, a core dump and no message).
 #pragma once
 
+// g++ 12 at -O2 reports a "potential null pointer dereference" inside CLI11's inlined
+// std::vector<std::string> growth (a false positive); not ours to fix, so not reported.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -26,6 +33,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace footing::tool {
 
@@ -40,15 +48,89 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Fills `text` into lines of at most `width` columns, each continuation line indented by
+// `indent` spaces. A '\n' in the text starts a new line; a line that begins with a space
+// is preformatted and kept as it is.
+inline std::string wrap_text(std::string_view text, std::size_t indent, std::size_t first_column,
+                             std::size_t width = 80) {
+  std::string out;
+  std::size_t column = first_column;
+  bool first_line = true;
+  while (true) {
+    const std::size_t eol = text.find('\n');
+    const std::string_view line = text.substr(0, eol);
+    if (!first_line) {
+      out += '\n';
+      out.append(indent, ' ');
+      column = indent;
+    }
+    if (!line.empty() && line.front() == ' ') {
+      out += line;
+    } else {
+      std::size_t pos = 0;
+      bool line_start = true;
+      while (pos < line.size()) {
+        const std::size_t end = std::min(line.find(' ', pos), line.size());
+        const std::string_view word = line.substr(pos, end - pos);
+        if (!word.empty()) {
+          if (!line_start && column + 1 + word.size() > width) {
+            out += '\n';
+            out.append(indent, ' ');
+            column = indent;
+            line_start = true;
+          }
+          if (!line_start) {
+            out += ' ';
+            ++column;
+          }
+          out += word;
+          column += word.size();
+          line_start = false;
+        }
+        pos = end + 1;
+      }
+    }
+    first_line = false;
+    if (eol == std::string_view::npos) break;
+    text.remove_prefix(eol + 1);
+  }
+  return out;
+}
+
 // Help as "usage: NAME [OPTIONS]" first (or the tool's own synopsis, set_usage()), then the
-// description, options and footer.
+// description, options and footer, filled to 80 columns.
 class HelpFormatter : public CLI::Formatter {
  public:
-  HelpFormatter() { label("Usage", "usage"); }
+  HelpFormatter() {
+    label("Usage", "usage");
+    column_width(kNameColumns);
+  }
   void set_usage(std::string synopsis) { usage_ = std::move(synopsis); }
   std::string make_usage(const CLI::App* app, std::string name) const override {
     if (usage_.empty()) return CLI::Formatter::make_usage(app, std::move(name));
     return usage_ + "\n";
+  }
+  std::string make_description(const CLI::App* app) const override {
+    const std::string d = app->get_description();
+    return d.empty() ? std::string() : wrap_text(d, 0, 0) + "\n";
+  }
+  std::string make_footer(const CLI::App* app) const override {
+    const std::string f = app->get_footer();
+    return f.empty() ? std::string() : wrap_text(f, 0, 0) + "\n";
+  }
+  // "  --name VALUE   description", the description filled beside the names, or below
+  // them when the names are wider than their column.
+  std::string make_option(const CLI::Option* opt, bool is_positional) const override {
+    std::string out = "  " + make_option_name(opt, is_positional) + make_option_opts(opt);
+    const std::string desc = make_option_desc(opt);
+    if (desc.empty()) return out + "\n";
+    if (out.size() + 1 > kNameColumns) {
+      out += "\n";
+      out.append(kNameColumns, ' ');
+    } else {
+      out.append(kNameColumns - out.size(), ' ');
+    }
+    return out + wrap_text(desc, kNameColumns, kNameColumns) + "\n";
   }
   std::string make_help(const CLI::App* app, std::string name, CLI::AppFormatMode mode) const override {
     if (mode == CLI::AppFormatMode::Sub) return make_expanded(app);
@@ -61,6 +143,7 @@ class HelpFormatter : public CLI::Formatter {
   }
 
  private:
+  static constexpr std::size_t kNameColumns = 26;
   std::string usage_;
 };
 
@@ -68,7 +151,6 @@ class HelpFormatter : public CLI::Formatter {
 // statuses. A tool adds its options to it.
 inline void configure_app(CLI::App& app) {
   app.formatter(std::make_shared<HelpFormatter>());
-  app.get_formatter()->column_width(28);
   app.footer("Exit status: 0 done, 1 runtime failure (bad input, device or I/O error), 2 bad usage.");
 }
 
@@ -77,8 +159,15 @@ inline void configure_app(CLI::App& app) {
 inline void set_usage(CLI::App& app, std::string synopsis) {
   auto f = std::make_shared<HelpFormatter>();
   f->set_usage(std::move(synopsis));
-  f->column_width(28);
   app.formatter(std::move(f));
+}
+
+// A value that must be one of `names`; the option's type_name lists them in the help
+// ("yuyv|mjpeg"), so the validator adds no text of its own there.
+inline CLI::Validator one_of(std::vector<std::string> names) {
+  CLI::Validator v = CLI::IsMember(std::move(names));
+  v.description("");
+  return v;
 }
 
 // Prints a usage error the same way for every tool and returns kExitUsage.
@@ -103,6 +192,10 @@ inline int parse_or_exit(CLI::App& app, int argc, const char* const* argv, std::
     std::fputs((app.version() + "\n").c_str(), stdout);
     return kExitOk;
   } catch (const CLI::ParseError& e) {
+    // CLI11 checks required options before unknown ones; a misspelt option is the more
+    // useful message ("--scenaro" rather than "--scenario is required").
+    if (const auto extras = app.remaining(); !extras.empty())
+      return usage_error(name, CLI::ExtrasError(extras).what());
     return usage_error(name, e.what());
   }
   return -1;
@@ -113,8 +206,8 @@ inline int parse_or_exit(CLI::App& app, int argc, const char* const* argv, std::
 // a UsageError or CLI11 error ends with status 2, std::bad_alloc with "out of memory" and
 // status 1, anything else with its message and status 1.
 template <typename Define, typename Body>
-int run_tool(int argc, const char* const* argv, std::string_view name, std::string description, Define&& define,
-             Body&& body) noexcept {
+int run_tool(int argc, const char* const* argv, std::string_view name, std::string description,
+             Define&& define, Body&& body) noexcept {
   const auto fail = [name](std::string_view what) {
     std::fprintf(stderr, "%.*s: error: %.*s\n", static_cast<int>(name.size()), name.data(),
                  static_cast<int>(what.size()), what.data());
