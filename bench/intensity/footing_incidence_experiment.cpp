@@ -29,7 +29,8 @@ constexpr const char* kDescription =
     "range-only model per incidence bin, chosen by each point's incidence -- on the training readings, and "
     "prints both models' accuracy on the test readings: per point (probability) and per segment (likelihood, "
     "the library's rule). docs/intensity-model.md, \"Incidence angle\", has the measurement and the "
-    "commands.\nBoth files need range_m, intensity, material and incidence_rad columns (footing-collect writes "
+    "commands.\nBoth files need range_m, intensity, material and incidence_rad columns (footing-collect "
+    "writes "
     "them; bench/intensity/scan_to_readings.py converts footing-world-scan output).";
 
 struct Options {
@@ -43,7 +44,9 @@ struct Options {
 };
 
 void define_options(CLI::App& app, Options& o) {
-  app.add_option("--train", o.train, "comma-separated training CSVs")->type_name("A.csv[,B.csv...]")->required();
+  app.add_option("--train", o.train, "comma-separated training CSVs")
+      ->type_name("A.csv[,B.csv...]")
+      ->required();
   app.add_option("--test", o.test, "comma-separated test CSVs (materials must occur in training)")
       ->type_name("C.csv[,D.csv...]")
       ->required();
@@ -62,9 +65,10 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--incidence-edges-deg", o.edges_deg,
                  "explicit interior bin edges in degrees, e.g. 60,75,82 (overrides K)")
       ->type_name("L");
-  app.add_option("--incidence-noise-deg", o.noise_deg,
-                 "add N(0, S) degrees to the test incidence, as an estimate from the cloud's normals would be off "
-                 "(0: the true angle)")
+  app.add_option(
+         "--incidence-noise-deg", o.noise_deg,
+         "add N(0, S) degrees to the test incidence, as an estimate from the cloud's normals would be off "
+         "(0: the true angle)")
       ->type_name("S")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -84,7 +88,8 @@ void define_options(CLI::App& app, Options& o) {
       ->type_name("S")
       ->check(CLI::Range(std::uint32_t{16}, std::numeric_limits<std::uint32_t>::max()))
       ->capture_default_str();
-  app.add_option("--min-margin", o.classifier.min_likelihood_margin_nats, "likelihood threshold for the coverage column")
+  app.add_option("--min-margin", o.classifier.min_likelihood_margin_nats,
+                 "likelihood threshold for the coverage column")
       ->type_name("NATS")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -269,6 +274,6 @@ int experiment(const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   return tool::run_tool(
-      argc, argv, "footing-incidence-experiment", kDescription, [&](CLI::App& app) { define_options(app, o); },
-      [&] { return experiment(o); });
+      argc, argv, "footing-incidence-experiment", kDescription,
+      [&](CLI::App& app) { define_options(app, o); }, [&] { return experiment(o); });
 }

@@ -33,11 +33,13 @@ std::expected<std::string, FileError> read_file(const std::filesystem::path& pat
   char buf[65536];
   while (const std::size_t n = std::fread(buf, 1, sizeof buf, f.get())) {
     if (out.size() + n > max_bytes) {
-      return file_fail(Error::capacity_exceeded, path, "more than the limit of " + std::to_string(max_bytes) + " bytes");
+      return file_fail(Error::capacity_exceeded, path,
+                       "more than the limit of " + std::to_string(max_bytes) + " bytes");
     }
     out.append(buf, n);
   }
-  if (std::ferror(f.get()) != 0) return file_fail(Error::io_error, path, std::string("read error: ") + std::strerror(errno));
+  if (std::ferror(f.get()) != 0)
+    return file_fail(Error::io_error, path, std::string("read error: ") + std::strerror(errno));
   return out;
 }
 

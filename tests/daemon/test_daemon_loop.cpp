@@ -321,9 +321,11 @@ TEST_CASE("command line: modes, values and refusals", "[daemon][cli]") {
   CHECK(parse({"--config"}).error() == "--config: 1 required FILE missing");
   CHECK(parse({"--config", "a", "--replay", "r", "--record", "d"}).error() == "--record and --replay exclude each other");
   CHECK(parse({"--config", "a", "--speed", "2"}).error() == "--speed applies to --replay only");
-  CHECK(parse({"--config", "a", "--replay", "r", "--speed", "fast"}).error() == "--speed: Value fast not in range 0 to 1000");
+  CHECK(parse({"--config", "a", "--replay", "r", "--speed", "fast"}).error() ==
+        "--speed: Value fast not in range 0 to 1000");
   CHECK(parse({"--config", "a", "--replay", "r", "--speed", "1001"}).has_value() == false);
-  CHECK(parse({"--config", "a", "--check-config", "b"}).error() == "only one of --config and --check-config, once");
+  CHECK(parse({"--config", "a", "--check-config", "b"}).error() ==
+        "only one of --config and --check-config, once");
   CHECK(parse({"--frobnicate"}).error() == "The following argument was not expected: --frobnicate");
 }
 

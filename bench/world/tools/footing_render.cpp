@@ -1,9 +1,9 @@
 // footing-render: renders the simulated camera's view of a scenario (and its ground-truth
 // labels) to PNG.
 #include <chrono>
-#include <ctime>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <optional>
 #include <string>
 
@@ -28,8 +28,9 @@ struct Options {
 };
 
 void define_options(CLI::App& app, Options& o) {
-  app.add_option("--scenario", o.scenario,
-                 "built-in scenario (sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3) or a scene YAML file")
+  app.add_option(
+         "--scenario", o.scenario,
+         "built-in scenario (sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3) or a scene YAML file")
       ->type_name("NAME|FILE")
       ->required();
   app.add_option("--out", o.out, "rendered colour image (PNG)")->type_name("FRAME.png")->required();
@@ -133,7 +134,8 @@ int main(int argc, char** argv) {
   Options o;
   return footing::tool::run_tool(
       argc, argv, "footing-render",
-      "Renders the camera image the simulated world shows at a time, with lens distortion, procedural textures "
+      "Renders the camera image the simulated world shows at a time, with lens distortion, procedural "
+      "textures "
       "and the scene's sun and shade. Prints the render time.",
       [&](CLI::App& app) { define_options(app, o); }, [&] { return render(o); });
 }

@@ -1,8 +1,8 @@
 // footing-world-scan: runs the simulated laser over a scenario for a while and reports how fast
 // it simulates; optionally writes every step with its ground truth as CSV.
+#include <array>
 #include <chrono>
 #include <cmath>
-#include <array>
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -25,7 +25,10 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--scenario", o.scenario, "built-in scenario (sidewalk1 ... outdoor3) or a scene YAML file")
       ->type_name("NAME|FILE")
       ->required();
-  app.add_option("--seconds", o.seconds, "simulated time")->type_name("S")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--seconds", o.seconds, "simulated time")
+      ->type_name("S")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--out", o.out,
                  "every step: t_s,step,tilt_rad,range_mm_or_code,intensity,truth,x_m,y_m,z_m,true_range_m,"
                  "incidence_rad (world frame, ground truth)")
@@ -106,7 +109,8 @@ int main(int argc, char** argv) {
   Options o;
   return footing::tool::run_tool(
       argc, argv, "footing-world-scan",
-      "Simulates UTM-30LX scans (1081 steps, 40 scans/s) with the scenario's tilt profile and robot path, and "
+      "Simulates UTM-30LX scans (1081 steps, 40 scans/s) with the scenario's tilt profile and robot path, "
+      "and "
       "prints the simulation speed and per-material statistics.",
       [&](CLI::App& app) { define_options(app, o); }, [&] { return scan(o); });
 }

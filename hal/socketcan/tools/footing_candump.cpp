@@ -36,16 +36,18 @@ struct Options {
 
 void define_options(CLI::App& app, Options& o) {
   app.add_option("IFACE", o.config.interface, "the SocketCAN interface (e.g. can0, vcan0)")->required();
-  app.add_option("--log", o.log_path, "write the lines to FILE instead of standard output")->type_name("FILE");
+  app.add_option("--log", o.log_path, "write the lines to FILE instead of standard output")
+      ->type_name("FILE");
   app.add_option("--count", o.count, "exit after N frames (error frames included)")
       ->type_name("N")
       ->check(CLI::PositiveNumber);
   app.add_option("--timeout-ms", o.timeout_ms, "exit with status 3 when no frame arrives for MS milliseconds")
       ->type_name("MS")
       ->check(CLI::PositiveNumber);
-  app.add_option("--filter", o.filters,
-                 "receive only ids with (id & MASK) == (ID & MASK), hex; an ID of more than 3 digits is a 29-bit "
-                 "id. Repeatable.")
+  app.add_option(
+         "--filter", o.filters,
+         "receive only ids with (id & MASK) == (ID & MASK), hex; an ID of more than 3 digits is a 29-bit "
+         "id. Repeatable.")
       ->type_name("ID:MASK")
       ->allow_extra_args(false);  // one ID:MASK per --filter, so IFACE after it stays IFACE
   app.add_flag("--no-errors", o.no_errors, "do not receive controller error frames");
@@ -64,7 +66,8 @@ int dump(Options& o) {
         !parse_u64(spec.substr(colon + 1).c_str(), mask, 16) || id > 0x1FFFFFFFULL) {
       throw footing::tool::UsageError("--filter wants ID:MASK in hex, got '" + spec + "'");
     }
-    config.filters.push_back({static_cast<std::uint32_t>(id), static_cast<std::uint32_t>(mask), colon > 3, false});
+    config.filters.push_back(
+        {static_cast<std::uint32_t>(id), static_cast<std::uint32_t>(mask), colon > 3, false});
   }
   if (o.no_errors) config.receive_error_frames = false;
   config.enable_fd = true;

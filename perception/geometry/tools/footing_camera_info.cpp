@@ -40,9 +40,13 @@ int main(int argc, char** argv) {
   std::string path;
   return footing::tool::run_tool(
       argc, argv, "footing-camera-info",
-      "Loads a camera_info calibration file (ROS camera_calibration or OpenCV YAML, plumb_bob distortion), prints "
-      "it and the worst pixel error of unproject+project over a grid of the image. Exit 0 when the round trip is "
+      "Loads a camera_info calibration file (ROS camera_calibration or OpenCV YAML, plumb_bob distortion), "
+      "prints "
+      "it and the worst pixel error of unproject+project over a grid of the image. Exit 0 when the round "
+      "trip is "
       "within 0.01 px, 1 otherwise or on errors.",
-      [&](CLI::App& app) { app.add_option("CAMERA", path, "the calibration file")->type_name("CAMERA.yaml")->required(); },
+      [&](CLI::App& app) {
+        app.add_option("CAMERA", path, "the calibration file")->type_name("CAMERA.yaml")->required();
+      },
       [&] { return check_camera_info(path); });
 }

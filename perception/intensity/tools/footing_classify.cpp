@@ -20,7 +20,8 @@ using namespace footing::intensity::tools;
 
 namespace {
 
-constexpr const char* kDescription = "Labels readings with a trained intensity model (docs/intensity-model.md).";
+constexpr const char* kDescription =
+    "Labels readings with a trained intensity model (docs/intensity-model.md).";
 
 struct Options {
   std::string model_path;
@@ -33,10 +34,13 @@ struct Options {
 };
 
 void define_options(CLI::App& app, Options& o) {
-  app.add_option("--model", o.model_path, "model file written by footing-train")->type_name("MODEL")->required();
-  app.add_option("--readings", o.readings_path,
-                 "header row with at least range_m and intensity; with a material column, prints accuracy and a "
-                 "confusion matrix")
+  app.add_option("--model", o.model_path, "model file written by footing-train")
+      ->type_name("MODEL")
+      ->required();
+  app.add_option(
+         "--readings", o.readings_path,
+         "header row with at least range_m and intensity; with a material column, prints accuracy and a "
+         "confusion matrix")
       ->type_name("FILE.csv")
       ->required();
   app.add_option("--method", o.method_name,
@@ -54,7 +58,9 @@ void define_options(CLI::App& app, Options& o) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--out", o.out, "the input rows with an added 'predicted' column")->type_name("PRED.csv");
-  app.add_option("--range-column", o.spec.range, "name of the range column")->type_name("NAME")->capture_default_str();
+  app.add_option("--range-column", o.spec.range, "name of the range column")
+      ->type_name("NAME")
+      ->capture_default_str();
   app.add_option("--intensity-column", o.spec.intensity, "name of the intensity column")
       ->type_name("NAME")
       ->capture_default_str();
@@ -118,7 +124,9 @@ int classify(const Options& o) {
   const auto bytes = platform::read_file(o.model_path);
   if (!bytes) return fail_msg(bytes.error().message());
   const auto model = decode_model(platform::as_bytes(*bytes));
-  if (!model) return fail_msg(o.model_path + ": " + std::string(to_string(model.error().code)) + ": " + model.error().message);
+  if (!model)
+    return fail_msg(o.model_path + ": " + std::string(to_string(model.error().code)) + ": " +
+                    model.error().message);
 
   ColumnSpec spec = o.spec;
   spec.require_material = false;
@@ -185,8 +193,8 @@ int classify(const Options& o) {
   std::size_t unknown = 0;
   for (const std::int8_t l : label) unknown += l < 0 ? 1 : 0;
   std::printf("%zu rows%s, method %s: %zu labelled, %zu unknown", n,
-              segment_column ? (" in " + std::to_string(segments) + " segments").c_str() : "", o.method_name.c_str(),
-              n - unknown, unknown);
+              segment_column ? (" in " + std::to_string(segments) + " segments").c_str() : "",
+              o.method_name.c_str(), n - unknown, unknown);
   if (segment_column) std::printf(" (%zu points outside every material's trained range or non-finite)", skipped_points);
   std::printf("; classified in %.2f ms\n", ms);
 

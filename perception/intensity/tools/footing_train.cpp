@@ -53,7 +53,8 @@ void define_options(CLI::App& app, Options& o) {
       ->type_name("N")
       ->check(CLI::Range(std::uint32_t{2}, std::numeric_limits<std::uint32_t>::max()))
       ->capture_default_str();
-  app.add_option("--max-borrow-bins", o.training.max_borrow_bins, "a sparse bin may pool up to K neighbours each side")
+  app.add_option("--max-borrow-bins", o.training.max_borrow_bins,
+                 "a sparse bin may pool up to K neighbours each side")
       ->type_name("K")
       ->capture_default_str();
   app.add_option("--max-fit-samples", o.training.max_fit_samples, "subsample for the iterative fits and KS")
@@ -63,7 +64,9 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--summary", o.summary, "one row per material and fitted bin")->type_name("FILE.csv");
   app.add_option("--plot", o.plot, "mean intensity against range with a 1-sd band per material")
       ->type_name("FILE.png");
-  app.add_option("--range-column", o.spec.range, "name of the range column")->type_name("NAME")->capture_default_str();
+  app.add_option("--range-column", o.spec.range, "name of the range column")
+      ->type_name("NAME")
+      ->capture_default_str();
   app.add_option("--intensity-column", o.spec.intensity, "name of the intensity column")
       ->type_name("NAME")
       ->capture_default_str();
@@ -100,8 +103,8 @@ int train_model(const Options& o) {
     return 1;
   }
   if (table->material_names.size() > kMaxMaterials) {
-    std::fprintf(stderr, "footing-train: %s: %zu materials, a model holds at most %zu\n", o.readings_path.c_str(),
-                 table->material_names.size(), kMaxMaterials);
+    std::fprintf(stderr, "footing-train: %s: %zu materials, a model holds at most %zu\n",
+                 o.readings_path.c_str(), table->material_names.size(), kMaxMaterials);
     return 1;
   }
   const auto t1 = std::chrono::steady_clock::now();

@@ -22,7 +22,9 @@ struct Options {
 };
 
 void define_options(CLI::App& app, Options& o) {
-  app.add_option("INPUT", o.input, "the image (PNG or binary PPM)")->type_name("INPUT.png|INPUT.ppm")->required();
+  app.add_option("INPUT", o.input, "the image (PNG or binary PPM)")
+      ->type_name("INPUT.png|INPUT.ppm")
+      ->required();
   app.add_option("--labels", o.labels_path,
                  "segment ids, 16-bit binary PGM (P5, maxval 65535); an error if there are more than 65536 "
                  "segments")
@@ -31,12 +33,15 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--sigma", o.params.sigma, "Gaussian smoothing in pixels, 0..8")
       ->type_name("S")
       ->capture_default_str();
-  app.add_option("--k", o.params.k, "threshold scale in grey levels, > 0")->type_name("K")->capture_default_str();
+  app.add_option("--k", o.params.k, "threshold scale in grey levels, > 0")
+      ->type_name("K")
+      ->capture_default_str();
   app.add_option("--min-size", o.params.min_size, "smallest segment in pixels")
       ->type_name("N")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--overlay", o.overlay_path, "the image with segment boundaries drawn in red")->type_name("OUT.png");
+  app.add_option("--overlay", o.overlay_path, "the image with segment boundaries drawn in red")
+      ->type_name("OUT.png");
   app.add_option("--repeat", o.repeat, "segment N times and print 'segment_ms median=... min=...'")
       ->type_name("N")
       ->check(CLI::NonNegativeNumber);

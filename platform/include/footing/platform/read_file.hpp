@@ -25,8 +25,8 @@ struct FileError {
 
 // The whole content of `path`. Refuses a file larger than max_bytes before reading it
 // (callers that parse untrusted files pass their format's cap).
-std::expected<std::string, FileError> read_file(const std::filesystem::path& path,
-                                                std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max());
+std::expected<std::string, FileError> read_file(
+    const std::filesystem::path& path, std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max());
 
 // The bytes of a read_file() result, for the binary decoders.
 inline std::span<const std::uint8_t> as_bytes(const std::string& content) noexcept {
