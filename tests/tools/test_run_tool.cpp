@@ -115,8 +115,8 @@ TEST_CASE("run_tool: an exception from the body or the definitions exits 1", "[t
   CHECK(run_tool(
             a.argc(), a.argv(), "footing-test", "",
             [](CLI::App& app) {
-              app.add_flag("--twice", "");
-              app.add_flag("--twice", "");
+              app.add_flag("--twice");
+              app.add_flag("--twice");
             },
             [] { return 0; }) == 1);
 }

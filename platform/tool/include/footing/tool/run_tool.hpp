@@ -203,8 +203,9 @@ inline int parse_or_exit(CLI::App& app, int argc, const char* const* argv, std::
 
 // Runs one program: define(app) adds the options, then the command line is parsed, then
 // body() runs and its return value is the exit status. Every exception is caught here:
-// a UsageError or CLI11 error ends with status 2, std::bad_alloc with "out of memory" and
-// status 1, anything else with its message and status 1.
+// a UsageError or CLI11 parse error ends with status 2; std::bad_alloc with "out of
+// memory" and status 1; anything else (a CLI11 construction error too: a tool defining
+// an option twice is the tool's bug) with its message and status 1.
 template <typename Define, typename Body>
 int run_tool(int argc, const char* const* argv, std::string_view name, std::string description,
              Define&& define, Body&& body) noexcept {
@@ -221,7 +222,7 @@ int run_tool(int argc, const char* const* argv, std::string_view name, std::stri
     return std::forward<Body>(body)();
   } catch (const UsageError& e) {
     return usage_error(name, e.what());
-  } catch (const CLI::Error& e) {
+  } catch (const CLI::ParseError& e) {  // a body may use CLI11's checks, too
     return usage_error(name, e.what());
   } catch (const std::bad_alloc&) {
     return fail("out of memory");
