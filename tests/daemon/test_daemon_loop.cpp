@@ -322,7 +322,7 @@ TEST_CASE("command line: modes, values and refusals", "[daemon][cli]") {
   CHECK(parse({"--config", "a", "--replay", "r", "--record", "d"}).error() == "--record and --replay exclude each other");
   CHECK(parse({"--config", "a", "--speed", "2"}).error() == "--speed applies to --replay only");
   CHECK(parse({"--config", "a", "--replay", "r", "--speed", "fast"}).error() ==
-        "--speed: Value fast not in range 0 to 1000");
+        "--speed: Value fast not in range 0.000000 to 1000.000000");
   CHECK(parse({"--config", "a", "--replay", "r", "--speed", "1001"}).has_value() == false);
   CHECK(parse({"--config", "a", "--check-config", "b"}).error() ==
         "only one of --config and --check-config, once");
