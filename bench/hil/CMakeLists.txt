@@ -10,4 +10,4 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
               footing::hal_sim_can footing::terrain_pipeline footing::platform footing::core)
 
 add_executable(footing-bench tools/footing_bench.cpp)
-target_link_libraries(footing-bench PRIVATE footing::bench_hil footing_warnings)
+target_link_libraries(footing-bench PRIVATE footing::bench_hil footing::tool footing_warnings)

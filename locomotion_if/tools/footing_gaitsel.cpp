@@ -21,6 +21,7 @@
 #include "footing/locomotion_if/gait_selector.hpp"
 #include "footing/locomotion_if/receiver.hpp"
 #include "footing/platform/candump_log.hpp"
+#include "footing/tool/run_tool.hpp"
 #if FOOTING_GAITSEL_HAVE_SOCKETCAN
 #include "footing/hal/socketcan/socketcan_bus.hpp"
 #include "footing/platform/monotonic_clock.hpp"
@@ -31,27 +32,8 @@ namespace {
 using namespace footing::loco;
 
 volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
-
-void usage(std::FILE* to) {
-  std::fputs(
-      "usage: footing-gaitsel (--can IFACE | --log FILE) [options]\n"
-      "Decodes the Footing terrain messages (TerrainZones, TerrainChange, PerceptionStatus;\n"
-      "locomotion_if/footing.dbc) and runs the reference gait selector on them.\n"
-      "  --can IFACE        live frames from a SocketCAN interface (can0, vcan0, ...)\n"
-      "  --log FILE         a candump log: '(seconds.micros) iface ID#DATA' per line, as written\n"
-      "                     by 'candump -l' or footing-candump; '-' reads standard input\n"
-      "  --base-id HEX      base identifier of the three messages (default 120)\n"
-      "  --tick-ms MS       selector period in log/monotonic time (default 50)\n"
-      "  --every-decision   print the decision at every tick, not only when it changes\n"
-      "  --quiet-frames     do not print decoded frames\n"
-      "Output, one line each:\n"
-      "  <t_s> rx <Message> ctr=<n> <verdict> <signals...>   a frame of ours\n"
-      "  <t_s> gait <gait> class=<c> reason=<r> desired=<c>/<pct>% step=<m> duty=<f> speed<=<m/s>\n"
-      "Malformed log lines are reported on standard error with their line number and counted.\n"
-      "A summary with every counter goes to standard error at the end.\n"
-      "Exit status: 0 ok, 1 runtime error (or malformed lines), 2 usage.\n",
-      to);
+void on_signal(int) {
+  g_stop = 1;
 }
 
 bool parse_ul(const char* s, unsigned long& out, int base) {
@@ -70,13 +52,33 @@ struct Options {
   bool quiet_frames = false;
 };
 
+void define_options(CLI::App& app, Options& o, std::string& base_id_hex) {
+  footing::tool::set_usage(app, "usage: footing-gaitsel (--can IFACE | --log FILE) [options]");
+  app.add_option("--can", o.can_iface, "live frames from a SocketCAN interface (can0, vcan0, ...)")
+      ->type_name("IFACE");
+  app.add_option("--log", o.log_path,
+                 "a candump log: '(seconds.micros) iface ID#DATA' per line, as written by 'candump -l' or "
+                 "footing-candump; '-' reads standard input")
+      ->type_name("FILE");
+  app.add_option("--base-id", base_id_hex, "base identifier of the three messages (default 120)")
+      ->type_name("HEX");
+  app.add_option("--tick-ms", o.tick_ms, "selector period in log/monotonic time")
+      ->type_name("MS")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  app.add_flag("--every-decision", o.every_decision,
+               "print the decision at every tick, not only when it changes");
+  app.add_flag("--quiet-frames", o.quiet_frames, "do not print decoded frames");
+}
+
 const char* kMessageNames[kMessageCount] = {kMessages[0].name, kMessages[1].name, kMessages[2].name};
 
 void print_zones(const TerrainZones& z) {
   const char* band[] = {"near", "mid", "far"};
   for (unsigned b = 0; b < kBandCount; ++b) {
-    std::printf(" %s=%s:%u/%s:%u", band[b], to_string(z.zone[b][0].terrain_class), z.zone[b][0].confidence_pct,
-                to_string(z.zone[b][1].terrain_class), z.zone[b][1].confidence_pct);
+    std::printf(" %s=%s:%u/%s:%u", band[b], to_string(z.zone[b][0].terrain_class),
+                z.zone[b][0].confidence_pct, to_string(z.zone[b][1].terrain_class),
+                z.zone[b][1].confidence_pct);
   }
 }
 
@@ -93,8 +95,9 @@ void print_change(const TerrainChange& c) {
 
 void print_status(const PerceptionStatus& s) {
   std::printf(" state=%s laser=%s tilt=%s camera=%s can=%s latency=%ums dropped_scans=%u dropped_frames=%u",
-              to_string(s.state), to_string(s.laser), to_string(s.tilt), to_string(s.camera), to_string(s.can),
-              s.processing_latency_ms, s.dropped_laser_scans_total, s.dropped_camera_frames_total);
+              to_string(s.state), to_string(s.laser), to_string(s.tilt), to_string(s.camera),
+              to_string(s.can), s.processing_latency_ms, s.dropped_laser_scans_total,
+              s.dropped_camera_frames_total);
 }
 
 class Runner {
@@ -153,15 +156,17 @@ class Runner {
   }
 
   void summary() const {
-    std::fprintf(stderr, "footing-gaitsel: %llu frames not ours, %llu error frames, %llu stamps going back, %u switches\n",
-                 static_cast<unsigned long long>(rx_.not_ours()), error_frames_, stamps_backwards_, sel_.switches());
+    std::fprintf(
+        stderr,
+        "footing-gaitsel: %llu frames not ours, %llu error frames, %llu stamps going back, %u switches\n",
+        static_cast<unsigned long long>(rx_.not_ours()), error_frames_, stamps_backwards_, sel_.switches());
     for (uint8_t k = 0; k < kMessageCount; ++k) {
       const ChannelCounters& c = rx_.monitor(static_cast<MessageKind>(k)).counters();
       std::fprintf(stderr,
                    "footing-gaitsel: %s accepted=%u syncing=%u lost=%u repeated=%u out_of_sequence=%u "
                    "wrong_length=%u bad_crc=%u invalid_value=%u timeouts=%u\n",
-                   kMessageNames[k], c.accepted, c.syncing, c.lost, c.repeated, c.out_of_sequence, c.wrong_length,
-                   c.bad_crc, c.invalid_value, c.timeouts);
+                   kMessageNames[k], c.accepted, c.syncing, c.lost, c.repeated, c.out_of_sequence,
+                   c.wrong_length, c.bad_crc, c.invalid_value, c.timeouts);
     }
   }
 
@@ -186,8 +191,9 @@ class Runner {
     const bool differs = !printed_ || d.active_class != last_.active_class || d.reason != last_.reason;
     if (differs || opt_.every_decision) {
       std::printf("%s gait %s class=%s reason=%s desired=%s/%u%% step=%.3fm duty=%.2f speed<=%.2fm/s%s\n",
-                  stamp(t_ns).c_str(), to_string(d.params.gait), d.fallback ? "fallback" : to_string(d.active_class),
-                  to_string(d.reason), to_string(d.desired_class), d.desired_confidence_pct,
+                  stamp(t_ns).c_str(), to_string(d.params.gait),
+                  d.fallback ? "fallback" : to_string(d.active_class), to_string(d.reason),
+                  to_string(d.desired_class), d.desired_confidence_pct,
                   static_cast<double>(d.params.step_height_m), static_cast<double>(d.params.duty_factor),
                   static_cast<double>(d.params.speed_limit_m_per_s), d.changed ? " CHANGED" : "");
       printed_ = true;
@@ -229,8 +235,9 @@ int run_log(const Options& o) {
     auto rec = footing::platform::parse_candump_line(line);
     if (!rec) {
       ++malformed;
-      std::fprintf(stderr, "footing-gaitsel: %s:%lu: not a candump log line (%s), skipped: %s\n", o.log_path.c_str(),
-                   line_no, std::string(footing::to_string(rec.error())).c_str(), line.c_str());
+      std::fprintf(stderr, "footing-gaitsel: %s:%lu: not a candump log line (%s), skipped: %s\n",
+                   o.log_path.c_str(), line_no, std::string(footing::to_string(rec.error())).c_str(),
+                   line.c_str());
       continue;
     }
     if (rec->remote) {
@@ -240,8 +247,8 @@ int run_log(const Options& o) {
     run.frame(rec->frame, rec->stamp_ns);
   }
   run.summary();
-  std::fprintf(stderr, "footing-gaitsel: %lu lines, %lu malformed (skipped), %lu remote requests (skipped)\n", line_no,
-               malformed, remote);
+  std::fprintf(stderr, "footing-gaitsel: %lu lines, %lu malformed (skipped), %lu remote requests (skipped)\n",
+               line_no, malformed, remote);
   std::fflush(stdout);
   return malformed != 0 ? 1 : 0;
 }
@@ -285,60 +292,41 @@ int run_can(const Options& o) {
                static_cast<unsigned long long>(c.rx_ok), static_cast<unsigned long long>(c.rx_overflow));
   return status;
 #else
-  std::fprintf(stderr, "footing-gaitsel: --can %s: built without SocketCAN (hal/socketcan absent); use --log\n",
+  std::fprintf(stderr,
+               "footing-gaitsel: --can %s: built without SocketCAN (hal/socketcan absent); use --log\n",
                o.can_iface.c_str());
   return 1;
 #endif
+}
+
+int run(Options& o, const std::string& base_id_hex) {
+  if (!base_id_hex.empty()) {
+    unsigned long v = 0;
+    if (!parse_ul(base_id_hex.c_str(), v, 16) || v > kMaxStandardId - (kMessageCount - 1)) {
+      throw footing::tool::UsageError("--base-id wants a hex id 0..7FD, got '" + base_id_hex + "'");
+    }
+    o.base_id = static_cast<uint16_t>(v);
+  }
+  if (o.can_iface.empty() == o.log_path.empty()) {
+    throw footing::tool::UsageError("give exactly one of --can IFACE or --log FILE");
+  }
+  return o.log_path.empty() ? run_can(o) : run_log(o);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "footing-gaitsel: %s needs a value (see --help)\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    unsigned long v = 0;
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--can") {
-      o.can_iface = value("--can");
-    } else if (a == "--log") {
-      o.log_path = value("--log");
-    } else if (a == "--base-id") {
-      const char* s = value("--base-id");
-      if (!parse_ul(s, v, 16) || v > kMaxStandardId - (kMessageCount - 1)) {
-        std::fprintf(stderr, "footing-gaitsel: --base-id wants a hex id 0..7FD, got '%s'\n", s);
-        return 2;
-      }
-      o.base_id = static_cast<uint16_t>(v);
-    } else if (a == "--tick-ms") {
-      const char* s = value("--tick-ms");
-      if (!parse_ul(s, v, 10) || v == 0 || v > 10000) {
-        std::fprintf(stderr, "footing-gaitsel: --tick-ms wants 1..10000, got '%s'\n", s);
-        return 2;
-      }
-      o.tick_ms = static_cast<uint32_t>(v);
-    } else if (a == "--every-decision") {
-      o.every_decision = true;
-    } else if (a == "--quiet-frames") {
-      o.quiet_frames = true;
-    } else {
-      std::fprintf(stderr, "footing-gaitsel: unknown argument '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-  }
-  if (o.can_iface.empty() == o.log_path.empty()) {
-    std::fprintf(stderr, "footing-gaitsel: give exactly one of --can IFACE or --log FILE\n");
-    usage(stderr);
-    return 2;
-  }
-  return o.log_path.empty() ? run_can(o) : run_log(o);
+  std::string base_id_hex;
+  return footing::tool::run_tool(
+      argc, argv, "footing-gaitsel",
+      "Decodes the Footing terrain messages (TerrainZones, TerrainChange, PerceptionStatus; "
+      "locomotion_if/footing.dbc) and runs the reference gait selector on them; give exactly one of --can or "
+      "--log.\nOutput, one line each:\n"
+      "  <t_s> rx <Message> ctr=<n> <verdict> <signals...>   a frame of ours\n"
+      "  <t_s> gait <gait> class=<c> reason=<r> desired=<c>/<pct>% step=<m> duty=<f> speed<=<m/s>\n"
+      "Malformed log lines are reported on standard error with their line number and counted (exit status "
+      "1). "
+      "A summary with every counter goes to standard error at the end.",
+      [&](CLI::App& app) { define_options(app, o, base_id_hex); }, [&] { return run(o, base_id_hex); });
 }

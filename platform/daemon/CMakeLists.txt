@@ -7,7 +7,7 @@
 set(daemon_sources command_line.cpp composition_root.cpp composition_devices.cpp composition_replay.cpp acquisition_thread.cpp stream_taps.cpp device_geometry.cpp
   can_monitor.cpp startup_inputs.cpp)
 set(daemon_allowed core perception hal locomotion_if platform)
-set(daemon_private_libs "")
+set(daemon_private_libs footing::tool)
 if(FOOTING_WITH_SIM)
   footing_library(daemon_sim MODULE platform
     ALLOWED core perception hal platform sim
@@ -26,7 +26,7 @@ footing_library(daemon MODULE platform
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 
 add_executable(footingd main.cpp)
-target_link_libraries(footingd PRIVATE footing::daemon footing::platform footing_warnings)
+target_link_libraries(footingd PRIVATE footing::daemon footing::platform footing::tool footing_warnings)
 target_compile_definitions(footingd PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/../packaging/CMakeLists.txt OPTIONAL)

@@ -15,9 +15,9 @@
 # instruments everything with g++) and where no suitable clang++ is installed.
 
 # Where the parsers live. Files move between modules (issue 13); one edit here follows them.
-set(FOOTING_FUZZ_SCENE_DIR ${PROJECT_SOURCE_DIR}/bench/world CACHE INTERNAL "scene.cpp's module")
-set(FOOTING_FUZZ_PIXEL_CONVERT_DIR ${PROJECT_SOURCE_DIR}/hal/v4l2 CACHE INTERNAL "pixel_convert.cpp's module")
-set(FOOTING_FUZZ_CAMERA_INFO_DIR ${PROJECT_SOURCE_DIR}/perception/geometry/tools CACHE INTERNAL "camera_info_yaml.cpp")
+set(FOOTING_FUZZ_SCENE_DIR ${PROJECT_SOURCE_DIR}/sim/world CACHE INTERNAL "scene.cpp's module")
+set(FOOTING_FUZZ_PIXEL_CONVERT_DIR ${PROJECT_SOURCE_DIR}/hal/pixel_format CACHE INTERNAL "pixel_convert.cpp's module")
+set(FOOTING_FUZZ_CAMERA_INFO_DIR ${PROJECT_SOURCE_DIR}/platform CACHE INTERNAL "camera_info_yaml.cpp")
 
 option(FOOTING_BUILD_FUZZERS "Build the libFuzzer targets with clang++ (host, non-sanitizer builds)" ON)
 if(NOT FOOTING_BUILD_FUZZERS OR CMAKE_CROSSCOMPILING OR FOOTING_SANITIZE)
@@ -33,6 +33,8 @@ set(src ${PROJECT_SOURCE_DIR})
 set(core_inc ${src}/perception/core/include)
 set(hal_inc ${src}/hal/include)
 set(platform_inc ${src}/platform/include)
+set(io_inc ${src}/platform/io/include)
+set(yaml_document_src ${src}/platform/io/src/yaml_document.cpp)
 set(here ${CMAKE_CURRENT_SOURCE_DIR})
 
 footing_add_fuzzer(candump
@@ -42,19 +44,21 @@ footing_add_fuzzer(candump
 
 footing_add_fuzzer(config
   SOURCES ${here}/fuzz_config.cpp ${src}/platform/src/config.cpp ${src}/platform/src/config_schema.cpp
-  INCLUDES ${platform_inc} ${core_inc} ${hal_inc} ${src}/platform/src
+    ${yaml_document_src}
+  INCLUDES ${platform_inc} ${io_inc} ${core_inc} ${hal_inc} ${src}/platform/src
   LIBS ${yamlcpp_LIBRARY}
   SEEDS ${here}/seeds/config DICT ${here}/dicts/config.dict MAX_LEN 8192)
 
 footing_add_fuzzer(scene
   SOURCES ${here}/fuzz_scene.cpp ${FOOTING_FUZZ_SCENE_DIR}/src/scene.cpp ${FOOTING_FUZZ_SCENE_DIR}/src/laser_model.cpp
-  INCLUDES ${FOOTING_FUZZ_SCENE_DIR}/include ${core_inc} ${eigen_INCLUDE_DIR}
+    ${yaml_document_src}
+  INCLUDES ${FOOTING_FUZZ_SCENE_DIR}/include ${io_inc} ${core_inc} ${eigen_INCLUDE_DIR}
   LIBS ${yamlcpp_LIBRARY}
   SEEDS ${here}/seeds/scene DICT ${here}/dicts/scene.dict MAX_LEN 8192)
 
 footing_add_fuzzer(model_codec
   SOURCES ${here}/fuzz_model_codec.cpp ${src}/perception/intensity/src/model_codec.cpp
-    ${src}/perception/intensity/src/distribution.cpp
+    ${src}/perception/intensity/src/distribution.cpp ${src}/perception/intensity/src/model_check.cpp
   INCLUDES ${src}/perception/intensity/include ${core_inc}
   SEEDS ${here}/seeds/model_codec MAX_LEN 16384)
 
@@ -82,9 +86,9 @@ footing_add_fuzzer(can_receiver
   SEEDS ${here}/seeds/can_receiver MAX_LEN 4096)
 
 footing_add_fuzzer(camera_info
-  SOURCES ${here}/fuzz_camera_info.cpp ${FOOTING_FUZZ_CAMERA_INFO_DIR}/camera_info_yaml.cpp
-    ${src}/perception/geometry/src/camera_model.cpp
-  INCLUDES ${FOOTING_FUZZ_CAMERA_INFO_DIR} ${src}/perception/geometry/include ${core_inc} ${eigen_INCLUDE_DIR}
+  SOURCES ${here}/fuzz_camera_info.cpp ${FOOTING_FUZZ_CAMERA_INFO_DIR}/src/camera_info_yaml.cpp
+    ${src}/perception/geometry/src/camera_model.cpp ${yaml_document_src}
+  INCLUDES ${FOOTING_FUZZ_CAMERA_INFO_DIR}/include ${io_inc} ${src}/perception/geometry/include ${core_inc} ${eigen_INCLUDE_DIR}
   LIBS ${yamlcpp_LIBRARY}
   SEEDS ${here}/seeds/camera_info DICT ${here}/dicts/config.dict MAX_LEN 4096)
 

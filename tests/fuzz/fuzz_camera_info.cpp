@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "camera_info_yaml.hpp"
+#include "footing/platform/camera_info_yaml.hpp"
 
 using namespace footing::geometry;
 

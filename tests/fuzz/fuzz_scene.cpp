@@ -9,13 +9,13 @@
 #include <span>
 #include <string_view>
 
-#include "footing/bench/world/scene.hpp"
+#include "footing/sim/world/scene.hpp"
 
-using namespace footing::bench::world;
+using namespace footing::sim::world;
 
 // scene.cpp's load_scenario() looks names up in the table generated from bench/scenarios
 // at build time; the fuzzer never calls it, so an empty table stands in.
-std::span<const BuiltinScenario> footing::bench::world::builtin_scenarios() noexcept {
+std::span<const BuiltinScenario> footing::sim::world::builtin_scenarios() noexcept {
   return {};
 }
 

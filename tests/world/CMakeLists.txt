@@ -24,5 +24,5 @@ endif()
 
 # Issue 18's scene input limits: in every hosted build, so the asan preset runs them.
 if(TARGET footing_bench_world)
-  footing_add_test(world_input SOURCES test_scene_limits.cpp LIBS footing::bench_world LABELS "input")
+  footing_add_test(world_input SOURCES test_scene_limits.cpp LIBS footing::sim_world LABELS "input")
 endif()

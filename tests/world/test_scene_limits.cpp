@@ -12,9 +12,9 @@
 #include <fstream>
 #include <string>
 
-#include "footing/bench/world/scene.hpp"
+#include "footing/sim/world/scene.hpp"
 
-using namespace footing::bench::world;
+using namespace footing::sim::world;
 
 namespace {
 
