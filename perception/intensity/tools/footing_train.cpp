@@ -131,7 +131,7 @@ int train_model(const Options& o) {
   // one row gives a model without a fitted bin.
   if (auto c = check_model(*model); !c) {
     std::fprintf(stderr, "footing-train: %s: no usable model from these readings: %s\n",
-                 readings_path->c_str(), c.error().message.c_str());
+                 o.readings_path.c_str(), c.error().message.c_str());
     return 1;
   }
   const auto t2 = std::chrono::steady_clock::now();
