@@ -89,8 +89,27 @@ std::expected<int, LoadError> positive_int(const YAML::Node& root, const std::st
 
 }  // namespace
 
+namespace {
+std::expected<CameraIntrinsics, LoadError> parse_camera_info_document(std::string_view text,
+                                                                      const std::string& source_name);
+}  // namespace
+
 std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view text,
                                                              const std::string& source_name) {
+  // yaml-cpp throws on a walk that does not fit the document (operator[] on a scalar,
+  // `camera_matrix: 5`: found by fuzz_camera_info); that is bad input, not a crash.
+  try {
+    return parse_camera_info_document(text, source_name);
+  } catch (const YAML::Exception& e) {
+    const std::string where =
+        e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+    return std::unexpected(LoadError{source_name + where + ": " + e.msg});
+  }
+}
+
+namespace {
+std::expected<CameraIntrinsics, LoadError> parse_camera_info_document(std::string_view text,
+                                                                      const std::string& source_name) {
   std::string body(text);
   // cv::FileStorage writes a "%YAML:1.0" directive that yaml-cpp rejects; blank it out
   // (keeping the line so that line numbers stay right).
@@ -161,6 +180,7 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
   }
   return in;
 }
+}  // namespace
 
 std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path) {
   auto text = platform::read_text_file_capped(path, platform::kMaxConfigYamlBytes);

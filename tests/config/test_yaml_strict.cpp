@@ -90,6 +90,17 @@ TEST_CASE("one YAML document per file: nothing after ---", "[config][yaml]") {
                          "second YAML document"));
 }
 
+TEST_CASE("a flow entry at the top level is refused, not read as endless documents", "[config][yaml]") {
+  // yaml-cpp 0.7's LoadAll collected empty documents without end for these (fuzz_scene:
+  // a 599-byte scene grew to gigabytes); the reader stops at the second document.
+  for (const char* text : {",", "{a: 1},", "\"x\",", "a: [1, 2]\n,"}) {
+    INFO(text);
+    const auto r = parse_yaml_document(text);
+    CHECK_FALSE(r.has_value());
+  }
+  CHECK(parse_yaml_document("a: [1, 2]\n").has_value());
+}
+
 TEST_CASE("an alias that contains itself does not hang the reader", "[config][yaml]") {
   CHECK(parse_yaml_document("x: &a [*a]\n").has_value());
   CHECK(parse_yaml_document("x: &a {k: *a}\n").has_value());

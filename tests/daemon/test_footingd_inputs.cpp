@@ -226,8 +226,8 @@ TEST_CASE("footingd refuses a model too thin to classify at start, naming the fi
   INFO(r.log);
   CHECK(r.status == 1);
   CHECK(contains(r.log,
-                 "site=pipeline.build msg=\"cannot build the terrain pipeline\" why=\"" + model.string() +
-                     ": material grass: no fitted bin, 1880 readings over 470 bins (too thin to classify"));
+                 "site=pipeline.build msg=\"cannot build the terrain pipeline\" why=\"perception.model_file: " +
+                     model.string() + ": material grass: no fitted bin, 1880 readings over 470 bins (too thin to classify"));
 }
 
 TEST_CASE("footingd refuses a training size that trains nothing, naming the key", "[footingd][inputs]") {

@@ -1,5 +1,8 @@
 #include "footing/platform/yaml_document.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -9,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <vector>
 
 namespace footing::platform {
@@ -137,6 +141,23 @@ std::optional<YamlError> unterminated_quote(const YAML::Node& root, std::string_
   }
 }
 
+// Counts document starts and keeps the second one's position; ignores the content.
+struct DocumentStarts final : YAML::EventHandler {
+  int count = 0;
+  YAML::Mark second = YAML::Mark::null_mark();
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++count == 2) second = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 }  // namespace
 
 std::string format_yaml_error(std::string_view file, const YamlError& e) {
@@ -157,20 +178,32 @@ std::expected<YAML::Node, YamlError> parse_yaml_document(std::string_view text, 
   // yaml-cpp's marks do not count a UTF-8 byte-order mark.
   const std::size_t bom = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
   try {
-    // LoadAll, not Load: Load stops after the first document and never looks at the
-    // rest, which may not even parse.
-    const std::vector<YAML::Node> docs = YAML::LoadAll(std::string(text));
-    if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
-    if (docs.size() > 1) {
-      // Report the separator's line if there is one before the second document.
-      const std::string message = "a second YAML document (after ---): one document per file";
-      const YAML::Mark m = docs[1].Mark();
-      const std::size_t end =
-          m.pos >= 0 ? std::min(static_cast<std::size_t>(m.pos) + bom, text.size()) : text.size();
-      const std::size_t sep = text.substr(0, end).rfind("\n---");
-      if (sep != std::string_view::npos) return std::unexpected(error_at_offset(text, sep + 1, message));
-      return std::unexpected(at(m, message));
+    // Count the documents first, stopping at the second. Not YAML::LoadAll: on a flow
+    // entry at the top level (the text "," or `{a: 1},`) yaml-cpp 0.7's parser returns
+    // empty document after empty document without consuming the token, and LoadAll
+    // collects them until memory runs out (found by fuzz_scene). Not YAML::Load alone
+    // either: it stops after the first document and never looks at the rest, which may
+    // not even parse.
+    {
+      std::istringstream in{std::string(text)};
+      YAML::Parser parser(in);
+      DocumentStarts starts;
+      const bool first = parser.HandleNextDocument(starts);
+      if (first && parser.HandleNextDocument(starts)) {
+        // Report the separator's line if there is one before the second document.
+        const std::string message = "a second YAML document (after ---): one document per file";
+        const YAML::Mark m = starts.second;
+        const std::size_t end =
+            m.pos >= 0 ? std::min(static_cast<std::size_t>(m.pos) + bom, text.size()) : text.size();
+        // (The second document's start mark is on its "---" when it has one.)
+        const std::size_t sep = text.substr(0, std::min(end + 4, text.size())).rfind("\n---");
+        if (sep != std::string_view::npos) return std::unexpected(error_at_offset(text, sep + 1, message));
+        return std::unexpected(
+            at(m, "text after the end of the first YAML document (read as a second one): one document per file"));
+      }
+      if (!first) return YAML::Node(YAML::NodeType::Null);
     }
+    const std::vector<YAML::Node> docs{YAML::Load(std::string(text))};
     if (auto e = unterminated_quote(docs[0], text, bom)) return std::unexpected(*e);
     return docs[0];
   } catch (const YAML::Exception& e) {
