@@ -10,6 +10,14 @@ target_compile_definitions(footing_catch_main PUBLIC CATCH_CONFIG_FAST_COMPILE)
 set(FOOTING_TEST_ALLOWED core locomotion_if perception hal sim platform tools bench)
 footing_module(footing_catch_main test ALLOWED ${FOOTING_TEST_ALLOWED} EXTERNAL footing_dep::catch2)
 
+# The one allocation counter (support/alloc_counter.hpp): replaces the global operator
+# new/delete, every form, and counts per thread. Any test of the real-time contract
+# ("allocates nothing after start-up") links it.
+add_library(footing_test_alloc_counter STATIC support/alloc_counter.cpp)
+target_include_directories(footing_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(footing_test_alloc_counter PRIVATE footing_warnings)
+footing_module(footing_test_alloc_counter test ALLOWED ${FOOTING_TEST_ALLOWED})
+
 
 # The project's own test data (real captures, with provenance): in the repository, so a bare
 # clone runs every test.
@@ -27,7 +35,12 @@ function(footing_add_test name)
   set_tests_properties(${name} PROPERTIES LABELS "unit;${ARG_LABELS}")
 endfunction()
 
-# Every subfolder with a CMakeLists.txt is an area of tests.
+# Every subfolder with a CMakeLists.txt is an area of tests, named for the library (module
+# part) it tests: tests/<name> tests footing::<name> (hal_hokuyo, perception_geometry,
+# platform, sim_world, ...). The exceptions test no one library: core (perception/core),
+# kernel (hal_v4l2 and hal_socketcan against the real kernel drivers, in one VM), fuzz
+# (one clang build for every parser), rules (the module rules of cmake/), support and data.
+# Without hosted builds only the portable libraries' tests are built.
 file(GLOB areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area IN LISTS areas)
   if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)

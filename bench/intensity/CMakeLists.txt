@@ -7,7 +7,7 @@ if(TARGET benchmark::benchmark AND TARGET footing_intensity_tool_support)
 endif()
 
 # The incidence-angle experiment (issue #3): range-only against (range bin, incidence bin)
-# models on collected or scanned readings. A harness library (tested in tests/intensity)
+# models on collected or scanned readings. A harness library (tested in tests/incidence_harness)
 # and its tool; run_incidence_experiment.sh reproduces docs/intensity-model.md's figures.
 if(TARGET footing_intensity_tool_support)
   add_library(footing_incidence_harness STATIC incidence_harness.cpp)

@@ -11,7 +11,7 @@
 // the argmax of the densities (the library's Method::probability); per segment, the
 // library's likelihood rule (sum of per-point log densities, each floored at the point's
 // best minus max_point_log_ratio_nats, argmax, margin to the runner-up). Priors are
-// uniform. tests/intensity/test_incidence_harness.cpp checks that with no edges the
+// uniform. tests/incidence_harness/test_incidence_harness.cpp checks that with no edges the
 // scores equal Classifier::classify_point / classify_segment.
 //
 // Not real-time code: an experiment harness for the bench (footing-incidence-experiment).

@@ -1,11 +1,7 @@
-# The bench's tests run in the host presets only (FOOTING_BUILD_BENCH is off in asan and cross).
-if(FOOTING_BUILD_BENCH AND TARGET footing_sim_devices)
-  footing_add_test(hil SOURCES test_sim_link.cpp LIBS footing::sim_devices)
-endif()
-
-# The whole bench, short: one moving scenario, Color + likelihood, every fault kind. The
-# tool exits non-zero when a fault is not counted, not noticed in time, not recovered
-# from, or when a scan built from corrupted bytes reached the pipeline.
+# footing::bench_hil (bench/hil): the whole bench, short: one moving scenario, Color +
+# likelihood, every fault kind. The tool exits non-zero when a fault is not counted, not
+# noticed in time, not recovered from, or when a scan built from corrupted bytes reached
+# the pipeline. Host presets only (FOOTING_BUILD_BENCH is off in asan and cross).
 if(FOOTING_BUILD_BENCH AND TARGET footing-bench)
   add_test(NAME bench_faults
     COMMAND footing-bench --scenario outdoor1 --segmenter color --classifier likelihood --duration 5

@@ -1,21 +1,7 @@
-# footingd's infrastructure: queues, logging, sd_notify, signals, realtime, record/replay,
-# the daemon loop and the footingd binary itself.
+# footing::daemon (platform/daemon): the composition root's loop, the CAN monitor, the
+# footingd program itself and its install tree. The platform library's parts it is built
+# on (queues, log, record, ...) are tested in tests/platform.
 
-# Test-only: replaces the global operator new/delete to count allocations per thread.
-add_library(footing_test_alloc_counter STATIC alloc_counter.cpp)
-target_include_directories(footing_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(footing_test_alloc_counter PRIVATE footing_warnings)
-footing_module(footing_test_alloc_counter test ALLOWED ${FOOTING_TEST_ALLOWED})
-
-footing_add_test(daemon_queue SOURCES test_queue.cpp
-  LIBS footing::platform footing_dep::boost footing_test_alloc_counter Threads::Threads LABELS daemon)
-footing_add_test(daemon_log SOURCES test_log.cpp
-  LIBS footing::platform footing_test_alloc_counter LABELS daemon)
-footing_add_test(daemon_runtime SOURCES test_runtime.cpp
-  LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
-footing_add_test(daemon_record SOURCES test_record.cpp test_record_faults.cpp
-  LIBS footing::platform footing_test_alloc_counter LABELS daemon)
-footing_add_test(daemon_health SOURCES test_health.cpp LIBS footing::platform LABELS daemon)
 # The loop and the program run on sim.yaml: they need the simulator. A footingd built
 # without it (FOOTING_WITH_SIM=OFF) must refuse sim.yaml, saying why.
 set(daemon_sim_tests "")
@@ -44,8 +30,6 @@ else()
   set_tests_properties(footingd_refuses_sim PROPERTIES LABELS "unit;daemon" TIMEOUT 60
     PASS_REGULAR_EXPRESSION "built without it \\(FOOTING_WITH_SIM=OFF\\)")
 endif()
-footing_add_test(daemon_recorder SOURCES test_record_queue.cpp
-  LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
 
 # Packaging: the install tree (needs footingd built; runs no target code).
 add_test(NAME footingd_install
@@ -55,7 +39,7 @@ set_tests_properties(footingd_install PROPERTIES LABELS "unit;daemon")
 
 # qemu-user on the CI machine hangs multi-threaded test programs: the threaded cases skip
 # themselves in cross builds (they run natively and under ASan).
-foreach(t daemon_queue daemon_runtime daemon_recorder ${daemon_sim_tests})
+foreach(t ${daemon_sim_tests})
   if(CMAKE_CROSSCOMPILING)
     target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=1)
   else()

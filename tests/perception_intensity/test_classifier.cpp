@@ -225,7 +225,7 @@ TEST_CASE("classifying points and segments allocates nothing", "[intensity][clas
     r[i] = static_cast<float>(0.9 + 0.5 * std::uniform_real_distribution<double>()(rng));
     x[i] = static_cast<float>(test::draw(truth(i % 3, 1.1), rng));
   }
-  test::start_counting_allocations();
+  const footing::test::AllocationCounter counter;
   long labelled = 0;
   for (const Method m : {Method::simple, Method::probability, Method::majority, Method::probability_vote,
                          Method::likelihood}) {
@@ -233,11 +233,6 @@ TEST_CASE("classifying points and segments allocates nothing", "[intensity][clas
     c.classify_points(r, x, m, out);
     labelled += c.classify_point(r[0], x[0], m).material;
   }
-  const long allocations = test::stop_counting_allocations();
-  if (test::allocation_counting_available()) {
-    CHECK(allocations == 0);
-  } else {
-    WARN("allocation counting is not available in this (sanitizer) build");
-  }
+  CHECK(counter.allocations() == 0);
   CHECK(labelled > 0);
 }

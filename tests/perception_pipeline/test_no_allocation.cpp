@@ -12,24 +12,20 @@ using namespace footing::pipeline;
 using namespace footing::pipeline::test;
 
 TEST_CASE("after construction, segmentation, batch and streaming calls allocate nothing") {
-  if (!footing::test::kCountsAllocations) {
-    WARN("allocation counting is off under AddressSanitizer");
-    return;
-  }
   const ImageRgb8 img = scene_image();
   const PointCloud sweep = scene_sweep();
   const PointCloud line = scene_line(3);
   ThresholdClassifier stub;
 
   // The counter sees allocations at all.
-  std::size_t before = footing::test::g_allocations.load();
-  { const std::vector<int> v(10); CHECK(footing::test::g_allocations.load() > before); }
+  footing::test::AllocationCounter counter;
+  { const std::vector<int> v(10); CHECK(counter.allocations() > 0); }
 
   segmentation::FelzenszwalbSegmenter fh(64, 48);
   auto labels = fh.make_labels();
-  before = footing::test::g_allocations.load();
+  counter.mark();
   REQUIRE(fh.segment(img, {0.8F, 300.0F, 20}, labels));
-  CHECK(footing::test::g_allocations.load() == before);
+  CHECK(counter.allocations() == 0);
 
   for (auto kind : {SegmenterKind::laser, SegmenterKind::intensity, SegmenterKind::cloud, SegmenterKind::color}) {
     BatchConfig cfg;
@@ -37,18 +33,18 @@ TEST_CASE("after construction, segmentation, batch and streaming calls allocate 
     cfg.grid = {64, 64};
     cfg.segmenter.kind = kind;
     BatchTerrainClassifier batch(scene_camera(), cfg);
-    before = footing::test::g_allocations.load();
+    counter.mark();
     REQUIRE(batch.run(img, sweep, camera_from_robot(), stub));
     REQUIRE(batch.run(img, sweep, camera_from_robot(), stub));
-    CHECK(footing::test::g_allocations.load() == before);
+    CHECK(counter.allocations() == 0);
   }
 
   StreamingConfig scfg;
   scfg.max_points_per_line = kSteps;
   StreamingTerrainClassifier stream(scene_camera(), scfg);
-  before = footing::test::g_allocations.load();
+  counter.mark();
   REQUIRE(stream.on_image(img));
   for (int i = 0; i < 5; ++i) REQUIRE(stream.on_scan_line(line, camera_from_robot(), stub));
   REQUIRE(stream.on_image(img));
-  CHECK(footing::test::g_allocations.load() == before);
+  CHECK(counter.allocations() == 0);
 }

@@ -12,5 +12,3 @@ if(NOT CMAKE_CROSSCOMPILING AND TARGET footing-segment)
     set_tests_properties(segmentation_skimage_agreement PROPERTIES LABELS "peer" SKIP_RETURN_CODE 77)
   endif()
 endif()
-
-footing_add_test(pipeline SOURCES test_pipeline.cpp test_intensity_adapter.cpp test_no_allocation.cpp alloc_counter.cpp LIBS footing::perception_pipeline)

@@ -1,6 +1,9 @@
-// Test-only: counts heap allocations made by the calling thread. Linking the library
-// footing_test_alloc_counter replaces the global operator new/delete (every form) with
-// versions that call malloc/free and count, per thread, while counting is on.
+// Test-only, the tests' one allocation counter: counts heap allocations made by the
+// calling thread. Linking the library footing_test_alloc_counter (tests/CMakeLists.txt)
+// replaces the global operator new/delete (every form) with versions that call
+// malloc/free and count, per thread, while counting is on. Because every form is
+// replaced, AddressSanitizer only ever sees malloc/free pairs, so the counts hold in the
+// asan preset too.
 //
 //   AllocationCounter counter;        // starts counting on this thread
 //   run_cycle();

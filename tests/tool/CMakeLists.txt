@@ -1,6 +1,6 @@
-# What every program shares: run_tool() (the command line and the top-level handler) and
-# platform::read_file(); then every program's --help and an unknown option, run for real.
-footing_add_test(tools SOURCES test_run_tool.cpp test_read_file.cpp LIBS footing::tool footing::platform
+# footing::tool (platform/tool): run_tool(), the command line and the top-level handler
+# every program shares; then every program's --help and an unknown option, run for real.
+footing_add_test(tools SOURCES test_run_tool.cpp LIBS footing::tool
   LABELS tools)
 
 # The programs are found by name (footingd, footing-*) in every folder, so a new tool is
@@ -25,7 +25,7 @@ endfunction()
 
 footing_collect_programs(${CMAKE_SOURCE_DIR} footing_programs)
 if(NOT footing_programs)
-  message(FATAL_ERROR "tests/tools: no program found (footingd, footing-*)")
+  message(FATAL_ERROR "tests/tool: no program found (footingd, footing-*)")
 endif()
 foreach(program IN LISTS footing_programs)
   add_test(NAME tool_cli_${program}

@@ -87,7 +87,7 @@ Status MjpegDecoder::decode(std::span<const std::uint8_t> jpeg, ImageRgb8& out) 
                                   out.height, TJPF_RGB, 0) != 0) {
     // libjpeg-turbo 2.1 leaves the handle mid-state after a corrupt or truncated image,
     // and every later decode on it fails: start a fresh handle. Allocates, on this error
-    // path only (tests/sim_camera covers the recovery).
+    // path only (tests/hal_sim_camera covers the recovery).
     tjDestroy(h);
     handle_ = tjInitDecompress();
     return fail(Error::parse_error);

@@ -1,6 +1,6 @@
 // One draw from a Distribution (distribution.hpp) with the standard library's generators:
 // the one sampler behind the synthetic readings (synthetic.hpp) and the unit tests'
-// helpers (tests/intensity/synthetic.hpp). Header-only, so the unit tests, which also run
+// helpers (tests/perception_intensity/synthetic.hpp). Header-only, so the unit tests, which also run
 // in cross builds where the tools are not built, can use it without linking them.
 #pragma once
 

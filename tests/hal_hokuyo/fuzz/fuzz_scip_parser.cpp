@@ -1,7 +1,7 @@
 // libFuzzer target for the SCIP parser. The input is a byte stream; it is parsed whole
 // and again in chunks whose sizes come from the input itself, and the two event
 // sequences must agree (the parser is incremental). Events must respect the capacities.
-// Built by clang++ directly (see tests/hokuyo/CMakeLists.txt), run by ctest -L fuzz.
+// Built by clang++ directly (see tests/hal_hokuyo/CMakeLists.txt), run by ctest -L fuzz.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>

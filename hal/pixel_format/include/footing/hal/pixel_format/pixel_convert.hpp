@@ -1,6 +1,6 @@
 // Pure parts of the V4L2 camera backend: pixel conversions into ImageRgb8, the MJPEG
 // decoder, sequence-gap counting and timestamp conversion. No I/O, no clock reads.
-// Unit-tested on the host (tests/camera); the simulated camera uses the same code.
+// Unit-tested on the host (tests/hal_pixel_format); the simulated camera uses the same code.
 #pragma once
 
 #include <cstddef>

@@ -1,6 +1,6 @@
 // Pure parts of the SocketCAN backend: turning controller error frames into a bus state,
 // and carrying a kernel receive stamp (CLOCK_REALTIME) into the monotonic clock.
-// No I/O, no clock reads, no allocation; unit-tested on the host (tests/can).
+// No I/O, no clock reads, no allocation; unit-tested on the host (tests/hal_socketcan).
 #pragma once
 
 #include <cstdint>
