@@ -2,8 +2,6 @@
 // with counts, no allocation per record, and replay pacing.
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
-
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -13,21 +11,14 @@
 
 #include "alloc_counter.hpp"
 #include "footing/platform/record.hpp"
+#include "record_test_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace footing;
 using namespace footing::platform;
+using footing::platform::test::TempDir;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("footing-rec-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
 
 std::vector<std::byte> bytes_of(const std::string& s) {
   std::vector<std::byte> v(s.size());

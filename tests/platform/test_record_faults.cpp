@@ -3,8 +3,6 @@
 // a segment, a header longer than its file. The inputs are written here.
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
-
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -13,22 +11,14 @@
 #include <vector>
 
 #include "footing/platform/record.hpp"
+#include "record_test_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace footing;
 using namespace footing::platform;
+using footing::platform::test::TempDir;
 
 namespace {
-
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("footing-recfault-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
 
 fs::path seg(const TempDir& d, int index) {
   char name[64];
@@ -73,7 +63,7 @@ std::vector<std::string> drain(RecordReader& r) {
 }  // namespace
 
 TEST_CASE("every kind of bad segment file is counted with its name and reason", "[record][faults]") {
-  TempDir d("kinds");
+  TempDir d("kinds", TempDir::Start::created);
   good_segment(d);                                        // footing-000000000001.frec
   write(seg(d, 2), header(2));                            // another version
   write(seg(d, 3), "FTGREC\n\n" + std::string(8, '\0'));  // CR/LF mangled magic
@@ -122,7 +112,7 @@ TEST_CASE("every kind of bad segment file is counted with its name and reason", 
 }
 
 TEST_CASE("record faults are attributed to their segment", "[record][faults]") {
-  TempDir d("attrib");
+  TempDir d("attrib", TempDir::Start::created);
   {
     auto w = RecordWriter::open({d.path, 1 << 20, 64 << 10});
     REQUIRE(w.has_value());
@@ -151,7 +141,7 @@ TEST_CASE("record faults are attributed to their segment", "[record][faults]") {
 }
 
 TEST_CASE("a truncated tail alone is not damage; an empty directory has no segments", "[record][faults]") {
-  TempDir d("tail");
+  TempDir d("tail", TempDir::Start::created);
   good_segment(d);
   fs::resize_file(seg(d, 1), fs::file_size(seg(d, 1)) - 1);
   auto r = RecordReader::open(d.path);
@@ -160,7 +150,7 @@ TEST_CASE("a truncated tail alone is not damage; an empty directory has no segme
   CHECK((*r)->segment(1)->truncated == 1);
   CHECK_FALSE((*r)->segment(1)->damaged());
 
-  TempDir empty("empty");
+  TempDir empty("empty", TempDir::Start::created);
   auto e = RecordReader::open(empty.path);
   REQUIRE(e.has_value());
   CHECK((*e)->segment_count() == 0);
