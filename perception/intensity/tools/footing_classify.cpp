@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "column_options.hpp"
 #include "csv.hpp"
 #include "footing/intensity/classifier.hpp"
 #include "footing/intensity/model_codec.hpp"
@@ -51,22 +52,13 @@ void define_options(CLI::App& app, Options& o) {
                  "rows with the same value form a segment; every row gets its segment's label (needed by the "
                  "segment methods)")
       ->type_name("NAME");
-  app.add_option("--min-margin", o.classifier.min_likelihood_margin_nats,
-                 "likelihood: unknown below this margin; with a material column the tool prints coverage and "
-                 "accuracy for a range of thresholds, to calibrate it")
-      ->type_name("NATS")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  tool::add_defaulted_option(app, "--min-margin", o.classifier.min_likelihood_margin_nats,
+                             "likelihood: unknown below this margin; with a material column the tool prints "
+                             "coverage and accuracy for a range of thresholds, to calibrate it",
+                             "NATS")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--out", o.out, "the input rows with an added 'predicted' column")->type_name("PRED.csv");
-  app.add_option("--range-column", o.spec.range, "name of the range column")
-      ->type_name("NAME")
-      ->capture_default_str();
-  app.add_option("--intensity-column", o.spec.intensity, "name of the intensity column")
-      ->type_name("NAME")
-      ->capture_default_str();
-  app.add_option("--material-column", o.spec.material, "name of the material column")
-      ->type_name("NAME")
-      ->capture_default_str();
+  add_column_options(app, o.spec);
 }
 
 int fail_msg(const std::string& msg) {

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "column_options.hpp"
 #include "files.hpp"
 #include "footing/intensity/model_check.hpp"
 #include "footing/intensity/model_codec.hpp"
@@ -46,34 +47,19 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--out", o.out_path, "model file to write (format: docs/file-formats.md)")
       ->type_name("MODEL")
       ->required();
-  app.add_option("--bin-m", o.training.bin_m, "range bin width in metres")
-      ->type_name("W")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--min-per-bin", o.training.min_per_bin, "readings a bin needs to be fitted")
-      ->type_name("N")
-      ->check(CLI::Range(std::uint32_t{2}, std::numeric_limits<std::uint32_t>::max()))
-      ->capture_default_str();
-  app.add_option("--max-borrow-bins", o.training.max_borrow_bins,
-                 "a sparse bin may pool up to K neighbours each side")
-      ->type_name("K")
-      ->capture_default_str();
-  app.add_option("--max-fit-samples", o.training.max_fit_samples, "subsample for the iterative fits and KS")
-      ->type_name("S")
-      ->check(CLI::Range(std::uint32_t{16}, std::numeric_limits<std::uint32_t>::max()))
-      ->capture_default_str();
+  tool::add_defaulted_option(app, "--bin-m", o.training.bin_m, "range bin width in metres", "W")
+      ->check(CLI::PositiveNumber);
+  tool::add_defaulted_option(app, "--min-per-bin", o.training.min_per_bin, "readings a bin needs to be fitted", "N")
+      ->check(CLI::Range(std::uint32_t{2}, std::numeric_limits<std::uint32_t>::max()));
+  tool::add_defaulted_option(app, "--max-borrow-bins", o.training.max_borrow_bins,
+                             "a sparse bin may pool up to K neighbours each side", "K");
+  tool::add_defaulted_option(app, "--max-fit-samples", o.training.max_fit_samples,
+                             "subsample for the iterative fits and KS", "S")
+      ->check(CLI::Range(std::uint32_t{16}, std::numeric_limits<std::uint32_t>::max()));
   app.add_option("--summary", o.summary, "one row per material and fitted bin")->type_name("FILE.csv");
   app.add_option("--plot", o.plot, "mean intensity against range with a 1-sd band per material")
       ->type_name("FILE.png");
-  app.add_option("--range-column", o.spec.range, "name of the range column")
-      ->type_name("NAME")
-      ->capture_default_str();
-  app.add_option("--intensity-column", o.spec.intensity, "name of the intensity column")
-      ->type_name("NAME")
-      ->capture_default_str();
-  app.add_option("--material-column", o.spec.material, "name of the material column")
-      ->type_name("NAME")
-      ->capture_default_str();
+  add_column_options(app, o.spec);
 }
 
 bool write_summary(const std::string& path, const IntensityModel& model) {

@@ -28,22 +28,19 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--out", o.out, "output file ('-' for standard output)")
       ->type_name("READINGS.csv")
       ->required();
-  app.add_option("--per-material", o.collect.per_material, "valid readings per material")
-      ->type_name("N")
-      ->capture_default_str();
+  footing::tool::add_defaulted_option(app, "--per-material", o.collect.per_material,
+                                      "valid readings per material", "N");
   app.add_option("--seed", o.seed, "override the scene's seed")->type_name("S");
-  app.add_option("--min-range", o.collect.min_range_m, "shortest range in metres")
-      ->type_name("M")
-      ->capture_default_str();
-  app.add_option("--max-range", o.collect.max_range_m, "longest range in metres")
-      ->type_name("M")
-      ->capture_default_str();
-  app.add_option("--geometry", o.geometry,
-                 "ground: sensor 0.2 m .. (tilt axis height + 0.12 m) above the ground, so incidence follows "
-                 "range as on the robot; uniform: incidence uniform in 0..85 degrees at every range")
-      ->type_name("ground|uniform")
-      ->check(footing::tool::one_of({"ground", "uniform"}))
-      ->capture_default_str();
+  footing::tool::add_defaulted_option(app, "--min-range", o.collect.min_range_m, "shortest range in metres",
+                                      "M");
+  footing::tool::add_defaulted_option(app, "--max-range", o.collect.max_range_m, "longest range in metres",
+                                      "M");
+  footing::tool::add_defaulted_option(app, "--geometry", o.geometry,
+                                      "ground: sensor 0.2 m .. (tilt axis height + 0.12 m) above the ground, "
+                                      "so incidence follows range as on "
+                                      "the robot; uniform: incidence uniform in 0..85 degrees at every range",
+                                      "ground|uniform")
+      ->check(footing::tool::one_of({"ground", "uniform"}));
 }
 
 int collect(const Options& o) {

@@ -170,6 +170,16 @@ inline CLI::Validator one_of(std::vector<std::string> names) {
   return v;
 }
 
+// An option that takes a value and shows its default in --help ("[default: 0.5]"), the
+// shape of most of the tools' options. Returns the option, for ->check() and the like.
+template <typename T>
+CLI::Option* add_defaulted_option(CLI::App& app, std::string name, T& value, std::string help,
+                                  std::string type_name) {
+  return app.add_option(std::move(name), value, std::move(help))
+      ->type_name(std::move(type_name))
+      ->capture_default_str();
+}
+
 // Prints a usage error the same way for every tool and returns kExitUsage.
 inline int usage_error(std::string_view name, std::string_view message) {
   std::fprintf(stderr, "%.*s: %.*s\nrun with --help for usage\n", static_cast<int>(name.size()), name.data(),
