@@ -3,6 +3,8 @@
 // the median over rounds of time(new) / time(old) measured back to back: on a shared,
 // noisy machine that paired ratio is far steadier than two separate runs.
 //   ab IMAGE.ppm [ROUNDS=30] [SIGMA=0.8]
+// Built by ab.sh, not by CMake (it links two revisions of the segmenter into one
+// program); its command line is the other tools' (footing::tool::run_tool, header-only).
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -11,27 +13,42 @@
 #include <string>
 #include <vector>
 
+#include "footing/tool/run_tool.hpp"
+
 extern "C" double old_segment(const std::uint8_t*, int, int, float, std::uint64_t*);
 extern "C" double new_segment(const std::uint8_t*, int, int, float, std::uint64_t*);
 
-int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: ab IMAGE.ppm [ROUNDS] [SIGMA]\n");
-    return 2;
+namespace {
+
+struct Options {
+  std::string image;
+  int rounds = 30;
+  float sigma = 0.8F;
+};
+
+int run(const Options& o) {
+  std::ifstream f(o.image, std::ios::binary);
+  if (!f) {
+    std::fprintf(stderr, "ab: %s: cannot open for reading\n", o.image.c_str());
+    return footing::tool::kExitFailure;
   }
-  std::ifstream f(argv[1], std::ios::binary);
   std::string magic;
   int w = 0, h = 0, maxval = 0;
   f >> magic >> w >> h >> maxval;
   f.get();
   if (magic != "P6" || maxval != 255 || w <= 0 || h <= 0) {
-    std::fprintf(stderr, "ab: %s is not an 8-bit P6 PPM\n", argv[1]);
-    return 2;
+    std::fprintf(stderr, "ab: %s is not an 8-bit P6 PPM\n", o.image.c_str());
+    return footing::tool::kExitFailure;
   }
   std::vector<std::uint8_t> rgb(3 * static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   f.read(reinterpret_cast<char*>(rgb.data()), static_cast<std::streamsize>(rgb.size()));
-  const int rounds = argc > 2 ? std::stoi(argv[2]) : 30;
-  const float sigma = argc > 3 ? std::stof(argv[3]) : 0.8F;
+  if (f.gcount() != static_cast<std::streamsize>(rgb.size())) {
+    std::fprintf(stderr, "ab: %s: %lld bytes of pixels, the header says %zu\n", o.image.c_str(),
+                 static_cast<long long>(f.gcount()), rgb.size());
+    return footing::tool::kExitFailure;
+  }
+  const int rounds = o.rounds;
+  const float sigma = o.sigma;
   using Fn = double (*)(const std::uint8_t*, int, int, float, std::uint64_t*);
   const Fn fn[2] = {old_segment, new_segment};
   std::uint64_t hash[2] = {0, 0};
@@ -57,5 +74,27 @@ int main(int argc, char** argv) {
   }
   std::printf("paired_ratio_new_over_old median=%.3f rounds=%d labels %s\n", median(ratio), rounds,
               hash[0] == hash[1] ? "identical" : "DIFFER");
-  return 0;
+  return footing::tool::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return footing::tool::run_tool(
+      argc, argv, "ab",
+      "Times the two segmenter builds linked into this program (old, new: bench/segmentation/ab/ab.sh "
+      "builds it from two revisions) alternately on one image, and prints each one's median and minimum "
+      "thread CPU time, their labels' hash and the median paired ratio new/old (docs/segmentation.md).",
+      [&](CLI::App& app) {
+        footing::tool::set_usage(app, "usage: ab IMAGE.ppm [ROUNDS] [SIGMA]");
+        app.add_option("image", o.image, "8-bit binary PPM (P6)")->type_name("IMAGE.ppm")->required();
+        footing::tool::add_defaulted_option(app, "rounds", o.rounds, "rounds of one run of each build",
+                                            "ROUNDS")
+            ->check(CLI::Range(1, 100000));
+        footing::tool::add_defaulted_option(app, "sigma", o.sigma, "Gaussian smoothing before segmenting",
+                                            "SIGMA")
+            ->check(CLI::NonNegativeNumber);
+      },
+      [&] { return run(o); });
 }
