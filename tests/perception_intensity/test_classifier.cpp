@@ -56,7 +56,7 @@ constexpr double kLo = 1.0, kHi = 1.3;
 
 const IntensityModel& trained() {
   static const IntensityModel model = [] {
-    const auto r = test::make_readings({"grass", "sand", "concrete"}, kLo, kHi, 21000, truth, 42);
+    const auto r = intensity::test::make_readings({"grass", "sand", "concrete"}, kLo, kHi, 21000, truth, 42);
     return train(r.input(), TrainingOptions{}).value();
   }();
   return model;
@@ -172,7 +172,8 @@ TEST_CASE("probability reaches the Bayes-optimal point accuracy", "[intensity][c
   for (int i = 0; i < 10000; ++i) {
     const int m = which(rng);
     const float rr = static_cast<float>(range(rng));
-    const float x = static_cast<float>(test::draw(truth(static_cast<std::size_t>(m), static_cast<double>(rr)), rng));
+    const float x = static_cast<float>(
+        intensity::test::draw(truth(static_cast<std::size_t>(m), static_cast<double>(rr)), rng));
     ++n;
     bayes_ok += oracle({rr}, {x}) == m;
     prob_ok += c.classify_point(rr, x, Method::probability).material == m;
@@ -199,7 +200,8 @@ TEST_CASE("likelihood reaches the Bayes-optimal segment accuracy; votes do not",
     const int m = which(rng);
     for (std::size_t i = 0; i < r.size(); ++i) {
       r[i] = static_cast<float>(range(rng));
-      x[i] = static_cast<float>(test::draw(truth(static_cast<std::size_t>(m), static_cast<double>(r[i])), rng));
+      x[i] = static_cast<float>(
+          intensity::test::draw(truth(static_cast<std::size_t>(m), static_cast<double>(r[i])), rng));
     }
     ++n;
     bayes_ok += oracle(r, x) == m;
@@ -223,7 +225,7 @@ TEST_CASE("classifying points and segments allocates nothing", "[intensity][clas
   std::mt19937_64 rng(1);
   for (std::size_t i = 0; i < r.size(); ++i) {
     r[i] = static_cast<float>(0.9 + 0.5 * std::uniform_real_distribution<double>()(rng));
-    x[i] = static_cast<float>(test::draw(truth(i % 3, 1.1), rng));
+    x[i] = static_cast<float>(intensity::test::draw(truth(i % 3, 1.1), rng));
   }
   const footing::test::AllocationCounter counter;
   long labelled = 0;
