@@ -1,28 +1,38 @@
 # footingd: the composition root (library footing::daemon, so tests can drive its loop)
 # and the program. Packaging (install rules, CPack) is in platform/packaging/.
-# The simulated devices come from sim/ through one seam, the device factory's simulated
-# family (footing/daemon/sim_devices.hpp): with FOOTING_WITH_SIM it is footing::daemon_sim,
-# the only platform library that may link sim/ (sim/ is added after platform/: the
-# targets resolve at generate time); without, a stub that refuses `backend: sim`.
-set(daemon_sources command_line.cpp composition_root.cpp composition_devices.cpp composition_replay.cpp acquisition_thread.cpp stream_taps.cpp device_geometry.cpp
-  can_monitor.cpp startup_inputs.cpp)
-set(daemon_allowed core perception hal locomotion_if platform)
-set(daemon_private_libs footing::tool)
+#
+# footing::device_factory makes every device footingd and the HIL bench's rig run, one
+# function per device family (footing/daemon/device_factory.hpp), with the record taps
+# on their streams. The simulated devices come from sim/ through one seam, the factory's
+# simulated family (footing/daemon/sim_devices.hpp): with FOOTING_WITH_SIM it is
+# footing::daemon_sim, the only platform library that may link sim/ (sim/ is added after
+# platform/: the targets resolve at generate time); without, a stub that refuses
+# `backend: sim`.
+set(factory_sources device_factory.cpp stream_taps.cpp)
+set(factory_private_libs "")
 if(FOOTING_WITH_SIM)
   footing_library(daemon_sim MODULE platform
     ALLOWED core perception hal platform sim
     SOURCES sim_devices.cpp
     PUBLIC_LIBS footing::platform footing::perception footing::hal_interfaces
     PRIVATE_LIBS footing::sim_devices)
-  list(APPEND daemon_private_libs footing::daemon_sim)
+  list(APPEND factory_private_libs footing::daemon_sim)
 else()
-  list(APPEND daemon_sources sim_devices_absent.cpp)
+  list(APPEND factory_sources sim_devices_absent.cpp)
 endif()
+footing_library(device_factory MODULE platform
+  ALLOWED core perception hal locomotion_if platform
+  SOURCES ${factory_sources}
+  PUBLIC_LIBS footing::platform footing::hal footing::terrain_pipeline
+  PRIVATE_LIBS ${factory_private_libs})
+
 footing_library(daemon MODULE platform
-  ALLOWED ${daemon_allowed}
-  SOURCES ${daemon_sources}
-  PUBLIC_LIBS footing::platform footing::hal footing::locomotion_if footing::terrain_pipeline
-  PRIVATE_LIBS ${daemon_private_libs})
+  ALLOWED core perception hal locomotion_if platform
+  SOURCES command_line.cpp composition_root.cpp composition_devices.cpp composition_replay.cpp
+    acquisition_thread.cpp device_geometry.cpp can_monitor.cpp startup_inputs.cpp
+  PUBLIC_LIBS footing::device_factory footing::platform footing::hal footing::locomotion_if
+    footing::terrain_pipeline
+  PRIVATE_LIBS footing::tool)
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 
 add_executable(footingd main.cpp)

@@ -1,6 +1,7 @@
 // What composition_root.cpp, composition_devices.cpp and composition_replay.cpp share:
 // the one class CompositionRoot, defined in three files by purpose (the loop, the device
-// set-up, the replay). Private to footing::daemon.
+// set-up, the replay); the device factory (device_factory.cpp) uses its constants too.
+// Private to platform/daemon. hokuyo_config() is the factory's (device_factory.hpp).
 #pragma once
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <string_view>
 
 #include "footing/core/clock.hpp"
+#include "footing/daemon/device_factory.hpp"
 #include "footing/daemon/sim_devices.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/platform/config.hpp"
@@ -20,16 +22,6 @@ constexpr std::string_view kSimWorldStartNote = "sim world_start_ns=";
 
 inline Nanoseconds period_from_hz(double hz) noexcept {
   return static_cast<Nanoseconds>(std::llround(static_cast<double>(kNsPerS) / hz));
-}
-
-// The driver's window and command from laser.* (live and replay decode alike).
-inline hal::hokuyo::HokuyoConfig hokuyo_config(const platform::LaserConfig& laser) noexcept {
-  hal::hokuyo::HokuyoConfig hc;
-  hc.first_step = static_cast<std::uint16_t>(laser.first_step);
-  hc.last_step = static_cast<std::uint16_t>(laser.last_step);
-  hc.cluster = static_cast<std::uint16_t>(laser.cluster);
-  hc.with_intensity = laser.command == platform::LaserCommand::me;
-  return hc;
 }
 
 }  // namespace footing::daemon::detail

@@ -1,41 +1,22 @@
-// CompositionRoot, part 2: the pipeline (model, geometry) and the devices, chosen from
-// config.*.backend, and their acquisition threads. See composition_root.hpp.
+// CompositionRoot, part 2: the pipeline (model, geometry) and the devices, made by the
+// device factory from config.*.backend (device_factory.hpp), and their acquisition
+// threads. See composition_root.hpp.
 #include "footing/daemon/composition_root.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
+#include <span>
 #include <string>
-#include <vector>
 
 #include "composition_detail.hpp"
+#include "footing/daemon/device_factory.hpp"
 #include "footing/daemon/device_geometry.hpp"
 #include "footing/daemon/startup_inputs.hpp"
-#include "footing/hal/gpio/gpiod_lines.hpp"
-#include "footing/hal/hokuyo/hokuyo_scanner.hpp"
-#include "footing/hal/tilt/sysfs_tilt_unit.hpp"
-#include "footing/hal/v4l2/v4l2_camera.hpp"
 #include "footing/intensity/classifier.hpp"
 
 namespace footing::daemon {
 
 using platform::LogLevel;
 using namespace detail;
-
-namespace {
-
-intensity::Method method_of(platform::ClassifierMethod m) noexcept {
-  switch (m) {
-    case platform::ClassifierMethod::simple: return intensity::Method::simple;
-    case platform::ClassifierMethod::probability: return intensity::Method::probability;
-    case platform::ClassifierMethod::majority: return intensity::Method::majority;
-    case platform::ClassifierMethod::probability_vote: return intensity::Method::probability_vote;
-    case platform::ClassifierMethod::likelihood: return intensity::Method::likelihood;
-  }
-  return intensity::Method::likelihood;
-}
-
-}  // namespace
 
 Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* error) {
   // What comes from files is loaded by the code --check-config runs (startup_inputs.hpp).
@@ -63,23 +44,9 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
   if (!cam) return fail(cam.error());
   camera_model_ = std::make_unique<geometry::CameraModel>(*cam);
 
-  platform::TerrainPipelineConfig pc;
-  pc.camera_from_robot = geometry.camera_from_robot;
-  pc.laser_mount = geometry.laser_mount;
-  pc.tilt = geometry.tilt;
-  pc.streaming.max_points_per_line = kLaserSteps;
-  pc.streaming.felzenszwalb = {static_cast<float>(config_.perception.felzenszwalb_sigma),
-                               static_cast<float>(config_.perception.felzenszwalb_k),
-                               config_.perception.felzenszwalb_min_size};
   // Live, the camera thread segments; a replay segments in the loop.
-  pc.streaming.segment_images = !options.replay_dir.empty() || options.devices != Devices::live;
-  pc.method = method_of(config_.perception.classifier);
-  pc.health = config_.health;
-  pc.camera_enabled =
-      config_.camera.enabled && config_.perception.segmenter == platform::Segmenter::felzenszwalb;
-  pc.can_base_id = static_cast<std::uint16_t>(config_.can.base_id);
-  pc.zones_period_ns = period_from_hz(config_.can.terrain_hz);
-  pc.status_period_ns = period_from_hz(config_.can.heartbeat_hz);
+  const bool segment_images = !options.replay_dir.empty() || options.devices != Devices::live;
+  const platform::TerrainPipelineConfig pc = pipeline_config(geometry, config_, segment_images);
   const geometry::PoseSource* odometry = nullptr;
   if (sim_) odometry = &sim_->poses();
   pipeline_ = std::make_unique<platform::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
@@ -93,16 +60,12 @@ Status CompositionRoot::build_devices(std::string* error) {
     return fail(w.error());
   }
   wake_ = std::move(*w);
-  std::string laser_device = config_.laser.device;
-  if (config_.laser.backend == platform::Backend::sim) {
-    std::string link = config_.sim.laser_link;
-    if (link.empty()) link = "/tmp/footingd-sim-hokuyo-" + std::to_string(::getpid());
-    if (auto s = sim_->serve_laser(link, clock_.now_ns()); !s) {
-      if (error != nullptr) *error = "cannot serve the simulated Hokuyo on a pty at " + link;
-      return s;
-    }
-    laser_device = link;
-    FOOTING_LOG(log_, LogLevel::info, "sim.laser", "simulated Hokuyo on a pty", {"device", link.c_str()});
+  // The factory picks each device's backend (device_factory.hpp).
+  auto laser = make_laser(config_, clock_, sim_.get(), record_channels_.laser, error);
+  if (!laser) return fail(laser.error());
+  if (!laser->sim_link.empty()) {
+    FOOTING_LOG(log_, LogLevel::info, "sim.laser", "simulated Hokuyo on a pty",
+                {"device", laser->sim_link.c_str()});
     if (record_channels_.events != nullptr) {
       // A replay needs the world's time origin to give the same poses (odometry).
       const std::string note = std::string(kSimWorldStartNote) + std::to_string(sim_->world_start_ns());
@@ -110,74 +73,21 @@ Status CompositionRoot::build_devices(std::string* error) {
                                             std::as_bytes(std::span<const char>(note.data(), note.size())));
     }
   }
-  std::unique_ptr<hal::hokuyo::ByteTransport> transport;
-  if (config_.laser.backend == platform::Backend::linux_device && config_.laser.tcp) {
-    transport = std::make_unique<hal::hokuyo::TcpTransport>(config_.laser.host, config_.laser.port);
-  } else {
-    transport = std::make_unique<hal::hokuyo::SerialTransport>(laser_device);
-  }
-  if (record_channels_.laser != nullptr) {
-    transport = std::make_unique<RecordingTransport>(std::move(transport), *record_channels_.laser, clock_);
-  }
-  auto scanner = std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), clock_,
-                                                              hokuyo_config(config_.laser));
-  hokuyo_ = scanner.get();
-  backends_.laser = std::move(scanner);
+  hokuyo_ = laser->scanner.get();
+  backends_.laser = std::move(laser->scanner);
 
   // laser_only segmentation needs no camera at all.
   if (config_.camera.enabled && pipeline_->config().camera_enabled) {
-    if (config_.camera.backend == platform::Backend::sim) {
-      backends_.camera = sim_->make_camera(clock_, config_.camera, config_.sim.camera_source);
-    } else {
-      hal::V4l2CameraConfig vc;
-      vc.device = config_.camera.device;
-      vc.width_px = config_.camera.width;
-      vc.height_px = config_.camera.height;
-      vc.frame_rate_hz = config_.camera.fps;
-      vc.formats = config_.camera.pixel_format == platform::PixelFormat::mjpeg
-                       ? std::vector<hal::PixelFormat>{hal::PixelFormat::mjpeg, hal::PixelFormat::yuyv}
-                       : std::vector<hal::PixelFormat>{hal::PixelFormat::yuyv, hal::PixelFormat::mjpeg};
-      if (config_.camera.exposure_us > 0) {
-        vc.auto_exposure = false;
-        vc.exposure_100us = config_.camera.exposure_us / 100;
-      }
-      if (config_.camera.white_balance_k > 0) {
-        vc.auto_white_balance = false;
-        vc.white_balance_k = config_.camera.white_balance_k;
-      }
-      backends_.camera = std::make_unique<hal::V4l2Camera>(std::move(vc), clock_);
-    }
+    backends_.camera = make_camera(config_, clock_, sim_.get());
     if (backends_.camera && camera_tap_) backends_.camera->set_raw_observer(camera_tap_.get());
   }
 
-  if (config_.tilt.backend == platform::Backend::sim) {
-    if (sim_) index_line_ = sim_->make_index_line(clock_);
-    if (!index_line_) {
-      if (error != nullptr) {
-        *error = sim_devices_built_in() ? "the simulated tilt unit needs the simulated world"
-                                        : "tilt.backend: sim needs the simulator, and this footingd was built "
-                                          "without it (FOOTING_WITH_SIM=OFF)";
-      }
-      return fail(Error::unsupported);
-    }
-    index_tap_ = std::make_unique<IndexTap>(*index_line_);
-  } else {
-    auto line = std::make_unique<hal::gpio::GpiodInput>(hal::gpio::GpioLineConfig{
-        config_.tilt.gpio_chip, std::to_string(config_.tilt.index_line), false, "footingd"});
-    if (auto s = line->open(); !s) {
-      if (error != nullptr)
-        *error = "cannot open the tilt index line " + config_.tilt.gpio_chip + ":" +
-                 std::to_string(config_.tilt.index_line);
-      return s;
-    }
-    index_line_ = std::move(line);
-    index_tap_ = std::make_unique<IndexTap>(*index_line_);
-    hal::tilt::TiltConfig tc;
-    tc.profile = pipeline_->config().tilt;  // the servo nods as the pipeline's model expects
-    tc.pwm_chip = static_cast<unsigned>(config_.tilt.pwm_chip);
-    tc.pwm_channel = static_cast<unsigned>(config_.tilt.pwm_channel);
-    backends_.tilt = std::make_unique<hal::tilt::SysfsTiltUnit>(std::move(tc), *index_tap_, clock_);
-  }
+  // The servo nods as the pipeline's model expects.
+  auto tilt = make_tilt(config_, clock_, sim_.get(), pipeline_->config().tilt, error);
+  if (!tilt) return fail(tilt.error());
+  index_line_ = std::move(tilt->index_line);
+  index_tap_ = std::move(tilt->index_tap);
+  backends_.tilt = std::move(tilt->tilt);
   return ok();
 }
 

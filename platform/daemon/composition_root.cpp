@@ -11,9 +11,9 @@
 
 #include "composition_detail.hpp"
 #include "footing/daemon/can_monitor.hpp"
+#include "footing/daemon/device_factory.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/sim_can/simulated_can_bus.hpp"
-#include "footing/hal/socketcan/socketcan_bus.hpp"
 #include "footing/platform/image_io.hpp"
 
 #ifndef FOOTING_VERSION
@@ -100,17 +100,14 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
   }
 
   // CAN: the heartbeat goes out from the first cycle, whatever the sensors do.
-  if (config.can.backend == platform::Backend::sim) {
-    // A replay's frames carry the recorded time, so the gait selector listening on the
-    // bus decides on the same clock as it did live.
+  {
+    // A replay's frames carry the recorded time, so the gait selector listening on a
+    // simulated bus decides on the same clock as it did live.
     const Clock& bus_clock =
         options.replay_dir.empty() ? clock : static_cast<const Clock&>(root->replay_clock_);
-    root->sim_can_wire_ = std::make_unique<hal::SimulatedCanWire>(bus_clock);
-    root->backends_.can = std::make_unique<hal::SimulatedCanBus>(*root->sim_can_wire_, 64);
-  } else {
-    hal::SocketCanConfig can_config;
-    can_config.interface = config.can.interface;
-    root->backends_.can = std::make_unique<hal::SocketCanBus>(std::move(can_config));
+    CanDevice can = make_can(config.can, bus_clock);
+    root->sim_can_wire_ = std::move(can.wire);
+    root->backends_.can = std::move(can.bus);
   }
   if (auto s = root->backends_.can->open(); !s) {
     FOOTING_LOG(log, LogLevel::error, "can.open", "cannot open the CAN bus",
