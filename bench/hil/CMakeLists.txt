@@ -1,12 +1,27 @@
 # The hardware-in-the-loop bench: the on-board pipeline run through the simulated HAL
 # (the real Hokuyo driver on the simulated sensor's SCIP bytes, the simulated camera's
 # YUYV/MJPEG frames, the simulated CAN bus) against the simulated world's ground truth
-# (sim/), and the scoring and report.
+# (sim/), and the scoring and report. The rig's devices come from footingd's device
+# factory (footing::device_factory) wherever footingd has the same device.
+#   bench_run         run_scenario(): the loop on simulated time, one driver read a step
+#   rig               the world, the simulated HAL, the drivers and the on-board pipeline
+#   sweep_evaluation  the paper's batch Algorithm 1 per sweep, every segmenter x classifier
+#   fault_schedule    faults injected when due and judged on the heartbeat
+#   gait_side         the gait controller's node: CAN trace, receiver, gait decisions
+#   birdseye          the terrain map beside the ground truth at the end of a run
+#   bench_options     option names and --faults parsing
+#   report            table.md, metrics.csv, faults.md and the images
 footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if platform sim
   SOURCES
     src/bench_run.cpp
+    src/bench_options.cpp
+    src/birdseye.cpp
+    src/fault_schedule.cpp
+    src/gait_side.cpp
+    src/rig.cpp
+    src/sweep_evaluation.cpp
     src/report.cpp
-  PUBLIC_LIBS footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
+  PUBLIC_LIBS footing::device_factory footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
               footing::hal_sim_can footing::terrain_pipeline footing::platform footing::core)
 
 add_executable(footing-bench tools/footing_bench.cpp)
