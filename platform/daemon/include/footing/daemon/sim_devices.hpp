@@ -8,8 +8,10 @@
 //   tilt.backend: sim    make_index_line(): the index switch of the scene's nod on the host clock
 //   (any)                geometry(), train_model(), poses(): what the pipeline needs to know
 //
-// The Linux family is built directly in composition_devices.cpp (it is always there).
-// To add a simulated device: a method here, its implementation in sim_devices.cpp.
+// The device factory (device_factory.hpp) calls these from its family functions, and
+// builds the Linux backends itself (they are always there). To add a simulated device:
+// a method here, its implementation in sim_devices.cpp, its call in the family's
+// function of device_factory.cpp.
 #pragma once
 
 #include <memory>
