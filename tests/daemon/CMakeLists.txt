@@ -16,6 +16,7 @@ footing_add_test(daemon_runtime SOURCES test_runtime.cpp
 footing_add_test(daemon_record SOURCES test_record.cpp test_record_faults.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_health SOURCES test_health.cpp LIBS footing::platform LABELS daemon)
+footing_add_test(device_factory SOURCES test_device_factory.cpp LIBS footing::device_factory LABELS daemon)
 # The loop and the program run on sim.yaml: they need the simulator. A footingd built
 # without it (FOOTING_WITH_SIM=OFF) must refuse sim.yaml, saying why.
 set(daemon_sim_tests "")
