@@ -2,6 +2,8 @@
 # footingd program itself and its install tree. The platform library's parts it is built
 # on (queues, log, record, ...) are tested in tests/platform.
 
+footing_add_test(device_factory SOURCES test_device_factory.cpp LIBS footing::device_factory LABELS daemon)
+
 # The loop and the program run on sim.yaml: they need the simulator. A footingd built
 # without it (FOOTING_WITH_SIM=OFF) must refuse sim.yaml, saying why.
 set(daemon_sim_tests "")
