@@ -16,15 +16,15 @@ namespace {
 
 constexpr int kMaxImageSidePx = 8192;
 
-std::unexpected<LoadError> error_at(const std::string& source, const YAML::Mark& mark,
-                                    const std::string& field, const std::string& what) {
+std::unexpected<DetailedError> error_at(const std::string& source, const YAML::Mark& mark,
+                                        const std::string& field, const std::string& what) {
   // yaml-cpp counts lines from 0; a missing node has no mark (line -1).
   const std::string where = mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : "";
-  return std::unexpected(LoadError{source + where + ": " + field + ": " + what});
+  return std::unexpected(DetailedError{Error::parse_error, source + where + ": " + field + ": " + what});
 }
 
-std::expected<std::vector<double>, LoadError> matrix_data(const YAML::Node& root, const std::string& key,
-                                                          const std::string& source) {
+Detailed<std::vector<double>> matrix_data(const YAML::Node& root, const std::string& key,
+                                          const std::string& source) {
   const YAML::Node m = root[key];
   if (!m) return error_at(source, root.Mark(), key, "missing");
   const YAML::Node data = m["data"];
@@ -71,8 +71,7 @@ std::optional<IntrinsicsProblem> check_intrinsics(const CameraIntrinsics& in) {
   return std::nullopt;
 }
 
-std::expected<int, LoadError> positive_int(const YAML::Node& root, const std::string& key,
-                                           const std::string& source) {
+Detailed<int> positive_int(const YAML::Node& root, const std::string& key, const std::string& source) {
   const YAML::Node n = root[key];
   if (!n) return error_at(source, root.Mark(), key, "missing");
   try {
@@ -90,12 +89,10 @@ std::expected<int, LoadError> positive_int(const YAML::Node& root, const std::st
 }  // namespace
 
 namespace {
-std::expected<CameraIntrinsics, LoadError> parse_camera_info_document(std::string_view text,
-                                                                      const std::string& source_name);
+Detailed<CameraIntrinsics> parse_camera_info_document(std::string_view text, const std::string& source_name);
 }  // namespace
 
-std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view text,
-                                                             const std::string& source_name) {
+Detailed<CameraIntrinsics> parse_camera_info(std::string_view text, const std::string& source_name) {
   // yaml-cpp throws on a walk that does not fit the document (operator[] on a scalar,
   // `camera_matrix: 5`: found by fuzz_camera_info); that is bad input, not a crash.
   try {
@@ -103,13 +100,12 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
   } catch (const YAML::Exception& e) {
     const std::string where =
         e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
-    return std::unexpected(LoadError{source_name + where + ": " + e.msg});
+    return std::unexpected(DetailedError{Error::parse_error, source_name + where + ": " + e.msg});
   }
 }
 
 namespace {
-std::expected<CameraIntrinsics, LoadError> parse_camera_info_document(std::string_view text,
-                                                                      const std::string& source_name) {
+Detailed<CameraIntrinsics> parse_camera_info_document(std::string_view text, const std::string& source_name) {
   std::string body(text);
   // cv::FileStorage writes a "%YAML:1.0" directive that yaml-cpp rejects; blank it out
   // (keeping the line so that line numbers stay right).
@@ -119,7 +115,7 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info_document(std::strin
   if (!doc) {
     const platform::YamlError& e = doc.error();
     const std::string where = e.line > 0 ? ":" + std::to_string(e.line) + ":" + std::to_string(e.column) : "";
-    return std::unexpected(LoadError{source_name + where + ": yaml: " + e.message});
+    return std::unexpected(DetailedError{e.code, source_name + where + ": yaml: " + e.message});
   }
   const YAML::Node root = *doc;
   if (!root.IsMap()) return error_at(source_name, root.Mark(), "document", "not a mapping");
@@ -182,9 +178,9 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info_document(std::strin
 }
 }  // namespace
 
-std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path) {
+Detailed<CameraIntrinsics> load_camera_info(const std::string& path) {
   auto text = platform::read_text_file_capped(path, platform::kMaxConfigYamlBytes);
-  if (!text) return std::unexpected(LoadError{path + ": " + text.error().message});
+  if (!text) return std::unexpected(DetailedError{text.error().code, path + ": " + text.error().message});
   return parse_camera_info(*text, path);
 }
 

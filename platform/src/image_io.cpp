@@ -14,8 +14,8 @@
 namespace footing::platform {
 namespace {
 
-std::unexpected<ImageIoError> io_fail(Error code, const std::string& path, const std::string& what) {
-  return std::unexpected(ImageIoError{code, path + ": " + what});
+std::unexpected<DetailedError> io_fail(Error code, const std::string& path, const std::string& what) {
+  return fail(code, path + ": " + what);
 }
 
 struct FileCloser {
@@ -44,7 +44,7 @@ bool read_token(std::istream& in, std::string& tok) {
 }
 
 // Refuses a declared size before anything is allocated for it.
-IoResult<void> check_size(const std::string& path, const char* format, std::uint64_t w, std::uint64_t h) {
+Detailed<void> check_size(const std::string& path, const char* format, std::uint64_t w, std::uint64_t h) {
   if (w == 0 || h == 0 || w > static_cast<std::uint64_t>(kMaxImageSide) ||
       h > static_cast<std::uint64_t>(kMaxImageSide) || w * h > kMaxImagePixels) {
     return io_fail(w == 0 || h == 0 ? Error::parse_error : Error::capacity_exceeded, path,
@@ -76,7 +76,7 @@ bool parse_field(const std::string& tok, std::uint64_t max, std::uint64_t& out) 
   return r.ec == std::errc{} && r.ptr == tok.data() + tok.size() && out <= max;
 }
 
-IoResult<PnmHeader> read_pnm_header(std::istream& in, const std::string& path) {
+Detailed<PnmHeader> read_pnm_header(std::istream& in, const std::string& path) {
   PnmHeader h;
   std::string w, ht, mv;
   if (!read_token(in, h.magic) || !read_token(in, w) || !read_token(in, ht) || !read_token(in, mv)) {
@@ -99,7 +99,7 @@ IoResult<PnmHeader> read_pnm_header(std::istream& in, const std::string& path) {
   return h;
 }
 
-IoResult<ImageRgb8> read_ppm(const std::string& path) {
+Detailed<ImageRgb8> read_ppm(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return io_fail(Error::io_error, path, "cannot open for reading");
   auto h = read_pnm_header(in, path);
@@ -152,7 +152,7 @@ extern "C" void png_warning_fn(png_structp png, png_const_charp msg) {
 
 // The size from the IHDR chunk, which a valid PNG has first (signature 8 bytes, chunk
 // length 4, "IHDR", width 4, height 4, big-endian): checked before libpng allocates.
-IoResult<void> check_png_ihdr(std::FILE* f, const std::string& path) {
+Detailed<void> check_png_ihdr(std::FILE* f, const std::string& path) {
   unsigned char b[24] = {};
   const std::size_t n = std::fread(b, 1, sizeof b, f);
   std::rewind(f);
@@ -198,7 +198,7 @@ bool png_guarded_rows(PngState& st, png_bytepp rows) {
   return true;
 }
 
-IoResult<ImageRgb8> read_png(const std::string& path) {
+Detailed<ImageRgb8> read_png(const std::string& path) {
   FilePtr f(std::fopen(path.c_str(), "rb"));
   if (!f) return io_fail(Error::io_error, path, "cannot open for reading");
   PngState st;
@@ -231,7 +231,7 @@ IoResult<ImageRgb8> read_png(const std::string& path) {
 
 }  // namespace
 
-IoResult<ImageRgb8> read_image(const std::string& path) {
+Detailed<ImageRgb8> read_image(const std::string& path) {
   FilePtr f(std::fopen(path.c_str(), "rb"));
   if (!f) return io_fail(Error::io_error, path, "cannot open for reading");
   unsigned char magic[8] = {};
@@ -242,7 +242,7 @@ IoResult<ImageRgb8> read_image(const std::string& path) {
   return io_fail(Error::unsupported, path, "neither PNG nor binary PPM (P6)");
 }
 
-IoResult<void> write_png(const std::string& path, const ImageRgb8& image) {
+Detailed<void> write_png(const std::string& path, const ImageRgb8& image) {
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(image.width);
@@ -255,7 +255,7 @@ IoResult<void> write_png(const std::string& path, const ImageRgb8& image) {
   return {};
 }
 
-IoResult<void> write_ppm(const std::string& path, const ImageRgb8& image) {
+Detailed<void> write_ppm(const std::string& path, const ImageRgb8& image) {
   std::ofstream out(path, std::ios::binary);
   if (!out) return io_fail(Error::io_error, path, "cannot open for writing");
   out << "P6\n" << image.width << ' ' << image.height << "\n255\n";
@@ -266,7 +266,7 @@ IoResult<void> write_ppm(const std::string& path, const ImageRgb8& image) {
   return {};
 }
 
-IoResult<void> write_pgm16(const std::string& path, const ImageU16& image) {
+Detailed<void> write_pgm16(const std::string& path, const ImageU16& image) {
   std::ofstream out(path, std::ios::binary);
   if (!out) return io_fail(Error::io_error, path, "cannot open for writing");
   out << "P5\n" << image.width << ' ' << image.height << "\n65535\n";
@@ -280,7 +280,7 @@ IoResult<void> write_pgm16(const std::string& path, const ImageU16& image) {
   return {};
 }
 
-IoResult<ImageU16> read_pgm(const std::string& path) {
+Detailed<ImageU16> read_pgm(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return io_fail(Error::io_error, path, "cannot open for reading");
   auto h = read_pnm_header(in, path);

@@ -10,13 +10,14 @@ namespace footing::platform {
 
 namespace {
 
-std::unexpected<FileError> file_fail(Error code, const std::filesystem::path& path, const std::string& what) {
-  return std::unexpected(FileError{code, path.string(), what});
+std::unexpected<DetailedError> file_fail(Error code, const std::filesystem::path& path,
+                                         const std::string& what) {
+  return fail(code, path.string() + ": " + what);
 }
 
 }  // namespace
 
-std::expected<std::string, FileError> read_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+Detailed<std::string> read_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
   // std::FILE, not iostreams: errno says why an open failed.
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) return file_fail(Error::io_error, path, std::string("cannot open: ") + std::strerror(errno));

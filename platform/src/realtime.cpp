@@ -11,9 +11,8 @@
 
 namespace footing::platform {
 
-RealtimeError realtime_error(const char* op, int errno_value, int value) {
-  RealtimeError e;
-  e.errno_value = errno_value;
+DetailedError realtime_error(const char* op, int errno_value, int value) {
+  DetailedError e;
   const std::string reason = errno_value != 0 ? std::string(": ") + std::strerror(errno_value) : std::string();
   const std::string op_s = op;
   if (op_s == "SCHED_FIFO") {
@@ -41,7 +40,7 @@ RealtimeError realtime_error(const char* op, int errno_value, int value) {
   return e;
 }
 
-RealtimeStatus set_thread_fifo(int priority) {
+Detailed<void> set_thread_fifo(int priority) {
   if (priority < 1 || priority > 99) return std::unexpected(realtime_error("SCHED_FIFO", 0, priority));
   sched_param p{};
   p.sched_priority = priority;
@@ -50,7 +49,7 @@ RealtimeStatus set_thread_fifo(int priority) {
   return {};
 }
 
-RealtimeStatus set_thread_normal() {
+Detailed<void> set_thread_normal() {
   sched_param p{};
   p.sched_priority = 0;
   const int r = ::pthread_setschedparam(::pthread_self(), SCHED_OTHER, &p);
@@ -58,7 +57,7 @@ RealtimeStatus set_thread_normal() {
   return {};
 }
 
-RealtimeStatus pin_thread_to_cpu(int cpu) {
+Detailed<void> pin_thread_to_cpu(int cpu) {
   if (cpu < 0 || cpu >= CPU_SETSIZE) return std::unexpected(realtime_error("CPU pinning", 0, cpu));
   cpu_set_t set;
   CPU_ZERO(&set);
@@ -68,12 +67,12 @@ RealtimeStatus pin_thread_to_cpu(int cpu) {
   return {};
 }
 
-RealtimeStatus lock_process_memory() {
+Detailed<void> lock_process_memory() {
   if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) return std::unexpected(realtime_error("mlockall", errno, 0));
   return {};
 }
 
-RealtimeStatus apply_thread_realtime(const ThreadRealtime& t) {
+Detailed<void> apply_thread_realtime(const ThreadRealtime& t) {
   if (t.priority != 0) {
     if (auto r = set_thread_fifo(t.priority); !r) return r;
   }

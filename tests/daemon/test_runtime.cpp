@@ -158,7 +158,8 @@ TEST_CASE("realtime: invalid values are refused before any system call", "[realt
   auto r = set_thread_fifo(100);
   REQUIRE_FALSE(r);
   CHECK(r.error().code == Error::invalid_argument);
-  CHECK(r.error().errno_value == 0);
+  // Refused before the system call: no strerror text in the message.
+  CHECK(r.error().message == "SCHED_FIFO priority 100 refused (valid: 1..99)");
   auto c = pin_thread_to_cpu(-2);
   REQUIRE_FALSE(c);
   CHECK(c.error().code == Error::invalid_argument);
@@ -202,7 +203,9 @@ TEST_CASE("realtime: SCHED_FIFO without CAP_SYS_NICE and RLIMIT_RTPRIO is refuse
     }
     auto r = set_thread_fifo(80);
     if (r) ::_exit(10);  // must not have succeeded
-    if (r.error().code != Error::unsupported || r.error().errno_value != EPERM) ::_exit(11);
+    if (r.error().code != Error::unsupported ||
+        r.error().message.find(std::strerror(EPERM)) == std::string::npos)
+      ::_exit(11);
     if (r.error().message.find("CAP_SYS_NICE") == std::string::npos) ::_exit(12);
     if (r.error().message.find("RLIMIT_RTPRIO >= 80") == std::string::npos) ::_exit(13);
     ::_exit(0);
@@ -214,7 +217,7 @@ TEST_CASE("realtime: SCHED_FIFO without CAP_SYS_NICE and RLIMIT_RTPRIO is refuse
 }
 
 TEST_CASE("realtime: the mlockall refusal names the limit to raise", "[realtime]") {
-  const RealtimeError e = realtime_error("mlockall", ENOMEM, 0);
+  const footing::DetailedError e = realtime_error("mlockall", ENOMEM, 0);
   CHECK(e.code == Error::unsupported);
   CHECK(e.message.find("CAP_IPC_LOCK") != std::string::npos);
   CHECK(e.message.find("LimitMEMLOCK") != std::string::npos);

@@ -85,7 +85,7 @@ Bytes make_png(std::uint32_t w, std::uint32_t h, std::uint8_t depth, std::uint8_
   return png;
 }
 
-fp::IoResult<footing::ImageRgb8> read_bytes(const std::string& name, const Bytes& b) {
+footing::Detailed<footing::ImageRgb8> read_bytes(const std::string& name, const Bytes& b) {
   const auto path = temp_path(name);
   write_file(path, b);
   auto r = fp::read_image(path);

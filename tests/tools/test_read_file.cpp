@@ -45,8 +45,7 @@ TEST_CASE("read_file: errors name the file and say why", "[tools][read_file]") {
   const auto missing = read_file("/nonexistent/footing.yaml");
   REQUIRE_FALSE(missing.has_value());
   CHECK(missing.error().code == footing::Error::io_error);
-  CHECK(missing.error().path == "/nonexistent/footing.yaml");
-  CHECK(missing.error().message() == "/nonexistent/footing.yaml: cannot open: No such file or directory");
+  CHECK(missing.error().message == "/nonexistent/footing.yaml: cannot open: No such file or directory");
   const auto dir = read_file(fs::temp_directory_path());
   REQUIRE_FALSE(dir.has_value());
   CHECK(dir.error().code == footing::Error::io_error);
@@ -58,6 +57,6 @@ TEST_CASE("read_file: a file above max_bytes is refused", "[tools][read_file]") 
   const auto big = read_file(p, 999);
   REQUIRE_FALSE(big.has_value());
   CHECK(big.error().code == footing::Error::capacity_exceeded);
-  CHECK_THAT(big.error().message(), Catch::Contains("1000 bytes, more than the limit of 999"));
+  CHECK_THAT(big.error().message, Catch::Contains("1000 bytes, more than the limit of 999"));
   fs::remove(p);
 }

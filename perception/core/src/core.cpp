@@ -2,6 +2,7 @@
 // header is compiled at least once with the project's warnings.
 #include "footing/core/clock.hpp"
 #include "footing/core/counters.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/laser_scan.hpp"

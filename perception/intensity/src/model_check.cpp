@@ -9,8 +9,8 @@
 namespace footing::intensity {
 namespace {
 
-std::unexpected<ModelError> refuse(std::string message) {
-  return std::unexpected<ModelError>(ModelError{Error::invalid_argument, std::move(message)});
+std::unexpected<DetailedError> refuse(std::string message) {
+  return fail(Error::invalid_argument, std::move(message));
 }
 
 // %g with enough digits to show 5e-324 and 1e308 as they are.
@@ -49,7 +49,7 @@ const char* implausible_bin(const BinModel& b, const IntensityModel& model) noex
   return nullptr;
 }
 
-std::expected<void, ModelError> check_grid(const IntensityModel& model) {
+Detailed<void> check_grid(const IntensityModel& model) {
   if (!std::isfinite(model.range_lo_m) || model.range_lo_m < 0.0 || model.range_lo_m >= kMaxModelRangeM) {
     return refuse("grid: range_lo_m " + num(model.range_lo_m) +
                   " m is outside 0..60 m (the UTM-30LX's range)");
@@ -72,7 +72,7 @@ std::expected<void, ModelError> check_grid(const IntensityModel& model) {
   return {};
 }
 
-std::expected<void, ModelError> check_model(const IntensityModel& model) {
+Detailed<void> check_model(const IntensityModel& model) {
   if (auto g = check_grid(model); !g) return g;
   if (model.materials.empty() || model.materials.size() > kMaxMaterials) {
     return refuse("material count " + std::to_string(model.materials.size()) + " is outside 1.." +

@@ -75,8 +75,8 @@ std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
   return crc.checksum();
 }
 
-std::unexpected<ModelError> refuse(Error code, std::string message) {
-  return std::unexpected<ModelError>(ModelError{code, std::move(message)});
+std::unexpected<DetailedError> refuse(Error code, std::string message) {
+  return fail(code, std::move(message));
 }
 
 std::string hex(std::uint32_t v) {
@@ -127,7 +127,7 @@ std::vector<std::uint8_t> encode_model(const IntensityModel& model) {
   return out;
 }
 
-std::expected<IntensityModel, ModelError> decode_model(std::span<const std::uint8_t> bytes) {
+Detailed<IntensityModel> decode_model(std::span<const std::uint8_t> bytes) {
   if (bytes.size() < kHeaderBytes) {
     return refuse(Error::truncated, "file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
   }

@@ -122,7 +122,7 @@ int classify(const Options& o) {
   const ClassifierOptions& copt = o.classifier;
 
   const auto bytes = platform::read_file(o.model_path);
-  if (!bytes) return fail_msg(bytes.error().message());
+  if (!bytes) return fail_msg(bytes.error().message);
   const auto model = decode_model(platform::as_bytes(*bytes));
   if (!model)
     return fail_msg(o.model_path + ": " + std::string(to_string(model.error().code)) + ": " +

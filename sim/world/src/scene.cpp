@@ -1,6 +1,6 @@
 // Scene YAML. yaml-cpp throws on syntax errors; conversions use YAML::convert<T>::decode,
 // which does not. Structural errors are thrown internally as KeyError and turned into a
-// SceneError at the boundary, so each reader below stays a straight line.
+// DetailedError at the boundary, so each reader below stays a straight line.
 #include "footing/sim/world/scene.hpp"
 
 #include <algorithm>
@@ -435,9 +435,9 @@ class Checker {
   void that(bool cond, const std::string& path, const std::string& what) {
     if (!cond) first(path, what);
   }
-  [[nodiscard]] SceneResult<void> result() const {
+  [[nodiscard]] Detailed<void> result() const {
     if (message_.empty()) return {};
-    return std::unexpected(SceneError{Error::invalid_argument, message_});
+    return std::unexpected(DetailedError{Error::invalid_argument, message_});
   }
 
  private:
@@ -449,7 +449,7 @@ class Checker {
 
 }  // namespace
 
-SceneResult<void> validate_scene(const Scene& s) {
+Detailed<void> validate_scene(const Scene& s) {
   Checker c;
   constexpr double kHalfPi = std::numbers::pi / 2.0;
   c.that(!s.name.empty() && s.name.size() <= kMaxSceneNameBytes, "name",
@@ -577,42 +577,43 @@ SceneResult<void> validate_scene(const Scene& s) {
   return c.result();
 }
 
-SceneResult<Scene> parse_scene(std::string_view yaml_text) {
+Detailed<Scene> parse_scene(std::string_view yaml_text) {
   // One guarded reader for every YAML file (size cap, UTF-8, one document, closed quotes).
   auto doc = platform::parse_yaml_document(yaml_text, platform::kMaxSceneYamlBytes);
   if (!doc) {
     const platform::YamlError& e = doc.error();
-    return std::unexpected(SceneError{e.code, e.line > 0 ? "line " + std::to_string(e.line) + ", column " +
-                                                               std::to_string(e.column) + ": " + e.message
-                                                         : e.message});
+    return std::unexpected(DetailedError{e.code, e.line > 0 ? "line " + std::to_string(e.line) + ", column " +
+                                                                  std::to_string(e.column) + ": " + e.message
+                                                            : e.message});
   }
   Scene s;
   try {
     const YAML::Node root = *doc;
     if (!root || root.IsNull())
-      return std::unexpected(SceneError{Error::parse_error, "(top level): empty document"});
+      return std::unexpected(DetailedError{Error::parse_error, "(top level): empty document"});
     s = read_scene(root);
   } catch (const KeyError& e) {
-    return std::unexpected(SceneError{Error::parse_error, e.message});
+    return std::unexpected(DetailedError{Error::parse_error, e.message});
   } catch (const YAML::Exception& e) {
-    return std::unexpected(SceneError{Error::parse_error, "line " + std::to_string(e.mark.line + 1) + ", column " +
-                                                              std::to_string(e.mark.column + 1) + ": " + e.msg});
+    return std::unexpected(
+        DetailedError{Error::parse_error, "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                              std::to_string(e.mark.column + 1) + ": " + e.msg});
   }
   if (auto v = validate_scene(s); !v) return std::unexpected(v.error());
   return s;
 }
 
-SceneResult<Scene> load_scene_file(const std::string& path) {
+Detailed<Scene> load_scene_file(const std::string& path) {
   auto text = platform::read_text_file_capped(path, platform::kMaxSceneYamlBytes);
   if (!text) {
-    return std::unexpected(SceneError{text.error().code, path + ": " + text.error().message});
+    return std::unexpected(DetailedError{text.error().code, path + ": " + text.error().message});
   }
   auto s = parse_scene(*text);
-  if (!s) return std::unexpected(SceneError{s.error().code, path + ": " + s.error().message});
+  if (!s) return std::unexpected(DetailedError{s.error().code, path + ": " + s.error().message});
   return s;
 }
 
-SceneResult<Scene> load_scenario(const std::string& name_or_path) {
+Detailed<Scene> load_scenario(const std::string& name_or_path) {
   const bool is_name = name_or_path.find('/') == std::string::npos && !name_or_path.ends_with(".yaml") &&
                        !name_or_path.ends_with(".yml");
   if (!is_name) return load_scene_file(name_or_path);
@@ -620,14 +621,15 @@ SceneResult<Scene> load_scenario(const std::string& name_or_path) {
     if (b.name != name_or_path) continue;
     auto s = parse_scene(b.yaml);
     if (!s) {
-      return std::unexpected(SceneError{s.error().code, "built-in scenario " + name_or_path + ": " + s.error().message});
+      return std::unexpected(
+          DetailedError{s.error().code, "built-in scenario " + name_or_path + ": " + s.error().message});
     }
     return s;
   }
   std::string names;
   for (auto n : kBuiltinScenarios) names += (names.empty() ? "" : ", ") + std::string(n);
-  return std::unexpected(
-      SceneError{Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"});
+  return std::unexpected(DetailedError{
+      Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"});
 }
 
 }  // namespace footing::sim::world

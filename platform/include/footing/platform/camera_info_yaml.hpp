@@ -10,17 +10,15 @@
 #include <string>
 #include <string_view>
 
+#include "footing/core/detailed_error.hpp"
 #include "footing/geometry/camera_model.hpp"
 
 namespace footing::geometry::tools {
 
-// message names the source, the line and the field: "cam.yaml:4: camera_matrix.data: ..."
-struct LoadError {
-  std::string message;
-};
-
-std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view text,
-                                                             const std::string& source_name);
-std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path);
+// Errors are DetailedErrors (parse_error; a file that cannot be read keeps the reader's
+// code) whose message names the source, the line and the field:
+// "cam.yaml:4: camera_matrix.data: ..."
+Detailed<CameraIntrinsics> parse_camera_info(std::string_view text, const std::string& source_name);
+Detailed<CameraIntrinsics> load_camera_info(const std::string& path);
 
 }  // namespace footing::geometry::tools

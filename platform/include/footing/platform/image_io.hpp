@@ -6,19 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "footing/core/error.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/core/image.hpp"
 
 namespace footing::platform {
 
-// A read failure with a message for humans ("labels.pgm: maxval 70000 out of range").
-struct ImageIoError {
-  Error code;
-  std::string message;
-};
-
-template <typename T>
-using IoResult = std::expected<T, ImageIoError>;
+// Errors are DetailedErrors whose message starts with the file ("labels.pgm: maxval 70000
+// out of range").
 
 // Largest image any reader accepts, checked against the file's header before anything is
 // allocated (a 120-byte PNG may declare 100000 x 100000): at most kMaxImageSide pixels a
@@ -30,10 +24,10 @@ inline constexpr std::uint64_t kMaxImagePixels = 8192ULL * 4096ULL;
 // Reads an 8-bit RGB image from PNG (grey, palette and 16-bit are converted, alpha is
 // dropped) or P6 PPM, chosen by the file's magic bytes, not its name. Every libpng error
 // and warning-turned-error is a value here (never a longjmp or abort out of this call).
-IoResult<ImageRgb8> read_image(const std::string& path);
+Detailed<ImageRgb8> read_image(const std::string& path);
 
-IoResult<void> write_png(const std::string& path, const ImageRgb8& image);
-IoResult<void> write_ppm(const std::string& path, const ImageRgb8& image);
+Detailed<void> write_png(const std::string& path, const ImageRgb8& image);
+Detailed<void> write_ppm(const std::string& path, const ImageRgb8& image);
 
 // A 16-bit grey image (segment ids), row-major, width*height values.
 struct ImageU16 {
@@ -43,8 +37,8 @@ struct ImageU16 {
 };
 
 // P5 PGM with maxval 65535 (big-endian samples, as netpbm specifies).
-IoResult<void> write_pgm16(const std::string& path, const ImageU16& image);
+Detailed<void> write_pgm16(const std::string& path, const ImageU16& image);
 // Reads P5 PGM with any maxval from 1 to 65535 (size limits as read_image).
-IoResult<ImageU16> read_pgm(const std::string& path);
+Detailed<ImageU16> read_pgm(const std::string& path);
 
 }  // namespace footing::platform

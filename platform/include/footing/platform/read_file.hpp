@@ -10,23 +10,16 @@
 #include <span>
 #include <string>
 
-#include "footing/core/error.hpp"
+#include "footing/core/detailed_error.hpp"
 
 namespace footing::platform {
 
-// What went wrong and with which file. message() is "robot.yaml: cannot open: No such file
-// or directory"; reason alone is for reports that name the file themselves.
-struct FileError {
-  Error code;  // io_error (open, read), capacity_exceeded (larger than max_bytes)
-  std::string path;
-  std::string reason;
-  [[nodiscard]] std::string message() const { return path + ": " + reason; }
-};
-
 // The whole content of `path`. Refuses a file larger than max_bytes before reading it
-// (callers that parse untrusted files pass their format's cap).
-std::expected<std::string, FileError> read_file(
-    const std::filesystem::path& path, std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max());
+// (callers that parse untrusted files pass their format's cap). The error's code is
+// io_error (open, read) or capacity_exceeded (larger than max_bytes); its message names
+// the file and says why: "robot.yaml: cannot open: No such file or directory".
+Detailed<std::string> read_file(const std::filesystem::path& path,
+                                std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max());
 
 // The bytes of a read_file() result, for the binary decoders.
 inline std::span<const std::uint8_t> as_bytes(const std::string& content) noexcept {

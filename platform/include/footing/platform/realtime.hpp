@@ -8,32 +8,28 @@
 
 #include <string>
 
-#include "footing/core/error.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/platform/config.hpp"
 
 namespace footing::platform {
 
-struct RealtimeError {
-  Error code = Error::unsupported;  // unsupported: not permitted; invalid_argument: bad value
-  int errno_value = 0;              // from the failing call, 0 when refused before it
-  std::string message;              // one line for the log, names what to change
-};
-
-using RealtimeStatus = std::expected<void, RealtimeError>;
+// A refusal is a DetailedError: code unsupported (not permitted) or invalid_argument (a
+// bad value); the message is one line for the log that names what to change and, when a
+// system call refused, its strerror text.
 
 // SCHED_FIFO at `priority` (1..99) for the calling thread.
-RealtimeStatus set_thread_fifo(int priority);
+Detailed<void> set_thread_fifo(int priority);
 // Back to SCHED_OTHER for the calling thread.
-RealtimeStatus set_thread_normal();
+Detailed<void> set_thread_normal();
 // Restricts the calling thread to `cpu` (0..CPU_SETSIZE-1, and online).
-RealtimeStatus pin_thread_to_cpu(int cpu);
+Detailed<void> pin_thread_to_cpu(int cpu);
 // mlockall(MCL_CURRENT | MCL_FUTURE).
-RealtimeStatus lock_process_memory();
+Detailed<void> lock_process_memory();
 // Priority (0: leave) then pinning (-1: leave) for the calling thread.
-RealtimeStatus apply_thread_realtime(const ThreadRealtime& t);
+Detailed<void> apply_thread_realtime(const ThreadRealtime& t);
 
 // The message for a refused call (exposed for tests): op is "SCHED_FIFO", "CPU pinning"
 // or "mlockall"; value is the priority or CPU.
-RealtimeError realtime_error(const char* op, int errno_value, int value);
+DetailedError realtime_error(const char* op, int errno_value, int value);
 
 }  // namespace footing::platform

@@ -32,11 +32,11 @@ inline constexpr double kMinFittedReadingShare = 0.5;
 [[nodiscard]] const char* implausible_bin(const BinModel& bin, const IntensityModel& model) noexcept;
 
 // The grid (range_lo_m, bin_m, bin_count, min_per_bin), or an invalid_argument naming the field.
-[[nodiscard]] std::expected<void, ModelError> check_grid(const IntensityModel& model);
+[[nodiscard]] Detailed<void> check_grid(const IntensityModel& model);
 
 // The whole model: the grid, materials (1..kMaxMaterials, distinct non-empty names, one
 // bin per grid bin), every fitted bin, and the "too thin" rule. invalid_argument with a
 // message naming the material, bin and field.
-[[nodiscard]] std::expected<void, ModelError> check_model(const IntensityModel& model);
+[[nodiscard]] Detailed<void> check_model(const IntensityModel& model);
 
 }  // namespace footing::intensity

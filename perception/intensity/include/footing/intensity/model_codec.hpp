@@ -8,26 +8,22 @@
 #include <string>
 #include <vector>
 
-#include "footing/core/error.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/intensity/model.hpp"
 
 namespace footing::intensity {
 
 inline constexpr std::uint32_t kModelFormatVersion = 1;
 
-// A refusal with a message for humans ("crc mismatch: stored 0x..., computed 0x...").
-struct ModelError {
-  Error code;
-  std::string message;
-};
-
 [[nodiscard]] std::vector<std::uint8_t> encode_model(const IntensityModel& model);
 
-// Refuses, with code and message: truncated (file shorter than its header says),
+// Refuses with a DetailedError whose message says what is wrong with the bytes ("crc
+// mismatch: stored 0x..., computed 0x..."; the caller, who knows the file, puts its name in
+// front) and whose code is: truncated (file shorter than its header says),
 // parse_error (bad magic, trailing bytes, a bad name), version_mismatch (another format
 // version), checksum_mismatch (CRC), invalid_argument (non-positive bin width, too many
 // materials or bins, an unknown family, and whatever check_model() (model_check.hpp)
 // refuses: an implausible grid or fitted bin, a model too thin to classify).
-[[nodiscard]] std::expected<IntensityModel, ModelError> decode_model(std::span<const std::uint8_t> bytes);
+[[nodiscard]] Detailed<IntensityModel> decode_model(std::span<const std::uint8_t> bytes);
 
 }  // namespace footing::intensity

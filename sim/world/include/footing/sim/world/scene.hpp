@@ -22,7 +22,7 @@
 #include <string_view>
 #include <vector>
 
-#include "footing/core/error.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/laser_model.hpp"
 
@@ -157,23 +157,17 @@ inline constexpr std::size_t kMaxObstacles = 256;
 inline constexpr double kMaxObstacleSizeM = 100.0;  // box sides, cylinder height and radius
 inline constexpr std::size_t kMaxSceneNameBytes = 128;
 
-// A scene error for humans: code plus "key.path[i]: what is wrong".
-struct SceneError {
-  Error code = Error::parse_error;
-  std::string message;
-};
-template <typename T>
-using SceneResult = std::expected<T, SceneError>;
+// Errors are DetailedErrors: code plus "key.path[i]: what is wrong".
 
 // Parses YAML text. Unknown keys are errors (typos do not silently fall back to
 // defaults). Calls validate_scene. Allocates; not for the real-time loop.
-SceneResult<Scene> parse_scene(std::string_view yaml_text);
+Detailed<Scene> parse_scene(std::string_view yaml_text);
 
 // Reads and parses a file; errors are prefixed with the path.
-SceneResult<Scene> load_scene_file(const std::string& path);
+Detailed<Scene> load_scene_file(const std::string& path);
 
 // Value checks (counts, ranges, finite numbers), messages with key paths.
-SceneResult<void> validate_scene(const Scene& scene);
+Detailed<void> validate_scene(const Scene& scene);
 
 // A built-in scenario: sim/scenarios/<name>.yaml, compiled into the program, so that
 // it needs no source tree at run time (an installed or cross-built footingd).
@@ -184,7 +178,7 @@ struct BuiltinScenario {
 std::span<const BuiltinScenario> builtin_scenarios() noexcept;
 
 // A name without '/' or ".yaml" is a built-in scenario; anything else is a path.
-SceneResult<Scene> load_scenario(const std::string& name_or_path);
+Detailed<Scene> load_scenario(const std::string& name_or_path);
 
 // The built-in scenario names: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3.
 inline constexpr std::array<std::string_view, 5> kBuiltinScenarios = {
