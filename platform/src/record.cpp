@@ -6,8 +6,10 @@
 #include <unistd.h>
 
 #include <boost/crc.hpp>
+#include <boost/endian/conversion.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -27,28 +29,31 @@ constexpr std::uint32_t kSync = 0x31524346U;  // bytes "FCR1" in file order
 constexpr std::size_t kRecordHeader = 20;
 constexpr std::size_t kReadChunk = 64 * 1024;
 
+// The headers' fields are little-endian at any offset (docs/file-formats.md): Boost.Endian
+// stores and loads them with an explicit byte order and no alignment requirement.
+unsigned char* raw(std::byte* p) noexcept {
+  return reinterpret_cast<unsigned char*>(p);
+}
+const unsigned char* raw(const std::byte* p) noexcept {
+  return reinterpret_cast<const unsigned char*>(p);
+}
 void put_u16(std::byte* p, std::uint16_t v) noexcept {
-  p[0] = static_cast<std::byte>(v & 0xFFU);
-  p[1] = static_cast<std::byte>(v >> 8);
+  boost::endian::store_little_u16(raw(p), v);
 }
 void put_u32(std::byte* p, std::uint32_t v) noexcept {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::byte>((v >> (8 * i)) & 0xFFU);
+  boost::endian::store_little_u32(raw(p), v);
 }
 void put_u64(std::byte* p, std::uint64_t v) noexcept {
-  for (int i = 0; i < 8; ++i) p[i] = static_cast<std::byte>((v >> (8 * i)) & 0xFFU);
+  boost::endian::store_little_u64(raw(p), v);
 }
 std::uint16_t get_u16(const std::byte* p) noexcept {
-  return static_cast<std::uint16_t>(std::to_integer<unsigned>(p[0]) | (std::to_integer<unsigned>(p[1]) << 8));
+  return boost::endian::load_little_u16(raw(p));
 }
 std::uint32_t get_u32(const std::byte* p) noexcept {
-  std::uint32_t v = 0;
-  for (int i = 3; i >= 0; --i) v = (v << 8) | std::to_integer<std::uint32_t>(p[i]);
-  return v;
+  return boost::endian::load_little_u32(raw(p));
 }
 std::uint64_t get_u64(const std::byte* p) noexcept {
-  std::uint64_t v = 0;
-  for (int i = 7; i >= 0; --i) v = (v << 8) | std::to_integer<std::uint64_t>(p[i]);
-  return v;
+  return boost::endian::load_little_u64(raw(p));
 }
 
 // "footing-000000000042.frec" -> 42; 0 when the name is not a segment's.
@@ -62,6 +67,14 @@ std::uint64_t segment_index(const std::string& name) {
   const auto r = std::from_chars(b, b + 12, v);
   return (r.ec == std::errc{} && r.ptr == b + 12) ? v : 0;
 }
+
+// The structured payloads (record.hpp) are memcpy'd between the structs and the records,
+// so the structs' memory is the file's layout: 16 bytes without padding, little-endian.
+// Every target (x86_64, aarch64, armhf) is little-endian; a big-endian one would need
+// boost::endian buffer types in those structs, and stops here instead of misreading.
+static_assert(std::endian::native == std::endian::little, "record payload structs are little-endian");
+static_assert(sizeof(CameraFramePayloadHeader) == 16 && sizeof(GpioEventPayload) == 16 &&
+              sizeof(TiltEventPayload) == 16);
 
 }  // namespace
 

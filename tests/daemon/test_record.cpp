@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -275,4 +276,64 @@ TEST_CASE("replay pacing saturates instead of overflowing", "[record]") {
   CHECK(replay_due_ns(kMax, 0, kMin, 1.0) == kMin);
   CHECK(replay_due_ns(0, kMax, kMax, 0.5) == kMax);
   CHECK(replay_due_ns(0, 10, kMax, 1e-300) == kMax);
+}
+
+// A segment written out by hand from docs/file-formats.md ("Recordings"), not by
+// RecordWriter: the reader must find these values in these bytes, and the writer must
+// produce the same bytes, so a byte-order or layout change cannot pass as a round trip.
+TEST_CASE("a segment known byte for byte reads as known records and is written back the same", "[record]") {
+  const std::vector<unsigned char> segment = {
+      0x46, 0x54, 0x47, 0x52, 0x45, 0x43, 0x0d, 0x0a,  // magic "FTGREC\r\n"
+      0x01, 0x00, 0x10, 0x00, 0x00, 0x00, 0x00, 0x00,  // version 1, header 16 bytes, reserved
+      // record 1: can_rx, stamp 0x0102030405060708 ns, payload "abc"
+      0x46, 0x43, 0x52, 0x31,                          // sync "FCR1"
+      0x05, 0x00, 0x00, 0x00,                          // stream 5, flags 0
+      0x03, 0x00, 0x00, 0x00,                          // payload 3 bytes
+      0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01,  // stamp
+      0x61, 0x62, 0x63,                                // "abc"
+      0x16, 0x59, 0xd8, 0xec,                          // CRC-32 0xecd85916 (zlib's)
+      // record 2: annotation, stamp -2 ns, empty payload
+      0x46, 0x43, 0x52, 0x31, 0x64, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xfe, 0xff, 0xff, 0xff, 0xff,
+      0xff, 0xff, 0xff,        // stamp -2 (two's complement)
+      0xbe, 0x8a, 0x07, 0x89,  // CRC-32 0x89078abe
+  };
+  constexpr Nanoseconds kStamp1 = 0x0102030405060708LL;
+  TempDir hand("known-bytes");
+  fs::create_directories(hand.path);
+  {
+    std::ofstream f(hand.path / "footing-000000000001.frec", std::ios::binary);
+    f.write(reinterpret_cast<const char*>(segment.data()), static_cast<std::streamsize>(segment.size()));
+  }
+  auto reader = RecordReader::open(hand.path);
+  REQUIRE(reader.has_value());
+  Record rec;
+  auto got = (*reader)->next(rec);
+  REQUIRE(got.has_value());
+  REQUIRE(*got);
+  CHECK(rec.stream == StreamId::can_rx);
+  CHECK(rec.flags == 0);
+  CHECK(rec.stamp_ns == kStamp1);
+  CHECK(text_of(rec.payload) == "abc");
+  got = (*reader)->next(rec);
+  REQUIRE(got.has_value());
+  REQUIRE(*got);
+  CHECK(rec.stream == StreamId::annotation);
+  CHECK(rec.stamp_ns == -2);
+  CHECK(rec.payload.empty());
+  got = (*reader)->next(rec);
+  REQUIRE(got.has_value());
+  CHECK_FALSE(*got);
+  CHECK((*reader)->counters().records == 2);
+  CHECK((*reader)->counters().corrupt == 0);
+
+  TempDir written("known-bytes-written");
+  {
+    auto w = RecordWriter::open({written.path, 1ULL << 20, 256ULL << 10});
+    REQUIRE(w.has_value());
+    REQUIRE((*w)->write(StreamId::can_rx, kStamp1, bytes_of("abc")).has_value());
+    REQUIRE((*w)->write(StreamId::annotation, -2, {}).has_value());
+  }
+  std::ifstream in(written.path / "footing-000000000001.frec", std::ios::binary);
+  const std::vector<unsigned char> file{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  CHECK(file == segment);
 }

@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "footing/intensity/model_codec.hpp"
 
@@ -142,4 +144,57 @@ TEST_CASE("impossible grids are refused", "[intensity][codec]") {
   IntensityModel none = small_model();
   none.materials.clear();
   CHECK(decode_model(encode_model(none)).error().code == Error::invalid_argument);
+}
+
+// A model file written out by hand from docs/file-formats.md ("Intensity model"), not by
+// encode_model: the codec must read these bytes as these values and write the same bytes,
+// so a byte-order or layout change cannot pass as a round trip.
+TEST_CASE("a model file known byte for byte decodes to known values and encodes back", "[intensity][codec]") {
+  const std::vector<std::uint8_t> file = {
+      0x46, 0x54, 0x49, 0x4d,                          // magic "FTIM"
+      0x01, 0x00, 0x00, 0x00,                          // version 1
+      0x5c, 0x00, 0x00, 0x00,                          // payload 92 bytes
+      0x2f, 0x46, 0x99, 0x92,                          // CRC-32 0x9299462f (zlib's)
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xe0, 0x3f,  // range_lo_m 0.5
+      0x7b, 0x14, 0xae, 0x47, 0xe1, 0x7a, 0x84, 0x3f,  // bin_m 0.01
+      0x01, 0x00, 0x00, 0x00,                          // bin_count 1
+      0xf4, 0x01, 0x00, 0x00,                          // min_per_bin 500
+      0x05, 0x00, 0x00, 0x00,                          // max_borrow_bins 5
+      0x01, 0x00, 0x00, 0x00,                          // 1 material
+      0x05, 0x00, 0x67, 0x72, 0x61, 0x73, 0x73,        // name length 5, "grass"
+      0x01,                                            // terrain class 1 (grass)
+      0x58, 0x02, 0x00, 0x00,                          // bin 0: n_own 600
+      0xbc, 0x02, 0x00, 0x00,                          // n_fit 700
+      0x00, 0x00,                                      // borrow_bins 0
+      0x01,                                            // flags: valid
+      0x00,                                            // family 0 (normal)
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x40, 0x8f, 0x40,  // mean 1000
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x44, 0x40,  // stddev 40
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x40, 0x8f, 0x40,  // p1 1000
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x44, 0x40,  // p2 40
+      0x7b, 0x14, 0xae, 0x47, 0xe1, 0x7a, 0x84, 0x3f,  // ks 0.01
+  };
+  const auto m = decode_model(file);
+  REQUIRE(m.has_value());
+  CHECK(m->range_lo_m == 0.5);
+  CHECK(m->bin_m == 0.01);
+  CHECK(m->bin_count == 1);
+  CHECK(m->min_per_bin == 500);
+  CHECK(m->max_borrow_bins == 5);
+  REQUIRE(m->materials.size() == 1);
+  CHECK(m->materials[0].name == "grass");
+  CHECK(m->materials[0].terrain == TerrainClass::grass);
+  REQUIRE(m->materials[0].bins.size() == 1);
+  const BinModel& b = m->materials[0].bins[0];
+  CHECK(b.n_own == 600);
+  CHECK(b.n_fit == 700);
+  CHECK(b.borrow_bins == 0);
+  CHECK(b.valid);
+  CHECK(b.dist.family == Family::normal);
+  CHECK(b.mean == 1000.0);
+  CHECK(b.stddev == 40.0);
+  CHECK(b.dist.p1 == 1000.0);
+  CHECK(b.dist.p2 == 40.0);
+  CHECK(b.ks == 0.01);
+  CHECK(encode_model(*m) == file);
 }

@@ -1,5 +1,6 @@
 // Model file encoding. Layout in docs/file-formats.md ("Intensity model"); every field is
-// written byte by byte in little-endian order so the file is the same on every target.
+// stored little-endian with Boost.Endian's endian_store/endian_load (explicit byte order, no
+// alignment needed), so the file is the same on every target whatever its own byte order.
 #include "footing/intensity/model_codec.hpp"
 
 #include "footing/intensity/model_check.hpp"
@@ -10,6 +11,7 @@
 #include <string_view>
 
 #include <boost/crc.hpp>
+#include <boost/endian/conversion.hpp>
 
 namespace footing::intensity {
 namespace {
@@ -22,14 +24,17 @@ class Writer {
  public:
   explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
   void u8(std::uint8_t v) { out_.push_back(v); }
-  void u16(std::uint16_t v) { le(v, 2); }
-  void u32(std::uint32_t v) { le(v, 4); }
-  void f64(double v) { le(std::bit_cast<std::uint64_t>(v), 8); }
+  void u16(std::uint16_t v) { le(v); }
+  void u32(std::uint32_t v) { le(v); }
+  void f64(double v) { le(std::bit_cast<std::uint64_t>(v)); }  // IEEE 754 binary64 bits
   void bytes(std::string_view s) { out_.insert(out_.end(), s.begin(), s.end()); }
 
  private:
-  void le(std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  template <typename U>
+  void le(U v) {
+    std::uint8_t b[sizeof(U)];
+    boost::endian::endian_store<U, sizeof(U), boost::endian::order::little>(b, v);
+    out_.insert(out_.end(), b, b + sizeof(U));
   }
   std::vector<std::uint8_t>& out_;
 };
@@ -39,10 +44,10 @@ class Reader {
   explicit Reader(std::span<const std::uint8_t> in) : in_(in) {}
   [[nodiscard]] bool ok() const noexcept { return ok_; }
   [[nodiscard]] std::size_t remaining() const noexcept { return in_.size() - pos_; }
-  std::uint8_t u8() { return static_cast<std::uint8_t>(le(1)); }
-  std::uint16_t u16() { return static_cast<std::uint16_t>(le(2)); }
-  std::uint32_t u32() { return static_cast<std::uint32_t>(le(4)); }
-  double f64() { return std::bit_cast<double>(le(8)); }
+  std::uint8_t u8() { return le<std::uint8_t>(); }
+  std::uint16_t u16() { return le<std::uint16_t>(); }
+  std::uint32_t u32() { return le<std::uint32_t>(); }
+  double f64() { return std::bit_cast<double>(le<std::uint64_t>()); }
   std::string str(std::size_t n) {
     if (remaining() < n) {
       ok_ = false;
@@ -54,14 +59,15 @@ class Reader {
   }
 
  private:
-  std::uint64_t le(std::size_t n) {
-    if (remaining() < n) {
+  // A read past the end gives 0 and clears ok(); the caller checks ok() once per section.
+  template <typename U>
+  U le() {
+    if (remaining() < sizeof(U)) {
       ok_ = false;
       return 0;
     }
-    std::uint64_t v = 0;
-    for (std::size_t i = 0; i < n; ++i) v |= static_cast<std::uint64_t>(in_[pos_ + i]) << (8 * i);
-    pos_ += n;
+    const U v = boost::endian::endian_load<U, sizeof(U), boost::endian::order::little>(in_.data() + pos_);
+    pos_ += sizeof(U);
     return v;
   }
   std::span<const std::uint8_t> in_;
