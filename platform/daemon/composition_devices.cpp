@@ -37,10 +37,10 @@ intensity::Method method_of(platform::ClassifierMethod m) noexcept {
 
 }  // namespace
 
-Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* error) {
+Detailed<void> CompositionRoot::build_pipeline(const RunOptions& options) {
   // What comes from files is loaded by the code --check-config runs (startup_inputs.hpp).
-  auto inputs = load_startup_inputs(config_, clock_.now_ns(), error);
-  if (!inputs) return fail(inputs.error());
+  auto inputs = load_startup_inputs(config_, clock_.now_ns());
+  if (!inputs) return std::unexpected(std::move(inputs.error()));
   const DeviceGeometry geometry = inputs->geometry;
   sim_ = std::move(inputs->sim);
   if (sim_) {
@@ -51,8 +51,8 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
     model_ = std::move(inputs->model);
   } else {
     const Nanoseconds t = clock_.now_ns();
-    auto m = sim_->train_model(config_.sim.training_per_material, error);
-    if (!m) return fail(m.error());
+    auto m = sim_->train_model(config_.sim.training_per_material);
+    if (!m) return std::unexpected(std::move(m.error()));
     model_ = std::make_unique<intensity::IntensityModel>(std::move(*m));
     FOOTING_LOG(log_, LogLevel::info, "model.train", "no model_file: trained from the simulated scene",
                 {"per_material", config_.sim.training_per_material},
@@ -60,7 +60,7 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
   }
   classifier_ = std::make_unique<intensity::Classifier>(*model_);
   auto cam = geometry::CameraModel::create(geometry.intrinsics);  // checked by load_startup_inputs
-  if (!cam) return fail(cam.error());
+  if (!cam) return fail(cam.error(), "camera intrinsics are invalid");
   camera_model_ = std::make_unique<geometry::CameraModel>(*cam);
 
   platform::TerrainPipelineConfig pc;
@@ -83,23 +83,19 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
   const geometry::PoseSource* odometry = nullptr;
   if (sim_) odometry = &sim_->poses();
   pipeline_ = std::make_unique<platform::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
-  return ok();
+  return {};
 }
 
-Status CompositionRoot::build_devices(std::string* error) {
+Detailed<void> CompositionRoot::build_devices() {
   auto w = platform::WakeEvent::create();
-  if (!w) {
-    if (error != nullptr) *error = "eventfd failed";
-    return fail(w.error());
-  }
+  if (!w) return fail(w.error(), "eventfd failed");
   wake_ = std::move(*w);
   std::string laser_device = config_.laser.device;
   if (config_.laser.backend == platform::Backend::sim) {
     std::string link = config_.sim.laser_link;
     if (link.empty()) link = "/tmp/footingd-sim-hokuyo-" + std::to_string(::getpid());
     if (auto s = sim_->serve_laser(link, clock_.now_ns()); !s) {
-      if (error != nullptr) *error = "cannot serve the simulated Hokuyo on a pty at " + link;
-      return s;
+      return fail(s.error(), "cannot serve the simulated Hokuyo on a pty at " + link);
     }
     laser_device = link;
     FOOTING_LOG(log_, LogLevel::info, "sim.laser", "simulated Hokuyo on a pty", {"device", link.c_str()});
@@ -153,22 +149,19 @@ Status CompositionRoot::build_devices(std::string* error) {
   if (config_.tilt.backend == platform::Backend::sim) {
     if (sim_) index_line_ = sim_->make_index_line(clock_);
     if (!index_line_) {
-      if (error != nullptr) {
-        *error = sim_devices_built_in() ? "the simulated tilt unit needs the simulated world"
-                                        : "tilt.backend: sim needs the simulator, and this footingd was built "
-                                          "without it (FOOTING_WITH_SIM=OFF)";
-      }
-      return fail(Error::unsupported);
+      return fail(Error::unsupported,
+                  sim_devices_built_in()
+                      ? "the simulated tilt unit needs the simulated world"
+                      : "tilt.backend: sim needs the simulator, and this footingd was built "
+                        "without it (FOOTING_WITH_SIM=OFF)");
     }
     index_tap_ = std::make_unique<IndexTap>(*index_line_);
   } else {
     auto line = std::make_unique<hal::gpio::GpiodInput>(hal::gpio::GpioLineConfig{
         config_.tilt.gpio_chip, std::to_string(config_.tilt.index_line), false, "footingd"});
     if (auto s = line->open(); !s) {
-      if (error != nullptr)
-        *error = "cannot open the tilt index line " + config_.tilt.gpio_chip + ":" +
-                 std::to_string(config_.tilt.index_line);
-      return s;
+      return fail(s.error(), "cannot open the tilt index line " + config_.tilt.gpio_chip + ":" +
+                                 std::to_string(config_.tilt.index_line));
     }
     index_line_ = std::move(line);
     index_tap_ = std::make_unique<IndexTap>(*index_line_);
@@ -178,15 +171,13 @@ Status CompositionRoot::build_devices(std::string* error) {
     tc.pwm_channel = static_cast<unsigned>(config_.tilt.pwm_channel);
     backends_.tilt = std::make_unique<hal::tilt::SysfsTiltUnit>(std::move(tc), *index_tap_, clock_);
   }
-  return ok();
+  return {};
 }
 
-Status CompositionRoot::start_devices(std::string* error) {
+Detailed<void> CompositionRoot::start_devices() {
   if (backends_.tilt) {
-    if (auto s = backends_.tilt->start(); !s) {
-      if (error != nullptr) *error = "the tilt servo did not start (PWM sysfs)";
-      return s;
-    }
+    if (auto s = backends_.tilt->start(); !s)
+      return fail(s.error(), "the tilt servo did not start (PWM sysfs)");
   }
   // The laser: its driver starts on its own thread, so a sensor that is not there yet
   // (USB enumeration) does not hold up the heartbeat; it retries with backoff.
@@ -241,8 +232,7 @@ Status CompositionRoot::start_devices(std::string* error) {
         },
         *wake_, config_.realtime.camera, config_.realtime.enabled);
   }
-  (void)error;
-  return ok();
+  return {};
 }
 
 void CompositionRoot::stop_devices() noexcept {

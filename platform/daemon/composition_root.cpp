@@ -123,12 +123,11 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     root->monitor_ = std::make_unique<CanMonitor>(*root->sim_can_wire_, log);
   }
   root->overlay_png_ = options.overlay_png;
-  std::string why;
   if (!options.replay_dir.empty()) options.devices = Devices::pipeline;  // a replay never starts devices
-  if (auto s = root->build_pipeline(options, &why); !s) {
+  if (auto s = root->build_pipeline(options); !s) {
     FOOTING_LOG(log, LogLevel::error, "pipeline.build", "cannot build the terrain pipeline",
-                {"why", why.c_str()}, {"error", to_string(s.error())});
-    return fail(s.error());
+                {"why", s.error().message.c_str()}, {"error", to_string(s.error().code)});
+    return fail(s.error().code);
   }
 
   const std::filesystem::path record_dir =
@@ -181,25 +180,22 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
       root->replay_mjpeg_ = std::make_unique<hal::MjpegDecoder>();
     }
   } else if (options.devices == Devices::live) {
-    if (auto s = root->build_devices(&why); !s) {
-      FOOTING_LOG(log, LogLevel::error, "devices.build", "cannot set up the devices", {"why", why.c_str()},
-                  {"error", to_string(s.error())});
-      return fail(s.error());
+    if (auto s = root->build_devices(); !s) {
+      FOOTING_LOG(log, LogLevel::error, "devices.build", "cannot set up the devices",
+                  {"why", s.error().message.c_str()}, {"error", to_string(s.error().code)});
+      return fail(s.error().code);
     }
-    if (auto s = root->start_devices(&why); !s) {
-      FOOTING_LOG(log, LogLevel::error, "devices.start", "cannot start the devices", {"why", why.c_str()},
-                  {"error", to_string(s.error())});
-      return fail(s.error());
+    if (auto s = root->start_devices(); !s) {
+      FOOTING_LOG(log, LogLevel::error, "devices.start", "cannot start the devices",
+                  {"why", s.error().message.c_str()}, {"error", to_string(s.error().code)});
+      return fail(s.error().code);
     }
   }
   return root;
 }
 
-Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::string* error) const {
-  if (last_image_ == nullptr) {
-    if (error != nullptr) *error = "no camera image reached the pipeline";
-    return fail(Error::not_connected);
-  }
+Detailed<void> CompositionRoot::write_overlay(const std::filesystem::path& file) const {
+  if (last_image_ == nullptr) return fail(Error::not_connected, "no camera image reached the pipeline");
   const ImageRgb8& src = *last_image_;
   std::vector<TerrainClass> labels(static_cast<std::size_t>(src.width) *
                                    static_cast<std::size_t>(src.height));
@@ -222,11 +218,8 @@ Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::st
         p[k] = static_cast<std::uint8_t>((p[k] + t[static_cast<std::size_t>(k)]) / 2);
     }
   }
-  if (auto w = platform::write_png(file.string(), out); !w) {
-    if (error != nullptr) *error = w.error().message;
-    return fail(Error::io_error);
-  }
-  return ok();
+  if (auto w = platform::write_png(file.string(), out); !w) return fail(Error::io_error, w.error().message);
+  return {};
 }
 
 PipelineFigures CompositionRoot::figures() const noexcept {
@@ -428,13 +421,12 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
                 {"gait_switches", monitor_->gait_switches()});
   }
   if (!overlay_png_.empty()) {
-    std::string why;
-    if (auto s = write_overlay(overlay_png_, &why); s) {
+    if (auto s = write_overlay(overlay_png_); s) {
       FOOTING_LOG(log_, LogLevel::info, "overlay.written", "terrain labels over the last image",
                   {"file", overlay_png_.c_str()});
     } else {
       FOOTING_LOG(log_, LogLevel::warn, "overlay.failed", "no overlay written",
-                  {"file", overlay_png_.c_str()}, {"why", why.c_str()});
+                  {"file", overlay_png_.c_str()}, {"why", s.error().message.c_str()});
     }
   }
   FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping",

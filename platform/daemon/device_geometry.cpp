@@ -23,7 +23,7 @@ Eigen::Isometry3d robot_from_camera_optical(const Eigen::Vector3d& position_m,
   return pose;
 }
 
-Result<DeviceGeometry> geometry_from_config(const platform::DaemonConfig& config, std::string* error) {
+Detailed<DeviceGeometry> geometry_from_config(const platform::DaemonConfig& config) {
   DeviceGeometry g;
   const auto& m = config.mount;
   const auto v3 = [](const std::array<double, 3>& a) { return Eigen::Vector3d(a[0], a[1], a[2]); };
@@ -40,10 +40,7 @@ Result<DeviceGeometry> geometry_from_config(const platform::DaemonConfig& config
   g.tilt.index_phase = 0.05;
   if (config.camera.enabled) {
     auto intr = geometry::tools::load_camera_info(config.camera.calibration_file.string());
-    if (!intr) {
-      if (error != nullptr) *error = intr.error().message;
-      return fail(Error::parse_error);
-    }
+    if (!intr) return fail(Error::parse_error, intr.error().message);
     g.intrinsics = *intr;
   } else {
     g.intrinsics.width_px = config.camera.width;

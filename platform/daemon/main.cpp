@@ -29,9 +29,9 @@ int check_config(const daemon::CommandLine& cl) {
   if (cfg) {
     // What start-up loads from the files the configuration names, with start-up's code.
     platform::MonotonicClock clock;
-    std::string why;
-    if (auto in = daemon::load_startup_inputs(*cfg, clock.now_ns(), &why); !in) {
-      std::fprintf(stderr, "%s: %s\n%s: 1 error\n", cl.config.c_str(), why.c_str(), cl.config.c_str());
+    if (auto in = daemon::load_startup_inputs(*cfg, clock.now_ns()); !in) {
+      std::fprintf(stderr, "%s: %s\n%s: 1 error\n", cl.config.c_str(), in.error().message.c_str(),
+                   cl.config.c_str());
       return 1;
     }
     std::printf("%s: OK\n", cl.config.c_str());

@@ -23,8 +23,8 @@ class WorldDevices final : public SimDevices {
 
   [[nodiscard]] const DeviceGeometry& geometry() const noexcept override { return geometry_; }
   [[nodiscard]] const std::string& scene_name() const noexcept override { return world_->scene().name; }
-  Result<intensity::IntensityModel> train_model(int per_material, std::string* error) const override {
-    return world_->train_model(per_material, error);
+  Detailed<intensity::IntensityModel> train_model(int per_material) const override {
+    return world_->train_model(per_material);
   }
   Status serve_laser(const std::string& link, Nanoseconds now_ns) override {
     return world_->serve_laser(link, now_ns);
@@ -63,14 +63,14 @@ bool sim_devices_built_in() noexcept {
   return true;
 }
 
-Result<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& config, Nanoseconds now_ns,
-                                                     std::string* error) {
+Detailed<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& config,
+                                                       Nanoseconds now_ns) {
   const sim::SimWorldConfig wc{.scene = config.sim.scene,
                                .seed = config.sim.seed,
                                .camera_width_px = config.camera.width,
                                .camera_height_px = config.camera.height};
-  auto w = sim::SimWorld::create(wc, now_ns, error);
-  if (!w) return fail(w.error());
+  auto w = sim::SimWorld::create(wc, now_ns);
+  if (!w) return std::unexpected(std::move(w.error()));
   return std::make_unique<WorldDevices>(std::move(*w));
 }
 

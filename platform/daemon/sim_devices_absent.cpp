@@ -9,14 +9,12 @@ bool sim_devices_built_in() noexcept {
   return false;
 }
 
-Result<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& /*config*/,
-                                                     Nanoseconds /*now_ns*/, std::string* error) {
-  if (error != nullptr) {
-    *error =
-        "backend: sim needs the simulator, and this footingd was built without it (FOOTING_WITH_SIM=OFF); "
-        "use the linux backends or a build with the simulator";
-  }
-  return fail(Error::unsupported);
+Detailed<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& /*config*/,
+                                                       Nanoseconds /*now_ns*/) {
+  return fail(
+      Error::unsupported,
+      "backend: sim needs the simulator, and this footingd was built without it (FOOTING_WITH_SIM=OFF); "
+      "use the linux backends or a build with the simulator");
 }
 
 }  // namespace footing::daemon

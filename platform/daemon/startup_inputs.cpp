@@ -16,18 +16,13 @@ namespace {
 // The read is capped: no real model is near 64 MiB.
 constexpr std::size_t kMaxModelFileBytes = std::size_t{64} << 20;
 
-Result<intensity::IntensityModel> load_model(const std::filesystem::path& file, std::string* error) {
+Detailed<intensity::IntensityModel> load_model(const std::filesystem::path& file) {
   auto bytes = platform::read_text_file_capped(file, kMaxModelFileBytes);
-  if (!bytes) {
-    if (error != nullptr) *error = "perception.model_file: " + file.string() + ": " + bytes.error().message;
-    return fail(bytes.error().code);
-  }
+  if (!bytes)
+    return fail(bytes.error().code, "perception.model_file: " + file.string() + ": " + bytes.error().message);
   const std::vector<std::uint8_t> data(bytes->begin(), bytes->end());
   auto m = intensity::decode_model(data);
-  if (!m) {
-    if (error != nullptr) *error = "perception.model_file: " + file.string() + ": " + m.error().message;
-    return fail(m.error().code);
-  }
+  if (!m) return std::unexpected(prefixed("perception.model_file: " + file.string(), std::move(m.error())));
   return std::move(*m);
 }
 
@@ -38,32 +33,29 @@ StartupInputs::~StartupInputs() = default;
 StartupInputs::StartupInputs(StartupInputs&&) noexcept = default;
 StartupInputs& StartupInputs::operator=(StartupInputs&&) noexcept = default;
 
-Result<StartupInputs> load_startup_inputs(const platform::DaemonConfig& config, Nanoseconds now_ns,
-                                          std::string* error) {
+Detailed<StartupInputs> load_startup_inputs(const platform::DaemonConfig& config, Nanoseconds now_ns) {
   StartupInputs in;
   const bool sim_sensors =
       config.laser.backend == platform::Backend::sim || config.camera.backend == platform::Backend::sim;
   if (sim_sensors) {
-    auto w = make_sim_devices(config, now_ns, error);
-    if (!w) return fail(w.error());
+    auto w = make_sim_devices(config, now_ns);
+    if (!w) return std::unexpected(std::move(w.error()));
     in.sim = std::move(*w);
     in.geometry = in.sim->geometry();
   } else {
-    auto g = geometry_from_config(config, error);
-    if (!g) return fail(g.error());
+    auto g = geometry_from_config(config);
+    if (!g) return std::unexpected(std::move(g.error()));
     in.geometry = *g;
   }
   if (!config.perception.model_file.empty()) {
-    auto m = load_model(config.perception.model_file, error);
-    if (!m) return fail(m.error());
+    auto m = load_model(config.perception.model_file);
+    if (!m) return std::unexpected(std::move(m.error()));
     in.model = std::make_unique<intensity::IntensityModel>(std::move(*m));
   } else if (!in.sim) {
-    if (error != nullptr) *error = "perception.model_file is required";
-    return fail(Error::invalid_argument);
+    return fail(Error::invalid_argument, "perception.model_file is required");
   }
   if (!geometry::CameraModel::create(in.geometry.intrinsics)) {
-    if (error != nullptr) *error = "camera intrinsics are invalid";
-    return fail(Error::invalid_argument);
+    return fail(Error::invalid_argument, "camera intrinsics are invalid");
   }
   return in;
 }

@@ -42,8 +42,8 @@ SceneGeometry scene_geometry(const world::World& w) {
   return g;
 }
 
-Result<intensity::IntensityModel> train_scene_model(const world::Scene& scene, std::uint64_t per_material,
-                                                    std::uint64_t seed, std::string* error) {
+Detailed<intensity::IntensityModel> train_scene_model(const world::Scene& scene, std::uint64_t per_material,
+                                                      std::uint64_t seed) {
   std::vector<float> range, inten;
   std::vector<std::uint16_t> mat;
   const std::size_t n = static_cast<std::size_t>(per_material) * 4;
@@ -59,25 +59,19 @@ Result<intensity::IntensityModel> train_scene_model(const world::Scene& scene, s
     mat.push_back(static_cast<std::uint16_t>(static_cast<int>(r.material) - 1));  // grass=0 .. metal=3
   };
   if (!world::collect_readings(scene.laser, co, sink)) {
-    if (error != nullptr) *error = "collecting training readings failed";
-    return fail(Error::invalid_argument);
+    return fail(Error::invalid_argument, "collecting training readings failed");
   }
   const std::vector<std::string> names = {"grass", "sand", "concrete", "metal"};
   auto model =
       intensity::train(intensity::TrainingInput{range, inten, mat, names}, intensity::TrainingOptions{});
-  if (!model) {
-    if (error != nullptr) *error = std::string("training failed: ") + std::string(to_string(model.error()));
-    return model;
-  }
+  if (!model) return fail(model.error(), "training failed: " + std::string(to_string(model.error())));
   // The same checks a model file gets: too few readings train a model that labels nothing.
   if (auto c = intensity::check_model(*model); !c) {
-    if (error != nullptr) {
-      *error = "the model trained from " + std::to_string(per_material) + " readings per material of scene " +
-               scene.name + " is refused: " + c.error().message;
-    }
-    return fail(c.error().code);
+    return fail(c.error().code, "the model trained from " + std::to_string(per_material) +
+                                    " readings per material of scene " + scene.name +
+                                    " is refused: " + c.error().message);
   }
-  return model;
+  return std::move(*model);
 }
 
 }  // namespace footing::sim

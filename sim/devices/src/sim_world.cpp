@@ -30,22 +30,16 @@ SimWorld::~SimWorld() {
   if (server_) server_->stop();
 }
 
-Result<std::unique_ptr<SimWorld>> SimWorld::create(const SimWorldConfig& config, Nanoseconds now_ns,
-                                                   std::string* error) {
+Detailed<std::unique_ptr<SimWorld>> SimWorld::create(const SimWorldConfig& config, Nanoseconds now_ns) {
   auto scene = world::load_scenario(config.scene);
-  if (!scene) {
-    if (error != nullptr) *error = "sim.scene: " + scene.error().message;
-    return fail(scene.error().code);
-  }
+  if (!scene) return std::unexpected(prefixed("sim.scene", std::move(scene.error())));
   scene->seed ^= config.seed * 0x9E3779B97F4A7C15ULL;
   const world::CameraMount& cam = scene->sensor.camera;
   if (config.camera_width_px != cam.width_px || config.camera_height_px != cam.height_px) {
-    if (error != nullptr) {
-      *error = "camera.width/height " + std::to_string(config.camera_width_px) + "x" +
-               std::to_string(config.camera_height_px) + " differ from the scene's camera " +
-               std::to_string(cam.width_px) + "x" + std::to_string(cam.height_px);
-    }
-    return fail(Error::invalid_argument);
+    return fail(Error::invalid_argument,
+                "camera.width/height " + std::to_string(config.camera_width_px) + "x" +
+                    std::to_string(config.camera_height_px) + " differ from the scene's camera " +
+                    std::to_string(cam.width_px) + "x" + std::to_string(cam.height_px));
   }
   std::unique_ptr<SimWorld> w(new SimWorld());
   w->t0_ns_ = now_ns;
@@ -55,9 +49,8 @@ Result<std::unique_ptr<SimWorld>> SimWorld::create(const SimWorldConfig& config,
   return w;
 }
 
-Result<intensity::IntensityModel> SimWorld::train_model(int per_material, std::string* error) const {
-  return train_scene_model(world_->scene(), static_cast<std::uint64_t>(per_material),
-                                       world_->scene().seed, error);
+Detailed<intensity::IntensityModel> SimWorld::train_model(int per_material) const {
+  return train_scene_model(world_->scene(), static_cast<std::uint64_t>(per_material), world_->scene().seed);
 }
 
 Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {

@@ -26,6 +26,7 @@
 #include <memory>
 
 #include "footing/core/clock.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/laser_scan.hpp"
@@ -189,8 +190,8 @@ class CompositionRoot {
   // Stops the acquisition threads (run() does at its end; idempotent).
   void stop_devices() noexcept;
   // The last image with the terrain labels tinted over it (PNG). Error when there is no
-  // image yet or the file cannot be written.
-  Status write_overlay(const std::filesystem::path& file, std::string* error) const;
+  // image yet (not_connected) or the file cannot be written (io_error), saying which.
+  Detailed<void> write_overlay(const std::filesystem::path& file) const;
 
  private:
   CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log);
@@ -202,9 +203,10 @@ class CompositionRoot {
   void log_replay_end(bool read_error) noexcept;
   void process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept;
   void log_transitions() noexcept;
-  Status build_pipeline(const RunOptions& options, std::string* error);
-  Status build_devices(std::string* error);
-  Status start_devices(std::string* error);
+  // Start-up steps; the error's message says what failed (logged as "why").
+  Detailed<void> build_pipeline(const RunOptions& options);
+  Detailed<void> build_devices();
+  Detailed<void> start_devices();
 
   platform::DaemonConfig config_;
   const Clock& clock_;

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "footing/core/error.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/geometry/camera_model.hpp"
 #include "footing/geometry/tilted_laser.hpp"
 #include "footing/platform/config.hpp"
@@ -23,8 +23,8 @@ struct DeviceGeometry {
   hal::tilt::TiltProfile tilt;
 };
 
-// From mount.*, tilt.* and the camera_info file (error names the file on failure).
-Result<DeviceGeometry> geometry_from_config(const platform::DaemonConfig& config, std::string* error);
+// From mount.*, tilt.* and the camera_info file (parse_error naming the file on failure).
+Detailed<DeviceGeometry> geometry_from_config(const platform::DaemonConfig& config);
 
 // robot <- camera optical frame from a position and roll/pitch/yaw (ZYX, pitch down
 // positive) of a camera body frame whose x axis is the view direction.

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "footing/core/clock.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/core/error.hpp"
 #include "footing/daemon/device_geometry.hpp"
 #include "footing/geometry/tilted_laser.hpp"
@@ -33,7 +34,7 @@ class SimDevices {
   [[nodiscard]] virtual const DeviceGeometry& geometry() const noexcept = 0;
   [[nodiscard]] virtual const std::string& scene_name() const noexcept = 0;
   // Trains an intensity model from readings of the scene's laser model.
-  virtual Result<intensity::IntensityModel> train_model(int per_material, std::string* error) const = 0;
+  virtual Detailed<intensity::IntensityModel> train_model(int per_material) const = 0;
   // Serves the simulated sensor on a pty whose symlink is `link`; world time 0 = now_ns.
   virtual Status serve_laser(const std::string& link, Nanoseconds now_ns) = 0;
   virtual std::unique_ptr<hal::Camera> make_camera(const Clock& clock, const platform::CameraConfig& camera,
@@ -51,8 +52,8 @@ class SimDevices {
 
 // The simulated devices from config.sim (the scene) and config.camera (its size must be
 // the scene's). `now_ns` (the host clock) is world time 0 until serve_laser(). Without the
-// simulator: Error::unsupported, and *error says the build has none.
-Result<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& config, Nanoseconds now_ns,
-                                                     std::string* error);
+// simulator: Error::unsupported, with a message saying the build has none.
+Detailed<std::unique_ptr<SimDevices>> make_sim_devices(const platform::DaemonConfig& config,
+                                                       Nanoseconds now_ns);
 
 }  // namespace footing::daemon

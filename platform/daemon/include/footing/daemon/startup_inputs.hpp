@@ -14,7 +14,7 @@
 #include <string>
 
 #include "footing/core/clock.hpp"
-#include "footing/core/error.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/daemon/device_geometry.hpp"
 #include "footing/intensity/model.hpp"
 #include "footing/platform/config.hpp"
@@ -35,9 +35,8 @@ struct StartupInputs {
   std::unique_ptr<intensity::IntensityModel> model;
 };
 
-// now_ns: the host clock (world time 0 of a simulated scene). On failure *error says
-// what, naming the file (and line or field where there is one).
-Result<StartupInputs> load_startup_inputs(const platform::DaemonConfig& config, Nanoseconds now_ns,
-                                          std::string* error);
+// now_ns: the host clock (world time 0 of a simulated scene). The error says what,
+// naming the key and the file (and line or field where there is one).
+Detailed<StartupInputs> load_startup_inputs(const platform::DaemonConfig& config, Nanoseconds now_ns);
 
 }  // namespace footing::daemon

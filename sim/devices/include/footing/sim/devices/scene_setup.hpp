@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "footing/core/error.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/geometry/camera_model.hpp"
 #include "footing/geometry/tilted_laser.hpp"
 #include "footing/intensity/model.hpp"
@@ -30,9 +30,9 @@ inline constexpr double kSimIndexPhase = 0.05;
 SceneGeometry scene_geometry(const world::World& world);
 
 // grass, sand, concrete, metal from `per_material` readings each (seed derived from
-// `seed`). Error with a message when collecting or training fails, or when the model
+// `seed`). An error saying why when collecting or training fails, or when the model
 // fails intensity::check_model (too few readings: too thin to classify).
-Result<intensity::IntensityModel> train_scene_model(const world::Scene& scene, std::uint64_t per_material,
-                                                    std::uint64_t seed, std::string* error);
+Detailed<intensity::IntensityModel> train_scene_model(const world::Scene& scene, std::uint64_t per_material,
+                                                      std::uint64_t seed);
 
 }  // namespace footing::sim

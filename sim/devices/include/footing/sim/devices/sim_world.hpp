@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "footing/core/detailed_error.hpp"
 #include "footing/core/error.hpp"
 #include "footing/geometry/tilted_laser.hpp"
 #include "footing/hal/camera.hpp"
@@ -40,14 +41,14 @@ enum class CameraSource : std::uint8_t { render, still };
 class SimWorld {
  public:
   // Loads config.scene. `now_ns` (the host clock) is world time 0 until serve_laser().
-  static Result<std::unique_ptr<SimWorld>> create(const SimWorldConfig& config, Nanoseconds now_ns,
-                                                  std::string* error);
+  // The error names the key: "sim.scene: ...", "camera.width/height ...".
+  static Detailed<std::unique_ptr<SimWorld>> create(const SimWorldConfig& config, Nanoseconds now_ns);
   ~SimWorld();
 
   [[nodiscard]] const SceneGeometry& geometry() const noexcept { return geometry_; }
   [[nodiscard]] const world::Scene& scene() const noexcept { return world_->scene(); }
   // Trains an intensity model from readings of the scene's laser model.
-  Result<intensity::IntensityModel> train_model(int per_material, std::string* error) const;
+  Detailed<intensity::IntensityModel> train_model(int per_material) const;
   // Serves the simulated sensor on a pty whose symlink is `link`; world time 0 = now_ns.
   Status serve_laser(const std::string& link, Nanoseconds now_ns);
   [[nodiscard]] const std::string& laser_device() const noexcept { return link_; }
