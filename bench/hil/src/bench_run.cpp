@@ -67,7 +67,7 @@ const char* to_string(FaultKind k) noexcept {
   return "?";
 }
 
-Result<std::vector<FaultSpec>> parse_faults(const std::string& spec, std::string* error) {
+Detailed<std::vector<FaultSpec>> parse_faults(const std::string& spec) {
   std::vector<FaultSpec> out;
   std::size_t pos = 0;
   while (pos < spec.size()) {
@@ -77,8 +77,7 @@ Result<std::vector<FaultSpec>> parse_faults(const std::string& spec, std::string
     if (item.empty()) continue;
     const std::size_t at = item.find('@');
     auto bad = [&](const std::string& why) {
-      if (error != nullptr) *error = "--faults: '" + item + "': " + why;
-      return fail(Error::parse_error);
+      return fail(Error::parse_error, "--faults: '" + item + "': " + why);
     };
     if (at == std::string::npos) return bad("expected KIND@SECONDS[:ARG]");
     const std::string kind = item.substr(0, at);
@@ -156,7 +155,7 @@ void score(ComboResult& r, TerrainClass label, TerrainClass truth) noexcept {
 
 }  // namespace
 
-Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOptions& o, std::string* error) {
+Detailed<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOptions& o) {
   const auto wall_start = Clock::now();
   world::Scene scene = scene_in;
   scene.seed = scene_in.seed ^ (o.seed * 0x9E3779B97F4A7C15ULL);
@@ -164,8 +163,8 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
   ScenarioResult res;
   res.scenario = scene.name;
 
-  auto model = train_scene_model(scene, o.training_per_material, o.seed, error);
-  if (!model) return fail(model.error());
+  auto model = train_scene_model(scene, o.training_per_material, o.seed);
+  if (!model) return std::unexpected(std::move(model.error()));
   const intensity::Classifier classifier(*model);
 
   // --- the simulated HAL
@@ -197,10 +196,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
   // --- the on-board pipeline
   const SceneGeometry geometry = scene_geometry(world);
   auto cam_model = geometry::CameraModel::create(geometry.intrinsics);
-  if (!cam_model) {
-    if (error) *error = "camera intrinsics invalid";
-    return fail(cam_model.error());
-  }
+  if (!cam_model) return fail(cam_model.error(), "camera intrinsics invalid");
   const WorldPoses poses(world, t0);
   platform::TerrainPipelineConfig pc;
   pc.camera_from_robot = geometry.camera_from_robot;
@@ -317,8 +313,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
   Nanoseconds next_index_ns = t0 + static_cast<Nanoseconds>(0.05 * static_cast<double>(period_ns));
 
   if (auto st = scanner.start(); !st) {
-    if (error) *error = std::string("laser driver did not start: ") + std::string(to_string(st.error()));
-    return fail(st.error());
+    return fail(st.error(), "laser driver did not start: " + std::string(to_string(st.error())));
   }
   (void)camera.start();
 

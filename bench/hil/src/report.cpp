@@ -39,13 +39,12 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 
-bool write_report(const std::string& dir, const std::vector<ScenarioResult>& results, const BenchOptions& options,
-                  std::string* error) {
+Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioResult>& results,
+                            const BenchOptions& options) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) {
-    if (error) *error = dir + ": " + ec.message();
-    return false;
+    return fail(Error::io_error, dir + ": " + ec.message());
   }
   const auto path = [&](const std::string& name) { return (std::filesystem::path(dir) / name).string(); };
 
@@ -78,8 +77,7 @@ bool write_report(const std::string& dir, const std::vector<ScenarioResult>& res
     row(r, lat, "color", "streaming-likelihood", r.streaming);
   }
   if (!csv) {
-    if (error) *error = path("metrics.csv") + ": write failed";
-    return false;
+    return fail(Error::io_error, path("metrics.csv") + ": write failed");
   }
 
   // table.md
@@ -144,8 +142,7 @@ bool write_report(const std::string& dir, const std::vector<ScenarioResult>& res
     }
     fill_rect(chart, pad, pad + h, chart.width - pad, pad + h + 1, {0, 0, 0});
     if (auto w = platform::write_png(path("chart.png"), chart); !w) {
-      if (error) *error = w.error().message;
-      return false;
+      return std::unexpected(w.error());
     }
   }
 
@@ -157,14 +154,12 @@ bool write_report(const std::string& dir, const std::vector<ScenarioResult>& res
         fill_rect(img, u - 1, v - 1, u + 2, v + 2, class_colour(p.label, {255, 255, 255}));
       }
       if (auto w = platform::write_png(path("overlay_" + r.scenario + ".png"), img); !w) {
-        if (error) *error = w.error().message;
-        return false;
+        return std::unexpected(w.error());
       }
     }
     if (!r.birdseye.empty()) {
       if (auto w = platform::write_png(path("birdseye_" + r.scenario + ".png"), r.birdseye); !w) {
-        if (error) *error = w.error().message;
-        return false;
+        return std::unexpected(w.error());
       }
     }
     std::ofstream can(path("can_" + r.scenario + ".log"));
@@ -193,7 +188,7 @@ bool write_report(const std::string& dir, const std::vector<ScenarioResult>& res
                   static_cast<unsigned long long>(r.bus_offs));
     fm << buf;
   }
-  return true;
+  return {};
 }
 
 }  // namespace footing::bench::hil

@@ -84,9 +84,8 @@ int run_bench(const Options& o) {
   }
   if (o.camera == "yuyv") opt.camera_format = hal::PixelFormat::yuyv;
   if (o.camera == "mjpeg") opt.camera_format = hal::PixelFormat::mjpeg;
-  std::string err;
-  auto parsed = hil::parse_faults(faults, &err);
-  if (!parsed) throw tool::UsageError(err);
+  auto parsed = hil::parse_faults(faults);
+  if (!parsed) throw tool::UsageError(parsed.error().message);
   opt.faults = *parsed;
   opt.progress = isatty(STDERR_FILENO) != 0;
 
@@ -97,9 +96,9 @@ int run_bench(const Options& o) {
       std::fprintf(stderr, "footing-bench: %s\n", scene.error().message.c_str());
       return 2;
     }
-    auto r = hil::run_scenario(*scene, opt, &err);
+    auto r = hil::run_scenario(*scene, opt);
     if (!r) {
-      std::fprintf(stderr, "footing-bench: %s: %s\n", name.c_str(), err.c_str());
+      std::fprintf(stderr, "footing-bench: %s: %s\n", name.c_str(), r.error().message.c_str());
       return 1;
     }
     double best = 0.0;
@@ -116,8 +115,8 @@ int run_bench(const Options& o) {
         hil::percentile(r->latency_ms, 99), r->simulated_s, r->wall_s);
     results.push_back(std::move(*r));
   }
-  if (!hil::write_report(report_dir, results, opt, &err)) {
-    std::fprintf(stderr, "footing-bench: %s\n", err.c_str());
+  if (auto w = hil::write_report(report_dir, results, opt); !w) {
+    std::fprintf(stderr, "footing-bench: %s\n", w.error().message.c_str());
     return 1;
   }
   int failed = 0;

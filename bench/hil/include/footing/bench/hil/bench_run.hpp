@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "footing/core/detailed_error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/hal/pixel_format/pixel_convert.hpp"
@@ -41,7 +42,8 @@ struct FaultSpec {
 };
 // "kind@seconds[:duration_or_count],..." e.g. "checksum@2,unplug@3:0.5,camera-stall@4:1".
 // Kinds: corrupt, checksum, drop, unplug, camera-stall, bus-off. Empty: no faults.
-Result<std::vector<FaultSpec>> parse_faults(const std::string& spec, std::string* error);
+// The error names the item: "--faults: 'x@1': unknown kind ...".
+Detailed<std::vector<FaultSpec>> parse_faults(const std::string& spec);
 
 struct BenchOptions {
   std::vector<pipeline::SegmenterKind> segmenters = {pipeline::SegmenterKind::laser, pipeline::SegmenterKind::intensity,
@@ -114,6 +116,6 @@ struct ScenarioResult {
 
 // Runs one scenario. Errors: training failed, the driver did not start, and so on, with
 // a message.
-Result<ScenarioResult> run_scenario(const world::Scene& scene, const BenchOptions& options, std::string* error);
+Detailed<ScenarioResult> run_scenario(const world::Scene& scene, const BenchOptions& options);
 
 }  // namespace footing::bench::hil

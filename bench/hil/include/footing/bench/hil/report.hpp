@@ -19,9 +19,9 @@
 
 namespace footing::bench::hil {
 
-// Writes everything into dir (created if missing). false with a message on I/O errors.
-bool write_report(const std::string& dir, const std::vector<ScenarioResult>& results, const BenchOptions& options,
-                  std::string* error);
+// Writes everything into dir (created if missing). An error naming the file on I/O errors.
+Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioResult>& results,
+                            const BenchOptions& options);
 
 // The report's class colours (the paper's Fig. 8): blue concrete, green grass, yellow
 // sand, red metal; `unknown_colour` for unknown.
