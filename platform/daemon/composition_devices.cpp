@@ -18,10 +18,10 @@ namespace footing::daemon {
 using platform::LogLevel;
 using namespace detail;
 
-Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* error) {
+Detailed<void> CompositionRoot::build_pipeline(const RunOptions& options) {
   // What comes from files is loaded by the code --check-config runs (startup_inputs.hpp).
-  auto inputs = load_startup_inputs(config_, clock_.now_ns(), error);
-  if (!inputs) return fail(inputs.error());
+  auto inputs = load_startup_inputs(config_, clock_.now_ns());
+  if (!inputs) return std::unexpected(std::move(inputs.error()));
   const DeviceGeometry geometry = inputs->geometry;
   sim_ = std::move(inputs->sim);
   if (sim_) {
@@ -32,8 +32,8 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
     model_ = std::move(inputs->model);
   } else {
     const Nanoseconds t = clock_.now_ns();
-    auto m = sim_->train_model(config_.sim.training_per_material, error);
-    if (!m) return fail(m.error());
+    auto m = sim_->train_model(config_.sim.training_per_material);
+    if (!m) return std::unexpected(std::move(m.error()));
     model_ = std::make_unique<intensity::IntensityModel>(std::move(*m));
     FOOTING_LOG(log_, LogLevel::info, "model.train", "no model_file: trained from the simulated scene",
                 {"per_material", config_.sim.training_per_material},
@@ -41,7 +41,7 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
   }
   classifier_ = std::make_unique<intensity::Classifier>(*model_);
   auto cam = geometry::CameraModel::create(geometry.intrinsics);  // checked by load_startup_inputs
-  if (!cam) return fail(cam.error());
+  if (!cam) return fail(cam.error(), "camera intrinsics are invalid");
   camera_model_ = std::make_unique<geometry::CameraModel>(*cam);
 
   // Live, the camera thread segments; a replay segments in the loop.
@@ -50,19 +50,16 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
   const geometry::PoseSource* odometry = nullptr;
   if (sim_) odometry = &sim_->poses();
   pipeline_ = std::make_unique<platform::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
-  return ok();
+  return {};
 }
 
-Status CompositionRoot::build_devices(std::string* error) {
+Detailed<void> CompositionRoot::build_devices() {
   auto w = platform::WakeEvent::create();
-  if (!w) {
-    if (error != nullptr) *error = "eventfd failed";
-    return fail(w.error());
-  }
+  if (!w) return fail(w.error(), "eventfd failed");
   wake_ = std::move(*w);
   // The factory picks each device's backend (device_factory.hpp).
-  auto laser = make_laser(config_, clock_, sim_.get(), record_channels_.laser, error);
-  if (!laser) return fail(laser.error());
+  auto laser = make_laser(config_, clock_, sim_.get(), record_channels_.laser);
+  if (!laser) return std::unexpected(std::move(laser.error()));
   if (!laser->sim_link.empty()) {
     FOOTING_LOG(log_, LogLevel::info, "sim.laser", "simulated Hokuyo on a pty",
                 {"device", laser->sim_link.c_str()});
@@ -83,20 +80,18 @@ Status CompositionRoot::build_devices(std::string* error) {
   }
 
   // The servo nods as the pipeline's model expects.
-  auto tilt = make_tilt(config_, clock_, sim_.get(), pipeline_->config().tilt, error);
-  if (!tilt) return fail(tilt.error());
+  auto tilt = make_tilt(config_, clock_, sim_.get(), pipeline_->config().tilt);
+  if (!tilt) return std::unexpected(std::move(tilt.error()));
   index_line_ = std::move(tilt->index_line);
   index_tap_ = std::move(tilt->index_tap);
   backends_.tilt = std::move(tilt->tilt);
-  return ok();
+  return {};
 }
 
-Status CompositionRoot::start_devices(std::string* error) {
+Detailed<void> CompositionRoot::start_devices() {
   if (backends_.tilt) {
-    if (auto s = backends_.tilt->start(); !s) {
-      if (error != nullptr) *error = "the tilt servo did not start (PWM sysfs)";
-      return s;
-    }
+    if (auto s = backends_.tilt->start(); !s)
+      return fail(s.error(), "the tilt servo did not start (PWM sysfs)");
   }
   // The laser: its driver starts on its own thread, so a sensor that is not there yet
   // (USB enumeration) does not hold up the heartbeat; it retries with backoff.
@@ -151,8 +146,7 @@ Status CompositionRoot::start_devices(std::string* error) {
         },
         *wake_, config_.realtime.camera, config_.realtime.enabled);
   }
-  (void)error;
-  return ok();
+  return {};
 }
 
 void CompositionRoot::stop_devices() noexcept {

@@ -97,20 +97,16 @@ std::unique_ptr<hal::hokuyo::HokuyoScanner> make_hokuyo(std::unique_ptr<hal::hok
   return std::make_unique<hal::hokuyo::HokuyoScanner>(std::move(transport), clock, hokuyo_config(laser));
 }
 
-Result<LaserDevice> make_laser(const platform::DaemonConfig& config, const Clock& clock, SimDevices* sim,
-                               platform::RecordChannel* record, std::string* error) {
+Detailed<LaserDevice> make_laser(const platform::DaemonConfig& config, const Clock& clock, SimDevices* sim,
+                                 platform::RecordChannel* record) {
   LaserDevice out;
   std::unique_ptr<hal::hokuyo::ByteTransport> transport;
   if (config.laser.backend == platform::Backend::sim) {
     std::string link = config.sim.laser_link;
     if (link.empty()) link = "/tmp/footingd-sim-hokuyo-" + std::to_string(::getpid());
-    if (sim == nullptr) {
-      if (error != nullptr) *error = "laser.backend: sim needs the simulated devices";
-      return fail(Error::unsupported);
-    }
+    if (sim == nullptr) return fail(Error::unsupported, "laser.backend: sim needs the simulated devices");
     if (auto s = sim->serve_laser(link, clock.now_ns()); !s) {
-      if (error != nullptr) *error = "cannot serve the simulated Hokuyo on a pty at " + link;
-      return fail(s.error());
+      return fail(s.error(), "cannot serve the simulated Hokuyo on a pty at " + link);
     }
     transport = std::make_unique<hal::hokuyo::SerialTransport>(link);
     out.sim_link = std::move(link);
@@ -134,19 +130,16 @@ std::unique_ptr<hal::Camera> make_camera(const platform::DaemonConfig& config, c
   return std::make_unique<hal::V4l2Camera>(v4l2_config(config.camera), clock);
 }
 
-Result<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock& clock, const SimDevices* sim,
-                              const hal::tilt::TiltProfile& profile, std::string* error) {
+Detailed<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock& clock, const SimDevices* sim,
+                                const hal::tilt::TiltProfile& profile) {
   TiltDevices out;
   if (config.tilt.backend == platform::Backend::sim) {
     if (sim != nullptr) out.index_line = sim->make_index_line(clock);
     if (!out.index_line) {
-      if (error != nullptr) {
-        *error = sim_devices_built_in()
-                     ? "the simulated tilt unit needs the simulated world"
-                     : "tilt.backend: sim needs the simulator, and this footingd was built "
-                       "without it (FOOTING_WITH_SIM=OFF)";
-      }
-      return fail(Error::unsupported);
+      return fail(Error::unsupported, sim_devices_built_in()
+                                          ? "the simulated tilt unit needs the simulated world"
+                                          : "tilt.backend: sim needs the simulator, and this footingd was built "
+                                            "without it (FOOTING_WITH_SIM=OFF)");
     }
     out.index_tap = std::make_unique<IndexTap>(*out.index_line);
     return out;
@@ -154,10 +147,8 @@ Result<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock&
   auto line = std::make_unique<hal::gpio::GpiodInput>(hal::gpio::GpioLineConfig{
       config.tilt.gpio_chip, std::to_string(config.tilt.index_line), false, "footingd"});
   if (auto s = line->open(); !s) {
-    if (error != nullptr)
-      *error = "cannot open the tilt index line " + config.tilt.gpio_chip + ":" +
-               std::to_string(config.tilt.index_line);
-    return fail(s.error());
+    return fail(s.error(), "cannot open the tilt index line " + config.tilt.gpio_chip + ":" +
+                               std::to_string(config.tilt.index_line));
   }
   out.index_line = std::move(line);
   out.index_tap = std::make_unique<IndexTap>(*out.index_line);

@@ -1,4 +1,5 @@
 footing_add_test(core SOURCES test_clock.cpp test_point_cloud.cpp test_terrain_class.cpp test_target.cpp
+  test_detailed_error.cpp
   LIBS footing::core)
 
 # test_target checks that the binary is built for the architecture CMake was configured for.

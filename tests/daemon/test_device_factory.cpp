@@ -108,22 +108,20 @@ TEST_CASE("the simulated family without simulated devices is refused with a mess
   config.laser.backend = platform::Backend::sim;
   config.camera.backend = platform::Backend::sim;
   config.tilt.backend = platform::Backend::sim;
-  std::string why;
-  auto laser = fd::make_laser(config, clock, nullptr, nullptr, &why);
+  auto laser = fd::make_laser(config, clock, nullptr, nullptr);
   REQUIRE_FALSE(laser);
-  CHECK(laser.error() == Error::unsupported);
-  CHECK(why.find("laser.backend: sim") != std::string::npos);
+  CHECK(laser.error().code == Error::unsupported);
+  CHECK(laser.error().message.find("laser.backend: sim") != std::string::npos);
 
   CHECK(fd::make_camera(config, clock, nullptr) == nullptr);
 
-  why.clear();
-  auto tilt = fd::make_tilt(config, clock, nullptr, {}, &why);
+  auto tilt = fd::make_tilt(config, clock, nullptr, {});
   REQUIRE_FALSE(tilt);
-  CHECK(tilt.error() == Error::unsupported);
+  CHECK(tilt.error().code == Error::unsupported);
   if (fd::sim_devices_built_in()) {
-    CHECK(why == "the simulated tilt unit needs the simulated world");
+    CHECK(tilt.error().message == "the simulated tilt unit needs the simulated world");
   } else {
-    CHECK(why.find("FOOTING_WITH_SIM=OFF") != std::string::npos);
+    CHECK(tilt.error().message.find("FOOTING_WITH_SIM=OFF") != std::string::npos);
   }
 }
 
@@ -132,10 +130,8 @@ TEST_CASE("make_laser: the Linux laser is the Hokuyo driver on laser.device, ope
   platform::DaemonConfig config;
   config.laser.backend = platform::Backend::linux_device;
   config.laser.device = "/nonexistent/hokuyo";
-  std::string why;
-  auto laser = fd::make_laser(config, clock, nullptr, nullptr, &why);
+  auto laser = fd::make_laser(config, clock, nullptr, nullptr);
   REQUIRE(laser);
   CHECK(laser->scanner != nullptr);
   CHECK(laser->sim_link.empty());
-  CHECK(why.empty());
 }

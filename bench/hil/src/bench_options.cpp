@@ -40,7 +40,7 @@ const char* to_string(FaultKind k) noexcept {
   return "?";
 }
 
-Result<std::vector<FaultSpec>> parse_faults(const std::string& spec, std::string* error) {
+Detailed<std::vector<FaultSpec>> parse_faults(const std::string& spec) {
   std::vector<FaultSpec> out;
   std::size_t pos = 0;
   while (pos < spec.size()) {
@@ -50,8 +50,7 @@ Result<std::vector<FaultSpec>> parse_faults(const std::string& spec, std::string
     if (item.empty()) continue;
     const std::size_t at = item.find('@');
     auto bad = [&](const std::string& why) {
-      if (error != nullptr) *error = "--faults: '" + item + "': " + why;
-      return fail(Error::parse_error);
+      return fail(Error::parse_error, "--faults: '" + item + "': " + why);
     };
     if (at == std::string::npos) return bad("expected KIND@SECONDS[:ARG]");
     const std::string kind = item.substr(0, at);

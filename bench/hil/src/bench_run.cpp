@@ -251,21 +251,21 @@ class ScenarioRun {
 
 }  // namespace
 
-Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOptions& o, std::string* error) {
+Detailed<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOptions& o) {
   const auto wall_start = WallClock::now();
   world::Scene scene = scene_in;
   scene.seed = scene_in.seed ^ (o.seed * 0x9E3779B97F4A7C15ULL);
   ScenarioResult res;
   res.scenario = scene.name;
 
-  auto model = sim::train_scene_model(scene, o.training_per_material, o.seed, error);
-  if (!model) return fail(model.error());
+  auto model = sim::train_scene_model(scene, o.training_per_material, o.seed);
+  if (!model) return std::unexpected(std::move(model.error()));
   const intensity::Classifier classifier(*model);
-  auto rig = Rig::create(scene, o, classifier, error);
-  if (!rig) return fail(rig.error());
+  auto rig = Rig::create(scene, o, classifier);
+  if (!rig) return std::unexpected(std::move(rig.error()));
 
   ScenarioRun run(**rig, scene, classifier, o, res);
-  if (auto st = (*rig)->start(error); !st) return fail(st.error());
+  if (auto st = (*rig)->start(); !st) return std::unexpected(std::move(st.error()));
   run.run();
   res.wall_s = std::chrono::duration<double>(WallClock::now() - wall_start).count();
   return res;

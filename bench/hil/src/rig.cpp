@@ -22,8 +22,8 @@ daemon::DeviceGeometry device_geometry(const sim::SceneGeometry& g) {
 
 }  // namespace
 
-Result<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const BenchOptions& o,
-                                         const intensity::Classifier& classifier, std::string* error) {
+Detailed<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const BenchOptions& o,
+                                           const intensity::Classifier& classifier) {
   std::unique_ptr<Rig> rig(new Rig());
   Rig& r = *rig;
   r.world = std::make_unique<world::World>(scene);
@@ -61,10 +61,7 @@ Result<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const BenchO
   // The on-board pipeline, configured from the scene's geometry as footingd's is.
   const daemon::DeviceGeometry geometry = device_geometry(sim::scene_geometry(*r.world));
   auto cam_model = geometry::CameraModel::create(geometry.intrinsics);
-  if (!cam_model) {
-    if (error) *error = "camera intrinsics invalid";
-    return fail(cam_model.error());
-  }
+  if (!cam_model) return fail(cam_model.error(), "camera intrinsics invalid");
   r.camera_model = std::make_unique<geometry::CameraModel>(*cam_model);
   r.poses = std::make_unique<WorldPoses>(*r.world, r.t0_ns);
   r.pipeline_config = daemon::pipeline_config(geometry);
@@ -76,13 +73,12 @@ Result<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const BenchO
   return rig;
 }
 
-Status Rig::start(std::string* error) {
+Detailed<void> Rig::start() {
   if (auto st = scanner->start(); !st) {
-    if (error) *error = std::string("laser driver did not start: ") + std::string(to_string(st.error()));
-    return fail(st.error());
+    return fail(st.error(), std::string("laser driver did not start: ") + std::string(to_string(st.error())));
   }
   (void)camera->start();
-  return ok();
+  return {};
 }
 
 }  // namespace footing::bench::hil

@@ -51,13 +51,13 @@ class WorldPoses final : public geometry::PoseSource {
 struct Rig {
   // The scene (its seed already mixed with the run's) and `classifier` must outlive the
   // rig. Errors: the scene's camera intrinsics are invalid.
-  static Result<std::unique_ptr<Rig>> create(const world::Scene& scene, const BenchOptions& options,
-                                             const intensity::Classifier& classifier, std::string* error);
+  static Detailed<std::unique_ptr<Rig>> create(const world::Scene& scene, const BenchOptions& options,
+                                               const intensity::Classifier& classifier);
   Rig(const Rig&) = delete;
   Rig& operator=(const Rig&) = delete;
 
   // Starts the laser driver (its handshake runs on simulated time) and the camera.
-  Status start(std::string* error);
+  Detailed<void> start();
 
   std::unique_ptr<world::World> world;
   SimulatedClock clock{1'000 * kNsPerS};

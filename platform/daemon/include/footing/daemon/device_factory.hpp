@@ -27,6 +27,7 @@
 #include <string>
 
 #include "footing/core/clock.hpp"
+#include "footing/core/detailed_error.hpp"
 #include "footing/core/error.hpp"
 #include "footing/daemon/device_geometry.hpp"
 #include "footing/daemon/index_tap.hpp"
@@ -73,8 +74,8 @@ struct LaserDevice {
 // laser.backend linux: the serial device or host:port of laser.device; sim: the
 // simulated sensor served on a pty at sim.laser_link (default: one per process). With
 // `record` the bytes read are copied to it (scip_bytes).
-Result<LaserDevice> make_laser(const platform::DaemonConfig& config, const Clock& clock, SimDevices* sim,
-                               platform::RecordChannel* record, std::string* error);
+Detailed<LaserDevice> make_laser(const platform::DaemonConfig& config, const Clock& clock, SimDevices* sim,
+                                 platform::RecordChannel* record);
 
 // ---- camera
 
@@ -93,8 +94,8 @@ struct TiltDevices {
 };
 // tilt.backend linux: the index switch on tilt.gpio_chip:index_line (opened here) and
 // the sysfs PWM servo nodding as `profile`; sim: the scene's index switch on `clock`.
-Result<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock& clock, const SimDevices* sim,
-                              const hal::tilt::TiltProfile& profile, std::string* error);
+Detailed<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock& clock, const SimDevices* sim,
+                                const hal::tilt::TiltProfile& profile);
 
 // ---- CAN
 
