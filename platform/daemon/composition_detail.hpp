@@ -1,6 +1,6 @@
-// What composition_root.cpp, composition_devices.cpp and composition_replay.cpp share:
-// the one class CompositionRoot, defined in three files by purpose (the loop, the device
-// set-up, the replay). Private to footing::daemon.
+// What composition_root.cpp and composition_devices.cpp share: the one class
+// CompositionRoot, defined in two files by purpose (the loop, the device set-up).
+// Private to footing::daemon.
 #pragma once
 
 #include <cmath>
@@ -14,8 +14,7 @@
 
 namespace footing::daemon::detail {
 
-constexpr std::size_t kLaserSteps = 1081;                // UTM-30LX steps 0..1080
-constexpr std::size_t kMaxReplayRecordsPerCycle = 4096;  // keeps a fast replay's cycle bounded
+constexpr std::size_t kLaserSteps = 1081;  // UTM-30LX steps 0..1080
 constexpr std::string_view kSimWorldStartNote = "sim world_start_ns=";
 
 inline Nanoseconds period_from_hz(double hz) noexcept {

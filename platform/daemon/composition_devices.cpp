@@ -199,10 +199,10 @@ Status CompositionRoot::start_devices(std::string* error) {
           if (auto s = laser->start(); !s) return fail(s.error());
           *started = true;
         }
-        LaserScan& slot = scans_.producer_slot();
+        LaserScan& slot = queues_.scans.producer_slot();
         auto r = laser->read_scan(slot, timeout_ns);
         if (!r || !*r) return r;
-        return scans_.publish();
+        return queues_.scans.publish();
       },
       *wake_, config_.realtime.laser, config_.realtime.enabled);
   if (backends_.camera) {
@@ -223,7 +223,7 @@ Status CompositionRoot::start_devices(std::string* error) {
             if (auto s = camera->start(); !s) return fail(s.error());
             *cam_started = true;
           }
-          CameraFrame& slot = frames_.producer_slot();
+          CameraFrame& slot = queues_.frames.producer_slot();
           auto r = camera->read_frame(slot.image, timeout_ns);
           if (!r || !*r) return r;
           // Every frame is read (the device's queue never overruns) but only
@@ -237,7 +237,7 @@ Status CompositionRoot::start_devices(std::string* error) {
           slot.segmented = segmenter->segment(slot.image, params, slot.segments).has_value();
           if (!slot.segmented) return false;  // cannot happen for a valid frame; not handed on
           frames_segmented_.fetch_add(1, std::memory_order_relaxed);
-          return frames_.publish();
+          return queues_.frames.publish();
         },
         *wake_, config_.realtime.camera, config_.realtime.enabled);
   }

@@ -1,12 +1,14 @@
 // CompositionRoot, part 1: build(), the loop (run, run_cycle), the health and CAN
 // transition log lines, the stop summary and the overlay. Part 2
-// (composition_devices.cpp) sets up the pipeline and the devices, part 3
-// (composition_replay.cpp) the replay.
+// (composition_devices.cpp) sets up the pipeline and the devices; a replay is a
+// ReplaySource (replay_source.cpp) in place of the devices.
 #include "footing/daemon/composition_root.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "composition_detail.hpp"
@@ -39,26 +41,7 @@ const char* signal_name(int sig) noexcept {
 
 CompositionRoot::CompositionRoot(const platform::DaemonConfig& config, const Clock& clock,
                                  platform::Logger& log)
-    : config_(config),
-      clock_(clock),
-      log_(log),
-      scans_(static_cast<std::size_t>(config.queues.scans),
-             [](std::size_t) {
-               LaserScan s;
-               s.steps.reserve(kLaserSteps);
-               return s;
-             }),
-      frames_(static_cast<std::size_t>(config.queues.frames),
-              [&config](std::size_t) {
-                CameraFrame f;
-                f.image.resize(config.camera.width, config.camera.height);
-                f.segments.width = config.camera.width;
-                f.segments.height = config.camera.height;
-                f.segments.label.assign(static_cast<std::size_t>(config.camera.width) *
-                                            static_cast<std::size_t>(config.camera.height),
-                                        0U);
-                return f;
-              }) {
+    : config_(config), clock_(clock), log_(log), queues_(config, kLaserSteps) {
   // The loop runs at the faster of the two CAN rates; the pipeline sends the heartbeat
   // every 1/heartbeat_hz on the cycle at or after it is due.
   period_ns_ = period_from_hz(std::max(config.can.heartbeat_hz, config.can.terrain_hz));
@@ -73,38 +56,16 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
 
   // A recording that cannot be replayed is refused first, before seconds of set-up.
   if (!options.replay_dir.empty()) {
-    auto r = platform::RecordReader::open(options.replay_dir);
-    if (!r) {
-      FOOTING_LOG(log, LogLevel::error, "replay.open", "cannot open the recording",
-                  {"dir", options.replay_dir.c_str()}, {"error", to_string(r.error())});
-      return fail(r.error());
-    }
-    if ((*r)->segment_count() == 0) {
-      FOOTING_LOG(log, LogLevel::error, "replay.open",
-                  "no segment file (footing-NNNNNNNNNNNN.frec) in the recording",
-                  {"dir", options.replay_dir.c_str()});
-      return fail(Error::invalid_argument);
-    }
-    if ((*r)->readable_segment_count() == 0) {
-      for (const platform::SegmentReport& seg : (*r)->segments()) {
-        FOOTING_LOG(log, LogLevel::error, "replay.segment", "segment file skipped whole",
-                    {"file", seg.path.c_str()}, {"fault", platform::to_string(seg.fault)},
-                    {"bytes", seg.file_bytes}, {"version", seg.version});
-      }
-      FOOTING_LOG(log, LogLevel::error, "replay.open", "no readable segment in the recording",
-                  {"dir", options.replay_dir.c_str()}, {"segments", (*r)->segment_count()});
-      return fail(Error::parse_error);
-    }
-    root->replay_ = std::move(*r);
-    root->replay_dir_ = options.replay_dir;
+    auto source = ReplaySource::open(options.replay_dir, options.replay_speed, log);
+    if (!source) return fail(source.error());
+    root->replay_ = std::move(*source);
   }
 
   // CAN: the heartbeat goes out from the first cycle, whatever the sensors do.
   if (config.can.backend == platform::Backend::sim) {
     // A replay's frames carry the recorded time, so the gait selector listening on the
     // bus decides on the same clock as it did live.
-    const Clock& bus_clock =
-        options.replay_dir.empty() ? clock : static_cast<const Clock&>(root->replay_clock_);
+    const Clock& bus_clock = root->replay_ ? root->replay_->clock() : clock;
     root->sim_can_wire_ = std::make_unique<hal::SimulatedCanWire>(bus_clock);
     root->backends_.can = std::make_unique<hal::SimulatedCanBus>(*root->sim_can_wire_, 64);
   } else {
@@ -159,27 +120,8 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     FOOTING_LOG(log, LogLevel::info, "record.start", "recording raw streams", {"dir", record_dir.c_str()},
                 {"max_bytes", config.record.max_bytes}, {"segment_bytes", config.record.segment_bytes});
   }
-  if (!options.replay_dir.empty()) {
-    root->replay_speed_ = options.replay_speed;
-    FOOTING_LOG(log, LogLevel::info, "replay.start", "replaying a recording",
-                {"dir", options.replay_dir.c_str()}, {"segments", root->replay_->segment_count()},
-                {"bad_segments", root->replay_->counters().bad_segments}, {"speed", options.replay_speed});
-    {
-      // The same driver decodes the recorded bytes, in listen mode (no handshake).
-      auto transport = std::make_unique<ReplayTransport>();
-      root->replay_transport_ = transport.get();
-      root->replay_scanner_ = std::make_unique<hal::hokuyo::HokuyoScanner>(
-          std::move(transport), root->replay_clock_, hokuyo_config(config.laser));
-      // A UTM-30LX until the recording's PP reply says otherwise.
-      if (auto s = root->replay_scanner_->listen(hal::hokuyo::utm30lx_parameters()); !s) {
-        FOOTING_LOG(log, LogLevel::error, "replay.laser", "the laser window does not fit the sensor",
-                    {"error", to_string(s.error())});
-        return fail(s.error());
-      }
-      root->replay_scan_.steps.reserve(kLaserSteps);
-      root->replay_frame_.resize(config.camera.width, config.camera.height);
-      root->replay_mjpeg_ = std::make_unique<hal::MjpegDecoder>();
-    }
+  if (root->replay_) {
+    if (auto s = root->start_replay(); !s) return fail(s.error());
   } else if (options.devices == Devices::live) {
     if (auto s = root->build_devices(&why); !s) {
       FOOTING_LOG(log, LogLevel::error, "devices.build", "cannot set up the devices", {"why", why.c_str()},
@@ -193,6 +135,22 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     }
   }
   return root;
+}
+
+// The replay stands in for the devices: it fills the acquisition queues and the index
+// line the loop taps; the simulated world takes its time origin from the recording.
+Status CompositionRoot::start_replay() {
+  auto on_annotation = [this](std::string_view text) {
+    if (!sim_ || !text.starts_with(kSimWorldStartNote)) return;
+    Nanoseconds t0 = 0;
+    const std::string_view digits = text.substr(kSimWorldStartNote.size());
+    if (std::from_chars(digits.data(), digits.data() + digits.size(), t0).ec == std::errc{}) {
+      sim_->set_world_start_ns(t0);
+    }
+  };
+  if (auto s = replay_->start(queues_, hokuyo_config(config_.laser), on_annotation); !s) return s;
+  index_tap_ = std::make_unique<IndexTap>(replay_->index_line());
+  return ok();
 }
 
 Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::string* error) const {
@@ -255,12 +213,12 @@ void CompositionRoot::on_index_edge(const hal::GpioEvent& ev) noexcept {
   }
 }
 
-void CompositionRoot::process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept {
+void CompositionRoot::process_scan(const LaserScan& scan, Nanoseconds t) noexcept {
   ++counters_.scans_consumed;
   (void)pipeline_->on_scan(scan);
   pipeline_->on_can(backends_.can->counters(), backends_.can->state());
   pipeline_->poll(t, *can_sink_, /*zones_now=*/true);
-  if (live && !scan.steps.empty()) {
+  if (!replay_ && !scan.steps.empty()) {
     // From the scan's last step to its TerrainZones frame handed to the CAN backend.
     const Nanoseconds lat = clock_.now_ns() - scan.step_stamp_ns(scan.steps.size() - 1);
     latency_.add(lat);
@@ -269,14 +227,12 @@ void CompositionRoot::process_scan(const LaserScan& scan, Nanoseconds t, bool li
 }
 
 Nanoseconds CompositionRoot::pipeline_now_ns(Nanoseconds host_now_ns) const noexcept {
-  return replay_ ? replay_now_ns_ : host_now_ns;
+  return replay_ ? replay_->now_ns() : host_now_ns;
 }
 
-void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
-  ++counters_.cycles;
-  if (replay_) deliver_replay(now_ns);
-  const Nanoseconds t = pipeline_now_ns(now_ns);
-
+// What the sources queued, in the order the pipeline needs it: index edges (they place
+// the scans in time), every scan in order, the newest frame.
+void CompositionRoot::consume_inputs(Nanoseconds t) noexcept {
   if (index_tap_) {
     if (backends_.tilt) {
       (void)backends_.tilt->poll();  // reads the index line through the tap, drives the servo
@@ -285,20 +241,37 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
     }
     index_tap_->drain([this](const hal::GpioEvent& ev) { on_index_edge(ev); });
   }
-  // Every scan, in order: each line is evidence for the segments it hits.
-  while (const LaserScan* scan = scans_.consume()) process_scan(*scan, t, /*live=*/true);
-  scans_.release();
-  if (const CameraFrame* frame = frames_.consume_latest()) {
+  while (const LaserScan* scan = queues_.scans.consume()) process_scan(*scan, t);
+  queues_.scans.release();
+  if (const CameraFrame* frame = queues_.frames.consume_latest()) {
     ++counters_.frames_consumed;
     pipeline_->on_image(frame->image, frame->segmented ? &frame->segments : nullptr);
     last_image_ = &frame->image;
   }
-  const std::uint64_t dropped_scans = scans_.overruns() +
+}
+
+void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
+  ++counters_.cycles;
+  if (replay_) {
+    // A replay queues its due records here, on the loop's thread, one at a time: each is
+    // consumed before the next, in recorded order, and the gait selector listening on the
+    // bus sees the frames after each record.
+    replay_->feed(
+        now_ns, [this](Nanoseconds t) { consume_inputs(t); },
+        [this](Nanoseconds t) {
+          if (monitor_) monitor_->poll(t);
+        });
+  }
+  const Nanoseconds t = pipeline_now_ns(now_ns);
+  consume_inputs(t);  // live: what the acquisition threads queued since the last cycle
+
+  const std::uint64_t dropped_scans = queues_.scans.overruns() +
                                       (hokuyo_ != nullptr ? hokuyo_->counters().scans_dropped : 0) +
-                                      (replay_scanner_ ? replay_scanner_->counters().scans_dropped : 0);
+                                      (replay_ ? replay_->scans_dropped() : 0);
   const hal::CameraCounters cam = backends_.camera ? backends_.camera->counters() : hal::CameraCounters{};
-  const std::uint64_t dropped_frames = frames_.overruns() + frames_.discarded() + cam.frames_dropped +
-                                       cam.decode_errors + replay_frame_errors_;
+  const std::uint64_t dropped_frames = queues_.frames.overruns() + queues_.frames.discarded() +
+                                       cam.frames_dropped + cam.decode_errors +
+                                       (replay_ ? replay_->counters().frames_refused : 0);
   pipeline_->set_dropped_totals(dropped_scans, dropped_frames);
   pipeline_->on_can(backends_.can->counters(), backends_.can->state());
   // The heartbeat is always built and sent, whatever the sensors do: the pipeline sends
@@ -356,6 +329,8 @@ void CompositionRoot::log_transitions() noexcept {
   health_reported_ = true;
 }
 
+// The loop: a cycle every period (woken early when a device queued data), until a stop
+// signal or the end of a replay; then the summary lines and the exit status.
 int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& notify) {
   if (!notify.ready()) {
     FOOTING_LOG(log_, LogLevel::warn, "daemon.notify", "sd_notify READY=1 failed",
@@ -365,12 +340,12 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
               {"period_ms", static_cast<double>(period_ns_) / static_cast<double>(kNsPerMs)},
               {"watchdog_ms", notify.watchdog_timeout_ns() / kNsPerMs}, {"replay", replay_ != nullptr},
               {"record", recorder_ != nullptr});
+  const bool flat_out = replay_ && replay_->flat_out();  // --speed 0: no waiting
   int status = 0;
   Nanoseconds next = clock_.now_ns();
-  for (;;) {
-    const Nanoseconds now = clock_.now_ns();
-    const bool flat_out = replay_ && !(replay_speed_ > 0.0);
-    auto stopping = stop.wait(flat_out ? 0 : std::max<Nanoseconds>(0, next - now), wake_ ? wake_->fd() : -1);
+  while (!replay_finished()) {
+    auto stopping =
+        stop.wait(flat_out ? 0 : std::max<Nanoseconds>(0, next - clock_.now_ns()), wake_ ? wake_->fd() : -1);
     if (!stopping) {
       ++counters_.wait_errors;
       FOOTING_LOG(log_, LogLevel::error, "daemon.wait", "the stop-signal wait failed; stopping",
@@ -395,21 +370,17 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
                   {"late_ms", (t - next) / kNsPerMs}, {"overruns", counters_.cycle_overruns});
       next = t + period_ns_;
     }
-    if (replay_finished_) break;
   }
   (void)notify.stopping();
   stop_devices();
-  if (replay_finished_ && replay_->counters().records == 0) {
-    FOOTING_LOG(log_, LogLevel::error, "replay.empty", "no good record in the recording",
-                {"dir", replay_dir_.c_str()});
-    status = 1;
-  } else if (replay_finished_ && replay_damaged()) {
-    // The pipeline saw what was good; the exit status says the recording was not whole.
-    FOOTING_LOG(log_, LogLevel::error, "replay.damaged",
-                "parts of the recording were refused (replay.segment, replay.refused above)",
-                {"dir", replay_dir_.c_str()});
-    status = 1;
-  }
+  if (replay_finished() && !replay_->report_outcome()) status = 1;  // empty or damaged
+  log_stop(stop.stop_signal());
+  return status;
+}
+
+// The stop summary: the pipeline's totals, what the gait selector saw, the overlay, the
+// loop's counters and the recording's.
+void CompositionRoot::log_stop(int signal) {
   {
     const PipelineFigures f = figures();
     const auto& pc = pipeline_->counters();
@@ -437,10 +408,10 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
                   {"file", overlay_png_.c_str()}, {"why", why.c_str()});
     }
   }
-  FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping",
-              {"signal", signal_name(stop.stop_signal())}, {"cycles", counters_.cycles},
-              {"heartbeats", pipeline_->counters().status_built}, {"overruns", counters_.cycle_overruns},
-              {"replay_records", counters_.replay_records});
+  FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping", {"signal", signal_name(signal)},
+              {"cycles", counters_.cycles}, {"heartbeats", pipeline_->counters().status_built},
+              {"overruns", counters_.cycle_overruns},
+              {"replay_records", replay_ ? replay_->counters().records : std::uint64_t{0}});
   if (recorder_) {
     recorder_->stop();
     FOOTING_LOG(log_, LogLevel::info, "record.stop", "recording closed", {"records", recorder_->written()},
@@ -450,7 +421,6 @@ int CompositionRoot::run(platform::StopSignals& stop, platform::SdNotifier& noti
                 {"dropped_camera", record_channels_.camera->dropped() + camera_tap_->oversized()},
                 {"dropped_events", record_channels_.events->dropped()});
   }
-  return status;
 }
 
 }  // namespace footing::daemon

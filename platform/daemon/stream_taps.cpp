@@ -62,4 +62,22 @@ Result<std::size_t> ReplayTransport::read(std::span<std::uint8_t> buffer, Nanose
   return n;
 }
 
+bool ReplayIndexLine::push(const hal::GpioEvent& ev) noexcept {
+  if (size_ == ring_.size()) {
+    ++overflows_;
+    return false;
+  }
+  ring_[(head_ + size_++) % ring_.size()] = ev;
+  return true;
+}
+
+Result<bool> ReplayIndexLine::wait_event(hal::GpioEvent& out, Nanoseconds /*timeout_ns*/) {
+  if (size_ == 0) return false;  // the replay delivers the next record when it is due
+  out = ring_[head_];
+  head_ = (head_ + 1) % ring_.size();
+  --size_;
+  level_ = out.edge == hal::Edge::rising;
+  return true;
+}
+
 }  // namespace footing::daemon

@@ -370,7 +370,8 @@ TEST_CASE("a recording replays completely, in order, with identical results at a
       ++cycles;
     }
     CHECK(r.replay_finished());
-    return std::tuple(r.counters().replay_records, r.counters().replay_by_stream, r.pipeline_now_ns(0), cycles);
+    return std::tuple(r.replay()->counters().records, r.replay()->counters().by_stream, r.pipeline_now_ns(0),
+                      cycles);
   };
   const auto [n1, by1, end1, cycles1] = replay(1.0, 50 * kNsPerMs);
   const auto [n4, by4, end4, cycles4] = replay(4.0, 50 * kNsPerMs);

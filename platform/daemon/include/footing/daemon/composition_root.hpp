@@ -4,11 +4,13 @@
 //
 // It wires the configured backends (Linux or simulated) for the laser, the tilt unit,
 // the camera and CAN into the terrain pipeline (platform/pipeline, the code the HIL
-// bench judges), with record taps on the raw streams and the replay of a recording.
+// bench judges), with record taps on the raw streams. With --replay, a ReplaySource
+// (replay_source.hpp) stands in for the devices and their threads: it fills the same
+// queues from the recording, and the loop is the same.
 //
 // Threads: one acquisition thread per device (laser, camera) publishing into an
-// SpscPool and waking the loop; the loop thread (run()) takes every queued scan in
-// order and the newest frame, feeds the pipeline and publishes on CAN: TerrainZones and
+// SpscPool (AcquisitionQueues) and waking the loop; the loop thread (run()) takes every
+// queued scan in order and the newest frame, feeds the pipeline and publishes on CAN: TerrainZones and
 // TerrainChange after every scan and at can.terrain_hz, PerceptionStatus (the
 // heartbeat) at can.heartbeat_hz whatever the sensors do. Every frame on the bus is the
 // pipeline's (its one producer of PerceptionStatus); the root only logs what the
@@ -29,21 +31,21 @@
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/laser_scan.hpp"
+#include "footing/daemon/acquisition_queues.hpp"
 #include "footing/daemon/acquisition_thread.hpp"
 #include "footing/daemon/index_tap.hpp"
 #include "footing/daemon/latency_histogram.hpp"
+#include "footing/daemon/replay_source.hpp"
 #include "footing/daemon/stream_taps.hpp"
 #include "footing/hal/camera.hpp"
 #include "footing/hal/can_bus.hpp"
 #include "footing/hal/laser_scanner.hpp"
-#include "footing/hal/pixel_format/pixel_convert.hpp"
 #include "footing/hal/tilt_unit.hpp"
 #include "footing/locomotion_if/contract.hpp"
 #include "footing/platform/config.hpp"
 #include "footing/platform/frame_sink.hpp"
 #include "footing/platform/health.hpp"
 #include "footing/platform/log.hpp"
-#include "footing/platform/queue.hpp"
 #include "footing/platform/realtime_signals.hpp"
 #include "footing/platform/record.hpp"
 #include "footing/platform/record_queue.hpp"
@@ -70,39 +72,13 @@ struct Backends {
   std::unique_ptr<hal::CanBus> can;
 };
 
-// A camera frame in its queue slot, with its Felzenszwalb segments when the camera
-// thread made them (camera-guided segmentation), so the loop never waits for them.
-struct CameraFrame {
-  ImageRgb8 image;
-  segmentation::SegmentLabels segments;
-  bool segmented = false;
-};
-
 struct LoopCounters {
   std::uint64_t cycles = 0;
   std::uint64_t cycle_overruns = 0;   // cycles that started a full period late
   std::uint64_t wait_errors = 0;      // the stop-signal wait failed
   std::uint64_t scans_consumed = 0;
   std::uint64_t frames_consumed = 0;
-  std::uint64_t replay_records = 0;                 // records delivered from --replay
-  std::array<std::uint64_t, 6> replay_by_stream{};  // index: StreamId 1..5, 0 = other
 };
-
-// Why a replayed record (good CRC) was not given to the pipeline. Counted per reason with
-// the first segment it came from, logged at the end of the replay (site replay.refused);
-// any of them makes the replay exit 1. docs/file-formats.md, "Recordings".
-enum class ReplayRefusal : std::uint8_t {
-  camera_header,   // camera_frame payload shorter than its 16-byte header
-  camera_size,     // width x height not the configured camera's
-  camera_format,   // fourcc not YUYV, MJPG or RGB3
-  camera_stride,   // bytes per line impossible for the width (or an odd YUYV width)
-  camera_data,     // frame bytes too short for the size, or a JPEG that does not decode
-  gpio_size,       // gpio_event payload not 16 bytes
-  gpio_content,    // gpio_event with a line role other than 1..3 or rising not 0/1
-  unknown_stream,  // a stream id this build does not know
-};
-inline constexpr std::size_t kReplayRefusalCount = 8;
-[[nodiscard]] std::string_view to_string(ReplayRefusal r) noexcept;
 
 // Where the acquisition threads hand their raw reads for --record (null: not recording).
 struct RecordChannels {
@@ -152,29 +128,25 @@ class CompositionRoot {
   // READY=1 first and STOPPING=1 last. Returns the process exit status.
   int run(platform::StopSignals& stop, platform::SdNotifier& notify);
 
-  // One cycle at host time now_ns: delivers due replay records, consumes every queued
-  // scan and the newest frame, lets the pipeline send what is due (the heartbeat at
+  // One cycle at host time now_ns: lets a replay deliver its due records, consumes every
+  // queued scan and the newest frame, lets the pipeline send what is due (the heartbeat at
   // heartbeat_hz) and logs the health and CAN transitions it reports.
   // No allocation, no exceptions, no blocking.
   void run_cycle(Nanoseconds now_ns) noexcept;
 
   [[nodiscard]] Nanoseconds period_ns() const noexcept { return period_ns_; }
   // Producer side of the acquisition queues (the acquisition threads', or a test's).
-  platform::SpscPool<LaserScan>& scans() noexcept { return scans_; }
-  platform::SpscPool<CameraFrame>& frames() noexcept { return frames_; }
+  platform::SpscPool<LaserScan>& scans() noexcept { return queues_.scans; }
+  platform::SpscPool<CameraFrame>& frames() noexcept { return queues_.frames; }
   // A rising edge of the tilt index switch (the loop's tap, the replay, or a test's).
   void on_index_edge(const hal::GpioEvent& ev) noexcept;
   // The pipeline's health as of its last evaluation (the heartbeat's source).
   [[nodiscard]] const platform::HealthStatus& health() const noexcept { return pipeline_->health(); }
   [[nodiscard]] const LoopCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] bool replaying() const noexcept { return replay_ != nullptr; }
-  [[nodiscard]] bool replay_finished() const noexcept { return replay_finished_; }
-  // Replayed records refused, by ReplayRefusal.
-  [[nodiscard]] const std::array<std::uint64_t, kReplayRefusalCount>& replay_refused() const noexcept {
-    return replay_refused_;
-  }
-  // Something in the recording was refused: a segment file, a record, a record's content.
-  [[nodiscard]] bool replay_damaged() const noexcept;
+  [[nodiscard]] bool replay_finished() const noexcept { return replay_ && replay_->finished(); }
+  // The replay (its counters and refusals), or null when the devices are live.
+  [[nodiscard]] const ReplaySource* replay() const noexcept { return replay_.get(); }
   // The time the pipeline sees: the host clock live, the recorded stamps in replay.
   [[nodiscard]] Nanoseconds pipeline_now_ns(Nanoseconds host_now_ns) const noexcept;
   // The CAN backend (always present) and, with `can.backend: sim`, the simulated wire it
@@ -194,14 +166,11 @@ class CompositionRoot {
 
  private:
   CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log);
-  void deliver_replay(Nanoseconds now_ns) noexcept;
-  void dispatch_replay(const platform::Record& record) noexcept;
-  void drain_replay_laser() noexcept;
-  void dispatch_camera_frame(const platform::Record& record) noexcept;
-  void refuse_replay(ReplayRefusal why, const platform::Record& record) noexcept;
-  void log_replay_end(bool read_error) noexcept;
-  void process_scan(const LaserScan& scan, Nanoseconds t, bool live) noexcept;
+  void consume_inputs(Nanoseconds t) noexcept;
+  void process_scan(const LaserScan& scan, Nanoseconds t) noexcept;
   void log_transitions() noexcept;
+  void log_stop(int signal);
+  Status start_replay();
   Status build_pipeline(const RunOptions& options, std::string* error);
   Status build_devices(std::string* error);
   Status start_devices(std::string* error);
@@ -209,11 +178,11 @@ class CompositionRoot {
   platform::DaemonConfig config_;
   const Clock& clock_;
   platform::Logger& log_;
+  std::unique_ptr<ReplaySource> replay_;  // --replay, else null; before the wire: its clock outlives it
   std::unique_ptr<hal::SimulatedCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
   std::unique_ptr<platform::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
-  platform::SpscPool<LaserScan> scans_;
-  platform::SpscPool<CameraFrame> frames_;
+  AcquisitionQueues queues_;                             // filled by the acquisition threads, or by replay_
   LoopCounters counters_;
   Nanoseconds period_ns_ = 0;
   // What log_transitions() last reported (transitions are logged once, not per cycle).
@@ -222,15 +191,6 @@ class CompositionRoot {
   loco::Health reported_can_ = loco::Health::ok;
   std::unique_ptr<platform::Recorder> recorder_;
   RecordChannels record_channels_;
-  std::unique_ptr<platform::RecordReader> replay_;
-  double replay_speed_ = 1.0;
-  bool replay_started_ = false;
-  bool replay_finished_ = false;
-  bool replay_pending_ = false;  // replay_record_ read but not yet due
-  platform::Record replay_record_;
-  Nanoseconds replay_first_stamp_ns_ = 0;
-  Nanoseconds replay_start_ns_ = 0;
-  Nanoseconds replay_now_ns_ = 0;  // stamp of the last delivered record
 
   // The pipeline and what it needs.
   std::unique_ptr<SimDevices> sim_;  // the simulated devices (any backend sim), else null
@@ -256,17 +216,6 @@ class CompositionRoot {
   hal::hokuyo::HokuyoScanner* hokuyo_ = nullptr;  // backends_.laser, for its counters
   bool laser_started_ = false;                    // written by the laser thread, read after it joined
   bool camera_started_ = false;                   // same, camera thread
-  // Replay into the pipeline: the driver decodes the recorded bytes (listen mode).
-  ReplayTransport* replay_transport_ = nullptr;  // owned by replay_scanner_
-  std::unique_ptr<hal::hokuyo::HokuyoScanner> replay_scanner_;
-  SimulatedClock replay_clock_;  // the driver's clock in replay: the recorded stamps
-  LaserScan replay_scan_;
-  ImageRgb8 replay_frame_;
-  std::unique_ptr<hal::MjpegDecoder> replay_mjpeg_;
-  std::uint64_t replay_frame_errors_ = 0;  // camera refusals together (health counts them)
-  std::array<std::uint64_t, kReplayRefusalCount> replay_refused_{};
-  std::array<std::uint64_t, kReplayRefusalCount> replay_refused_segment_{};  // first one's index
-  std::filesystem::path replay_dir_;
 };
 
 }  // namespace footing::daemon

@@ -4,8 +4,10 @@
 //                       channel (scip_bytes) stamped with the same clock the driver uses
 //   CameraRecordTap     a RawFrameObserver: every raw frame goes to a record channel
 //                       (camera_frame: CameraFramePayloadHeader + the bytes)
-//   ReplayTransport     a ByteTransport the loop fills from a recording; the Hokuyo
+//   ReplayTransport     a ByteTransport the replay fills from a recording; the Hokuyo
 //                       driver in listen() mode reads it as if from the sensor
+//   ReplayIndexLine     a GpioInput the replay fills with the recorded index edges; the
+//                       loop's IndexTap reads it as it reads the live switch
 //
 // Submitting never blocks; a full channel drops the record and counts it (the channel's
 // dropped()). No allocation after construction.
@@ -20,6 +22,7 @@
 #include <string>
 
 #include "footing/hal/camera.hpp"
+#include "footing/hal/gpio.hpp"
 #include "footing/hal/hokuyo/transport.hpp"
 #include "footing/platform/record_queue.hpp"
 
@@ -95,6 +98,28 @@ class ReplayTransport final : public hal::hokuyo::ByteTransport {
   bool finished_ = false;
   std::uint64_t overflows_ = 0;
   std::uint64_t writes_ignored_ = 0;
+};
+
+class ReplayIndexLine final : public hal::GpioInput {
+ public:
+  static constexpr std::size_t kCapacity = 16;
+
+  // The replay: one recorded edge. false: no room (counted in overflows()); the replay
+  // hands the loop one record at a time, so a drained line never fills.
+  bool push(const hal::GpioEvent& ev) noexcept;
+
+  // The next pushed edge, oldest first; false when none (never waits).
+  Result<bool> wait_event(hal::GpioEvent& out, Nanoseconds timeout_ns) override;
+  // The level after the last edge read.
+  [[nodiscard]] Result<bool> level() const override { return level_; }
+  [[nodiscard]] std::uint64_t overflows() const noexcept { return overflows_; }
+
+ private:
+  std::array<hal::GpioEvent, kCapacity> ring_{};
+  std::size_t head_ = 0;
+  std::size_t size_ = 0;
+  bool level_ = false;
+  std::uint64_t overflows_ = 0;
 };
 
 }  // namespace footing::daemon
