@@ -63,6 +63,10 @@ foreach(t daemon_queue daemon_runtime daemon_recorder ${daemon_sim_tests})
   endif()
 endforeach()
 
+# The replay source on its own: the queues it fills, on simulated host time.
+footing_add_test(daemon_replay_source SOURCES test_replay_source.cpp
+  LIBS footing::daemon footing::hal_sim LABELS "daemon;replay")
+
 # Issue 18's input surfaces at the daemon: stamps the CAN monitor gets from a replay.
 footing_add_test(daemon_input SOURCES test_input_stamps.cpp
   LIBS footing::daemon footing::hal_sim LABELS "daemon;input")
