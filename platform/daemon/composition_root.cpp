@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <charconv>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "composition_detail.hpp"
+#include "footing/core/terrain_palette.hpp"
 #include "footing/daemon/can_monitor.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/sim_can/simulated_can_bus.hpp"
@@ -153,34 +155,23 @@ Status CompositionRoot::start_replay() {
   return ok();
 }
 
+std::optional<ImageRgb8> CompositionRoot::overlay_image() const {
+  if (last_image_ == nullptr) return std::nullopt;
+  std::vector<TerrainClass> labels(static_cast<std::size_t>(last_image_->width) *
+                                   static_cast<std::size_t>(last_image_->height));
+  pipeline_->streaming().render(labels);
+  ImageRgb8 out = *last_image_;
+  (void)tint_terrain_labels(labels, out);  // the palette's colours (docs/architecture.md)
+  return out;
+}
+
 Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::string* error) const {
-  if (last_image_ == nullptr) {
+  const std::optional<ImageRgb8> out = overlay_image();
+  if (!out) {
     if (error != nullptr) *error = "no camera image reached the pipeline";
     return fail(Error::not_connected);
   }
-  const ImageRgb8& src = *last_image_;
-  std::vector<TerrainClass> labels(static_cast<std::size_t>(src.width) *
-                                   static_cast<std::size_t>(src.height));
-  pipeline_->streaming().render(labels);
-  ImageRgb8 out = src;
-  // Half-tinted so the picture stays readable: the colours of docs/bench.md's overlays.
-  static constexpr std::array<std::array<int, 3>, kTerrainClassCount> kTint = {
-      {{0, 0, 0}, {40, 220, 40}, {250, 210, 40}, {235, 235, 235}, {40, 90, 250}}};
-  for (int y = 0; y < src.height; ++y) {
-    for (int x = 0; x < src.width; ++x) {
-      const TerrainClass c = labels[static_cast<std::size_t>(y) * static_cast<std::size_t>(src.width) +
-                                    static_cast<std::size_t>(x)];
-      std::uint8_t* p = out.pixel(x, y);
-      if (c == TerrainClass::unknown) {  // darkened: what has no label stands out
-        for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(p[k] / 3);
-        continue;
-      }
-      const auto& t = kTint[static_cast<std::size_t>(c)];
-      for (int k = 0; k < 3; ++k)
-        p[k] = static_cast<std::uint8_t>((p[k] + t[static_cast<std::size_t>(k)]) / 2);
-    }
-  }
-  if (auto w = platform::write_png(file.string(), out); !w) {
+  if (auto w = platform::write_png(file.string(), *out); !w) {
     if (error != nullptr) *error = w.error().message;
     return fail(Error::io_error);
   }

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "alloc_counter.hpp"
+#include "footing/core/terrain_palette.hpp"
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
 #include "footing/hal/sim/sim_scip_sensor.hpp"
@@ -232,6 +233,51 @@ TEST_CASE("replaying through the whole pipeline (driver, decode, segmentation, c
   INFO("scans " << pc.scans << " without tilt " << pc.scans_without_tilt << " points " << pc.points << " dropped " << pc.points_dropped << " laser_only " << pc.laser_only_lines);
   CHECK(pc.points_labelled > 0);  // placed by the tilt model, projected, classified
   CHECK(pc.frames_sent > 400);    // TerrainZones after every scan, and the heartbeat
+  fs::remove_all(dir);
+}
+
+TEST_CASE("the overlay tints the last image with the terrain palette's colours",
+          "[daemon][replay][palette]") {
+  const fs::path dir = fs::temp_directory_path() / ("footing-overlay-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  write_sim_recording(dir, 3);
+  SimulatedClock clock(kNsPerS);
+  NullFd null;
+  Logger log(clock, {.stderr_fd = null.fd});
+  auto root = CompositionRoot::build(sim_config(), clock, log, {.replay_dir = dir, .replay_speed = 1.0});
+  REQUIRE(root.has_value());
+  CompositionRoot& r = **root;
+  CHECK_FALSE(r.overlay_image().has_value());  // no image yet
+  // To 2.9 s: the frame of 2.75 s has had 150 ms of scans on it.
+  while (!r.replay_finished() && r.pipeline_now_ns(clock.now_ns()) < 5 * kNsPerS + 2900 * kNsPerMs) {
+    clock.advance_ns(r.period_ns());
+    r.run_cycle(clock.now_ns());
+  }
+  const ImageRgb8* last = r.last_image();
+  REQUIRE(last != nullptr);
+  const auto overlay = r.overlay_image();
+  REQUIRE(overlay.has_value());
+  std::vector<TerrainClass> labels(static_cast<std::size_t>(last->width) *
+                                   static_cast<std::size_t>(last->height));
+  r.pipeline()->streaming().render(labels);
+  std::size_t labelled = 0, as_palette = 0;
+  for (int y = 0; y < last->height; ++y) {
+    for (int x = 0; x < last->width; ++x) {
+      const TerrainClass c = labels[static_cast<std::size_t>(y * last->width + x)];
+      const std::uint8_t* src = last->pixel(x, y);
+      const std::uint8_t* out = overlay->pixel(x, y);
+      if (c == TerrainClass::unknown) {
+        as_palette += out[0] == src[0] / 3 && out[1] == src[1] / 3 && out[2] == src[2] / 3 ? 1U : 0U;
+        continue;
+      }
+      ++labelled;
+      const Rgb8 p = kTerrainPalette[static_cast<std::size_t>(c)];
+      as_palette +=
+          out[0] == (src[0] + p.r) / 2 && out[1] == (src[1] + p.g) / 2 && out[2] == (src[2] + p.b) / 2;
+    }
+  }
+  CHECK(labelled > 1000);  // the palette's colours are in the picture, not only darkening
+  CHECK(as_palette == labels.size());
   fs::remove_all(dir);
 }
 

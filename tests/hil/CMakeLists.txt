@@ -2,6 +2,9 @@
 if(FOOTING_BUILD_BENCH AND TARGET footing_sim_devices)
   footing_add_test(hil SOURCES test_sim_link.cpp LIBS footing::sim_devices)
 endif()
+if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
+  footing_add_test(hil_report_colours SOURCES test_report_colours.cpp LIBS footing::bench_hil)
+endif()
 
 # The whole bench, short: one moving scenario, Color + likelihood, every fault kind. The
 # tool exits non-zero when a fault is not counted, not noticed in time, not recovered

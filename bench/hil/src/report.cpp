@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "footing/core/terrain_palette.hpp"
 #include "footing/platform/image_io.hpp"
 
 namespace footing::bench::hil {
@@ -22,14 +23,9 @@ double ratio(std::uint64_t a, std::uint64_t b) { return b ? static_cast<double>(
 }  // namespace
 
 std::array<std::uint8_t, 3> class_colour(TerrainClass c, std::array<std::uint8_t, 3> unknown_colour) noexcept {
-  switch (c) {
-    case TerrainClass::concrete: return {40, 90, 255};
-    case TerrainClass::grass: return {30, 200, 40};
-    case TerrainClass::sand: return {250, 220, 30};
-    case TerrainClass::metal: return {230, 30, 30};
-    case TerrainClass::unknown: break;
-  }
-  return unknown_colour;
+  if (c == TerrainClass::unknown) return unknown_colour;
+  const Rgb8 rgb = terrain_colour(c);
+  return {rgb.r, rgb.g, rgb.b};
 }
 
 double percentile(std::vector<double> v, double p) {

@@ -7,3 +7,4 @@
 #include "footing/core/laser_scan.hpp"
 #include "footing/core/point_cloud.hpp"
 #include "footing/core/terrain_class.hpp"
+#include "footing/core/terrain_palette.hpp"

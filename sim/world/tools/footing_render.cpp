@@ -7,8 +7,9 @@
 #include <optional>
 #include <string>
 
-#include "footing/sim/world/world.hpp"
+#include "footing/core/terrain_palette.hpp"
 #include "footing/platform/image_io.hpp"
+#include "footing/sim/world/world.hpp"
 #include "footing/tool/run_tool.hpp"
 
 namespace fw = footing::sim::world;
@@ -34,9 +35,10 @@ void define_options(CLI::App& app, Options& o) {
       ->type_name("NAME|FILE")
       ->required();
   app.add_option("--out", o.out, "rendered colour image (PNG)")->type_name("FRAME.png")->required();
-  app.add_option("--labels", o.labels,
-                 "ground truth per pixel, paper colours: green grass, yellow sand, blue concrete, red metal, "
-                 "black unknown (sky)")
+  app.add_option(
+         "--labels", o.labels,
+         "ground truth per pixel in the terrain palette (docs/architecture.md): green grass, yellow sand, "
+         "blue concrete, red metal, black unknown (sky)")
       ->type_name("LABELS.png");
   app.add_option("--label-ids", o.label_ids, "ground truth as TerrainClass values (16-bit PGM, 0..4)")
       ->type_name("IDS.pgm");
@@ -55,16 +57,6 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--threads", o.threads, "render with N threads (the image is the same)")
       ->type_name("N")
       ->capture_default_str();
-}
-
-void paint_label(footing::TerrainClass c, std::uint8_t* px) {
-  switch (c) {
-    case footing::TerrainClass::grass: px[0] = 0; px[1] = 200; px[2] = 0; break;
-    case footing::TerrainClass::sand: px[0] = 240; px[1] = 220; px[2] = 0; break;
-    case footing::TerrainClass::concrete: px[0] = 0; px[1] = 80; px[2] = 255; break;
-    case footing::TerrainClass::metal: px[0] = 230; px[1] = 0; px[2] = 0; break;
-    case footing::TerrainClass::unknown: px[0] = 0; px[1] = 0; px[2] = 0; break;
-  }
 }
 
 int render(const Options& o) {
@@ -109,8 +101,7 @@ int render(const Options& o) {
     if (o.labels) {
       footing::ImageRgb8 colour;
       colour.resize(labels.width, labels.height);
-      for (int y = 0; y < labels.height; ++y)
-        for (int x = 0; x < labels.width; ++x) paint_label(labels.at(x, y), colour.pixel(x, y));
+      (void)footing::paint_terrain_labels(labels.labels, colour);  // the one terrain palette
       if (auto r = footing::platform::write_png(numbered(*o.labels, i), colour); !r) {
         std::fprintf(stderr, "footing-render: %s\n", r.error().message.c_str());
         return 1;

@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "footing/core/clock.hpp"
 #include "footing/core/error.hpp"
@@ -160,8 +161,12 @@ class CompositionRoot {
   [[nodiscard]] PipelineFigures figures() const noexcept;
   // Stops the acquisition threads (run() does at its end; idempotent).
   void stop_devices() noexcept;
-  // The last image with the terrain labels tinted over it (PNG). Error when there is no
-  // image yet or the file cannot be written.
+  // The newest image given to the pipeline (null before the first).
+  [[nodiscard]] const ImageRgb8* last_image() const noexcept { return last_image_; }
+  // The last image with the terrain labels tinted over it (tint_terrain_labels, the one
+  // terrain palette); nullopt before the first image. Allocates.
+  [[nodiscard]] std::optional<ImageRgb8> overlay_image() const;
+  // The same as a PNG. Error when there is no image yet or the file cannot be written.
   Status write_overlay(const std::filesystem::path& file, std::string* error) const;
 
  private:

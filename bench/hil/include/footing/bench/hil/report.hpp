@@ -23,8 +23,10 @@ namespace footing::bench::hil {
 bool write_report(const std::string& dir, const std::vector<ScenarioResult>& results, const BenchOptions& options,
                   std::string* error);
 
-// The report's class colours (the paper's Fig. 8): blue concrete, green grass, yellow
-// sand, red metal; `unknown_colour` for unknown.
+// The report's class colours: the terrain palette's (footing/core/terrain_palette.hpp:
+// blue concrete, green grass, yellow sand, red metal); `unknown_colour` for unknown, which
+// each picture chooses so that it shows (white points over the camera image, grey cells
+// in the bird's-eye map).
 std::array<std::uint8_t, 3> class_colour(TerrainClass c, std::array<std::uint8_t, 3> unknown_colour) noexcept;
 
 // p in 0..100 of a sample (nearest rank); 0 for an empty sample.
