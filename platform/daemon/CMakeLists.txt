@@ -4,7 +4,7 @@
 # family (footing/daemon/sim_devices.hpp): with FOOTING_WITH_SIM it is footing::daemon_sim,
 # the only platform library that may link sim/ (sim/ is added after platform/: the
 # targets resolve at generate time); without, a stub that refuses `backend: sim`.
-set(daemon_sources command_line.cpp composition_root.cpp composition_devices.cpp acquisition_queues.cpp acquisition_thread.cpp replay_source.cpp stream_taps.cpp device_geometry.cpp
+set(daemon_sources command_line.cpp composition_root.cpp composition_devices.cpp composition_report.cpp acquisition_queues.cpp acquisition_thread.cpp replay_source.cpp stream_taps.cpp device_geometry.cpp
   can_monitor.cpp startup_inputs.cpp)
 set(daemon_allowed core perception hal locomotion_if platform)
 set(daemon_private_libs footing::tool)

@@ -1,6 +1,6 @@
-// What composition_root.cpp and composition_devices.cpp share: the one class
-// CompositionRoot, defined in two files by purpose (the loop, the device set-up).
-// Private to footing::daemon.
+// What composition_root.cpp, composition_devices.cpp and composition_report.cpp share:
+// the one class CompositionRoot, defined in three files by purpose (build and the loop,
+// the device set-up, the log lines and the overlay). Private to footing::daemon.
 #pragma once
 
 #include <cmath>

@@ -173,6 +173,9 @@ class CompositionRoot {
   CompositionRoot(const platform::DaemonConfig& config, const Clock& clock, platform::Logger& log);
   void consume_inputs(Nanoseconds t) noexcept;
   void process_scan(const LaserScan& scan, Nanoseconds t) noexcept;
+  void report_losses() noexcept;
+  Nanoseconds next_cycle_ns(Nanoseconds next, Nanoseconds now) noexcept;
+  void log_ready(platform::SdNotifier& notify) noexcept;
   void log_transitions() noexcept;
   void log_stop(int signal);
   Status start_replay();

@@ -1,0 +1,172 @@
+// CompositionRoot, part 3: what the root reports: the health and CAN transition lines,
+// the ready and stop summaries, the overlay and the figures. See composition_root.hpp.
+#include "footing/daemon/composition_root.hpp"
+
+#include <csignal>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "footing/core/terrain_palette.hpp"
+#include "footing/daemon/can_monitor.hpp"
+#include "footing/platform/image_io.hpp"
+
+#ifndef FOOTING_VERSION
+#define FOOTING_VERSION "unknown"
+#endif
+
+namespace footing::daemon {
+
+using platform::LogLevel;
+
+namespace {
+
+const char* signal_name(int sig) noexcept {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    default: return "none";
+  }
+}
+
+}  // namespace
+
+void CompositionRoot::log_ready(platform::SdNotifier& notify) noexcept {
+  if (!notify.ready()) {
+    FOOTING_LOG(log_, LogLevel::warn, "daemon.notify", "sd_notify READY=1 failed",
+                {"errors", notify.errors()});
+  }
+  FOOTING_LOG(log_, LogLevel::info, "daemon.ready", "footingd running", {"version", FOOTING_VERSION},
+              {"period_ms", static_cast<double>(period_ns_) / static_cast<double>(kNsPerMs)},
+              {"watchdog_ms", notify.watchdog_timeout_ns() / kNsPerMs}, {"replay", replay_ != nullptr},
+              {"record", recorder_ != nullptr});
+}
+
+void CompositionRoot::log_transitions() noexcept {
+  // Health is the pipeline's (the heartbeat's source): laser and camera losses and
+  // recoveries, and the perception mode, each logged once when it changes.
+  const platform::HealthStatus& h = pipeline_->health();
+  const bool first = !health_reported_;
+  if (!first && h.laser_ok != reported_health_.laser_ok) {
+    if (h.laser_ok) {
+      FOOTING_LOG(log_, LogLevel::info, "health.laser", "laser recovered", {"losses", h.laser_losses});
+    } else {
+      FOOTING_LOG(log_, LogLevel::warn, "health.laser", "laser lost: labels are unknown",
+                  {"timeout_ms", config_.health.laser_timeout_ms}, {"losses", h.laser_losses});
+    }
+  }
+  if (!first && h.camera_ok != reported_health_.camera_ok) {
+    if (h.camera_ok) {
+      FOOTING_LOG(log_, LogLevel::info, "health.camera", "camera recovered", {"losses", h.camera_losses});
+    } else {
+      FOOTING_LOG(log_, LogLevel::warn, "health.camera", "camera lost: laser-only segmentation, degraded",
+                  {"timeout_ms", config_.health.camera_timeout_ms}, {"losses", h.camera_losses});
+    }
+  }
+  if (first || h.mode != reported_health_.mode) {
+    FOOTING_LOG(log_, LogLevel::info, "health.mode", "perception mode", {"mode", to_string(h.mode)},
+                {"degraded", h.degraded});
+  }
+  // CAN as the heartbeat reports it: refused frames and bus errors (degraded), bus-off
+  // (fault); frames refused in between are counted, never dropped silently.
+  const loco::Health can = pipeline_->last_status().can;
+  if (!first && can != reported_can_) {
+    const auto& pc = pipeline_->counters();
+    const hal::CanCounters bus = backends_.can->counters();
+    if (can == loco::Health::ok) {
+      FOOTING_LOG(log_, LogLevel::info, "can.health", "CAN healthy again",
+                  {"frames_failed", pc.frames_failed}, {"tx_dropped", bus.tx_dropped},
+                  {"bus_off", bus.bus_off});
+    } else {
+      FOOTING_LOG(log_, LogLevel::warn, "can.health", "CAN trouble: frames refused or bus errors",
+                  {"health", loco::to_string(can)}, {"frames_failed", pc.frames_failed},
+                  {"tx_dropped", bus.tx_dropped}, {"error_frames", bus.error_frames},
+                  {"bus_off", bus.bus_off});
+    }
+  }
+  reported_health_ = h;
+  reported_can_ = can;
+  health_reported_ = true;
+}
+
+// The stop summary: the pipeline's totals, what the gait selector saw, the overlay, the
+// loop's counters and the recording's.
+void CompositionRoot::log_stop(int signal) {
+  {
+    const PipelineFigures f = figures();
+    const auto& pc = pipeline_->counters();
+    FOOTING_LOG(log_, LogLevel::info, "pipeline.summary", "terrain pipeline", {"scans", pc.scans},
+                {"scans_without_tilt", pc.scans_without_tilt}, {"images", pc.images}, {"points", pc.points},
+                {"labelled", pc.points_labelled},
+                {"images_segmented_by_camera_thread", frames_segmented_.load()},
+                {"camera_frames_not_segmented", frames_skipped_.load()}, {"frames_sent", pc.frames_sent},
+                {"frames_failed", pc.frames_failed}, {"latency_p50_ms", f.latency_p50_ms},
+                {"latency_p99_ms", f.latency_p99_ms}, {"latency_max_ms", f.latency_max_ms});
+  }
+  if (monitor_) {
+    monitor_->poll(pipeline_now_ns(clock_.now_ns()));
+    FOOTING_LOG(log_, LogLevel::info, "can.digest", "frames seen by the gait selector",
+                {"frames", monitor_->frames()}, {"fnv1a", monitor_->digest()},
+                {"gait_switches", monitor_->gait_switches()});
+  }
+  if (!overlay_png_.empty()) {
+    std::string why;
+    if (auto s = write_overlay(overlay_png_, &why); s) {
+      FOOTING_LOG(log_, LogLevel::info, "overlay.written", "terrain labels over the last image",
+                  {"file", overlay_png_.c_str()});
+    } else {
+      FOOTING_LOG(log_, LogLevel::warn, "overlay.failed", "no overlay written",
+                  {"file", overlay_png_.c_str()}, {"why", why.c_str()});
+    }
+  }
+  FOOTING_LOG(log_, LogLevel::info, "daemon.stopping", "footingd stopping", {"signal", signal_name(signal)},
+              {"cycles", counters_.cycles}, {"heartbeats", pipeline_->counters().status_built},
+              {"overruns", counters_.cycle_overruns},
+              {"replay_records", replay_ ? replay_->counters().records : std::uint64_t{0}});
+  if (recorder_) {
+    recorder_->stop();
+    FOOTING_LOG(log_, LogLevel::info, "record.stop", "recording closed", {"records", recorder_->written()},
+                {"write_errors", recorder_->write_errors()},
+                {"segments_deleted", recorder_->writer().counters().segments_deleted},
+                {"dropped_laser", record_channels_.laser->dropped()},
+                {"dropped_camera", record_channels_.camera->dropped() + camera_tap_->oversized()},
+                {"dropped_events", record_channels_.events->dropped()});
+  }
+}
+
+std::optional<ImageRgb8> CompositionRoot::overlay_image() const {
+  if (last_image_ == nullptr) return std::nullopt;
+  std::vector<TerrainClass> labels(static_cast<std::size_t>(last_image_->width) *
+                                   static_cast<std::size_t>(last_image_->height));
+  pipeline_->streaming().render(labels);
+  ImageRgb8 out = *last_image_;
+  (void)tint_terrain_labels(labels, out);  // the palette's colours (docs/architecture.md)
+  return out;
+}
+
+Status CompositionRoot::write_overlay(const std::filesystem::path& file, std::string* error) const {
+  const std::optional<ImageRgb8> out = overlay_image();
+  if (!out) {
+    if (error != nullptr) *error = "no camera image reached the pipeline";
+    return fail(Error::not_connected);
+  }
+  if (auto w = platform::write_png(file.string(), *out); !w) {
+    if (error != nullptr) *error = w.error().message;
+    return fail(Error::io_error);
+  }
+  return ok();
+}
+
+PipelineFigures CompositionRoot::figures() const noexcept {
+  PipelineFigures f;
+  f.scans = pipeline_->counters().scans;
+  f.frames = pipeline_->counters().images;
+  f.index_events = index_events_;
+  f.latency_samples = latency_.count();
+  f.latency_p50_ms = latency_.quantile_ms(0.50);
+  f.latency_p99_ms = latency_.quantile_ms(0.99);
+  f.latency_max_ms = latency_.max_ms();
+  return f;
+}
+
+}  // namespace footing::daemon
