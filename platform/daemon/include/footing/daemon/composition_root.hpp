@@ -10,8 +10,8 @@
 //
 // Threads: one acquisition thread per device (laser, camera) publishing into an
 // SpscPool (AcquisitionQueues) and waking the loop; the loop thread (run()) takes every
-// queued scan in order and the newest frame, feeds the pipeline and publishes on CAN: TerrainZones and
-// TerrainChange after every scan and at can.terrain_hz, PerceptionStatus (the
+// queued scan in order and the newest frame, feeds the pipeline and publishes on CAN:
+// TerrainZones and TerrainChange after every scan and at can.terrain_hz, PerceptionStatus (the
 // heartbeat) at can.heartbeat_hz whatever the sensors do. Every frame on the bus is the
 // pipeline's (its one producer of PerceptionStatus); the root only logs what the
 // pipeline's health and heartbeat say.
