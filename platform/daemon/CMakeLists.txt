@@ -28,8 +28,9 @@ footing_library(device_factory MODULE platform
 
 footing_library(daemon MODULE platform
   ALLOWED core perception hal locomotion_if platform
-  SOURCES command_line.cpp composition_root.cpp composition_devices.cpp composition_replay.cpp
-    acquisition_thread.cpp device_geometry.cpp can_monitor.cpp startup_inputs.cpp
+  SOURCES command_line.cpp composition_root.cpp composition_devices.cpp composition_report.cpp
+    acquisition_queues.cpp acquisition_thread.cpp replay_source.cpp device_geometry.cpp can_monitor.cpp
+    startup_inputs.cpp
   PUBLIC_LIBS footing::device_factory footing::platform footing::hal footing::locomotion_if
     footing::terrain_pipeline
   PRIVATE_LIBS footing::tool)

@@ -1,7 +1,8 @@
-// What composition_root.cpp, composition_devices.cpp and composition_replay.cpp share:
-// the one class CompositionRoot, defined in three files by purpose (the loop, the device
-// set-up, the replay); the device factory (device_factory.cpp) uses its constants too.
-// Private to platform/daemon. hokuyo_config() is the factory's (device_factory.hpp).
+// What composition_root.cpp, composition_devices.cpp and composition_report.cpp share:
+// the one class CompositionRoot, defined in three files by purpose (build and the loop,
+// the device set-up, the log lines and the overlay); the device factory
+// (device_factory.cpp) uses its constants too. Private to platform/daemon.
+// hokuyo_config() is the factory's (device_factory.hpp).
 #pragma once
 
 #include <cmath>
@@ -16,8 +17,7 @@
 
 namespace footing::daemon::detail {
 
-constexpr std::size_t kLaserSteps = 1081;                // UTM-30LX steps 0..1080
-constexpr std::size_t kMaxReplayRecordsPerCycle = 4096;  // keeps a fast replay's cycle bounded
+constexpr std::size_t kLaserSteps = 1081;  // UTM-30LX steps 0..1080
 constexpr std::string_view kSimWorldStartNote = "sim world_start_ns=";
 
 inline Nanoseconds period_from_hz(double hz) noexcept {

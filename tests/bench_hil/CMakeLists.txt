@@ -2,6 +2,10 @@
 # likelihood, every fault kind. The tool exits non-zero when a fault is not counted, not
 # noticed in time, not recovered from, or when a scan built from corrupted bytes reached
 # the pipeline. Host presets only (FOOTING_BUILD_BENCH is off in asan and cross).
+# The report's class colours come from the one terrain palette.
+if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
+  footing_add_test(hil_report_colours SOURCES test_report_colours.cpp LIBS footing::bench_hil)
+endif()
 if(FOOTING_BUILD_BENCH AND TARGET footing-bench)
   add_test(NAME bench_faults
     COMMAND footing-bench --scenario outdoor1 --segmenter color --classifier likelihood --duration 5
