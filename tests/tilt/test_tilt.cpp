@@ -20,6 +20,7 @@
 using namespace footing;
 using namespace footing::hal;
 using namespace footing::hal::tilt;
+using namespace footing::tilt;
 
 namespace {
 

@@ -6,7 +6,7 @@
 
 #include "footing/core/time_math.hpp"
 
-namespace footing::hal::tilt {
+namespace footing::tilt {
 
 double TiltProfile::angle_at_phase(double p) const noexcept {
   const double f = p - std::floor(p);
@@ -105,4 +105,4 @@ Result<float> TiltModel::angle_at(Nanoseconds t_ns) const noexcept {
   return static_cast<float>(profile_.angle_at_phase(profile_.index_phase + cycles));
 }
 
-}  // namespace footing::hal::tilt
+}  // namespace footing::tilt

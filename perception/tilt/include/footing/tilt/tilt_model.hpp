@@ -13,7 +13,7 @@
 #include "footing/core/clock.hpp"
 #include "footing/core/error.hpp"
 
-namespace footing::hal::tilt {
+namespace footing::tilt {
 
 struct TiltProfile {
   // The commanded period's range: a servo nods in 0.2 s at the fastest and a full nod
@@ -78,4 +78,4 @@ class TiltModel {
   TiltModelCounters counters_{};
 };
 
-}  // namespace footing::hal::tilt
+}  // namespace footing::tilt

@@ -20,7 +20,7 @@ struct DeviceGeometry {
   geometry::CameraIntrinsics intrinsics;
   Eigen::Isometry3f camera_from_robot = Eigen::Isometry3f::Identity();
   geometry::TiltedLaserMount laser_mount;
-  hal::tilt::TiltProfile tilt;
+  tilt::TiltProfile tilt;
 };
 
 // From mount.*, tilt.* and the camera_info file (error names the file on failure).

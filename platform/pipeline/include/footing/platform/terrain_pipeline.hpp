@@ -1,6 +1,6 @@
 // The on-board terrain pipeline, as one object the daemon's loop (or the bench) drives:
 //
-//   on_index_event(t)   tilt index switch  -> tilt model (hal/tilt)
+//   on_index_event(t)   tilt index switch  -> tilt model (perception/tilt)
 //   on_image(img)       camera frame       -> Felzenszwalb segments of the latest image
 //   on_scan(scan)       laser scan         -> 3D points (tilt model, mounting, pose)
 //                                          -> each point's segment gets its evidence and is
@@ -48,7 +48,7 @@ namespace footing::platform {
 struct TerrainPipelineConfig {
   Eigen::Isometry3f camera_from_robot = Eigen::Isometry3f::Identity();
   geometry::TiltedLaserMount laser_mount;
-  hal::tilt::TiltProfile tilt;
+  tilt::TiltProfile tilt;
   pipeline::StreamingConfig streaming;
   intensity::Method method = intensity::Method::likelihood;
   mapping::TerrainGridConfig grid;
@@ -130,7 +130,7 @@ class TerrainPipeline {
   TerrainPipelineConfig config_;
   const intensity::Classifier& classifier_;
   const geometry::PoseSource* odometry_;
-  hal::tilt::TiltModel tilt_model_;
+  tilt::TiltModel tilt_model_;
   geometry::TiltProfile tilt_samples_;
   pipeline::StreamingTerrainClassifier streaming_;
   pipeline::IntensitySegmentClassifier segment_classifier_;

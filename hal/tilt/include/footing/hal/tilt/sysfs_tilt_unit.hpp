@@ -26,7 +26,7 @@ struct ServoCalibration {
 };
 
 struct TiltConfig {
-  TiltProfile profile;
+  footing::tilt::TiltProfile profile;
   ServoCalibration servo;
   std::string pwm_root = "/sys/class/pwm";  // tests point this at a scratch directory
   unsigned pwm_chip = 0;
@@ -56,7 +56,7 @@ class SysfsTiltUnit final : public TiltUnit {
 
   // The angle the servo is being told to hold now (the profile from start()).
   [[nodiscard]] double commanded_angle_rad(Nanoseconds t_ns) const noexcept;
-  [[nodiscard]] const TiltModel& model() const noexcept { return model_; }
+  [[nodiscard]] const footing::tilt::TiltModel& model() const noexcept { return model_; }
   [[nodiscard]] TiltCounters counters() const noexcept { return counters_; }
 
  private:
@@ -66,7 +66,7 @@ class SysfsTiltUnit final : public TiltUnit {
   TiltConfig config_;
   GpioInput& index_;
   const Clock& clock_;
-  TiltModel model_;
+  footing::tilt::TiltModel model_;
   std::string channel_dir_;
   int duty_fd_ = -1;
   Nanoseconds last_duty_ns_ = -1;
