@@ -37,7 +37,7 @@ struct Straight final : PoseSource {
 }  // namespace
 
 TEST_CASE("tilt profile interpolates linearly and does not extrapolate") {
-  TiltProfile p(8);
+  TiltHistory p(8);
   CHECK_FALSE(p.tilt_at(0));
   REQUIRE(p.add(1000, 0.0F));
   REQUIRE(p.add(2000, 1.0F));
@@ -53,7 +53,7 @@ TEST_CASE("tilt profile interpolates linearly and does not extrapolate") {
 }
 
 TEST_CASE("tilt profile ring keeps the newest samples") {
-  TiltProfile p(3);
+  TiltHistory p(3);
   for (int i = 0; i < 5; ++i) REQUIRE(p.add(i * 100, static_cast<float>(i)));
   CHECK(p.size() == 3);
   CHECK_FALSE(p.tilt_at(150));
@@ -62,7 +62,7 @@ TEST_CASE("tilt profile ring keeps the newest samples") {
 }
 
 TEST_CASE("a step straight ahead with the scanner pitched down hits the ground where expected") {
-  TiltProfile tilt(4);
+  TiltHistory tilt(4);
   const float pitch = 0.3F;
   REQUIRE(tilt.add(0, pitch));
   REQUIRE(tilt.add(kNsPerS, pitch));
@@ -83,7 +83,7 @@ TEST_CASE("a step straight ahead with the scanner pitched down hits the ground w
 }
 
 TEST_CASE("each step takes the tilt at its own time") {
-  TiltProfile tilt(4);
+  TiltHistory tilt(4);
   REQUIRE(tilt.add(0, 0.0F));
   REQUIRE(tilt.add(1000 * kNsPerUs, 1.0F));  // 1 rad per ms
   LaserScan s;
@@ -104,7 +104,7 @@ TEST_CASE("each step takes the tilt at its own time") {
 }
 
 TEST_CASE("steps are dropped and counted for each reason") {
-  TiltProfile tilt(4);
+  TiltHistory tilt(4);
   REQUIRE(tilt.add(0, 0.0F));
   REQUIRE(tilt.add(300 * kNsPerUs, 0.0F));
   LaserScan s;
@@ -127,7 +127,7 @@ TEST_CASE("steps are dropped and counted for each reason") {
 }
 
 TEST_CASE("with a pose source, points are carried to the robot frame at the reference time") {
-  TiltProfile tilt(4);
+  TiltHistory tilt(4);
   REQUIRE(tilt.add(0, 0.0F));
   REQUIRE(tilt.add(10 * kNsPerS, 0.0F));
   Straight motion;  // 1 m/s forward

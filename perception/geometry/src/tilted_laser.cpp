@@ -4,13 +4,13 @@
 
 namespace footing::geometry {
 
-TiltProfile::TiltProfile(std::size_t capacity) : ring_(capacity == 0 ? 1 : capacity) {}
+TiltHistory::TiltHistory(std::size_t capacity) : ring_(capacity == 0 ? 1 : capacity) {}
 
-const TiltProfile::Sample& TiltProfile::at(std::size_t i) const noexcept {
+const TiltHistory::Sample& TiltHistory::at(std::size_t i) const noexcept {
   return ring_[(head_ + i) % ring_.size()];
 }
 
-Status TiltProfile::add(Nanoseconds stamp_ns, float tilt_rad) noexcept {
+Status TiltHistory::add(Nanoseconds stamp_ns, float tilt_rad) noexcept {
   if (!std::isfinite(tilt_rad)) return fail(Error::invalid_argument);
   if (size_ > 0 && stamp_ns <= at(size_ - 1).stamp_ns) return fail(Error::invalid_argument);
   if (size_ < ring_.size()) {
@@ -23,7 +23,7 @@ Status TiltProfile::add(Nanoseconds stamp_ns, float tilt_rad) noexcept {
   return ok();
 }
 
-std::optional<float> TiltProfile::tilt_at(Nanoseconds t_ns) const noexcept {
+std::optional<float> TiltHistory::tilt_at(Nanoseconds t_ns) const noexcept {
   if (size_ == 0 || t_ns < at(0).stamp_ns || t_ns > at(size_ - 1).stamp_ns) return std::nullopt;
   // Binary search for the first sample at or after t.
   std::size_t lo = 0, hi = size_ - 1;
@@ -43,7 +43,7 @@ std::optional<float> TiltProfile::tilt_at(Nanoseconds t_ns) const noexcept {
                             f * static_cast<double>(b.tilt_rad - a.tilt_rad));
 }
 
-ScanConversionCounts scan_to_points(const LaserScan& scan, const TiltProfile& tilt,
+ScanConversionCounts scan_to_points(const LaserScan& scan, const TiltHistory& tilt,
                                     const TiltedLaserMount& mount, const PoseSource* motion,
                                     Nanoseconds reference_ns, PointCloud& cloud) noexcept {
   ScanConversionCounts counts;

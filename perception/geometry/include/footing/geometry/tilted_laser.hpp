@@ -29,10 +29,10 @@ namespace footing::geometry {
 
 // Tilt angle against time: samples (servo feedback or the commanded profile) in a
 // fixed-capacity ring, linearly interpolated. Not thread-safe.
-class TiltProfile {
+class TiltHistory {
  public:
   // Allocates `capacity` samples. Not real-time.
-  explicit TiltProfile(std::size_t capacity);
+  explicit TiltHistory(std::size_t capacity);
 
   // Appends a sample; stamps must grow strictly (invalid_argument otherwise, sample
   // dropped). When full the oldest sample is overwritten. Never allocates.
@@ -87,7 +87,7 @@ struct ScanConversionCounts {
 // reference_ns when `motion` is given; motion may be null for a standing robot).
 // Never allocates (cloud capacity is fixed); O(steps). A point's scan_index is the low
 // 32 bits of scan.scan_index.
-ScanConversionCounts scan_to_points(const LaserScan& scan, const TiltProfile& tilt,
+ScanConversionCounts scan_to_points(const LaserScan& scan, const TiltHistory& tilt,
                                     const TiltedLaserMount& mount, const PoseSource* motion,
                                     Nanoseconds reference_ns, PointCloud& cloud) noexcept;
 

@@ -131,7 +131,7 @@ class TerrainPipeline {
   const intensity::Classifier& classifier_;
   const geometry::PoseSource* odometry_;
   tilt::TiltModel tilt_model_;
-  geometry::TiltProfile tilt_samples_;
+  geometry::TiltHistory tilt_samples_;
   pipeline::StreamingTerrainClassifier streaming_;
   pipeline::IntensitySegmentClassifier segment_classifier_;
   mapping::TerrainGrid grid_;
