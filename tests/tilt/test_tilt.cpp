@@ -28,7 +28,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // The servo as it really moves: its own period and phase.
 struct TrueServo {
-  TiltProfile profile;
+  TiltWave profile;
   double period_ns;
   double t0_ns;  // time of phase 0
   [[nodiscard]] double angle(double t_ns) const { return profile.angle_at_phase((t_ns - t0_ns) / period_ns); }
@@ -39,7 +39,7 @@ struct TrueServo {
 
 TEST_CASE("tilt model stays within 0.1 degree across jittery scripted sweeps") {
   const double mismatch = GENERATE(-0.005, 0.0, 0.01);  // servo slower/faster than commanded
-  TiltProfile p;
+  TiltWave p;
   p.min_angle_rad = 0.0;
   p.max_angle_rad = 30.0 * kDeg;
   p.period_ns = 2 * kNsPerS;
@@ -141,14 +141,14 @@ TEST_CASE("sysfs tilt unit commands the profile and answers from index events") 
 // Issue 18: a scene with tilt.period_s: 1e-300 gave a zero period, and stamps near the
 // int64 limits overflowed the model's differences. Any profile and any stamps are safe.
 TEST_CASE("tilt model: any period and any stamps, no overflow, no infinite phase") {
-  TiltProfile p;
+  TiltWave p;
   p.min_angle_rad = 0.0;
   p.max_angle_rad = 0.5;
   p.period_ns =
       GENERATE(Nanoseconds{0}, Nanoseconds{-5}, Nanoseconds{1}, std::numeric_limits<Nanoseconds>::max());
   TiltModel model(p);
-  CHECK(model.profile().period_ns >= TiltProfile::kMinPeriodNs);
-  CHECK(model.profile().period_ns <= TiltProfile::kMaxPeriodNs);
+  CHECK(model.wave().period_ns >= TiltWave::kMinPeriodNs);
+  CHECK(model.wave().period_ns <= TiltWave::kMaxPeriodNs);
   constexpr Nanoseconds kMax = std::numeric_limits<Nanoseconds>::max();
   constexpr Nanoseconds kMin = std::numeric_limits<Nanoseconds>::min();
   for (Nanoseconds t : {kMin, Nanoseconds{0}, kMax, kMin, kMax - 1, Nanoseconds{-1}}) {
@@ -162,7 +162,7 @@ TEST_CASE("tilt model: any period and any stamps, no overflow, no infinite phase
 }
 
 TEST_CASE("tilt model: a sweep near the end of the stamp range reads like one at 0") {
-  TiltProfile p;
+  TiltWave p;
   p.min_angle_rad = 0.0;
   p.max_angle_rad = 30.0 * kDeg;
   p.period_ns = 2 * kNsPerS;

@@ -8,7 +8,7 @@
 
 namespace footing::tilt {
 
-double TiltProfile::angle_at_phase(double p) const noexcept {
+double TiltWave::angle_at_phase(double p) const noexcept {
   const double f = p - std::floor(p);
   // Triangle: min at phase 0, max at 0.5, constant angular speed in between, so the scan
   // lines are spread evenly over the ground.
@@ -20,8 +20,8 @@ const TiltModel::Anchor& TiltModel::at(std::size_t i) const noexcept {
   return ring_[(head_ + kHistory - size_ + i) % kHistory];
 }
 
-TiltModel::TiltModel(TiltProfile profile) noexcept : profile_(profile) {
-  profile_.period_ns = std::clamp(profile_.period_ns, TiltProfile::kMinPeriodNs, TiltProfile::kMaxPeriodNs);
+TiltModel::TiltModel(TiltWave wave) noexcept : wave_(wave) {
+  wave_.period_ns = std::clamp(wave_.period_ns, TiltWave::kMinPeriodNs, TiltWave::kMaxPeriodNs);
 }
 
 void TiltModel::reset() noexcept {
@@ -30,7 +30,7 @@ void TiltModel::reset() noexcept {
 }
 
 void TiltModel::add_index(Nanoseconds t_ns) noexcept {
-  const double nominal = static_cast<double>(profile_.period_ns);
+  const double nominal = static_cast<double>(wave_.period_ns);
   std::int64_t cycle = 0;
   if (size_ > 0) {
     const Anchor& last = at(size_ - 1);
@@ -66,7 +66,7 @@ void TiltModel::add_index(Nanoseconds t_ns) noexcept {
 }
 
 void TiltModel::refit() noexcept {
-  const double nominal = static_cast<double>(profile_.period_ns);
+  const double nominal = static_cast<double>(wave_.period_ns);
   const std::size_t n = size_ < kFitEvents ? size_ : kFitEvents;
   const Anchor& newest = at(size_ - 1);
   if (n < 2) {
@@ -102,7 +102,7 @@ Result<float> TiltModel::angle_at(Nanoseconds t_ns) const noexcept {
   if (since_ns > 2.0 * period_ns_) return fail(Error::stale);
   // The newest event's cycle number is a whole number: only the fraction counts.
   const double cycles = (since_ns - newest_fit_ns_) / period_ns_;
-  return static_cast<float>(profile_.angle_at_phase(profile_.index_phase + cycles));
+  return static_cast<float>(wave_.angle_at_phase(wave_.index_phase + cycles));
 }
 
 }  // namespace footing::tilt

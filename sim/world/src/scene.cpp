@@ -535,7 +535,7 @@ SceneResult<void> validate_scene(const Scene& s) {
   c.within(cam.noise_sigma, 0.0, 64.0, "sensor.camera.noise_sigma");
   c.within(s.tilt.min_rad, -kHalfPi, kHalfPi, "tilt.min_rad");
   c.within(s.tilt.max_rad, s.tilt.min_rad, kHalfPi, "tilt.max_rad");
-  // The tilt model's range (hal/tilt TiltProfile::kMinPeriodNs..kMaxPeriodNs), as the
+  // The tilt model's range (perception/tilt TiltWave::kMinPeriodNs..kMaxPeriodNs), as the
   // configuration's tilt.period_s: 1e-300 became a zero period that overflowed later.
   c.within(s.tilt.period_s, 0.2, 60.0, "tilt.period_s");
   c.position(s.robot.start_m, "robot.start_m");

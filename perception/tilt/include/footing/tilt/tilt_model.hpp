@@ -1,8 +1,8 @@
 // The tilt unit's angle as a function of time. The servo nods along a commanded triangle
-// profile between two angles; an index switch fires once per cycle at a known phase.
+// wave between two angles; an index switch fires once per cycle at a known phase.
 // The model fits period and phase to the recent index events (least squares over the
 // last kFitEvents, which averages out the switch's jitter and follows a servo that runs
-// slower or faster than commanded) and reads the angle off the profile. Pure: no clock,
+// slower or faster than commanded) and reads the angle off the wave. Pure: no clock,
 // no I/O, fixed capacity, O(kHistory) per call.
 #pragma once
 
@@ -15,7 +15,10 @@
 
 namespace footing::tilt {
 
-struct TiltProfile {
+// The commanded nod: a triangle wave of the tilt angle against time, one cycle
+// min -> max -> min per period. (The history of measured or placed angles is
+// geometry::TiltHistory.)
+struct TiltWave {
   // The commanded period's range: a servo nods in 0.2 s at the fastest and a full nod
   // slower than a minute is no sweep. The loaders refuse anything outside it by field
   // name (tilt.period_s in the configuration and in scenes); TiltModel clamps to it.
@@ -28,7 +31,7 @@ struct TiltProfile {
   // Where in the cycle the index switch fires (0: at min_angle, 0.5: at max_angle).
   double index_phase = 0.05;
 
-  // The profile's angle at cycle phase p (any real; only its fraction counts).
+  // The wave's angle at cycle phase p (any real; only its fraction counts).
   [[nodiscard]] double angle_at_phase(double p) const noexcept;
 };
 
@@ -48,8 +51,8 @@ class TiltModel {
   // count and time difference the fit sees small (no overflow for any stamps).
   static constexpr std::int64_t kMaxGapCycles = 1000;
 
-  // profile.period_ns is clamped to [kMinPeriodNs, kMaxPeriodNs].
-  explicit TiltModel(TiltProfile profile) noexcept;
+  // wave.period_ns is clamped to [kMinPeriodNs, kMaxPeriodNs].
+  explicit TiltModel(TiltWave wave) noexcept;
 
   // An index event at host time t_ns (in increasing order; any value is safe).
   void add_index(Nanoseconds t_ns) noexcept;
@@ -59,7 +62,7 @@ class TiltModel {
   [[nodiscard]] Result<float> angle_at(Nanoseconds t_ns) const noexcept;
   [[nodiscard]] double period_ns() const noexcept { return period_ns_; }
   [[nodiscard]] const TiltModelCounters& counters() const noexcept { return counters_; }
-  [[nodiscard]] const TiltProfile& profile() const noexcept { return profile_; }
+  [[nodiscard]] const TiltWave& wave() const noexcept { return wave_; }
   void reset() noexcept;
 
  private:
@@ -70,7 +73,7 @@ class TiltModel {
   void refit() noexcept;
   [[nodiscard]] const Anchor& at(std::size_t i) const noexcept;  // 0 = oldest
 
-  TiltProfile profile_;
+  TiltWave wave_;
   std::array<Anchor, kHistory> ring_{};
   std::size_t head_ = 0, size_ = 0;
   double period_ns_ = 0.0;      // fitted

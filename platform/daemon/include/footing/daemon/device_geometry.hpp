@@ -20,7 +20,7 @@ struct DeviceGeometry {
   geometry::CameraIntrinsics intrinsics;
   Eigen::Isometry3f camera_from_robot = Eigen::Isometry3f::Identity();
   geometry::TiltedLaserMount laser_mount;
-  tilt::TiltProfile tilt;
+  tilt::TiltWave tilt;
 };
 
 // From mount.*, tilt.* and the camera_info file (error names the file on failure).

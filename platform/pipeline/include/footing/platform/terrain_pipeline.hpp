@@ -48,7 +48,7 @@ namespace footing::platform {
 struct TerrainPipelineConfig {
   Eigen::Isometry3f camera_from_robot = Eigen::Isometry3f::Identity();
   geometry::TiltedLaserMount laser_mount;
-  tilt::TiltProfile tilt;
+  tilt::TiltWave tilt;
   pipeline::StreamingConfig streaming;
   intensity::Method method = intensity::Method::likelihood;
   mapping::TerrainGridConfig grid;

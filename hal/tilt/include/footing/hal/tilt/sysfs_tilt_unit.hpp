@@ -26,7 +26,7 @@ struct ServoCalibration {
 };
 
 struct TiltConfig {
-  footing::tilt::TiltProfile profile;
+  footing::tilt::TiltWave profile;
   ServoCalibration servo;
   std::string pwm_root = "/sys/class/pwm";  // tests point this at a scratch directory
   unsigned pwm_chip = 0;

@@ -21,7 +21,7 @@ struct SceneGeometry {
   geometry::CameraIntrinsics intrinsics;
   Eigen::Isometry3f camera_from_robot = Eigen::Isometry3f::Identity();
   geometry::TiltedLaserMount laser_mount;
-  tilt::TiltProfile tilt;
+  tilt::TiltWave tilt;
 };
 
 // The index switch fires at this phase of each nod, in the bench and in footingd's sim.
