@@ -8,7 +8,7 @@ set(perception_forbidden
   "^(unistd|fcntl|termios|poll|pthread|dlfcn|signal|errno|netdb|gpiod|png|turbojpeg|jpeglib)\\.h$"
   "^(sys|linux|asm|net|netinet|arpa)/"
   "^(thread|mutex|condition_variable|future|shared_mutex|semaphore|stop_token|filesystem)$"
-  "^yaml-cpp/" "^footing/(hal|platform)/")
+  "^yaml-cpp/" "^footing/(hal|platform|onboard_core)/")
 # locomotion_if: a small freestanding set.
 set(loco_allowed
   "^(stddef|stdint|stdbool|limits|float)\\.h$"

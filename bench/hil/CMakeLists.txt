@@ -7,7 +7,7 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
     src/bench_run.cpp
     src/report.cpp
   PUBLIC_LIBS footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
-              footing::hal_sim_can footing::terrain_pipeline footing::platform footing::core)
+              footing::hal_sim_can footing::onboard_core footing::platform footing::core)
 
 add_executable(footing-bench tools/footing_bench.cpp)
 target_link_libraries(footing-bench PRIVATE footing::bench_hil footing::tool footing_warnings)

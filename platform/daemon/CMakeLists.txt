@@ -21,7 +21,7 @@ endif()
 footing_library(daemon MODULE platform
   ALLOWED ${daemon_allowed}
   SOURCES ${daemon_sources}
-  PUBLIC_LIBS footing::platform footing::hal footing::locomotion_if footing::terrain_pipeline
+  PUBLIC_LIBS footing::platform footing::hal footing::locomotion_if footing::onboard_core
   PRIVATE_LIBS ${daemon_private_libs})
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 

@@ -63,7 +63,7 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
   if (!cam) return fail(cam.error());
   camera_model_ = std::make_unique<geometry::CameraModel>(*cam);
 
-  platform::TerrainPipelineConfig pc;
+  onboard_core::TerrainPipelineConfig pc;
   pc.camera_from_robot = geometry.camera_from_robot;
   pc.laser_mount = geometry.laser_mount;
   pc.tilt = geometry.tilt;
@@ -82,7 +82,7 @@ Status CompositionRoot::build_pipeline(const RunOptions& options, std::string* e
   pc.status_period_ns = period_from_hz(config_.can.heartbeat_hz);
   const geometry::PoseSource* odometry = nullptr;
   if (sim_) odometry = &sim_->poses();
-  pipeline_ = std::make_unique<platform::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
+  pipeline_ = std::make_unique<onboard_core::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
   return ok();
 }
 

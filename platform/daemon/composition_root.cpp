@@ -118,7 +118,7 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                 {"error", to_string(s.error())});
     return fail(s.error());
   }
-  root->can_sink_ = std::make_unique<platform::CanBusFrameSink>(*root->backends_.can);
+  root->can_sink_ = std::make_unique<onboard_core::CanBusFrameSink>(*root->backends_.can);
   if (config.can.backend == platform::Backend::sim && config.sim.monitor) {
     root->monitor_ = std::make_unique<CanMonitor>(*root->sim_can_wire_, log);
   }

@@ -1,4 +1,4 @@
-// The on-board terrain pipeline on its own (platform/pipeline, the code the HIL bench
+// The on-board terrain pipeline on its own (platform/onboard_core, the code the HIL bench
 // judges and footingd runs): scans, images and tilt index events in on a simulated
 // clock, the protected frames it hands its FrameSink decoded and checked. No devices,
 // no threads, no composition root.
@@ -21,12 +21,12 @@
 #include "footing/intensity/model.hpp"
 #include "footing/locomotion_if/codec.hpp"
 #include "footing/locomotion_if/contract.hpp"
-#include "footing/platform/frame_sink.hpp"
-#include "footing/platform/terrain_pipeline.hpp"
+#include "footing/onboard_core/frame_sink.hpp"
+#include "footing/onboard_core/terrain_pipeline.hpp"
 
 using namespace footing;
-using footing::platform::TerrainPipeline;
-using footing::platform::TerrainPipelineConfig;
+using footing::onboard_core::TerrainPipeline;
+using footing::onboard_core::TerrainPipelineConfig;
 
 namespace {
 
@@ -98,7 +98,7 @@ TerrainPipelineConfig test_config(bool camera_enabled) {
 }
 
 // What the gait controller is handed: every frame, as the sink got it.
-class RecordingSink final : public platform::FrameSink {
+class RecordingSink final : public onboard_core::FrameSink {
  public:
   RecordingSink() { frames.reserve(1 << 16); }
   Status send(const loco::TxFrame& frame) noexcept override {

@@ -17,10 +17,10 @@
 #include "footing/intensity/classifier.hpp"
 #include "footing/locomotion_if/gait_selector.hpp"
 #include "footing/locomotion_if/receiver.hpp"
+#include "footing/onboard_core/frame_sink.hpp"
+#include "footing/onboard_core/terrain_pipeline.hpp"
 #include "footing/pipeline/intensity_classifier.hpp"
 #include "footing/platform/candump_log.hpp"
-#include "footing/platform/frame_sink.hpp"
-#include "footing/platform/terrain_pipeline.hpp"
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/devices/sim_link_transport.hpp"
 #include "footing/sim/devices/world_range_source.hpp"
@@ -190,7 +190,7 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
   hal::SimulatedCanBus tx(wire, 16), rx(wire, 1024);
   (void)tx.open();
   (void)rx.open();
-  platform::CanBusFrameSink tx_sink(tx);  // the pipeline's frames onto the bus, as in footingd
+  onboard_core::CanBusFrameSink tx_sink(tx);  // the pipeline's frames onto the bus, as in footingd
   loco::TerrainReceiver receiver;
   loco::GaitSelector selector;
 
@@ -202,14 +202,14 @@ Result<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchOpt
     return fail(cam_model.error());
   }
   const WorldPoses poses(world, t0);
-  platform::TerrainPipelineConfig pc;
+  onboard_core::TerrainPipelineConfig pc;
   pc.camera_from_robot = geometry.camera_from_robot;
   pc.laser_mount = geometry.laser_mount;
   pc.tilt = geometry.tilt;
   pc.streaming.max_points_per_line = 1081;
   pc.method = intensity::Method::likelihood;
   if (o.classifiers.size() == 1 && o.classifiers[0] != BenchClassifier::simple) pc.method = method_of(o.classifiers[0]);
-  platform::TerrainPipeline onboard(pc, *cam_model, classifier, &poses);
+  onboard_core::TerrainPipeline onboard(pc, *cam_model, classifier, &poses);
 
   // --- the paper's evaluation: batch Algorithm 1 per sweep, every segmenter x classifier
   pipeline::BatchConfig bc;

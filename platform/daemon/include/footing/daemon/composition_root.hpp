@@ -3,7 +3,7 @@
 // backends are chosen here, once.
 //
 // It wires the configured backends (Linux or simulated) for the laser, the tilt unit,
-// the camera and CAN into the terrain pipeline (platform/pipeline, the code the HIL
+// the camera and CAN into the terrain pipeline (platform/onboard_core, the code the HIL
 // bench judges), with record taps on the raw streams and the replay of a recording.
 //
 // Threads: one acquisition thread per device (laser, camera) publishing into an
@@ -39,8 +39,9 @@
 #include "footing/hal/pixel_format/pixel_convert.hpp"
 #include "footing/hal/tilt_unit.hpp"
 #include "footing/locomotion_if/contract.hpp"
+#include "footing/onboard_core/frame_sink.hpp"
+#include "footing/onboard_core/terrain_pipeline.hpp"
 #include "footing/platform/config.hpp"
-#include "footing/platform/frame_sink.hpp"
 #include "footing/platform/health.hpp"
 #include "footing/platform/log.hpp"
 #include "footing/platform/queue.hpp"
@@ -48,7 +49,6 @@
 #include "footing/platform/record.hpp"
 #include "footing/platform/record_queue.hpp"
 #include "footing/platform/sd_notify.hpp"
-#include "footing/platform/terrain_pipeline.hpp"
 #include "footing/segmentation/felzenszwalb.hpp"
 
 namespace footing::hal {
@@ -184,7 +184,7 @@ class CompositionRoot {
   [[nodiscard]] const RecordChannels& record_channels() const noexcept { return record_channels_; }
   [[nodiscard]] platform::Recorder* recorder() noexcept { return recorder_.get(); }
   // The terrain pipeline (never null after build()).
-  [[nodiscard]] const platform::TerrainPipeline* pipeline() const noexcept { return pipeline_.get(); }
+  [[nodiscard]] const onboard_core::TerrainPipeline* pipeline() const noexcept { return pipeline_.get(); }
   [[nodiscard]] PipelineFigures figures() const noexcept;
   // Stops the acquisition threads (run() does at its end; idempotent).
   void stop_devices() noexcept;
@@ -211,7 +211,7 @@ class CompositionRoot {
   platform::Logger& log_;
   std::unique_ptr<hal::SimulatedCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
-  std::unique_ptr<platform::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
+  std::unique_ptr<onboard_core::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
   platform::SpscPool<LaserScan> scans_;
   platform::SpscPool<CameraFrame> frames_;
   LoopCounters counters_;
@@ -240,7 +240,7 @@ class CompositionRoot {
   std::unique_ptr<intensity::IntensityModel> model_;
   std::unique_ptr<intensity::Classifier> classifier_;
   std::unique_ptr<geometry::CameraModel> camera_model_;
-  std::unique_ptr<platform::TerrainPipeline> pipeline_;
+  std::unique_ptr<onboard_core::TerrainPipeline> pipeline_;
   LatencyHistogram latency_;
   std::uint64_t index_events_ = 0;
   // Live devices.

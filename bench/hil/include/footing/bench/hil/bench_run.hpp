@@ -1,4 +1,4 @@
-// One HIL bench run of a scenario: the on-board pipeline (platform/pipeline, the same
+// One HIL bench run of a scenario: the on-board pipeline (platform/onboard_core, the same
 // code footingd runs) driven through the simulated HAL on simulated time, and the
 // paper's evaluation (every segmenter x classifier on each tilt sweep, batch Algorithm 1)
 // scored against the world's ground truth.

@@ -37,13 +37,13 @@
 #include "footing/locomotion_if/contract.hpp"
 #include "footing/locomotion_if/transmitter.hpp"
 #include "footing/mapping/terrain_grid.hpp"
+#include "footing/onboard_core/frame_sink.hpp"
 #include "footing/pipeline/intensity_classifier.hpp"
 #include "footing/pipeline/streaming.hpp"
-#include "footing/platform/frame_sink.hpp"
 #include "footing/platform/health.hpp"
 #include "footing/tilt/tilt_model.hpp"
 
-namespace footing::platform {
+namespace footing::onboard_core {
 
 struct TerrainPipelineConfig {
   Eigen::Isometry3f camera_from_robot = Eigen::Isometry3f::Identity();
@@ -53,7 +53,7 @@ struct TerrainPipelineConfig {
   intensity::Method method = intensity::Method::likelihood;
   mapping::TerrainGridConfig grid;
   mapping::ZoneLayout zones;
-  HealthConfig health;
+  platform::HealthConfig health;
   bool camera_enabled = true;
   std::uint16_t can_base_id = loco::kDefaultBaseId;
   Nanoseconds zones_period_ns = 100 * kNsPerMs;
@@ -115,7 +115,7 @@ class TerrainPipeline {
 
   [[nodiscard]] const TerrainPipelineCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const mapping::TerrainGrid& grid() const noexcept { return grid_; }
-  [[nodiscard]] const HealthStatus& health() const noexcept { return health_; }
+  [[nodiscard]] const platform::HealthStatus& health() const noexcept { return health_; }
   [[nodiscard]] const loco::PerceptionStatus& last_status() const noexcept { return status_; }
   [[nodiscard]] const loco::TerrainZones& last_zones() const noexcept { return zones_msg_; }
   [[nodiscard]] const loco::TerrainChange& last_change() const noexcept { return change_msg_; }
@@ -135,8 +135,8 @@ class TerrainPipeline {
   pipeline::StreamingTerrainClassifier streaming_;
   pipeline::IntensitySegmentClassifier segment_classifier_;
   mapping::TerrainGrid grid_;
-  HealthMonitor health_monitor_;
-  HealthStatus health_{};
+  platform::HealthMonitor health_monitor_;
+  platform::HealthStatus health_{};
   loco::TerrainTransmitter transmitter_;
   PointCloud line_;
   std::vector<TerrainClass> laser_only_labels_;
@@ -157,4 +157,4 @@ class TerrainPipeline {
   TerrainPipelineCounters counters_{};
 };
 
-}  // namespace footing::platform
+}  // namespace footing::onboard_core

@@ -12,7 +12,7 @@
 #include "footing/hal/can_bus.hpp"
 #include "footing/locomotion_if/transmitter.hpp"
 
-namespace footing::platform {
+namespace footing::onboard_core {
 
 class FrameSink {
  public:
@@ -41,4 +41,4 @@ class CanBusFrameSink final : public FrameSink {
   hal::CanBus& bus_;
 };
 
-}  // namespace footing::platform
+}  // namespace footing::onboard_core

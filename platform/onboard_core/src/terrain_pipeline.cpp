@@ -1,9 +1,9 @@
-#include "footing/platform/terrain_pipeline.hpp"
+#include "footing/onboard_core/terrain_pipeline.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace footing::platform {
+namespace footing::onboard_core {
 namespace {
 
 loco::TerrainClass to_wire(TerrainClass c) noexcept { return static_cast<loco::TerrainClass>(c); }
@@ -80,7 +80,7 @@ LineResult TerrainPipeline::on_scan(const LaserScan& scan) noexcept {
   (void)tilt_samples_.add(t0, *a0);
   (void)tilt_samples_.add(std::max(t1, t0 + 1), *a1);
 
-  const bool laser_only = !have_image_ || health_.mode == PerceptionMode::laser_only;
+  const bool laser_only = !have_image_ || health_.mode == platform::PerceptionMode::laser_only;
   // Points are expressed in the robot frame at the image's time, where the camera saw them.
   const Nanoseconds reference_ns = laser_only ? t0 : image_stamp_ns_;
   line_.clear();
@@ -220,4 +220,4 @@ void TerrainPipeline::poll(Nanoseconds now_ns, FrameSink& sink, bool zones_now) 
   }
 }
 
-}  // namespace footing::platform
+}  // namespace footing::onboard_core
