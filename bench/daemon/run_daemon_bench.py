@@ -498,7 +498,7 @@ def main():
             tmp.cleanup()
     tool = args.world_scan
     if tool == "auto":
-        tool = str(Path(footingd).parents[2] / "bench" / "world" / "tools" / "footing-world-scan")
+        tool = str(Path(footingd).parents[2] / "sim" / "world" / "tools" / "footing-world-scan")
     world = None if tool == "none" else measure_world(tool, args.scene)
     print_table(runs, load_start, load_end, args, world)
     if args.json:
