@@ -150,9 +150,10 @@ void CompositionRoot::dispatch_replay(const platform::Record& rec) noexcept {
       platform::GpioEventPayload p;
       if (rec.payload.size() != sizeof p) return refuse_replay(ReplayRefusal::gpio_size, rec);
       std::memcpy(&p, rec.payload.data(), sizeof p);
-      if (p.line_role < 1 || p.line_role > 3 || p.rising > 1)
+      if (p.line_role < platform::GpioLineRole::tilt_index || p.line_role > platform::GpioLineRole::e_stop ||
+          p.rising > 1)
         return refuse_replay(ReplayRefusal::gpio_content, rec);
-      if (p.line_role == 1)
+      if (p.line_role == platform::GpioLineRole::tilt_index)
         on_index_edge({p.rising != 0 ? hal::Edge::rising : hal::Edge::falling, p.kernel_stamp_ns});
       break;
     }

@@ -247,7 +247,7 @@ void CompositionRoot::on_index_edge(const hal::GpioEvent& ev) noexcept {
   pipeline_->on_index_event(ev.stamp_ns);
   if (record_channels_.events != nullptr) {
     platform::GpioEventPayload p;
-    p.line_role = 1;
+    p.line_role = platform::GpioLineRole::tilt_index;
     p.rising = 1;
     p.kernel_stamp_ns = ev.stamp_ns;
     (void)record_channels_.events->submit(platform::StreamId::gpio_event, ev.stamp_ns,

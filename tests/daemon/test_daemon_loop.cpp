@@ -182,7 +182,7 @@ void write_sim_recording(const fs::path& dir, int seconds, int index_until_ms = 
     }
     if (ms % 2000 == 100 && ms < index_until_ms) {
       GpioEventPayload g;
-      g.line_role = 1;
+      g.line_role = GpioLineRole::tilt_index;
       g.rising = 1;
       g.kernel_stamp_ns = t;
       REQUIRE((*w)->write(StreamId::gpio_event, t, std::as_bytes(std::span(&g, 1))));

@@ -180,7 +180,7 @@ TEST_CASE("footingd --replay counts records with impossible contents and exits 1
     const char gpio10[10] = {1, 1};
     REQUIRE(writer.write(platform::StreamId::gpio_event, 4, bytes_of(gpio10, sizeof gpio10)));
     platform::GpioEventPayload g;
-    g.line_role = 9;
+    g.line_role = static_cast<platform::GpioLineRole>(9);  // no such role
     REQUIRE(writer.write(platform::StreamId::gpio_event, 5, bytes_of(&g, sizeof g)));
     REQUIRE(writer.write(static_cast<platform::StreamId>(77), 6, bytes_of("?", 1)));
   }

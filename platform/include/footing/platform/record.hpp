@@ -48,8 +48,11 @@ struct CameraFramePayloadHeader {  // 16 bytes, then the frame bytes
   std::uint32_t sequence = 0;      // the driver's frame sequence number
   std::uint32_t bytes_per_line = 0;  // row stride of YUYV/RGB24 data; 0 for MJPEG (or 2*width YUYV)
 };
+// Which input a GPIO event came from. Wire values (one byte): never renumber; 0 and
+// values above e_stop are refused on replay.
+enum class GpioLineRole : std::uint8_t { tilt_index = 1, scanner_sync = 2, e_stop = 3 };
 struct GpioEventPayload {          // 16 bytes
-  std::uint8_t line_role = 0;      // 1 tilt index, 2 scanner sync, 3 e-stop
+  GpioLineRole line_role{};        // 0 until set: not a valid role
   std::uint8_t rising = 0;         // 1 rising edge, 0 falling
   std::uint16_t reserved = 0;
   std::uint32_t reserved2 = 0;
