@@ -23,7 +23,7 @@ endif()
 footing_library(device_factory MODULE platform
   ALLOWED core perception hal locomotion_if platform
   SOURCES ${factory_sources}
-  PUBLIC_LIBS footing::platform footing::hal footing::terrain_pipeline
+  PUBLIC_LIBS footing::platform footing::hal footing::onboard_core
   PRIVATE_LIBS ${factory_private_libs})
 
 footing_library(daemon MODULE platform
@@ -32,7 +32,7 @@ footing_library(daemon MODULE platform
     acquisition_queues.cpp acquisition_thread.cpp replay_source.cpp device_geometry.cpp can_monitor.cpp
     startup_inputs.cpp
   PUBLIC_LIBS footing::device_factory footing::platform footing::hal footing::locomotion_if
-    footing::terrain_pipeline
+    footing::onboard_core
   PRIVATE_LIBS footing::tool)
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 

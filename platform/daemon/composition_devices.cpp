@@ -46,10 +46,10 @@ Detailed<void> CompositionRoot::build_pipeline(const RunOptions& options) {
 
   // Live, the camera thread segments; a replay segments in the loop.
   const bool segment_images = !options.replay_dir.empty() || options.devices != Devices::live;
-  const platform::TerrainPipelineConfig pc = pipeline_config(geometry, config_, segment_images);
+  const onboard_core::TerrainPipelineConfig pc = pipeline_config(geometry, config_, segment_images);
   const geometry::PoseSource* odometry = nullptr;
   if (sim_) odometry = &sim_->poses();
-  pipeline_ = std::make_unique<platform::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
+  pipeline_ = std::make_unique<onboard_core::TerrainPipeline>(pc, *camera_model_, *classifier_, odometry);
   return {};
 }
 

@@ -64,7 +64,7 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                 {"error", to_string(s.error())});
     return fail(s.error());
   }
-  root->can_sink_ = std::make_unique<platform::CanBusFrameSink>(*root->backends_.can);
+  root->can_sink_ = std::make_unique<onboard_core::CanBusFrameSink>(*root->backends_.can);
   if (config.can.backend == platform::Backend::sim && config.sim.monitor) {
     root->monitor_ = std::make_unique<CanMonitor>(*root->sim_can_wire_, log);
   }
@@ -145,7 +145,7 @@ void CompositionRoot::on_index_edge(const hal::GpioEvent& ev) noexcept {
   pipeline_->on_index_event(ev.stamp_ns);
   if (record_channels_.events != nullptr) {
     platform::GpioEventPayload p;
-    p.line_role = 1;
+    p.line_role = platform::GpioLineRole::tilt_index;
     p.rising = 1;
     p.kernel_stamp_ns = ev.stamp_ns;
     (void)record_channels_.events->submit(platform::StreamId::gpio_event, ev.stamp_ns,

@@ -56,8 +56,8 @@ hal::V4l2CameraConfig v4l2_config(const platform::CameraConfig& camera) {
 
 }  // namespace
 
-platform::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry) {
-  platform::TerrainPipelineConfig pc;
+onboard_core::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry) {
+  onboard_core::TerrainPipelineConfig pc;
   pc.camera_from_robot = geometry.camera_from_robot;
   pc.laser_mount = geometry.laser_mount;
   pc.tilt = geometry.tilt;
@@ -65,9 +65,9 @@ platform::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry) 
   return pc;
 }
 
-platform::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry,
+onboard_core::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry,
                                                 const platform::DaemonConfig& config, bool segment_images) {
-  platform::TerrainPipelineConfig pc = pipeline_config(geometry);
+  onboard_core::TerrainPipelineConfig pc = pipeline_config(geometry);
   pc.streaming.felzenszwalb = {static_cast<float>(config.perception.felzenszwalb_sigma),
                                static_cast<float>(config.perception.felzenszwalb_k),
                                config.perception.felzenszwalb_min_size};
@@ -131,7 +131,7 @@ std::unique_ptr<hal::Camera> make_camera(const platform::DaemonConfig& config, c
 }
 
 Detailed<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock& clock, const SimDevices* sim,
-                                const hal::tilt::TiltProfile& profile) {
+                                const tilt::TiltWave& profile) {
   TiltDevices out;
   if (config.tilt.backend == platform::Backend::sim) {
     if (sim != nullptr) out.index_line = sim->make_index_line(clock);

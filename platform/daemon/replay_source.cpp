@@ -129,8 +129,11 @@ ReplaySource::Step ReplaySource::dispatch(const platform::Record& rec) noexcept 
       platform::GpioEventPayload p;
       if (rec.payload.size() != sizeof p) return refuse(ReplayRefusal::gpio_size, rec);
       std::memcpy(&p, rec.payload.data(), sizeof p);
-      if (p.line_role < 1 || p.line_role > 3 || p.rising > 1) return refuse(ReplayRefusal::gpio_content, rec);
-      if (p.line_role == 1) {
+      if (p.line_role < platform::GpioLineRole::tilt_index || p.line_role > platform::GpioLineRole::e_stop ||
+          p.rising > 1) {
+        return refuse(ReplayRefusal::gpio_content, rec);
+      }
+      if (p.line_role == platform::GpioLineRole::tilt_index) {
         (void)index_line_.push({p.rising != 0 ? hal::Edge::rising : hal::Edge::falling, p.kernel_stamp_ns});
       }
       return Step::record;

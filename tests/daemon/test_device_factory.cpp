@@ -13,6 +13,7 @@ using footing::kNsPerMs;
 using footing::SimulatedClock;
 namespace fd = footing::daemon;
 namespace platform = footing::platform;
+namespace onboard_core = footing::onboard_core;
 
 namespace {
 
@@ -28,7 +29,7 @@ fd::DeviceGeometry test_geometry() {
 
 TEST_CASE("pipeline_config carries the geometry and, for footingd, the configuration") {
   const fd::DeviceGeometry g = test_geometry();
-  const platform::TerrainPipelineConfig defaults;
+  const onboard_core::TerrainPipelineConfig defaults;
   const auto bench = fd::pipeline_config(g);
   CHECK(bench.camera_from_robot.translation().isApprox(Eigen::Vector3f(0.1F, 0.2F, 0.3F)));
   CHECK(bench.laser_mount.max_range_m == 12.5F);

@@ -118,7 +118,7 @@ Written write_recording(const fs::path& dir) {
     }
     if (ms == 50 || ms == 60) {
       platform::GpioEventPayload g;
-      g.line_role = 1;
+      g.line_role = platform::GpioLineRole::tilt_index;
       g.rising = ms == 50 ? 1 : 0;
       g.kernel_stamp_ns = t;
       REQUIRE((*w)->write(StreamId::gpio_event, t, bytes_of(&g, sizeof g)));
@@ -286,7 +286,7 @@ TEST_CASE("replayed records with impossible contents are refused by reason and r
     const char gpio10[10] = {1, 1};
     REQUIRE((*w)->write(StreamId::gpio_event, kT0 + 1, bytes_of(gpio10, sizeof gpio10)));
     platform::GpioEventPayload g;
-    g.line_role = 9;
+    g.line_role = static_cast<platform::GpioLineRole>(9);  // no such role
     REQUIRE((*w)->write(StreamId::gpio_event, kT0 + 2, bytes_of(&g, sizeof g)));
     REQUIRE((*w)->write(static_cast<StreamId>(77), kT0 + 3, bytes_of("?", 1)));
   }

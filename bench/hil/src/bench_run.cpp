@@ -38,7 +38,7 @@ class IndexSwitch {
         period_ns_(period_ns),
         next_ns_(t0_ns + static_cast<Nanoseconds>(sim::kSimIndexPhase * static_cast<double>(period_ns))) {}
 
-  void fire_due(Nanoseconds now_ns, platform::TerrainPipeline& pipeline) {
+  void fire_due(Nanoseconds now_ns, onboard_core::TerrainPipeline& pipeline) {
     while (next_ns_ <= now_ns) {
       const double j = (jitter_.uniform() - 0.5) * 2e6;
       pipeline.on_index_event(next_ns_ + static_cast<Nanoseconds>(j));
@@ -167,7 +167,7 @@ class ScenarioRun {
     const auto si = static_cast<std::int64_t>(
         std::floor(2.0 * static_cast<double>(scan_.host_stamp_ns - rig_.t0_ns) / period_ns));
     sweeps_.on_sweep(si, have_latest_ ? &latest_image_ : nullptr);
-    const platform::LineResult line = feed_pipeline();
+    const onboard_core::LineResult line = feed_pipeline();
     if (line.points != nullptr && truth != nullptr) {
       score_streaming(line, *truth);
       collect_for_sweep(line, *truth);
@@ -175,8 +175,8 @@ class ScenarioRun {
   }
 
   // The scan through the on-board pipeline to its CAN frames, timed on the wall clock.
-  platform::LineResult feed_pipeline() {
-    platform::TerrainPipeline& onboard = *rig_.onboard;
+  onboard_core::LineResult feed_pipeline() {
+    onboard_core::TerrainPipeline& onboard = *rig_.onboard;
     const auto wall_a = WallClock::now();
     const auto line = onboard.on_scan(scan_);
     onboard.on_can(rig_.can.bus->counters(), rig_.can.bus->state());
@@ -190,7 +190,7 @@ class ScenarioRun {
   }
 
   // The streaming score: the pipeline's labels of the points the camera sees.
-  void score_streaming(const platform::LineResult& line, const sim::ScanTruth& truth) {
+  void score_streaming(const onboard_core::LineResult& line, const sim::ScanTruth& truth) {
     const PointCloud& pts = *line.points;
     const geometry::CameraModel& cam = *rig_.camera_model;
     for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -204,7 +204,7 @@ class ScenarioRun {
   }
 
   // The line's points, moved to the robot frame at the sweep image's time.
-  void collect_for_sweep(const platform::LineResult& line, const sim::ScanTruth& truth) {
+  void collect_for_sweep(const onboard_core::LineResult& line, const sim::ScanTruth& truth) {
     if (!sweeps_.collecting()) return;
     const PointCloud& pts = *line.points;
     const geometry::PoseSource& poses = *rig_.poses;

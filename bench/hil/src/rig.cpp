@@ -56,7 +56,7 @@ Detailed<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const Benc
   r.rx = std::make_unique<hal::SimulatedCanBus>(*r.can.wire, kGaitCanRxFrames);
   (void)r.can.bus->open();
   (void)r.rx->open();
-  r.tx_sink = std::make_unique<platform::CanBusFrameSink>(*r.can.bus);
+  r.tx_sink = std::make_unique<onboard_core::CanBusFrameSink>(*r.can.bus);
 
   // The on-board pipeline, configured from the scene's geometry as footingd's is.
   const daemon::DeviceGeometry geometry = device_geometry(sim::scene_geometry(*r.world));
@@ -68,7 +68,7 @@ Detailed<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const Benc
   if (o.classifiers.size() == 1 && o.classifiers[0] != BenchClassifier::simple) {
     r.pipeline_config.method = method_of(o.classifiers[0]);
   }
-  r.onboard = std::make_unique<platform::TerrainPipeline>(r.pipeline_config, *r.camera_model, classifier,
+  r.onboard = std::make_unique<onboard_core::TerrainPipeline>(r.pipeline_config, *r.camera_model, classifier,
                                                           r.poses.get());
   return rig;
 }

@@ -25,8 +25,8 @@
 #include "footing/hal/sim_camera/simulated_camera.hpp"
 #include "footing/hal/sim_can/simulated_can_bus.hpp"
 #include "footing/intensity/classifier.hpp"
-#include "footing/platform/frame_sink.hpp"
-#include "footing/platform/terrain_pipeline.hpp"
+#include "footing/onboard_core/frame_sink.hpp"
+#include "footing/onboard_core/terrain_pipeline.hpp"
 #include "footing/sim/devices/sim_link_transport.hpp"
 #include "footing/sim/devices/world_range_source.hpp"
 #include "footing/sim/world/world.hpp"
@@ -70,11 +70,11 @@ struct Rig {
   std::unique_ptr<hal::SimulatedCamera> camera;
   daemon::SimCanDevice can;                            // footingd's node and the wire
   std::unique_ptr<hal::SimulatedCanBus> rx;            // the gait controller's node
-  std::unique_ptr<platform::CanBusFrameSink> tx_sink;  // the pipeline's frames onto can.bus
+  std::unique_ptr<onboard_core::CanBusFrameSink> tx_sink;  // the pipeline's frames onto can.bus
   std::unique_ptr<geometry::CameraModel> camera_model;
   std::unique_ptr<WorldPoses> poses;
-  platform::TerrainPipelineConfig pipeline_config;
-  std::unique_ptr<platform::TerrainPipeline> onboard;
+  onboard_core::TerrainPipelineConfig pipeline_config;
+  std::unique_ptr<onboard_core::TerrainPipeline> onboard;
 
  private:
   Rig() = default;

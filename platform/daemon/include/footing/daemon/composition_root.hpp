@@ -3,7 +3,7 @@
 // backends are chosen here, once.
 //
 // It wires the configured backends (Linux or simulated) for the laser, the tilt unit,
-// the camera and CAN into the terrain pipeline (platform/pipeline, the code the HIL
+// the camera and CAN into the terrain pipeline (platform/onboard_core, the code the HIL
 // bench judges), with record taps on the raw streams. With --replay, a ReplaySource
 // (replay_source.hpp) stands in for the devices and their threads: it fills the same
 // queues from the recording, and the loop is the same.
@@ -44,15 +44,15 @@
 #include "footing/hal/laser_scanner.hpp"
 #include "footing/hal/tilt_unit.hpp"
 #include "footing/locomotion_if/contract.hpp"
+#include "footing/onboard_core/frame_sink.hpp"
+#include "footing/onboard_core/terrain_pipeline.hpp"
 #include "footing/platform/config.hpp"
-#include "footing/platform/frame_sink.hpp"
 #include "footing/platform/health.hpp"
 #include "footing/platform/log.hpp"
 #include "footing/platform/realtime_signals.hpp"
 #include "footing/platform/record.hpp"
 #include "footing/platform/record_queue.hpp"
 #include "footing/platform/sd_notify.hpp"
-#include "footing/platform/terrain_pipeline.hpp"
 #include "footing/segmentation/felzenszwalb.hpp"
 
 namespace footing::hal {
@@ -158,7 +158,7 @@ class CompositionRoot {
   [[nodiscard]] const RecordChannels& record_channels() const noexcept { return record_channels_; }
   [[nodiscard]] platform::Recorder* recorder() noexcept { return recorder_.get(); }
   // The terrain pipeline (never null after build()).
-  [[nodiscard]] const platform::TerrainPipeline* pipeline() const noexcept { return pipeline_.get(); }
+  [[nodiscard]] const onboard_core::TerrainPipeline* pipeline() const noexcept { return pipeline_.get(); }
   [[nodiscard]] PipelineFigures figures() const noexcept;
   // Stops the acquisition threads (run() does at its end; idempotent).
   void stop_devices() noexcept;
@@ -192,7 +192,7 @@ class CompositionRoot {
   std::unique_ptr<ReplaySource> replay_;  // --replay, else null; before the wire: its clock outlives it
   std::unique_ptr<hal::SimulatedCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
-  std::unique_ptr<platform::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
+  std::unique_ptr<onboard_core::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
   AcquisitionQueues queues_;                             // filled by the acquisition threads, or by replay_
   LoopCounters counters_;
   Nanoseconds period_ns_ = 0;
@@ -211,7 +211,7 @@ class CompositionRoot {
   std::unique_ptr<intensity::IntensityModel> model_;
   std::unique_ptr<intensity::Classifier> classifier_;
   std::unique_ptr<geometry::CameraModel> camera_model_;
-  std::unique_ptr<platform::TerrainPipeline> pipeline_;
+  std::unique_ptr<onboard_core::TerrainPipeline> pipeline_;
   LatencyHistogram latency_;
   std::uint64_t index_events_ = 0;
   // Live devices.

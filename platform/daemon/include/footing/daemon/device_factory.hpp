@@ -40,7 +40,7 @@
 #include "footing/hal/tilt_unit.hpp"
 #include "footing/platform/config.hpp"
 #include "footing/platform/record_queue.hpp"
-#include "footing/platform/terrain_pipeline.hpp"
+#include "footing/onboard_core/terrain_pipeline.hpp"
 
 namespace footing::daemon {
 
@@ -51,10 +51,10 @@ class SimDevices;
 // What follows from where the sensors are: camera pose, laser mount, tilt profile, and
 // a UTM-30LX's 1081 steps per line. Everything else keeps TerrainPipelineConfig's
 // defaults (the bench's pipeline).
-[[nodiscard]] platform::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry);
+[[nodiscard]] onboard_core::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry);
 // footingd's: the above with perception.*, health.*, camera.enabled and can.* applied.
 // segment_images: the pipeline segments frames itself (a replay, or no camera thread).
-[[nodiscard]] platform::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry,
+[[nodiscard]] onboard_core::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry,
                                                               const platform::DaemonConfig& config,
                                                               bool segment_images);
 
@@ -95,7 +95,7 @@ struct TiltDevices {
 // tilt.backend linux: the index switch on tilt.gpio_chip:index_line (opened here) and
 // the sysfs PWM servo nodding as `profile`; sim: the scene's index switch on `clock`.
 Detailed<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock& clock, const SimDevices* sim,
-                                const hal::tilt::TiltProfile& profile);
+                                const tilt::TiltWave& profile);
 
 // ---- CAN
 

@@ -1,6 +1,6 @@
 // The on-board terrain pipeline, as one object the daemon's loop (or the bench) drives:
 //
-//   on_index_event(t)   tilt index switch  -> tilt model (hal/tilt)
+//   on_index_event(t)   tilt index switch  -> tilt model (perception/tilt)
 //   on_image(img)       camera frame       -> Felzenszwalb segments of the latest image
 //   on_scan(scan)       laser scan         -> 3D points (tilt model, mounting, pose)
 //                                          -> each point's segment gets its evidence and is
@@ -37,23 +37,23 @@
 #include "footing/locomotion_if/contract.hpp"
 #include "footing/locomotion_if/transmitter.hpp"
 #include "footing/mapping/terrain_grid.hpp"
+#include "footing/onboard_core/frame_sink.hpp"
 #include "footing/pipeline/intensity_classifier.hpp"
 #include "footing/pipeline/streaming.hpp"
-#include "footing/platform/frame_sink.hpp"
 #include "footing/platform/health.hpp"
 #include "footing/tilt/tilt_model.hpp"
 
-namespace footing::platform {
+namespace footing::onboard_core {
 
 struct TerrainPipelineConfig {
   Eigen::Isometry3f camera_from_robot = Eigen::Isometry3f::Identity();
   geometry::TiltedLaserMount laser_mount;
-  hal::tilt::TiltProfile tilt;
+  tilt::TiltWave tilt;
   pipeline::StreamingConfig streaming;
   intensity::Method method = intensity::Method::likelihood;
   mapping::TerrainGridConfig grid;
   mapping::ZoneLayout zones;
-  HealthConfig health;
+  platform::HealthConfig health;
   bool camera_enabled = true;
   std::uint16_t can_base_id = loco::kDefaultBaseId;
   Nanoseconds zones_period_ns = 100 * kNsPerMs;
@@ -115,7 +115,7 @@ class TerrainPipeline {
 
   [[nodiscard]] const TerrainPipelineCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const mapping::TerrainGrid& grid() const noexcept { return grid_; }
-  [[nodiscard]] const HealthStatus& health() const noexcept { return health_; }
+  [[nodiscard]] const platform::HealthStatus& health() const noexcept { return health_; }
   [[nodiscard]] const loco::PerceptionStatus& last_status() const noexcept { return status_; }
   [[nodiscard]] const loco::TerrainZones& last_zones() const noexcept { return zones_msg_; }
   [[nodiscard]] const loco::TerrainChange& last_change() const noexcept { return change_msg_; }
@@ -130,13 +130,13 @@ class TerrainPipeline {
   TerrainPipelineConfig config_;
   const intensity::Classifier& classifier_;
   const geometry::PoseSource* odometry_;
-  hal::tilt::TiltModel tilt_model_;
-  geometry::TiltProfile tilt_samples_;
+  tilt::TiltModel tilt_model_;
+  geometry::TiltHistory tilt_samples_;
   pipeline::StreamingTerrainClassifier streaming_;
   pipeline::IntensitySegmentClassifier segment_classifier_;
   mapping::TerrainGrid grid_;
-  HealthMonitor health_monitor_;
-  HealthStatus health_{};
+  platform::HealthMonitor health_monitor_;
+  platform::HealthStatus health_{};
   loco::TerrainTransmitter transmitter_;
   PointCloud line_;
   std::vector<TerrainClass> laser_only_labels_;
@@ -157,4 +157,4 @@ class TerrainPipeline {
   TerrainPipelineCounters counters_{};
 };
 
-}  // namespace footing::platform
+}  // namespace footing::onboard_core
