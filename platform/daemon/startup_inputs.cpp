@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "footing/intensity/model_codec.hpp"
-#include "footing/platform/yaml_document.hpp"
+#include "footing/platform/read_file.hpp"
 #include "footing/daemon/sim_devices.hpp"
 
 namespace footing::daemon {
@@ -17,9 +17,9 @@ namespace {
 constexpr std::size_t kMaxModelFileBytes = std::size_t{64} << 20;
 
 Result<intensity::IntensityModel> load_model(const std::filesystem::path& file, std::string* error) {
-  auto bytes = platform::read_text_file_capped(file, kMaxModelFileBytes);
+  auto bytes = platform::read_file(file, kMaxModelFileBytes);
   if (!bytes) {
-    if (error != nullptr) *error = "perception.model_file: " + file.string() + ": " + bytes.error().message;
+    if (error != nullptr) *error = "perception.model_file: " + bytes.error().message();
     return fail(bytes.error().code);
   }
   const std::vector<std::uint8_t> data(bytes->begin(), bytes->end());

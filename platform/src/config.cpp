@@ -8,22 +8,22 @@
 #include <initializer_list>
 #include <limits>
 #include <system_error>
-#include <tuple>
 #include <utility>
 
-#include "config_schema.hpp"
+#include "footing/platform/read_file.hpp"
 #include "footing/platform/yaml_document.hpp"
+#include "footing/platform/yaml_schema.hpp"
 
 namespace footing::platform {
 
 namespace fs = std::filesystem;
-using config_detail::Context;
-using config_detail::Section;
+using schema::Context;
+using schema::Section;
 
 namespace {
 
 void read_laser(Section s, LaserConfig& c) {
-  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, config_detail::required);
+  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, schema::required);
   s.string("device", c.device, 0, 255);
   s.integer("first_step", c.first_step, 0, 1080);
   s.integer("last_step", c.last_step, 0, 1080);
@@ -71,14 +71,14 @@ void check_camera_info(Context& ctx, const CameraConfig& cam, const Section& cam
   if (!doc) return;
   Section info(ctx, *doc, "", ctx.other_file(cam.calibration_file));
   int w = 0, h = 0;
-  info.integer("image_width", w, 1, 100000, config_detail::required);
-  info.integer("image_height", h, 1, 100000, config_detail::required);
+  info.integer("image_width", w, 1, 100000, schema::required);
+  info.integer("image_height", h, 1, 100000, schema::required);
   if (w != 0 && h != 0 && (w != cam.width || h != cam.height)) {
     info.error_at("image_width", "calibration is for " + std::to_string(w) + "x" + std::to_string(h) +
                                      " but camera is configured " + std::to_string(cam.width) + "x" +
                                      std::to_string(cam.height));
   }
-  if (Section k = info.section("camera_matrix", config_detail::required); k.present()) {
+  if (Section k = info.section("camera_matrix", schema::required); k.present()) {
     k.real_list("data", 9, 9);
     k.allow_others();
   }
@@ -90,7 +90,7 @@ void check_camera_info(Context& ctx, const CameraConfig& cam, const Section& cam
 }
 
 void read_camera(Context& ctx, Section s, CameraConfig& c) {
-  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, config_detail::required);
+  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, schema::required);
   s.boolean("enabled", c.enabled);
   s.string("device", c.device, 1, 255);
   s.integer("width", c.width, 16, 4096);
@@ -99,14 +99,14 @@ void read_camera(Context& ctx, Section s, CameraConfig& c) {
   s.choice("pixel_format", c.pixel_format, {{"yuyv", PixelFormat::yuyv}, {"mjpeg", PixelFormat::mjpeg}});
   s.auto_or_integer("exposure", c.exposure_us, 1, 1'000'000);
   s.auto_or_integer("white_balance", c.white_balance_k, 2000, 10000);
-  s.path("calibration_file", c.calibration_file, c.enabled ? config_detail::required : config_detail::optional);
+  s.path("calibration_file", c.calibration_file, c.enabled ? schema::required : schema::optional);
   s.path("extrinsics_file", c.extrinsics_file);
   if (c.enabled && !c.calibration_file.empty()) check_camera_info(ctx, c, s);
   if (!c.extrinsics_file.empty()) (void)ctx.load_other(c.extrinsics_file, s, "extrinsics_file");
 }
 
 void read_can(Section s, CanConfig& c) {
-  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, config_detail::required);
+  s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, schema::required);
   s.string("interface", c.interface, 1, 15);
   s.integer("base_id", c.base_id, 0, 0x7FD);
   s.real("heartbeat_hz", c.heartbeat_hz, 1.0, 100.0);
@@ -165,7 +165,7 @@ void read_queues(Section s, QueueConfig& c) {
 }
 
 void read_record(Section s, RecordConfig& c) {
-  s.path("dir", c.dir, config_detail::optional, /*must_exist=*/false);
+  s.path("dir", c.dir, schema::optional, /*must_exist=*/false);
   s.integer("max_bytes", c.max_bytes, std::int64_t{1} << 20, std::int64_t{16} << 40);
   s.integer("segment_bytes", c.segment_bytes, std::int64_t{64} << 10, std::int64_t{16} << 40);
   if (c.segment_bytes > c.max_bytes / 2) {
@@ -208,10 +208,10 @@ std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::No
   }
   Section top(ctx, root, "", ctx.file);
   if (!top.is_map()) return std::unexpected(std::move(ctx.errors));
-  read_laser(top.section("laser", config_detail::required), cfg.laser);
+  read_laser(top.section("laser", schema::required), cfg.laser);
   read_tilt(top.section("tilt"), cfg.tilt);
-  read_camera(ctx, top.section("camera", config_detail::required), cfg.camera);
-  read_can(top.section("can", config_detail::required), cfg.can);
+  read_camera(ctx, top.section("camera", schema::required), cfg.camera);
+  read_can(top.section("can", schema::required), cfg.can);
   read_perception(top.section("perception"), cfg.perception);
   read_realtime(top.section("realtime"), cfg.realtime);
   read_logging(top.section("logging"), cfg.logging);
@@ -221,28 +221,11 @@ std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::No
   read_mount(top.section("mount"), cfg.mount);
   read_sim(top.section("sim"), cfg.sim);
   top.finish();
-  if (!ctx.errors.empty()) {
-    // Report in reading order: this file first by position, then the files it references.
-    const std::string main_file = ctx.file;
-    std::stable_sort(ctx.errors.begin(), ctx.errors.end(), [&](const ConfigError& a, const ConfigError& b) {
-      return std::tuple(a.file != main_file, a.file, a.line, a.column) <
-             std::tuple(b.file != main_file, b.file, b.line, b.column);
-    });
-    return std::unexpected(std::move(ctx.errors));
-  }
+  if (!ctx.errors.empty()) return std::unexpected(std::move(ctx).sorted_errors());
   return cfg;
 }
 
 }  // namespace
-
-std::string format(const ConfigError& e) {
-  std::string out = e.file;
-  if (e.line > 0) out += ":" + std::to_string(e.line) + ":" + std::to_string(e.column);
-  out += ": ";
-  if (!e.path.empty()) out += e.path + ": ";
-  out += e.message;
-  return out;
-}
 
 std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml, std::string_view file_name,
                                                              const fs::path& base_dir) {
@@ -265,8 +248,8 @@ std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view ya
 }
 
 std::expected<DaemonConfig, ConfigErrors> load_config_file(const fs::path& file) {
-  auto text = read_text_file_capped(file, kMaxConfigYamlBytes);
-  if (!text) return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", text.error().message}});
+  auto text = read_file(file, kMaxConfigYamlBytes);
+  if (!text) return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", text.error().reason}});
   fs::path base = file.parent_path();
   if (base.empty()) base = ".";
   return load_config_string(*text, file.string(), base);

@@ -1,6 +1,6 @@
 # The simulated world (issue 8): scene files, ray casting, the laser's and the camera's
 # view with ground truth, and the collection mode. Portable C++ (no OS headers); it reads
-# scene files and may throw internally at the YAML boundary.
+# scene files through platform_io (read_file, the YAML reader and its schema layer).
 # The built-in scenarios (sim/scenarios) are compiled in (see cmake/embed_scenarios.cmake).
 file(GLOB footing_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/sim/scenarios/*.yaml)
 set(footing_builtin_scenarios_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
@@ -21,7 +21,7 @@ footing_library(sim_world MODULE sim ALLOWED core platform_io
     src/world.cpp
     src/render.cpp
     src/collect.cpp
-  PUBLIC_LIBS footing::core footing_dep::eigen
-  PRIVATE_LIBS footing::platform_io footing_dep::yaml_cpp Threads::Threads)
+  PUBLIC_LIBS footing::core footing::platform_io footing_dep::eigen
+  PRIVATE_LIBS footing_dep::yaml_cpp Threads::Threads)
 
 add_subdirectory(tools)

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "footing/platform/config.hpp"
+#include "footing/platform/read_file.hpp"
 #include "footing/platform/yaml_document.hpp"
 
 namespace fs = std::filesystem;
@@ -138,7 +139,7 @@ TEST_CASE("YAML files are capped in size before they are read", "[config][yaml]"
 }
 
 TEST_CASE("a calibration file with a second document or an open quote is refused", "[config][yaml]") {
-  const auto good = read_text_file_capped(kExamples / "camera_info_640x480.yaml", kMaxConfigYamlBytes);
+  const auto good = footing::platform::read_file(kExamples / "camera_info_640x480.yaml", kMaxConfigYamlBytes);
   REQUIRE(good.has_value());
   TempFile two("two.yaml", *good + "---\nimage_width: 1\n");
   TempFile open_quote("quote.yaml", *good + "camera_name: \"front\n");

@@ -34,7 +34,9 @@ set(core_inc ${src}/perception/core/include)
 set(hal_inc ${src}/hal/include)
 set(platform_inc ${src}/platform/include)
 set(io_inc ${src}/platform/io/include)
-set(yaml_document_src ${src}/platform/io/src/yaml_document.cpp)
+# The guarded YAML reader, its schema layer and read_file (platform_io).
+set(yaml_document_src ${src}/platform/io/src/yaml_document.cpp ${src}/platform/io/src/yaml_schema.cpp
+  ${src}/platform/io/src/config_error.cpp ${src}/platform/io/src/read_file.cpp)
 set(here ${CMAKE_CURRENT_SOURCE_DIR})
 
 footing_add_fuzzer(candump
@@ -43,9 +45,8 @@ footing_add_fuzzer(candump
   SEEDS ${here}/seeds/candump DICT ${here}/dicts/candump.dict MAX_LEN 256)
 
 footing_add_fuzzer(config
-  SOURCES ${here}/fuzz_config.cpp ${src}/platform/src/config.cpp ${src}/platform/src/config_schema.cpp
-    ${yaml_document_src}
-  INCLUDES ${platform_inc} ${io_inc} ${core_inc} ${hal_inc} ${src}/platform/src
+  SOURCES ${here}/fuzz_config.cpp ${src}/platform/src/config.cpp ${yaml_document_src}
+  INCLUDES ${platform_inc} ${io_inc} ${core_inc} ${hal_inc}
   LIBS ${yamlcpp_LIBRARY}
   SEEDS ${here}/seeds/config DICT ${here}/dicts/config.dict MAX_LEN 8192)
 

@@ -1,5 +1,5 @@
 // libFuzzer target: footingd's configuration schema (platform/src/config.cpp and
-// config_schema.cpp) from YAML text. Whatever the text, loading returns a value: a
+// platform/io/src/yaml_schema.cpp) from YAML text. Whatever the text, loading returns a value: a
 // DaemonConfig within the documented ranges, or a non-empty list of errors that each say
 // something and name the file. No exception escapes (libFuzzer reports one as a crash).
 // Relative file names resolve in a scratch directory holding a camera_info and a model

@@ -23,6 +23,6 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
 endif()
 
 # Issue 18's scene input limits: in every hosted build, so the asan preset runs them.
-if(TARGET footing_bench_world)
+if(TARGET footing_sim_world)
   footing_add_test(world_input SOURCES test_scene_limits.cpp LIBS footing::sim_world LABELS "input")
 endif()

@@ -3,17 +3,12 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 
-#include <sys/stat.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstdint>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <optional>
 #include <sstream>
 #include <vector>
+
+#include "footing/platform/read_file.hpp"
 
 namespace footing::platform {
 
@@ -211,39 +206,10 @@ std::expected<YAML::Node, YamlError> parse_yaml_document(std::string_view text, 
   }
 }
 
-std::expected<std::string, YamlError> read_text_file_capped(const std::filesystem::path& file,
-                                                            std::size_t max_bytes) {
-  struct stat st {};
-  if (::stat(file.c_str(), &st) != 0) {
-    return std::unexpected(
-        YamlError{Error::io_error, 0, 0, std::string("cannot open: ") + std::strerror(errno)});
-  }
-  if (!S_ISREG(st.st_mode)) return std::unexpected(YamlError{Error::io_error, 0, 0, "not a regular file"});
-  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
-    return std::unexpected(YamlError{Error::capacity_exceeded, 0, 0,
-                                     "larger than the limit of " + std::to_string(max_bytes) + " bytes (" +
-                                         std::to_string(st.st_size) + " bytes)"});
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    return std::unexpected(
-        YamlError{Error::io_error, 0, 0, std::string("cannot open: ") + std::strerror(errno)});
-  std::string text;
-  // One byte more than stat() said: a file that grew past the cap since shows as too large.
-  text.resize(static_cast<std::size_t>(st.st_size) + 1);
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) return std::unexpected(YamlError{Error::io_error, 0, 0, "read error"});
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > static_cast<std::size_t>(st.st_size)) {
-    return std::unexpected(YamlError{Error::io_error, 0, 0, "changed while being read"});
-  }
-  return text;
-}
-
 std::expected<YAML::Node, YamlError> load_yaml_file(const std::filesystem::path& file,
                                                     std::size_t max_bytes) {
-  auto text = read_text_file_capped(file, max_bytes);
-  if (!text) return std::unexpected(text.error());
+  auto text = read_file(file, max_bytes);
+  if (!text) return std::unexpected(YamlError{text.error().code, 0, 0, text.error().reason});
   return parse_yaml_document(*text, max_bytes);
 }
 

@@ -11,12 +11,17 @@
 #include <string_view>
 
 #include "footing/geometry/camera_model.hpp"
+#include "footing/platform/config_error.hpp"
 
 namespace footing::geometry::tools {
 
-// message names the source, the line and the field: "cam.yaml:4: camera_matrix.data: ..."
+// Every error of the file at once (the schema layer, footing/platform/yaml_schema.hpp),
+// each with the source, line:column and key path:
+// "cam.yaml:7:10: camera_matrix.data[0]: fx 1e+308 is out of range [32, 32000]".
+// message is all of them, one per line; errors the same, one entry each.
 struct LoadError {
   std::string message;
+  platform::ConfigErrors errors;
 };
 
 std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view text,

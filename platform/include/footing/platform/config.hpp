@@ -30,6 +30,7 @@
 #include <string_view>
 #include <vector>
 
+#include "footing/platform/config_error.hpp"
 #include "footing/platform/log.hpp"  // LogLevel, LogSink
 
 namespace footing::platform {
@@ -186,18 +187,8 @@ struct DaemonConfig {
   SimConfig sim;
 };
 
-struct ConfigError {
-  std::string file;               // as given to the loader
-  int line = 0;                   // 1-based; 0 when the error has no position
-  int column = 0;                 // 1-based
-  std::string path;               // "camera.width"; empty for file-level errors
-  std::string message;
-};
-
-using ConfigErrors = std::vector<ConfigError>;
-
-// "robot.yaml:12:10: camera.width: 5000 is out of range [16, 4096]"
-std::string format(const ConfigError& e);
+// ConfigError, ConfigErrors and format(): footing/platform/config_error.hpp (platform_io,
+// shared with the scene and camera_info readers).
 
 // Reads and validates a file. Relative paths inside resolve against its directory.
 std::expected<DaemonConfig, ConfigErrors> load_config_file(const std::filesystem::path& file);

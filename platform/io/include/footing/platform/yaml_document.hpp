@@ -2,8 +2,8 @@
 // scenes). yaml-cpp alone accepts things that are not one YAML document, so every
 // loader goes through here:
 //
-//   - a file larger than its cap is refused before it is read (a 50 MB list took 25 s
-//     and 5 GB in yaml-cpp before its error). yaml-cpp needs up to ~1.6 us per byte
+//   - a file larger than its cap is refused before it is read (read_file.hpp; a 50 MB
+//     list took 25 s and 5 GB in yaml-cpp before its error). yaml-cpp needs up to ~1.6 us per byte
 //     (a flow list of small numbers, measured on a loaded 2-core host), so the caps keep
 //     the worst case under a second: kMaxConfigYamlBytes for configuration and
 //     calibration files (real ones are ~3 KB), kMaxSceneYamlBytes for scenes (the
@@ -17,7 +17,8 @@
 //     this reader checks;
 //   - yaml-cpp's exceptions become an error with line:column (1-based).
 //
-// Users link footing::platform and footing_dep::yaml_cpp. Allocates; start-up only.
+// In platform_io (footing::platform_io). Allocates; start-up only. The typed reading of a
+// document (keys, ranges, every error with its key path) is yaml_schema.hpp.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -50,12 +51,7 @@ std::string format_yaml_error(std::string_view file, const YamlError& e);
 std::expected<YAML::Node, YamlError> parse_yaml_document(std::string_view text,
                                                          std::size_t max_bytes = kMaxConfigYamlBytes);
 
-// Reads a regular file of at most max_bytes (checked with stat before reading, and again
-// while reading, so a growing file cannot get past it).
-std::expected<std::string, YamlError> read_text_file_capped(const std::filesystem::path& file,
-                                                            std::size_t max_bytes);
-
-// read_text_file_capped + parse_yaml_document.
+// read_file (read_file.hpp, with the cap) + parse_yaml_document.
 std::expected<YAML::Node, YamlError> load_yaml_file(const std::filesystem::path& file,
                                                     std::size_t max_bytes = kMaxConfigYamlBytes);
 

@@ -1,7 +1,9 @@
 // A simulated scene: the ground (material patches over a gentle height field), obstacles,
 // the sensor head's mounting, the tilt profile, the robot's path and the lighting.
-// Parsed from YAML (format in bench/README.md); every error names the key path
-// ("patches[2].polygon: needs at least 3 points").
+// Parsed from YAML (format in bench/README.md) on the schema layer of platform_io
+// (footing/platform/yaml_schema.hpp): every error of a file at once, each with the file,
+// line:column and key path ("park.yaml:12:14: patches[2].polygon: needs at least 3 points,
+// got 2").
 //
 // Frames (all right-handed, metres, radians):
 //   world  x east/forward, y left, z up; the ground is z = height(x, y).
@@ -24,6 +26,7 @@
 
 #include "footing/core/error.hpp"
 #include "footing/core/terrain_class.hpp"
+#include "footing/platform/config_error.hpp"
 #include "footing/sim/world/laser_model.hpp"
 
 namespace footing::sim::world {
@@ -157,22 +160,29 @@ inline constexpr std::size_t kMaxObstacles = 256;
 inline constexpr double kMaxObstacleSizeM = 100.0;  // box sides, cylinder height and radius
 inline constexpr std::size_t kMaxSceneNameBytes = 128;
 
-// A scene error for humans: code plus "key.path[i]: what is wrong".
+// A scene error for humans. message: every error, one per line,
+// "file:line:column: key.path[i]: what is wrong"; errors: the same, one entry each (empty
+// for validate_scene's and an unknown built-in name's, which have no file).
 struct SceneError {
-  Error code = Error::parse_error;
+  Error code = Error::parse_error;  // parse_error (YAML), invalid_argument (values), io_error, capacity_exceeded
   std::string message;
+  platform::ConfigErrors errors;
 };
 template <typename T>
 using SceneResult = std::expected<T, SceneError>;
 
-// Parses YAML text. Unknown keys are errors (typos do not silently fall back to
-// defaults). Calls validate_scene. Allocates; not for the real-time loop.
-SceneResult<Scene> parse_scene(std::string_view yaml_text);
+// Parses YAML text; `source_name` is the file name in messages. Unknown keys are errors
+// (typos do not silently fall back to defaults); every value is checked against its
+// range where it is read, and the scene as a whole as validate_scene does. Allocates;
+// not for the real-time loop.
+SceneResult<Scene> parse_scene(std::string_view yaml_text, std::string_view source_name = "<scene>");
 
-// Reads and parses a file; errors are prefixed with the path.
+// Reads and parses a file; errors name the path.
 SceneResult<Scene> load_scene_file(const std::string& path);
 
-// Value checks (counts, ranges, finite numbers), messages with key paths.
+// For a scene built in memory: what parse_scene checks beyond each key's own range (the
+// counts, the polygons' shape, the name, the materials). The first problem, with its key
+// path ("patches[0].polygon: has 100000 points, at most 1000").
 SceneResult<void> validate_scene(const Scene& scene);
 
 // A built-in scenario: sim/scenarios/<name>.yaml, compiled into the program, so that

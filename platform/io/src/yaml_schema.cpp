@@ -1,13 +1,15 @@
-#include "config_schema.hpp"
-
-#include "footing/platform/yaml_document.hpp"
+#include "footing/platform/yaml_schema.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <system_error>
+#include <tuple>
 
-namespace footing::platform::config_detail {
+#include "footing/platform/yaml_document.hpp"
+
+namespace footing::platform::schema {
 
 namespace fs = std::filesystem;
 
@@ -42,7 +44,19 @@ std::string describe(const YAML::Node& v) {
   return "nothing";
 }
 
+std::string number(double v) { return format_real(v); }
+
 }  // namespace
+
+std::string format_real(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string Range::to_string() const {
+  return (lo_open || std::isinf(lo) ? "(" : "[") + number(lo) + ", " + number(hi) + (std::isinf(hi) ? ")" : "]");
+}
 
 void Context::error_plain(int line, int column, std::string path, std::string message) {
   errors.push_back({file, line, column, std::move(path), std::move(message)});
@@ -52,6 +66,13 @@ void Context::error(const std::string& in_file, const YAML::Mark& mark, std::str
   const bool has_mark = !mark.is_null() && mark.line >= 0;
   errors.push_back(
       {in_file, has_mark ? mark.line + 1 : 0, has_mark ? mark.column + 1 : 0, std::move(path), std::move(message)});
+}
+
+ConfigErrors Context::sorted_errors() && {
+  std::stable_sort(errors.begin(), errors.end(), [&](const ConfigError& a, const ConfigError& b) {
+    return std::tuple(a.file != file, a.file, a.line, a.column) < std::tuple(b.file != file, b.file, b.line, b.column);
+  });
+  return std::move(errors);
 }
 
 std::optional<YAML::Node> Context::load_other(const fs::path& p, const Section& from, std::string_view key) {
@@ -140,6 +161,27 @@ Section Section::section(std::string_view key, Requirement req) {
   return Section(*ctx_, v, key_path(key), file_, node_.Mark());
 }
 
+std::vector<Section> Section::sections(std::string_view key, std::size_t max_items, Requirement req) {
+  std::vector<Section> out;
+  auto v = value(key, req);
+  if (!v) return out;
+  if (!v->IsSequence()) {
+    ctx_->error(file_, v->Mark(), key_path(key), "expected a list, got " + describe(*v));
+    return out;
+  }
+  if (v->size() > max_items) {
+    ctx_->error(file_, v->Mark(), key_path(key),
+                "a list of at most " + std::to_string(max_items) + " items, got " + std::to_string(v->size()));
+    return out;
+  }
+  out.reserve(v->size());
+  std::size_t i = 0;
+  for (const auto& item : *v) {
+    out.emplace_back(*ctx_, item, key_path(key) + "[" + std::to_string(i++) + "]", file_, v->Mark());
+  }
+  return out;
+}
+
 std::optional<std::int64_t> Section::parse_integer(std::string_view key, const YAML::Node& v) {
   if (!v.IsScalar() || quoted(v)) {
     ctx_->error(file_, v.Mark(), key_path(key), "expected an integer, got " + describe(v));
@@ -168,24 +210,50 @@ std::optional<std::int64_t> Section::parse_integer(std::string_view key, const Y
   return negative ? -signed_value : signed_value;
 }
 
-void Section::real(std::string_view key, double& out, double lo, double hi, Requirement req) {
+std::optional<double> Section::parse_real(const std::string& path, const YAML::Node& v) {
+  const std::string s = v.IsScalar() && !quoted(v) ? v.Scalar() : std::string();
+  // YAML's core schema allows a sign; from_chars takes only '-'.
+  const std::size_t skip = s.size() > 1 && s[0] == '+' && s[1] != '-' ? 1 : 0;
+  double d = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data() + skip, s.data() + s.size(), d);
+  if (s.empty() || ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(d)) {
+    ctx_->error(file_, v.Mark(), path, "expected a number, got " + describe(v));
+    return std::nullopt;
+  }
+  return d;
+}
+
+void Section::range_error(const YAML::Mark& mark, const std::string& path, double value, const Range& range) {
+  ctx_->error(file_, mark, path, number(value) + " is out of range " + range.to_string());
+}
+
+void Section::real(std::string_view key, double& out, Range range, Requirement req) {
   auto v = value(key, req);
   if (!v) return;
-  const std::string& s = v->IsScalar() ? v->Scalar() : std::string();
-  double d = 0.0;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), d);
-  if (!v->IsScalar() || quoted(*v) || s.empty() || ec != std::errc{} || ptr != s.data() + s.size() ||
-      !std::isfinite(d)) {
-    ctx_->error(file_, v->Mark(), key_path(key), "expected a number, got " + describe(*v));
+  const auto d = parse_real(key_path(key), *v);
+  if (!d) return;
+  if (!range.contains(*d)) return range_error(v->Mark(), key_path(key), *d, range);
+  out = *d;
+}
+
+void Section::unsigned_integer(std::string_view key, std::uint64_t& out, Requirement req) {
+  auto v = value(key, req);
+  if (!v) return;
+  const std::string s = v->IsScalar() && !quoted(*v) ? v->Scalar() : std::string();
+  std::string_view digits = s;
+  if (digits.starts_with('+')) digits.remove_prefix(1);
+  int base = 10;
+  if (digits.size() > 2 && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+    base = 16;
+    digits.remove_prefix(2);
+  }
+  std::uint64_t n = 0;
+  const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n, base);
+  if (digits.empty() || ec != std::errc{} || ptr != digits.data() + digits.size()) {
+    ctx_->error(file_, v->Mark(), key_path(key), "expected a non-negative integer, got " + describe(*v));
     return;
   }
-  if (d < lo || d > hi) {
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "%g is out of range [%g, %g]", d, lo, hi);
-    ctx_->error(file_, v->Mark(), key_path(key), buf);
-    return;
-  }
-  out = d;
+  out = n;
 }
 
 void Section::boolean(std::string_view key, bool& out, Requirement req) {
@@ -258,11 +326,65 @@ void Section::path(std::string_view key, fs::path& out, Requirement req, bool mu
   out = p;
 }
 
-void Section::vec3(std::string_view key, std::array<double, 3>& out) {
-  std::vector<double> v;
+void Section::reals(std::string_view key, std::span<double> out, Range range, Requirement req) {
+  auto v = value(key, req);
+  if (!v) return;
+  if (!v->IsSequence() || v->size() != out.size()) {
+    ctx_->error(file_, v->Mark(), key_path(key),
+                "expected a list of " + std::to_string(out.size()) + " numbers, got " +
+                    (v->IsSequence() ? std::to_string(v->size()) + " items" : describe(*v)));
+    return;
+  }
+  std::array<double, 16> got{};
+  bool ok = out.size() <= got.size();
+  for (std::size_t i = 0; ok && i < out.size(); ++i) {
+    const YAML::Node item = (*v)[i];
+    const std::string path = key_path(key) + "[" + std::to_string(i) + "]";
+    const auto d = parse_real(path, item);
+    if (d && !range.contains(*d)) range_error(item.Mark(), path, *d, range);
+    if (!d || !range.contains(*d)) {
+      ok = false;
+      continue;
+    }
+    got[i] = *d;
+  }
+  if (ok) std::copy_n(got.begin(), out.size(), out.begin());
+}
+
+bool Section::real_rows(std::string_view key, std::size_t columns, Range range, std::vector<double>& out,
+                        Requirement req) {
+  auto v = value(key, req);
+  if (!v) return req == optional;
+  if (!v->IsSequence()) {
+    ctx_->error(file_, v->Mark(), key_path(key), "expected a list, got " + describe(*v));
+    return false;
+  }
   const std::size_t errors_before = ctx_->errors.size();
-  real_list(key, 3, 3, optional, &v);
-  if (ctx_->errors.size() == errors_before && v.size() == 3) std::copy(v.begin(), v.end(), out.begin());
+  const std::size_t size_before = out.size();
+  std::size_t i = 0;
+  for (const auto& row : *v) {
+    const std::string row_path = key_path(key) + "[" + std::to_string(i++) + "]";
+    if (!row.IsSequence() || row.size() != columns) {
+      ctx_->error(file_, row.Mark(), row_path,
+                  "expected a list of " + std::to_string(columns) + " numbers, got " +
+                      (row.IsSequence() ? std::to_string(row.size()) + " items" : describe(row)));
+      continue;
+    }
+    std::size_t j = 0;
+    for (const auto& item : row) {
+      const std::string path = row_path + "[" + std::to_string(j++) + "]";
+      const auto d = parse_real(path, item);
+      if (!d) continue;
+      if (!range.contains(*d)) {
+        range_error(item.Mark(), path, *d, range);
+        continue;
+      }
+      out.push_back(*d);
+    }
+  }
+  if (ctx_->errors.size() == errors_before) return true;
+  out.resize(size_before);
+  return false;
 }
 
 void Section::real_list(std::string_view key, std::size_t min_n, std::size_t max_n, Requirement req,
@@ -294,8 +416,28 @@ void Section::choice_error(std::string_view key, const YAML::Node& v, std::strin
   ctx_->error(file_, v.Mark(), key_path(key), "expected one of " + allowed + ", got " + describe(v));
 }
 
+void Section::check(std::string_view key, double value, Range range) {
+  if (!range.contains(value)) range_error(mark_of(key), key_path(key), value, range);
+}
+
+void Section::check_item(std::string_view key, std::size_t index, double value, Range range, std::string_view what) {
+  if (range.contains(value)) return;
+  std::string message(what);
+  if (!message.empty()) message += ' ';
+  error_at_item(key, index, message + number(value) + " is out of range " + range.to_string());
+}
+
 void Section::error_at(std::string_view key, std::string message) {
   ctx_->error(file_, mark_of(key), key_path(key), std::move(message));
+}
+
+void Section::error_at_item(std::string_view key, std::size_t index, std::string message) {
+  YAML::Mark mark = mark_of(key);
+  if (map_) {
+    const YAML::Node list = node_[std::string(key)];
+    if (list.IsSequence() && index < list.size()) mark = list[index].Mark();
+  }
+  ctx_->error(file_, mark, key_path(key) + "[" + std::to_string(index) + "]", std::move(message));
 }
 
 void Section::finish() {
@@ -331,4 +473,4 @@ void Section::finish() {
   }
 }
 
-}  // namespace footing::platform::config_detail
+}  // namespace footing::platform::schema

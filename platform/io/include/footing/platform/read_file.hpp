@@ -1,5 +1,6 @@
 // The one whole-file reader of the programs and their libraries (configuration, scenes,
 // camera_info YAML, model files). Perception never reads files: its callers do, here.
+// In platform_io (below platform) so that the simulator reads its scenes the same way.
 #pragma once
 
 #include <cstddef>
@@ -17,14 +18,16 @@ namespace footing::platform {
 // What went wrong and with which file. message() is "robot.yaml: cannot open: No such file
 // or directory"; reason alone is for reports that name the file themselves.
 struct FileError {
-  Error code;  // io_error (open, read), capacity_exceeded (larger than max_bytes)
+  Error code;  // io_error (open, read, a directory), capacity_exceeded (larger than max_bytes)
   std::string path;
   std::string reason;
   [[nodiscard]] std::string message() const { return path + ": " + reason; }
 };
 
-// The whole content of `path`. Refuses a file larger than max_bytes before reading it
-// (callers that parse untrusted files pass their format's cap).
+// The whole content of `path`. A file larger than max_bytes is refused before it is read
+// ("larger than the limit of N bytes (M bytes)"; callers that parse untrusted files pass
+// their format's cap), and the cap holds while reading too, so a file that grows, a pipe
+// or /dev/zero cannot get past it.
 std::expected<std::string, FileError> read_file(
     const std::filesystem::path& path, std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max());
 
