@@ -95,8 +95,7 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
   // The one guarded YAML reader (size cap, UTF-8, one document, closed quotes).
   auto doc = platform::parse_yaml_document(body, platform::kMaxConfigYamlBytes);
   if (!doc) {
-    const platform::YamlError& e = doc.error();
-    ctx.error_plain(e.line, e.column, "", e.line > 0 ? "yaml: " + e.message : e.message);
+    ctx.yaml_error(doc.error());
     return fail();
   }
   CameraIntrinsics in;  // width and height 0 until read

@@ -58,6 +58,6 @@ TEST_CASE("read_file: a file above max_bytes is refused", "[tools][read_file]") 
   const auto big = read_file(p, 999);
   REQUIRE_FALSE(big.has_value());
   CHECK(big.error().code == footing::Error::capacity_exceeded);
-  CHECK_THAT(big.error().message(), Catch::Contains("1000 bytes, more than the limit of 999"));
+  CHECK(big.error().message() == p.string() + ": larger than the limit of 999 bytes (1000 bytes)");
   fs::remove(p);
 }

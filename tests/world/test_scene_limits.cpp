@@ -41,25 +41,28 @@ std::string polygon_of(std::size_t n) {  // a regular n-gon, radius 10 m
 }  // namespace
 
 TEST_CASE("scene polygons must be simple, small and inside the world", "[world][input]") {
-  CHECK(error_of(patch("[[0, 0], [1, 1]]")) == "patches[0].polygon: needs at least 3 points, got 2");
+  CHECK(error_of(patch("[[0, 0], [1, 1]]")) ==
+        "<scene>:2:32: patches[0].polygon: needs at least 3 points, got 2");
   // A bow tie: edges 0 and 2 cross.
   CHECK(error_of(patch("[[0, 0], [1, 1], [1, 0], [0, 1]]")) ==
-        "patches[0].polygon: intersects itself (edges 0 and 2)");
+        "<scene>:2:32: patches[0].polygon: intersects itself (edges 0 and 2)");
   // A figure eight through a shared corner, and an edge folding back onto the one before.
   CHECK(error_of(patch("[[0, 0], [1, 1], [2, 0], [2, 2], [1, 1], [0, 2]]"))
-            .starts_with("patches[0].polygon: intersects"));
+            .starts_with("<scene>:2:32: patches[0].polygon: intersects"));
   CHECK(error_of(patch("[[0, 0], [2, 0], [1, 0], [1, 1]]"))
-            .starts_with("patches[0].polygon: intersects itself"));
+            .starts_with("<scene>:2:32: patches[0].polygon: intersects itself"));
   CHECK(error_of(patch("[[0, 0], [1, 0], [1, 0], [1, 1]]")) ==
-        "patches[0].polygon[2]: repeats the point before it");
-  CHECK(error_of(patch("[[0, 0], [1, 1], [2, 2]]")).starts_with("patches[0].polygon: intersects itself"));
+        "<scene>:2:49: patches[0].polygon[2]: repeats the point before it");
+  CHECK(error_of(patch("[[0, 0], [1, 1], [2, 2]]"))
+            .starts_with("<scene>:2:32: patches[0].polygon: intersects itself"));
   CHECK(error_of(patch("[[0, 0], [1e300, 0], [0, 1]]"))
-            .starts_with("patches[0].polygon[1][0]: must be in [-1000, 1000]"));
+            .starts_with("<scene>:2:42: patches[0].polygon[1][0]: 1e+300 is out of range [-1000, 1000]"));
   CHECK(error_of("lighting:\n  shade:\n    - {polygon: [[0, 0], [1, 1], [1, 0], [0, 1]]}\n")
-            .starts_with("lighting.shade[0].polygon: intersects itself"));
+            .starts_with("<scene>:3:17: lighting.shade[0].polygon: intersects itself"));
   // 1000 points are fine; 1001 are refused by count, before the O(n^2) check.
   CHECK(parse_scene(patch(polygon_of(1000))).has_value());
-  CHECK(error_of(patch(polygon_of(1001))) == "patches[0].polygon: has 1001 points, at most 1000");
+  CHECK(error_of(patch(polygon_of(1001))) ==
+        "<scene>:2:32: patches[0].polygon: has 1001 points, at most 1000");
 }
 
 TEST_CASE("a 100,000-point polygon is refused at once, not after a minute", "[world][input]") {
@@ -70,7 +73,7 @@ TEST_CASE("a 100,000-point polygon is refused at once, not after a minute", "[wo
   const auto r = parse_scene(tight);
   REQUIRE_FALSE(r.has_value());
   CHECK(r.error().code == footing::Error::capacity_exceeded);
-  CHECK(r.error().message.starts_with("larger than the limit of 524288 bytes"));
+  CHECK(r.error().message.starts_with("<scene>: larger than the limit of 524288 bytes"));
   // Built in memory (past the YAML reader): refused by count before the O(n^2) check.
   Scene s;
   s.patches.push_back({footing::TerrainClass::sand, std::vector<Vec2>(100'000, Vec2{1.0, 2.0})});
@@ -87,39 +90,47 @@ TEST_CASE("a 100,000-point polygon is refused at once, not after a minute", "[wo
 
 TEST_CASE("scene obstacles and positions are bounded", "[world][input]") {
   CHECK(error_of("obstacles:\n  - {material: metal, center_m: [0, 0], size_m: [1e300, 1, 1]}\n") ==
-        "obstacles[0].size_m[0]: must be > 0 and <= 100");
+        "<scene>:2:50: obstacles[0].size_m[0]: 1e+300 is out of range (0, 100]");
   CHECK(error_of("obstacles:\n  - {material: metal, center_m: [1e300, 0]}\n")
-            .starts_with("obstacles[0].center_m[0]: must be in"));
+            .starts_with("<scene>:2:34: obstacles[0].center_m[0]: 1e+300 is out of range [-1000, 1000]"));
   CHECK(error_of("obstacles:\n  - {shape: cylinder, material: metal, center_m: [0, 0], height_m: 1e9}\n") ==
-        "obstacles[0].height_m: must be > 0 and <= 100");
-  CHECK(error_of("robot: {start_m: [5000, 0]}\n").starts_with("robot.start_m[0]: must be in"));
+        "<scene>:2:68: obstacles[0].height_m: 1e+09 is out of range (0, 100]");
+  CHECK(error_of("robot: {start_m: [5000, 0]}\n") ==
+        "<scene>:1:19: robot.start_m[0]: 5000 is out of range [-1000, 1000]");
   CHECK(error_of("sensor: {laser_offset_m: [0, 1e300, 0]}\n")
-            .starts_with("sensor.laser_offset_m[1]: must be in"));
-  CHECK(error_of("ground: {base_height_m: 1e300}\n").starts_with("ground.base_height_m: must be in"));
-  CHECK(error_of("sensor:\n  camera: {fx: 1e308}\n").starts_with("sensor.camera.fx: must be in"));
-  CHECK(error_of("lighting: {cloud_period_s: 1e-300}\n").starts_with("lighting.cloud_period_s: must be 0"));
+            .starts_with("<scene>:1:30: sensor.laser_offset_m[1]: 1e+300 is out of range [-10, 10]"));
+  CHECK(error_of("ground: {base_height_m: 1e300}\n") ==
+        "<scene>:1:25: ground.base_height_m: 1e+300 is out of range [-1000, 1000]");
+  CHECK(error_of("sensor:\n  camera: {fx: 1e308}\n") ==
+        "<scene>:2:16: sensor.camera.fx: 1e+308 is out of range [32, 32000]");
+  CHECK(error_of("lighting: {cloud_period_s: 1e-300}\n") ==
+        "<scene>:1:28: lighting.cloud_period_s: must be 0 (no clouds) or in [0.1, 3600], got 1e-300");
 }
 
 TEST_CASE("tilt.period_s is a servo's period, not 1e-300", "[world][input]") {
-  CHECK(error_of("tilt: {period_s: 1e-300}\n") == "tilt.period_s: must be in [0.2, 60]");
-  CHECK(error_of("tilt: {period_s: 1e300}\n") == "tilt.period_s: must be in [0.2, 60]");
+  CHECK(error_of("tilt: {period_s: 1e-300}\n") ==
+        "<scene>:1:18: tilt.period_s: 1e-300 is out of range [0.2, 60]");
+  CHECK(error_of("tilt: {period_s: 1e300}\n") ==
+        "<scene>:1:18: tilt.period_s: 1e+300 is out of range [0.2, 60]");
   CHECK(parse_scene("tilt: {period_s: 0.2}\n").has_value());
   CHECK(parse_scene("tilt: {period_s: 60}\n").has_value());
 }
 
 TEST_CASE("scene names are UTF-8 text without control characters", "[world][input]") {
-  CHECK(error_of("name: \"caf\xC3\"\n").starts_with("line 1, column 11: not UTF-8"));
-  CHECK(error_of("name: \"a\\x01b\"\n") == "name: must not contain control characters");
-  CHECK(error_of("name: \"\"\n").starts_with("name: must be 1..128 bytes"));
+  CHECK(error_of("name: \"caf\xC3\"\n").starts_with("<scene>:1:11: YAML syntax error: not UTF-8"));
+  CHECK(error_of("name: \"a\\x01b\"\n") == "<scene>:1:7: name: must not contain control characters");
+  CHECK(error_of("name: \"\"\n") == "<scene>:1:7: name: length 0 is out of range [1, 128]");
   CHECK(parse_scene("name: \"caf\xC3\xA9\"\n")->name == "caf\xC3\xA9");
 }
 
 TEST_CASE("a scene file is one complete YAML document", "[world][input]") {
-  CHECK(error_of("name: a\n---\nname: b\n").starts_with("line 2, column 1: a second YAML document"));
-  CHECK(error_of("name: a\n---\n[unclosed\n").starts_with("line "));
-  CHECK(error_of("name: a\n--- ]]]\n").starts_with("line "));
+  CHECK(error_of("name: a\n---\nname: b\n")
+            .starts_with("<scene>:2:1: YAML syntax error: a second YAML document"));
+  CHECK(error_of("name: a\n---\n[unclosed\n").starts_with("<scene>:4:1: YAML syntax error: "));
+  CHECK(error_of("name: a\n--- ]]]\n").starts_with("<scene>:2:5: YAML syntax error: "));
   CHECK(error_of("seed: 3\nname: \"never closed\n").find("unterminated quoted string") != std::string::npos);
-  CHECK(error_of("seed: 3\nname: 'never closed\n\n").starts_with("line 2, column 7: unterminated"));
+  CHECK(error_of("seed: 3\nname: 'never closed\n\n")
+            .starts_with("<scene>:2:7: YAML syntax error: unterminated"));
   // Quotes that close are fine, escapes included.
   CHECK(parse_scene("name: \"a \\\" b\"\n")->name == "a \" b");
   CHECK(parse_scene("name: 'it''s'\n")->name == "it's");

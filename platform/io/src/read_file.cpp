@@ -37,7 +37,8 @@ std::expected<std::string, FileError> read_file(const std::filesystem::path& pat
   if (S_ISREG(st.st_mode)) {
     const auto size = static_cast<std::uintmax_t>(st.st_size);
     if (size > max_bytes) {
-      return file_fail(Error::capacity_exceeded, path, over_limit(max_bytes) + " (" + std::to_string(size) + " bytes)");
+      return file_fail(Error::capacity_exceeded, path,
+                       over_limit(max_bytes) + " (" + std::to_string(size) + " bytes)");
     }
     if (size <= out.max_size()) out.reserve(static_cast<std::size_t>(size));
   }

@@ -31,7 +31,9 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 // yaml-cpp gives quoted scalars the non-specific tag "!", plain ones "?".
-bool quoted(const YAML::Node& v) { return v.Tag() == "!"; }
+bool quoted(const YAML::Node& v) {
+  return v.Tag() == "!";
+}
 
 std::string describe(const YAML::Node& v) {
   switch (v.Type()) {
@@ -44,7 +46,9 @@ std::string describe(const YAML::Node& v) {
   return "nothing";
 }
 
-std::string number(double v) { return format_real(v); }
+std::string number(double v) {
+  return format_real(v);
+}
 
 }  // namespace
 
@@ -55,22 +59,29 @@ std::string format_real(double v) {
 }
 
 std::string Range::to_string() const {
-  return (lo_open || std::isinf(lo) ? "(" : "[") + number(lo) + ", " + number(hi) + (std::isinf(hi) ? ")" : "]");
+  return (lo_open || std::isinf(lo) ? "(" : "[") + number(lo) + ", " + number(hi) +
+         (std::isinf(hi) ? ")" : "]");
 }
 
 void Context::error_plain(int line, int column, std::string path, std::string message) {
   errors.push_back({file, line, column, std::move(path), std::move(message)});
 }
 
-void Context::error(const std::string& in_file, const YAML::Mark& mark, std::string path, std::string message) {
+void Context::yaml_error(const YamlError& e) {
+  error_plain(e.line, e.column, "", e.line > 0 ? "YAML syntax error: " + e.message : e.message);
+}
+
+void Context::error(const std::string& in_file, const YAML::Mark& mark, std::string path,
+                    std::string message) {
   const bool has_mark = !mark.is_null() && mark.line >= 0;
-  errors.push_back(
-      {in_file, has_mark ? mark.line + 1 : 0, has_mark ? mark.column + 1 : 0, std::move(path), std::move(message)});
+  errors.push_back({in_file, has_mark ? mark.line + 1 : 0, has_mark ? mark.column + 1 : 0, std::move(path),
+                    std::move(message)});
 }
 
 ConfigErrors Context::sorted_errors() && {
   std::stable_sort(errors.begin(), errors.end(), [&](const ConfigError& a, const ConfigError& b) {
-    return std::tuple(a.file != file, a.file, a.line, a.column) < std::tuple(b.file != file, b.file, b.line, b.column);
+    return std::tuple(a.file != file, a.file, a.line, a.column) <
+           std::tuple(b.file != file, b.file, b.line, b.column);
   });
   return std::move(errors);
 }
@@ -96,7 +107,11 @@ std::optional<YAML::Node> Context::load_other(const fs::path& p, const Section& 
 }
 
 Section::Section(Context& ctx, YAML::Node node, std::string path, std::string file, YAML::Mark parent_mark)
-    : ctx_(&ctx), node_(std::move(node)), path_(std::move(path)), file_(std::move(file)), parent_mark_(parent_mark) {
+    : ctx_(&ctx),
+      node_(std::move(node)),
+      path_(std::move(path)),
+      file_(std::move(file)),
+      parent_mark_(parent_mark) {
   if (!node_.IsDefined()) return;
   if (!node_.IsMap()) {
     ctx_->error(file_, node_.Mark(), path_, "expected a map, got " + describe(node_));
@@ -118,7 +133,9 @@ Section::Section(Section&& other) noexcept
   other.finished_ = true;
 }
 
-Section::~Section() { finish(); }
+Section::~Section() {
+  finish();
+}
 
 std::string Section::key_path(std::string_view key) const {
   if (key.empty()) return path_;
@@ -170,8 +187,9 @@ std::vector<Section> Section::sections(std::string_view key, std::size_t max_ite
     return out;
   }
   if (v->size() > max_items) {
-    ctx_->error(file_, v->Mark(), key_path(key),
-                "a list of at most " + std::to_string(max_items) + " items, got " + std::to_string(v->size()));
+    ctx_->error(
+        file_, v->Mark(), key_path(key),
+        "a list of at most " + std::to_string(max_items) + " items, got " + std::to_string(v->size()));
     return out;
   }
   out.reserve(v->size());
@@ -392,10 +410,11 @@ void Section::real_list(std::string_view key, std::size_t min_n, std::size_t max
   auto v = value(key, req);
   if (!v) return;
   if (!v->IsSequence() || v->size() < min_n || v->size() > max_n) {
-    ctx_->error(file_, v->Mark(), key_path(key),
-                "expected a list of " + (min_n == max_n ? std::to_string(min_n)
-                                                        : std::to_string(min_n) + ".." + std::to_string(max_n)) +
-                    " numbers, got " + (v->IsSequence() ? std::to_string(v->size()) + " items" : describe(*v)));
+    ctx_->error(
+        file_, v->Mark(), key_path(key),
+        "expected a list of " +
+            (min_n == max_n ? std::to_string(min_n) : std::to_string(min_n) + ".." + std::to_string(max_n)) +
+            " numbers, got " + (v->IsSequence() ? std::to_string(v->size()) + " items" : describe(*v)));
     return;
   }
   for (std::size_t i = 0; i < v->size(); ++i) {
@@ -420,7 +439,8 @@ void Section::check(std::string_view key, double value, Range range) {
   if (!range.contains(value)) range_error(mark_of(key), key_path(key), value, range);
 }
 
-void Section::check_item(std::string_view key, std::size_t index, double value, Range range, std::string_view what) {
+void Section::check_item(std::string_view key, std::size_t index, double value, Range range,
+                         std::string_view what) {
   if (range.contains(value)) return;
   std::string message(what);
   if (!message.empty()) message += ' ';

@@ -33,7 +33,9 @@ constexpr Range kInWorld{-kSceneExtentM, kSceneExtentM};  // points, centres, th
 constexpr Range kOnRobot{-10.0, 10.0};                    // mounting offsets
 constexpr Range kObstacleSize = Range::above(0.0, kMaxObstacleSizeM);
 
-std::string index(std::string_view path, std::size_t i) { return std::string(path) + "[" + std::to_string(i) + "]"; }
+std::string index(std::string_view path, std::size_t i) {
+  return std::string(path) + "[" + std::to_string(i) + "]";
+}
 
 // Orientation of c relative to the line a->b: > 0 left, < 0 right, 0 on it. Exact
 // enough: coordinates are bounded by kSceneExtentM, so the products cannot overflow.
@@ -92,7 +94,8 @@ std::optional<PolygonProblem> polygon_problem(const std::vector<Vec2>& p, bool s
       const bool neighbours = j == i + 1 || (i == 0 && j == n - 1);
       if (neighbours ? collinear_overlap(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])
                      : segments_touch(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n])) {
-        return PolygonProblem{{}, "intersects itself (edges " + std::to_string(i) + " and " + std::to_string(j) + ")"};
+        return PolygonProblem{
+            {}, "intersects itself (edges " + std::to_string(i) + " and " + std::to_string(j) + ")"};
       }
     }
   }
@@ -114,7 +117,8 @@ std::optional<std::string> name_problem(const std::string& name) {
 
 // --- reading ---------------------------------------------------------------------------
 
-void vec(Section& s, std::string_view key, Vec2& out, Range range, Requirement req = platform::schema::optional) {
+void vec(Section& s, std::string_view key, Vec2& out, Range range,
+         Requirement req = platform::schema::optional) {
   std::array<double, 2> v{out.x, out.y};
   s.reals(key, v, range, req);
   out = {v[0], v[1]};
@@ -327,13 +331,15 @@ SceneResult<void> validate_scene(const Scene& s) {
   };
   if (auto p = name_problem(s.name)) that(false, "name", *p);
   that(s.patches.size() <= kMaxPatches, "patches", "at most " + std::to_string(kMaxPatches) + " patches");
-  that(s.obstacles.size() <= kMaxObstacles, "obstacles", "at most " + std::to_string(kMaxObstacles) + " obstacles");
+  that(s.obstacles.size() <= kMaxObstacles, "obstacles",
+       "at most " + std::to_string(kMaxObstacles) + " obstacles");
   that(s.lighting.shade.size() <= kMaxShades, "lighting.shade",
        "at most " + std::to_string(kMaxShades) + " shade polygons");
   that(s.ground.waves.size() <= kMaxWaves, "ground.waves", "at most " + std::to_string(kMaxWaves) + " waves");
   // Each polygon with its path, patches first.
   std::vector<std::pair<std::string, const std::vector<Vec2>*>> polygons;
-  for (std::size_t i = 0; i < s.patches.size(); ++i) polygons.emplace_back(index("patches", i), &s.patches[i].polygon);
+  for (std::size_t i = 0; i < s.patches.size(); ++i)
+    polygons.emplace_back(index("patches", i), &s.patches[i].polygon);
   for (std::size_t i = 0; i < s.lighting.shade.size(); ++i) {
     polygons.emplace_back(index("lighting.shade", i), &s.lighting.shade[i].polygon);
   }
@@ -354,7 +360,8 @@ SceneResult<void> validate_scene(const Scene& s) {
   }
   that(s.ground.default_material != TerrainClass::unknown, "ground.default_material", "must be a material");
   for (std::size_t i = 0; i < s.patches.size(); ++i) {
-    that(s.patches[i].material != TerrainClass::unknown, index("patches", i) + ".material", "must be a material");
+    that(s.patches[i].material != TerrainClass::unknown, index("patches", i) + ".material",
+         "must be a material");
   }
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     that(s.obstacles[i].material != TerrainClass::unknown, index("obstacles", i) + ".material",
@@ -370,9 +377,8 @@ SceneResult<Scene> parse_scene(std::string_view yaml_text, std::string_view sour
   // One guarded reader for every YAML file (size cap, UTF-8, one document, closed quotes).
   auto doc = platform::parse_yaml_document(yaml_text, platform::kMaxSceneYamlBytes);
   if (!doc) {
-    const platform::YamlError& e = doc.error();
-    ctx.error_plain(e.line, e.column, "", e.message);
-    return std::unexpected(scene_error(e.code, std::move(ctx.errors)));
+    ctx.yaml_error(doc.error());
+    return std::unexpected(scene_error(doc.error().code, std::move(ctx.errors)));
   }
   if (doc->IsNull()) {
     ctx.error_plain(0, 0, "", "empty document");
@@ -387,7 +393,8 @@ SceneResult<Scene> parse_scene(std::string_view yaml_text, std::string_view sour
   } catch (const YAML::Exception& e) {
     ctx.error(ctx.file, e.mark, "", e.msg);
   }
-  if (!ctx.errors.empty()) return std::unexpected(scene_error(Error::invalid_argument, std::move(ctx).sorted_errors()));
+  if (!ctx.errors.empty())
+    return std::unexpected(scene_error(Error::invalid_argument, std::move(ctx).sorted_errors()));
   return s;
 }
 
@@ -406,8 +413,8 @@ SceneResult<Scene> load_scenario(const std::string& name_or_path) {
   }
   std::string names;
   for (auto n : kBuiltinScenarios) names += (names.empty() ? "" : ", ") + std::string(n);
-  return std::unexpected(
-      SceneError{Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")", {}});
+  return std::unexpected(SceneError{
+      Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")", {}});
 }
 
 }  // namespace footing::sim::world

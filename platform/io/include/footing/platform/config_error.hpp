@@ -10,10 +10,10 @@
 namespace footing::platform {
 
 struct ConfigError {
-  std::string file;               // as given to the loader
-  int line = 0;                   // 1-based; 0 when the error has no position
-  int column = 0;                 // 1-based
-  std::string path;               // "camera.width"; empty for file-level errors
+  std::string file;  // as given to the loader
+  int line = 0;      // 1-based; 0 when the error has no position
+  int column = 0;    // 1-based
+  std::string path;  // "camera.width"; empty for file-level errors
   std::string message;
 };
 

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "footing/platform/config_error.hpp"
+#include "footing/platform/yaml_document.hpp"
 
 namespace footing::platform::schema {
 
@@ -58,18 +59,23 @@ struct Context {
   ConfigErrors errors;
 
   void error_plain(int line, int column, std::string path, std::string message);
+  // What parse_yaml_document refused: "YAML syntax error: ..." at its line:column, or a
+  // file-level error (too large) without a position.
+  void yaml_error(const YamlError& e);
   void error(const std::string& in_file, const YAML::Mark& mark, std::string path, std::string message);
   // The name used in messages for another file (calibration, extrinsics).
   [[nodiscard]] std::string other_file(const std::filesystem::path& p) const { return p.string(); }
   // Loads another YAML file named by `key` of `from`; errors are reported at that key.
-  std::optional<YAML::Node> load_other(const std::filesystem::path& p, const class Section& from, std::string_view key);
+  std::optional<YAML::Node> load_other(const std::filesystem::path& p, const class Section& from,
+                                       std::string_view key);
   // The errors in reading order: this file's first by position, then the files it references.
   [[nodiscard]] ConfigErrors sorted_errors() &&;
 };
 
 class Section {
  public:
-  Section(Context& ctx, YAML::Node node, std::string path, std::string file, YAML::Mark parent_mark = YAML::Mark());
+  Section(Context& ctx, YAML::Node node, std::string path, std::string file,
+          YAML::Mark parent_mark = YAML::Mark());
   Section(Section&& other) noexcept;
   Section(const Section&) = delete;
   Section& operator=(const Section&) = delete;
@@ -98,12 +104,14 @@ class Section {
   // "auto" -> 0, else an integer in [lo, hi].
   void auto_or_integer(std::string_view key, int& out, std::int64_t lo, std::int64_t hi);
   // Resolved against the context's base_dir; must_exist: a readable regular file.
-  void path(std::string_view key, std::filesystem::path& out, Requirement req = optional, bool must_exist = true);
+  void path(std::string_view key, std::filesystem::path& out, Requirement req = optional,
+            bool must_exist = true);
   // A list of n finite numbers, min_n <= n <= max_n.
   void real_list(std::string_view key, std::size_t min_n, std::size_t max_n, Requirement req = optional,
                  std::vector<double>* out = nullptr);
   // Exactly out.size() numbers in `range` into `out` (left unchanged unless all are valid).
-  void reals(std::string_view key, std::span<double> out, Range range = kAnyNumber, Requirement req = optional);
+  void reals(std::string_view key, std::span<double> out, Range range = kAnyNumber,
+             Requirement req = optional);
   // Exactly three finite numbers into `out` (left unchanged when absent or invalid).
   void vec3(std::string_view key, std::array<double, 3>& out) { reals(key, out); }
   // A list of rows, each a list of `columns` numbers in `range` ("polygon: [[x, y], ...]"),
@@ -119,7 +127,8 @@ class Section {
   void check(std::string_view key, double value, Range range);
   // The same for item `index` of the list under `key`, at that item; `what` names the
   // value in the message ("fx 1e+308 is out of range [32, 32000]").
-  void check_item(std::string_view key, std::size_t index, double value, Range range, std::string_view what = {});
+  void check_item(std::string_view key, std::size_t index, double value, Range range,
+                  std::string_view what = {});
   // An error about this section's key (at its value), or the section itself.
   void error_at(std::string_view key, std::string message);
   // An error about item `index` of the list under `key` ("polygon[2]"), at that item.
@@ -162,16 +171,17 @@ void Section::integer(std::string_view key, T& out, std::int64_t lo, std::int64_
   auto n = parse_integer(key, *v);
   if (!n) return;
   if (*n < lo || *n > hi) {
-    ctx_->error(file_, v->Mark(), key_path(key),
-                std::to_string(*n) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    ctx_->error(
+        file_, v->Mark(), key_path(key),
+        std::to_string(*n) + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return;
   }
   out = static_cast<T>(*n);
 }
 
 template <typename E>
-void Section::choice(std::string_view key, E& out, std::initializer_list<std::pair<std::string_view, E>> names,
-                     Requirement req) {
+void Section::choice(std::string_view key, E& out,
+                     std::initializer_list<std::pair<std::string_view, E>> names, Requirement req) {
   auto v = value(key, req);
   if (!v) return;
   if (v->IsScalar()) {
