@@ -4,9 +4,9 @@
 
 #include <utility>
 
-#include "footing/daemon/sim_devices.hpp"
 #include "footing/intensity/model_codec.hpp"
 #include "footing/platform/read_file.hpp"
+#include "footing/daemon/sim_devices.hpp"
 
 namespace footing::daemon {
 

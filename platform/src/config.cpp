@@ -42,10 +42,8 @@ void read_laser(Section s, LaserConfig& c) {
     const char* begin = c.device.data() + (colon == std::string::npos ? 0 : colon + 1);
     const char* end = c.device.data() + c.device.size();
     const auto [ptr, ec] = std::from_chars(begin, end, port);
-    if (colon == std::string::npos || colon == 0 || ec != std::errc{} || ptr != end || port == 0 ||
-        port > 65535) {
-      s.error_at("device",
-                 "\"" + c.device + "\" is neither an absolute device path nor host:port (port 1..65535)");
+    if (colon == std::string::npos || colon == 0 || ec != std::errc{} || ptr != end || port == 0 || port > 65535) {
+      s.error_at("device", "\"" + c.device + "\" is neither an absolute device path nor host:port (port 1..65535)");
     } else {
       c.tcp = true;
       c.host = c.device.substr(0, colon);
@@ -116,8 +114,7 @@ void read_can(Section s, CanConfig& c) {
 }
 
 void read_perception(Section s, PerceptionConfig& c) {
-  s.choice("segmenter", c.segmenter,
-           {{"felzenszwalb", Segmenter::felzenszwalb}, {"laser_only", Segmenter::laser_only}});
+  s.choice("segmenter", c.segmenter, {{"felzenszwalb", Segmenter::felzenszwalb}, {"laser_only", Segmenter::laser_only}});
   s.choice("classifier", c.classifier,
            {{"simple", ClassifierMethod::simple},
             {"probability", ClassifierMethod::probability},
@@ -151,10 +148,7 @@ void read_realtime(Section s, RealtimeConfig& c) {
 
 void read_logging(Section s, LoggingConfig& c) {
   s.choice("level", c.level,
-           {{"debug", LogLevel::debug},
-            {"info", LogLevel::info},
-            {"warn", LogLevel::warn},
-            {"error", LogLevel::error}});
+           {{"debug", LogLevel::debug}, {"info", LogLevel::info}, {"warn", LogLevel::warn}, {"error", LogLevel::error}});
   s.choice("sink", c.sink, {{"stderr", LogSink::stderr_sink}, {"journal", LogSink::journal}});
   s.real("rate_limit_per_s", c.rate_limit_per_s, 0.1, 1000.0);
   s.integer("burst", c.burst, 1, 10000);
@@ -198,8 +192,7 @@ void read_sim(Section s, SimConfig& c) {
   s.string("scene", c.scene, 1, 4095);
   s.integer("seed", c.seed, 0, std::numeric_limits<std::int64_t>::max());
   s.integer("training_per_material", c.training_per_material, 25'000, 5'000'000);
-  s.choice("camera_source", c.camera_source,
-           {{"render", SimCameraSource::render}, {"still", SimCameraSource::still}});
+  s.choice("camera_source", c.camera_source, {{"render", SimCameraSource::render}, {"still", SimCameraSource::still}});
   s.string("laser_link", c.laser_link, 0, 255);
   s.boolean("monitor", c.monitor);
   if (!c.laser_link.empty() && c.laser_link.front() != '/') {
@@ -234,8 +227,7 @@ std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::No
 
 }  // namespace
 
-std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml,
-                                                             std::string_view file_name,
+std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml, std::string_view file_name,
                                                              const fs::path& base_dir) {
   Context ctx;
   ctx.file = std::string(file_name);

@@ -60,7 +60,7 @@ TEST_CASE("an unterminated quoted string at the end of a file is an error", "[co
   CHECK(yaml_error("a:\n  - x\n  - !!str \"y\n").starts_with("f.yaml:3:5: unterminated"));
   CHECK(yaml_error("a: &anchor 'y\n").starts_with("f.yaml:1:4: unterminated"));
   CHECK(yaml_error("\xEF\xBB\xBFk: \"v\n").starts_with("f.yaml:1:4: unterminated"));  // after a BOM
-  CHECK(yaml_error("a: 1\n\"b\n").starts_with("f.yaml:2:1: unterminated"));           // a key with no value
+  CHECK(yaml_error("a: 1\n\"b\n").starts_with("f.yaml:2:1: unterminated"));  // a key with no value
   CHECK(yaml_error("- \"x\n").starts_with("f.yaml:1:3: unterminated"));
   CHECK(yaml_error("a: \"x\r\n").starts_with("f.yaml:1:4: unterminated"));
   CHECK(parse_yaml_document("a: \"x\"\n# a comment with \" in it\nb: 'it''s' # it's\n").has_value());

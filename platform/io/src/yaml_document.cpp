@@ -147,11 +147,9 @@ struct DocumentStarts final : YAML::EventHandler {
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
   void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
-  }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
   void OnMapEnd() override {}
 };
 
@@ -195,9 +193,8 @@ std::expected<YAML::Node, YamlError> parse_yaml_document(std::string_view text, 
         // (The second document's start mark is on its "---" when it has one.)
         const std::size_t sep = text.substr(0, std::min(end + 4, text.size())).rfind("\n---");
         if (sep != std::string_view::npos) return std::unexpected(error_at_offset(text, sep + 1, message));
-        return std::unexpected(at(
-            m,
-            "text after the end of the first YAML document (read as a second one): one document per file"));
+        return std::unexpected(
+            at(m, "text after the end of the first YAML document (read as a second one): one document per file"));
       }
       if (!first) return YAML::Node(YAML::NodeType::Null);
     }

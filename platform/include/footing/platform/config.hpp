@@ -48,69 +48,69 @@ enum class ClassifierMethod : std::uint8_t { simple, probability, majority, prob
 
 struct LaserConfig {
   Backend backend = Backend::sim;
-  std::string device;      // linux: "/dev/hokuyo" (USB serial) or "host:port" (TCP)
-  bool tcp = false;        // derived: device is host:port
-  std::string host;        // derived when tcp
-  std::uint16_t port = 0;  // derived when tcp
-  int first_step = 0;      // 0..1080, <= last_step
-  int last_step = 1080;    // 0..1080
-  int cluster = 1;         // 1..99 steps merged per reading
+  std::string device;             // linux: "/dev/hokuyo" (USB serial) or "host:port" (TCP)
+  bool tcp = false;               // derived: device is host:port
+  std::string host;               // derived when tcp
+  std::uint16_t port = 0;         // derived when tcp
+  int first_step = 0;             // 0..1080, <= last_step
+  int last_step = 1080;           // 0..1080
+  int cluster = 1;                // 1..99 steps merged per reading
   LaserCommand command = LaserCommand::me;
 };
 
 struct TiltConfig {
   Backend backend = Backend::sim;
-  int pwm_chip = 0;              // /sys/class/pwm/pwmchipN, 0..63
-  int pwm_channel = 0;           // 0..15
-  double min_angle_deg = -10.0;  // -90..90, < max_angle_deg
-  double max_angle_deg = 40.0;   // -90..90
-  double period_s = 2.0;         // one full nod, 0.2..60
+  int pwm_chip = 0;               // /sys/class/pwm/pwmchipN, 0..63
+  int pwm_channel = 0;            // 0..15
+  double min_angle_deg = -10.0;   // -90..90, < max_angle_deg
+  double max_angle_deg = 40.0;    // -90..90
+  double period_s = 2.0;          // one full nod, 0.2..60
   std::string gpio_chip = "gpiochip0";
-  int index_line = 0;  // 0..511, the index switch's line offset
+  int index_line = 0;             // 0..511, the index switch's line offset
 };
 
 struct CameraConfig {
   Backend backend = Backend::sim;
   std::string device = "/dev/video0";
-  int width = 640;   // 16..4096
-  int height = 480;  // 16..4096
-  int fps = 30;      // 1..120
+  int width = 640;                // 16..4096
+  int height = 480;               // 16..4096
+  int fps = 30;                   // 1..120
   PixelFormat pixel_format = PixelFormat::yuyv;
-  int exposure_us = 0;                     // 0 = auto (YAML "auto"), else 1..1'000'000 us
-  int white_balance_k = 0;                 // 0 = auto (YAML "auto"), else 2000..10000 K
+  int exposure_us = 0;            // 0 = auto (YAML "auto"), else 1..1'000'000 us
+  int white_balance_k = 0;        // 0 = auto (YAML "auto"), else 2000..10000 K
   std::filesystem::path calibration_file;  // camera_info YAML; required, must exist
   std::filesystem::path extrinsics_file;   // camera-from-laser transform YAML; optional
-  bool enabled = true;                     // false: laser-only from the start
+  bool enabled = true;            // false: laser-only from the start
 };
 
 struct CanConfig {
   Backend backend = Backend::sim;
-  std::string interface = "can0";  // 1..15 characters (IFNAMSIZ - 1)
-  std::uint32_t base_id = 0x120;   // 11-bit base id, 0..0x7FD: the contract uses base + 0..2
-  double heartbeat_hz = 10.0;      // 1..100
-  double terrain_hz = 20.0;        // 1..200
+  std::string interface = "can0"; // 1..15 characters (IFNAMSIZ - 1)
+  std::uint32_t base_id = 0x120;  // 11-bit base id, 0..0x7FD: the contract uses base + 0..2
+  double heartbeat_hz = 10.0;     // 1..100
+  double terrain_hz = 20.0;       // 1..200
 };
 
 struct PerceptionConfig {
   Segmenter segmenter = Segmenter::felzenszwalb;
   ClassifierMethod classifier = ClassifierMethod::likelihood;
-  std::filesystem::path model_file;  // intensity model; required, must exist
-  double felzenszwalb_sigma = 0.8;   // 0..10 (0 = no smoothing)
-  double felzenszwalb_k = 300.0;     // 1..100000
-  int felzenszwalb_min_size = 50;    // 1..1000000 pixels
+  std::filesystem::path model_file;        // intensity model; required, must exist
+  double felzenszwalb_sigma = 0.8;         // 0..10 (0 = no smoothing)
+  double felzenszwalb_k = 300.0;           // 1..100000
+  int felzenszwalb_min_size = 50;          // 1..1000000 pixels
   // Camera frames segmented per second, at most (1..120). Streaming labels update at scan
   // rate from the newest segmented frame; the paper used one image per tilt sweep.
   double segment_fps = 10.0;
 };
 
 struct ThreadRealtime {
-  int priority = 0;  // SCHED_FIFO 1..99; 0 = normal scheduling
-  int cpu = -1;      // pin to this CPU, 0..1023; -1 = no pinning
+  int priority = 0;               // SCHED_FIFO 1..99; 0 = normal scheduling
+  int cpu = -1;                   // pin to this CPU, 0..1023; -1 = no pinning
 };
 
 struct RealtimeConfig {
-  bool enabled = false;      // false: every thread runs SCHED_OTHER, unpinned
-  bool lock_memory = false;  // mlockall(MCL_CURRENT | MCL_FUTURE)
+  bool enabled = false;           // false: every thread runs SCHED_OTHER, unpinned
+  bool lock_memory = false;       // mlockall(MCL_CURRENT | MCL_FUTURE)
   ThreadRealtime laser{80, -1};
   ThreadRealtime camera{60, -1};
   ThreadRealtime pipeline{50, -1};
@@ -125,19 +125,19 @@ struct LoggingConfig {
 };
 
 struct HealthConfig {
-  int laser_timeout_ms = 500;   // no scan for this long: laser lost, 10..60000
-  int camera_timeout_ms = 500;  // no frame for this long: camera lost, 10..60000
+  int laser_timeout_ms = 500;     // no scan for this long: laser lost, 10..60000
+  int camera_timeout_ms = 500;    // no frame for this long: camera lost, 10..60000
 };
 
 struct QueueConfig {
-  int scans = 8;   // laser scan slots, 3..1024
-  int frames = 4;  // camera frame slots, 3..256
+  int scans = 8;                  // laser scan slots, 3..1024
+  int frames = 4;                 // camera frame slots, 3..256
 };
 
 struct RecordConfig {
-  std::filesystem::path dir;                  // empty: not recording (--record DIR overrides)
-  std::uint64_t max_bytes = 1ULL << 30;       // whole directory, 1 MiB..16 TiB
-  std::uint64_t segment_bytes = 64ULL << 20;  // one segment file, 64 KiB..max_bytes/2
+  std::filesystem::path dir;      // empty: not recording (--record DIR overrides)
+  std::uint64_t max_bytes = 1ULL << 30;      // whole directory, 1 MiB..16 TiB
+  std::uint64_t segment_bytes = 64ULL << 20; // one segment file, 64 KiB..max_bytes/2
 };
 
 // Where the sensors sit on the robot (robot frame: x forward, y left, z up, metres),
@@ -194,8 +194,7 @@ struct DaemonConfig {
 std::expected<DaemonConfig, ConfigErrors> load_config_file(const std::filesystem::path& file);
 
 // Validates YAML text; `file_name` is used in messages, `base_dir` resolves relative paths.
-std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml,
-                                                             std::string_view file_name,
+std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml, std::string_view file_name,
                                                              const std::filesystem::path& base_dir);
 
 std::string_view to_string(Backend b) noexcept;

@@ -98,9 +98,9 @@ struct SensorMount {
 enum class TiltProfile : std::uint8_t { triangle, sine };
 
 struct Tilt {
-  double min_rad = 0.15;  // least nose-down
-  double max_rad = 0.75;  // most nose-down
-  double period_s = 2.0;  // a full min -> max -> min cycle
+  double min_rad = 0.15;   // least nose-down
+  double max_rad = 0.75;   // most nose-down
+  double period_s = 2.0;   // a full min -> max -> min cycle
   TiltProfile profile = TiltProfile::triangle;
 };
 
@@ -113,8 +113,8 @@ struct Bobbing {
 struct RobotPath {
   Vec2 start_m = {};
   double heading_rad = 0.0;
-  double speed_mps = 0.0;       // 0: standing (Sidewalk sets); 0.75 (Outdoor sets)
-  double yaw_rate_radps = 0.0;  // 0: straight line
+  double speed_mps = 0.0;        // 0: standing (Sidewalk sets); 0.75 (Outdoor sets)
+  double yaw_rate_radps = 0.0;   // 0: straight line
   Bobbing bobbing;
 };
 
@@ -164,8 +164,8 @@ inline constexpr std::size_t kMaxSceneNameBytes = 128;
 // "file:line:column: key.path[i]: what is wrong"; errors: the same, one entry each (empty
 // for validate_scene's and an unknown built-in name's, which have no file).
 struct SceneError {
-  Error code =
-      Error::parse_error;  // parse_error (YAML), invalid_argument (values), io_error, capacity_exceeded
+  // parse_error (YAML syntax), invalid_argument (values), io_error, capacity_exceeded
+  Error code = Error::parse_error;
   std::string message;
   platform::ConfigErrors errors;
 };
@@ -198,7 +198,7 @@ std::span<const BuiltinScenario> builtin_scenarios() noexcept;
 SceneResult<Scene> load_scenario(const std::string& name_or_path);
 
 // The built-in scenario names: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3.
-inline constexpr std::array<std::string_view, 5> kBuiltinScenarios = {"sidewalk1", "sidewalk2", "outdoor1",
-                                                                      "outdoor2", "outdoor3"};
+inline constexpr std::array<std::string_view, 5> kBuiltinScenarios = {
+    "sidewalk1", "sidewalk2", "outdoor1", "outdoor2", "outdoor3"};
 
 }  // namespace footing::sim::world
