@@ -50,6 +50,19 @@ std::string number(double v) {
   return format_real(v);
 }
 
+// Decimal or 0x hexadecimal digits, all of them, without a sign.
+std::optional<std::uint64_t> parse_magnitude(std::string_view digits) {
+  int base = 10;
+  if (digits.size() > 2 && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+    base = 16;
+    digits.remove_prefix(2);
+  }
+  std::uint64_t n = 0;
+  const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n, base);
+  if (digits.empty() || ec != std::errc{} || ptr != digits.data() + digits.size()) return std::nullopt;
+  return n;
+}
+
 }  // namespace
 
 std::string format_real(double v) {
@@ -212,19 +225,12 @@ std::optional<std::int64_t> Section::parse_integer(std::string_view key, const Y
     negative = digits.front() == '-';
     digits.remove_prefix(1);
   }
-  int base = 10;
-  if (digits.size() > 2 && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
-    base = 16;
-    digits.remove_prefix(2);
-  }
-  std::uint64_t magnitude = 0;
-  const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), magnitude, base);
-  if (digits.empty() || ec != std::errc{} || ptr != digits.data() + digits.size() ||
-      magnitude > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+  const auto magnitude = parse_magnitude(digits);
+  if (!magnitude || *magnitude > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
     ctx_->error(file_, v.Mark(), key_path(key), "expected an integer, got " + describe(v));
     return std::nullopt;
   }
-  const auto signed_value = static_cast<std::int64_t>(magnitude);
+  const auto signed_value = static_cast<std::int64_t>(*magnitude);
   return negative ? -signed_value : signed_value;
 }
 
@@ -260,18 +266,12 @@ void Section::unsigned_integer(std::string_view key, std::uint64_t& out, Require
   const std::string s = v->IsScalar() && !quoted(*v) ? v->Scalar() : std::string();
   std::string_view digits = s;
   if (digits.starts_with('+')) digits.remove_prefix(1);
-  int base = 10;
-  if (digits.size() > 2 && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
-    base = 16;
-    digits.remove_prefix(2);
-  }
-  std::uint64_t n = 0;
-  const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n, base);
-  if (digits.empty() || ec != std::errc{} || ptr != digits.data() + digits.size()) {
+  const auto n = parse_magnitude(digits);
+  if (!n) {
     ctx_->error(file_, v->Mark(), key_path(key), "expected a non-negative integer, got " + describe(*v));
     return;
   }
-  out = n;
+  out = *n;
 }
 
 void Section::boolean(std::string_view key, bool& out, Requirement req) {
