@@ -18,7 +18,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const auto info = tools::parse_camera_info(text, "fuzz.yaml");
   if (!info) {
-    if (info.error().message.rfind("fuzz.yaml", 0) != 0) std::abort();
+    if (info.error().message.rfind("fuzz.yaml", 0) != 0 || info.error().errors.empty()) std::abort();
+    for (const auto& e : info.error().errors) {
+      if (e.file != "fuzz.yaml" || e.message.empty() || e.line < 0 || e.column < 0) std::abort();
+    }
     return 0;
   }
   if (info->width_px <= 0 || info->height_px <= 0) std::abort();

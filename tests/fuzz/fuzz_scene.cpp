@@ -1,12 +1,13 @@
 // libFuzzer target: the bench scene schema (scene.cpp) from YAML text. parse_scene must
 // return a value whatever the text (no exception escapes: libFuzzer reports one as a
 // crash): a scene that validates, with finite geometry and the documented counts, or an
-// error with a message.
+// error list whose entries each name the file and say something.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "footing/sim/world/scene.hpp"
@@ -53,11 +54,18 @@ void check_ok(const Scene& s) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  const auto scene = parse_scene(text);
+  const auto scene = parse_scene(text, "fuzz.yaml");
   if (scene) {
     check_ok(*scene);
-  } else if (scene.error().message.empty()) {
-    std::abort();
+    return 0;
+  }
+  // Every error has a file (the source name), a message and, past the YAML reader, a
+  // position; the message lists them all.
+  const SceneError& e = scene.error();
+  if (e.message.empty() || e.errors.empty()) std::abort();
+  for (const auto& one : e.errors) {
+    if (one.file != "fuzz.yaml" || one.message.empty() || one.line < 0 || one.column < 0) std::abort();
+    if (e.message.find(one.message) == std::string::npos) std::abort();
   }
   return 0;
 }
