@@ -340,19 +340,20 @@ TEST_CASE("footingd --check-config loads what start-up loads", "[footingd][input
        "sim.scene: " + (dir / "none.yaml").string() + ": cannot open"},
       {"unknown scene", sim_config("sim: {scene: nonesuch}\n"), "sim.scene: no built-in scenario 'nonesuch'"},
       {"tiny period", sim_config("sim: {scene: " + period + "}\n"),
-       "sim.scene: " + period + ": tilt.period_s: must be in"},
+       "sim.scene: " + period + ":2:18: tilt.period_s: 1e-300 is out of range [0.2, 60]"},
       {"open quote", sim_config("sim: {scene: " + quote + "}\n"),
-       "sim.scene: " + quote + ": line 4, column 8: unterminated"},
-      {"second document", sim_config("sim: {scene: " + two + "}\n"), "sim.scene: " + two + ": line "},
+       "sim.scene: " + quote + ":4:8: YAML syntax error: unterminated"},
+      {"second document", sim_config("sim: {scene: " + two + "}\n"),
+       "sim.scene: " + two + ":4:1: YAML syntax error: "},
       {"non-UTF-8 name", sim_config("sim: {scene: " + utf8 + "}\n"),
-       "sim.scene: " + utf8 + ": line 1, column 11: not UTF-8"},
+       "sim.scene: " + utf8 + ":1:11: YAML syntax error: not UTF-8"},
       {"self-intersecting", sim_config("sim: {scene: " + polygon + "}\n"),
-       "sim.scene: " + polygon + ": patches[0].polygon: intersects itself"},
+       "sim.scene: " + polygon + ":2:31: patches[0].polygon: intersects itself"},
       {"fx 1e308",
        write("robot.yaml",
              "laser: {backend: linux, device: /dev/null}\ncamera: {backend: linux, calibration_file: " + fx +
                  "}\ncan: {backend: linux}\nperception: {model_file: " + garbage + "}\n"),
-       fx + ":10: camera_matrix.data: fx 1e+308 is outside"},
+       fx + ":10:10: camera_matrix.data[0]: fx 1e+308 is out of range [32, 32000]"},
   };
   for (const Case& c : cases) {
     INFO(c.name);
