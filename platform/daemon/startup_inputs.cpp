@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "footing/intensity/model_codec.hpp"
-#include "footing/platform/yaml_document.hpp"
+#include "footing/platform/read_file.hpp"
 #include "footing/daemon/sim_devices.hpp"
 
 namespace footing::daemon {
@@ -17,9 +17,8 @@ namespace {
 constexpr std::size_t kMaxModelFileBytes = std::size_t{64} << 20;
 
 Detailed<intensity::IntensityModel> load_model(const std::filesystem::path& file) {
-  auto bytes = platform::read_text_file_capped(file, kMaxModelFileBytes);
-  if (!bytes)
-    return fail(bytes.error().code, "perception.model_file: " + file.string() + ": " + bytes.error().message);
+  auto bytes = platform::read_file(file, kMaxModelFileBytes);
+  if (!bytes) return std::unexpected(prefixed("perception.model_file", std::move(bytes.error())));
   const std::vector<std::uint8_t> data(bytes->begin(), bytes->end());
   auto m = intensity::decode_model(data);
   if (!m) return std::unexpected(prefixed("perception.model_file: " + file.string(), std::move(m.error())));

@@ -10,15 +10,20 @@
 #include <string>
 #include <string_view>
 
-#include "footing/core/detailed_error.hpp"
 #include "footing/geometry/camera_model.hpp"
+#include "footing/platform/config_error.hpp"
 
 namespace footing::geometry::tools {
 
-// Errors are DetailedErrors (parse_error; a file that cannot be read keeps the reader's
-// code) whose message names the source, the line and the field:
-// "cam.yaml:4: camera_matrix.data: ..."
-Detailed<CameraIntrinsics> parse_camera_info(std::string_view text, const std::string& source_name);
-Detailed<CameraIntrinsics> load_camera_info(const std::string& path);
+// Every error of the file at once (the schema layer, footing/platform/yaml_schema.hpp),
+// each with the source, line:column and key path:
+// "cam.yaml:7:10: camera_matrix.data[0]: fx 1e+308 is out of range [32, 32000]".
+// A DetailedError (parse_error; a file that cannot be read keeps the reader's code) whose
+// message is all of them, one per line; errors the same, one entry each.
+using LoadError = platform::FileErrors;
+
+std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view text,
+                                                             const std::string& source_name);
+std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path);
 
 }  // namespace footing::geometry::tools
