@@ -215,6 +215,12 @@ Detailed<ImageRgb8> read_png(const std::string& path) {
   png_set_user_limits(st.png, static_cast<png_uint_32>(kMaxImageSide),
                       static_cast<png_uint_32>(kMaxImageSide));
   png_set_chunk_malloc_max(st.png, 8U << 20);
+  // The chunk malloc cap does not cover the text, profile and palette-suggestion chunks:
+  // libpng 1.6 allocates their declared length (up to 2^31 - 1) before reading a byte,
+  // so a 70-byte file declaring a 1.9 GB zTXt reserved 1.9 GB (fuzz_image_io's finding
+  // png_ztxt_declared_1_9GB). Footing uses none of them: they are skipped unread.
+  static constexpr png_byte kSkipped[] = "iCCP\0sPLT\0tEXt\0zTXt\0iTXt\0eXIf\0";
+  png_set_keep_unknown_chunks(st.png, PNG_HANDLE_CHUNK_NEVER, kSkipped, 6);
   if (!png_guarded_header(st, f.get()))
     return io_fail(Error::parse_error, path, std::string("PNG: ") + st.message);
   if (auto ok = check_size(path, "PNG", st.width, st.height); !ok) return std::unexpected(ok.error());
