@@ -248,7 +248,7 @@ std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view ya
 
 std::expected<DaemonConfig, ConfigErrors> load_config_file(const fs::path& file) {
   auto text = read_file(file, kMaxConfigYamlBytes);
-  if (!text) return std::unexpected(file_errors(file.string(), std::move(text.error())).errors);
+  if (!text) return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", reason_after_path(file.string(), text.error())}});
   fs::path base = file.parent_path();
   if (base.empty()) base = ".";
   return load_config_string(*text, file.string(), base);

@@ -20,12 +20,16 @@ std::string format(const ConfigErrors& errors) {
   return out;
 }
 
-FileErrors file_errors(const std::string& path, DetailedError e) {
+std::string reason_after_path(const std::string& path, const DetailedError& e) {
   std::string_view reason = e.message;
   const std::string prefix = path + ": ";
   if (reason.starts_with(prefix)) reason.remove_prefix(prefix.size());
+  return std::string(reason);
+}
+
+FileErrors file_errors(const std::string& path, DetailedError e) {
   FileErrors out;
-  out.errors.push_back({path, 0, 0, "", std::string(reason)});
+  out.errors.push_back({path, 0, 0, "", reason_after_path(path, e)});
   out.code = e.code;
   out.message = std::move(e.message);
   return out;

@@ -210,10 +210,7 @@ std::expected<YAML::Node, YamlError> parse_yaml_document(std::string_view text, 
 std::expected<YAML::Node, YamlError> load_yaml_file(const std::filesystem::path& file,
                                                     std::size_t max_bytes) {
   auto text = read_file(file, max_bytes);
-  if (!text) {
-    const Error code = text.error().code;
-    return std::unexpected(YamlError{code, 0, 0, file_errors(file.string(), std::move(text.error())).errors[0].message});
-  }
+  if (!text) return std::unexpected(YamlError{text.error().code, 0, 0, reason_after_path(file.string(), text.error())});
   return parse_yaml_document(*text, max_bytes);
 }
 

@@ -35,6 +35,10 @@ struct FileErrors : DetailedError {
   ConfigErrors errors;
 };
 
+// A read_file() error's message without the "path: " it starts with (the reason alone,
+// for an entry that names the file in its own field).
+std::string reason_after_path(const std::string& path, const DetailedError& e);
+
 // code and message as given, errors: one entry for the whole file (a file that cannot be
 // read: read_file()'s error, whose message starts with the path).
 FileErrors file_errors(const std::string& path, DetailedError e);
