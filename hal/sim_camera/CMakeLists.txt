@@ -3,6 +3,6 @@
 # code as the V4L2 backend (hal/pixel_format), so the bench exercises the real decode
 # path and its error counters.
 footing_library(hal_sim_camera MODULE hal ALLOWED core EXTERNAL footing_dep::turbojpeg
-  SOURCES src/simulated_camera.cpp src/frame_encoder.cpp
+  SOURCES src/sim_camera.cpp src/frame_encoder.cpp
   PUBLIC_LIBS footing::hal_interfaces footing::hal_pixel_format
   PRIVATE_LIBS footing_dep::turbojpeg)

@@ -25,7 +25,7 @@ bool same(const loco::TerrainZones& a, const loco::TerrainZones& b) noexcept {
 
 }  // namespace
 
-CanMonitor::CanMonitor(hal::SimulatedCanWire& wire, platform::Logger& log) : bus_(wire, 1024), log_(log) {
+CanMonitor::CanMonitor(hal::SimCanWire& wire, platform::Logger& log) : bus_(wire, 1024), log_(log) {
   (void)bus_.open();
 }
 

@@ -15,7 +15,7 @@
 #include "footing/daemon/can_monitor.hpp"
 #include "footing/daemon/device_factory.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
-#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/sim_can_bus.hpp"
 #include "footing/platform/image_io.hpp"
 
 #ifndef FOOTING_VERSION

@@ -162,8 +162,8 @@ Detailed<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Cloc
 
 SimCanDevice make_sim_can(const Clock& clock, std::size_t rx_capacity) {
   SimCanDevice out;
-  out.wire = std::make_unique<hal::SimulatedCanWire>(clock);
-  out.bus = std::make_unique<hal::SimulatedCanBus>(*out.wire, rx_capacity);
+  out.wire = std::make_unique<hal::SimCanWire>(clock);
+  out.bus = std::make_unique<hal::SimCanBus>(*out.wire, rx_capacity);
   return out;
 }
 

@@ -31,10 +31,10 @@ class WorldDevices final : public SimDevices {
   }
   std::unique_ptr<hal::Camera> make_camera(const Clock& clock, const platform::CameraConfig& camera,
                                            platform::SimCameraSource source) const override {
-    const hal::SimulatedCameraConfig cc{.width = camera.width,
-                                        .height = camera.height,
-                                        .fps = static_cast<double>(camera.fps),
-                                        .format = pixel_format(camera.pixel_format)};
+    const hal::SimCameraConfig cc{.width = camera.width,
+                                  .height = camera.height,
+                                  .fps = static_cast<double>(camera.fps),
+                                  .format = pixel_format(camera.pixel_format)};
     return world_->make_camera(
         clock, cc,
         source == platform::SimCameraSource::still ? sim::CameraSource::still : sim::CameraSource::render);

@@ -2,10 +2,10 @@
 
 #include "footing/core/clock.hpp"
 
-using footing::SimulatedClock;
+using footing::SimClock;
 
 TEST_CASE("simulated clock moves only when told and never backwards") {
-  SimulatedClock clock(100);
+  SimClock clock(100);
   CHECK(clock.now_ns() == 100);
   clock.advance_ns(50);
   CHECK(clock.now_ns() == 150);

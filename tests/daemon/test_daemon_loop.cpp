@@ -1,4 +1,4 @@
-// The composition root's loop on a SimulatedClock: zero allocations per cycle after
+// The composition root's loop on a SimClock: zero allocations per cycle after
 // warm-up (the global allocator is replaced), health transitions, the heartbeat always
 // sent, and replay of a recording at any speed with the same results. Every case runs
 // the path footingd ships: the terrain pipeline is the one producer of what goes on the
@@ -17,7 +17,7 @@
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
 #include "footing/hal/sim/sim_scip_sensor.hpp"
-#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/sim_can_bus.hpp"
 #include "footing/locomotion_if/codec.hpp"
 #include "footing/platform/config.hpp"
 
@@ -65,7 +65,7 @@ void produce_frame(CompositionRoot& root, Nanoseconds stamp_ns) {
 
 // The other node on the simulated bus: what the gait controller receives, decoded.
 struct GaitControllerNode {
-  GaitControllerNode(hal::SimulatedCanWire& wire, std::uint32_t base_id) : bus(wire, 4096), base(base_id) {
+  GaitControllerNode(hal::SimCanWire& wire, std::uint32_t base_id) : bus(wire, 4096), base(base_id) {
     REQUIRE(bus.open());
   }
   // Takes every frame off the bus; the newest of each message is kept.
@@ -81,7 +81,7 @@ struct GaitControllerNode {
       }
     }
   }
-  hal::SimulatedCanBus bus;
+  hal::SimCanBus bus;
   std::uint32_t base;
   loco::PerceptionStatus status{};
   loco::TerrainZones zones{};
@@ -102,7 +102,7 @@ bool all_unknown(const loco::TerrainZones& z) {
 
 TEST_CASE("after warm-up the loop allocates nothing per cycle", "[daemon][alloc]") {
   const DaemonConfig cfg = sim_config();
-  SimulatedClock clock(kNsPerS);
+  SimClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.level = LogLevel::debug, .stderr_fd = null.fd});
   auto root = CompositionRoot::build(cfg, clock, log, {.devices = footing::daemon::Devices::pipeline});
@@ -200,7 +200,7 @@ TEST_CASE("replaying through the whole pipeline (driver, decode, segmentation, c
   fs::remove_all(dir);
   write_sim_recording(dir, 12);
   DaemonConfig cfg = sim_config();
-  SimulatedClock clock(kNsPerS);
+  SimClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.level = LogLevel::debug, .stderr_fd = null.fd});
   auto root = CompositionRoot::build(cfg, clock, log, {.replay_dir = dir, .replay_speed = 1.0});
@@ -241,7 +241,7 @@ TEST_CASE("the overlay tints the last image with the terrain palette's colours",
   const fs::path dir = fs::temp_directory_path() / ("footing-overlay-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   write_sim_recording(dir, 3);
-  SimulatedClock clock(kNsPerS);
+  SimClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.stderr_fd = null.fd});
   auto root = CompositionRoot::build(sim_config(), clock, log, {.replay_dir = dir, .replay_speed = 1.0});
@@ -285,7 +285,7 @@ TEST_CASE("a tilt switch that stops firing makes the tilt unit a fault in the he
   const fs::path dir = fs::temp_directory_path() / ("footing-tilt-stale-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   write_sim_recording(dir, 10, /*index_until_ms=*/3000);  // index events at 0.1 s and 2.1 s only
-  SimulatedClock clock(kNsPerS);
+  SimClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.level = LogLevel::debug, .stderr_fd = null.fd});
   auto root = CompositionRoot::build(sim_config(), clock, log, {.replay_dir = dir, .replay_speed = 1.0});
@@ -315,7 +315,7 @@ TEST_CASE(
   fs::remove_all(dir);
   write_sim_recording(dir, 12, 1 << 30, /*laser_gap=*/{7000, 9000}, /*camera_gap=*/{3000, 5000});
   const DaemonConfig cfg = sim_config();  // laser and camera timeouts 500 ms
-  SimulatedClock clock(kNsPerS);
+  SimClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.stderr_fd = null.fd});
   auto root = CompositionRoot::build(cfg, clock, log, {.replay_dir = dir, .replay_speed = 1.0});
@@ -402,7 +402,7 @@ TEST_CASE("a recording replays completely, in order, with identical results at a
   }
   const DaemonConfig cfg = sim_config();
   auto replay = [&](double speed, Nanoseconds step_ns) {
-    SimulatedClock clock(500 * kNsPerS);
+    SimClock clock(500 * kNsPerS);
     NullFd null;
     Logger log(clock, {.stderr_fd = null.fd});
     auto root = CompositionRoot::build(cfg, clock, log, {.replay_dir = dir, .replay_speed = speed});
@@ -474,7 +474,7 @@ TEST_CASE(
     "and reported",
     "[daemon][can]") {
   const DaemonConfig cfg = sim_config();
-  SimulatedClock clock(kNsPerS);
+  SimClock clock(kNsPerS);
   NullFd null;
   Logger log(clock, {.stderr_fd = null.fd});
   auto root = CompositionRoot::build(cfg, clock, log, {.devices = footing::daemon::Devices::pipeline});

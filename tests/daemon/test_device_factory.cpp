@@ -10,7 +10,7 @@
 
 using footing::Error;
 using footing::kNsPerMs;
-using footing::SimulatedClock;
+using footing::SimClock;
 namespace fd = footing::daemon;
 namespace platform = footing::platform;
 namespace onboard_core = footing::onboard_core;
@@ -76,13 +76,13 @@ TEST_CASE("hokuyo_config takes the window, the cluster and the command from lase
 }
 
 TEST_CASE("make_can: a simulated wire other nodes can listen on, or SocketCAN") {
-  SimulatedClock clock(1'000 * kNsPerMs);
+  SimClock clock(1'000 * kNsPerMs);
   platform::CanConfig can;
   can.backend = platform::Backend::sim;
   auto sim = fd::make_can(can, clock);
   REQUIRE(sim.wire != nullptr);
   REQUIRE(sim.bus != nullptr);
-  footing::hal::SimulatedCanBus listener(*sim.wire, 4);
+  footing::hal::SimCanBus listener(*sim.wire, 4);
   REQUIRE(sim.bus->open());
   REQUIRE(listener.open());
   footing::hal::CanFrame frame;
@@ -104,7 +104,7 @@ TEST_CASE("make_can: a simulated wire other nodes can listen on, or SocketCAN") 
 }
 
 TEST_CASE("the simulated family without simulated devices is refused with a message") {
-  SimulatedClock clock;
+  SimClock clock;
   platform::DaemonConfig config;
   config.laser.backend = platform::Backend::sim;
   config.camera.backend = platform::Backend::sim;
@@ -127,7 +127,7 @@ TEST_CASE("the simulated family without simulated devices is refused with a mess
 }
 
 TEST_CASE("make_laser: the Linux laser is the Hokuyo driver on laser.device, opened later") {
-  SimulatedClock clock;
+  SimClock clock;
   platform::DaemonConfig config;
   config.laser.backend = platform::Backend::linux_device;
   config.laser.device = "/nonexistent/hokuyo";

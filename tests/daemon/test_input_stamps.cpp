@@ -11,7 +11,7 @@
 
 #include "footing/core/time_math.hpp"
 #include "footing/daemon/can_monitor.hpp"
-#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/sim_can_bus.hpp"
 #include "footing/platform/log.hpp"
 
 using namespace footing;
@@ -31,13 +31,13 @@ TEST_CASE("the CAN monitor takes any stamps: INT64_MAX, INT64_MIN, backwards", "
   const Nanoseconds first =
       GENERATE(std::numeric_limits<Nanoseconds>::min(), Nanoseconds{-1}, Nanoseconds{0},
                std::numeric_limits<Nanoseconds>::max() - 1, std::numeric_limits<Nanoseconds>::max());
-  SimulatedClock clock(0);
+  SimClock clock(0);
   clock.set_ns(first > 0 ? first : 0);
-  hal::SimulatedCanWire wire(clock);
+  hal::SimCanWire wire(clock);
   NullFd null;
   platform::Logger log(clock, {.level = platform::LogLevel::error, .stderr_fd = null.fd});
   daemon::CanMonitor monitor(wire, log);
-  hal::SimulatedCanBus sender(wire, 16);
+  hal::SimCanBus sender(wire, 16);
   REQUIRE(sender.open());
   hal::CanFrame f;
   f.id = 0x100;

@@ -52,7 +52,7 @@ hal::hokuyo::HokuyoConfig me_window() {
 // A logger writing to /dev/null (the lines are the program tests' business).
 struct NullLog {
   int fd = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
-  SimulatedClock clock{0};
+  SimClock clock{0};
   platform::Logger log{clock, {.level = platform::LogLevel::debug, .stderr_fd = fd}};
   ~NullLog() { ::close(fd); }
 };

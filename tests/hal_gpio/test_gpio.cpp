@@ -11,7 +11,7 @@ using namespace footing::hal;
 using namespace footing::hal::gpio;
 
 TEST_CASE("scripted line releases edges as the clock reaches them") {
-  SimulatedClock clock(100);
+  SimClock clock(100);
   sim::ScriptedGpioInput line(clock);
   REQUIRE(line.push({Edge::rising, 150}));
   REQUIRE(line.push({Edge::falling, 300}));
@@ -28,7 +28,7 @@ TEST_CASE("scripted line releases edges as the clock reaches them") {
 }
 
 TEST_CASE("e-stop latches on its edge, releases on the other, fails safe") {
-  SimulatedClock clock(0);
+  SimClock clock(0);
   sim::ScriptedGpioInput line(clock);
   EStopMonitor estop(line, Edge::falling);  // active-low button
   estop.poll();
@@ -55,7 +55,7 @@ TEST_CASE("e-stop latches on its edge, releases on the other, fails safe") {
 }
 
 TEST_CASE("scanner sync pulses stamp scans") {
-  SimulatedClock clock(0);
+  SimClock clock(0);
   sim::ScriptedGpioInput line(clock);
   SyncPulseMatcher sync;
   // One pulse per 25 ms scan, each scan arrives over USB 3..9 ms after its pulse.

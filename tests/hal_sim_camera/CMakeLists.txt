@@ -1,1 +1,1 @@
-footing_add_test(sim_camera SOURCES test_simulated_camera.cpp LIBS footing::hal_sim_camera)
+footing_add_test(sim_camera SOURCES test_sim_camera.cpp LIBS footing::hal_sim_camera)

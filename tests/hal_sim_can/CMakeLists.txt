@@ -1,1 +1,1 @@
-footing_add_test(sim_can SOURCES test_simulated_can_bus.cpp LIBS footing::hal_sim_can)
+footing_add_test(sim_can SOURCES test_sim_can_bus.cpp LIBS footing::hal_sim_can)

@@ -1,6 +1,6 @@
 // The tilt model against scripted sweeps: a servo running a little off its commanded
 // period, index events with jitter, bounces and a missed event; and the sysfs tilt unit
-// driving a scratch PWM directory from a SimulatedClock with scripted index events.
+// driving a scratch PWM directory from a SimClock with scripted index events.
 #include <catch2/catch.hpp>
 
 #include <stdlib.h>
@@ -91,7 +91,7 @@ TEST_CASE("sysfs tilt unit commands the profile and answers from index events") 
     return v;
   };
 
-  SimulatedClock clock(1'000 * kNsPerS);
+  SimClock clock(1'000 * kNsPerS);
   sim::ScriptedGpioInput index(clock);
   TiltConfig cfg;
   cfg.pwm_root = root;

@@ -53,7 +53,7 @@ std::size_t count_lines(const std::string& s) {
 }  // namespace
 
 TEST_CASE("a line is logfmt with time, level, site, message and typed fields", "[log]") {
-  SimulatedClock clock(12 * kNsPerS + 345'678'000);
+  SimClock clock(12 * kNsPerS + 345'678'000);
   Pipe p;
   Logger log(clock, {.level = LogLevel::info, .stderr_fd = p.w});
   LogSite site("laser.lost");
@@ -67,7 +67,7 @@ TEST_CASE("a line is logfmt with time, level, site, message and typed fields", "
 }
 
 TEST_CASE("lines below the level are dropped and not counted as suppressed", "[log]") {
-  SimulatedClock clock;
+  SimClock clock;
   Pipe p;
   Logger log(clock, {.level = LogLevel::warn, .stderr_fd = p.w});
   FOOTING_LOG(log, LogLevel::info, "test.info", "hidden");
@@ -80,7 +80,7 @@ TEST_CASE("lines below the level are dropped and not counted as suppressed", "[l
 }
 
 TEST_CASE("each site has a token bucket; suppressed lines are counted and reported", "[log]") {
-  SimulatedClock clock;
+  SimClock clock;
   Pipe p;
   Logger log(clock, {.rate_limit_per_s = 2.0, .burst = 3, .stderr_fd = p.w});
   LogSite noisy("can.tx_error");
@@ -108,7 +108,7 @@ TEST_CASE("each site has a token bucket; suppressed lines are counted and report
 }
 
 TEST_CASE("over-long lines are truncated, marked and counted", "[log]") {
-  SimulatedClock clock;
+  SimClock clock;
   Pipe p;
   Logger log(clock, {.stderr_fd = p.w});
   LogSite site("test.long");
@@ -130,7 +130,7 @@ TEST_CASE("the journal sink speaks the native datagram protocol", "[log]") {
   std::strncpy(addr.sun_path, path.c_str(), sizeof addr.sun_path - 1);
   REQUIRE(::bind(server, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0);
 
-  SimulatedClock clock;
+  SimClock clock;
   Pipe p;
   Logger log(clock, {.sink = LogSink::journal, .journal_socket = path, .stderr_fd = p.w});
   LogSite site("laser.lost");
@@ -156,7 +156,7 @@ TEST_CASE("the journal sink speaks the native datagram protocol", "[log]") {
 }
 
 TEST_CASE("logging allocates nothing", "[log][alloc]") {
-  SimulatedClock clock;
+  SimClock clock;
   Pipe p;
   Logger log(clock, {.rate_limit_per_s = 1000.0, .burst = 1000, .stderr_fd = p.w});
   LogSite site("test.alloc");

@@ -16,7 +16,7 @@ struct Rig {
   world::World world{world::load_scenario("sidewalk1").value()};
   WorldRangeSource source{world};
   hal::sim::SimScipSensor sensor{hal::sim::SimSensorModel{}, source};
-  SimulatedClock clock{1'000 * kNsPerS};
+  SimClock clock{1'000 * kNsPerS};
   SimLinkTransport* link = nullptr;
   std::unique_ptr<hal::hokuyo::HokuyoScanner> scanner;
 

@@ -128,7 +128,7 @@ TEST_CASE("a scan sees the ground ahead, nothing above, and repeats with the see
   REQUIRE(g.step_count() == 1081);
   CHECK(g.step_angle_rad(540) == 0.0);
   CHECK(g.step_angle_rad(0) == Approx(-135.0 * std::numbers::pi / 180.0));
-  std::vector<SimulatedReturn> a(g.step_count()), b(g.step_count());
+  std::vector<SimReturn> a(g.step_count()), b(g.step_count());
   const float tilt = 0.3F;  // nose down
   REQUIRE(w.scan(0, tilt, a, g));
   // The front step hits the ground at 0.38 / sin(tilt), straight ahead.
@@ -161,7 +161,7 @@ TEST_CASE("a scan sees the ground ahead, nothing above, and repeats with the see
   const double t540_s = static_cast<double>(540 * moving.step_period_ns()) * 1e-9;
   CHECK(b[540].true_range_m == Approx(0.38 / std::sin(0.3 + t540_s)).epsilon(1e-5));
   // Wrong buffer size is refused.
-  std::vector<SimulatedReturn> small(10);
+  std::vector<SimReturn> small(10);
   CHECK(w.scan(0, tilt, small, g).error() == footing::Error::invalid_argument);
 }
 
@@ -172,13 +172,13 @@ TEST_CASE("the simulated laser scans one second of a sweep, scan after scan", "[
   REQUIRE(scene);
   const World w(*scene);
   const ScanGeometry g;
-  std::vector<SimulatedReturn> out(g.step_count());
+  std::vector<SimReturn> out(g.step_count());
   for (int k = 0; k < 40; ++k) {
     const footing::Nanoseconds t = k * g.scan_period_ns;
     REQUIRE(w.scan(t, static_cast<float>(w.tilt_at_rad(t)), out, g));
     // Every scan of the nod sees terrain ahead (outdoor1 is ground all round).
-    const auto on_terrain = std::count_if(out.begin(), out.end(),
-                                          [](const SimulatedReturn& r) { return r.truth != TerrainClass::unknown; });
+    const auto on_terrain = std::count_if(
+        out.begin(), out.end(), [](const SimReturn& r) { return r.truth != TerrainClass::unknown; });
     INFO("scan " << k);
     CHECK(on_terrain > 100);
   }

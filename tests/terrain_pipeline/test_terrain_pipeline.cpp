@@ -225,7 +225,7 @@ struct Rig {
     }
   }
 
-  SimulatedClock clock{10 * kNsPerS};
+  SimClock clock{10 * kNsPerS};
   intensity::IntensityModel model;
   intensity::Classifier classifier;
   geometry::CameraModel camera;

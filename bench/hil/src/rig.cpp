@@ -45,15 +45,15 @@ Detailed<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const Benc
   const world::CameraMount& cm = scene.sensor.camera;
   const world::World* w = r.world.get();
   const Nanoseconds t0 = r.t0_ns;
-  r.camera = std::make_unique<hal::SimulatedCamera>(
+  r.camera = std::make_unique<hal::SimCamera>(
       r.clock,
-      hal::SimulatedCameraConfig{
+      hal::SimCameraConfig{
           .width = cm.width_px, .height = cm.height_px, .fps = o.camera_fps, .format = o.camera_format},
       [w, t0](Nanoseconds stamp_ns, ImageRgb8& img) { w->render(stamp_ns - t0, img); });
 
   // CAN: footingd's node and the gait controller's on one simulated wire.
   r.can = daemon::make_sim_can(r.clock, kOnboardCanRxFrames);
-  r.rx = std::make_unique<hal::SimulatedCanBus>(*r.can.wire, kGaitCanRxFrames);
+  r.rx = std::make_unique<hal::SimCanBus>(*r.can.wire, kGaitCanRxFrames);
   (void)r.can.bus->open();
   (void)r.rx->open();
   r.tx_sink = std::make_unique<onboard_core::CanBusFrameSink>(*r.can.bus);

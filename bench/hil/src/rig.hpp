@@ -8,7 +8,7 @@
 // controller's node on the wire.
 //
 //   world --ray cast--> SimScipSensor --SimLinkTransport--> HokuyoScanner (real driver)
-//   world --render--> SimulatedCamera (real YUYV/MJPEG decode)
+//   world --render--> SimCamera (real YUYV/MJPEG decode)
 //   TerrainPipeline --CanBusFrameSink--> can.bus ~~ wire ~~> rx (the gait controller)
 #pragma once
 
@@ -22,8 +22,8 @@
 #include "footing/geometry/camera_model.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/sim/sim_scip_sensor.hpp"
-#include "footing/hal/sim_camera/simulated_camera.hpp"
-#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/sim_camera/sim_camera.hpp"
+#include "footing/hal/sim_can/sim_can_bus.hpp"
 #include "footing/intensity/classifier.hpp"
 #include "footing/onboard_core/frame_sink.hpp"
 #include "footing/onboard_core/terrain_pipeline.hpp"
@@ -60,16 +60,16 @@ struct Rig {
   Detailed<void> start();
 
   std::unique_ptr<world::World> world;
-  SimulatedClock clock{1'000 * kNsPerS};
+  SimClock clock{1'000 * kNsPerS};
   Nanoseconds t0_ns = 0;  // world time 0: the sensor's power-on
   std::unique_ptr<sim::WorldRangeSource> source;
   hal::sim::SimSensorModel sensor_model;
   std::unique_ptr<hal::sim::SimScipSensor> sensor;
   sim::SimLinkTransport* link = nullptr;  // owned by scanner
   std::unique_ptr<hal::hokuyo::HokuyoScanner> scanner;
-  std::unique_ptr<hal::SimulatedCamera> camera;
+  std::unique_ptr<hal::SimCamera> camera;
   daemon::SimCanDevice can;                            // footingd's node and the wire
-  std::unique_ptr<hal::SimulatedCanBus> rx;            // the gait controller's node
+  std::unique_ptr<hal::SimCanBus> rx;                  // the gait controller's node
   std::unique_ptr<onboard_core::CanBusFrameSink> tx_sink;  // the pipeline's frames onto can.bus
   std::unique_ptr<geometry::CameraModel> camera_model;
   std::unique_ptr<WorldPoses> poses;

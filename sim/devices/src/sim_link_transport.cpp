@@ -5,9 +5,12 @@
 
 namespace footing::sim {
 
-SimLinkTransport::SimLinkTransport(hal::sim::SimScipSensor& sensor, SimulatedClock& clock, Nanoseconds time_zero_ns,
+SimLinkTransport::SimLinkTransport(hal::sim::SimScipSensor& sensor, SimClock& clock, Nanoseconds time_zero_ns,
                                    Nanoseconds step_ns)
-    : sensor_(sensor), clock_(clock), time_zero_ns_(time_zero_ns), step_ns_(std::max<Nanoseconds>(step_ns, 1)) {
+    : sensor_(sensor),
+      clock_(clock),
+      time_zero_ns_(time_zero_ns),
+      step_ns_(std::max<Nanoseconds>(step_ns, 1)) {
   pending_.reserve(64 * 1024);
 }
 

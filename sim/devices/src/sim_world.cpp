@@ -67,23 +67,22 @@ Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {
   return ok();
 }
 
-std::unique_ptr<hal::Camera> SimWorld::make_camera(const Clock& clock, const hal::SimulatedCameraConfig& cc,
+std::unique_ptr<hal::Camera> SimWorld::make_camera(const Clock& clock, const hal::SimCameraConfig& cc,
                                                    CameraSource source) const {
   const world::World* w = world_.get();
   const Nanoseconds* t0 = &t0_ns_;
   if (source == CameraSource::still) {
     // One rendering, reused: keeps the simulation's cost out of a benchmark.
     auto still = std::make_shared<ImageRgb8>();
-    return std::make_unique<hal::SimulatedCamera>(
-        clock, cc, [w, t0, still](Nanoseconds stamp_ns, ImageRgb8& out) {
-          if (still->width == 0) {
-            still->resize(out.width, out.height);
-            w->render(stamp_ns - *t0, *still);
-          }
-          std::copy(still->data.begin(), still->data.end(), out.data.begin());
-        });
+    return std::make_unique<hal::SimCamera>(clock, cc, [w, t0, still](Nanoseconds stamp_ns, ImageRgb8& out) {
+      if (still->width == 0) {
+        still->resize(out.width, out.height);
+        w->render(stamp_ns - *t0, *still);
+      }
+      std::copy(still->data.begin(), still->data.end(), out.data.begin());
+    });
   }
-  return std::make_unique<hal::SimulatedCamera>(
+  return std::make_unique<hal::SimCamera>(
       clock, cc, [w, t0](Nanoseconds stamp_ns, ImageRgb8& out) { w->render(stamp_ns - *t0, out); });
 }
 

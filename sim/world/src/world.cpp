@@ -406,7 +406,7 @@ Eigen::Isometry3d World::camera_pose(Nanoseconds t_ns) const noexcept {
   return pose;
 }
 
-Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimulatedReturn> out,
+Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
                    const ScanGeometry& geometry) const noexcept {
   if (out.size() != geometry.step_count() || geometry.steps_per_rev == 0) return fail(Error::invalid_argument);
   Rng rng(scene_.seed, mix64(static_cast<std::uint64_t>(t_ns)) ^ 0x1A5E4ULL);
@@ -419,10 +419,10 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimulatedReturn> 
     const Eigen::Isometry3d pose = laser_pose(t_ns + dt_ns, tilt);
     const double a = geometry.step_angle_rad(step);
     const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
-    SimulatedReturn& r = out[i];
+    SimReturn& r = out[i];
     const auto hit = cast(pose.translation(), dir, max_range + 0.5);
     if (!hit) {
-      r = SimulatedReturn{kScipNoObject, 0, TerrainClass::unknown, kNaN, kNaN, kNaN, kNaN, kNaN};
+      r = SimReturn{kScipNoObject, 0, TerrainClass::unknown, kNaN, kNaN, kNaN, kNaN, kNaN};
       continue;
     }
     const LaserSample s = sample_return(scene_.laser, hit->material, hit->range_m, hit->incidence_rad, rng);

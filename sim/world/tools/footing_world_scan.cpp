@@ -53,7 +53,7 @@ int scan(const Options& o) {
     std::fputs("t_s,step,tilt_rad,range_mm_or_code,intensity,truth,x_m,y_m,z_m,true_range_m,incidence_rad\n", out);
   }
   const fw::ScanGeometry geometry;
-  std::vector<fw::SimulatedReturn> steps(geometry.step_count());
+  std::vector<fw::SimReturn> steps(geometry.step_count());
   const auto scans = static_cast<long>(std::ceil(seconds * 40.0));
   std::array<unsigned long long, footing::kTerrainClassCount> valid{}, errors{};
   std::array<double, footing::kTerrainClassCount> intensity_sum{};

@@ -1,6 +1,6 @@
 // Time in Footing: signed 64-bit nanoseconds on a monotonic clock. Every sample carries
 // a stamp from this clock. Code never reads the system clock directly: it is handed a
-// Clock, so tests and the bench run on SimulatedClock and are reproducible.
+// Clock, so tests and the bench run on SimClock and are reproducible.
 #pragma once
 
 #include <atomic>
@@ -23,9 +23,9 @@ class Clock {
 
 // A clock that moves only when told to. Thread-safe: readers on other threads see
 // the latest set_ns/advance_ns. Time never goes backwards (set_ns to the past is ignored).
-class SimulatedClock final : public Clock {
+class SimClock final : public Clock {
  public:
-  explicit SimulatedClock(Nanoseconds start_ns = 0) noexcept : now_ns_(start_ns) {}
+  explicit SimClock(Nanoseconds start_ns = 0) noexcept : now_ns_(start_ns) {}
 
   [[nodiscard]] Nanoseconds now_ns() const noexcept override {
     return now_ns_.load(std::memory_order_acquire);

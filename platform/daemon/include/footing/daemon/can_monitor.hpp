@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/sim_can_bus.hpp"
 #include "footing/locomotion_if/gait_selector.hpp"
 #include "footing/locomotion_if/receiver.hpp"
 #include "footing/platform/log.hpp"
@@ -19,7 +19,7 @@ namespace footing::daemon {
 
 class CanMonitor {
  public:
-  CanMonitor(hal::SimulatedCanWire& wire, platform::Logger& log);
+  CanMonitor(hal::SimCanWire& wire, platform::Logger& log);
   // Receives what is on the bus and decides at most every 20 ms. now_ns: host clock, or
   // a replay's recorded stamps (any value: the arithmetic saturates).
   void poll(Nanoseconds now_ns) noexcept;
@@ -28,7 +28,7 @@ class CanMonitor {
   [[nodiscard]] std::uint32_t gait_switches() const noexcept { return selector_.switches(); }
 
  private:
-  hal::SimulatedCanBus bus_;
+  hal::SimCanBus bus_;
   platform::Logger& log_;
   loco::TerrainReceiver receiver_;
   loco::GaitSelector selector_;

@@ -56,7 +56,7 @@
 #include "footing/segmentation/felzenszwalb.hpp"
 
 namespace footing::hal {
-class SimulatedCanWire;
+class SimCanWire;
 namespace hokuyo {
 class HokuyoScanner;
 }
@@ -117,7 +117,7 @@ struct PipelineFigures {
 class CompositionRoot {
  public:
   // Builds from a validated configuration. `clock` is the host's clock (a
-  // SimulatedClock in tests); `log` must outlive the root. Error::io_error when the
+  // SimClock in tests); `log` must outlive the root. Error::io_error when the
   // recording or the replay directory cannot be opened.
   static Result<std::unique_ptr<CompositionRoot>> build(const platform::DaemonConfig& config,
                                                         const Clock& clock, platform::Logger& log,
@@ -154,7 +154,7 @@ class CompositionRoot {
   // The CAN backend (always present) and, with `can.backend: sim`, the simulated wire it
   // is on (tests attach a listening node to it; null for linux).
   [[nodiscard]] hal::CanBus& can_bus() noexcept { return *backends_.can; }
-  [[nodiscard]] hal::SimulatedCanWire* sim_can_wire() noexcept { return sim_can_wire_.get(); }
+  [[nodiscard]] hal::SimCanWire* sim_can_wire() noexcept { return sim_can_wire_.get(); }
   [[nodiscard]] const RecordChannels& record_channels() const noexcept { return record_channels_; }
   [[nodiscard]] platform::Recorder* recorder() noexcept { return recorder_.get(); }
   // The terrain pipeline (never null after build()).
@@ -190,7 +190,7 @@ class CompositionRoot {
   const Clock& clock_;
   platform::Logger& log_;
   std::unique_ptr<ReplaySource> replay_;  // --replay, else null; before the wire: its clock outlives it
-  std::unique_ptr<hal::SimulatedCanWire> sim_can_wire_;  // before backends_: outlives the bus
+  std::unique_ptr<hal::SimCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
   std::unique_ptr<onboard_core::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
   AcquisitionQueues queues_;                             // filled by the acquisition threads, or by replay_

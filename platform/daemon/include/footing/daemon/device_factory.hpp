@@ -36,11 +36,11 @@
 #include "footing/hal/gpio.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/hal/hokuyo/transport.hpp"
-#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/sim_can_bus.hpp"
 #include "footing/hal/tilt_unit.hpp"
+#include "footing/onboard_core/terrain_pipeline.hpp"
 #include "footing/platform/config.hpp"
 #include "footing/platform/record_queue.hpp"
-#include "footing/onboard_core/terrain_pipeline.hpp"
 
 namespace footing::daemon {
 
@@ -100,14 +100,14 @@ Detailed<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Cloc
 // ---- CAN
 
 struct SimCanDevice {
-  std::unique_ptr<hal::SimulatedCanWire> wire;  // other nodes attach here; outlives bus
-  std::unique_ptr<hal::SimulatedCanBus> bus;
+  std::unique_ptr<hal::SimCanWire> wire;  // other nodes attach here; outlives bus
+  std::unique_ptr<hal::SimCanBus> bus;
 };
 // A simulated wire on `clock` with this node's bus on it (rx_capacity frames queued).
 [[nodiscard]] SimCanDevice make_sim_can(const Clock& clock, std::size_t rx_capacity);
 
 struct CanDevice {
-  std::unique_ptr<hal::SimulatedCanWire> wire;  // can.backend sim only; outlives bus
+  std::unique_ptr<hal::SimCanWire> wire;        // can.backend sim only; outlives bus
   std::unique_ptr<hal::CanBus> bus;             // not yet opened
 };
 // can.backend linux: SocketCAN on can.interface; sim: a simulated wire on `bus_clock`.

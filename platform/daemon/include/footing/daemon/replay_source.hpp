@@ -148,7 +148,7 @@ class ReplaySource {
   std::filesystem::path dir_;
   double speed_ = 1.0;
   platform::Logger& log_;
-  SimulatedClock clock_;  // the recorded stamps
+  SimClock clock_;  // the recorded stamps
   ReplayIndexLine index_line_;
   AcquisitionQueues* queues_ = nullptr;
   AnnotationHook on_annotation_;

@@ -4,9 +4,9 @@
 // scored against the world's ground truth.
 //
 //   world (sim/world) --ray cast--> SimScipSensor --SCIP bytes--> HokuyoScanner (real)
-//   world --render--> SimulatedCamera --YUYV/MJPEG--> V4L2 decode code (real)
+//   world --render--> SimCamera --YUYV/MJPEG--> V4L2 decode code (real)
 //   world tilt profile --index events--> tilt model (hal/tilt, real)
-//   TerrainPipeline --E2E frames--> SimulatedCanBus --> TerrainReceiver + GaitSelector
+//   TerrainPipeline --E2E frames--> SimCanBus --> TerrainReceiver + GaitSelector
 #pragma once
 
 #include <array>

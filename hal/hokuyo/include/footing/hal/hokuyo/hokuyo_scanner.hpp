@@ -63,7 +63,7 @@ struct HokuyoStatusReport {
 
 class HokuyoScanner final : public LaserScanner {
  public:
-  // `clock` must outlive the scanner; tests may pass a SimulatedClock only if they also
+  // `clock` must outlive the scanner; tests may pass a SimClock only if they also
   // drive the transport without real waits.
   HokuyoScanner(std::unique_ptr<ByteTransport> transport, const Clock& clock, HokuyoConfig config);
 

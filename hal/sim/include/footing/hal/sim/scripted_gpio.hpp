@@ -1,6 +1,6 @@
 // A GPIO input whose edges are scripted: tests and the bench queue edges with their
 // stamps, and the input releases each one once the (simulated) clock has reached it.
-// It never blocks: on a SimulatedClock time only moves when the test says so.
+// It never blocks: on a SimClock time only moves when the test says so.
 // Thread-safe (push from one thread, wait_event from another). Fixed capacity.
 #pragma once
 

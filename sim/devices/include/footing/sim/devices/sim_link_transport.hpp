@@ -34,7 +34,7 @@ struct SimLinkCounters {
 class SimLinkTransport final : public hal::hokuyo::ByteTransport {
  public:
   // time_zero_ns: the clock reading that is the sensor's power-on (its elapsed 0).
-  SimLinkTransport(hal::sim::SimScipSensor& sensor, SimulatedClock& clock, Nanoseconds time_zero_ns,
+  SimLinkTransport(hal::sim::SimScipSensor& sensor, SimClock& clock, Nanoseconds time_zero_ns,
                    Nanoseconds step_ns = kNsPerMs);
 
   Status open(Nanoseconds timeout_ns) override;
@@ -53,7 +53,7 @@ class SimLinkTransport final : public hal::hokuyo::ByteTransport {
   void drop_link() noexcept;
 
   hal::sim::SimScipSensor& sensor_;
-  SimulatedClock& clock_;
+  SimClock& clock_;
   Nanoseconds time_zero_ns_;
   Nanoseconds step_ns_;
   std::vector<std::uint8_t> pending_;

@@ -18,7 +18,7 @@
 #include "footing/hal/camera.hpp"
 #include "footing/hal/sim/sim_scip_sensor.hpp"
 #include "footing/hal/sim/sim_scip_server.hpp"
-#include "footing/hal/sim_camera/simulated_camera.hpp"
+#include "footing/hal/sim_camera/sim_camera.hpp"
 #include "footing/intensity/model.hpp"
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/devices/world_range_source.hpp"
@@ -52,7 +52,7 @@ class SimWorld {
   // Serves the simulated sensor on a pty whose symlink is `link`; world time 0 = now_ns.
   Status serve_laser(const std::string& link, Nanoseconds now_ns);
   [[nodiscard]] const std::string& laser_device() const noexcept { return link_; }
-  std::unique_ptr<hal::Camera> make_camera(const Clock& clock, const hal::SimulatedCameraConfig& camera,
+  std::unique_ptr<hal::Camera> make_camera(const Clock& clock, const hal::SimCameraConfig& camera,
                                            CameraSource source) const;
   // The robot's true pose as odometry would report it.
   [[nodiscard]] const geometry::PoseSource& poses() const noexcept { return *poses_; }

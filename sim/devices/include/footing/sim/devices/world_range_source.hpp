@@ -21,7 +21,7 @@ struct ScanTruth {
   float tilt_rad = 0.0F;
   std::uint16_t first_step = 0;
   std::uint16_t cluster = 1;
-  std::vector<world::SimulatedReturn> steps;  // one per value sent
+  std::vector<world::SimReturn> steps;  // one per value sent
 };
 
 class WorldRangeSource final : public hal::sim::RangeSource {
@@ -48,7 +48,7 @@ class WorldRangeSource final : public hal::sim::RangeSource {
   std::uint32_t initial_stamp_ms_ = 0;
   std::size_t history_;
   std::deque<ScanTruth> truth_;
-  std::vector<world::SimulatedReturn> scratch_;
+  std::vector<world::SimReturn> scratch_;
   std::uint64_t scans_cast_ = 0;
 };
 

@@ -54,7 +54,7 @@ struct ScanGeometry {
 };
 
 // One simulated step: what the sensor reports plus the ground truth behind it.
-struct SimulatedReturn {
+struct SimReturn {
   std::uint32_t range_mm_or_code = 0;  // >= kScipDminMm: range in mm; else a SCIP error code
   std::uint32_t intensity = 0;         // raw units; 0 when nothing returned
   TerrainClass truth = TerrainClass::unknown;  // material hit (unknown: no surface)
@@ -115,7 +115,7 @@ class World {
   // One scan starting at t_ns (the time of first_step; step i at t + i * step period, with
   // the robot pose of that instant and tilt_rad + geometry.tilt_rate_radps * i * step period).
   // out.size() must equal geometry.step_count(), else invalid_argument. No allocation.
-  Status scan(Nanoseconds t_ns, float tilt_rad, std::span<SimulatedReturn> out,
+  Status scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
               const ScanGeometry& geometry = {}) const noexcept;
 
   // Camera: pixel (u right, v down; pixel centres at integers) of a world point, with

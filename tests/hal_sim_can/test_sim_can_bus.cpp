@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/sim_can_bus.hpp"
 
 using namespace footing;
 using namespace footing::hal;
@@ -16,9 +16,9 @@ CanFrame frame(std::uint32_t id, std::uint8_t b0) {
 }  // namespace
 
 TEST_CASE("frames sent by one node reach the others, stamped, in order") {
-  SimulatedClock clock(5'000);
-  SimulatedCanWire wire(clock);
-  SimulatedCanBus a(wire, 4), b(wire, 4), c(wire, 4);
+  SimClock clock(5'000);
+  SimCanWire wire(clock);
+  SimCanBus a(wire, 4), b(wire, 4), c(wire, 4);
   REQUIRE(a.open());
   REQUIRE(b.open());
   REQUIRE(c.open());
@@ -39,9 +39,9 @@ TEST_CASE("frames sent by one node reach the others, stamped, in order") {
 }
 
 TEST_CASE("a full receive queue counts its overflow") {
-  SimulatedClock clock;
-  SimulatedCanWire wire(clock);
-  SimulatedCanBus tx(wire, 1), rx(wire, 2);
+  SimClock clock;
+  SimCanWire wire(clock);
+  SimCanBus tx(wire, 1), rx(wire, 2);
   REQUIRE(tx.open());
   REQUIRE(rx.open());
   for (std::uint8_t i = 0; i < 5; ++i) REQUIRE(tx.send(frame(0x10, i)));
@@ -52,9 +52,9 @@ TEST_CASE("a full receive queue counts its overflow") {
 }
 
 TEST_CASE("bus-off fails sends until it passes, then recovery is counted") {
-  SimulatedClock clock;
-  SimulatedCanWire wire(clock);
-  SimulatedCanBus tx(wire, 2), rx(wire, 2);
+  SimClock clock;
+  SimCanWire wire(clock);
+  SimCanBus tx(wire, 2), rx(wire, 2);
   REQUIRE(tx.open());
   REQUIRE(rx.open());
   wire.inject_bus_off(100);
@@ -72,9 +72,9 @@ TEST_CASE("bus-off fails sends until it passes, then recovery is counted") {
 }
 
 TEST_CASE("a full TX queue is retried a bounded number of times, then dropped") {
-  SimulatedClock clock;
-  SimulatedCanWire wire(clock);
-  SimulatedCanBus tx(wire, 2, 2), rx(wire, 2);
+  SimClock clock;
+  SimCanWire wire(clock);
+  SimCanBus tx(wire, 2, 2), rx(wire, 2);
   REQUIRE(tx.open());
   REQUIRE(rx.open());
   wire.inject_tx_full(2);  // two retries absorb it

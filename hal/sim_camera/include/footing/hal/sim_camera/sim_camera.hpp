@@ -16,7 +16,7 @@
 
 namespace footing::hal {
 
-struct SimulatedCameraConfig {
+struct SimCameraConfig {
   int width = 640;
   int height = 480;
   double fps = 30.0;
@@ -28,9 +28,9 @@ struct SimulatedCameraConfig {
 // read_frame(); must not allocate after its first call.
 using FrameSource = std::function<void(Nanoseconds stamp_ns, ImageRgb8& out)>;
 
-class SimulatedCamera final : public Camera {
+class SimCamera final : public Camera {
  public:
-  SimulatedCamera(const Clock& clock, SimulatedCameraConfig config, FrameSource source);
+  SimCamera(const Clock& clock, SimCameraConfig config, FrameSource source);
 
   Status start() override;
   // Never waits: returns false at once when the next frame's time has not come (the
@@ -47,7 +47,7 @@ class SimulatedCamera final : public Camera {
 
  private:
   const Clock& clock_;
-  SimulatedCameraConfig config_;
+  SimCameraConfig config_;
   FrameSource source_;
   FrameEncoder encoder_;
   MjpegDecoder decoder_;

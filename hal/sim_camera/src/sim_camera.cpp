@@ -1,11 +1,11 @@
-#include "footing/hal/sim_camera/simulated_camera.hpp"
+#include "footing/hal/sim_camera/sim_camera.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace footing::hal {
 
-SimulatedCamera::SimulatedCamera(const Clock& clock, SimulatedCameraConfig config, FrameSource source)
+SimCamera::SimCamera(const Clock& clock, SimCameraConfig config, FrameSource source)
     : clock_(clock),
       config_(config),
       source_(std::move(source)),
@@ -15,7 +15,7 @@ SimulatedCamera::SimulatedCamera(const Clock& clock, SimulatedCameraConfig confi
   corrupt_buffer_.reserve(static_cast<std::size_t>(config.width) * static_cast<std::size_t>(config.height) * 3);
 }
 
-Status SimulatedCamera::start() {
+Status SimCamera::start() {
   if (config_.width <= 0 || config_.height <= 0 || config_.width % 2 != 0) return fail(Error::invalid_argument);
   started_ = true;
   next_frame_ns_ = clock_.now_ns();
@@ -23,15 +23,15 @@ Status SimulatedCamera::start() {
   return ok();
 }
 
-void SimulatedCamera::stop() { started_ = false; }
+void SimCamera::stop() { started_ = false; }
 
-void SimulatedCamera::inject_stall(Nanoseconds duration_ns) noexcept {
+void SimCamera::inject_stall(Nanoseconds duration_ns) noexcept {
   stall_until_ns_ = std::max(stall_until_ns_, clock_.now_ns() + duration_ns);
 }
-void SimulatedCamera::inject_drop(std::uint32_t frames) noexcept { drop_pending_ += frames; }
-void SimulatedCamera::inject_corrupt(std::uint32_t frames) noexcept { corrupt_pending_ += frames; }
+void SimCamera::inject_drop(std::uint32_t frames) noexcept { drop_pending_ += frames; }
+void SimCamera::inject_corrupt(std::uint32_t frames) noexcept { corrupt_pending_ += frames; }
 
-Result<bool> SimulatedCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/) {
+Result<bool> SimCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/) {
   if (!started_) return fail(Error::not_connected);
   const Nanoseconds now = clock_.now_ns();
   if (now < stall_until_ns_) {

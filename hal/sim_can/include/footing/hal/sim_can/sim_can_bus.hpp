@@ -1,4 +1,4 @@
-// A simulated CAN bus. A SimulatedCanWire is the cable; each SimulatedCanBus is one
+// A simulated CAN bus. A SimCanWire is the cable; each SimCanBus is one
 // node's controller on it. A frame sent by one node is delivered to every other node's
 // receive queue (fixed capacity, chosen at construction; overflow is counted), stamped
 // with the wire's clock. Frames are the same CanFrame the SocketCAN backend carries.
@@ -22,11 +22,11 @@
 
 namespace footing::hal {
 
-class SimulatedCanBus;
+class SimCanBus;
 
-class SimulatedCanWire {
+class SimCanWire {
  public:
-  explicit SimulatedCanWire(const Clock& clock) noexcept : clock_(clock) {}
+  explicit SimCanWire(const Clock& clock) noexcept : clock_(clock) {}
 
   // The bus is off from now until now + duration_ns: sends fail, nodes report bus_off.
   void inject_bus_off(Nanoseconds duration_ns);
@@ -36,22 +36,22 @@ class SimulatedCanWire {
   [[nodiscard]] const Clock& clock() const noexcept { return clock_; }
 
  private:
-  friend class SimulatedCanBus;
+  friend class SimCanBus;
   const Clock& clock_;
   mutable std::mutex mutex_;
-  std::vector<SimulatedCanBus*> nodes_;
+  std::vector<SimCanBus*> nodes_;
   Nanoseconds bus_off_until_ns_ = 0;
   std::size_t tx_full_remaining_ = 0;
 };
 
-class SimulatedCanBus final : public CanBus {
+class SimCanBus final : public CanBus {
  public:
   // rx_capacity: frames this node can hold unread. tx_retries: bounded retry on a full
   // TX queue before the frame is dropped.
-  SimulatedCanBus(SimulatedCanWire& wire, std::size_t rx_capacity, int tx_retries = 3);
-  ~SimulatedCanBus() override;
-  SimulatedCanBus(const SimulatedCanBus&) = delete;
-  SimulatedCanBus& operator=(const SimulatedCanBus&) = delete;
+  SimCanBus(SimCanWire& wire, std::size_t rx_capacity, int tx_retries = 3);
+  ~SimCanBus() override;
+  SimCanBus(const SimCanBus&) = delete;
+  SimCanBus& operator=(const SimCanBus&) = delete;
 
   Status open() override;
   // Error::not_connected when the bus is off (counted as tx_dropped); Error::timeout when
@@ -67,7 +67,7 @@ class SimulatedCanBus final : public CanBus {
   void deliver_locked(const CanFrame& frame);  // called with the wire's mutex held
   void update_state_locked() const;
 
-  SimulatedCanWire& wire_;
+  SimCanWire& wire_;
   int tx_retries_;
   std::vector<CanFrame> ring_;
   std::size_t head_ = 0;

@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "footing/hal/sim_camera/simulated_camera.hpp"
+#include "footing/hal/sim_camera/sim_camera.hpp"
 
 using namespace footing;
 using namespace footing::hal;
@@ -29,8 +29,8 @@ int max_error_at(const ImageRgb8& img, int x, int y, const std::uint8_t want[3])
 TEST_CASE("simulated camera frames decode back to the rendered picture") {
   for (const auto format : {PixelFormat::yuyv, PixelFormat::mjpeg, PixelFormat::rgb24}) {
     INFO(to_string(format));
-    SimulatedClock clock(1'000);
-    SimulatedCamera cam(clock, {.width = 64, .height = 48, .fps = 30.0, .format = format}, quadrants);
+    SimClock clock(1'000);
+    SimCamera cam(clock, {.width = 64, .height = 48, .fps = 30.0, .format = format}, quadrants);
     REQUIRE(cam.start());
     ImageRgb8 frame;
     REQUIRE(cam.read_frame(frame, 0).value());
@@ -44,8 +44,8 @@ TEST_CASE("simulated camera frames decode back to the rendered picture") {
 }
 
 TEST_CASE("simulated camera paces frames, counts overruns, drops, stalls and corrupt frames") {
-  SimulatedClock clock;
-  SimulatedCamera cam(clock, {.width = 32, .height = 16, .fps = 10.0, .format = PixelFormat::mjpeg}, quadrants);
+  SimClock clock;
+  SimCamera cam(clock, {.width = 32, .height = 16, .fps = 10.0, .format = PixelFormat::mjpeg}, quadrants);
   REQUIRE(cam.start());
   ImageRgb8 frame;
   REQUIRE(cam.read_frame(frame, 0).value());

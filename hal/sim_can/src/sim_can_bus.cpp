@@ -1,44 +1,44 @@
-#include "footing/hal/sim_can/simulated_can_bus.hpp"
+#include "footing/hal/sim_can/sim_can_bus.hpp"
 
 #include <algorithm>
 
 namespace footing::hal {
 
-void SimulatedCanWire::inject_bus_off(Nanoseconds duration_ns) {
+void SimCanWire::inject_bus_off(Nanoseconds duration_ns) {
   const std::lock_guard lock(mutex_);
   bus_off_until_ns_ = std::max(bus_off_until_ns_, clock_.now_ns() + duration_ns);
 }
 
-void SimulatedCanWire::inject_tx_full(std::size_t n) {
+void SimCanWire::inject_tx_full(std::size_t n) {
   const std::lock_guard lock(mutex_);
   tx_full_remaining_ += n;
 }
 
-SimulatedCanBus::SimulatedCanBus(SimulatedCanWire& wire, std::size_t rx_capacity, int tx_retries)
+SimCanBus::SimCanBus(SimCanWire& wire, std::size_t rx_capacity, int tx_retries)
     : wire_(wire), tx_retries_(tx_retries), ring_(std::max<std::size_t>(rx_capacity, 1)) {
   const std::lock_guard lock(wire_.mutex_);
   wire_.nodes_.push_back(this);
 }
 
-SimulatedCanBus::~SimulatedCanBus() {
+SimCanBus::~SimCanBus() {
   const std::lock_guard lock(wire_.mutex_);
   std::erase(wire_.nodes_, this);
 }
 
-Status SimulatedCanBus::open() {
+Status SimCanBus::open() {
   const std::lock_guard lock(wire_.mutex_);
   open_ = true;
   return ok();
 }
 
-void SimulatedCanBus::update_state_locked() const {
+void SimCanBus::update_state_locked() const {
   const bool off = wire_.clock_.now_ns() < wire_.bus_off_until_ns_;
   if (off && !was_bus_off_) ++counters_.bus_off;
   if (!off && was_bus_off_) ++counters_.recoveries;
   was_bus_off_ = off;
 }
 
-Status SimulatedCanBus::send(const CanFrame& frame) {
+Status SimCanBus::send(const CanFrame& frame) {
   const std::lock_guard lock(wire_.mutex_);
   if (!open_) return fail(Error::not_connected);
   update_state_locked();
@@ -57,14 +57,14 @@ Status SimulatedCanBus::send(const CanFrame& frame) {
   }
   CanFrame stamped = frame;
   stamped.stamp_ns = wire_.clock_.now_ns();
-  for (SimulatedCanBus* node : wire_.nodes_) {
+  for (SimCanBus* node : wire_.nodes_) {
     if (node != this && node->open_) node->deliver_locked(stamped);
   }
   ++counters_.tx_ok;
   return ok();
 }
 
-void SimulatedCanBus::deliver_locked(const CanFrame& frame) {
+void SimCanBus::deliver_locked(const CanFrame& frame) {
   if (count_ == ring_.size()) {
     ++counters_.rx_overflow;  // drop the newest: the reader is behind
     return;
@@ -73,7 +73,7 @@ void SimulatedCanBus::deliver_locked(const CanFrame& frame) {
   ++count_;
 }
 
-Result<bool> SimulatedCanBus::receive(CanFrame& out, Nanoseconds /*timeout_ns*/) {
+Result<bool> SimCanBus::receive(CanFrame& out, Nanoseconds /*timeout_ns*/) {
   const std::lock_guard lock(wire_.mutex_);
   if (!open_) return fail(Error::not_connected);
   update_state_locked();
@@ -85,13 +85,13 @@ Result<bool> SimulatedCanBus::receive(CanFrame& out, Nanoseconds /*timeout_ns*/)
   return true;
 }
 
-CanBusState SimulatedCanBus::state() const {
+CanBusState SimCanBus::state() const {
   const std::lock_guard lock(wire_.mutex_);
   update_state_locked();
   return was_bus_off_ ? CanBusState::bus_off : CanBusState::error_active;
 }
 
-CanCounters SimulatedCanBus::counters() const {
+CanCounters SimCanBus::counters() const {
   const std::lock_guard lock(wire_.mutex_);
   update_state_locked();
   return counters_;
