@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "footing/core/laser_scan.hpp"
 #include "footing/intensity/train.hpp"
 #include "footing/pipeline/batch.hpp"
 #include "footing/pipeline/intensity_classifier.hpp"
@@ -291,7 +292,8 @@ void BM_StreamingLine(benchmark::State& state) {
   pipeline::StreamingTerrainClassifier stream(bench_camera(), cfg);
   pipeline::IntensitySegmentClassifier adapter(classifier(), intensity::Method::likelihood);
   std::vector<PointCloud> lines;
-  for (int l = 0; l < 50; ++l) lines.push_back(bench_sweep(1, 1081, l));
+  for (int l = 0; l < 50; ++l)
+    lines.push_back(bench_sweep(1, static_cast<int>(footing::kUtm30lxStepCount), l));
   if (!stream.on_image(image())) state.SkipWithError("on_image failed");
   Timer t{state, 1.0};
   std::size_t i = 0;

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "footing/core/clock.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/daemon/device_factory.hpp"
 #include "footing/daemon/sim_devices.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
@@ -17,7 +18,6 @@
 
 namespace footing::daemon::detail {
 
-constexpr std::size_t kLaserSteps = 1081;  // UTM-30LX steps 0..1080
 constexpr std::string_view kSimWorldStartNote = "sim world_start_ns=";
 
 inline Nanoseconds period_from_hz(double hz) noexcept {

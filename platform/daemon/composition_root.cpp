@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "composition_detail.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/daemon/can_monitor.hpp"
 #include "footing/daemon/device_factory.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
@@ -29,7 +30,7 @@ using namespace detail;
 
 CompositionRoot::CompositionRoot(const platform::DaemonConfig& config, const Clock& clock,
                                  platform::Logger& log)
-    : config_(config), clock_(clock), log_(log), queues_(config, kLaserSteps) {
+    : config_(config), clock_(clock), log_(log), queues_(config, kUtm30lxStepCount) {
   // The loop runs at the faster of the two CAN rates; the pipeline sends the heartbeat
   // every 1/heartbeat_hz on the cycle at or after it is due.
   period_ns_ = period_from_hz(std::max(config.can.heartbeat_hz, config.can.terrain_hz));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "composition_detail.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/daemon/sim_devices.hpp"
 #include "footing/daemon/stream_taps.hpp"
 #include "footing/hal/gpio/gpiod_lines.hpp"
@@ -18,7 +19,6 @@ namespace footing::daemon {
 
 namespace {
 
-using detail::kLaserSteps;
 using detail::period_from_hz;
 
 constexpr std::size_t kSimCanRxFrames = 64;  // footingd's node on a simulated wire
@@ -61,7 +61,7 @@ onboard_core::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geomet
   pc.camera_from_robot = geometry.camera_from_robot;
   pc.laser_mount = geometry.laser_mount;
   pc.tilt = geometry.tilt;
-  pc.streaming.max_points_per_line = kLaserSteps;
+  pc.streaming.max_points_per_line = kUtm30lxStepCount;
   return pc;
 }
 

@@ -10,6 +10,7 @@
 #include <system_error>
 #include <utility>
 
+#include "footing/core/laser_scan.hpp"
 #include "footing/platform/read_file.hpp"
 #include "footing/platform/yaml_document.hpp"
 #include "footing/platform/yaml_schema.hpp"
@@ -25,8 +26,8 @@ namespace {
 void read_laser(Section s, LaserConfig& c) {
   s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, schema::required);
   s.string("device", c.device, 0, 255);
-  s.integer("first_step", c.first_step, 0, 1080);
-  s.integer("last_step", c.last_step, 0, 1080);
+  s.integer("first_step", c.first_step, 0, kUtm30lxLastStep);
+  s.integer("last_step", c.last_step, 0, kUtm30lxLastStep);
   s.integer("cluster", c.cluster, 1, 99);
   s.choice("command", c.command, {{"ME", LaserCommand::me}, {"MD", LaserCommand::md}});
   if (c.first_step > c.last_step) {

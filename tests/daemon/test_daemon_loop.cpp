@@ -13,6 +13,7 @@
 #include <string>
 
 #include "alloc_counter.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/core/terrain_palette.hpp"
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
@@ -47,7 +48,7 @@ void produce_scan(CompositionRoot& root, Nanoseconds stamp_ns, std::uint64_t ind
   LaserScan& s = root.scans().producer_slot();
   s.scan_index = index;
   s.host_stamp_ns = stamp_ns;
-  s.steps.resize(1081);  // within the capacity reserved at build
+  s.steps.resize(footing::kUtm30lxStepCount);  // within the capacity reserved at build
   for (std::size_t i = 0; i < s.steps.size(); ++i) s.steps[i].range_m = 1.0F + static_cast<float>(i) * 0.001F;
   (void)root.scans().publish();
 }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "footing/core/laser_scan.hpp"
 #include "footing/daemon/replay_source.hpp"
 #include "footing/hal/sim/sim_scip_sensor.hpp"
 #include "footing/platform/config.hpp"
@@ -43,7 +44,7 @@ platform::DaemonConfig small_config() {
 hal::hokuyo::HokuyoConfig me_window() {
   hal::hokuyo::HokuyoConfig c;
   c.first_step = 0;
-  c.last_step = 1080;
+  c.last_step = footing::kUtm30lxLastStep;
   c.cluster = 1;
   c.with_intensity = true;
   return c;
@@ -187,7 +188,7 @@ TEST_CASE("a replay fills the acquisition queues one record at a time, in order,
   REQUIRE(opened.has_value());
   ReplaySource& replay = **opened;
   const platform::DaemonConfig cfg = small_config();
-  AcquisitionQueues queues(cfg, 1081);
+  AcquisitionQueues queues(cfg, footing::kUtm30lxStepCount);
   std::vector<std::string> notes;
   REQUIRE(replay.start(queues, me_window(), [&](std::string_view text) { notes.emplace_back(text); }));
   CHECK(replay.now_ns() == 0);
@@ -245,7 +246,7 @@ TEST_CASE("a replay at speed 0 delivers the whole recording in one feed, bounded
   REQUIRE(opened.has_value());
   ReplaySource& replay = **opened;
   CHECK(replay.flat_out());
-  AcquisitionQueues queues(small_config(), 1081);
+  AcquisitionQueues queues(small_config(), footing::kUtm30lxStepCount);
   REQUIRE(replay.start(queues, me_window(), {}));  // no annotation hook: annotations are skipped
   Loop loop(queues, replay);
   replay.feed(
@@ -294,7 +295,7 @@ TEST_CASE("replayed records with impossible contents are refused by reason and r
   auto opened = ReplaySource::open(dir.path, 0.0, null.log);
   REQUIRE(opened.has_value());
   ReplaySource& replay = **opened;
-  AcquisitionQueues queues(small_config(), 1081);
+  AcquisitionQueues queues(small_config(), footing::kUtm30lxStepCount);
   REQUIRE(replay.start(queues, me_window(), {}));
   Loop loop(queues, replay);
   replay.feed(

@@ -26,7 +26,8 @@ if(TARGET footing-scan AND TARGET footing-sim-hokuyo)
 endif()
 
 # libFuzzer target for the SCIP parser. The project compiler is g++, so this invokes
-# clang++ directly on the parser sources (they use the standard library only); host
+# clang++ directly on the parser sources (they use the standard library and
+# perception/core's header-only laser_scan.hpp for the UTM-30LX step count); host
 # builds only. ctest -L fuzz runs it 5 s; run it longer by hand (docs/hokuyo.md).
 find_program(FOOTING_CLANGXX NAMES clang++ clang++-14)
 if(FOOTING_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
@@ -38,10 +39,12 @@ if(FOOTING_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
   add_custom_command(OUTPUT ${fuzz_bin}
     COMMAND ${FOOTING_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined
       -fno-sanitize-recover=all -Wall -Wextra -Werror
-      -I${CMAKE_SOURCE_DIR}/hal/hokuyo/include ${fuzz_src} -o ${fuzz_bin}
+      -I${CMAKE_SOURCE_DIR}/hal/hokuyo/include -I${CMAKE_SOURCE_DIR}/perception/core/include
+      ${fuzz_src} -o ${fuzz_bin}
     DEPENDS ${fuzz_src}
       ${CMAKE_SOURCE_DIR}/hal/hokuyo/include/footing/hal/hokuyo/scip_parser.hpp
       ${CMAKE_SOURCE_DIR}/hal/hokuyo/include/footing/hal/hokuyo/scip_codec.hpp
+      ${CMAKE_SOURCE_DIR}/perception/core/include/footing/core/laser_scan.hpp
     COMMENT "clang++ libFuzzer: fuzz_scip_parser"
     VERBATIM)
   add_custom_target(fuzz_scip_parser ALL DEPENDS ${fuzz_bin})

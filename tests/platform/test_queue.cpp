@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/platform/queue.hpp"
 
 using footing::platform::SpscPool;
@@ -77,7 +78,7 @@ struct Scan {
 TEST_CASE("SpscPool hands slots without copying or allocating", "[queue]") {
   SpscPool<Scan> pool(4, [](std::size_t) {
     Scan s;
-    s.ranges_m.resize(1081);
+    s.ranges_m.resize(footing::kUtm30lxStepCount);
     return s;
   });
   AllocationCounter counter;

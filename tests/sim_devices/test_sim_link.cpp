@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "footing/core/laser_scan.hpp"
 #include "footing/hal/hokuyo/hokuyo_scanner.hpp"
 #include "footing/sim/devices/sim_link_transport.hpp"
 #include "footing/sim/devices/world_range_source.hpp"
@@ -36,7 +37,7 @@ TEST_CASE("world scans reach the real driver through SCIP bytes on simulated tim
   Rig rig;
   REQUIRE(rig.scanner->start());
   LaserScan scan;
-  scan.steps.reserve(1081);
+  scan.steps.reserve(footing::kUtm30lxStepCount);
   int good = 0;
   const Nanoseconds t0 = rig.clock.now_ns();
   while (good < 8) {
@@ -68,7 +69,7 @@ TEST_CASE("a corrupted line drops one scan, an unplug is recovered, both counted
   Rig rig;
   REQUIRE(rig.scanner->start());
   LaserScan scan;
-  scan.steps.reserve(1081);
+  scan.steps.reserve(footing::kUtm30lxStepCount);
   auto read_good = [&](int n) {
     int got = 0;
     for (int tries = 0; got < n && tries < 400; ++tries) {

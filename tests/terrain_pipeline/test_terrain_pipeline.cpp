@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "footing/core/clock.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/intensity/classifier.hpp"
 #include "footing/intensity/model.hpp"
 #include "footing/locomotion_if/codec.hpp"
@@ -88,7 +89,7 @@ TerrainPipelineConfig test_config(bool camera_enabled) {
   c.tilt.max_angle_rad = 0.1;
   c.tilt.period_ns = kTiltPeriod;
   c.tilt.index_phase = 0.05;
-  c.streaming.max_points_per_line = 1081;
+  c.streaming.max_points_per_line = footing::kUtm30lxStepCount;
   c.health.laser_timeout_ms = 500;
   c.health.camera_timeout_ms = 500;
   c.camera_enabled = camera_enabled;
@@ -195,7 +196,7 @@ struct Rig {
         classifier(model),
         camera(small_camera()),
         pipeline(test_config(camera_enabled), camera, classifier, nullptr) {
-    scan.steps.reserve(1081);
+    scan.steps.reserve(footing::kUtm30lxStepCount);
     image.resize(64, 48);
   }
 

@@ -13,6 +13,7 @@
 
 #include "birdseye.hpp"
 #include "fault_schedule.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/world/random.hpp"
 #include "gait_side.hpp"
@@ -113,7 +114,7 @@ class ScenarioRun {
         progress_(o.progress) {
     const double duration_s = o.duration_s > 0.0 ? o.duration_s : 0.3 + scene.tilt.period_s;
     end_ns_ = rig.t0_ns + static_cast<Nanoseconds>(duration_s * 1e9);
-    scan_.steps.reserve(1081);
+    scan_.steps.reserve(kUtm30lxStepCount);
   }
 
   void run() {

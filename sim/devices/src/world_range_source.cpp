@@ -2,11 +2,13 @@
 
 #include <algorithm>
 
+#include "footing/core/laser_scan.hpp"
+
 namespace footing::sim {
 
 WorldRangeSource::WorldRangeSource(const world::World& world, std::size_t history)
     : world_(world), history_(std::max<std::size_t>(history, 1)) {
-  scratch_.resize(1081);
+  scratch_.resize(kUtm30lxStepCount);
 }
 
 void WorldRangeSource::fill_scan(std::uint64_t /*scan_index*/, std::uint16_t first_step, std::uint16_t cluster,

@@ -30,6 +30,7 @@
 #include <string_view>
 #include <vector>
 
+#include "footing/core/laser_scan.hpp"
 #include "footing/platform/config_error.hpp"
 #include "footing/platform/log.hpp"  // LogLevel, LogSink
 
@@ -53,7 +54,7 @@ struct LaserConfig {
   std::string host;               // derived when tcp
   std::uint16_t port = 0;         // derived when tcp
   int first_step = 0;             // 0..1080, <= last_step
-  int last_step = 1080;           // 0..1080
+  int last_step = kUtm30lxLastStep;  // 0..1080
   int cluster = 1;                // 1..99 steps merged per reading
   LaserCommand command = LaserCommand::me;
 };

@@ -2,12 +2,19 @@
 // of its mirror, each with its angle, range, intensity and the sensor's own error code.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "footing/core/clock.hpp"
 
 namespace footing {
+
+// The Hokuyo UTM-30LX measures steps 0..1080 (SCIP AMIN..AMAX, 270 degrees at 0.25 degrees a
+// step), so a full scan has 1081 steps. Buffers sized for a full scan and defaults that name
+// the sensor's whole window use these.
+inline constexpr std::uint16_t kUtm30lxLastStep = 1080;
+inline constexpr std::size_t kUtm30lxStepCount = std::size_t{kUtm30lxLastStep} + 1;
 
 // A range reading below the sensor's DMIN is not a distance but an error code
 // (SCIP 2.0: 0 = no object / too far, 1..19 = too near, measurement errors, ...).

@@ -27,6 +27,7 @@
 #include "footing/core/counters.hpp"
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/core/point_cloud.hpp"
 #include "footing/geometry/camera_model.hpp"
 #include "footing/geometry/projection.hpp"
@@ -37,7 +38,7 @@ namespace footing::pipeline {
 
 struct StreamingConfig {
   std::size_t max_points_per_image = 32768;  // evidence pool between two images
-  std::size_t max_points_per_line = 1081;    // UTM-30LX: 1081 steps
+  std::size_t max_points_per_line = kUtm30lxStepCount;  // a full UTM-30LX scan line
   std::size_t max_evidence_per_segment = 256;  // a segment is classified from its newest points
   std::size_t min_points = 10;
   segmentation::FelzenszwalbParams felzenszwalb{0.8F, 300.0F, 50};

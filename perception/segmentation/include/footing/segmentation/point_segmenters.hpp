@@ -28,6 +28,7 @@
 
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/core/point_cloud.hpp"
 #include "footing/segmentation/felzenszwalb.hpp"
 
@@ -37,7 +38,7 @@ inline constexpr std::uint32_t kNoSegment = 0xFFFFFFFFU;
 
 struct ScanGridSize {
   std::size_t rows = 256;      // scan lines per cloud
-  std::size_t columns = 1081;  // steps per scan line (UTM-30LX: 1081)
+  std::size_t columns = kUtm30lxStepCount;  // steps per scan line
 };
 
 struct PointSegmentation {

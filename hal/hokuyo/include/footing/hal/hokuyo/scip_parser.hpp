@@ -20,6 +20,8 @@
 #include <string_view>
 #include <vector>
 
+#include "footing/core/laser_scan.hpp"
+
 namespace footing::hal::hokuyo {
 
 enum class ScipEvent : std::uint8_t {
@@ -82,8 +84,8 @@ class ScipParser {
   static constexpr std::size_t kMaxReplyLines = 24;
   static constexpr std::size_t kReplyTextBytes = 2048;
 
-  // Allocates buffers for scans of up to max_values values (UTM-30LX: 1081).
-  explicit ScipParser(std::size_t max_values = 1081);
+  // Allocates buffers for scans of up to max_values values (a UTM-30LX scan: kUtm30lxStepCount).
+  explicit ScipParser(std::size_t max_values = kUtm30lxStepCount);
 
   // Consumes bytes up to and including the end of the next event (or all of them).
   // Returns how many bytes were consumed; `event` says what, if anything, completed.

@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "footing/core/laser_scan.hpp"
+
 namespace footing::hal::hokuyo {
 
 struct SensorInfo {
@@ -40,7 +42,7 @@ struct SensorInfo {
   s.dmax_mm = 60000;
   s.ares = 1440;
   s.amin = 0;
-  s.amax = 1080;
+  s.amax = kUtm30lxLastStep;
   s.afrt = 540;
   s.scan_rpm = 2400;
   return s;

@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "footing/core/laser_scan.hpp"
+
 namespace footing::hal::sim {
 
 // Supplies one scan's measurements. `range_mm` and `intensity` have one slot per value
@@ -42,7 +44,7 @@ struct SimSensorModel {
   std::string firmware = "P.1.05(17/Apr./2009)";
   std::string serial = "SIM00001";
   std::string model = "UTM-30LX(Hokuyo Automatic Co.,Ltd.)";
-  std::uint32_t dmin_mm = 23, dmax_mm = 60000, ares = 1440, amin = 0, amax = 1080, afrt = 540;
+  std::uint32_t dmin_mm = 23, dmax_mm = 60000, ares = 1440, amin = 0, amax = kUtm30lxLastStep, afrt = 540;
   std::uint32_t scan_rpm = 2400;
   std::uint32_t scan_period_ms = 25;   // emission pace (UTM-30LX: 25)
   std::uint32_t initial_stamp_ms = 0;  // sensor clock at time 0 (set near 2^24 to test the wrap)

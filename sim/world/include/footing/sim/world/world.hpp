@@ -16,6 +16,7 @@
 #include "footing/core/clock.hpp"
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/scene.hpp"
 
@@ -35,7 +36,7 @@ struct Hit {
 // 270 degrees (steps 0..1080, AFRT 540, 1440 steps per turn = 0.25 degrees, 25 ms a turn).
 struct ScanGeometry {
   std::uint16_t first_step = 0;
-  std::uint16_t last_step = 1080;
+  std::uint16_t last_step = kUtm30lxLastStep;
   std::uint16_t front_step = 540;     // AFRT: the step looking along laser x
   std::uint16_t steps_per_rev = 1440; // ARES
   Nanoseconds scan_period_ns = 25 * kNsPerMs;
