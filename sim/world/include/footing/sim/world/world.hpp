@@ -16,6 +16,7 @@
 #include "footing/core/clock.hpp"
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
+#include "footing/core/laser_scan.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/scene.hpp"
 
@@ -35,7 +36,7 @@ struct Hit {
 // 270 degrees (steps 0..1080, AFRT 540, 1440 steps per turn = 0.25 degrees, 25 ms a turn).
 struct ScanGeometry {
   std::uint16_t first_step = 0;
-  std::uint16_t last_step = 1080;
+  std::uint16_t last_step = kUtm30lxLastStep;
   std::uint16_t front_step = 540;     // AFRT: the step looking along laser x
   std::uint16_t steps_per_rev = 1440; // ARES
   Nanoseconds scan_period_ns = 25 * kNsPerMs;
@@ -54,7 +55,7 @@ struct ScanGeometry {
 };
 
 // One simulated step: what the sensor reports plus the ground truth behind it.
-struct SimulatedReturn {
+struct SimReturn {
   std::uint32_t range_mm_or_code = 0;  // >= kScipDminMm: range in mm; else a SCIP error code
   std::uint32_t intensity = 0;         // raw units; 0 when nothing returned
   TerrainClass truth = TerrainClass::unknown;  // material hit (unknown: no surface)
@@ -115,7 +116,7 @@ class World {
   // One scan starting at t_ns (the time of first_step; step i at t + i * step period, with
   // the robot pose of that instant and tilt_rad + geometry.tilt_rate_radps * i * step period).
   // out.size() must equal geometry.step_count(), else invalid_argument. No allocation.
-  Status scan(Nanoseconds t_ns, float tilt_rad, std::span<SimulatedReturn> out,
+  Status scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
               const ScanGeometry& geometry = {}) const noexcept;
 
   // Camera: pixel (u right, v down; pixel centres at integers) of a world point, with
