@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
 #include <utility>
 
 #include <yaml-cpp/yaml.h>
@@ -21,11 +22,17 @@ using platform::schema::Section;
 
 constexpr int kMaxImageSidePx = 8192;
 
-void read_camera_info(Section& top, CameraIntrinsics& in) {
+void read_camera_info(Section& top, CameraIntrinsics& in, std::optional<ImageSize> expected) {
   top.allow_others();
   top.integer("image_width", in.width_px, 1, kMaxImageSidePx, platform::schema::required);
   top.integer("image_height", in.height_px, 1, kMaxImageSidePx, platform::schema::required);
   const bool size_ok = in.width_px > 0 && in.height_px > 0;
+  if (expected && size_ok && (in.width_px != expected->width_px || in.height_px != expected->height_px)) {
+    top.error_at("image_width", "calibration is for " + std::to_string(in.width_px) + "x" +
+                                    std::to_string(in.height_px) + " but camera is configured " +
+                                    std::to_string(expected->width_px) + "x" +
+                                    std::to_string(expected->height_px));
+  }
 
   // The ranges a real calibration falls in (docs/reliability.md, "camera_info"): focal
   // lengths 0.05..50 times the image's larger side (a fisheye to a long telephoto), the
@@ -79,7 +86,8 @@ void read_camera_info(Section& top, CameraIntrinsics& in) {
 }  // namespace
 
 std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view text,
-                                                             const std::string& source_name) {
+                                                             const std::string& source_name,
+                                                             std::optional<ImageSize> expected) {
   platform::schema::Context ctx;
   ctx.file = source_name;
   const auto fail = [&ctx]() {
@@ -100,7 +108,7 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
   // the document (`camera_matrix: 5`, found by fuzz_camera_info) is bad input all the same.
   try {
     Section top(ctx, *doc, "", source_name);
-    if (top.is_map()) read_camera_info(top, in);
+    if (top.is_map()) read_camera_info(top, in, expected);
   } catch (const YAML::Exception& e) {
     ctx.error(source_name, e.mark, "", e.msg);
   }
@@ -111,10 +119,11 @@ std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view te
   return in;
 }
 
-std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path) {
+std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path,
+                                                            std::optional<ImageSize> expected) {
   auto text = platform::read_file(path, platform::kMaxConfigYamlBytes);
   if (!text) return std::unexpected(platform::file_errors(path, std::move(text.error())));
-  return parse_camera_info(*text, path);
+  return parse_camera_info(*text, path, expected);
 }
 
 }  // namespace footing::geometry::tools

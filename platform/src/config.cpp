@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "footing/core/laser_scan.hpp"
+#include "footing/platform/camera_info_yaml.hpp"
 #include "footing/platform/read_file.hpp"
 #include "footing/platform/yaml_document.hpp"
 #include "footing/platform/yaml_schema.hpp"
@@ -67,27 +68,23 @@ void read_tilt(Section s, TiltConfig& c) {
   }
 }
 
-void check_camera_info(Context& ctx, const CameraConfig& cam, const Section& camera_section) {
-  auto doc = ctx.load_other(cam.calibration_file, camera_section, "calibration_file");
-  if (!doc) return;
-  Section info(ctx, *doc, "", ctx.other_file(cam.calibration_file));
-  int w = 0, h = 0;
-  info.integer("image_width", w, 1, 100000, schema::required);
-  info.integer("image_height", h, 1, 100000, schema::required);
-  if (w != 0 && h != 0 && (w != cam.width || h != cam.height)) {
-    info.error_at("image_width", "calibration is for " + std::to_string(w) + "x" + std::to_string(h) +
-                                     " but camera is configured " + std::to_string(cam.width) + "x" +
-                                     std::to_string(cam.height));
+// The calibration file, read by start-up's own camera_info reader (its whole schema, and
+// the size this camera is configured for); its errors are reported with the
+// configuration's, each naming the calibration file and the key that refers to it.
+void check_camera_info(Context& ctx, const CameraConfig& cam, Section& camera_section) {
+  const std::string path = cam.calibration_file.string();
+  auto info = geometry::tools::load_camera_info(path, geometry::tools::ImageSize{cam.width, cam.height});
+  if (info) return;
+  const std::string referenced_by = " (referenced by " + camera_section.key_path("calibration_file") + ")";
+  for (ConfigError& e : info.error().errors) {
+    if (e.line == 0 && e.path.empty()) {
+      // The file as a whole (unreadable, too large): reported at the key that names it.
+      camera_section.error_at("calibration_file", path + ": " + e.message);
+      continue;
+    }
+    if (e.message.starts_with("YAML syntax error")) e.message += referenced_by;
+    ctx.errors.push_back(std::move(e));
   }
-  if (Section k = info.section("camera_matrix", schema::required); k.present()) {
-    k.real_list("data", 9, 9);
-    k.allow_others();
-  }
-  if (Section d = info.section("distortion_coefficients"); d.present()) {
-    d.real_list("data", 0, 16);
-    d.allow_others();
-  }
-  info.allow_others();  // camera_name, distortion_model, rectification/projection matrices
 }
 
 void read_camera(Context& ctx, Section s, CameraConfig& c) {

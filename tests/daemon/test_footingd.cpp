@@ -315,6 +315,7 @@ TEST_CASE("footingd --check-config loads what start-up loads", "[footingd][input
   };
   struct Case {
     std::string name, config, expect;
+    bool after_config_name = true;  // reported as "CONFIG: reason" (start-up's inputs)
   };
   const std::string garbage = write("garbage.model", std::string("\x01\x02garbage, not a model\xff", 24));
   const std::string period = write("period.yaml", "name: fast\ntilt: {period_s: 1e-300}\n");
@@ -353,14 +354,16 @@ TEST_CASE("footingd --check-config loads what start-up loads", "[footingd][input
        write("robot.yaml",
              "laser: {backend: linux, device: /dev/null}\ncamera: {backend: linux, calibration_file: " + fx +
                  "}\ncan: {backend: linux}\nperception: {model_file: " + garbage + "}\n"),
-       fx + ":10:10: camera_matrix.data[0]: fx 1e+308 is out of range [32, 32000]"},
+       // The configuration loader reads the calibration with start-up's camera_info reader, so
+       // its error is the configuration's own (file:line:column of the calibration file).
+       fx + ":10:10: camera_matrix.data[0]: fx 1e+308 is out of range [32, 32000]", false},
   };
   for (const Case& c : cases) {
     INFO(c.name);
     Child child({"--check-config", c.config});
     CHECK(child.wait_exit() == 1);
     INFO(child.err_text);
-    CHECK(contains(child.err_text, c.config + ": " + c.expect));
+    CHECK(contains(child.err_text, (c.after_config_name ? c.config + ": " : std::string()) + c.expect));
     CHECK_FALSE(contains(child.out_text, "OK"));
   }
   fs::remove_all(dir);

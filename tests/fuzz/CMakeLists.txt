@@ -45,8 +45,9 @@ footing_add_fuzzer(candump
   SEEDS ${here}/seeds/candump DICT ${here}/dicts/candump.dict MAX_LEN 256)
 
 footing_add_fuzzer(config
-  SOURCES ${here}/fuzz_config.cpp ${src}/platform/src/config.cpp ${yaml_document_src}
-  INCLUDES ${platform_inc} ${io_inc} ${core_inc} ${hal_inc}
+  SOURCES ${here}/fuzz_config.cpp ${src}/platform/src/config.cpp ${FOOTING_FUZZ_CAMERA_INFO_DIR}/src/camera_info_yaml.cpp
+    ${src}/perception/geometry/src/camera_model.cpp ${yaml_document_src}
+  INCLUDES ${platform_inc} ${io_inc} ${core_inc} ${hal_inc} ${src}/perception/geometry/include ${eigen_INCLUDE_DIR}
   LIBS ${yamlcpp_LIBRARY}
   SEEDS ${here}/seeds/config DICT ${here}/dicts/config.dict MAX_LEN 8192)
 

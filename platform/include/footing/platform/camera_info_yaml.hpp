@@ -7,6 +7,7 @@
 #pragma once
 
 #include <expected>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -22,8 +23,19 @@ namespace footing::geometry::tools {
 // message is all of them, one per line; errors the same, one entry each.
 using LoadError = platform::FileErrors;
 
+// The image size a calibration must be for: the configuration's camera.width and height
+// (the configuration loader checks the file it names with this reader, so that the
+// configuration check and start-up refuse the same files). A file for another size is
+// refused at its image_width.
+struct ImageSize {
+  int width_px = 0;
+  int height_px = 0;
+};
+
 std::expected<CameraIntrinsics, LoadError> parse_camera_info(std::string_view text,
-                                                             const std::string& source_name);
-std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path);
+                                                             const std::string& source_name,
+                                                             std::optional<ImageSize> expected = std::nullopt);
+std::expected<CameraIntrinsics, LoadError> load_camera_info(const std::string& path,
+                                                            std::optional<ImageSize> expected = std::nullopt);
 
 }  // namespace footing::geometry::tools
