@@ -5,6 +5,8 @@
 add_library(footing_catch_main STATIC support/catch_main.cpp)
 target_link_libraries(footing_catch_main PUBLIC footing_dep::catch2)
 target_compile_definitions(footing_catch_main PUBLIC CATCH_CONFIG_FAST_COMPILE)
+# Header-only helpers shared by several areas' tests (support/*.hpp).
+target_include_directories(footing_catch_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 # Test support libraries form the module `test`: they may link anything, nothing links them
 # but tests (docs/architecture.md).
 set(FOOTING_TEST_ALLOWED core locomotion_if perception hal sim platform tools bench)

@@ -1,1 +1,1 @@
-footing_add_test(tilt SOURCES test_tilt.cpp LIBS footing::hal_tilt footing::hal_sim)
+footing_add_test(sysfs_tilt_unit SOURCES test_sysfs_tilt_unit.cpp LIBS footing::hal_tilt footing::hal_sim)
