@@ -37,6 +37,19 @@ function(footing_add_test name)
   set_tests_properties(${name} PROPERTIES LABELS "unit;${ARG_LABELS}")
 endfunction()
 
+# footing_test_under_emulation(<name>...): defines FOOTING_UNDER_EMULATION (1 in cross builds,
+# run under qemu-user; 0 natively) for tests whose real-time checks skip themselves there.
+function(footing_test_under_emulation)
+  if(CMAKE_CROSSCOMPILING)
+    set(v 1)
+  else()
+    set(v 0)
+  endif()
+  foreach(t IN LISTS ARGN)
+    target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=${v})
+  endforeach()
+endfunction()
+
 # Every subfolder with a CMakeLists.txt is an area of tests, named for the library (module
 # part) it tests: tests/<name> tests footing::<name> (hal_hokuyo, perception_geometry,
 # platform, sim_world, ...). The exceptions test no one library: core (perception/core),

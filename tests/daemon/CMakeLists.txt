@@ -41,13 +41,7 @@ set_tests_properties(footingd_install PROPERTIES LABELS "unit;daemon")
 
 # qemu-user on the CI machine hangs multi-threaded test programs: the threaded cases skip
 # themselves in cross builds (they run natively and under ASan).
-foreach(t ${daemon_sim_tests})
-  if(CMAKE_CROSSCOMPILING)
-    target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=1)
-  else()
-    target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=0)
-  endif()
-endforeach()
+footing_test_under_emulation(${daemon_sim_tests})
 
 # The replay source on its own: the queues it fills, on simulated host time.
 footing_add_test(daemon_replay_source SOURCES test_replay_source.cpp

@@ -21,13 +21,7 @@ footing_add_test(daemon_recorder SOURCES test_record_queue.cpp
 
 # qemu-user on the CI machine hangs multi-threaded test programs: the threaded cases skip
 # themselves in cross builds (they run natively and under ASan).
-foreach(t daemon_queue daemon_runtime daemon_recorder)
-  if(CMAKE_CROSSCOMPILING)
-    target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=1)
-  else()
-    target_compile_definitions(test_${t} PRIVATE FOOTING_UNDER_EMULATION=0)
-  endif()
-endforeach()
+footing_test_under_emulation(daemon_queue daemon_runtime daemon_recorder)
 
 # Issue 18: footing-camera-info accepted fx = 1e308 and k1 = 1e300; now exit 1 naming
 # the file, the line, the column and the field (the tool reads through platform's camera_info reader).

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "footing/sim/devices/scene_setup.hpp"
+#include "footing/sim/devices/sim_world.hpp"
 #include "scoring.hpp"
 
 namespace footing::bench::hil {
@@ -43,13 +44,11 @@ Detailed<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const Benc
 
   // The camera: the world rendered at each frame's simulated time.
   const world::CameraMount& cm = scene.sensor.camera;
-  const world::World* w = r.world.get();
-  const Nanoseconds t0 = r.t0_ns;
-  r.camera = std::make_unique<hal::SimCamera>(
-      r.clock,
+  r.camera = sim::make_world_camera(
+      *r.world, r.t0_ns, r.clock,
       hal::SimCameraConfig{
           .width = cm.width_px, .height = cm.height_px, .fps = o.camera_fps, .format = o.camera_format},
-      [w, t0](Nanoseconds stamp_ns, ImageRgb8& img) { w->render(stamp_ns - t0, img); });
+      sim::CameraSource::render);
 
   // CAN: footingd's node and the gait controller's on one simulated wire.
   r.can = daemon::make_sim_can(r.clock, kOnboardCanRxFrames);
@@ -69,7 +68,7 @@ Detailed<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const Benc
     r.pipeline_config.method = method_of(o.classifiers[0]);
   }
   r.onboard = std::make_unique<onboard_core::TerrainPipeline>(r.pipeline_config, *r.camera_model, classifier,
-                                                          r.poses.get());
+                                                              r.poses.get());
   return rig;
 }
 

@@ -69,8 +69,14 @@ Status SimWorld::serve_laser(const std::string& link, Nanoseconds now_ns) {
 
 std::unique_ptr<hal::Camera> SimWorld::make_camera(const Clock& clock, const hal::SimCameraConfig& cc,
                                                    CameraSource source) const {
-  const world::World* w = world_.get();
-  const Nanoseconds* t0 = &t0_ns_;
+  return make_world_camera(*world_, t0_ns_, clock, cc, source);
+}
+
+std::unique_ptr<hal::SimCamera> make_world_camera(const world::World& world, const Nanoseconds& t0_ns,
+                                                  const Clock& clock, const hal::SimCameraConfig& cc,
+                                                  CameraSource source) {
+  const world::World* w = &world;
+  const Nanoseconds* t0 = &t0_ns;
   if (source == CameraSource::still) {
     // One rendering, reused: keeps the simulation's cost out of a benchmark.
     auto still = std::make_shared<ImageRgb8>();

@@ -232,10 +232,10 @@ void read_tilt(Section s, Tilt& t) {
   s.real("min_rad", t.min_rad, -kHalfPi, kHalfPi);
   s.real("max_rad", t.max_rad, kAnyNumber);
   s.check("max_rad", t.max_rad, {t.min_rad, kHalfPi});
-  // The tilt model's range (hal/tilt TiltProfile::kMinPeriodNs..kMaxPeriodNs), as the
+  // The tilt model's range (perception/tilt TiltWave::kMinPeriodNs..kMaxPeriodNs), as the
   // configuration's tilt.period_s: 1e-300 became a zero period that overflowed later.
   s.real("period_s", t.period_s, 0.2, 60.0);
-  s.choice("profile", t.profile, {{"triangle", TiltProfile::triangle}, {"sine", TiltProfile::sine}});
+  s.choice("profile", t.shape, {{"triangle", TiltWaveShape::triangle}, {"sine", TiltWaveShape::sine}});
 }
 
 void read_robot(Section s, RobotPath& r) {

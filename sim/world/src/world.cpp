@@ -385,7 +385,7 @@ double World::tilt_at_rad(Nanoseconds t_ns) const noexcept {
   const Tilt& tl = scene_.tilt;
   const double phase = std::fmod(seconds(t_ns) / tl.period_s, 1.0);
   const double p = phase < 0.0 ? phase + 1.0 : phase;
-  const double w = tl.profile == TiltProfile::triangle ? (p < 0.5 ? 2.0 * p : 2.0 - 2.0 * p)
+  const double w = tl.shape == TiltWaveShape::triangle ? (p < 0.5 ? 2.0 * p : 2.0 - 2.0 * p)
                                                        : 0.5 - 0.5 * std::cos(kTwoPi * p);
   return tl.min_rad + (tl.max_rad - tl.min_rad) * w;
 }

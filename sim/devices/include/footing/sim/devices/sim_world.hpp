@@ -38,6 +38,14 @@ struct SimWorldConfig {
 // render: each frame rendered at its stamp; still: one rendering, reused.
 enum class CameraSource : std::uint8_t { render, still };
 
+// A camera that renders `world` at each frame's stamp, world time 0 at `t0_ns` (read at
+// every frame, by reference: SimWorld moves it when the laser starts). Shared by SimWorld
+// and the bench's rig; both must outlive the camera.
+[[nodiscard]] std::unique_ptr<hal::SimCamera> make_world_camera(const world::World& world,
+                                                                const Nanoseconds& t0_ns, const Clock& clock,
+                                                                const hal::SimCameraConfig& cc,
+                                                                CameraSource source);
+
 class SimWorld {
  public:
   // Loads config.scene. `now_ns` (the host clock) is world time 0 until serve_laser().

@@ -95,13 +95,14 @@ struct SensorMount {
   CameraMount camera;
 };
 
-enum class TiltProfile : std::uint8_t { triangle, sine };
+// The shape of the simulated nod (scene key `tilt.profile`).
+enum class TiltWaveShape : std::uint8_t { triangle, sine };
 
 struct Tilt {
   double min_rad = 0.15;   // least nose-down
   double max_rad = 0.75;   // most nose-down
   double period_s = 2.0;   // a full min -> max -> min cycle
-  TiltProfile profile = TiltProfile::triangle;
+  TiltWaveShape shape = TiltWaveShape::triangle;  // key: profile
 };
 
 struct Bobbing {
