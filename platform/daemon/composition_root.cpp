@@ -65,7 +65,7 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
                 {"error", to_string(s.error())});
     return fail(s.error());
   }
-  root->can_sink_ = std::make_unique<onboard_core::CanBusFrameSink>(*root->backends_.can);
+  root->can_sink_ = std::make_unique<ObservedCanSink>(*root->backends_.can, root->observer_);
   if (config.can.backend == platform::Backend::sim && config.sim.monitor) {
     root->monitor_ = std::make_unique<CanMonitor>(*root->sim_can_wire_, log);
   }
@@ -156,7 +156,8 @@ void CompositionRoot::on_index_edge(const hal::GpioEvent& ev) noexcept {
 
 void CompositionRoot::process_scan(const LaserScan& scan, Nanoseconds t) noexcept {
   ++counters_.scans_consumed;
-  (void)pipeline_->on_scan(scan);
+  const onboard_core::LineResult line = pipeline_->on_scan(scan);
+  if (observer_ != nullptr) observer_->on_scan(scan, line, t);
   pipeline_->on_can(backends_.can->counters(), backends_.can->state());
   pipeline_->poll(t, *can_sink_, /*zones_now=*/true);
   if (!replay_ && !scan.steps.empty()) {
@@ -188,6 +189,7 @@ void CompositionRoot::consume_inputs(Nanoseconds t) noexcept {
     ++counters_.frames_consumed;
     pipeline_->on_image(frame->image, frame->segmented ? &frame->segments : nullptr);
     last_image_ = &frame->image;
+    if (observer_ != nullptr) observer_->on_image(frame->image, t);
   }
 }
 

@@ -37,6 +37,7 @@
 #include "footing/daemon/acquisition_thread.hpp"
 #include "footing/daemon/index_tap.hpp"
 #include "footing/daemon/latency_histogram.hpp"
+#include "footing/daemon/loop_observer.hpp"
 #include "footing/daemon/replay_source.hpp"
 #include "footing/daemon/stream_taps.hpp"
 #include "footing/hal/camera.hpp"
@@ -137,6 +138,9 @@ class CompositionRoot {
   void run_cycle(Nanoseconds now_ns) noexcept;
 
   [[nodiscard]] Nanoseconds period_ns() const noexcept { return period_ns_; }
+  // Tells `observer` (null: nobody) of every scan, image and CAN frame from now on
+  // (loop_observer.hpp). It must outlive the root or be reset first.
+  void set_observer(LoopObserver* observer) noexcept { observer_ = observer; }
   // Producer side of the acquisition queues (the acquisition threads', or a test's).
   platform::SpscPool<LaserScan>& scans() noexcept { return queues_.scans; }
   platform::SpscPool<CameraFrame>& frames() noexcept { return queues_.frames; }
@@ -192,8 +196,9 @@ class CompositionRoot {
   std::unique_ptr<ReplaySource> replay_;  // --replay, else null; before the wire: its clock outlives it
   std::unique_ptr<hal::SimCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
-  std::unique_ptr<onboard_core::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
-  AcquisitionQueues queues_;                             // filled by the acquisition threads, or by replay_
+  std::unique_ptr<ObservedCanSink> can_sink_;  // over backends_.can: where the pipeline sends
+  LoopObserver* observer_ = nullptr;           // set_observer(); null: none
+  AcquisitionQueues queues_;                   // filled by the acquisition threads, or by replay_
   LoopCounters counters_;
   Nanoseconds period_ns_ = 0;
   // What log_transitions() last reported (transitions are logged once, not per cycle).

@@ -1,0 +1,223 @@
+#include "mcap_export.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace footing::exporter {
+
+namespace fg = footing::foxglove;
+
+namespace {
+
+fg::Transform to_transform(const Eigen::Isometry3f& parent_from_child, Nanoseconds t, std::string_view parent,
+                           std::string_view child) {
+  const Eigen::Quaternionf q(parent_from_child.rotation());
+  const Eigen::Vector3f p = parent_from_child.translation();
+  return {t,
+          parent,
+          child,
+          static_cast<double>(p.x()),
+          static_cast<double>(p.y()),
+          static_cast<double>(p.z()),
+          static_cast<double>(q.x()),
+          static_cast<double>(q.y()),
+          static_cast<double>(q.z()),
+          static_cast<double>(q.w())};
+}
+
+// logfmt value of `key=` in a footingd log line: bare or "quoted" (no unescaping: the
+// quotes' content is shown as written).
+std::string_view field(std::string_view line, std::string_view key) {
+  std::size_t at = 0;
+  while ((at = line.find(key, at)) != std::string_view::npos) {
+    if ((at == 0 || line[at - 1] == ' ') && at + key.size() < line.size() && line[at + key.size()] == '=')
+      break;
+    at += key.size();
+  }
+  if (at == std::string_view::npos) return {};
+  std::size_t v = at + key.size() + 1;
+  if (v < line.size() && line[v] == '"') {
+    const std::size_t end = line.find('"', v + 1);
+    return line.substr(v + 1, end == std::string_view::npos ? std::string_view::npos : end - v - 1);
+  }
+  const std::size_t end = line.find(' ', v);
+  return line.substr(v, end == std::string_view::npos ? std::string_view::npos : end - v);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<McapExport>> McapExport::create(fg::McapWriter& writer,
+                                                       const daemon::CompositionRoot& root,
+                                                       ExportOptions options) {
+  std::unique_ptr<McapExport> e(new McapExport(writer, root, options));
+  for (std::size_t i = 0; i < fg::kChannelCount; ++i) {
+    auto id = writer.add_channel(fg::channel_spec(static_cast<fg::Channel>(i)));
+    if (!id) return std::unexpected(id.error());
+    e->ids_[i] = *id;
+  }
+  return e;
+}
+
+void McapExport::put(fg::Channel c, Nanoseconds t) noexcept {
+  const auto i = static_cast<std::size_t>(c);
+  if (writer_.write(ids_[i], std::max<Nanoseconds>(t, 0), json_)) {
+    ++counters_.messages[i];
+  } else {
+    ++counters_.write_refused;
+  }
+}
+
+void McapExport::write_static_transforms(Nanoseconds t) noexcept {
+  const auto& cfg = root_.pipeline()->config();
+  const fg::Transform tf[] = {
+      to_transform(cfg.camera_from_robot.inverse(), t, fg::kRobotFrame, fg::kCameraFrame)};
+  json_.clear();
+  fg::encode_frame_transforms(json_, tf);
+  put(fg::Channel::transforms, t);
+}
+
+void McapExport::on_scan(const LaserScan& scan, const onboard_core::LineResult& line,
+                         Nanoseconds t) noexcept {
+  const Nanoseconds stamp = scan.host_stamp_ns;
+  json_.clear();
+  counters_.steps_without_range += fg::encode_laser_scan(json_, scan, fg::kLaserFrame);
+  put(fg::Channel::laser_scan, stamp);
+
+  const auto* pipeline = root_.pipeline();
+  const bool have_points = line.points != nullptr && !line.points->empty();
+  // Where the robot and the (nodding) scanner were: odom -> base_link at the scan's time,
+  // base_link -> laser at the tilt of the line's middle point (the tilt model's angle).
+  std::array<fg::Transform, 3> tf{};
+  std::size_t n = 0;
+  tf[n++] = to_transform(pipeline->odom_from_robot(stamp), stamp, fg::kOdomFrame, fg::kRobotFrame);
+  if (have_points) {
+    const auto& mount = pipeline->config().laser_mount;
+    const float tilt = line.points->tilt_rad[line.points->size() / 2];
+    const Eigen::Isometry3f robot_from_laser = mount.robot_from_tilt_base *
+                                               Eigen::AngleAxisf(tilt, mount.tilt_axis.normalized()) *
+                                               mount.tilted_from_scanner;
+    tf[n++] = to_transform(robot_from_laser, stamp, fg::kRobotFrame, fg::kLaserFrame);
+    if (line.reference_ns != stamp) {
+      // The cloud is in base_link at the image's time: the viewer needs odom there too.
+      tf[n++] = to_transform(pipeline->odom_from_robot(line.reference_ns), line.reference_ns, fg::kOdomFrame,
+                             fg::kRobotFrame);
+    }
+  } else {
+    ++counters_.scans_without_points;
+  }
+  json_.clear();
+  fg::encode_frame_transforms(json_, std::span<const fg::Transform>(tf.data(), n));
+  put(fg::Channel::transforms, stamp);
+
+  if (have_points) {
+    json_.clear();
+    fg::encode_point_cloud(json_, line.reference_ns, fg::kRobotFrame, *line.points, line.labels, scratch_);
+    put(fg::Channel::points, stamp);
+  }
+  if (t >= next_map_ns_) {
+    write_map(t);
+    next_map_ns_ = t + options_.map_period_ns;
+  }
+  if (root_.last_image() != nullptr && t >= next_overlay_ns_) {
+    write_overlay(t);
+    next_overlay_ns_ = t + options_.overlay_period_ns;
+  }
+}
+
+void McapExport::on_image(const ImageRgb8& image, Nanoseconds /*t*/) noexcept {
+  auto jpeg = jpeg_.encode(image);
+  if (!jpeg) {
+    ++counters_.jpeg_failures;
+    return;
+  }
+  json_.clear();
+  fg::encode_compressed_image(json_, image.stamp_ns, fg::kCameraFrame, *jpeg, "jpeg");
+  put(fg::Channel::camera, image.stamp_ns);
+}
+
+void McapExport::write_overlay(Nanoseconds t) noexcept {
+  const std::optional<ImageRgb8> overlay = root_.overlay_image();
+  if (!overlay) return;
+  auto jpeg = jpeg_.encode(*overlay);
+  if (!jpeg) {
+    ++counters_.jpeg_failures;
+    return;
+  }
+  json_.clear();
+  fg::encode_compressed_image(json_, overlay->stamp_ns, fg::kCameraFrame, *jpeg, "jpeg");
+  put(fg::Channel::overlay, t);
+}
+
+// The map around the robot: the whole window the grid can hold, centred on the robot's
+// cell, read cell by cell (labels older than the grid's max age read as unknown).
+void McapExport::write_map(Nanoseconds t) noexcept {
+  const auto& grid = root_.pipeline()->grid();
+  const auto& gc = grid.config();
+  const auto side = static_cast<std::size_t>(std::max(gc.cells, 1));
+  const auto cell = static_cast<double>(gc.cell_m);
+  const Eigen::Vector3f robot = root_.pipeline()->odom_from_robot(t).translation();
+  const double x0 =
+      (std::floor(static_cast<double>(robot.x()) / cell) - static_cast<double>(side / 2)) * cell;
+  const double y0 =
+      (std::floor(static_cast<double>(robot.y()) / cell) - static_cast<double>(side / 2)) * cell;
+  cells_.assign(side * side, TerrainClass::unknown);
+  confidence_.assign(side * side, 0);
+  for (std::size_t r = 0; r < side; ++r) {
+    for (std::size_t c = 0; c < side; ++c) {
+      float conf = 0.0F;
+      const auto x = static_cast<float>(x0 + (static_cast<double>(c) + 0.5) * cell);
+      const auto y = static_cast<float>(y0 + (static_cast<double>(r) + 0.5) * cell);
+      const TerrainClass k = grid.read(x, y, t, &conf);
+      cells_[r * side + c] = k;
+      confidence_[r * side + c] = static_cast<std::uint8_t>(std::clamp(std::lround(conf * 100.0F), 0L, 100L));
+    }
+  }
+  json_.clear();
+  fg::encode_grid(json_, fg::kOdomFrame,
+                  {.stamp_ns = t,
+                   .origin_x_m = x0,
+                   .origin_y_m = y0,
+                   .cell_m = cell,
+                   .columns = side,
+                   .rows = side,
+                   .terrain = cells_,
+                   .confidence_pct = confidence_},
+                  scratch_);
+  put(fg::Channel::terrain_map, t);
+}
+
+void McapExport::on_can_frame(const loco::TxFrame& frame, bool sent) noexcept {
+  if (!sent) ++counters_.can_not_sent;
+  const Nanoseconds t = root_.pipeline_now_ns(0);
+  json_.clear();
+  const std::uint16_t base = root_.pipeline()->config().can_base_id;
+  if (!fg::encode_can_frame(json_, t, frame.id, std::span<const std::uint8_t>(frame.data, frame.len), base)) {
+    ++counters_.can_undecoded;
+  }
+  put(fg::Channel::can, t);
+}
+
+void McapExport::on_log_line(std::string_view line, Nanoseconds t) noexcept {
+  const std::string_view level = field(line, "level");
+  const std::string_view site = field(line, "site");
+  fg::LogLevel l = fg::LogLevel::unknown;
+  if (level == "debug") l = fg::LogLevel::debug;
+  if (level == "info") l = fg::LogLevel::info;
+  if (level == "warn") l = fg::LogLevel::warning;
+  if (level == "error") l = fg::LogLevel::error;
+  if (level.empty() || site.empty()) ++counters_.log_lines_unparsed;
+  // The message is the line without its host stamp (t=...): the Log's stamp is the
+  // recording's time.
+  std::string_view text = line;
+  if (text.starts_with("t=")) {
+    const std::size_t sp = text.find(' ');
+    text = sp == std::string_view::npos ? std::string_view{} : text.substr(sp + 1);
+  }
+  json_.clear();
+  fg::encode_log(json_, t, l, text, site.empty() ? std::string_view("footingd") : site);
+  put(fg::Channel::log, t);
+}
+
+}  // namespace footing::exporter
