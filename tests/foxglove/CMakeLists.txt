@@ -3,3 +3,12 @@
 # foxglove_mcap_js (skipped with a message when node or the npm packages are missing).
 footing_add_test(foxglove SOURCES test_mcap_writer.cpp test_messages.cpp
   LIBS footing::foxglove footing::locomotion_if footing_dep::boost LABELS viewer)
+
+add_executable(foxglove_write_sample write_sample_mcap.cpp)
+target_link_libraries(foxglove_write_sample PRIVATE footing::foxglove footing::locomotion_if footing_warnings)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME foxglove_mcap_js
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_mcap_js.sh $<TARGET_FILE:foxglove_write_sample>
+      ${CMAKE_SOURCE_DIR}/tests/js/mcap ${CMAKE_CURRENT_BINARY_DIR}/mcap_js)
+  set_tests_properties(foxglove_mcap_js PROPERTIES LABELS "unit;viewer" SKIP_RETURN_CODE 77)
+endif()
