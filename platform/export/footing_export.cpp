@@ -3,9 +3,6 @@
 // pipeline exactly as `footingd --config CONFIG --replay RECORDING --speed 0` would
 // (same reader, same driver and decoders, same pipeline), and what the loop makes is
 // written as Foxglove messages: docs/visualisation.md lists the channels.
-#include <sys/mman.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -35,37 +32,6 @@ struct Options {
   std::size_t chunk_kib = 1024;
 };
 
-// footingd's log lines, caught in an anonymous memory file (never blocks the writer, as
-// a pipe could) and read after each loop cycle, each becoming a foxglove.Log message.
-class LogCapture {
- public:
-  LogCapture() : fd_(::memfd_create("footing-export-log", MFD_CLOEXEC)) {}
-  ~LogCapture() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  [[nodiscard]] int fd() const noexcept { return fd_; }
-  template <typename Line>
-  void drain(Line&& on_line) {
-    char buf[4096];
-    for (;;) {
-      const ssize_t n = ::pread(fd_, buf, sizeof buf, static_cast<off_t>(read_));
-      if (n <= 0) break;
-      read_ += static_cast<std::size_t>(n);
-      pending_.append(buf, static_cast<std::size_t>(n));
-    }
-    std::size_t start = 0;
-    for (std::size_t nl; (nl = pending_.find('\n', start)) != std::string::npos; start = nl + 1) {
-      on_line(std::string_view(pending_).substr(start, nl - start));
-    }
-    pending_.erase(0, start);
-  }
-
- private:
-  int fd_ = -1;
-  std::size_t read_ = 0;
-  std::string pending_;
-};
-
 int run(const Options& o) {
   auto cfg = platform::load_config_file(o.config);
   if (!cfg) {
@@ -78,7 +44,7 @@ int run(const Options& o) {
   cfg->can.backend = platform::Backend::sim;
   cfg->record.dir.clear();
 
-  LogCapture capture;
+  exporter::LogCapture capture;
   if (capture.fd() < 0) {
     std::fprintf(stderr, "footing-export: cannot create the log buffer (memfd_create)\n");
     return tool::kExitFailure;
@@ -126,6 +92,7 @@ int run(const Options& o) {
     std::fprintf(stderr, "footing-export: %s: write failed\n", o.mcap.c_str());
     return tool::kExitFailure;
   }
+  (*exporter)->capture_log(&capture);  // lines are read at every event, stamped with the replay's time
   (*root)->set_observer(exporter->get());
   Nanoseconds first_ns = -1;
   auto to_log = [&](std::string_view line) {

@@ -1,5 +1,8 @@
 #include "mcap_export.hpp"
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -47,6 +50,28 @@ std::string_view field(std::string_view line, std::string_view key) {
 }
 
 }  // namespace
+
+LogCapture::LogCapture() : fd_(::memfd_create("footing-export-log", MFD_CLOEXEC)) {}
+
+LogCapture::~LogCapture() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void LogCapture::read_new() {
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::pread(fd_, buf, sizeof buf, static_cast<off_t>(read_));
+    if (n <= 0) break;
+    read_ += static_cast<std::size_t>(n);
+    pending_.append(buf, static_cast<std::size_t>(n));
+  }
+}
+
+void McapExport::drain_log() noexcept {
+  if (capture_ == nullptr) return;
+  const Nanoseconds t = std::max<Nanoseconds>(root_.pipeline_now_ns(0), 0);
+  capture_->drain([&](std::string_view line) { on_log_line(line, t); });
+}
 
 Result<std::unique_ptr<McapExport>> McapExport::create(fg::McapWriter& writer,
                                                        const daemon::CompositionRoot& root,
@@ -127,6 +152,7 @@ void McapExport::on_scan(const LaserScan& scan, const onboard_core::LineResult& 
 }
 
 void McapExport::on_image(const ImageRgb8& image, Nanoseconds /*t*/) noexcept {
+  drain_log();
   auto jpeg = jpeg_.encode(image);
   if (!jpeg) {
     ++counters_.jpeg_failures;
@@ -189,6 +215,7 @@ void McapExport::write_map(Nanoseconds t) noexcept {
 }
 
 void McapExport::on_can_frame(const loco::TxFrame& frame, bool sent) noexcept {
+  drain_log();
   if (!sent) ++counters_.can_not_sent;
   const Nanoseconds t = root_.pipeline_now_ns(0);
   json_.clear();
@@ -208,10 +235,12 @@ void McapExport::on_log_line(std::string_view line, Nanoseconds t) noexcept {
   if (level == "warn") l = fg::LogLevel::warning;
   if (level == "error") l = fg::LogLevel::error;
   if (level.empty() || site.empty()) ++counters_.log_lines_unparsed;
-  // The message is the line without its host stamp (t=...): the Log's stamp is the
-  // recording's time.
+  // The message is the line without its host stamp, level and site (t=, level=, site=
+  // lead every line footingd writes): they are the Log's stamp (the recording's time),
+  // level and name.
   std::string_view text = line;
-  if (text.starts_with("t=")) {
+  for (const std::string_view lead : {"t=", "level=", "site="}) {
+    if (!text.starts_with(lead)) break;
     const std::size_t sp = text.find(' ');
     text = sp == std::string_view::npos ? std::string_view{} : text.substr(sp + 1);
   }

@@ -38,6 +38,33 @@ struct ExportCounters {
   std::uint64_t log_lines_unparsed = 0;    // a log line without level= or site= (written as UNKNOWN)
 };
 
+// footingd's log lines, caught in an anonymous memory file (the logger's write never
+// blocks, as it could on a pipe) and read back as whole lines.
+class LogCapture {
+ public:
+  LogCapture();
+  ~LogCapture();
+  LogCapture(const LogCapture&) = delete;
+  LogCapture& operator=(const LogCapture&) = delete;
+  [[nodiscard]] int fd() const noexcept { return fd_; }  // -1: memfd_create failed
+  // Calls on_line(line) for every whole line written since the last call.
+  template <typename Line>
+  void drain(Line&& on_line) {
+    read_new();
+    std::size_t start = 0;
+    for (std::size_t nl; (nl = pending_.find('\n', start)) != std::string::npos; start = nl + 1) {
+      on_line(std::string_view(pending_).substr(start, nl - start));
+    }
+    pending_.erase(0, start);
+  }
+
+ private:
+  void read_new();
+  int fd_ = -1;
+  std::size_t read_ = 0;
+  std::string pending_;
+};
+
 class McapExport final : public daemon::LoopObserver {
  public:
   // Declares the channels on `writer`. The root must be built (its pipeline exists).
@@ -50,6 +77,9 @@ class McapExport final : public daemon::LoopObserver {
   void on_can_frame(const loco::TxFrame& frame, bool sent) noexcept override;
   // One logfmt line footingd's logger wrote (without its newline), stamped t.
   void on_log_line(std::string_view line, Nanoseconds t) noexcept;
+  // Log lines are read from `capture` before each event, so a line is stamped with the
+  // replay's time when it was written (null: only on_log_line()).
+  void capture_log(LogCapture* capture) noexcept { capture_ = capture; }
   // The transforms that do not move (base_link -> camera), once at the start.
   void write_static_transforms(Nanoseconds t) noexcept;
 
@@ -61,6 +91,7 @@ class McapExport final : public daemon::LoopObserver {
   void put(foxglove::Channel c, Nanoseconds t) noexcept;  // writes json_ on channel c
   void write_map(Nanoseconds t) noexcept;
   void write_overlay(Nanoseconds t) noexcept;
+  void drain_log() noexcept;
 
   foxglove::McapWriter& writer_;
   const daemon::CompositionRoot& root_;
@@ -72,6 +103,7 @@ class McapExport final : public daemon::LoopObserver {
   std::vector<TerrainClass> cells_;
   std::vector<std::uint8_t> confidence_;
   Nanoseconds next_map_ns_ = 0, next_overlay_ns_ = 0;
+  LogCapture* capture_ = nullptr;
   ExportCounters counters_;
 };
 

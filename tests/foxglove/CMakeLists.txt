@@ -12,3 +12,9 @@ if(NOT CMAKE_CROSSCOMPILING)
       ${CMAKE_SOURCE_DIR}/tests/js/mcap ${CMAKE_CURRENT_BINARY_DIR}/mcap_js)
   set_tests_properties(foxglove_mcap_js PROPERTIES LABELS "unit;viewer" SKIP_RETURN_CODE 77)
 endif()
+if(NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME foxglove_mcap_screenshots
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_screenshots.sh $<TARGET_FILE:foxglove_write_sample>
+      ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mcap_screenshots)
+  set_tests_properties(foxglove_mcap_screenshots PROPERTIES LABELS "unit;viewer" SKIP_RETURN_CODE 77)
+endif()
