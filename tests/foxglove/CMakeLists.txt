@@ -18,3 +18,11 @@ if(NOT CMAKE_CROSSCOMPILING)
       ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mcap_screenshots)
   set_tests_properties(foxglove_mcap_screenshots PROPERTIES LABELS "unit;viewer" SKIP_RETURN_CODE 77)
 endif()
+# End to end, on the simulated HAL: footingd records, footing-export writes MCAP,
+# @mcap/core reads it (about 20 s).
+if(NOT CMAKE_CROSSCOMPILING AND FOOTING_WITH_SIM)
+  add_test(NAME foxglove_export_e2e
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_export_e2e.sh $<TARGET_FILE:footingd> $<TARGET_FILE:footing-export>
+      ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/export_e2e)
+  set_tests_properties(foxglove_export_e2e PROPERTIES LABELS "viewer;daemon" SKIP_RETURN_CODE 77 TIMEOUT 180)
+endif()
