@@ -10,8 +10,9 @@
 #   gait_side         the gait controller's node: CAN trace, receiver, gait decisions
 #   birdseye          the terrain map beside the ground truth at the end of a run
 #   bench_options     option names and --faults parsing
-#   report            table.md, metrics.csv, faults.md and the images
-footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if platform sim
+#   report            table.md, metrics.csv, faults.md, the figures' data and quick-look images
+#   figures           runs tools/report_figures.py (matplotlib) over a report directory
+footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if platform sim tools
   SOURCES
     src/bench_run.cpp
     src/bench_options.cpp
@@ -21,8 +22,13 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
     src/rig.cpp
     src/sweep_evaluation.cpp
     src/report.cpp
+    src/figures.cpp
   PUBLIC_LIBS footing::device_factory footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
-              footing::hal_sim_can footing::onboard_core footing::platform footing::core)
+              footing::hal_sim_can footing::onboard_core footing::platform footing::core
+  PRIVATE_LIBS footing_intensity_tool_support)
+# The figures' script, run from the source tree (bench/README.md, "footing-bench report").
+target_compile_definitions(footing_bench_hil PRIVATE
+  FOOTING_REPORT_FIGURES_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/report_figures.py")
 
 add_executable(footing-bench tools/footing_bench.cpp)
 target_link_libraries(footing-bench PRIVATE footing::bench_hil footing::tool footing_warnings)

@@ -262,6 +262,7 @@ Detailed<ScenarioResult> run_scenario(const world::Scene& scene_in, const BenchO
   auto model = sim::train_scene_model(scene, o.training_per_material, o.seed);
   if (!model) return std::unexpected(std::move(model.error()));
   const intensity::Classifier classifier(*model);
+  res.model = *model;
   auto rig = Rig::create(scene, o, classifier);
   if (!rig) return std::unexpected(std::move(rig.error()));
 

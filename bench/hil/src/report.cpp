@@ -5,24 +5,64 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "footing/core/terrain_palette.hpp"
 #include "footing/platform/image_io.hpp"
+#include "summary.hpp"
 
 namespace footing::bench::hil {
 namespace {
 
 void fill_rect(ImageRgb8& img, int x0, int y0, int x1, int y1, std::array<std::uint8_t, 3> c) {
   for (int y = std::max(0, y0); y < std::min(img.height, y1); ++y) {
-    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x) std::copy(c.begin(), c.end(), img.pixel(x, y));
+    for (int x = std::max(0, x0); x < std::min(img.width, x1); ++x)
+      std::copy(c.begin(), c.end(), img.pixel(x, y));
   }
 }
 
-double ratio(std::uint64_t a, std::uint64_t b) { return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0; }
+double ratio(std::uint64_t a, std::uint64_t b) {
+  return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+}
+
+// The bird's-eye layers as 16-bit PGMs of TerrainClass values (the format of
+// footing-render --label-ids), their row in birdseye.csv, and the quick-look picture:
+// the map (left) and the truth (right), unknown grey.
+Detailed<void> write_birdseye(const ScenarioResult& r, const std::string& dir, std::ofstream& index) {
+  const BirdseyeLayers& b = r.birdseye;
+  const auto path = [&](const std::string& name) { return (std::filesystem::path(dir) / name).string(); };
+  const std::string map_file = "birdseye_" + r.scenario + "_map.pgm",
+                    truth_file = "birdseye_" + r.scenario + "_truth.pgm";
+  for (const auto& [file, layer] : {std::pair{map_file, &b.map}, std::pair{truth_file, &b.truth}}) {
+    platform::ImageU16 pgm{b.width, b.height, {}};
+    pgm.data.reserve(layer->size());
+    for (const TerrainClass c : *layer) pgm.data.push_back(static_cast<std::uint16_t>(c));
+    if (auto w = platform::write_pgm16(path(file), pgm); !w) return w;
+  }
+  char row[256];
+  std::snprintf(row, sizeof row, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", r.scenario.c_str(), map_file.c_str(),
+                truth_file.c_str(), b.width, b.height, b.cell_m, b.forward_min_m, b.left_max_m);
+  index << row;
+  constexpr int kGap = 4;
+  constexpr std::array<std::uint8_t, 3> kUnknown = {60, 60, 60};
+  ImageRgb8 img;
+  img.resize(2 * b.width + kGap, b.height);
+  for (int y = 0; y < b.height; ++y) {
+    for (int x = 0; x < b.width; ++x) {
+      const auto i =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(b.width) + static_cast<std::size_t>(x);
+      const auto cl = class_colour(b.map[i], kUnknown), ct = class_colour(b.truth[i], kUnknown);
+      std::copy(cl.begin(), cl.end(), img.pixel(x, y));
+      std::copy(ct.begin(), ct.end(), img.pixel(b.width + kGap + x, y));
+    }
+  }
+  return platform::write_png(path("birdseye_" + r.scenario + ".png"), img);
+}
 
 }  // namespace
 
-std::array<std::uint8_t, 3> class_colour(TerrainClass c, std::array<std::uint8_t, 3> unknown_colour) noexcept {
+std::array<std::uint8_t, 3> class_colour(TerrainClass c,
+                                         std::array<std::uint8_t, 3> unknown_colour) noexcept {
   if (c == TerrainClass::unknown) return unknown_colour;
   const Rgb8 rgb = terrain_colour(c);
   return {rgb.r, rgb.g, rgb.b};
@@ -51,8 +91,8 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     csv << ",precision_" << to_string(m) << ",recall_" << to_string(m);
   }
   csv << ",latency_p50_ms,latency_p95_ms,latency_p99_ms,latency_max_ms\n";
-  auto row = [&](const ScenarioResult& r, const std::string& latency, const std::string& seg, const std::string& cls,
-                 const ComboResult& c) {
+  auto row = [&](const ScenarioResult& r, const std::string& latency, const std::string& seg,
+                 const std::string& cls, const ComboResult& c) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.4f", c.accuracy());
     csv << r.scenario << ',' << seg << ',' << cls << ',' << buf << ',' << c.points << ',' << c.unknown;
@@ -67,8 +107,8 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
   for (const auto& r : results) {
     // One latency sample per scenario (the on-board pipeline's), the same on every row.
     char lat[96];
-    std::snprintf(lat, sizeof lat, ",%.3f,%.3f,%.3f,%.3f", percentile(r.latency_ms, 50), percentile(r.latency_ms, 95),
-                  percentile(r.latency_ms, 99), percentile(r.latency_ms, 100));
+    std::snprintf(lat, sizeof lat, ",%.3f,%.3f,%.3f,%.3f", percentile(r.latency_ms, 50),
+                  percentile(r.latency_ms, 95), percentile(r.latency_ms, 99), percentile(r.latency_ms, 100));
     for (const auto& c : r.combos) row(r, lat, to_string(c.segmenter), to_string(c.classifier), c);
     row(r, lat, "color", "streaming-likelihood", r.streaming);
   }
@@ -80,15 +120,18 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
   std::ofstream md(path("table.md"));
   md << "# Per-point accuracy, every segmenter by every classifier\n\n"
      << "Batch Algorithm 1 on each tilt sweep (points labelled unknown count as wrong). Each\n"
-     << "scenario's summary line also gives the on-board streaming pipeline's accuracy (Color, likelihood).\n\n"
+     << "scenario's summary line also gives the on-board streaming pipeline's accuracy (Color, "
+        "likelihood).\n\n"
      << "chart.png shows the same numbers: one block per scenario in the order below, one group\n"
      << "per segmenter (in the table's row order), one bar per classifier (in column order:\n"
      << "grey, blue, orange, green); grid lines every 10 %, the red line at 90 %.\n";
   for (const auto& r : results) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "\n## %s\n\n%llu scans, %llu sweeps, %.1f s simulated in %.1f s; streaming accuracy %.1f %%\n\n",
-                  r.scenario.c_str(), static_cast<unsigned long long>(r.scans),
-                  static_cast<unsigned long long>(r.sweeps), r.simulated_s, r.wall_s, 100.0 * r.streaming.accuracy());
+    std::snprintf(
+        buf, sizeof buf,
+        "\n## %s\n\n%llu scans, %llu sweeps, %.1f s simulated in %.1f s; streaming accuracy %.1f %%\n\n",
+        r.scenario.c_str(), static_cast<unsigned long long>(r.scans),
+        static_cast<unsigned long long>(r.sweeps), r.simulated_s, r.wall_s, 100.0 * r.streaming.accuracy());
     md << buf << "| segmenter |";
     for (const auto c : options.classifiers) md << ' ' << to_string(c) << " |";
     md << "\n|---|";
@@ -117,8 +160,9 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     fill_rect(chart, 0, 0, chart.width, chart.height, {255, 255, 255});
     for (int t = 0; t <= 10; ++t) {  // 10 % grid lines
       const int y = pad + h - t * h / 10;
-      fill_rect(chart, pad - 4, y, chart.width - pad, y + 1, t == 9 ? std::array<std::uint8_t, 3>{200, 60, 60}
-                                                                  : std::array<std::uint8_t, 3>{225, 225, 225});
+      fill_rect(
+          chart, pad - 4, y, chart.width - pad, y + 1,
+          t == 9 ? std::array<std::uint8_t, 3>{200, 60, 60} : std::array<std::uint8_t, 3>{225, 225, 225});
     }
     for (std::size_t ri = 0; ri < results.size(); ++ri) {
       int x = pad + static_cast<int>(ri) * block_w + gap;
@@ -133,8 +177,8 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
         }
         x += group_gap;
       }
-      fill_rect(chart, pad + static_cast<int>(ri + 1) * block_w, pad, pad + static_cast<int>(ri + 1) * block_w + 1,
-                pad + h, {0, 0, 0});
+      fill_rect(chart, pad + static_cast<int>(ri + 1) * block_w, pad,
+                pad + static_cast<int>(ri + 1) * block_w + 1, pad + h, {0, 0, 0});
     }
     fill_rect(chart, pad, pad + h, chart.width - pad, pad + h + 1, {0, 0, 0});
     if (auto w = platform::write_png(path("chart.png"), chart); !w) {
@@ -142,21 +186,38 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     }
   }
 
+  // What report_figures.py draws from (bench/README.md, "footing-bench report"), and the
+  // bench's own quick-look pictures under the figures' names, which the script replaces.
+  std::ofstream index(path("birdseye.csv"));
+  index << "scenario,map_file,truth_file,width_px,height_px,cell_m,forward_min_m,left_max_m\n";
   for (const auto& r : results) {
     if (!r.overlay_image.empty()) {
+      if (auto w = platform::write_png(path("camera_" + r.scenario + ".png"), r.overlay_image); !w) {
+        return std::unexpected(w.error());
+      }
+      std::ofstream pts(path("overlay_" + r.scenario + ".csv"));
+      pts << "u_px,v_px,label,truth\n";
       ImageRgb8 img = r.overlay_image;
       for (const auto& p : r.overlay_points) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%.2f,%.2f,%s,%s\n", static_cast<double>(p.u),
+                      static_cast<double>(p.v), std::string(to_string(p.label)).c_str(),
+                      std::string(to_string(p.truth)).c_str());
+        pts << buf;
         const int u = static_cast<int>(std::lround(p.u)), v = static_cast<int>(std::lround(p.v));
         fill_rect(img, u - 1, v - 1, u + 2, v + 2, class_colour(p.label, {255, 255, 255}));
       }
+      if (!pts) return fail(Error::io_error, path("overlay_" + r.scenario + ".csv") + ": write failed");
       if (auto w = platform::write_png(path("overlay_" + r.scenario + ".png"), img); !w) {
         return std::unexpected(w.error());
       }
     }
     if (!r.birdseye.empty()) {
-      if (auto w = platform::write_png(path("birdseye_" + r.scenario + ".png"), r.birdseye); !w) {
-        return std::unexpected(w.error());
-      }
+      if (auto w = write_birdseye(r, dir, index); !w) return w;
+    }
+    if (!r.model.materials.empty() &&
+        !intensity::tools::write_model_summary(path("curves_" + r.scenario + ".csv"), r.model)) {
+      return fail(Error::io_error, path("curves_" + r.scenario + ".csv") + ": write failed");
     }
     std::ofstream can(path("can_" + r.scenario + ".log"));
     for (const auto& l : r.can_trace) can << l << '\n';
@@ -165,8 +226,11 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     for (const auto& l : r.gait_log) gait << l << '\n';
   }
 
+  if (!index) return fail(Error::io_error, path("birdseye.csv") + ": write failed");
+
   std::ofstream fm(path("faults.md"));
-  fm << "# Injected faults\n\n| scenario | fault | at s | counted | detected after s | recovered after s | verdict | limits |\n"
+  fm << "# Injected faults\n\n| scenario | fault | at s | counted | detected after s | recovered after s | "
+        "verdict | limits |\n"
      << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : results) {
     for (const auto& f : r.faults) {
@@ -177,11 +241,14 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
       fm << buf;
     }
     char buf[200];
-    std::snprintf(buf, sizeof buf, "\n%s: corrupted scans used %llu, scans dropped %llu, bad checksums %llu, reconnects %llu, camera stalls %llu, bus-off %llu\n",
-                  r.scenario.c_str(), static_cast<unsigned long long>(r.corrupted_scans_used),
-                  static_cast<unsigned long long>(r.scans_dropped), static_cast<unsigned long long>(r.bad_checksums),
-                  static_cast<unsigned long long>(r.reconnects), static_cast<unsigned long long>(r.camera_stalls),
-                  static_cast<unsigned long long>(r.bus_offs));
+    std::snprintf(
+        buf, sizeof buf,
+        "\n%s: corrupted scans used %llu, scans dropped %llu, bad checksums %llu, reconnects %llu, camera "
+        "stalls %llu, bus-off %llu\n",
+        r.scenario.c_str(), static_cast<unsigned long long>(r.corrupted_scans_used),
+        static_cast<unsigned long long>(r.scans_dropped), static_cast<unsigned long long>(r.bad_checksums),
+        static_cast<unsigned long long>(r.reconnects), static_cast<unsigned long long>(r.camera_stalls),
+        static_cast<unsigned long long>(r.bus_offs));
     fm << buf;
   }
   return {};

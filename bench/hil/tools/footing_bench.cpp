@@ -20,6 +20,7 @@ namespace {
 struct Options {
   std::vector<std::string> scenarios, segmenters, classifiers;
   std::string report_dir, faults, camera;
+  bool no_figures = false;
   hil::BenchOptions bench;
 };
 
@@ -54,6 +55,9 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--report", o.report_dir, "where the tables, overlays, CAN traces and fault report go")
       ->type_name("DIR")
       ->required();
+  app.add_flag("--no-figures", o.no_figures,
+               "do not run bench/hil/tools/report_figures.py (matplotlib) at the end: the report keeps the "
+               "bench's own quick-look PNGs and the figures' data files");
 }
 
 int run_bench(const Options& o) {
@@ -124,8 +128,18 @@ int run_bench(const Options& o) {
     for (const auto& f : r.faults) failed += f.passed ? 0 : 1;
     if (r.corrupted_scans_used > 0) ++failed;
   }
-  std::printf("report: %s (metrics.csv, table.md, chart.png, overlays, CAN traces, faults.md)\n",
-              report_dir.c_str());
+  std::printf(
+      "report: %s (metrics.csv, table.md, chart.png, overlays, bird's-eye views, CAN traces, faults.md)\n",
+      report_dir.c_str());
+  if (o.no_figures) {
+    std::printf("figures: not drawn (--no-figures); draw them with: /usr/bin/python3 %s %s\n",
+                hil::default_figures_script(), report_dir.c_str());
+  } else {
+    std::fflush(stdout);  // the script's line comes after ours
+    const hil::FiguresResult fig = hil::render_figures(report_dir);
+    if (!fig.message.empty()) std::printf("%s\n", fig.message.c_str());
+    if (fig.outcome == hil::FiguresOutcome::failed) return 1;
+  }
   if (!opt.faults.empty()) std::printf("faults: %d assertion(s) failed\n", failed);
   return failed == 0 ? 0 : 1;
 }

@@ -1,8 +1,8 @@
 # Intensity tools (hosted builds only): footing-train, footing-classify and
-# footing-make-readings, plus the CSV reader, plot and progress bar they share (a
+# footing-make-readings, plus the CSV reader, plot, summary CSV and progress bar they share (a
 # library so tests and benchmarks can use them too).
 add_library(footing_intensity_tool_support STATIC
-  csv.cpp readings.cpp progress.cpp plot.cpp files.cpp synthetic.cpp)
+  csv.cpp readings.cpp progress.cpp plot.cpp files.cpp summary.cpp synthetic.cpp)
 target_include_directories(footing_intensity_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(footing_intensity_tool_support PUBLIC footing::perception_intensity footing::core
   PRIVATE footing_warnings)
