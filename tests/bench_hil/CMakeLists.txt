@@ -5,6 +5,18 @@
 # The report's class colours come from the one terrain palette.
 if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
   footing_add_test(hil_report_colours SOURCES test_report_colours.cpp LIBS footing::bench_hil)
+  # The report's data files (what report_figures.py draws from) and render_figures().
+  footing_add_test(hil_report_data SOURCES test_report_data.cpp LIBS footing::bench_hil footing::platform)
+endif()
+# The report's matplotlib figures (bench/hil/tools/report_figures.py) on the small report
+# in figures/: sizes, the palette's colours in the legends, errors naming file:line, exit
+# 3 without matplotlib. Needs /usr/bin/python3 with python3-matplotlib (scripts/setup);
+# without it the test fails, saying so. Where the bench is built (host presets).
+if(FOOTING_BUILD_BENCH AND TARGET footing-bench AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME bench_report_figures
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report_figures_test.py ${CMAKE_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/report_figures)
+  set_tests_properties(bench_report_figures PROPERTIES LABELS "figures" TIMEOUT 300)
 endif()
 if(FOOTING_BUILD_BENCH AND TARGET footing-bench)
   add_test(NAME bench_faults

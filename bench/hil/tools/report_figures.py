@@ -39,6 +39,12 @@ CLASSIFIER_COLOURS = ["#787878", "#4682c8", "#e69628", "#28aa5a"]
 DPI = 100
 
 
+def size(width_in, height_in):
+    """A figsize whose pixels are whole at DPI: matplotlib truncates width * dpi, and
+    8.2 * 100 is 819.99... in binary, so a figure would lose its last column."""
+    return (round(width_in * DPI) / DPI + 0.1 / DPI, round(height_in * DPI) / DPI + 0.1 / DPI)
+
+
 class InputError(Exception):
     """A bad input file: the message names the file (and line)."""
 
@@ -168,7 +174,7 @@ def chart_accuracy(plt, rows, out, written):
     acc = {(r["scenario"], r["segmenter"], r["classifier"]): r["accuracy"] for r in batch}
     bar_w = 0.8 / max(1, len(classifiers))
     group = len(segmenters) + 0.6  # a gap between scenario blocks
-    fig, ax = plt.subplots(figsize=(max(8.0, 1.1 * len(scenarios) * len(segmenters) + 2.0), 5.0))
+    fig, ax = plt.subplots(figsize=size(max(8.0, 1.1 * len(scenarios) * len(segmenters) + 2.0), 5.0))
     for ci, c in enumerate(classifiers):
         xs, ys = [], []
         for si, s in enumerate(scenarios):
@@ -208,7 +214,7 @@ def chart_classes(plt, palette, path, out, written):
     if not rows:
         return
     width_in = max(7.0, 2.6 * len(rows) + 3.0)
-    fig, axes = plt.subplots(1, len(rows), figsize=(width_in, 4.2), sharey=True, squeeze=False)
+    fig, axes = plt.subplots(1, len(rows), figsize=size(width_in, 4.2), sharey=True, squeeze=False)
     for ax, r in zip(axes[0], rows):
         for mi, m in enumerate(MATERIALS):
             p, rc = number(r, f"precision_{m}", path), number(r, f"recall_{m}", path)
@@ -264,7 +270,7 @@ def birdseye(plt, palette, report, row, path, written):
     m, t = layers["map_file"], layers["truth_file"]
     agree = np.where(m == 0, 2, np.where(m == t, 0, 1))
     agree_colours = np.array([(235, 235, 235), (200, 40, 200), BIRDSEYE_UNKNOWN], dtype=np.uint8)
-    fig, axes = plt.subplots(1, 3, figsize=(13.0, 5.8), sharey=True)
+    fig, axes = plt.subplots(1, 3, figsize=size(13.0, 5.8), sharey=True)
     panels = [("terrain map (on-board pipeline)", colours[m]), ("ground truth (world)", colours[t]),
               ("map against truth", agree_colours[agree])]
     for ax, (title, img) in zip(axes, panels):
@@ -311,7 +317,7 @@ def overlay(plt, palette, report, scenario, written):
                 raise InputError(f"{path}:{r['_line']}: {k}: '{r[k]}' is no terrain class ({', '.join(CLASSES)})")
     unknown = (255, 255, 255)  # white points over the camera image (report.cpp)
     colour = {c: rgb(palette[c]) if c != "unknown" else rgb(unknown) for c in CLASSES}
-    fig, axes = plt.subplots(1, 2, figsize=(2 * max(4.0, w / 100.0) + 1.0, max(3.0, h / 100.0) + 1.6),
+    fig, axes = plt.subplots(1, 2, figsize=size(2 * max(4.0, w / 100.0) + 1.0, max(3.0, h / 100.0) + 1.6),
                              sharey=True)
     for ax, key, title in ((axes[0], "label", "labels (batch color + likelihood)"),
                            (axes[1], "truth", "ground truth")):
@@ -343,7 +349,7 @@ def curves(plt, palette, path, out, title, written):
              number(r, "sd", path)))
     if not by_material:
         raise InputError(f"{path}: no fitted bins")
-    fig, ax = plt.subplots(figsize=(9.6, 6.0))
+    fig, ax = plt.subplots(figsize=size(9.6, 6.0))
     styles = ["-", "--", ":", "-."]
     fallback = ["#8c00a0", "#00a0a0", "#784614", "#5a5a5a"]
     per_colour = {}
