@@ -5,8 +5,10 @@
 #include <csignal>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "footing/core/terrain_legend.hpp"
 #include "footing/core/terrain_palette.hpp"
 #include "footing/daemon/can_monitor.hpp"
 #include "footing/platform/image_io.hpp"
@@ -27,6 +29,16 @@ const char* signal_name(int sig) noexcept {
     case SIGTERM: return "SIGTERM";
     default: return "none";
   }
+}
+
+// The overlay's legend. Unknown pixels are the camera image darkened to a third
+// (tint_terrain_labels): the swatch is a dark grey, the darkened look of a grey ground.
+LegendFrame overlay_legend(std::string_view title) noexcept {
+  return LegendFrame{.title = title,
+                     .unknown_colour = {40, 40, 40},
+                     .unknown_label = "no label (darkened)",
+                     .px_per_m = 0.0,
+                     .note = "perspective view: no scale"};
 }
 
 }  // namespace
@@ -143,10 +155,16 @@ std::optional<ImageRgb8> CompositionRoot::overlay_image() const {
   return out;
 }
 
+// The file a person reads: the overlay between a title line and a legend strip drawn in
+// C++ (terrain_legend.hpp; no plotting library on the robot). A camera image is a
+// perspective view, so it gets no scale bar: the strip says so.
 Detailed<void> CompositionRoot::write_overlay(const std::filesystem::path& file) const {
   const std::optional<ImageRgb8> out = overlay_image();
   if (!out) return fail(Error::not_connected, "no camera image reached the pipeline");
-  if (auto w = platform::write_png(file.string(), *out); !w) return fail(Error::io_error, w.error().message);
+  const std::string title = "footingd: terrain labels on camera frame " + std::to_string(out->sequence);
+  const ImageRgb8 framed = frame_terrain_picture(*out, overlay_legend(title));
+  if (auto w = platform::write_png(file.string(), framed); !w)
+    return fail(Error::io_error, w.error().message);
   return {};
 }
 

@@ -16,4 +16,4 @@ endif()
 target_compile_definitions(test_core PRIVATE FOOTING_CONFIGURED_ARCH="${footing_configured_arch}")
 
 # The one terrain palette (footing/core/terrain_palette.hpp) and the pictures drawn from it.
-footing_add_test(core_terrain_palette SOURCES test_terrain_palette.cpp LIBS footing::core)
+footing_add_test(core_terrain_palette SOURCES test_terrain_palette.cpp test_terrain_legend.cpp LIBS footing::core)

@@ -14,6 +14,7 @@
 
 #include "alloc_counter.hpp"
 #include "footing/core/laser_scan.hpp"
+#include "footing/core/terrain_legend.hpp"
 #include "footing/core/terrain_palette.hpp"
 #include "footing/daemon/command_line.hpp"
 #include "footing/daemon/composition_root.hpp"
@@ -21,6 +22,7 @@
 #include "footing/hal/sim_can/sim_can_bus.hpp"
 #include "footing/locomotion_if/codec.hpp"
 #include "footing/platform/config.hpp"
+#include "footing/platform/image_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace footing;
@@ -279,6 +281,33 @@ TEST_CASE("the overlay tints the last image with the terrain palette's colours",
   }
   CHECK(labelled > 1000);  // the palette's colours are in the picture, not only darkening
   CHECK(as_palette == labels.size());
+
+  // The PNG a person reads: a title line above the overlay and the palette's legend below.
+  const fs::path png = dir / "overlay.png";
+  REQUIRE(r.write_overlay(png).has_value());
+  const auto file = platform::read_image(png.string());
+  REQUIRE(file.has_value());
+  const int title_h = legend_title_height(last->width);
+  CHECK(file->width == last->width);
+  REQUIRE(file->height > title_h + last->height);
+  bool same = true;
+  for (int y = 0; y < last->height; ++y) {
+    same = same && std::equal(overlay->row(y), overlay->row(y) + 3 * last->width, file->row(title_h + y));
+  }
+  CHECK(same);
+  std::size_t swatches = 0;
+  for (const TerrainClass c : kMaterials) {
+    const Rgb8 p = terrain_colour(c);
+    bool found = false;
+    for (int y = title_h + last->height; y < file->height && !found; ++y) {
+      for (int x = 0; x < file->width && !found; ++x) {
+        const std::uint8_t* q = file->pixel(x, y);
+        found = q[0] == p.r && q[1] == p.g && q[2] == p.b;
+      }
+    }
+    swatches += found ? 1U : 0U;
+  }
+  CHECK(swatches == kMaterials.size());  // every class's colour in the legend strip
   fs::remove_all(dir);
 }
 

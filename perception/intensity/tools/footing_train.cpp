@@ -50,8 +50,7 @@ void define_options(CLI::App& app, Options& o) {
       ->required();
   tool::add_defaulted_option(app, "--bin-m", o.training.bin_m, "range bin width in metres", "W")
       ->check(CLI::PositiveNumber);
-  tool::add_defaulted_option(app, "--min-per-bin", o.training.min_per_bin,
-                             "readings a bin needs to be fitted", "N")
+  tool::add_defaulted_option(app, "--min-per-bin", o.training.min_per_bin, "readings a bin needs to be fitted", "N")
       ->check(CLI::Range(std::uint32_t{2}, std::numeric_limits<std::uint32_t>::max()));
   tool::add_defaulted_option(app, "--max-borrow-bins", o.training.max_borrow_bins,
                              "a sparse bin may pool up to K neighbours each side", "K");
@@ -85,10 +84,9 @@ int train_model(const Options& o) {
   std::printf("read %zu readings of %zu materials from %s (%zu blank lines skipped)\n", table->rows(),
               table->material_names.size(), o.readings_path.c_str(), table->blank_lines);
   if (table->has_incidence) {
-    std::printf(
-        "incidence_rad present and ignored: keying the model on (range, incidence) was measured not to "
-        "help on the robot's geometry (docs/intensity-model.md, \"Incidence angle\"; "
-        "bench/intensity/run_incidence_experiment.sh)\n");
+    std::printf("incidence_rad present and ignored: keying the model on (range, incidence) was measured not to "
+                "help on the robot's geometry (docs/intensity-model.md, \"Incidence angle\"; "
+                "bench/intensity/run_incidence_experiment.sh)\n");
   }
 
   ProgressBar bar("fitting");
@@ -97,8 +95,7 @@ int train_model(const Options& o) {
       train(TrainingInput{table->range_m, table->intensity, table->material, table->material_names}, opt);
   bar.finish();
   if (!model) {
-    std::fprintf(stderr, "footing-train: training failed: %s\n",
-                 std::string(to_string(model.error())).c_str());
+    std::fprintf(stderr, "footing-train: training failed: %s\n", std::string(to_string(model.error())).c_str());
     return 1;
   }
   // Nothing is written that the loader would refuse (model_check.hpp): e.g. training from
@@ -127,9 +124,8 @@ int train_model(const Options& o) {
     }
   }
 
-  std::printf(
-      "grid: %u bins of %.4f m from %.4f m; min %u readings a bin, borrowing up to %u bins each side\n",
-      model->bin_count, model->bin_m, model->range_lo_m, model->min_per_bin, model->max_borrow_bins);
+  std::printf("grid: %u bins of %.4f m from %.4f m; min %u readings a bin, borrowing up to %u bins each side\n",
+              model->bin_count, model->bin_m, model->range_lo_m, model->min_per_bin, model->max_borrow_bins);
   for (const MaterialModel& m : model->materials) {
     std::size_t valid = 0, borrowed = 0, sparse = 0, sparse_readings = 0;
     std::map<std::string, std::size_t> families;
@@ -145,11 +141,9 @@ int train_model(const Options& o) {
     }
     std::string fam;
     for (const auto& [name, count] : families) fam += " " + name + "=" + std::to_string(count);
-    std::printf(
-        "  %-12s (%s) fitted bins %zu (of which borrowed %zu), too sparse %zu (%zu readings unused); "
-        "families:%s\n",
-        m.name.c_str(), std::string(to_string(m.terrain)).c_str(), valid, borrowed, sparse, sparse_readings,
-        fam.c_str());
+    std::printf("  %-12s (%s) fitted bins %zu (of which borrowed %zu), too sparse %zu (%zu readings unused); families:%s\n",
+                m.name.c_str(), std::string(to_string(m.terrain)).c_str(), valid, borrowed, sparse, sparse_readings,
+                fam.c_str());
   }
   const auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
   const auto cpu = [](std::clock_t a, std::clock_t b) { return static_cast<double>(b - a) / CLOCKS_PER_SEC; };

@@ -167,8 +167,9 @@ class CompositionRoot {
   // The last image with the terrain labels tinted over it (tint_terrain_labels, the one
   // terrain palette); nullopt before the first image. Allocates.
   [[nodiscard]] std::optional<ImageRgb8> overlay_image() const;
-  // The same as a PNG. Error when there is no image yet (not_connected) or the file
-  // cannot be written (io_error), saying which.
+  // The same as a PNG for a reader: a title line above it and a legend strip of the
+  // palette below it (frame_terrain_picture). Error when there is no image yet
+  // (not_connected) or the file cannot be written (io_error), saying which.
   Detailed<void> write_overlay(const std::filesystem::path& file) const;
 
  private:
