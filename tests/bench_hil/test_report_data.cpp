@@ -10,6 +10,7 @@
 #include <string>
 
 #include "footing/bench/hil/report.hpp"
+#include "footing/core/terrain_legend.hpp"
 #include "footing/platform/image_io.hpp"
 
 using namespace footing;
@@ -92,9 +93,17 @@ TEST_CASE("the report writes what the figures are drawn from", "[hil][report][fi
     INFO(f);
     CHECK(fs::exists(dir / f));
   }
+  // The bird's-eye quick look: map and truth side by side, 4 px apart, under a title line
+  // and over the palette's legend (terrain_legend.hpp).
   const auto quick = platform::read_image((dir / "birdseye_tiny.png").string());
   REQUIRE(quick.has_value());
-  CHECK((quick->width == 2 * 3 + 4 && quick->height == 2));
+  CHECK(quick->width == 2 * 3 + 4);
+  CHECK(quick->height > legend_title_height(10) + 2);
+  const int top = legend_title_height(10);
+  const std::uint8_t* unknown = quick->pixel(0, top);  // map cell (0, 0): unknown, grey
+  CHECK((unknown[0] == 60 && unknown[1] == 60 && unknown[2] == 60));
+  const std::uint8_t* grass = quick->pixel(3 + 4 + 1, top);  // truth cell (1, 0)
+  CHECK((grass[0] == 30 && grass[1] == 200 && grass[2] == 40));
   fs::remove_all(dir);
 }
 

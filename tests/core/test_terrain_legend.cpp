@@ -1,7 +1,9 @@
 // The legend frame of pictures C++ writes at run time (terrain_legend.hpp) and its font.
 #include <catch2/catch.hpp>
 #include <set>
+#include <string>
 #include <tuple>
+#include <utility>
 
 #include "footing/core/bitmap_font.hpp"
 #include "footing/core/terrain_legend.hpp"
@@ -109,4 +111,31 @@ TEST_CASE("the legend wraps on a narrow picture and draws a scale bar of whole m
       LegendFrame{
           .title = "camera", .unknown_colour = {}, .unknown_label = "no label", .px_per_m = 0.0, .note = {}});
   CHECK(plain.height <= out.height);
+}
+
+TEST_CASE("a title too long for its picture is drawn small rather than cut off", "[core][legend]") {
+  const auto title_rows = [](std::string_view title) {
+    const LegendFrame f{
+        .title = title, .unknown_colour = {}, .unknown_label = "no label", .px_per_m = 0.0, .note = {}};
+    const ImageRgb8 out = frame_terrain_picture(grey(640, 10), f);
+    int rows = 0, right = 0;
+    for (int y = 0; y < legend_title_height(640); ++y) {
+      bool any = false;
+      for (int x = 0; x < out.width; ++x) {
+        const std::uint8_t* p = out.pixel(x, y);
+        if (p[0] == 255 && p[1] == 255 && p[2] == 255) {
+          any = true;
+          right = std::max(right, x);
+        }
+      }
+      rows += any ? 1 : 0;
+    }
+    return std::pair{rows, right};
+  };
+  CHECK(title_rows("EEEE").first == 14);  // scale 2: 7 font rows twice
+  const std::string long_title(70, 'E');  // 70 x 12 px at scale 2 would not fit in 640
+  const auto [rows, right] = title_rows(long_title);
+  CHECK(rows == 7);
+  CHECK(right < 640 - 1);
+  CHECK(right == 8 + text_width(long_title) - 1);
 }

@@ -5,8 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 #include <utility>
 
+#include "footing/core/bitmap_font.hpp"
+#include "footing/core/terrain_legend.hpp"
 #include "footing/core/terrain_palette.hpp"
 #include "footing/platform/image_io.hpp"
 #include "summary.hpp"
@@ -45,6 +48,7 @@ Detailed<void> write_birdseye(const ScenarioResult& r, const std::string& dir, s
   index << row;
   constexpr int kGap = 4;
   constexpr std::array<std::uint8_t, 3> kUnknown = {60, 60, 60};
+  constexpr Rgb8 kUnknownGrey{60, 60, 60};
   ImageRgb8 img;
   img.resize(2 * b.width + kGap, b.height);
   for (int y = 0; y < b.height; ++y) {
@@ -56,7 +60,13 @@ Detailed<void> write_birdseye(const ScenarioResult& r, const std::string& dir, s
       std::copy(ct.begin(), ct.end(), img.pixel(b.width + kGap + x, y));
     }
   }
-  return platform::write_png(path("birdseye_" + r.scenario + ".png"), img);
+  const std::string title = r.scenario + ": map (left), truth (right)";
+  return platform::write_png(path("birdseye_" + r.scenario + ".png"),
+                             frame_terrain_picture(img, LegendFrame{.title = title,
+                                                                    .unknown_colour = kUnknownGrey,
+                                                                    .unknown_label = "no label",
+                                                                    .px_per_m = 1.0 / b.cell_m,
+                                                                    .note = {}}));
 }
 
 }  // namespace
@@ -156,7 +166,7 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     const int group_w = static_cast<int>(options.classifiers.size()) * (bar_w + 1) + group_gap;
     const int block_w = static_cast<int>(options.segmenters.size()) * group_w + gap * 2;
     ImageRgb8 chart;
-    chart.resize(std::max(1, static_cast<int>(results.size())) * block_w + 2 * pad, h + 2 * pad);
+    chart.resize(std::max(1, static_cast<int>(results.size())) * block_w + 2 * pad, h + 2 * pad + 12);
     fill_rect(chart, 0, 0, chart.width, chart.height, {255, 255, 255});
     for (int t = 0; t <= 10; ++t) {  // 10 % grid lines
       const int y = pad + h - t * h / 10;
@@ -181,6 +191,24 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
                 pad + static_cast<int>(ri + 1) * block_w + 1, pad + h, {0, 0, 0});
     }
     fill_rect(chart, pad, pad + h, chart.width - pad, pad + h + 1, {0, 0, 0});
+    // Enough words that the quick look reads without the script: tick labels, a title,
+    // the classifiers' colours.
+    for (const int t : {0, 50, 90, 100}) {
+      const std::string label = std::to_string(t);
+      draw_text(chart, pad - 5 - text_width(label), pad + h - t * h / 100 - 3, label, {0, 0, 0});
+    }
+    draw_text(chart, pad, 6, "ACCURACY % (TABLE.MD)", {0, 0, 0});
+    int lx = pad, ly = pad + h + 6;
+    for (std::size_t ci = 0; ci < options.classifiers.size(); ++ci) {
+      const std::string_view name = to_string(options.classifiers[ci]);
+      if (lx > pad && lx + 10 + text_width(name) > chart.width) {  // the next line of the legend
+        lx = pad;
+        ly += 12;
+      }
+      fill_rect(chart, lx, ly, lx + 7, ly + 7, bar_colours[ci % bar_colours.size()]);
+      draw_text(chart, lx + 10, ly, name, {0, 0, 0});
+      lx += 10 + text_width(name) + 10;
+    }
     if (auto w = platform::write_png(path("chart.png"), chart); !w) {
       return std::unexpected(w.error());
     }
@@ -208,7 +236,13 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
         fill_rect(img, u - 1, v - 1, u + 2, v + 2, class_colour(p.label, {255, 255, 255}));
       }
       if (!pts) return fail(Error::io_error, path("overlay_" + r.scenario + ".csv") + ": write failed");
-      if (auto w = platform::write_png(path("overlay_" + r.scenario + ".png"), img); !w) {
+      const std::string title = r.scenario + ": laser points, color + likelihood labels";
+      const ImageRgb8 framed = frame_terrain_picture(img, LegendFrame{.title = title,
+                                                                      .unknown_colour = {255, 255, 255},
+                                                                      .unknown_label = "unknown",
+                                                                      .px_per_m = 0.0,
+                                                                      .note = "perspective view: no scale"});
+      if (auto w = platform::write_png(path("overlay_" + r.scenario + ".png"), framed); !w) {
         return std::unexpected(w.error());
       }
     }

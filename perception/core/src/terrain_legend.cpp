@@ -102,8 +102,10 @@ ImageRgb8 frame_terrain_picture(const ImageRgb8& picture, const LegendFrame& fra
   out.stamp_ns = picture.stamp_ns;
   out.sequence = picture.sequence;
   fill(out, 0, 0, w, title_h, kTitleBackground);
-  const int s = legend_text_scale(w);
-  draw_text(out, 4 * s, 4 * s, frame.title, kTitleText, s);
+  // A title too long for the picture at its scale is drawn at scale 1 (centred in the
+  // same line) rather than cut off.
+  const int s = legend_text_scale(w), ts = text_width(frame.title, s) <= w - 8 * s ? s : 1;
+  draw_text(out, 4 * s, (title_h - kGlyphHeight * ts) / 2, frame.title, kTitleText, ts);
   for (int y = 0; y < picture.height; ++y) {
     std::copy_n(picture.row(y), static_cast<std::size_t>(w) * 3U, out.row(title_h + y));
   }
