@@ -1,8 +1,8 @@
 # footing_intensity_tool_support (perception/intensity/tools, module tools): the tools'
-# CSV and readings files, and footing-train built on it. Hosted builds only (tools are
+# CSV and readings files, the Fig. 2 plot and summary CSV, and footing-train built on it. Hosted builds only (tools are
 # not built otherwise).
 if(TARGET footing_intensity_tool_support)
-  footing_add_test(intensity_tools SOURCES test_tools.cpp LIBS footing_intensity_tool_support)
+  footing_add_test(intensity_tools SOURCES test_tools.cpp test_plot_summary.cpp LIBS footing_intensity_tool_support)
 endif()
 
 # footing-train refuses a model too thin to classify (one row; a sparse set).

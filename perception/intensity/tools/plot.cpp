@@ -1,15 +1,20 @@
-// Drawing is by hand on purpose: a few lines, rectangles and a 5x7 bitmap font are all a
-// curve plot needs, and they keep the tool free of a plotting dependency.
+// Drawing is by hand on purpose: a few lines, rectangles and core's 5x7 bitmap font are
+// all a curve plot needs, and they keep the tool free of a plotting dependency. The same
+// figure from the --summary CSV, drawn with matplotlib: bench/hil/tools/report_figures.py
+// --curves. A material named for a terrain class (or mapped to one) takes the terrain
+// palette's colour, as in every other picture of classes.
 #include "plot.hpp"
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
 #include <string_view>
+
+#include "footing/core/bitmap_font.hpp"
+#include "footing/core/terrain_palette.hpp"
 
 namespace footing::intensity::tools {
 namespace {
@@ -18,37 +23,8 @@ struct Rgb {
   std::uint8_t r, g, b;
 };
 
-// 5x7 glyphs, one byte per row, bit 4 is the leftmost pixel.
-struct Glyph {
-  char c;
-  std::array<std::uint8_t, 7> rows;
-};
-constexpr Glyph kFont[] = {
-    {'0', {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}}, {'1', {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E}},
-    {'2', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}}, {'3', {0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E}},
-    {'4', {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}}, {'5', {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E}},
-    {'6', {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}}, {'7', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08}},
-    {'8', {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}}, {'9', {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}},
-    {'.', {0x00, 0x00, 0x00, 0x00, 0x00, 0x0C, 0x0C}}, {'-', {0x00, 0x00, 0x00, 0x1F, 0x00, 0x00, 0x00}},
-    {'_', {0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x1F}}, {'(', {0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02}},
-    {')', {0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08}},
-    {'A', {0x0E, 0x11, 0x11, 0x11, 0x1F, 0x11, 0x11}}, {'B', {0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E}},
-    {'C', {0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E}}, {'D', {0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C}},
-    {'E', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F}}, {'F', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10}},
-    {'G', {0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F}}, {'H', {0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
-    {'I', {0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E}}, {'J', {0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C}},
-    {'K', {0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11}}, {'L', {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F}},
-    {'M', {0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11}}, {'N', {0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11}},
-    {'O', {0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}}, {'P', {0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10}},
-    {'Q', {0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D}}, {'R', {0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11}},
-    {'S', {0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E}}, {'T', {0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}},
-    {'U', {0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}}, {'V', {0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04}},
-    {'W', {0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A}}, {'X', {0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11}},
-    {'Y', {0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04}}, {'Z', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F}},
-};
-
-constexpr Rgb kPalette[] = {{0, 140, 0},   {200, 150, 0}, {90, 90, 90},  {0, 90, 200},
-                            {200, 0, 0},   {140, 0, 160}, {0, 160, 160}, {120, 70, 20}};
+constexpr Rgb kPalette[] = {{0, 140, 0}, {200, 150, 0}, {90, 90, 90},  {0, 90, 200},
+                            {200, 0, 0}, {140, 0, 160}, {0, 160, 160}, {120, 70, 20}};
 
 class Canvas {
  public:
@@ -57,7 +33,8 @@ class Canvas {
     if (x < 0 || y < 0 || x >= img_.width || y >= img_.height) return;
     std::uint8_t* p = img_.pixel(x, y);
     const auto mix = [alpha](std::uint8_t a, std::uint8_t b) {
-      return static_cast<std::uint8_t>(std::lround(static_cast<double>(a) * (1.0 - alpha) + static_cast<double>(b) * alpha));
+      return static_cast<std::uint8_t>(
+          std::lround(static_cast<double>(a) * (1.0 - alpha) + static_cast<double>(b) * alpha));
     };
     p[0] = mix(p[0], c.r);
     p[1] = mix(p[1], c.g);
@@ -76,25 +53,9 @@ class Canvas {
       rect(x - thick / 2, y - thick / 2, x + (thick - 1) / 2, y + (thick - 1) / 2, c);
     }
   }
-  // Text at scale 2 (10x14 pixels a glyph, 12 pixels advance); unknown characters are blank.
-  void text(int x, int y, std::string_view s, Rgb c) {
-    constexpr int kScale = 2;
-    for (const char raw : s) {
-      const char ch = static_cast<char>(std::toupper(static_cast<unsigned char>(raw)));
-      for (const Glyph& g : kFont) {
-        if (g.c != ch) continue;
-        for (int row = 0; row < 7; ++row) {
-          for (int col = 0; col < 5; ++col) {
-            if (((static_cast<unsigned>(g.rows[static_cast<std::size_t>(row)]) >> static_cast<unsigned>(4 - col)) & 1U) != 0U) {
-              rect(x + col * kScale, y + row * kScale, x + col * kScale + kScale - 1, y + row * kScale + kScale - 1, c);
-            }
-          }
-        }
-      }
-      x += 6 * kScale;
-    }
-  }
-  static int text_width(std::string_view s) { return static_cast<int>(s.size()) * 12; }
+  // Text at scale 2 (10x14 pixels a glyph, 12 pixels advance): core's bitmap font.
+  void text(int x, int y, std::string_view s, Rgb c) { draw_text(img_, x, y, s, Rgb8{c.r, c.g, c.b}, 2); }
+  static int text_width(std::string_view s) { return footing::text_width(s, 2); }
 
  private:
   ImageRgb8& img_;
@@ -136,7 +97,13 @@ ImageRgb8 plot_curves(const IntensityModel& model, int width, int height) {
       y_hi = std::max(y_hi, m.bins[b].mean + m.bins[b].stddev);
     }
   }
-  const int left = 90, right = width - 190, top = 40, bottom = height - 60;
+  const int left = 90, right = width - 190, top = 64, bottom = height - 60;
+  const auto colour_of = [&](std::size_t i) {
+    const TerrainClass t = model.materials[i].terrain;
+    if (t == TerrainClass::unknown) return kPalette[i % std::size(kPalette)];
+    const Rgb8 p = terrain_colour(t);
+    return Rgb{p.r, p.g, p.b};
+  };
   const Rgb black{0, 0, 0}, grey{225, 225, 225};
   if (!(x_hi > x_lo) || !(y_hi > y_lo)) {
     cv.text(left, top, "NO VALID BINS", black);
@@ -147,8 +114,12 @@ ImageRgb8 plot_curves(const IntensityModel& model, int width, int height) {
   x_hi = std::ceil(x_hi / xs) * xs;
   y_lo = std::floor(y_lo / ys) * ys;
   y_hi = std::ceil(y_hi / ys) * ys;
-  const auto px = [&](double x) { return left + static_cast<int>(std::lround((x - x_lo) / (x_hi - x_lo) * (right - left))); };
-  const auto py = [&](double y) { return bottom - static_cast<int>(std::lround((y - y_lo) / (y_hi - y_lo) * (bottom - top))); };
+  const auto px = [&](double x) {
+    return left + static_cast<int>(std::lround((x - x_lo) / (x_hi - x_lo) * (right - left)));
+  };
+  const auto py = [&](double y) {
+    return bottom - static_cast<int>(std::lround((y - y_lo) / (y_hi - y_lo) * (bottom - top)));
+  };
 
   // Grid and ticks.
   for (double x = x_lo; x <= x_hi + xs * 1e-6; x += xs) {
@@ -167,7 +138,7 @@ ImageRgb8 plot_curves(const IntensityModel& model, int width, int height) {
   // Bands first, then the mean curves on top of every band.
   for (std::size_t i = 0; i < model.materials.size(); ++i) {
     const MaterialModel& m = model.materials[i];
-    const Rgb c = kPalette[i % std::size(kPalette)];
+    const Rgb c = colour_of(i);
     for (std::uint32_t b = 0; b < m.bins.size(); ++b) {
       if (!m.bins[b].valid) continue;
       cv.rect(px(model.bin_lo_m(b)), py(m.bins[b].mean + m.bins[b].stddev), px(model.bin_lo_m(b + 1)) - 1,
@@ -176,7 +147,7 @@ ImageRgb8 plot_curves(const IntensityModel& model, int width, int height) {
   }
   for (std::size_t i = 0; i < model.materials.size(); ++i) {
     const MaterialModel& m = model.materials[i];
-    const Rgb c = kPalette[i % std::size(kPalette)];
+    const Rgb c = colour_of(i);
     int last_x = -1, last_y = -1;
     for (std::uint32_t b = 0; b < m.bins.size(); ++b) {
       if (!m.bins[b].valid) {
@@ -197,7 +168,8 @@ ImageRgb8 plot_curves(const IntensityModel& model, int width, int height) {
   cv.line(left, top, left, bottom, black, 2);
   cv.line(left, bottom, right, bottom, black, 2);
   cv.text((left + right) / 2 - Canvas::text_width("RANGE (M)") / 2, bottom + 34, "RANGE (M)", black);
-  cv.text(left - 60, top - 30, "MEAN INTENSITY (1 SD BAND)", black);
+  cv.text(left - 60, 10, "FIG. 2: MEAN INTENSITY AGAINST RANGE PER MATERIAL", black);
+  cv.text(left - 60, top - 26, "INTENSITY (RAW UNITS), MEAN AND 1 SD BAND", black);
   return img;
 }
 
