@@ -26,7 +26,7 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
   PUBLIC_LIBS footing::device_factory footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
               footing::hal_sim_can footing::onboard_core footing::platform footing::core
   PRIVATE_LIBS footing_intensity_tool_support)
-# The figures' script, run from the source tree (bench/README.md, "footing-bench report").
+# The figures' script, run from the source tree (docs/bench.md, "The report").
 target_compile_definitions(footing_bench_hil PRIVATE
   FOOTING_REPORT_FIGURES_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/report_figures.py")
 

@@ -1,5 +1,5 @@
-// The bench report's data files, what report_figures.py draws from (bench/README.md,
-// "footing-bench report"), and render_figures()' outcomes on a machine without Python,
+// The bench report's data files, what report_figures.py draws from (docs/bench.md,
+// "The report"), and render_figures()' outcomes on a machine without Python,
 // without matplotlib or with a failing script.
 #include <unistd.h>
 

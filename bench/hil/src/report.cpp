@@ -214,7 +214,7 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     }
   }
 
-  // What report_figures.py draws from (bench/README.md, "footing-bench report"), and the
+  // What report_figures.py draws from (docs/bench.md, "The report"), and the
   // bench's own quick-look pictures under the figures' names, which the script replaces.
   std::ofstream index(path("birdseye.csv"));
   index << "scenario,map_file,truth_file,width_px,height_px,cell_m,forward_min_m,left_max_m\n";

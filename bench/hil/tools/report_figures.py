@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draws the figures of a footing-bench report (and footing-train's Fig. 2 curves) with
-matplotlib, from the data files the C++ side writes (formats: bench/README.md,
-"footing-bench report"; docs/file-formats.md).
+matplotlib, from the data files the C++ side writes (formats: docs/bench.md, "The
+report"; docs/file-formats.md).
 
   report_figures.py REPORT_DIR
       every figure whose data is in REPORT_DIR: chart.png and chart_classes.png from
@@ -375,8 +375,10 @@ def curves(plt, palette, path, out, title, written):
             sd = [d for *_, d in s]
             ax.fill_between(x, [m - d for m, d in zip(mean, sd)], [m + d for m, d in zip(mean, sd)], color=colour,
                             alpha=0.18, linewidth=0)
-            ax.plot(x, mean, style, color=colour, linewidth=1.6,
-                    label=f"{name} ({cls})" if cls and cls != name.lower() else name if k == 0 else None)
+            label = (f"{name} ({cls})" if cls and cls != name.lower() else name) if k == 0 else None
+            # A bin alone between gaps is a point, not a line: mark it.
+            ax.plot(x, mean, style, color=colour, linewidth=1.6, label=label, marker="o" if len(s) == 1 else None,
+                    markersize=4)
     import matplotlib.patches as mpatches
     handles, _ = ax.get_legend_handles_labels()
     handles.append(mpatches.Patch(facecolor="grey", alpha=0.3, label="1 sd band"))

@@ -1,4 +1,4 @@
-// The bench's report directory (format in bench/README.md, "footing-bench report"):
+// The bench's report directory (format in docs/bench.md, "The report"):
 //   metrics.csv           one row per scenario x segmenter x classifier, plus a "streaming" row
 //   table.md              accuracy of every segmenter by every classifier, per scenario
 //   chart.png             the same as grouped bars (one group per segmenter, one bar per classifier)
