@@ -97,7 +97,7 @@ def main():
     print(out, end="")
     check(rc == 0, f"report_figures.py REPORT_DIR exits 0 (got {rc})")
     expected = {  # figure size in inches x 100 dpi, as the script sets it
-        "chart.png": (1080, 500),         # 2 scenarios x 4 segmenters: 1.1 * 8 + 2 inches wide
+        "chart.png": (800, 550),          # 2 scenarios x 4 segmenters: 0.65 * 8 + 2.5 < 8 inches wide
         "chart_classes.png": (820, 420),  # 2 scenarios: 2.6 * 2 + 3 inches wide
         "birdseye_tiny.png": (1300, 580),
         "overlay_tiny.png": (900, 460),   # a 64 x 48 camera image: the smallest panels

@@ -174,7 +174,7 @@ def chart_accuracy(plt, rows, out, written):
     acc = {(r["scenario"], r["segmenter"], r["classifier"]): r["accuracy"] for r in batch}
     bar_w = 0.8 / max(1, len(classifiers))
     group = len(segmenters) + 0.6  # a gap between scenario blocks
-    fig, ax = plt.subplots(figsize=size(max(8.0, 1.1 * len(scenarios) * len(segmenters) + 2.0), 5.0))
+    fig, ax = plt.subplots(figsize=size(max(8.0, 0.65 * len(scenarios) * len(segmenters) + 2.5), 5.5))
     for ci, c in enumerate(classifiers):
         xs, ys = [], []
         for si, s in enumerate(scenarios):
