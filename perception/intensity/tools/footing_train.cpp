@@ -18,6 +18,7 @@
 #include "plot.hpp"
 #include "progress.hpp"
 #include "readings.hpp"
+#include "summary.hpp"
 
 using namespace footing;
 using namespace footing::intensity;
@@ -60,22 +61,6 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--plot", o.plot, "mean intensity against range with a 1-sd band per material")
       ->type_name("FILE.png");
   add_column_options(app, o.spec);
-}
-
-bool write_summary(const std::string& path, const IntensityModel& model) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) return false;
-  std::fprintf(f, "material,bin_lo_m,bin_hi_m,n,mean,family,p1,p2,ks\n");
-  for (const MaterialModel& m : model.materials) {
-    for (std::uint32_t b = 0; b < model.bin_count; ++b) {
-      const BinModel& bin = m.bins[b];
-      if (!bin.valid) continue;
-      std::fprintf(f, "%s,%.4f,%.4f,%u,%.6g,%s,%.9g,%.9g,%.6f\n", m.name.c_str(), model.bin_lo_m(b),
-                   model.bin_lo_m(b + 1), bin.n_fit, bin.mean, std::string(to_string(bin.dist.family)).c_str(),
-                   bin.dist.p1, bin.dist.p2, bin.ks);
-    }
-  }
-  return std::fclose(f) == 0;
 }
 
 int train_model(const Options& o) {
@@ -128,7 +113,7 @@ int train_model(const Options& o) {
     std::fprintf(stderr, "footing-train: %s\n", w.error().c_str());
     return 1;
   }
-  if (const auto& s = o.summary; s && !write_summary(*s, *model)) {
+  if (const auto& s = o.summary; s && !write_model_summary(*s, *model)) {
     std::fprintf(stderr, "footing-train: %s: cannot write summary\n", s->c_str());
     return 1;
   }

@@ -18,6 +18,7 @@
 #include "footing/core/image.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/hal/pixel_format/pixel_convert.hpp"
+#include "footing/intensity/model.hpp"
 #include "footing/pipeline/batch.hpp"
 #include "footing/sim/world/scene.hpp"
 
@@ -94,6 +95,19 @@ struct OverlayPoint {
   TerrainClass truth = TerrainClass::unknown;
 };
 
+// The bird's-eye view at the end of a run (birdseye.cpp): the terrain map and the truth.
+// Robot frame, seen from above with the robot walking up the picture: row 0 is farthest
+// ahead, column 0 farthest left. Cell (x, y) is centred at forward_min_m + (height - 1 -
+// y) * cell_m ahead of the robot and left_max_m - x * cell_m to its left.
+struct BirdseyeLayers {
+  int width = 0, height = 0;
+  double cell_m = 0.0;
+  double forward_min_m = 0.0;            // centre of the bottom row
+  double left_max_m = 0.0;               // centre of the leftmost column
+  std::vector<TerrainClass> map, truth;  // row-major, width x height
+  [[nodiscard]] bool empty() const noexcept { return map.empty(); }
+};
+
 struct ScenarioResult {
   std::string scenario;
   std::vector<ComboResult> combos;
@@ -107,7 +121,8 @@ struct ScenarioResult {
   std::vector<FaultOutcome> faults;
   ImageRgb8 overlay_image;                 // the last evaluated sweep's camera image
   std::vector<OverlayPoint> overlay_points;  // its points with Color + likelihood labels
-  ImageRgb8 birdseye;                      // the terrain map (left) and the truth (right)
+  BirdseyeLayers birdseye;                 // the terrain map and the truth around the robot
+  intensity::IntensityModel model;         // trained for the scene (the report's Fig. 2 curves)
   std::vector<std::string> can_trace;      // candump log lines
   std::vector<std::string> gait_log;       // "t_s gait class reason"
   double simulated_s = 0.0;
