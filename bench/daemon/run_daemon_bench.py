@@ -7,6 +7,8 @@ derived from platform/packaging/examples/sim.yaml
 30 frames/s with camera_source: still):
 
   camera      camera-guided segmentation (Felzenszwalb on the camera thread)
+  camera-half the same with perception.segment_scale 0.5 (a half-size copy segmented; issue
+              #17), only when --runs names it
   laser-only  the baseline: camera.enabled false, same everything else
 
 Per run, after a warm-up and over a measured interval of --seconds:
@@ -21,7 +23,8 @@ Per run, after a warm-up and over a measured interval of --seconds:
     on "footing-camera" and is counted against the daemon.
 
 Each figure is reported as a ratio against its target (p99 <= 20 ms, memory <= 64 MB,
-daemon threads <= 0.5 core) and the camera run against the laser-only baseline measured
+daemon threads <= 0.5 core, the camera thread footing-camera <= 0.12 core at 10 segmented
+frames/s, issue #17) and the camera run against the laser-only baseline measured
 in the same invocation (the machine is shared and noisy). Exit status: 0 when every run
 produced its figures (targets are reported, not enforced), 1 when footingd failed, did
 not exit 0 at SIGINT or printed no summary line, 2 for bad usage.
@@ -44,6 +47,8 @@ from pathlib import Path
 TARGET_P99_MS = 20.0
 TARGET_MEM_MB = 64.0
 TARGET_DAEMON_CORES = 0.5
+TARGET_CAMERA_THREAD_CORES = 0.12  # issue #17, at perception.segment_fps 10
+RUN_NAMES = ("camera", "camera-half", "laser-only")
 SIM_THREADS = {"sim-hokuyo"}
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
@@ -57,7 +62,8 @@ class BenchError(Exception):
 
 # ---------------------------------------------------------------- configurations
 
-def derive_config(base_path, variant, scene, fps, camera_timeout_ms, link, training, realtime=True):
+def derive_config(base_path, variant, scene, fps, camera_timeout_ms, link, training, realtime=True,
+                  segment_scale=1.0):
     """The base configuration with the benchmark's overrides, as a dict."""
     try:
         import yaml  # python3-yaml (Debian) / PyYAML
@@ -74,6 +80,8 @@ def derive_config(base_path, variant, scene, fps, camera_timeout_ms, link, train
     cam["fps"] = fps
     cam["enabled"] = variant == "camera"
     c.setdefault("health", {})["camera_timeout_ms"] = camera_timeout_ms
+    if segment_scale != 1.0:
+        c.setdefault("perception", {})["segment_scale"] = segment_scale
     c.setdefault("logging", {})["level"] = "info"
     c["logging"]["sink"] = "stderr"
     sim = c.setdefault("sim", {})
@@ -266,7 +274,7 @@ def run_once(footingd, name, config, config_text, workdir, args):
             raise BenchError(f"{name}: the summary line has no {key}: {summary}")
     if int(summary["scans"]) == 0 or int(summary.get("frames_sent", 0)) == 0:
         raise BenchError(f"{name}: no scans or no CAN frames in the summary, the figures mean nothing: {summary}")
-    if name == "camera" and int(summary.get("images", 0)) == 0:
+    if name != "laser-only" and int(summary.get("images", 0)) == 0:
         raise BenchError(f"{name}: no camera image reached the pipeline: {summary}")
 
     interval = t1 - t0
@@ -287,6 +295,7 @@ def run_once(footingd, name, config, config_text, workdir, args):
     # (the first frame's rendering of the still, ~0.2 s, falls before the interval).
     images_per_s = int(summary.get("images", 0)) / running_s
     cam_cores = per_thread.get("footing-camera", {}).get("cores", 0.0)
+    segment_scale = float(config.get("perception", {}).get("segment_scale", 1.0))
     camera_ms_per_frame = cam_cores / images_per_s * 1000.0 if images_per_s > 0 else None
     history_mb = min(int(summary["scans"]), SIM_SENT_HISTORY) * sim_history_bytes_per_scan(config) / 1048576.0
     warnings = [l for l in reader.lines if "level=warn" in l or "level=error" in l]
@@ -326,6 +335,8 @@ def run_once(footingd, name, config, config_text, workdir, args):
         "rss_anon_mb": round(status.get("RssAnon", 0) / 1024.0, 1),
         "rss_file_mb": round(status.get("RssFile", 0) / 1024.0, 1),
         "daemon_cores": round(daemon_cores, 4),
+        "camera_thread_cores": round(cam_cores, 4),
+        "segment_scale": segment_scale,
         "sim_cores": round(sim_cores, 4),
         "process_cores": round(process_cores, 4),
         "threads": per_thread,
@@ -388,12 +399,14 @@ def print_table(runs, load_start, load_end, args, world):
         ("  sim scan history (MB)", "sim_scan_history_mb", None, ".1f"),
         ("VmHWM less history (MB)", "vmhwm_less_sim_history_mb", TARGET_MEM_MB, ".1f"),
         ("daemon threads (cores)", "daemon_cores", TARGET_DAEMON_CORES, ".3f"),
+        ("  footing-camera (cores)", "camera_thread_cores", TARGET_CAMERA_THREAD_CORES, ".3f"),
         ("  camera ms CPU/frame", "camera_cpu_ms_per_frame", None, ".1f"),
         ("  camera cores @fps", "camera_cores_at_fps", None, ".3f"),
         ("sim-hokuyo (cores)", "sim_cores", None, ".3f"),
         ("whole process (cores)", "process_cores", None, ".3f"),
     ]
-    names = [n for n in ("camera", "laser-only") if n in runs]
+    names = [n for n in RUN_NAMES if n in runs]
+    half = runs.get("camera-half")
     print(f"footingd benchmark: scene {args.scene}, camera {args.fps} fps still, {args.seconds:g} s measured "
           f"after {args.warmup:g} s warm-up; load average at start {load_start[0]:.2f} {load_start[1]:.2f} "
           f"{load_start[2]:.2f}, at end {load_end[0]:.2f} {load_end[1]:.2f} {load_end[2]:.2f}")
@@ -401,6 +414,8 @@ def print_table(runs, load_start, load_end, args, world):
     head += "".join(f"{'/' + 'target ' + n:>20}" for n in names)
     if cam and base:
         head += f"{'camera/laser-only':>19}"
+    if cam and half:
+        head += f"{'half/camera':>13}"
     print(head)
     for label, key, target, spec in rows:
         line = f"{label:<24}" + "".join(f"{fmt(runs[n][key], spec):>12}" for n in names)
@@ -408,6 +423,8 @@ def print_table(runs, load_start, load_end, args, world):
         line += "".join(f"{fmt(ratio(runs[n][key], target), '.2f') if target else '':>20}" for n in names)
         if cam and base:
             line += f"{fmt(ratio(cam[key], base[key]), '.2f'):>19}"
+        if cam and half:
+            line += f"{fmt(ratio(half[key], cam[key]), '.2f'):>13}"
         print(line)
     for n in names:
         r = runs[n]
@@ -418,6 +435,9 @@ def print_table(runs, load_start, load_end, args, world):
         verdict.append(f"memory VmHWM {mem(r['vmhwm_mb'])} (less the sim's scan history "
                        f"{mem(r['vmhwm_less_sim_history_mb'])})")
         verdict.append("CPU " + ("met" if r["daemon_cores"] <= TARGET_DAEMON_CORES else "MISSED"))
+        if n != "laser-only":
+            verdict.append(f"camera thread at segment_scale {r['segment_scale']:g} " +
+                           ("met" if r["camera_thread_cores"] <= TARGET_CAMERA_THREAD_CORES else "MISSED"))
         print(f"{n}: {', '.join(verdict)}; scans {r['scans']} images {r['images']} "
               f"(segmented {r['images_segmented']}) frames_sent {r['frames_sent']} cycles {r['cycles']} "
               f"overruns {r['overruns']} warn/error lines {r['warn_lines']}; start-up {r['startup_s']} s")
@@ -450,7 +470,8 @@ def main():
                     help="sim.training_per_material (default: the base configuration's)")
     ap.add_argument("--base-config", default=str(DEFAULT_BASE), help="configuration to derive from (default sim.yaml)")
     ap.add_argument("--runs", default="camera,laser-only",
-                    help="comma-separated subset of camera,laser-only (default both)")
+                    help="comma-separated subset of camera,camera-half,laser-only (default camera,laser-only; "
+                         "camera-half: perception.segment_scale 0.5)")
     ap.add_argument("--realtime", action=argparse.BooleanOptionalAction, default=True,
                     help="SCHED_FIFO priorities as robot.yaml sets them (default on; --no-realtime: "
                          "normal scheduling, at the mercy of the machine's other load)")
@@ -463,8 +484,8 @@ def main():
     ap.add_argument("--stop-timeout", type=float, default=20.0, help="seconds after SIGINT (default 20)")
     args = ap.parse_args()
     runs_wanted = [r.strip() for r in args.runs.split(",") if r.strip()]
-    if not runs_wanted or any(r not in ("camera", "laser-only") for r in runs_wanted):
-        ap.error("--runs takes camera and/or laser-only")
+    if not runs_wanted or any(r not in RUN_NAMES for r in runs_wanted):
+        ap.error("--runs takes camera, camera-half and/or laser-only")
     if args.seconds <= 0 or args.warmup < 0:
         ap.error("--seconds must be > 0 and --warmup >= 0")
     footingd = os.path.abspath(args.footingd)
@@ -482,9 +503,10 @@ def main():
     runs = {}
     try:
         for name in runs_wanted:
-            cfg, text = derive_config(args.base_config, "camera" if name == "camera" else "laser",
+            cfg, text = derive_config(args.base_config, "laser" if name == "laser-only" else "camera",
                                     args.scene, args.fps, args.camera_timeout_ms,
-                                    str(workdir / f"{name}-hokuyo.pty"), args.training, args.realtime)
+                                    str(workdir / f"{name}-hokuyo.pty"), args.training, args.realtime,
+                                    0.5 if name == "camera-half" else 1.0)
             runs[name] = run_once(footingd, name, cfg, text, workdir, args)
             runs[name]["config_text"] = text
     except BenchError as e:
@@ -507,7 +529,7 @@ def main():
             "scene": args.scene, "fps": args.fps, "seconds": args.seconds, "warmup": args.warmup,
             "loadavg_start": load_start, "loadavg_end": load_end, "nproc": os.cpu_count(),
             "targets": {"latency_p99_ms": TARGET_P99_MS, "memory_mb": TARGET_MEM_MB,
-                        "daemon_cores": TARGET_DAEMON_CORES},
+                        "daemon_cores": TARGET_DAEMON_CORES, "camera_thread_cores": TARGET_CAMERA_THREAD_CORES},
             "runs": runs,
             "world_alone": world,
             "ratios_to_target": {

@@ -66,11 +66,13 @@ onboard_core::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geomet
 }
 
 onboard_core::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geometry,
-                                                const platform::DaemonConfig& config, bool segment_images) {
+                                                    const platform::DaemonConfig& config,
+                                                    bool segment_images) {
   onboard_core::TerrainPipelineConfig pc = pipeline_config(geometry);
   pc.streaming.felzenszwalb = {static_cast<float>(config.perception.felzenszwalb_sigma),
                                static_cast<float>(config.perception.felzenszwalb_k),
-                               config.perception.felzenszwalb_min_size};
+                               config.perception.felzenszwalb_min_size,
+                               static_cast<float>(config.perception.segment_scale)};
   pc.streaming.segment_images = segment_images;
   pc.method = method_of(config.perception.classifier);
   pc.health = config.health;
@@ -130,16 +132,17 @@ std::unique_ptr<hal::Camera> make_camera(const platform::DaemonConfig& config, c
   return std::make_unique<hal::V4l2Camera>(v4l2_config(config.camera), clock);
 }
 
-Detailed<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock& clock, const SimDevices* sim,
-                                const tilt::TiltWave& profile) {
+Detailed<TiltDevices> make_tilt(const platform::DaemonConfig& config, const Clock& clock,
+                                const SimDevices* sim, const tilt::TiltWave& profile) {
   TiltDevices out;
   if (config.tilt.backend == platform::Backend::sim) {
     if (sim != nullptr) out.index_line = sim->make_index_line(clock);
     if (!out.index_line) {
-      return fail(Error::unsupported, sim_devices_built_in()
-                                          ? "the simulated tilt unit needs the simulated world"
-                                          : "tilt.backend: sim needs the simulator, and this footingd was built "
-                                            "without it (FOOTING_WITH_SIM=OFF)");
+      return fail(Error::unsupported,
+                  sim_devices_built_in()
+                      ? "the simulated tilt unit needs the simulated world"
+                      : "tilt.backend: sim needs the simulator, and this footingd was built "
+                        "without it (FOOTING_WITH_SIM=OFF)");
     }
     out.index_tap = std::make_unique<IndexTap>(*out.index_line);
     return out;

@@ -43,8 +43,10 @@ void read_laser(Section s, LaserConfig& c) {
     const char* begin = c.device.data() + (colon == std::string::npos ? 0 : colon + 1);
     const char* end = c.device.data() + c.device.size();
     const auto [ptr, ec] = std::from_chars(begin, end, port);
-    if (colon == std::string::npos || colon == 0 || ec != std::errc{} || ptr != end || port == 0 || port > 65535) {
-      s.error_at("device", "\"" + c.device + "\" is neither an absolute device path nor host:port (port 1..65535)");
+    if (colon == std::string::npos || colon == 0 || ec != std::errc{} || ptr != end || port == 0 ||
+        port > 65535) {
+      s.error_at("device",
+                 "\"" + c.device + "\" is neither an absolute device path nor host:port (port 1..65535)");
     } else {
       c.tcp = true;
       c.host = c.device.substr(0, colon);
@@ -115,7 +117,8 @@ void read_can(Section s, CanConfig& c) {
 }
 
 void read_perception(Section s, PerceptionConfig& c) {
-  s.choice("segmenter", c.segmenter, {{"felzenszwalb", Segmenter::felzenszwalb}, {"laser_only", Segmenter::laser_only}});
+  s.choice("segmenter", c.segmenter,
+           {{"felzenszwalb", Segmenter::felzenszwalb}, {"laser_only", Segmenter::laser_only}});
   s.choice("classifier", c.classifier,
            {{"simple", ClassifierMethod::simple},
             {"probability", ClassifierMethod::probability},
@@ -124,6 +127,8 @@ void read_perception(Section s, PerceptionConfig& c) {
             {"likelihood", ClassifierMethod::likelihood}});
   s.path("model_file", c.model_file);
   s.real("segment_fps", c.segment_fps, 1.0, 120.0);
+  s.real("segment_scale", c.segment_scale, 0.5, 1.0);
+  if (c.segment_scale != 1.0 && c.segment_scale != 0.5) s.error_at("segment_scale", "must be 1 or 0.5");
   if (Section f = s.section("felzenszwalb"); f.present()) {
     f.real("sigma", c.felzenszwalb_sigma, 0.0, 10.0);
     f.real("k", c.felzenszwalb_k, 1.0, 100000.0);
@@ -149,7 +154,10 @@ void read_realtime(Section s, RealtimeConfig& c) {
 
 void read_logging(Section s, LoggingConfig& c) {
   s.choice("level", c.level,
-           {{"debug", LogLevel::debug}, {"info", LogLevel::info}, {"warn", LogLevel::warn}, {"error", LogLevel::error}});
+           {{"debug", LogLevel::debug},
+            {"info", LogLevel::info},
+            {"warn", LogLevel::warn},
+            {"error", LogLevel::error}});
   s.choice("sink", c.sink, {{"stderr", LogSink::stderr_sink}, {"journal", LogSink::journal}});
   s.real("rate_limit_per_s", c.rate_limit_per_s, 0.1, 1000.0);
   s.integer("burst", c.burst, 1, 10000);
@@ -193,7 +201,8 @@ void read_sim(Section s, SimConfig& c) {
   s.string("scene", c.scene, 1, 4095);
   s.integer("seed", c.seed, 0, std::numeric_limits<std::int64_t>::max());
   s.integer("training_per_material", c.training_per_material, 25'000, 5'000'000);
-  s.choice("camera_source", c.camera_source, {{"render", SimCameraSource::render}, {"still", SimCameraSource::still}});
+  s.choice("camera_source", c.camera_source,
+           {{"render", SimCameraSource::render}, {"still", SimCameraSource::still}});
   s.string("laser_link", c.laser_link, 0, 255);
   s.boolean("monitor", c.monitor);
   if (!c.laser_link.empty() && c.laser_link.front() != '/') {
@@ -228,7 +237,8 @@ std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::No
 
 }  // namespace
 
-std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml, std::string_view file_name,
+std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view yaml,
+                                                             std::string_view file_name,
                                                              const fs::path& base_dir) {
   Context ctx;
   ctx.file = std::string(file_name);
@@ -249,7 +259,9 @@ std::expected<DaemonConfig, ConfigErrors> load_config_string(std::string_view ya
 
 std::expected<DaemonConfig, ConfigErrors> load_config_file(const fs::path& file) {
   auto text = read_file(file, kMaxConfigYamlBytes);
-  if (!text) return std::unexpected(ConfigErrors{{file.string(), 0, 0, "", reason_after_path(file.string(), text.error())}});
+  if (!text)
+    return std::unexpected(
+        ConfigErrors{{file.string(), 0, 0, "", reason_after_path(file.string(), text.error())}});
   fs::path base = file.parent_path();
   if (base.empty()) base = ".";
   return load_config_string(*text, file.string(), base);

@@ -41,6 +41,7 @@ TEST_CASE("pipeline_config carries the geometry and, for footingd, the configura
 
   platform::DaemonConfig config;
   config.perception.felzenszwalb_k = 123.0;
+  config.perception.segment_scale = 0.5;
   config.perception.classifier = platform::ClassifierMethod::majority;
   config.perception.segmenter = platform::Segmenter::laser_only;
   config.health.laser_timeout_ms = 777;
@@ -50,6 +51,7 @@ TEST_CASE("pipeline_config carries the geometry and, for footingd, the configura
   const auto live = fd::pipeline_config(g, config, /*segment_images=*/false);
   CHECK(live.tilt.period_ns == 3'000 * kNsPerMs);
   CHECK(live.streaming.felzenszwalb.k == Approx(123.0F));
+  CHECK(live.streaming.felzenszwalb.scale == 0.5F);
   CHECK_FALSE(live.streaming.segment_images);
   CHECK(live.method == footing::intensity::Method::majority);
   CHECK_FALSE(live.camera_enabled);  // laser_only segmentation needs no camera

@@ -55,6 +55,7 @@ void check_ok(const DaemonConfig& c) {
   in_range(c.can.heartbeat_hz, 1.0, 100.0);
   in_range(c.can.terrain_hz, 1.0, 200.0);
   in_range(c.perception.segment_fps, 1.0, 120.0);
+  in_range(c.perception.segment_scale, 0.5, 1.0);
   in_range(c.queues.scans, 3, 1024);
   in_range(c.queues.frames, 3, 256);
   if (c.record.segment_bytes > c.record.max_bytes / 2) std::abort();

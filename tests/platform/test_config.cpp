@@ -146,6 +146,23 @@ perception:
   CHECK(errors.size() == 4);
 }
 
+TEST_CASE("perception.segment_scale is 1 (default) or 0.5", "[config]") {
+  auto def = load(kMinimal);
+  REQUIRE(def.has_value());
+  CHECK(def->perception.segment_scale == 1.0);
+  auto half = load(kMinimal + "perception:\n  segment_scale: 0.5\n");
+  REQUIRE(half.has_value());
+  CHECK(half->perception.segment_scale == 0.5);
+  auto bad = load(kMinimal + "perception:\n  segment_scale: 0.75\n");
+  REQUIRE_FALSE(bad.has_value());
+  INFO(all(bad.error()));
+  CHECK(has_error(bad.error(), "perception.segment_scale", 9, "must be 1 or 0.5"));
+  CHECK(bad.error().size() == 1);
+  auto out = load(kMinimal + "perception:\n  segment_scale: 2\n");
+  REQUIRE_FALSE(out.has_value());
+  CHECK(has_error(out.error(), "perception.segment_scale", 9, "out of range"));
+}
+
 TEST_CASE("integers are decimal or 0x hexadecimal, never octal", "[config]") {
   auto cfg = load(kMinimal + "  base_id: 0x1F0\nlaser_dummy: 1\n");
   REQUIRE_FALSE(cfg.has_value());  // laser_dummy is unknown...
@@ -287,11 +304,13 @@ can:
     return e.file == cam && e.line == 1 && e.message.find("calibration is for 320x240") != std::string::npos;
   }));
   CHECK(std::any_of(wrong.error().begin(), wrong.error().end(), [&](const ConfigError& e) {
-    return e.file == cam && e.path == "camera_matrix.data" && e.message.find("list of 9 numbers") != std::string::npos;
+    return e.file == cam && e.path == "camera_matrix.data" &&
+           e.message.find("list of 9 numbers") != std::string::npos;
   }));
 
   // With the camera disabled no calibration is needed.
-  auto disabled = load("laser: {backend: sim}\ncamera: {backend: sim, enabled: false}\ncan: {backend: sim}\n");
+  auto disabled =
+      load("laser: {backend: sim}\ncamera: {backend: sim, enabled: false}\ncan: {backend: sim}\n");
   INFO((disabled ? std::string() : all(disabled.error())));
   CHECK(disabled.has_value());
   fs::remove_all(dir);

@@ -65,11 +65,12 @@ Detailed<std::unique_ptr<Rig>> Rig::create(const world::Scene& scene, const Benc
   r.camera_model = std::make_unique<geometry::CameraModel>(*cam_model);
   r.poses = std::make_unique<WorldPoses>(*r.world, r.t0_ns);
   r.pipeline_config = daemon::pipeline_config(geometry);
+  r.pipeline_config.streaming.felzenszwalb.scale = o.segment_scale;
   if (o.classifiers.size() == 1 && o.classifiers[0] != BenchClassifier::simple) {
     r.pipeline_config.method = method_of(o.classifiers[0]);
   }
   r.onboard = std::make_unique<onboard_core::TerrainPipeline>(r.pipeline_config, *r.camera_model, classifier,
-                                                          r.poses.get());
+                                                              r.poses.get());
   return rig;
 }
 

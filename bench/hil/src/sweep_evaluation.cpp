@@ -26,6 +26,7 @@ SweepEvaluation::SweepEvaluation(const geometry::CameraModel& camera,
     pipeline::BatchConfig c = config_;
     c.segmenter.kind = kind;
     c.segmenter.intensity_delta = options_.intensity_delta;
+    c.segmenter.felzenszwalb.scale = options_.segment_scale;
     batch_.push_back(std::make_unique<pipeline::BatchTerrainClassifier>(camera_, c));
     for (const auto cl : options_.classifiers) result_.combos.push_back(ComboResult{kind, cl});
   }

@@ -48,6 +48,16 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--duration", o.bench.duration_s, "simulated seconds per scenario")
       ->type_name("S")
       ->capture_default_str();
+  app.add_option("--segment-scale", o.bench.segment_scale,
+                 "Felzenszwalb on a half-size copy of each image (0.5) or the image itself (1), as "
+                 "perception.segment_scale")
+      ->type_name("1|0.5")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](const std::string& v) -> std::string {
+            return v == "1" || v == "1.0" || v == "0.5" ? std::string() : std::string("must be 1 or 0.5");
+          },
+          "1|0.5"));
   app.add_option("--camera", o.camera, "the simulated camera's pixel format")
       ->type_name("yuyv|mjpeg")
       ->check(tool::one_of({"yuyv", "mjpeg"}));

@@ -18,7 +18,8 @@ using Node = detail::UnionFindNode;
 // share key 0 and weight 0. Up to sqrt(3)*255 = 441.7 (exponent 8) the keys fit 21 bits.
 constexpr std::uint32_t kDroppedMantissaBits = 7;
 constexpr float kSmallestWeight = 1.0F / 1024.0F;  // 2^-10
-constexpr std::uint32_t kKeyBase = (std::bit_cast<std::uint32_t>(kSmallestWeight) >> kDroppedMantissaBits) - 1U;
+constexpr std::uint32_t kKeyBase =
+    (std::bit_cast<std::uint32_t>(kSmallestWeight) >> kDroppedMantissaBits) - 1U;
 constexpr std::uint32_t kMaxQuantum = (1U << 21) - 1;
 static_assert((std::bit_cast<std::uint32_t>(512.0F) >> kDroppedMantissaBits) - kKeyBase <= kMaxQuantum);
 constexpr std::uint32_t kRadixLowBits = 11;
@@ -26,10 +27,12 @@ constexpr std::size_t kRadixLowBuckets = std::size_t{1} << kRadixLowBits;
 constexpr std::uint32_t kRadixHighBits = 21 - kRadixLowBits;
 constexpr std::size_t kRadixHighBuckets = std::size_t{1} << kRadixHighBits;  // + 1 for kNoEdge
 constexpr std::size_t kPrefetchDistance = 16;  // edges; 8, 12 and 24 measured slower
-constexpr std::size_t kDirections = 4;  // right, down, down-right, up-right: each edge once
+constexpr std::size_t kDirections = 4;         // right, down, down-right, up-right: each edge once
 constexpr std::uint32_t kUnlabelled = ~0U;
 
-std::size_t as_index(int v) noexcept { return static_cast<std::size_t>(v); }
+std::size_t as_index(int v) noexcept {
+  return static_cast<std::size_t>(v);
+}
 
 // Union-find over one 8-byte node per pixel. A root keeps its size and threshold in its
 // own node, so the merge test reads the cache line that find has just brought in (a
@@ -57,12 +60,15 @@ inline std::int32_t find_root(Node* node, std::int32_t x) noexcept {
   const std::int32_t x1 = up0 < 0 ? x : up0;
   const std::int32_t up1 = node[x1].up;
   std::int32_t r = up1 < 0 ? x1 : up1;
-  if (node[r].up >= 0) [[unlikely]] r = find_deep(node, r);
+  if (node[r].up >= 0) [[unlikely]]
+    r = find_deep(node, r);
   node[x].up = up0 < 0 ? up0 : r;  // a root keeps its value
   return r;
 }
 
-inline std::int32_t size_of(const Node* node, std::int32_t r) noexcept { return -node[r].up; }
+inline std::int32_t size_of(const Node* node, std::int32_t r) noexcept {
+  return -node[r].up;
+}
 
 // Joins roots a and b (a != b) by size; returns the new root. Ties keep a, so the result
 // depends only on the edge order.
@@ -90,7 +96,7 @@ inline float weight_of(std::uint32_t q) noexcept {
 // codes fit 21 bits (images up to 2^19 pixels, 640x480 included): half the memory traffic
 // of (quantum, code) pairs.
 constexpr std::uint32_t kNoEdge = kMaxQuantum + 1;  // sorts into the extra last high bucket
-constexpr std::size_t kSmallBucket = 64;  // elements; below this insertion beats counting
+constexpr std::size_t kSmallBucket = 64;            // elements; below this insertion beats counting
 
 // MSD radix sort in two passes: by the high digit into buckets, then each bucket by the
 // low digit. The high digit varies slowly over the image (it is mostly the exponent), so
@@ -109,8 +115,8 @@ struct EdgeSort {
   // quanta: in code order; high_end: their high digits' counts, kRadixHighBuckets + 1 of
   // them. Leaves sorted[] in (quantum, code) order; bucket h spans [high_end[h-1],
   // high_end[h]). scratch: codes elements; low_count: kRadixLowBuckets counters.
-  void run(const std::uint32_t* quanta, std::size_t codes, std::uint32_t* high_end,
-           std::uint32_t* low_count, Element* scratch, Element* sorted) const noexcept {
+  void run(const std::uint32_t* quanta, std::size_t codes, std::uint32_t* high_end, std::uint32_t* low_count,
+           Element* scratch, Element* sorted) const noexcept {
     exclusive_prefix(high_end, kRadixHighBuckets + 1);
     for (std::size_t i = 0; i < codes; ++i) {
       const std::uint32_t q = quanta[i];
@@ -189,9 +195,8 @@ inline std::int32_t walk_two(Node* node, std::int32_t x) noexcept {
 // when an edge does not merge) was 3 to 10% slower: every edge then stores to its roots
 // and later loads wait on those stores.
 template <typename Element>
-std::size_t merge_in_order(const Element* sorted,
-                           const std::uint32_t* high_end, const std::ptrdiff_t* offset, float k,
-                           Node* node, std::uint32_t* rejected) noexcept {
+std::size_t merge_in_order(const Element* sorted, const std::uint32_t* high_end, const std::ptrdiff_t* offset,
+                           float k, Node* node, std::uint32_t* rejected) noexcept {
   constexpr std::size_t kAhead = 4;  // edges; 2, 8 and 12 measured slower
   constexpr Element mask = EdgeSort<Element>::code_mask;
   std::size_t rejected_count = 0;
@@ -261,6 +266,8 @@ FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height)
   }
   row_quanta_.resize(kDirections * as_index(max_width_));
   node_.resize(n);
+  half_image_.resize((max_width_ + 1) / 2, (max_height_ + 1) / 2);
+  half_labels_.label.reserve(as_index(half_image_.width) * as_index(half_image_.height));
 }
 
 SegmentLabels FelzenszwalbSegmenter::make_labels() const {
@@ -273,6 +280,7 @@ Status FelzenszwalbSegmenter::validate(const FelzenszwalbParams& p) noexcept {
   if (!(p.sigma >= 0.0F && p.sigma <= kMaxSigma)) return fail(Error::invalid_argument);
   if (!(p.k > 0.0F && std::isfinite(p.k))) return fail(Error::invalid_argument);
   if (p.min_size < 0) return fail(Error::invalid_argument);
+  if (p.scale != 1.0F && p.scale != 0.5F) return fail(Error::invalid_argument);
   return ok();
 }
 
@@ -286,6 +294,50 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
   if (image.width > max_width_ || image.height > max_height_) {
     return fail(Error::capacity_exceeded);
   }
+  if (params.scale == 1.0F) return segment_full(image, params, out);
+
+  const std::size_t n = as_index(image.width) * as_index(image.height);
+  if (out.label.capacity() < n) return fail(Error::capacity_exceeded);
+  // Scale 0.5: average each 2x2 box (rounded; at an odd edge the box is the pixels there).
+  const int hw = (image.width + 1) / 2;
+  const int hh = (image.height + 1) / 2;
+  half_image_.width = hw;
+  half_image_.height = hh;
+  half_image_.stride_bytes = 3U * as_index(hw);
+  for (int y = 0; y < hh; ++y) {
+    const std::uint8_t* r0 = image.row(2 * y);
+    const std::uint8_t* r1 = image.row(std::min(2 * y + 1, image.height - 1));
+    std::uint8_t* dst = half_image_.row(y);
+    for (int x = 0; x < hw; ++x) {
+      const std::size_t a = 6U * as_index(x);
+      const std::size_t b = 3U * as_index(std::min(2 * x + 1, image.width - 1));
+      for (std::size_t c = 0; c < 3; ++c) {
+        const unsigned sum = 2U + r0[a + c] + r0[b + c] + r1[a + c] + r1[b + c];
+        dst[3U * as_index(x) + c] = static_cast<std::uint8_t>(sum / 4U);
+      }
+    }
+  }
+  FelzenszwalbParams half = params;
+  half.scale = 1.0F;
+  half.k = params.k * 0.25F;
+  half.min_size = (params.min_size + 2) / 4;
+  if (auto s = segment_full(half_image_, half, half_labels_); !s) return s;
+  // Each pixel takes its box's label. Numbering stays row-major by first pixel: a
+  // segment's first box comes first in the full image too.
+  out.width = image.width;
+  out.height = image.height;
+  out.segment_count = half_labels_.segment_count;
+  out.label.resize(n);  // within capacity: no allocation
+  for (int y = 0; y < image.height; ++y) {
+    const std::uint32_t* src = half_labels_.label.data() + as_index(y / 2) * as_index(hw);
+    std::uint32_t* dst = out.label.data() + as_index(y) * as_index(image.width);
+    for (int x = 0; x < image.width; ++x) dst[x] = src[x / 2];
+  }
+  return ok();
+}
+
+Status FelzenszwalbSegmenter::segment_full(const ImageRgb8& image, const FelzenszwalbParams& params,
+                                           SegmentLabels& out) noexcept {
   const int w = image.width;
   const int h = image.height;
   const std::size_t n = as_index(w) * as_index(h);

@@ -40,6 +40,10 @@ void define_options(CLI::App& app, Options& o) {
       ->type_name("N")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--scale", o.params.scale,
+                 "1, or 0.5: segment a half-size copy (k and min-size scaled to match), labels mapped back")
+      ->type_name("1|0.5")
+      ->capture_default_str();
   app.add_option("--overlay", o.overlay_path, "the image with segment boundaries drawn in red")
       ->type_name("OUT.png");
   app.add_option("--repeat", o.repeat, "segment N times and print 'segment_ms median=... min=...'")
@@ -74,7 +78,7 @@ int segment(const Options& o) {
   const footing::segmentation::FelzenszwalbParams& params = o.params;
   const int repeat = o.repeat;
   if (!footing::segmentation::FelzenszwalbSegmenter::validate(params)) {
-    throw footing::tool::UsageError("--sigma must be in 0..8, --k > 0, --min-size >= 0");
+    throw footing::tool::UsageError("--sigma must be in 0..8, --k > 0, --min-size >= 0, --scale 1 or 0.5");
   }
 
   auto image = footing::platform::read_image(input);
@@ -119,8 +123,7 @@ int segment(const Options& o) {
       return 1;
     }
   }
-  std::printf("segments=%u width=%d height=%d\n", labels.segment_count, labels.width,
-              labels.height);
+  std::printf("segments=%u width=%d height=%d\n", labels.segment_count, labels.width, labels.height);
   if (repeat > 0) {
     std::vector<double> sorted = times_ms;
     std::sort(sorted.begin(), sorted.end());

@@ -102,6 +102,9 @@ struct PerceptionConfig {
   // Camera frames segmented per second, at most (1..120). Streaming labels update at scan
   // rate from the newest segmented frame; the paper used one image per tilt sweep.
   double segment_fps = 10.0;
+  // 1, or 0.5: segment a half-size copy of each frame (k and min_size scaled to match) and
+  // give each pixel its 2x2 box's label; a quarter of the camera thread's Felzenszwalb work.
+  double segment_scale = 1.0;
 };
 
 struct ThreadRealtime {

@@ -30,6 +30,11 @@ struct FelzenszwalbParams {
   float sigma = 0.8F;  // Gaussian standard deviation in pixels, 0 <= sigma <= kMaxSigma
   float k = 300.0F;    // scale of the threshold function k/|C| (grey levels), > 0
   int min_size = 50;   // pixels; components smaller than this are joined to a neighbour
+  // 1, or 0.5: segment a 2x2-box-averaged copy of the image (odd sizes: the last row and
+  // column are their own box) with k and min_size times scale^2, so a region of the same
+  // size in the full image meets the same threshold, and give each pixel the label of its
+  // box. About a quarter of the work; docs/segmentation.md has what it costs the labels.
+  float scale = 1.0F;
 };
 
 // Segment id per pixel, row-major; ids are 0..segment_count-1, numbered in the order in
@@ -41,8 +46,7 @@ struct SegmentLabels {
   std::vector<std::uint32_t> label;  // width*height used; capacity fixed at construction
 
   [[nodiscard]] std::uint32_t at(int x, int y) const noexcept {
-    return label[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                 static_cast<std::size_t>(x)];
+    return label[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
   }
 };
 
@@ -61,15 +65,14 @@ class FelzenszwalbSegmenter {
   // per pixel up to 2^19 pixels, about 104 above). Not real-time: call at start-up.
   FelzenszwalbSegmenter(int max_width, int max_height);
 
-  // invalid_argument when sigma, k or min_size are outside their documented ranges.
+  // invalid_argument when sigma, k, min_size or scale are outside their documented ranges.
   [[nodiscard]] static Status validate(const FelzenszwalbParams& params) noexcept;
 
   // Segments `image` into `out` (whose label vector must have capacity for the image:
   // use make_labels()). Never allocates, never throws. O(pixels) time.
   // invalid_argument for bad params or an empty image; capacity_exceeded when the image
   // is larger than the construction size or `out` is too small.
-  Status segment(const ImageRgb8& image, const FelzenszwalbParams& params,
-                 SegmentLabels& out) noexcept;
+  Status segment(const ImageRgb8& image, const FelzenszwalbParams& params, SegmentLabels& out) noexcept;
 
   // Labels with capacity for this segmenter's largest image. Allocates.
   [[nodiscard]] SegmentLabels make_labels() const;
@@ -78,10 +81,12 @@ class FelzenszwalbSegmenter {
   [[nodiscard]] int max_height() const noexcept { return max_height_; }
 
  private:
+  Status segment_full(const ImageRgb8& image, const FelzenszwalbParams& params, SegmentLabels& out) noexcept;
+
   int max_width_;
   int max_height_;
-  std::vector<float> tmp_;        // horizontal pass, one plane
-  std::vector<float> smooth_;     // three planes R, G, B
+  std::vector<float> tmp_;                 // horizontal pass, one plane
+  std::vector<float> smooth_;              // three planes R, G, B
   std::vector<std::uint32_t> row_quanta_;  // one image row of quanta per direction
   std::vector<std::uint32_t> quanta_;      // edge quanta in code order; narrow: sorted edges
   std::vector<std::uint32_t> histogram_;   // digit counts of the two radix passes
@@ -89,6 +94,8 @@ class FelzenszwalbSegmenter {
   std::vector<std::uint32_t> narrow_scratch_;  // also the rejected edges
   std::vector<std::uint64_t> wide_scratch_, wide_sorted_;
   std::vector<detail::UnionFindNode> node_;  // one per pixel
+  ImageRgb8 half_image_;                     // scale 0.5: the averaged image
+  SegmentLabels half_labels_;                // scale 0.5: its labels
 };
 
 }  // namespace footing::segmentation

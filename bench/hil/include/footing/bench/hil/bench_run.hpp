@@ -60,6 +60,9 @@ struct BenchOptions {
   // Intensity segmenter's delta in raw units: the paper's 1.0 is far below the UTM-30LX's
   // noise (sigma ~300 at 1 m in the simulated model), which leaves every point alone.
   float intensity_delta = 150.0F;
+  // Felzenszwalb's perception.segment_scale (1 or 0.5), for the Color segmenter of the
+  // sweep table and the streaming pipeline alike.
+  float segment_scale = 1.0F;
   bool progress = false;                // a progress line on stderr
 };
 
