@@ -9,7 +9,9 @@ and scikit-image's. Exits 1 when any photo's VI exceeds --max-vi.
 
 footing-segment times itself (segmentation only); peers are timed around the Python call.
 OpenCV's GraphSegmentation uses a 4-neighbour grid, so its labels differ and no VI is
-given for it. Exit status: 0 agreement within --max-vi, 1 not, 77 peers not installed.
+given for it. --half adds footing-segment at --scale 0.5 (perception.segment_scale): its
+time, its speed-up over scale 1, and its VI to scikit-image at full size (information only:
+--max-vi applies to scale 1). Exit status: 0 agreement within --max-vi, 1 not, 77 peers not installed.
 """
 import argparse
 import os
@@ -96,6 +98,8 @@ def main():
     ap.add_argument("--peer-repeat", type=int, default=3, help="runs per photo for the peers")
     ap.add_argument("--quick", action="store_true", help=f"only {QUICK_PHOTOS}, no timing of peers")
     ap.add_argument("--max-vi", type=float, default=0.05, help="fail when VI exceeds this (bits)")
+    ap.add_argument("--half", action="store_true",
+                    help="also run footing-segment --scale 0.5 and report its time and VI to scikit-image")
     ap.add_argument("--save-crops", metavar="DIR",
                     help="also write each 640x480 crop to DIR/NAME.ppm (inputs for bench/segmentation/ab/ab.sh)")
     args = ap.parse_args()
@@ -118,7 +122,11 @@ def main():
     header = f"{'photo':24s} {'ours_ms':>8s} {'skimage_ms':>10s} {'ratio_sk':>8s}"
     if have_ximgproc and not args.quick:
         header += f" {'opencv_ms':>9s} {'ratio_cv':>8s}"
-    print(header + f" {'segs':>5s} {'segs_sk':>7s} {'VI_bits':>8s}")
+    header += f" {'segs':>5s} {'segs_sk':>7s} {'VI_bits':>8s}"
+    if args.half:
+        header += f" {'half_ms':>8s} {'full/half':>9s} {'VI_half':>8s}"
+    print(header)
+    half_all, half_vi_worst = [], 0.0
     worst_vi, ours_all, sk_all, cv_all = 0.0, [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for name in photos:
@@ -155,7 +163,16 @@ def main():
                 cv_ms, _, _ = time_call(lambda: gs.processImage(bgr), args.peer_repeat)
                 cv_all.append(cv_ms)
                 row += f" {cv_ms:9.1f} {cv_ms / ours_ms:8.1f}"
-            print(row + f" {int(ours.max()) + 1:5d} {int(sk.max()) + 1:7d} {vi:8.4f}")
+            row += f" {int(ours.max()) + 1:5d} {int(sk.max()) + 1:7d} {vi:8.4f}"
+            if args.half:
+                out = subprocess.run(cmd + ["--scale", "0.5"], capture_output=True, text=True, check=True).stdout
+                line = [l for l in out.splitlines() if l.startswith("segment_ms")][0]
+                half_ms = float(dict(f.split("=") for f in line.split()[1:])["median"])
+                half_vi = variation_of_information(read_pgm16(pgm), sk)
+                half_all.append(half_ms)
+                half_vi_worst = max(half_vi_worst, half_vi)
+                row += f" {half_ms:8.2f} {ours_ms / half_ms:9.2f} {half_vi:8.4f}"
+            print(row)
     if not ours_all:
         print("no photos found")
         return 1
@@ -165,7 +182,12 @@ def main():
     if cv_all:
         summary += (f" opencv_ms={statistics.median(cv_all):.1f} "
                     f"ratio_opencv={statistics.median(cv_all) / statistics.median(ours_all):.1f}")
-    print(summary + f" worst_VI_bits={worst_vi:.4f} (limit {args.max_vi})")
+    summary += f" worst_VI_bits={worst_vi:.4f} (limit {args.max_vi})"
+    if half_all:
+        summary += (f" half_ms={statistics.median(half_all):.2f} "
+                    f"full/half={statistics.median(ours_all) / statistics.median(half_all):.2f} "
+                    f"worst_VI_half_bits={half_vi_worst:.4f}")
+    print(summary)
     return 0 if worst_vi <= args.max_vi else 1
 
 

@@ -1,5 +1,5 @@
-#include <catch2/catch.hpp>
 #include <turbojpeg.h>
+#include <catch2/catch.hpp>
 
 #include <cstdlib>
 #include <vector>
@@ -34,8 +34,8 @@ std::vector<std::uint8_t> encode_jpeg(const ImageRgb8& img, int quality) {
   REQUIRE(h != nullptr);
   unsigned char* jpeg = nullptr;
   unsigned long size = 0;
-  REQUIRE(tjCompress2(h, img.data.data(), img.width, static_cast<int>(img.stride_bytes), img.height, TJPF_RGB, &jpeg,
-                      &size, TJSAMP_422, quality, 0) == 0);
+  REQUIRE(tjCompress2(h, img.data.data(), img.width, static_cast<int>(img.stride_bytes), img.height, TJPF_RGB,
+                      &jpeg, &size, TJSAMP_422, quality, 0) == 0);
   std::vector<std::uint8_t> out(jpeg, jpeg + size);
   tjFree(jpeg);
   tjDestroy(h);
@@ -151,8 +151,8 @@ TEST_CASE("sequence gaps count lost frames, across the 32-bit wrap") {
   CHECK(t.observe(14) == 2);
   CHECK(t.observe(0xFFFFFFFEU) == 0);  // backwards: a restart, not a loss
   CHECK(t.observe(0xFFFFFFFFU) == 0);
-  CHECK(t.observe(2) == 2);            // wrapped: 0 and 1 lost
-  CHECK(t.observe(2) == 0);            // repeated
+  CHECK(t.observe(2) == 2);  // wrapped: 0 and 1 lost
+  CHECK(t.observe(2) == 0);  // repeated
   t.reset();
   CHECK(t.observe(100) == 0);
 }
@@ -160,4 +160,36 @@ TEST_CASE("sequence gaps count lost frames, across the 32-bit wrap") {
 TEST_CASE("buffer timevals become nanoseconds") {
   CHECK(footing::hal::timeval_to_ns(12, 345678) == 12'345'678'000);
   CHECK(footing::hal::timeval_to_ns(0, 0) == 0);
+}
+
+TEST_CASE("YUYV decodes every (Y, U, V) exactly as the BT.601 fixed-point arithmetic") {
+  // The decoder looks the products and the clamp up in tables; this is the arithmetic
+  // they were made from, over all 2^24 inputs (one row of 65536 pixel pairs per Y).
+  auto clamp = [](int v) { return static_cast<std::uint8_t>(v < 0 ? 0 : (v > 255 ? 255 : v)); };
+  ImageRgb8 out;
+  out.resize(2 * 65536, 1);
+  std::vector<std::uint8_t> src(4 * 65536);
+  std::size_t mismatches = 0;
+  for (int yv = 0; yv < 256; ++yv) {
+    for (int uv = 0; uv < 65536; ++uv) {
+      std::uint8_t* p = src.data() + 4 * static_cast<std::size_t>(uv);
+      p[0] = static_cast<std::uint8_t>(yv);
+      p[1] = static_cast<std::uint8_t>(uv >> 8);
+      p[2] = static_cast<std::uint8_t>(255 - yv);
+      p[3] = static_cast<std::uint8_t>(uv & 0xFF);
+    }
+    REQUIRE(footing::hal::yuyv_to_rgb8(src, src.size(), out));
+    for (int uv = 0; uv < 65536; ++uv) {
+      const std::uint8_t* p = src.data() + 4 * static_cast<std::size_t>(uv);
+      const int u = p[1] - 128, v = p[3] - 128;
+      const std::uint8_t* d = out.row(0) + 6 * static_cast<std::size_t>(uv);
+      for (int k = 0; k < 2; ++k) {
+        const int c = 298 * (p[2 * k] - 16);
+        mismatches += d[3 * k] != clamp((c + 409 * v + 128) >> 8);
+        mismatches += d[3 * k + 1] != clamp((c - 100 * u - 208 * v + 128) >> 8);
+        mismatches += d[3 * k + 2] != clamp((c + 516 * u + 128) >> 8);
+      }
+    }
+  }
+  CHECK(mismatches == 0);
 }
