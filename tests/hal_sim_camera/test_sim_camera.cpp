@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <vector>
 
+#include "footing/hal/sim_camera/frame_encoder.hpp"
 #include "footing/hal/sim_camera/sim_camera.hpp"
 
 using namespace footing;
@@ -76,4 +78,28 @@ TEST_CASE("simulated camera paces frames, counts overruns, drops, stalls and cor
   REQUIRE(cam.read_frame(frame, 0).value());
   CHECK(cam.counters().reopens == 1);
   CHECK(cam.counters().frames_ok == 5);
+}
+
+TEST_CASE("the frame encoder gives an unchanged image its previous bytes and re-encodes a changed one") {
+  for (const auto format : {PixelFormat::yuyv, PixelFormat::mjpeg, PixelFormat::rgb24}) {
+    INFO(to_string(format));
+    FrameEncoder enc(format, 64, 48);
+    ImageRgb8 img;
+    img.resize(64, 48);
+    quadrants(0, img);
+    auto first = enc.encode(img);
+    REQUIRE(first);
+    const std::vector<std::uint8_t> a(first->begin(), first->end());
+    auto again = enc.encode(img);
+    REQUIRE(again);
+    CHECK(std::vector<std::uint8_t>(again->begin(), again->end()) == a);
+    img.pixel(5, 5)[0] = 255;  // one pixel changed: a new encoding
+    img.pixel(4, 5)[0] = 255;
+    auto changed = enc.encode(img);
+    REQUIRE(changed);
+    CHECK(std::vector<std::uint8_t>(changed->begin(), changed->end()) != a);
+    ImageRgb8 small;
+    small.resize(32, 48);
+    CHECK(enc.encode(small).error() == Error::invalid_argument);
+  }
 }

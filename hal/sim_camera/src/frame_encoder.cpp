@@ -8,7 +8,9 @@
 namespace footing::hal {
 namespace {
 
-std::uint8_t clamp_u8(int v) noexcept { return static_cast<std::uint8_t>(std::clamp(v, 0, 255)); }
+std::uint8_t clamp_u8(int v) noexcept {
+  return static_cast<std::uint8_t>(std::clamp(v, 0, 255));
+}
 
 // BT.601 limited range, integer (the coefficients of ITU-R BT.601 scaled by 256).
 void rgb_to_yuv(const std::uint8_t* p, int& y, int& u, int& v) noexcept {
@@ -32,6 +34,7 @@ FrameEncoder::FrameEncoder(PixelFormat format, int width, int height, int jpeg_q
       jpeg_ = tjInitCompress();
       break;
   }
+  last_input_.reserve(w * h * 3);
 }
 
 FrameEncoder::~FrameEncoder() {
@@ -45,6 +48,29 @@ std::size_t FrameEncoder::stride_bytes() const noexcept {
 
 Result<std::span<const std::uint8_t>> FrameEncoder::encode(const ImageRgb8& image) noexcept {
   if (image.width != width_ || image.height != height_) return fail(Error::invalid_argument);
+  const auto row_bytes = static_cast<std::size_t>(width_) * 3;
+  if (!last_input_.empty()) {
+    bool same = true;
+    for (int yy = 0; yy < height_ && same; ++yy) {
+      same = std::memcmp(last_input_.data() + static_cast<std::size_t>(yy) * row_bytes, image.row(yy),
+                         row_bytes) == 0;
+    }
+    if (same) return std::span<const std::uint8_t>(buffer_.data(), encoded_size_);
+  }
+  auto bytes = encode_new(image);
+  if (bytes) {
+    encoded_size_ = bytes->size();
+    last_input_.resize(row_bytes * static_cast<std::size_t>(height_));  // within capacity
+    for (int yy = 0; yy < height_; ++yy) {
+      std::memcpy(last_input_.data() + static_cast<std::size_t>(yy) * row_bytes, image.row(yy), row_bytes);
+    }
+  } else {
+    last_input_.clear();
+  }
+  return bytes;
+}
+
+Result<std::span<const std::uint8_t>> FrameEncoder::encode_new(const ImageRgb8& image) noexcept {
   switch (format_) {
     case PixelFormat::yuyv: {
       std::uint8_t* out = buffer_.data();
