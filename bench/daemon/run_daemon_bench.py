@@ -19,8 +19,9 @@ Per run, after a warm-up and over a measured interval of --seconds:
     footing-world-scan's memory (the simulated world in a process of its own);
   - CPU: utime+stime of every thread (/proc/PID/task/*/stat) at the start and the end of
     the interval, as a fraction of one core; "daemon" = every thread except "sim-hokuyo"
-    (the simulated sensor's ray casting). The simulated camera's render/YUYV encode runs
-    on "footing-camera" and is counted against the daemon.
+    (the simulated sensor's ray casting). The simulated camera's still and its YUYV
+    encoding (done once, reused while the still is unchanged) run on "footing-camera" and
+    are counted against the daemon.
 
 Each figure is reported as a ratio against its target (p99 <= 20 ms, memory <= 64 MB,
 daemon threads <= 0.5 core, the camera thread footing-camera <= 0.12 core at 10 segmented
@@ -449,8 +450,9 @@ def print_table(runs, load_start, load_end, args, world):
               f"VmHWM {world['vmhwm_mb']} MB (includes that program's own binary and libraries)")
     if cam:
         print(f"note: 'less history' subtracts the simulated sensor's kept scans ({SIM_SENT_HISTORY} x 8.7 kB).")
-        print("note: footing-camera includes the simulated camera's YUYV encode of the still frame "
-              "(simulation cost counted against the daemon); latency covers the whole run.")
+        print("note: footing-camera includes the simulated camera's per-frame copy and comparison of "
+              "the still (its YUYV encoding is reused while unchanged) and the decode of every frame; "
+              "latency covers the whole run.")
 
 
 def main():
