@@ -11,7 +11,7 @@ footing_library(platform MODULE platform
   PUBLIC_LIBS footing::core footing::platform_io footing::hal_interfaces footing::perception_geometry footing_dep::boost
   PRIVATE_LIBS footing_dep::png footing_dep::yaml_cpp)
 
-foreach(part tool onboard_core daemon)
+foreach(part tool onboard_core live_view daemon)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
