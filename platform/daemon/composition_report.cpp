@@ -122,6 +122,7 @@ void CompositionRoot::log_stop(int signal) {
               {"cycles", counters_.cycles}, {"heartbeats", pipeline_->counters().status_built},
               {"overruns", counters_.cycle_overruns},
               {"replay_records", replay_ ? replay_->counters().records : std::uint64_t{0}});
+  if (live_) log_live_view_summary();
   if (recorder_) {
     recorder_->stop();
     FOOTING_LOG(log_, LogLevel::info, "record.stop", "recording closed", {"records", recorder_->written()},
@@ -131,6 +132,24 @@ void CompositionRoot::log_stop(int signal) {
                 {"dropped_camera", record_channels_.camera->dropped() + camera_tap_->oversized()},
                 {"dropped_events", record_channels_.events->dropped()});
   }
+}
+
+// The live view's figures: what it sent, what it dropped and for whom, what it refused.
+// Then the log tap goes and the server stops (no viewer sees lines after this).
+void CompositionRoot::log_live_view_summary() {
+  const live_view::ServerCounters c = live_->server().counters();
+  const LivePublisherCounters p = live_->counters();
+  FOOTING_LOG(log_, LogLevel::info, "live_view.summary", "live view", {"clients", c.clients_accepted},
+              {"messages_sent", c.messages_sent}, {"dropped_slow_client", c.dropped_slow_client},
+              {"dropped_queue", c.dropped_queue}, {"refused_token", c.refused_token},
+              {"refused_subprotocol", c.refused_subprotocol}, {"client_errors", c.client_errors},
+              {"encode_errors", c.encode_errors}, {"published", p.published}, {"throttled", p.throttled});
+  for (const live_view::ClientStats& cl : live_->server().clients()) {
+    FOOTING_LOG(log_, LogLevel::info, "live_view.client", "live view client", {"client", cl.id},
+                {"remote", cl.remote.c_str()}, {"sent", cl.sent}, {"dropped", cl.dropped});
+  }
+  log_.set_tap(nullptr);
+  live_->stop();
 }
 
 std::optional<ImageRgb8> CompositionRoot::overlay_image() const {

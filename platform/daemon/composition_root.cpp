@@ -36,7 +36,9 @@ CompositionRoot::CompositionRoot(const platform::DaemonConfig& config, const Clo
   period_ns_ = period_from_hz(std::max(config.can.heartbeat_hz, config.can.terrain_hz));
 }
 
-CompositionRoot::~CompositionRoot() = default;
+CompositionRoot::~CompositionRoot() {
+  if (live_) log_.set_tap(nullptr);  // before the live view goes
+}
 
 Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::DaemonConfig& config,
                                                                 const Clock& clock, platform::Logger& log,
@@ -66,6 +68,7 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     return fail(s.error());
   }
   root->can_sink_ = std::make_unique<onboard_core::CanBusFrameSink>(*root->backends_.can);
+  root->sink_ = root->can_sink_.get();
   if (config.can.backend == platform::Backend::sim && config.sim.monitor) {
     root->monitor_ = std::make_unique<CanMonitor>(*root->sim_can_wire_, log);
   }
@@ -75,6 +78,15 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
     FOOTING_LOG(log, LogLevel::error, "pipeline.build", "cannot build the terrain pipeline",
                 {"why", s.error().message.c_str()}, {"error", to_string(s.error().code)});
     return fail(s.error().code);
+  }
+
+  // The live view, when configured: before the devices, so their start-up lines reach it.
+  if (config.live_view.enabled) {
+    if (auto s = root->start_live_view(); !s) {
+      FOOTING_LOG(log, LogLevel::error, "live_view.start", "cannot start the live view",
+                  {"why", s.error().message.c_str()}, {"error", to_string(s.error().code)});
+      return fail(s.error().code);
+    }
   }
 
   const std::filesystem::path record_dir =
@@ -122,6 +134,20 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
   return root;
 }
 
+Detailed<void> CompositionRoot::start_live_view() {
+  auto live = LivePublisher::start(config_.live_view, pipeline_->config());
+  if (!live) return std::unexpected(live.error());
+  live_ = std::move(*live);
+  live_can_tap_ = std::make_unique<LiveCanTap>(*can_sink_, *live_);
+  sink_ = live_can_tap_.get();
+  log_.set_tap(live_.get());
+  FOOTING_LOG(log_, LogLevel::info, "live_view.start", "Foxglove WebSocket live view",
+              {"address", config_.live_view.bind_address.c_str()}, {"port", live_->port()},
+              {"channels", live_->server().channel_count()}, {"token", !config_.live_view.token.empty()},
+              {"max_rate_hz", config_.live_view.max_rate_hz});
+  return {};
+}
+
 // The replay stands in for the devices: it fills the acquisition queues and the index
 // line the loop taps; the simulated world takes its time origin from the recording.
 Detailed<void> CompositionRoot::start_replay() {
@@ -156,9 +182,10 @@ void CompositionRoot::on_index_edge(const hal::GpioEvent& ev) noexcept {
 
 void CompositionRoot::process_scan(const LaserScan& scan, Nanoseconds t) noexcept {
   ++counters_.scans_consumed;
-  (void)pipeline_->on_scan(scan);
+  const onboard_core::LineResult line = pipeline_->on_scan(scan);
+  if (live_) live_->on_line(line);
   pipeline_->on_can(backends_.can->counters(), backends_.can->state());
-  pipeline_->poll(t, *can_sink_, /*zones_now=*/true);
+  pipeline_->poll(t, *sink_, /*zones_now=*/true);
   if (!replay_ && !scan.steps.empty()) {
     // From the scan's last step to its TerrainZones frame handed to the CAN backend.
     const Nanoseconds lat = clock_.now_ns() - scan.step_stamp_ns(scan.steps.size() - 1);
@@ -174,6 +201,7 @@ Nanoseconds CompositionRoot::pipeline_now_ns(Nanoseconds host_now_ns) const noex
 // What the sources queued, in the order the pipeline needs it: index edges (they place
 // the scans in time), every scan in order, the newest frame.
 void CompositionRoot::consume_inputs(Nanoseconds t) noexcept {
+  if (live_) live_->set_time(t);
   if (index_tap_) {
     if (backends_.tilt) {
       (void)backends_.tilt->poll();  // reads the index line through the tap, drives the servo
@@ -208,7 +236,8 @@ void CompositionRoot::run_cycle(Nanoseconds now_ns) noexcept {
   report_losses();
   // The heartbeat is always built and sent, whatever the sensors do: the pipeline sends
   // PerceptionStatus at heartbeat_hz (and the zones at terrain_hz) when due.
-  pipeline_->poll(t, *can_sink_);
+  pipeline_->poll(t, *sink_);
+  if (live_) live_->on_cycle(*pipeline_, counters_.cycles, counters_.cycle_overruns);
   log_transitions();
   if (monitor_ && !replay_) monitor_->poll(now_ns);  // a replay polls it after each record
 }

@@ -1,5 +1,6 @@
 #include "footing/platform/config.hpp"
 
+#include <arpa/inet.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -201,6 +202,26 @@ void read_sim(Section s, SimConfig& c) {
   }
 }
 
+void read_live_view(Section s, LiveViewConfig& c) {
+  s.boolean("enabled", c.enabled);
+  s.string("bind_address", c.bind_address, 1, 63);
+  s.integer("port", c.port, 0, 65535);
+  s.real("max_rate_hz", c.max_rate_hz, 0.1, 100.0);
+  s.string("token", c.token, 0, 255);
+  s.integer("client_buffer_kib", c.client_buffer_kib, 16, 65536);
+  // Numeric only: the server binds exactly this address, no name lookup at start.
+  in6_addr scratch{};
+  if (::inet_pton(AF_INET, c.bind_address.c_str(), &scratch) != 1 &&
+      ::inet_pton(AF_INET6, c.bind_address.c_str(), &scratch) != 1) {
+    s.error_at("bind_address", "\"" + c.bind_address + "\" is not a numeric IPv4 or IPv6 address (e.g. 127.0.0.1)");
+  }
+  const bool token_ok = std::all_of(c.token.begin(), c.token.end(), [](char ch) {
+    return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '-' ||
+           ch == '_' || ch == '.' || ch == '~';
+  });
+  if (!token_ok) s.error_at("token", "the token may hold only A-Z a-z 0-9 - _ . ~ (it travels in a URL query)");
+}
+
 std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::Node& root) {
   DaemonConfig cfg;
   if (!root.IsDefined() || root.IsNull()) {
@@ -221,6 +242,7 @@ std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::No
   read_record(top.section("record"), cfg.record);
   read_mount(top.section("mount"), cfg.mount);
   read_sim(top.section("sim"), cfg.sim);
+  read_live_view(top.section("live_view"), cfg.live_view);
   top.finish();
   if (!ctx.errors.empty()) return std::unexpected(std::move(ctx).sorted_errors());
   return cfg;

@@ -115,6 +115,17 @@ void put_body(Buf& b, std::string_view level, std::string_view site, std::string
   }
 }
 
+// The message and fields alone, for a LogTap.
+void put_message_fields(Buf& b, std::string_view message, std::initializer_list<LogField> fields) noexcept {
+  b.put(message);
+  for (const LogField& f : fields) {
+    b.put(' ');
+    b.put(f.key);
+    b.put('=');
+    put_field_value(b, f);
+  }
+}
+
 // A journal field name: upper case, [A-Z0-9_], not starting with '_' or a digit.
 void put_journal_key(Buf& b, std::string_view key) noexcept {
   if (key.empty() || key.front() == '_' || (key.front() >= '0' && key.front() <= '9')) b.put("F_");
@@ -224,6 +235,13 @@ void Logger::log(LogSite& site, LogLevel level, std::string_view message,
   if (!admit(site, suppressed)) return;
 
   const std::string_view site_name = site.name();
+  if (LogTap* tap = tap_.load(std::memory_order_acquire)) {
+    char text[kMaxLine];
+    Buf t(text, sizeof text);
+    put_message_fields(t, message, fields);
+    if (t.overflowed()) t.seal();
+    tap->on_line(clock_.now_ns(), level, site_name, t.view());
+  }
   if (journal_fd_ >= 0) {
     char data[kMaxLine];
     Buf b(data, sizeof data);

@@ -350,3 +350,43 @@ sim:
   CHECK(has_error(errors, "sim.laser_link", 0, "absolute path"));
   CHECK(has_error(errors, "sim.training_per_material", 0, "out of range"));
 }
+
+TEST_CASE("the live_view section: off by default, localhost, every key checked", "[config]") {
+  auto plain = load(kMinimal);
+  REQUIRE(plain.has_value());
+  CHECK_FALSE(plain->live_view.enabled);
+  CHECK(plain->live_view.bind_address == "127.0.0.1");
+  CHECK(plain->live_view.port == 8765);
+  CHECK(plain->live_view.token.empty());
+
+  auto good = load(std::string(kMinimal) +
+                   "live_view:\n  enabled: true\n  bind_address: \"::1\"\n  port: 0\n  max_rate_hz: 2.5\n"
+                   "  token: abc-DEF_1.~\n  client_buffer_kib: 64\n");
+  REQUIRE(good.has_value());
+  CHECK(good->live_view.enabled);
+  CHECK(good->live_view.bind_address == "::1");
+  CHECK(good->live_view.port == 0);
+  CHECK(good->live_view.max_rate_hz == 2.5);
+  CHECK(good->live_view.token == "abc-DEF_1.~");
+  CHECK(good->live_view.client_buffer_kib == 64);
+
+  auto bad = load(std::string(kMinimal) + R"(live_view:
+  enabled: yes please
+  bind_address: localhost
+  port: 70000
+  max_rate_hz: 0
+  token: "a b&c"
+  client_buffer_kib: 1
+  tokn: x
+)");
+  REQUIRE_FALSE(bad.has_value());
+  const auto& errors = bad.error();
+  INFO(all(errors));
+  CHECK(has_error(errors, "live_view.enabled", 0, ""));
+  CHECK(has_error(errors, "live_view.bind_address", 0, "not a numeric IPv4 or IPv6 address"));
+  CHECK(has_error(errors, "live_view.port", 0, "out of range"));
+  CHECK(has_error(errors, "live_view.max_rate_hz", 0, "out of range"));
+  CHECK(has_error(errors, "live_view.token", 0, "A-Z a-z 0-9"));
+  CHECK(has_error(errors, "live_view.client_buffer_kib", 0, "out of range"));
+  CHECK(has_error(errors, "live_view.tokn", 0, ""));
+}

@@ -170,3 +170,43 @@ TEST_CASE("logging allocates nothing", "[log][alloc]") {
   CHECK(counter.allocations() == 0);
   CHECK(log.counters().written == 201);
 }
+
+// footingd's live view taps the logger (platform/daemon/live_publisher.hpp).
+TEST_CASE("a log tap sees every written line: stamp, level, site, message and fields, without allocating",
+          "[log]") {
+  struct Tap final : LogTap {
+    void on_line(Nanoseconds t, LogLevel l, std::string_view s, std::string_view x) noexcept override {
+      ++lines;
+      stamp = t;
+      level = l;
+      std::snprintf(site, sizeof site, "%.*s", static_cast<int>(s.size()), s.data());
+      std::snprintf(text, sizeof text, "%.*s", static_cast<int>(x.size()), x.data());
+    }
+    int lines = 0;
+    Nanoseconds stamp = 0;
+    LogLevel level = LogLevel::debug;
+    char site[64] = {};
+    char text[256] = {};
+  };
+  SimClock clock(7 * kNsPerS);
+  Pipe p;
+  Logger log(clock, {.level = LogLevel::info, .burst = 1, .stderr_fd = p.w});
+  Tap tap;
+  log.set_tap(&tap);
+  LogSite site("can.health");
+  footing::test::AllocationCounter counter;
+  log.log(site, LogLevel::warn, "CAN trouble", {{"bus_off", 1U}, {"why", "two words"}});
+  CHECK(counter.allocations() == 0);
+  log.log(site, LogLevel::warn, "over the rate limit");  // suppressed: the tap does not see it
+  LogSite debug_site("x.debug");
+  log.log(debug_site, LogLevel::debug, "below the level");
+  CHECK(tap.lines == 1);
+  CHECK(tap.stamp == 7 * kNsPerS);
+  CHECK(tap.level == LogLevel::warn);
+  CHECK(std::string(tap.site) == "can.health");
+  CHECK(std::string(tap.text) == "CAN trouble bus_off=1 why=\"two words\"");
+  log.set_tap(nullptr);
+  log.log(debug_site, LogLevel::error, "after the tap went");
+  CHECK(tap.lines == 1);
+  (void)p.drain();
+}

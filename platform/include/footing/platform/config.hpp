@@ -173,6 +173,17 @@ struct SimConfig {
   bool monitor = true;
 };
 
+// The live view: a Foxglove WebSocket server in footingd (docs/live_view.md). Off by
+// default; bound to localhost unless configured (reach it over an SSH tunnel).
+struct LiveViewConfig {
+  bool enabled = false;
+  std::string bind_address = "127.0.0.1";  // a numeric IPv4 or IPv6 address
+  int port = 8765;                         // 0..65535; 0: any free port (logged at start)
+  double max_rate_hz = 10.0;               // per sampled channel (health, CAN, points), 0.1..100
+  std::string token;                       // non-empty: clients must present it (?token= or Bearer)
+  int client_buffer_kib = 1024;            // unsent bytes per viewer before its messages drop, 16..65536
+};
+
 struct DaemonConfig {
   LaserConfig laser;
   TiltConfig tilt;
@@ -186,6 +197,7 @@ struct DaemonConfig {
   RecordConfig record;
   MountConfig mount;
   SimConfig sim;
+  LiveViewConfig live_view;
 };
 
 // ConfigError, ConfigErrors and format(): footing/platform/config_error.hpp (platform_io,

@@ -90,6 +90,16 @@ class LogSite {
   std::atomic<std::uint64_t> contended_{0};  // lines dropped while another thread wrote
 };
 
+// Sees every line a Logger writes (after its level filter and rate limit), as the
+// message and its key=value fields without the time, level or site (given apart). Called
+// on the logging thread, from any thread that logs: must be real-time safe (footingd's
+// live view copies the line into a bounded queue) and thread-safe.
+class LogTap {
+ public:
+  virtual ~LogTap() = default;
+  virtual void on_line(Nanoseconds stamp_ns, LogLevel level, std::string_view site, std::string_view text) noexcept = 0;
+};
+
 struct LoggerOptions {
   LogLevel level = LogLevel::info;
   LogSink sink = LogSink::stderr_sink;
@@ -127,6 +137,9 @@ class Logger {
   }
   void set_level(LogLevel level) noexcept { level_.store(level, std::memory_order_relaxed); }
   [[nodiscard]] LoggerCounters counters() const noexcept;
+  // Every written line also goes to `tap` (null: none). The tap must stay alive until it
+  // is replaced and no other thread is logging through it.
+  void set_tap(LogTap* tap) noexcept { tap_.store(tap, std::memory_order_release); }
 
  private:
   bool admit(LogSite& site, std::uint64_t& suppressed_before) noexcept;
@@ -136,6 +149,7 @@ class Logger {
   LoggerOptions options_;
   std::atomic<LogLevel> level_;
   int journal_fd_ = -1;
+  std::atomic<LogTap*> tap_{nullptr};
   std::atomic<std::uint64_t> written_{0}, suppressed_{0}, truncated_{0}, write_errors_{0}, journal_fallbacks_{0};
 };
 

@@ -37,6 +37,7 @@
 #include "footing/daemon/acquisition_thread.hpp"
 #include "footing/daemon/index_tap.hpp"
 #include "footing/daemon/latency_histogram.hpp"
+#include "footing/daemon/live_publisher.hpp"
 #include "footing/daemon/replay_source.hpp"
 #include "footing/daemon/stream_taps.hpp"
 #include "footing/hal/camera.hpp"
@@ -160,6 +161,8 @@ class CompositionRoot {
   // The terrain pipeline (never null after build()).
   [[nodiscard]] const onboard_core::TerrainPipeline* pipeline() const noexcept { return pipeline_.get(); }
   [[nodiscard]] PipelineFigures figures() const noexcept;
+  // The live view (config live_view.enabled), else null.
+  [[nodiscard]] const LivePublisher* live_view() const noexcept { return live_.get(); }
   // Stops the acquisition threads (run() does at its end; idempotent).
   void stop_devices() noexcept;
   // The newest image given to the pipeline (null before the first).
@@ -185,6 +188,8 @@ class CompositionRoot {
   Detailed<void> build_pipeline(const RunOptions& options);
   Detailed<void> build_devices();
   Detailed<void> start_devices();
+  Detailed<void> start_live_view();
+  void log_live_view_summary();
 
   platform::DaemonConfig config_;
   const Clock& clock_;
@@ -192,7 +197,10 @@ class CompositionRoot {
   std::unique_ptr<ReplaySource> replay_;  // --replay, else null; before the wire: its clock outlives it
   std::unique_ptr<hal::SimCanWire> sim_can_wire_;  // before backends_: outlives the bus
   Backends backends_;
-  std::unique_ptr<onboard_core::CanBusFrameSink> can_sink_;  // over backends_.can: where the pipeline sends
+  std::unique_ptr<onboard_core::CanBusFrameSink> can_sink_;  // over backends_.can
+  std::unique_ptr<LivePublisher> live_;                      // the live view, or null
+  std::unique_ptr<LiveCanTap> live_can_tap_;                 // can_sink_ tapped for the live view
+  onboard_core::FrameSink* sink_ = nullptr;                  // where the pipeline sends: one of the two
   AcquisitionQueues queues_;                             // filled by the acquisition threads, or by replay_
   LoopCounters counters_;
   Nanoseconds period_ns_ = 0;
