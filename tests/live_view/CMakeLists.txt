@@ -6,3 +6,18 @@ footing_add_test(live_view
   SOURCES test_channel_queue.cpp test_protocol.cpp test_server.cpp ws_test_client.cpp
   LIBS footing::live_view footing_dep::nlohmann_json footing_test_alloc_counter
   LABELS live_view)
+
+# footingd's live view seen by Foxglove's own client library (tests/js/ws, npm packages
+# pinned by its package-lock.json and installed by scripts/setup): footingd on the
+# simulated HAL, every channel subscribed, counts, schemas and stamps checked. Host
+# builds with the simulator only (it runs footingd natively, with node).
+if(FOOTING_WITH_SIM AND NOT CMAKE_CROSSCOMPILING)
+  find_program(FOOTING_NODE node)
+  if(FOOTING_NODE)
+    add_test(NAME live_view_js COMMAND ${FOOTING_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/ws/)
+    set_tests_properties(live_view_js PROPERTIES LABELS "live_view;daemon" TIMEOUT 180
+      ENVIRONMENT "FOOTINGD=$<TARGET_FILE:footingd>;FOOTING_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  else()
+    message(WARNING "node not found: the live view's client test (live_view_js) is not run; run scripts/setup")
+  endif()
+endif()
