@@ -184,6 +184,7 @@ Detailed<void> Server::start(const ServerOptions& options) {
   eo.port = options.port;
   eo.token = options.token;
   eo.subprotocol = std::string(kSubprotocol);
+  eo.send_buffer_bytes = options.socket_send_buffer_bytes;
   eo.tick_ms = options.drain_period_ms == 0 ? 1 : options.drain_period_ms;
   std::string error;
   if (!s->endpoint.listen(eo, std::move(handlers), error)) {

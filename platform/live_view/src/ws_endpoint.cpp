@@ -125,6 +125,11 @@ bool WsEndpoint::listen(const EndpointOptions& options, EndpointHandlers handler
     return false;
   }
   s.set_reuse_addr(true);
+  s.set_socket_init_handler([&m](Hdl, boost::asio::ip::tcp::socket& sock) {
+    if (m.options.send_buffer_bytes <= 0) return;
+    boost::system::error_code e;
+    sock.set_option(boost::asio::socket_base::send_buffer_size(m.options.send_buffer_bytes), e);
+  });
   s.set_validate_handler([&m](Hdl h) { return m.validate(h); });
   s.set_open_handler([&m](Hdl h) {
     const ConnectionId id = m.next_id++;

@@ -25,6 +25,7 @@ struct EndpointOptions {
   std::string token;                       // non-empty: a client must present it
   std::string subprotocol;                 // a client must ask for it; it is selected
   unsigned tick_ms = 10;                   // on_tick period
+  int send_buffer_bytes = 0;               // > 0: each connection's SO_SNDBUF
 };
 
 // Why a handshake was refused (the HTTP status the client gets).

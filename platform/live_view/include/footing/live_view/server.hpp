@@ -63,6 +63,9 @@ struct ServerOptions {
   std::uint16_t port = 8765;                  // 0: any free port (port() says which)
   std::string token;                          // empty: no token needed
   std::size_t client_buffer_bytes = 1 << 20;  // unsent bytes per client before its messages drop
+  // The kernel's send buffer per client (SO_SNDBUF; Linux doubles it): with
+  // client_buffer_bytes, what a stuck viewer can hold before its messages drop.
+  int socket_send_buffer_bytes = 128 * 1024;
   unsigned drain_period_ms = 10;
   std::string name = "footingd";  // serverInfo's name
 };
