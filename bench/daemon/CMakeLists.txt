@@ -8,3 +8,14 @@ if(TARGET footingd AND NOT CMAKE_CROSSCOMPILING)
             --json ${CMAKE_CURRENT_BINARY_DIR}/daemon_bench_smoke.json)
   set_tests_properties(daemon_bench_smoke PROPERTIES LABELS "bench" TIMEOUT 90 RUN_SERIAL TRUE)
 endif()
+
+# The loop with the live view and a viewer that never reads (issue 16;
+# run_live_view_bench.py, docs/live_view.md): the ctest only checks that a short run
+# produces every figure and that the viewer did get stuck (messages dropped for it).
+if(TARGET footingd AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME live_view_bench_smoke
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_live_view_bench.py $<TARGET_FILE:footingd>
+            --seconds 3 --warmup 1 --training 25000 --no-realtime
+            --json ${CMAKE_CURRENT_BINARY_DIR}/live_view_bench_smoke.json)
+  set_tests_properties(live_view_bench_smoke PROPERTIES LABELS "bench;live_view" TIMEOUT 150 RUN_SERIAL TRUE)
+endif()

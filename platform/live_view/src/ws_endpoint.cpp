@@ -125,10 +125,14 @@ bool WsEndpoint::listen(const EndpointOptions& options, EndpointHandlers handler
     return false;
   }
   s.set_reuse_addr(true);
-  s.set_socket_init_handler([&m](Hdl, boost::asio::ip::tcp::socket& sock) {
-    if (m.options.send_buffer_bytes <= 0) return;
-    boost::system::error_code e;
-    sock.set_option(boost::asio::socket_base::send_buffer_size(m.options.send_buffer_bytes), e);
+  // On the listening socket: accepted connections inherit SO_SNDBUF (websocketpp's own
+  // socket-init hook runs before the socket is open).
+  s.set_tcp_pre_bind_handler([&m](Server::transport_type::acceptor_ptr acceptor) {
+    if (m.options.send_buffer_bytes > 0) {
+      boost::system::error_code e;
+      acceptor->set_option(boost::asio::socket_base::send_buffer_size(m.options.send_buffer_bytes), e);
+    }
+    return websocketpp::lib::error_code();
   });
   s.set_validate_handler([&m](Hdl h) { return m.validate(h); });
   s.set_open_handler([&m](Hdl h) {
