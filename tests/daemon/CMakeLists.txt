@@ -24,7 +24,10 @@ if(FOOTING_WITH_SIM)
   target_compile_definitions(test_footingd_inputs PRIVATE
     FOOTINGD_PATH="$<TARGET_FILE:footingd>"
     FOOTINGD_EMULATOR="$<JOIN:${CMAKE_CROSSCOMPILING_EMULATOR},|>")
-  list(APPEND daemon_sim_tests footingd footingd_inputs)
+  # The loop with the live view and a viewer that never reads (issue 16).
+  footing_add_test(daemon_live_view SOURCES test_live_view_loop.cpp
+    LIBS footing::daemon footing_test_alloc_counter footing_test_ws_client LABELS "daemon;live_view")
+  list(APPEND daemon_sim_tests footingd footingd_inputs daemon_live_view)
 else()
   add_test(NAME footingd_refuses_sim
     COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:footingd>

@@ -2,9 +2,15 @@
 # the server over real sockets (a raw-socket client in ws_test_client.cpp, so the tests
 # can send bad handshakes and play a viewer that never reads). The client the viewers
 # use, @foxglove/ws-protocol, is run against footingd by tests/js/ws (ctest live_view_js).
+# The raw-socket viewer, also used by tests/daemon (the loop with a stuck viewer).
+add_library(footing_test_ws_client STATIC ws_test_client.cpp)
+target_include_directories(footing_test_ws_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(footing_test_ws_client PRIVATE footing_warnings)
+footing_module(footing_test_ws_client test ALLOWED ${FOOTING_TEST_ALLOWED})
+
 footing_add_test(live_view
-  SOURCES test_channel_queue.cpp test_protocol.cpp test_server.cpp ws_test_client.cpp
-  LIBS footing::live_view footing_dep::nlohmann_json footing_test_alloc_counter
+  SOURCES test_channel_queue.cpp test_protocol.cpp test_server.cpp
+  LIBS footing::live_view footing_dep::nlohmann_json footing_test_alloc_counter footing_test_ws_client
   LABELS live_view)
 
 # footingd's live view seen by Foxglove's own client library (tests/js/ws, npm packages
