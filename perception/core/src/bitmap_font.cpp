@@ -64,7 +64,8 @@ void draw_text(ImageRgb8& image, int x, int y, std::string_view text, Rgb8 colou
     if (const Glyph* g = find(c)) {
       for (int row = 0; row < kGlyphHeight; ++row) {
         for (int col = 0; col < kGlyphWidth; ++col) {
-          if (((g->rows[static_cast<std::size_t>(row)] >> (kGlyphWidth - 1 - col)) & 1U) == 0U) continue;
+          const unsigned bits = g->rows[static_cast<std::size_t>(row)];
+          if (((bits >> static_cast<unsigned>(kGlyphWidth - 1 - col)) & 1U) == 0U) continue;
           for (int dy = 0; dy < scale; ++dy) {
             for (int dx = 0; dx < scale; ++dx) {
               const int px = x + col * scale + dx, py = y + row * scale + dy;
