@@ -17,8 +17,20 @@ rm -rf "$out" && mkdir -p "$out"
 examples=$src/platform/packaging/examples
 sed -e "s|calibration_file: camera_info_640x480.yaml|calibration_file: $examples/camera_info_640x480.yaml|" \
   -e "s|training_per_material: .*|training_per_material: 25000|" "$examples/sim.yaml" > "$out/sim.yaml"
-# A run of a few seconds (SIGINT is footingd's clean stop, exit 0).
-timeout --preserve-status -s INT 6 "$footingd" --config "$out/sim.yaml" --record "$out/recording" 2> "$out/live.log"
+# A run of a few seconds counted from footingd's ready line (start-up builds the simulated
+# world and trains the model: seconds, several more under ASan), then SIGINT, footingd's
+# clean stop (exit 0). The wait for ready is bounded (120 s).
+"$footingd" --config "$out/sim.yaml" --record "$out/recording" 2> "$out/live.log" &
+pid=$!
+for _ in $(seq 1 1200); do
+  grep -q 'site=daemon.ready' "$out/live.log" && break
+  kill -0 "$pid" 2>/dev/null || break
+  sleep 0.1
+done
+grep -q 'site=daemon.ready' "$out/live.log" || { echo "foxglove_export_e2e: footingd never got ready" >&2; kill "$pid" 2>/dev/null; exit 1; }
+sleep 8
+kill -INT "$pid"
+wait "$pid"
 "$footingd" --config "$out/sim.yaml" --replay "$out/recording" --speed 0 2> "$out/replay.log"
 "$export_tool" "$out/recording" --config "$out/sim.yaml" --mcap "$out/run.mcap" | tee "$out/export.txt"
 node "$js/check_mcap.js" "$out/run.mcap" --min-per-topic 1 \
