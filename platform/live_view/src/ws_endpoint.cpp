@@ -98,7 +98,7 @@ struct WsEndpoint::Impl {
   }
 
   void arm_tick() {
-    server.set_timer(options.tick_ms, [this](const websocketpp::lib::error_code& ec) {
+    server.set_timer(static_cast<long>(options.tick_ms), [this](const websocketpp::lib::error_code& ec) {
       if (ec) return;  // cancelled: stopping
       if (handlers.on_tick) handlers.on_tick();
       arm_tick();
