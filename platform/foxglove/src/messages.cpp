@@ -16,9 +16,10 @@ namespace {
 constexpr int kUint8 = 1;
 constexpr int kFloat32 = 7;
 
-void identity_pose(JsonOut& j) {
+// A pose on the ground plane, no rotation (the frame's own axes).
+void pose_at(JsonOut& j, double x_m, double y_m) {
   j.key("pose").begin_object();
-  j.key("position").begin_object().key("x").number(0).key("y").number(0).key("z").number(0).end_object();
+  j.key("position").begin_object().key("x").number(x_m).key("y").number(y_m).key("z").number(0).end_object();
   j.key("orientation")
       .begin_object()
       .key("x")
@@ -31,6 +32,10 @@ void identity_pose(JsonOut& j) {
       .number(1);
   j.end_object();
   j.end_object();
+}
+
+void identity_pose(JsonOut& j) {
+  pose_at(j, 0, 0);
 }
 
 void field(JsonOut& j, std::string_view name, int offset, int type) {
@@ -144,21 +149,7 @@ void encode_grid(std::string& out, std::string_view frame_id, const GridWindow& 
   j.begin_object();
   j.key("timestamp").time(grid.stamp_ns);
   j.key("frame_id").string(frame_id);
-  j.key("pose").begin_object();
-  j.key("position").begin_object().key("x").number(grid.origin_x_m).key("y").number(grid.origin_y_m);
-  j.key("z").number(0).end_object();
-  j.key("orientation")
-      .begin_object()
-      .key("x")
-      .number(0)
-      .key("y")
-      .number(0)
-      .key("z")
-      .number(0)
-      .key("w")
-      .number(1);
-  j.end_object();
-  j.end_object();
+  pose_at(j, grid.origin_x_m, grid.origin_y_m);
   j.key("column_count").unsigned_integer(grid.columns);
   j.key("cell_size").begin_object().key("x").number(grid.cell_m).key("y").number(grid.cell_m).end_object();
   j.key("row_stride").unsigned_integer(grid.columns * kCellStride);
