@@ -34,7 +34,7 @@ footing_library(daemon MODULE platform
   EXTERNAL footing_dep::nlohmann_json
   PUBLIC_LIBS footing::device_factory footing::platform footing::hal footing::locomotion_if
     footing::onboard_core footing::live_view
-  PRIVATE_LIBS footing::tool footing_dep::nlohmann_json)
+  PRIVATE_LIBS footing::tool footing::foxglove footing_dep::nlohmann_json)
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 
 add_executable(footingd main.cpp)

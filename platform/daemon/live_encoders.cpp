@@ -128,28 +128,6 @@ const std::string_view kCanFrameSchema = R"json({"title":"footing.CanFrame","typ
 "message":{"type":"object","description":"the decoded signals (footing.dbc)"}},
 "required":["timestamp","id","name","data"]})json";
 
-const std::string_view kLogSchema =
-    R"json({"title":"foxglove.Log","description":"A log message","type":"object","properties":{
-"timestamp":{"type":"object","title":"time","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}},"description":"Timestamp of log message"},
-"level":{"title":"foxglove.LogLevel","description":"Log level","oneOf":[{"title":"UNKNOWN","const":0},{"title":"DEBUG","const":1},{"title":"INFO","const":2},{"title":"WARNING","const":3},{"title":"ERROR","const":4},{"title":"FATAL","const":5}]},
-"message":{"type":"string","description":"Log message"},
-"name":{"type":"string","description":"Process or node name"},
-"file":{"type":"string","description":"Filename"},
-"line":{"type":"integer","minimum":0,"description":"Line number in the file"}}})json";
-
-const std::string_view kPointCloudSchema =
-    R"json({"title":"foxglove.PointCloud","description":"A collection of N-dimensional points, which may contain additional fields with information like normals, intensity, etc.","type":"object","properties":{
-"timestamp":{"type":"object","title":"time","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}},
-"frame_id":{"type":"string"},
-"pose":{"title":"foxglove.Pose","type":"object","properties":{
- "position":{"title":"foxglove.Vector3","type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},
- "orientation":{"title":"foxglove.Quaternion","type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}},
-"point_stride":{"type":"integer","minimum":0},
-"fields":{"type":"array","items":{"title":"foxglove.PackedElementField","type":"object","properties":{
- "name":{"type":"string"},"offset":{"type":"integer","minimum":0},
- "type":{"title":"foxglove.NumericType","oneOf":[{"title":"UNKNOWN","const":0},{"title":"UINT8","const":1},{"title":"INT8","const":2},{"title":"UINT16","const":3},{"title":"INT16","const":4},{"title":"UINT32","const":5},{"title":"INT32","const":6},{"title":"FLOAT32","const":7},{"title":"FLOAT64","const":8}]}}}},
-"data":{"type":"string","contentEncoding":"base64"}}})json";
-
 live_view::Encoder health_encoder(const live_view::Server* server) {
   return [server](Nanoseconds t, std::span<const std::byte> raw, std::string& out) {
     HealthSample s;

@@ -54,8 +54,6 @@ static_assert(std::is_trivially_copyable_v<HealthSample> && std::is_trivially_co
 
 extern const std::string_view kHealthSchema;      // footing.Health
 extern const std::string_view kCanFrameSchema;    // footing.CanFrame
-extern const std::string_view kLogSchema;         // foxglove.Log
-extern const std::string_view kPointCloudSchema;  // foxglove.PointCloud
 
 // `server` (may be null) adds its counters to the health message.
 live_view::Encoder health_encoder(const live_view::Server* server);

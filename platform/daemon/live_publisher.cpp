@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "footing/foxglove/schemas.hpp"
 #include "live_encoders.hpp"
 
 namespace footing::daemon {
@@ -50,14 +51,14 @@ Detailed<std::unique_ptr<LivePublisher>> LivePublisher::start(
                            .encode = live::can_encoder()});
   p->log_ = s.add_channel(
       {.topic = "/footing/log",
-       .schema_name = "foxglove.Log",
-       .schema = std::string(live::kLogSchema),
+       .schema_name = std::string(foxglove::log_schema().name),
+       .schema = std::string(foxglove::log_schema().data),
        .queue_capacity = kLogQueue,
        .max_message_bytes = sizeof(live::LogSampleHeader) + live::kMaxLogSite + platform::Logger::kMaxLine,
        .encode = live::log_encoder()});
   p->points_ = s.add_channel({.topic = "/footing/points",
-                              .schema_name = "foxglove.PointCloud",
-                              .schema = std::string(live::kPointCloudSchema),
+                              .schema_name = std::string(foxglove::point_cloud_schema().name),
+                              .schema = std::string(foxglove::point_cloud_schema().data),
                               .queue_capacity = kSampleQueue,
                               .max_message_bytes = p->points_scratch_.size(),
                               .encode = live::points_encoder()});
