@@ -28,7 +28,12 @@ Result<std::unique_ptr<StopSignals>> StopSignals::install() {
 StopSignals::~StopSignals() {
   if (signal_fd_ >= 0) ::close(signal_fd_);
   if (event_fd_ >= 0) ::close(event_fd_);
-  ::pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+  // Once a stop signal has come, the process is stopping: keep SIGINT and SIGTERM blocked.
+  // The same signal often comes twice (timeout(1) signals the command and then its process
+  // group; systemd and a terminal's ^C do the same), and a second copy delivered after
+  // the mask is restored would kill the process mid-shutdown, before its summary (seen:
+  // scripts/demo's footingd exited 130 under load).
+  if (signal_.load(std::memory_order_relaxed) == 0) ::pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
 }
 
 void StopSignals::request_stop() noexcept {

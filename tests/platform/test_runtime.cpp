@@ -138,6 +138,29 @@ TEST_CASE("SIGTERM and SIGINT become a stop request through the signalfd", "[sig
   }
 }
 
+TEST_CASE("a second copy of the stop signal does not kill the process once it is stopping", "[signals]") {
+  sigset_t both;
+  sigemptyset(&both);
+  sigaddset(&both, SIGINT);
+  sigaddset(&both, SIGTERM);
+  {
+    auto stop = StopSignals::install();
+    REQUIRE(stop.has_value());
+    REQUIRE(::kill(::getpid(), SIGINT) == 0);
+    auto r = (*stop)->wait(kNsPerS);
+    REQUIRE(r.has_value());
+    CHECK(*r);
+    REQUIRE(::kill(::getpid(), SIGINT) == 0);  // the process group's copy, after the first was read
+  }  // with the mask restored here, the pending SIGINT would end this test program
+  sigset_t pending;
+  sigemptyset(&pending);
+  REQUIRE(::sigpending(&pending) == 0);
+  CHECK(sigismember(&pending, SIGINT) == 1);  // still blocked, still pending
+  const timespec now{0, 0};
+  CHECK(::sigtimedwait(&both, nullptr, &now) == SIGINT);  // consume it, then unblock as before
+  REQUIRE(::pthread_sigmask(SIG_UNBLOCK, &both, nullptr) == 0);
+}
+
 TEST_CASE("request_stop wakes a waiter on another thread", "[signals]") {
   if (FOOTING_UNDER_EMULATION) {
     WARN("skipped under qemu-user: multi-threaded test programs hang there on this machine");

@@ -6,7 +6,8 @@
 //   while (!stop->wait(period_ns).value_or(true)) { run one cycle; }
 //
 // install() blocks SIGINT and SIGTERM in the calling thread; the destructor restores the
-// previous mask of the thread it runs on. request_stop() (any thread) wakes a waiter too.
+// previous mask of the thread it runs on, unless a stop signal came (then they stay
+// blocked: a second copy of the signal must not kill the process while it stops). request_stop() (any thread) wakes a waiter too.
 // Real-time contract: wait() and stop_requested() allocate nothing; wait() blocks at most
 // timeout_ns. Thread-safe: any number of threads may call stop_requested/request_stop;
 // wait() from one thread at a time.
