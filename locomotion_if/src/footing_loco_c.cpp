@@ -13,15 +13,22 @@ static_assert(sizeof(TerrainReceiver) <= FOOTING_LOCO_RECEIVER_BYTES, "grow FOOT
 static_assert(sizeof(GaitSelector) <= FOOTING_LOCO_SELECTOR_BYTES, "grow FOOTING_LOCO_SELECTOR_BYTES");
 static_assert(alignof(TerrainReceiver) <= alignof(uint64_t) && alignof(GaitSelector) <= alignof(uint64_t),
               "storage alignment");
-static_assert(static_cast<int>(footing::loco::FrameVerdict::not_ours) == FOOTING_LOCO_NOT_OURS, "verdict values");
+static_assert(static_cast<int>(footing::loco::FrameVerdict::not_ours) == FOOTING_LOCO_NOT_OURS,
+              "verdict values");
 static_assert(static_cast<int>(footing::loco::Gait::crawl) == FOOTING_LOCO_CRAWL, "gait values");
+static_assert(static_cast<int>(footing::loco::Gait::stand) == FOOTING_LOCO_STAND, "gait values");
+static_assert(static_cast<int>(footing::loco::ShapeVerdict::stop) == FOOTING_LOCO_SHAPE_STOP, "shape values");
 
 namespace {
-TerrainReceiver* rx_of(footing_loco_receiver* r) { return std::launder(reinterpret_cast<TerrainReceiver*>(r->u.bytes)); }
+TerrainReceiver* rx_of(footing_loco_receiver* r) {
+  return std::launder(reinterpret_cast<TerrainReceiver*>(r->u.bytes));
+}
 const TerrainReceiver* rx_of(const footing_loco_receiver* r) {
   return std::launder(reinterpret_cast<const TerrainReceiver*>(r->u.bytes));
 }
-GaitSelector* sel_of(footing_loco_selector* s) { return std::launder(reinterpret_cast<GaitSelector*>(s->u.bytes)); }
+GaitSelector* sel_of(footing_loco_selector* s) {
+  return std::launder(reinterpret_cast<GaitSelector*>(s->u.bytes));
+}
 }  // namespace
 
 extern "C" {
@@ -37,9 +44,19 @@ int footing_loco_receiver_on_frame(footing_loco_receiver* rx, uint32_t id, bool 
   return static_cast<int>(rx_of(rx)->on_frame(id, extended, data, len, now_ms).verdict);
 }
 
-uint32_t footing_loco_receiver_failures(const footing_loco_receiver* rx) { return rx_of(rx)->total_failures(); }
+uint32_t footing_loco_receiver_failures(const footing_loco_receiver* rx) {
+  return rx_of(rx)->total_failures();
+}
 
-void footing_loco_selector_init(footing_loco_selector* sel) { new (sel->u.bytes) GaitSelector(); }
+void footing_loco_selector_init(footing_loco_selector* sel) {
+  new (sel->u.bytes) GaitSelector();
+}
+
+void footing_loco_selector_init_shape_required(footing_loco_selector* sel) {
+  footing::loco::SelectorConfig cfg;
+  cfg.shape_mode = footing::loco::ShapeMode::required;
+  new (sel->u.bytes) GaitSelector(cfg);
+}
 
 void footing_loco_selector_update(footing_loco_selector* sel, footing_loco_receiver* rx, uint32_t now_ms,
                                   footing_loco_decision* out) {
@@ -54,6 +71,8 @@ void footing_loco_selector_update(footing_loco_selector* sel, footing_loco_recei
   out->speed_limit_m_per_s = d.params.speed_limit_m_per_s;
   out->stance_width_m = d.params.stance_width_m;
   out->stride_length_m = d.params.stride_length_m;
+  out->shape = static_cast<uint8_t>(d.shape);
+  out->step_mm = d.step_mm;
 }
 
 const char* footing_loco_reason_name(uint8_t reason) {

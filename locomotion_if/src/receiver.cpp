@@ -92,20 +92,34 @@ TerrainReceiver::TerrainReceiver(const ReceiverConfig& config) noexcept
 
 namespace {
 
+FrameVerdict verdict_of(FreshnessMonitor& mon, DecodeStatus st, uint32_t now_ms) noexcept {
+  mon.on_bad_frame(st);
+  mon.poll(now_ms);
+  switch (st) {
+    case DecodeStatus::wrong_length: return FrameVerdict::wrong_length;
+    case DecodeStatus::bad_crc: return FrameVerdict::bad_crc;
+    default: return FrameVerdict::invalid_value;
+  }
+}
+
+FrameVerdict receive_shape(FreshnessMonitor& mon, Band band, TerrainShape& stored, bool& seen,
+                           const uint8_t* data, size_t len, uint32_t now_ms) noexcept {
+  TerrainShape m;
+  const DecodeStatus st = decode(data, len, band, m);
+  if (st != DecodeStatus::ok) return verdict_of(mon, st, now_ms);
+  seen = true;
+  const FrameVerdict v = mon.on_good_frame(alive_counter(data), now_ms);
+  if (is_accepted(v)) stored = m;
+  return v;
+}
+
 template <typename Msg>
 FrameVerdict receive_into(FreshnessMonitor& mon, Msg& stored, const uint8_t* data, size_t len,
-                          uint32_t now_ms) noexcept {
+                          uint32_t now_ms, bool* seen = nullptr) noexcept {
   Msg m;
   const DecodeStatus st = decode(data, len, m);
-  if (st != DecodeStatus::ok) {
-    mon.on_bad_frame(st);
-    mon.poll(now_ms);
-    switch (st) {
-      case DecodeStatus::wrong_length: return FrameVerdict::wrong_length;
-      case DecodeStatus::bad_crc: return FrameVerdict::bad_crc;
-      default: return FrameVerdict::invalid_value;
-    }
-  }
+  if (st != DecodeStatus::ok) return verdict_of(mon, st, now_ms);
+  if (seen != nullptr) *seen = true;
   const FrameVerdict v = mon.on_good_frame(alive_counter(data), now_ms);
   if (is_accepted(v)) stored = m;
   return v;
@@ -127,6 +141,17 @@ RxResult TerrainReceiver::on_frame(uint32_t id, bool extended, const uint8_t* da
     case MessageKind::terrain_zones: r.verdict = receive_into(mon, zones_, data, len, now_ms); break;
     case MessageKind::terrain_change: r.verdict = receive_into(mon, change_, data, len, now_ms); break;
     case MessageKind::perception_status: r.verdict = receive_into(mon, status_, data, len, now_ms); break;
+    case MessageKind::terrain_shape_near:
+    case MessageKind::terrain_shape_mid:
+    case MessageKind::terrain_shape_far: {
+      const auto b = static_cast<Band>(static_cast<uint8_t>(r.kind) -
+                                       static_cast<uint8_t>(MessageKind::terrain_shape_near));
+      r.verdict = receive_shape(mon, b, shape_[static_cast<uint8_t>(b)], shape_seen_, data, len, now_ms);
+      break;
+    }
+    case MessageKind::terrain_hazard:
+      r.verdict = receive_into(mon, hazard_, data, len, now_ms, &shape_seen_);
+      break;
   }
   return r;
 }
@@ -143,6 +168,13 @@ const TerrainChange* TerrainReceiver::change(uint32_t now_ms) const noexcept {
 }
 const PerceptionStatus* TerrainReceiver::status(uint32_t now_ms) const noexcept {
   return monitor(MessageKind::perception_status).usable(now_ms) ? &status_ : nullptr;
+}
+const TerrainShape* TerrainReceiver::shape(Band band, uint32_t now_ms) const noexcept {
+  if (static_cast<uint8_t>(band) >= kBandCount) return nullptr;
+  return monitor(shape_kind(band)).usable(now_ms) ? &shape_[static_cast<uint8_t>(band)] : nullptr;
+}
+const TerrainHazard* TerrainReceiver::hazard(uint32_t now_ms) const noexcept {
+  return monitor(MessageKind::terrain_hazard).usable(now_ms) ? &hazard_ : nullptr;
 }
 
 uint32_t TerrainReceiver::total_failures() const noexcept {

@@ -17,10 +17,44 @@ bool TerrainTransmitter::make_frame(MessageKind k, const Msg& msg, TxFrame& out)
     ++rejected_;
     return false;
   }
+  finish(k, data, out);
+  return true;
+}
+
+void TerrainTransmitter::finish(MessageKind k, const uint8_t* data, TxFrame& out) noexcept {
+  uint8_t& counter = counters_[static_cast<uint8_t>(k)];
   out.id = id(k);
   out.len = kFrameLen;
   for (unsigned i = 0; i < kFrameLen; ++i) out.data[i] = data[i];
   counter = static_cast<uint8_t>((counter + 1U) & 0x0FU);
+}
+
+bool TerrainTransmitter::make(const TerrainShape& msg, TxFrame& out) noexcept {
+  if (static_cast<uint8_t>(msg.band) >= kBandCount) {
+    ++rejected_;
+    return false;
+  }
+  const MessageKind k = shape_kind(msg.band);
+  uint8_t data[kFrameLen];
+  uint8_t sat = 0;
+  if (!encode(msg, counters_[static_cast<uint8_t>(k)], data, &sat)) {
+    ++rejected_;
+    return false;
+  }
+  saturated_ += sat;
+  finish(k, data, out);
+  return true;
+}
+
+bool TerrainTransmitter::make(const TerrainHazard& msg, TxFrame& out) noexcept {
+  uint8_t data[kFrameLen];
+  uint8_t sat = 0;
+  if (!encode(msg, counters_[static_cast<uint8_t>(MessageKind::terrain_hazard)], data, &sat)) {
+    ++rejected_;
+    return false;
+  }
+  saturated_ += sat;
+  finish(MessageKind::terrain_hazard, data, out);
   return true;
 }
 

@@ -40,9 +40,24 @@ bool encode(const TerrainZones& msg, uint8_t counter, uint8_t out[kFrameLen]) no
 bool encode(const TerrainChange& msg, uint8_t counter, uint8_t out[kFrameLen]) noexcept;
 bool encode(const PerceptionStatus& msg, uint8_t counter, uint8_t out[kFrameLen]) noexcept;
 
+// Shape messages (footing-terrain-2). Unknown values (kStepUnknown_mm, kSlopeUnknown_deg,
+// Negotiability::unknown, HazardKind::unknown) have their own wire values and never
+// encode as 0. Saturating values (steps and heights above 630 mm, slopes above 62 degrees,
+// hazard distances above 10220 mm, search ranges above 10230 mm) are sent at the limit;
+// `saturated`, when given, receives how many signals were saturated (0 when none). Steps
+// and heights round to the nearest 5 mm, distances to the nearest 10 mm (halves up).
+// Refused (false, `out` untouched): an undefined enum value or band.
+bool encode(const TerrainShape& msg, uint8_t counter, uint8_t out[kFrameLen],
+            uint8_t* saturated = nullptr) noexcept;
+bool encode(const TerrainHazard& msg, uint8_t counter, uint8_t out[kFrameLen],
+            uint8_t* saturated = nullptr) noexcept;
+
 DecodeStatus decode(const uint8_t* data, size_t len, TerrainZones& out) noexcept;
 DecodeStatus decode(const uint8_t* data, size_t len, TerrainChange& out) noexcept;
 DecodeStatus decode(const uint8_t* data, size_t len, PerceptionStatus& out) noexcept;
+// The band names the message (its data id): a TerrainShapeMid frame decoded as near fails its CRC.
+DecodeStatus decode(const uint8_t* data, size_t len, Band band, TerrainShape& out) noexcept;
+DecodeStatus decode(const uint8_t* data, size_t len, TerrainHazard& out) noexcept;
 
 // Bit access in Intel order, for the codec and its tests. len 1..32; start + len <= 64.
 uint32_t get_bits_le(const uint8_t* data, unsigned start_bit, unsigned len) noexcept;

@@ -15,8 +15,8 @@ extern "C" {
 #endif
 
 /* Opaque, suitably aligned storage; sizes are checked against the C++ objects. */
-#define FOOTING_LOCO_RECEIVER_BYTES 256
-#define FOOTING_LOCO_SELECTOR_BYTES 384
+#define FOOTING_LOCO_RECEIVER_BYTES 768
+#define FOOTING_LOCO_SELECTOR_BYTES 512
 typedef struct { union { uint64_t align; unsigned char bytes[FOOTING_LOCO_RECEIVER_BYTES]; } u; } footing_loco_receiver;
 typedef struct { union { uint64_t align; unsigned char bytes[FOOTING_LOCO_SELECTOR_BYTES]; } u; } footing_loco_selector;
 
@@ -34,10 +34,19 @@ enum {
 };
 
 /* Gaits: the values of footing::loco::Gait. */
-enum { FOOTING_LOCO_TROT = 0, FOOTING_LOCO_WALK = 1, FOOTING_LOCO_CRAWL = 2 };
+enum { FOOTING_LOCO_TROT = 0, FOOTING_LOCO_WALK = 1, FOOTING_LOCO_CRAWL = 2, FOOTING_LOCO_HIGH_STEP = 3, FOOTING_LOCO_STAND = 4 };
+
+/* Shape verdicts: the values of footing::loco::ShapeVerdict. */
+enum {
+  FOOTING_LOCO_SHAPE_NOT_USED = 0,
+  FOOTING_LOCO_SHAPE_CLEAR = 1,
+  FOOTING_LOCO_SHAPE_UNKNOWN = 2,
+  FOOTING_LOCO_SHAPE_HIGH_STEP = 3,
+  FOOTING_LOCO_SHAPE_STOP = 4
+};
 
 typedef struct {
-  uint8_t gait;           /* FOOTING_LOCO_TROT / _WALK / _CRAWL */
+  uint8_t gait;           /* FOOTING_LOCO_TROT / _WALK / _CRAWL / _HIGH_STEP / _STAND */
   uint8_t active_class;   /* TerrainClass wire value; 0 (unknown) = fallback gait */
   uint8_t reason;         /* footing::loco::DecisionReason value; see footing_loco_reason_name */
   bool fallback;
@@ -47,18 +56,23 @@ typedef struct {
   float speed_limit_m_per_s;
   float stance_width_m;
   float stride_length_m;
+  uint8_t shape;          /* FOOTING_LOCO_SHAPE_*: what the shape messages did to this decision */
+  uint16_t step_mm;       /* the step the high-step gait is sized for */
 } footing_loco_decision;
 
-/* Receiver for ids base_id + 0..2 (base_id > 0x7FD: the default 0x120 is used). */
+/* Receiver for ids base_id + 0..6 (base_id > 0x7F9: the default 0x120 is used). */
 void footing_loco_receiver_init(footing_loco_receiver* rx, uint16_t base_id);
 /* One received frame at now_ms (monotonic ms, may wrap). Returns a FOOTING_LOCO_* verdict. */
 int footing_loco_receiver_on_frame(footing_loco_receiver* rx, uint32_t id, bool extended, const uint8_t* data,
                                    size_t len, uint32_t now_ms);
-/* Sum of every failure counter over the three messages. */
+/* Sum of every failure counter over all messages. */
 uint32_t footing_loco_receiver_failures(const footing_loco_receiver* rx);
 
-/* Selector with the default gait table and hysteresis. */
+/* Selector with the default gait table and hysteresis; shape rules from the first shape
+ * frame on (an old, terrain-1 sender keeps the class-only behaviour). */
 void footing_loco_selector_init(footing_loco_selector* sel);
+/* The same, but the sender is known to send shape: absent shape is unknown shape. */
+void footing_loco_selector_init_shape_required(footing_loco_selector* sel);
 /* One decision at now_ms from the receiver's fresh messages (polls its timeouts). */
 void footing_loco_selector_update(footing_loco_selector* sel, footing_loco_receiver* rx, uint32_t now_ms,
                                   footing_loco_decision* out);

@@ -20,6 +20,20 @@
 // Going conservative is immediate; leaving it is subject to the hysteresis, so a label
 // that flickers between two classes or to unknown can never make the gait chatter faster
 // than min_dwell_ms, and a class seen for less than confirm_ms is never adopted.
+//  4. Shape (footing-terrain-2: TerrainShapeNear/Mid/Far, TerrainHazard), on top of 1-3,
+//     over the lookahead = the near and mid bands (0..0.6 m ahead of the front hips):
+//     stop (Gait::stand) before a gap, an obstacle, a step up above max_step_up_mm, a step
+//     down below max_step_down_mm or a slope above max_slope_deg in the lookahead, or a
+//     hazard (obstacle/gap) reported within stop_distance_mm; else the high-step gait
+//     before a climbable step >= high_step_min_mm (or rough ground), with the swing
+//     height raised to clear it; else, when any lookahead zone or the hazard message is
+//     unknown or stale, the fallback gait (unknown shape is never free); else the class
+//     gait of 1-3. Becoming more careful is immediate; stepping back down waits
+//     confirm_ms (high_step_hold_ms after a high step: the hind feet still have to cross).
+//     Old senders: while no shape frame has ever been seen (TerrainReceiver::shape_seen)
+//     and shape_mode is legacy_until_seen (the default), rule 4 is off and the selector
+//     behaves exactly as on footing-terrain-1; with ShapeMode::required, or once a shape
+//     frame has been seen, absent or stale shape is unknown shape.
 //
 // Freestanding: no allocation, O(1) per update; not thread-safe (one owner).
 #pragma once
@@ -31,7 +45,8 @@
 
 namespace footing::loco {
 
-enum class Gait : uint8_t { trot = 0, walk = 1, crawl = 2 };
+// high_step: slow, high-clearance walk over a step; stand: stopped (speed limit 0), feet down.
+enum class Gait : uint8_t { trot = 0, walk = 1, crawl = 2, high_step = 3, stand = 4 };
 const char* to_string(Gait g) noexcept;
 
 struct GaitParams {
@@ -46,6 +61,8 @@ struct GaitParams {
 struct GaitTable {
   GaitParams per_class[kTerrainClassCount];  // indexed by TerrainClass; [unknown] is unused
   GaitParams fallback;                       // stale, unknown, degraded, faulty perception
+  GaitParams high_step;                      // a climbable step or rough ground ahead
+  GaitParams stand;                          // stop: obstacle, gap, step too high or too deep
   const GaitParams& for_class(TerrainClass c) const noexcept {
     return c == TerrainClass::unknown ? fallback : per_class[static_cast<uint8_t>(c)];
   }
@@ -53,50 +70,94 @@ struct GaitTable {
 
 // Defaults for a small (~10 kg, 0.25 m leg) quadruped: concrete fast trot; grass trot with
 // higher steps; sand slower walk with a wider stance; metal careful walk (slippery);
-// fallback a slow crawl with high clearance.
+// fallback a slow crawl with high clearance; high_step as slow as the crawl with 0.12 m
+// clearance (raised per step); stand speed 0.
 GaitTable default_gait_table() noexcept;
+
+// What the selector does when no shape message has been seen yet (see rule 4).
+enum class ShapeMode : uint8_t {
+  legacy_until_seen = 0,  // old (terrain-1) sender assumed until a shape frame arrives
+  required = 1,           // the sender is known to be terrain-2: absent shape = unknown shape
+};
 
 struct SelectorConfig {
   GaitTable table = default_gait_table();
-  uint32_t min_dwell_ms = 1000;       // minimum time between two switches
-  uint32_t confirm_ms = 300;          // a new class must persist this long (unplanned switch)
-  uint8_t min_confidence_pct = 60;    // below: treated as unknown -> fallback
-  uint8_t confidence_margin_pct = 15; // extra confidence needed to switch class
-  uint16_t max_latency_ms = 400;      // heartbeat latency above this -> fallback
+  uint32_t min_dwell_ms = 1000;        // minimum time between two switches
+  uint32_t confirm_ms = 300;           // a new class must persist this long (unplanned switch)
+  uint8_t min_confidence_pct = 60;     // below: treated as unknown -> fallback
+  uint8_t confidence_margin_pct = 15;  // extra confidence needed to switch class
+  uint16_t max_latency_ms = 400;       // heartbeat latency above this -> fallback
+  // Shape (rule 4), for a ~10 kg quadruped with 0.25 m legs.
+  ShapeMode shape_mode = ShapeMode::legacy_until_seen;
+  uint16_t high_step_min_mm = 50;     // a step this high (up or down) needs the high-step gait
+  uint16_t max_step_up_mm = 150;      // higher: stop (60 % of the leg)
+  uint16_t max_step_down_mm = 200;    // deeper: stop
+  uint8_t max_slope_deg = 25;         // steeper: stop
+  uint16_t step_clearance_mm = 40;    // swing height above the step being climbed
+  uint16_t stop_distance_mm = 600;    // TerrainHazard obstacle/gap this close: stop
+  uint32_t high_step_hold_ms = 3000;  // keep high-stepping this long after the step left the lookahead
 };
 
 enum class DecisionReason : uint8_t {
-  no_heartbeat,         // no fresh PerceptionStatus
+  no_heartbeat,  // no fresh PerceptionStatus
   perception_starting,
   perception_degraded,
   perception_fault,
   latency_too_high,
-  zones_stale,          // no fresh TerrainZones
-  terrain_unknown,      // near-band class unknown
-  low_confidence,       // near-band confidence below min_confidence_pct
-  steady,               // desired class is the active one
-  switched,             // switched to the desired class
-  planned_switch,       // switched ahead of an announced terrain change
-  hold_margin,          // desired class not confident enough to switch
-  hold_confirm,         // desired class not yet seen for confirm_ms
-  hold_dwell,           // last switch less than min_dwell_ms ago
+  zones_stale,      // no fresh TerrainZones
+  terrain_unknown,  // near-band class unknown
+  low_confidence,   // near-band confidence below min_confidence_pct
+  steady,           // desired class is the active one
+  switched,         // switched to the desired class
+  planned_switch,   // switched ahead of an announced terrain change
+  hold_margin,      // desired class not confident enough to switch
+  hold_confirm,     // desired class not yet seen for confirm_ms
+  hold_dwell,       // last switch less than min_dwell_ms ago
+  // Shape (rule 4); appended so the values above keep their numbers.
+  shape_unknown,    // a lookahead zone or the hazard message unknown -> fallback gait
+  shape_stale,      // a shape message not fresh (terrain-2 sender) -> fallback gait
+  step_ahead,       // climbable step in the lookahead -> high-step gait
+  rough_ahead,      // rough ground in the lookahead -> high-step gait
+  step_too_high,    // step up above max_step_up_mm -> stop
+  step_too_deep,    // step down below max_step_down_mm -> stop
+  slope_too_steep,  // slope above max_slope_deg -> stop
+  obstacle_ahead,   // obstacle in the lookahead or within stop_distance_mm -> stop
+  gap_ahead,        // gap in the lookahead or within stop_distance_mm -> stop
+  shape_hold,       // the shape reason has cleared, still held (confirm_ms / high_step_hold_ms)
 };
 const char* to_string(DecisionReason r) noexcept;
 
+// The shape layer's part in a decision, least to most careful from `clear`.
+enum class ShapeVerdict : uint8_t {
+  not_used = 0,   // legacy: no shape sender seen, shape_mode legacy_until_seen
+  clear = 1,      // shape known and benign: the class gait
+  unknown = 2,    // fallback gait
+  high_step = 3,  // high-step gait
+  stop = 4,       // stand
+};
+const char* to_string(ShapeVerdict v) noexcept;
+
 struct GaitDecision {
-  GaitParams params;                                 // what to walk with now
-  TerrainClass active_class = TerrainClass::unknown; // unknown = fallback gait
+  GaitParams params;                                  // what to walk with now
+  TerrainClass active_class = TerrainClass::unknown;  // unknown = fallback gait
   TerrainClass desired_class = TerrainClass::unknown;
   uint8_t desired_confidence_pct = 0;
   DecisionReason reason = DecisionReason::no_heartbeat;
   bool fallback = true;  // params are the fallback gait
-  bool changed = false;  // params differ from the previous decision's class
+  bool changed = false;  // params differ from the previous decision's class or shape verdict
+  ShapeVerdict shape = ShapeVerdict::not_used;
+  DecisionReason class_reason = DecisionReason::no_heartbeat;  // rules 1-3's reason (reason may be rule 4's)
+  uint16_t step_mm = 0;  // the step the high-step gait is sized for (ShapeVerdict::high_step)
 };
 
 struct SelectorInputs {
   const PerceptionStatus* status = nullptr;  // nullptr: not fresh
   const TerrainZones* zones = nullptr;
   const TerrainChange* change = nullptr;
+  // footing-terrain-2 (nullptr: not fresh). shape_sender: a shape frame has been seen.
+  const TerrainShape* shape[kBandCount] = {nullptr, nullptr, nullptr};
+  const TerrainHazard* hazard = nullptr;
+  bool shape_sender = false;
 };
 
 class GaitSelector {
@@ -114,9 +175,12 @@ class GaitSelector {
 
  private:
   GaitDecision decide(TerrainClass desired, uint8_t conf, DecisionReason reason, uint32_t now_ms) noexcept;
-  GaitDecision go_fallback(DecisionReason reason, TerrainClass desired, uint8_t conf, uint32_t now_ms) noexcept;
+  GaitDecision go_fallback(DecisionReason reason, TerrainClass desired, uint8_t conf,
+                           uint32_t now_ms) noexcept;
   GaitDecision make(DecisionReason reason, TerrainClass desired, uint8_t conf, bool changed) const noexcept;
   void activate(TerrainClass c, uint32_t now_ms) noexcept;
+  GaitDecision update_class(const SelectorInputs& in, uint32_t now_ms) noexcept;
+  void apply_shape(const SelectorInputs& in, uint32_t now_ms, GaitDecision& d) noexcept;
 
   SelectorConfig config_;
   TerrainClass active_ = TerrainClass::unknown;
@@ -127,6 +191,10 @@ class GaitSelector {
   uint32_t candidate_since_ms_ = 0;
   uint32_t switches_ = 0;
   bool planned_hold_ = false;  // active class was adopted by a planned switch, feet not there yet
+  ShapeVerdict shape_ = ShapeVerdict::not_used;  // the shape verdict in force
+  DecisionReason shape_reason_ = DecisionReason::steady;
+  uint32_t shape_since_ms_ = 0;  // last time the verdict in force was wanted
+  uint16_t shape_step_mm_ = 0;
 };
 
 }  // namespace footing::loco

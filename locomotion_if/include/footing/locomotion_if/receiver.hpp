@@ -49,14 +49,14 @@ constexpr bool is_accepted(FrameVerdict v) noexcept {
 
 struct ChannelCounters {
   uint32_t accepted = 0;
-  uint32_t syncing = 0;          // frames spent (re)synchronising
-  uint32_t lost = 0;             // frames inferred lost from counter gaps
+  uint32_t syncing = 0;  // frames spent (re)synchronising
+  uint32_t lost = 0;     // frames inferred lost from counter gaps
   uint32_t repeated = 0;
   uint32_t out_of_sequence = 0;
   uint32_t wrong_length = 0;
   uint32_t bad_crc = 0;
   uint32_t invalid_value = 0;
-  uint32_t timeouts = 0;         // transitions from usable to stale
+  uint32_t timeouts = 0;  // transitions from usable to stale
 };
 
 // One message's E2E state. Does not decode: the caller decodes (CRC and values) first.
@@ -85,23 +85,24 @@ class FreshnessMonitor {
  private:
   uint16_t timeout_ms_ = 250;
   uint8_t max_delta_ = 2;
-  bool synced_ = false;        // last_counter_ is a trusted reference
-  bool has_reference_ = false; // last_counter_ holds some previous good frame's counter
-  bool has_data_ = false;      // an accepted frame exists and has not timed out
+  bool synced_ = false;         // last_counter_ is a trusted reference
+  bool has_reference_ = false;  // last_counter_ holds some previous good frame's counter
+  bool has_data_ = false;       // an accepted frame exists and has not timed out
   uint8_t last_counter_ = 0;
   uint32_t last_accepted_ms_ = 0;
   ChannelCounters counters_{};
 };
 
 struct ReceiverConfig {
-  uint16_t base_id = kDefaultBaseId;  // ids base_id + 0..2; above 0x7FD: default used, base_id_rejected()
-  uint16_t timeout_ms[kMessageCount] = {kMessages[0].timeout_ms, kMessages[1].timeout_ms,
-                                        kMessages[2].timeout_ms};
+  uint16_t base_id = kDefaultBaseId;  // ids base_id + 0..6; above 0x7F9: default used, base_id_rejected()
+  uint16_t timeout_ms[kMessageCount] = {
+      kMessages[0].timeout_ms, kMessages[1].timeout_ms, kMessages[2].timeout_ms, kMessages[3].timeout_ms,
+      kMessages[4].timeout_ms, kMessages[5].timeout_ms, kMessages[6].timeout_ms};
   uint8_t max_counter_delta = 2;  // largest accepted counter step (1 = no loss tolerated), clamped to 1..14
 };
 
 struct RxResult {
-  bool ours = false;  // the id is one of our three messages
+  bool ours = false;                              // the id is one of our messages
   MessageKind kind = MessageKind::terrain_zones;  // valid when ours
   FrameVerdict verdict = FrameVerdict::not_ours;
 };
@@ -121,10 +122,18 @@ class TerrainReceiver {
   const TerrainZones* zones(uint32_t now_ms) const noexcept;
   const TerrainChange* change(uint32_t now_ms) const noexcept;
   const PerceptionStatus* status(uint32_t now_ms) const noexcept;
+  // Shape of one band (TerrainShapeNear/Mid/Far) and the hazard message, same rules.
+  // Stale or never received: nullptr, which the selector reads as "shape unknown".
+  const TerrainShape* shape(Band band, uint32_t now_ms) const noexcept;
+  const TerrainHazard* hazard(uint32_t now_ms) const noexcept;
+  // True once any shape message (TerrainShape* or TerrainHazard) has passed its length,
+  // CRC and value checks since construction, counter aside: the sender speaks
+  // footing-terrain-2. Stays true (a sender that stops sending shape has not become old).
+  bool shape_seen() const noexcept { return shape_seen_; }
 
   const FreshnessMonitor& monitor(MessageKind k) const noexcept { return monitors_[static_cast<uint8_t>(k)]; }
   uint32_t not_ours() const noexcept { return not_ours_; }
-  // Sum over the three channels of every failure counter (for a single "faults" figure).
+  // Sum over all channels of every failure counter (for a single "faults" figure).
   uint32_t total_failures() const noexcept;
   uint16_t base_id() const noexcept { return base_id_; }
   bool base_id_rejected() const noexcept { return base_id_rejected_; }
@@ -136,6 +145,9 @@ class TerrainReceiver {
   TerrainZones zones_{};
   TerrainChange change_{};
   PerceptionStatus status_{};
+  TerrainShape shape_[kBandCount]{};
+  TerrainHazard hazard_{};
+  bool shape_seen_ = false;
   uint32_t not_ours_ = 0;
 };
 

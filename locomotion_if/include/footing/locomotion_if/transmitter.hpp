@@ -18,7 +18,7 @@ struct TxFrame {
 
 class TerrainTransmitter {
  public:
-  // base_id must leave room for three ids within 11 bits; otherwise kDefaultBaseId is used
+  // base_id must leave room for kMessageCount ids within 11 bits; otherwise kDefaultBaseId is used
   // and base_id_rejected() is true.
   explicit TerrainTransmitter(uint16_t base_id = kDefaultBaseId) noexcept;
 
@@ -27,20 +27,27 @@ class TerrainTransmitter {
   bool make(const TerrainZones& msg, TxFrame& out) noexcept;
   bool make(const TerrainChange& msg, TxFrame& out) noexcept;
   bool make(const PerceptionStatus& msg, TxFrame& out) noexcept;
+  // Shape messages: the band picks TerrainShapeNear/Mid/Far. Saturated values are sent at
+  // their limit and counted (saturated()).
+  bool make(const TerrainShape& msg, TxFrame& out) noexcept;
+  bool make(const TerrainHazard& msg, TxFrame& out) noexcept;
 
   uint16_t id(MessageKind k) const noexcept { return static_cast<uint16_t>(base_id_ + info(k).id_offset); }
   uint8_t next_counter(MessageKind k) const noexcept { return counters_[static_cast<uint8_t>(k)]; }
   uint32_t rejected() const noexcept { return rejected_; }
+  uint32_t saturated() const noexcept { return saturated_; }  // signals sent at a saturation limit
   bool base_id_rejected() const noexcept { return base_id_rejected_; }
 
  private:
   template <typename Msg>
   bool make_frame(MessageKind k, const Msg& msg, TxFrame& out) noexcept;
+  void finish(MessageKind k, const uint8_t* data, TxFrame& out) noexcept;
 
   uint16_t base_id_;
   bool base_id_rejected_ = false;
   uint8_t counters_[kMessageCount] = {};
   uint32_t rejected_ = 0;
+  uint32_t saturated_ = 0;
 };
 
 }  // namespace footing::loco
