@@ -65,6 +65,15 @@ void _start() {
   (void)tx.make(z, out);
   (void)tx.make(c, out);
   (void)tx.make(s, out);
+  TerrainShape sh;
+  TerrainHazard hz;
+  uint8_t sat = 0;
+  (void)tx.make(sh, out);
+  (void)tx.make(hz, out);
+  (void)encode(sh, 4, f, &sat);
+  (void)encode(hz, 5, f, &sat);
+  (void)decode(f, 8, Band::mid, sh);
+  (void)decode(f, 8, hz);
   (void)encode(z, 1, f);
   (void)encode(c, 2, f);
   (void)encode(s, 3, f);
@@ -77,20 +86,26 @@ void _start() {
   rx.poll(now_ms);
   GaitSelector sel;
   const GaitDecision d = sel.update(rx, now_ms);
-  footing_freestanding_sink = static_cast<uint8_t>(static_cast<uint8_t>(r.verdict) + static_cast<uint8_t>(d.reason) +
-                                                   static_cast<uint8_t>(d.params.gait) +
-                                                   (d.params.speed_limit_m_per_s > 0.3F ? 1 : 0));
-  footing_freestanding_sink = static_cast<uint8_t>(to_string(d.reason)[0] + to_string(r.verdict)[0] +
-                                                   to_string(DecodeStatus::ok)[0] + to_string(TerrainClass::sand)[0] +
-                                                   to_string(PerceptionState::ok)[0] + to_string(Health::ok)[0] +
-                                                   to_string(Gait::trot)[0]);
-  footing_freestanding_sink = static_cast<uint8_t>(rx.total_failures() + rx.monitor(MessageKind::terrain_zones).age_ms(now_ms));
+  footing_freestanding_sink = static_cast<uint8_t>(
+      static_cast<uint8_t>(r.verdict) + static_cast<uint8_t>(d.reason) + static_cast<uint8_t>(d.params.gait) +
+      (d.params.speed_limit_m_per_s > 0.3F ? 1 : 0));
+  footing_freestanding_sink = static_cast<uint8_t>(
+      to_string(d.reason)[0] + to_string(r.verdict)[0] + to_string(DecodeStatus::ok)[0] +
+      to_string(TerrainClass::sand)[0] + to_string(PerceptionState::ok)[0] + to_string(Health::ok)[0] +
+      to_string(Gait::trot)[0] + to_string(Negotiability::gap)[0] + to_string(HazardKind::none)[0] +
+      to_string(d.shape)[0] + sat);
+  footing_freestanding_sink = static_cast<uint8_t>((rx.shape(Band::near, now_ms) != nullptr ? 1 : 0) +
+                                                   (rx.hazard(now_ms) != nullptr ? 1 : 0) +
+                                                   (rx.shape_seen() ? 1 : 0) + tx.saturated());
+  footing_freestanding_sink =
+      static_cast<uint8_t>(rx.total_failures() + rx.monitor(MessageKind::terrain_zones).age_ms(now_ms));
 
   // The C interface.
   static footing_loco_receiver c_rx;
   static footing_loco_selector c_sel;
   footing_loco_receiver_init(&c_rx, kDefaultBaseId);
   footing_loco_selector_init(&c_sel);
+  footing_loco_selector_init_shape_required(&c_sel);
   footing_loco_decision cd;
   const int cv = footing_loco_receiver_on_frame(&c_rx, out.id, false, f, 8, now_ms);
   footing_loco_selector_update(&c_sel, &c_rx, now_ms, &cd);
