@@ -17,6 +17,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "footing/locomotion_if/codec.hpp"
@@ -46,7 +47,9 @@ std::string phys(long v, bool milli) {
 }
 
 template <typename E>
-long num(E e) { return static_cast<long>(e); }
+long num(E e) {
+  return static_cast<long>(e);
+}
 
 std::vector<Sig<TerrainZones>> zone_sigs() {
   std::vector<Sig<TerrainZones>> v;
@@ -58,10 +61,15 @@ std::vector<Sig<TerrainZones>> zone_sigs() {
       const auto bi = static_cast<std::size_t>(b), si = static_cast<std::size_t>(s);
       v.push_back({p + "_class", 0, 4, 1, false,
                    [bi, si](const TerrainZones& m) { return num(m.zone[bi][si].terrain_class); },
-                   [bi, si](TerrainZones& m, long x) { m.zone[bi][si].terrain_class = static_cast<TerrainClass>(x); }});
-      v.push_back({p + "_confidence_pct", 0, 100, 5, false,
-                   [bi, si](const TerrainZones& m) { return static_cast<long>(m.zone[bi][si].confidence_pct); },
-                   [bi, si](TerrainZones& m, long x) { m.zone[bi][si].confidence_pct = static_cast<std::uint8_t>(x); }});
+                   [bi, si](TerrainZones& m, long x) {
+                     m.zone[bi][si].terrain_class = static_cast<TerrainClass>(x);
+                   }});
+      v.push_back(
+          {p + "_confidence_pct", 0, 100, 5, false,
+           [bi, si](const TerrainZones& m) { return static_cast<long>(m.zone[bi][si].confidence_pct); },
+           [bi, si](TerrainZones& m, long x) {
+             m.zone[bi][si].confidence_pct = static_cast<std::uint8_t>(x);
+           }});
     }
   }
   return v;
@@ -69,25 +77,33 @@ std::vector<Sig<TerrainZones>> zone_sigs() {
 
 std::vector<Sig<TerrainChange>> change_sigs() {
   return {
-      {"change_distance_m", 0, kNoChange_mm, 1, true, [](const TerrainChange& m) { return static_cast<long>(m.distance_mm); },
+      {"change_distance_m", 0, kNoChange_mm, 1, true,
+       [](const TerrainChange& m) { return static_cast<long>(m.distance_mm); },
        [](TerrainChange& m, long x) { m.distance_mm = static_cast<std::uint16_t>(x); }},
       {"change_distance_sigma_m", 0, kMaxChangeSigma_mm, kChangeSigmaStep_mm, true,
        [](const TerrainChange& m) { return static_cast<long>(m.distance_sigma_mm); },
        [](TerrainChange& m, long x) { m.distance_sigma_mm = static_cast<std::uint16_t>(x); }},
       {"current_class", 0, 4, 1, false, [](const TerrainChange& m) { return num(m.current_class); },
        [](TerrainChange& m, long x) { m.current_class = static_cast<TerrainClass>(x); }},
-      {"current_confidence_pct", 0, 100, 5, false, [](const TerrainChange& m) { return static_cast<long>(m.current_confidence_pct); },
+      {"current_confidence_pct", 0, 100, 5, false,
+       [](const TerrainChange& m) { return static_cast<long>(m.current_confidence_pct); },
        [](TerrainChange& m, long x) { m.current_confidence_pct = static_cast<std::uint8_t>(x); }},
       {"next_class", 0, 4, 1, false, [](const TerrainChange& m) { return num(m.next_class); },
        [](TerrainChange& m, long x) { m.next_class = static_cast<TerrainClass>(x); }},
-      {"next_confidence_pct", 0, 100, 5, false, [](const TerrainChange& m) { return static_cast<long>(m.next_confidence_pct); },
+      {"next_confidence_pct", 0, 100, 5, false,
+       [](const TerrainChange& m) { return static_cast<long>(m.next_confidence_pct); },
        [](TerrainChange& m, long x) { m.next_confidence_pct = static_cast<std::uint8_t>(x); }},
   };
 }
 
 std::vector<Sig<PerceptionStatus>> status_sigs() {
   auto health = [](const char* name, Health PerceptionStatus::*f) {
-    return Sig<PerceptionStatus>{name, 0, 3, 1, false, [f](const PerceptionStatus& m) { return num(m.*f); },
+    return Sig<PerceptionStatus>{name,
+                                 0,
+                                 3,
+                                 1,
+                                 false,
+                                 [f](const PerceptionStatus& m) { return num(m.*f); },
                                  [f](PerceptionStatus& m, long x) { m.*f = static_cast<Health>(x); }};
   };
   return {
@@ -107,6 +123,64 @@ std::vector<Sig<PerceptionStatus>> status_sigs() {
        [](const PerceptionStatus& m) { return static_cast<long>(m.dropped_camera_frames_total); },
        [](PerceptionStatus& m, long x) { m.dropped_camera_frames_total = static_cast<std::uint16_t>(x); }},
   };
+}
+
+// Unknown steps and slopes are struct sentinels; on the wire (and in the DBC) they are the
+// top raw value, so the signal is printed as that value (0.635 m, 63 deg).
+long step_wire(std::uint16_t mm) {
+  return mm == kStepUnknown_mm ? 635 : static_cast<long>(mm);
+}
+std::uint16_t step_struct(long x) {
+  return x == 635 ? kStepUnknown_mm : static_cast<std::uint16_t>(x);
+}
+long slope_wire(std::uint8_t deg) {
+  return deg == kSlopeUnknown_deg ? 63 : static_cast<long>(deg);
+}
+std::uint8_t slope_struct(long x) {
+  return x == 63 ? kSlopeUnknown_deg : static_cast<std::uint8_t>(x);
+}
+
+std::vector<Sig<TerrainShape>> shape_sigs(Band band) {
+  const char* bands[] = {"near", "mid", "far"};
+  const char* sides[] = {"left", "right"};
+  std::vector<Sig<TerrainShape>> v;
+  for (std::size_t s = 0; s < kSideCount; ++s) {
+    const std::string p = std::string(bands[static_cast<int>(band)]) + "_" + sides[s];
+    v.push_back({p + "_negotiability", 0, 4, 1, false,
+                 [s](const TerrainShape& m) { return num(m.zone[s].negotiability); },
+                 [s](TerrainShape& m, long x) { m.zone[s].negotiability = static_cast<Negotiability>(x); }});
+    v.push_back({p + "_step_up_m", 0, 635, 5, true,
+                 [s](const TerrainShape& m) { return step_wire(m.zone[s].step_up_mm); },
+                 [s](TerrainShape& m, long x) { m.zone[s].step_up_mm = step_struct(x); }});
+    v.push_back({p + "_step_down_m", 0, 635, 5, true,
+                 [s](const TerrainShape& m) { return step_wire(m.zone[s].step_down_mm); },
+                 [s](TerrainShape& m, long x) { m.zone[s].step_down_mm = step_struct(x); }});
+    v.push_back({p + "_slope_deg", 0, 63, 1, false,
+                 [s](const TerrainShape& m) { return slope_wire(m.zone[s].slope_deg); },
+                 [s](TerrainShape& m, long x) { m.zone[s].slope_deg = slope_struct(x); }});
+  }
+  return v;
+}
+
+std::vector<Sig<TerrainHazard>> hazard_sigs() {
+  return {
+      {"hazard_kind", 0, 3, 1, false, [](const TerrainHazard& m) { return num(m.kind); },
+       [](TerrainHazard& m, long x) { m.kind = static_cast<HazardKind>(x); }},
+      {"hazard_distance_m", 0, kHazardNoDistance_mm, kHazardDistanceStep_mm, true,
+       [](const TerrainHazard& m) { return static_cast<long>(m.distance_mm); },
+       [](TerrainHazard& m, long x) { m.distance_mm = static_cast<std::uint16_t>(x); }},
+      {"hazard_search_range_m", 0, kMaxSearchRange_mm, kHazardDistanceStep_mm, true,
+       [](const TerrainHazard& m) { return static_cast<long>(m.search_range_mm); },
+       [](TerrainHazard& m, long x) { m.search_range_mm = static_cast<std::uint16_t>(x); }},
+      {"hazard_height_m", 0, 635, 5, true, [](const TerrainHazard& m) { return step_wire(m.height_mm); },
+       [](TerrainHazard& m, long x) { m.height_mm = step_struct(x); }},
+  };
+}
+
+TerrainShape shape_proto(Band b) {
+  TerrainShape m;
+  m.band = b;
+  return m;
 }
 
 std::string hex(const std::uint8_t* d, std::size_t n) {
@@ -130,17 +204,17 @@ void info_of(MessageKind k, const std::vector<Sig<Msg>>& sigs) {
   std::cout << "message " << i.name << ' ' << (kDefaultBaseId + i.id_offset) << ' ' << i.data_id << ' '
             << i.cycle_ms << ' ' << i.timeout_ms << '\n';
   for (const auto& s : sigs) {
-    std::cout << "signal " << i.name << ' ' << s.name << ' ' << phys(s.min, s.milli) << ' ' << phys(s.max, s.milli)
-              << '\n';
+    std::cout << "signal " << i.name << ' ' << s.name << ' ' << phys(s.min, s.milli) << ' '
+              << phys(s.max, s.milli) << '\n';
   }
 }
 
 // Baseline message: every signal at a distinct valid value, then one signal at a time at
 // min, mid and max. The counter walks 0..15 and wraps.
 template <typename Msg>
-void encode_all(MessageKind k, const std::vector<Sig<Msg>>& sigs, int& counter) {
+void encode_all(MessageKind k, const std::vector<Sig<Msg>>& sigs, int& counter, const Msg& proto = Msg{}) {
   const MessageInfo& i = info(k);
-  Msg base{};
+  Msg base = proto;
   for (std::size_t n = 0; n < sigs.size(); ++n) {
     const auto& s = sigs[n];
     const long span = (s.max - s.min) / s.step;
@@ -167,9 +241,13 @@ void encode_all(MessageKind k, const std::vector<Sig<Msg>>& sigs, int& counter) 
 }
 
 template <typename Msg>
-void decode_one(const std::uint8_t* d, std::size_t n, const std::vector<Sig<Msg>>& sigs) {
-  Msg m{};
-  const DecodeStatus st = decode(d, n, m);
+void decode_one(const std::uint8_t* d, std::size_t n, const std::vector<Sig<Msg>>& sigs, Msg m = Msg{}) {
+  DecodeStatus st = DecodeStatus::ok;
+  if constexpr (std::is_same_v<Msg, TerrainShape>) {
+    st = decode(d, n, m.band, m);
+  } else {
+    st = decode(d, n, m);
+  }
   std::cout << to_string(st);
   if (st == DecodeStatus::ok) {
     std::cout << " counter=" << static_cast<int>(alive_counter(d));
@@ -179,7 +257,8 @@ void decode_one(const std::uint8_t* d, std::size_t n, const std::vector<Sig<Msg>
 }
 
 void candump(long t_ms, const TxFrame& f) {
-  std::printf("(%ld.%06ld) vcan0 %03X#%s\n", t_ms / 1000, (t_ms % 1000) * 1000, f.id, hex(f.data, f.len).c_str());
+  std::printf("(%ld.%06ld) vcan0 %03X#%s\n", t_ms / 1000, (t_ms % 1000) * 1000, f.id,
+              hex(f.data, f.len).c_str());
 }
 
 TerrainZones zones_of(TerrainClass c, std::uint8_t conf) {
@@ -233,6 +312,8 @@ int main(int argc, char** argv) {
     info_of(MessageKind::terrain_zones, zone_sigs());
     info_of(MessageKind::terrain_change, change_sigs());
     info_of(MessageKind::perception_status, status_sigs());
+    for (const Band b : {Band::near, Band::mid, Band::far}) info_of(shape_kind(b), shape_sigs(b));
+    info_of(MessageKind::terrain_hazard, hazard_sigs());
     return 0;
   }
   if (cmd == "encode") {
@@ -240,6 +321,9 @@ int main(int argc, char** argv) {
     encode_all(MessageKind::terrain_zones, zone_sigs(), counter);
     encode_all(MessageKind::terrain_change, change_sigs(), counter);
     encode_all(MessageKind::perception_status, status_sigs(), counter);
+    for (const Band b : {Band::near, Band::mid, Band::far})
+      encode_all(shape_kind(b), shape_sigs(b), counter, shape_proto(b));
+    encode_all(MessageKind::terrain_hazard, hazard_sigs(), counter);
     return 0;
   }
   if (cmd == "scenario") {
@@ -264,6 +348,11 @@ int main(int argc, char** argv) {
         decode_one(bytes.data(), bytes.size(), change_sigs());
       } else if (off == 2) {
         decode_one(bytes.data(), bytes.size(), status_sigs());
+      } else if (off >= 3 && off <= 5) {
+        const auto b = static_cast<Band>(off - 3);
+        decode_one(bytes.data(), bytes.size(), shape_sigs(b), shape_proto(b));
+      } else if (off == 6) {
+        decode_one(bytes.data(), bytes.size(), hazard_sigs());
       } else {
         std::cout << "unknown_id\n";
       }
