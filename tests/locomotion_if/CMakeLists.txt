@@ -7,7 +7,8 @@ target_link_libraries(loco_c_api_user PUBLIC footing::locomotion_if)
 footing_module(loco_c_api_user test ALLOWED ${FOOTING_TEST_ALLOWED})
 
 footing_add_test(locomotion_if
-  SOURCES test_crc8.cpp test_codec.cpp test_receiver.cpp test_gait_selector.cpp test_c_api.cpp
+  SOURCES test_crc8.cpp test_codec.cpp test_receiver.cpp test_gait_selector.cpp test_c_api.cpp test_shape_codec.cpp
+          test_shape_selector.cpp
   LIBS footing::locomotion_if loco_c_api_user)
 
 # DBC cross-check against Debian's canmatrix (a real DBC tool): host only, it runs the

@@ -30,7 +30,9 @@ RxResult feed(TerrainReceiver& rx, const TxFrame& f, std::uint32_t now_ms) {
   return rx.on_frame(f.id, false, f.data, f.len, now_ms);
 }
 
-const ChannelCounters& zc(const TerrainReceiver& rx) { return rx.monitor(MessageKind::terrain_zones).counters(); }
+const ChannelCounters& zc(const TerrainReceiver& rx) {
+  return rx.monitor(MessageKind::terrain_zones).counters();
+}
 
 }  // namespace
 
@@ -160,7 +162,11 @@ TEST_CASE("routing: base id, foreign, extended and other-message frames") {
   TxFrame f;
   REQUIRE(tx.make(PerceptionStatus{}, f));
   CHECK(rx.on_frame(0x302, true, f.data, 8, 0).verdict == FrameVerdict::not_ours);  // extended
-  CHECK(rx.on_frame(0x303, false, f.data, 8, 0).verdict == FrameVerdict::not_ours);
+  // footing-terrain-2: base + 3..6 are the shape messages, so the first foreign id above
+  // the block is base + 7 (it was base + 3 in terrain-1).
+  CHECK(rx.on_frame(0x307, false, f.data, 8, 0).verdict == FrameVerdict::not_ours);
+  // A status frame on a shape id fails that message's data-id CRC.
+  CHECK(rx.on_frame(0x303, false, f.data, 8, 0).verdict == FrameVerdict::bad_crc);
   CHECK(rx.on_frame(0x2FF, false, f.data, 8, 0).verdict == FrameVerdict::not_ours);
   CHECK(rx.not_ours() == 3);
   // A status frame arriving on the zones id fails the data-id CRC.
