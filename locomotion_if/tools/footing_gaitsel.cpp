@@ -50,6 +50,7 @@ struct Options {
   uint32_t tick_ms = 50;
   bool every_decision = false;
   bool quiet_frames = false;
+  bool shape_required = false;
 };
 
 void define_options(CLI::App& app, Options& o, std::string& base_id_hex) {
@@ -60,7 +61,8 @@ void define_options(CLI::App& app, Options& o, std::string& base_id_hex) {
                  "a candump log: '(seconds.micros) iface ID#DATA' per line, as written by 'candump -l' or "
                  "footing-candump; '-' reads standard input")
       ->type_name("FILE");
-  app.add_option("--base-id", base_id_hex, "base identifier of the three messages (default 120)")
+  app.add_option("--base-id", base_id_hex,
+                 "base identifier of the seven messages (base+0..6, default 120; at most 7F9)")
       ->type_name("HEX");
   app.add_option("--tick-ms", o.tick_ms, "selector period in log/monotonic time")
       ->type_name("MS")
@@ -69,9 +71,49 @@ void define_options(CLI::App& app, Options& o, std::string& base_id_hex) {
   app.add_flag("--every-decision", o.every_decision,
                "print the decision at every tick, not only when it changes");
   app.add_flag("--quiet-frames", o.quiet_frames, "do not print decoded frames");
+  app.add_flag("--shape-required", o.shape_required,
+               "the sender is known to send the shape messages (footing-terrain-2): absent shape is unknown "
+               "shape from the start (default: class-only behaviour until the first shape frame)");
 }
 
-const char* kMessageNames[kMessageCount] = {kMessages[0].name, kMessages[1].name, kMessages[2].name};
+const char* message_name(MessageKind k) {
+  return kMessages[static_cast<uint8_t>(k)].name;
+}
+
+void print_step(const char* name, uint16_t mm) {
+  if (mm == kStepUnknown_mm) {
+    std::printf("%s=unknown", name);
+  } else {
+    std::printf("%s=%u.%03um", name, mm / 1000U, mm % 1000U);
+  }
+}
+
+void print_shape(const TerrainShape& m) {
+  const char* side[] = {"left", "right"};
+  for (unsigned s = 0; s < kSideCount; ++s) {
+    const ZoneShape& z = m.zone[s];
+    std::printf(" %s=%s:", side[s], to_string(z.negotiability));
+    print_step("up", z.step_up_mm);
+    std::printf(",");
+    print_step("down", z.step_down_mm);
+    if (z.slope_deg == kSlopeUnknown_deg) {
+      std::printf(",slope=unknown");
+    } else {
+      std::printf(",slope=%udeg", z.slope_deg);
+    }
+  }
+}
+
+void print_hazard(const TerrainHazard& h) {
+  std::printf(" kind=%s", to_string(h.kind));
+  if (h.distance_mm == kHazardNoDistance_mm) {
+    std::printf(" distance=n/a");
+  } else {
+    std::printf(" distance=%u.%03um", h.distance_mm / 1000U, h.distance_mm % 1000U);
+  }
+  std::printf(" searched=%u.%03um ", h.search_range_mm / 1000U, h.search_range_mm % 1000U);
+  print_step("height", h.height_mm);
+}
 
 void print_zones(const TerrainZones& z) {
   const char* band[] = {"near", "mid", "far"};
@@ -102,7 +144,7 @@ void print_status(const PerceptionStatus& s) {
 
 class Runner {
  public:
-  explicit Runner(const Options& o) : opt_(o), rx_(make_config(o)) {}
+  explicit Runner(const Options& o) : opt_(o), rx_(make_config(o)), sel_(make_selector(o)) {}
 
   void frame(const footing::hal::CanFrame& f, footing::Nanoseconds stamp_ns) {
     const uint32_t now_ms = to_ms(stamp_ns);
@@ -114,7 +156,7 @@ class Runner {
     const RxResult r = rx_.on_frame(f.id, f.extended || f.fd, f.data.data(), f.len, now_ms);
     if (!r.ours) return;
     if (!opt_.quiet_frames) {
-      std::printf("%s rx %s ctr=%u %s", stamp(stamp_ns).c_str(), kMessageNames[static_cast<uint8_t>(r.kind)],
+      std::printf("%s rx %s ctr=%u %s", stamp(stamp_ns).c_str(), message_name(r.kind),
                   f.len >= 2 ? alive_counter(f.data.data()) : 0U, to_string(r.verdict));
       // Print the signals of a frame that decodes, accepted or not: the verdict says
       // whether the selector may act on it.
@@ -132,6 +174,20 @@ class Runner {
         case MessageKind::perception_status: {
           PerceptionStatus m;
           if (decode(f.data.data(), f.len, m) == DecodeStatus::ok) print_status(m);
+          break;
+        }
+        case MessageKind::terrain_shape_near:
+        case MessageKind::terrain_shape_mid:
+        case MessageKind::terrain_shape_far: {
+          TerrainShape m;
+          const auto band = static_cast<Band>(static_cast<uint8_t>(r.kind) -
+                                              static_cast<uint8_t>(MessageKind::terrain_shape_near));
+          if (decode(f.data.data(), f.len, band, m) == DecodeStatus::ok) print_shape(m);
+          break;
+        }
+        case MessageKind::terrain_hazard: {
+          TerrainHazard m;
+          if (decode(f.data.data(), f.len, m) == DecodeStatus::ok) print_hazard(m);
           break;
         }
       }
@@ -165,7 +221,7 @@ class Runner {
       std::fprintf(stderr,
                    "footing-gaitsel: %s accepted=%u syncing=%u lost=%u repeated=%u out_of_sequence=%u "
                    "wrong_length=%u bad_crc=%u invalid_value=%u timeouts=%u\n",
-                   kMessageNames[k], c.accepted, c.syncing, c.lost, c.repeated, c.out_of_sequence,
+                   kMessages[k].name, c.accepted, c.syncing, c.lost, c.repeated, c.out_of_sequence,
                    c.wrong_length, c.bad_crc, c.invalid_value, c.timeouts);
     }
   }
@@ -174,6 +230,11 @@ class Runner {
   static ReceiverConfig make_config(const Options& o) {
     ReceiverConfig c;
     c.base_id = o.base_id;
+    return c;
+  }
+  static SelectorConfig make_selector(const Options& o) {
+    SelectorConfig c;
+    if (o.shape_required) c.shape_mode = ShapeMode::required;
     return c;
   }
   static uint32_t to_ms(footing::Nanoseconds ns) {
@@ -188,14 +249,19 @@ class Runner {
 
   void decide(footing::Nanoseconds t_ns) {
     const GaitDecision d = sel_.update(rx_, to_ms(t_ns));
-    const bool differs = !printed_ || d.active_class != last_.active_class || d.reason != last_.reason;
+    const bool differs = !printed_ || d.active_class != last_.active_class || d.reason != last_.reason ||
+                         d.shape != last_.shape || d.params.gait != last_.params.gait;
     if (differs || opt_.every_decision) {
-      std::printf("%s gait %s class=%s reason=%s desired=%s/%u%% step=%.3fm duty=%.2f speed<=%.2fm/s%s\n",
+      // " shape=<verdict>" only once the shape rule is in use, so a terrain-1 log reads as before.
+      char shape[48] = "";
+      if (d.shape != ShapeVerdict::not_used)
+        std::snprintf(shape, sizeof shape, " shape=%s", to_string(d.shape));
+      std::printf("%s gait %s class=%s reason=%s desired=%s/%u%% step=%.3fm duty=%.2f speed<=%.2fm/s%s%s\n",
                   stamp(t_ns).c_str(), to_string(d.params.gait),
                   d.fallback ? "fallback" : to_string(d.active_class), to_string(d.reason),
                   to_string(d.desired_class), d.desired_confidence_pct,
                   static_cast<double>(d.params.step_height_m), static_cast<double>(d.params.duty_factor),
-                  static_cast<double>(d.params.speed_limit_m_per_s), d.changed ? " CHANGED" : "");
+                  static_cast<double>(d.params.speed_limit_m_per_s), shape, d.changed ? " CHANGED" : "");
       printed_ = true;
       last_ = d;
     }
@@ -303,7 +369,8 @@ int run(Options& o, const std::string& base_id_hex) {
   if (!base_id_hex.empty()) {
     unsigned long v = 0;
     if (!parse_ul(base_id_hex.c_str(), v, 16) || v > kMaxStandardId - (kMessageCount - 1)) {
-      throw footing::tool::UsageError("--base-id wants a hex id 0..7FD, got '" + base_id_hex + "'");
+      throw footing::tool::UsageError("--base-id wants a hex id 0..7F9 (seven ids must fit 11 bits), got '" +
+                                      base_id_hex + "'");
     }
     o.base_id = static_cast<uint16_t>(v);
   }
@@ -320,11 +387,18 @@ int main(int argc, char** argv) {
   std::string base_id_hex;
   return footing::tool::run_tool(
       argc, argv, "footing-gaitsel",
-      "Decodes the Footing terrain messages (TerrainZones, TerrainChange, PerceptionStatus; "
-      "locomotion_if/footing.dbc) and runs the reference gait selector on them; give exactly one of --can or "
-      "--log.\nOutput, one line each:\n"
+      "Decodes the Footing terrain messages (TerrainZones, TerrainChange, PerceptionStatus and the "
+      "footing-terrain-2 shape messages TerrainShapeNear/Mid/Far, TerrainHazard; locomotion_if/footing.dbc) "
+      "and "
+      "runs the reference gait selector on them; give exactly one of --can or --log.\nOutput, one line "
+      "each:\n"
       "  <t_s> rx <Message> ctr=<n> <verdict> <signals...>   a frame of ours\n"
-      "  <t_s> gait <gait> class=<c> reason=<r> desired=<c>/<pct>% step=<m> duty=<f> speed<=<m/s>\n"
+      "  <t_s> gait <gait> class=<c> reason=<r> desired=<c>/<pct>% step=<m> duty=<f> speed<=<m/s> "
+      "[shape=<verdict>] [CHANGED]\n"
+      "Gaits: trot, walk, crawl (the fallback), high_step (before a climbable step or rough ground), stand "
+      "(stopped before a gap, an obstacle or a step it cannot climb). shape= appears once the shape rule is "
+      "in "
+      "use (the first shape frame, or --shape-required): clear, unknown (fallback gait), high_step, stop.\n"
       "Malformed log lines are reported on standard error with their line number and counted (exit status "
       "1). "
       "A summary with every counter goes to standard error at the end.",

@@ -6,6 +6,7 @@
 //   loco_dbc_peer scenario a candump log of a short walk (for the footing-gaitsel test):
 //                          concrete, a planned change to sand, flicker, a corrupted and a
 //                          repeated frame, 0.6 s of silence, sand again
+//   loco_dbc_peer scenario-shape  the same for the shape messages: a kerb, then a gap
 //   loco_dbc_peer decode   reads "<id-hex> <data-hex>" lines on stdin, prints what our
 //                          codec decodes ("<status> name=value ...")
 //
@@ -304,6 +305,40 @@ void scenario() {
   }
 }
 
+// footing-terrain-2: concrete, flat and free; a 0.12 m kerb in the mid then the near band
+// (2.5..3.0 s), flat again, a gap in the mid band from 7.0 s.
+void scenario_shape() {
+  TerrainTransmitter tx;
+  PerceptionStatus st;
+  st.state = PerceptionState::ok;
+  st.laser = st.tilt = st.camera = st.can = Health::ok;
+  st.processing_latency_ms = 140;
+  TxFrame f;
+  for (long t = 1000; t <= 7500; t += 100) {
+    tx.make(st, f);
+    candump(t, f);
+    tx.make(zones_of(TerrainClass::concrete, 90), f);
+    candump(t + 1, f);
+    for (const Band b : {Band::near, Band::mid, Band::far}) {
+      TerrainShape m;
+      m.band = b;
+      for (ZoneShape& z : m.zone) z = {Negotiability::free, 10, 10, 2};
+      if (t >= 2500 && t < 2800 && b == Band::mid) m.zone[0].step_up_mm = 120;
+      if (t >= 2800 && t < 3000 && b == Band::near) m.zone[0].step_up_mm = 120;
+      if (t >= 7000 && b == Band::mid) m.zone[1].negotiability = Negotiability::gap;
+      tx.make(m, f);
+      candump(t + 2 + static_cast<long>(b), f);
+    }
+    TerrainHazard h;
+    h.kind = t >= 6500 ? HazardKind::gap : HazardKind::none;
+    h.distance_mm = t >= 6500 ? static_cast<std::uint16_t>(1000 - (t - 6500) / 2) : kHazardNoDistance_mm;
+    h.search_range_mm = 3000;
+    h.height_mm = t >= 6500 ? kStepUnknown_mm : 0;
+    tx.make(h, f);
+    candump(t + 5, f);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -328,6 +363,10 @@ int main(int argc, char** argv) {
   }
   if (cmd == "scenario") {
     scenario();
+    return 0;
+  }
+  if (cmd == "scenario-shape") {
+    scenario_shape();
     return 0;
   }
   if (cmd == "decode") {
@@ -359,6 +398,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  std::cerr << "usage: loco_dbc_peer info|encode|decode|scenario\n";
+  std::cerr << "usage: loco_dbc_peer info|encode|decode|scenario|scenario-shape\n";
   return 2;
 }

@@ -5,7 +5,9 @@
 
 Checks the printed decisions (confirmed switch to concrete, planned switch to sand,
 flicker ignored, fallback on silence, dwell before leaving it), the counters in the
-summary, the line-numbered error for a malformed line, and the usage errors.
+summary, the line-numbered error for a malformed line, and the usage errors; and on
+loco_dbc_peer scenario-shape (footing-terrain-2) the high step before a kerb and the stop
+before a gap.
 """
 import os
 import re
@@ -78,6 +80,36 @@ def main():
     r = run(tool, "--log", log, "--base-id", "300", "--quiet-frames")
     check(f"{len(lines)} frames not ours" in r.stderr, f"base id ignored: {r.stderr}")
     check("reason=switched" not in r.stdout, "foreign frames were acted on")
+
+    # footing-terrain-2: a kerb (high step, held while the hind feet cross), then a gap (stop).
+    shape_log = os.path.join(scratch, "gaitsel_shape.log")
+    with open(shape_log, "w") as f:
+        f.write(run(peer, "scenario-shape").stdout)
+    r = run(tool, "--log", shape_log)
+    check(r.returncode == 0, f"shape log: exit {r.returncode}, stderr {r.stderr}")
+    gaits = re.findall(r"^(\d+\.\d+) gait (\w+) class=\w+ reason=(\w+).* shape=(\w+)", r.stdout, re.M)
+    order = []
+    for t, gait, reason, shape in gaits:
+        if not order or order[-1][1] != gait:
+            order.append((t, gait, reason, shape))
+    check([(g, why) for _, g, why, _ in order] == [("crawl", "no_heartbeat"), ("trot", "steady"),
+                                                   ("high_step", "step_ahead"), ("trot", "steady"),
+                                                   ("stand", "gap_ahead")], f"shape gait order {order}")
+    if len(order) == 5:
+        check(order[2][0] == "2.503", f"high step at {order[2][0]}, expected 2.503 (kerb in the mid band at 2.5)")
+        check(order[3][0] == "6.001", f"high step left at {order[3][0]}, expected 6.001 (3 s after the kerb)")
+        check(order[4][0] == "7.003", f"stop at {order[4][0]}, expected 7.003 (gap in the mid band at 7.0)")
+    check(re.search(r"step=0\.160m .*shape=high_step", r.stdout) is not None, "high step not sized for 0.12 m")
+    check(re.search(r"rx TerrainShapeMid ctr=\d+ accepted left=free:up=0\.120m,down=0\.010m,slope=2deg", r.stdout)
+          is not None, "TerrainShapeMid not printed")
+    check(re.search(r"rx TerrainHazard ctr=\d+ accepted kind=gap distance=1\.000m searched=3\.000m height=unknown",
+                    r.stdout) is not None, "TerrainHazard not printed")
+    check("TerrainHazard accepted=65 syncing=1" in r.stderr, f"hazard counters: {r.stderr}")
+    # The terrain-1 walk prints no shape verdict (old sender, class-only behaviour).
+    check(" shape=" not in out, "shape verdict printed for a terrain-1 log")
+    # --shape-required on the terrain-1 walk: never leaves the fallback.
+    r = run(tool, "--log", log, "--quiet-frames", "--shape-required")
+    check("gait trot" not in r.stdout and "shape=unknown" in r.stdout, "--shape-required: fast gait without shape")
 
     for f in failures:
         print("FAIL", f)
