@@ -12,6 +12,11 @@ void c_user_init(uint16_t base_id) {
   footing_loco_selector_init(&g_sel);
 }
 
+void c_user_init_shape_required(uint16_t base_id) {
+  footing_loco_receiver_init(&g_rx, base_id);
+  footing_loco_selector_init_shape_required(&g_sel);
+}
+
 int c_user_frame(uint32_t id, const uint8_t* data, size_t len, uint32_t now_ms) {
   return footing_loco_receiver_on_frame(&g_rx, id, false, data, len, now_ms);
 }
@@ -22,4 +27,6 @@ footing_loco_decision c_user_decide(uint32_t now_ms) {
   return d;
 }
 
-uint32_t c_user_failures(void) { return footing_loco_receiver_failures(&g_rx); }
+uint32_t c_user_failures(void) {
+  return footing_loco_receiver_failures(&g_rx);
+}
