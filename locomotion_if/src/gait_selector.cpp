@@ -93,7 +93,7 @@ bool all_known(const ZoneShape& z) noexcept {
          z.step_down_mm != kStepUnknown_mm && z.slope_deg != kSlopeUnknown_deg;
 }
 
-// Rule 4's wish for this update, before holding. Stop conditions are checked on every
+// The shape rule's wish for this update, before holding. Stop conditions are checked on every
 // known value even when others are unknown: a known gap next to an unknown zone is a gap.
 ShapeWant evaluate(const SelectorConfig& c, const SelectorInputs& in) noexcept {
   ShapeWant w;

@@ -1,4 +1,4 @@
-// The gait selector's shape rule (rule 4, footing-terrain-2): high step before a climbable
+// The gait selector's shape rule (footing-terrain-2; docs/can-contract.md): high step before a climbable
 // step, stop before one it cannot climb and before a gap, unknown shape never free, and
 // the class-only behaviour for old senders.
 #include <catch2/catch.hpp>

@@ -31,7 +31,7 @@
 //     gait of 1-3. Becoming more careful is immediate; stepping back down waits
 //     confirm_ms (high_step_hold_ms after a high step: the hind feet still have to cross).
 //     Old senders: while no shape frame has ever been seen (TerrainReceiver::shape_seen)
-//     and shape_mode is legacy_until_seen (the default), rule 4 is off and the selector
+//     and shape_mode is legacy_until_seen (the default), the shape rule is off and the selector
 //     behaves exactly as on footing-terrain-1; with ShapeMode::required, or once a shape
 //     frame has been seen, absent or stale shape is unknown shape.
 //
@@ -87,7 +87,7 @@ struct SelectorConfig {
   uint8_t min_confidence_pct = 60;     // below: treated as unknown -> fallback
   uint8_t confidence_margin_pct = 15;  // extra confidence needed to switch class
   uint16_t max_latency_ms = 400;       // heartbeat latency above this -> fallback
-  // Shape (rule 4), for a ~10 kg quadruped with 0.25 m legs.
+  // Shape (the shape rule), for a ~10 kg quadruped with 0.25 m legs.
   ShapeMode shape_mode = ShapeMode::legacy_until_seen;
   uint16_t high_step_min_mm = 50;     // a step this high (up or down) needs the high-step gait
   uint16_t max_step_up_mm = 150;      // higher: stop (60 % of the leg)
@@ -113,7 +113,7 @@ enum class DecisionReason : uint8_t {
   hold_margin,      // desired class not confident enough to switch
   hold_confirm,     // desired class not yet seen for confirm_ms
   hold_dwell,       // last switch less than min_dwell_ms ago
-  // Shape (rule 4); appended so the values above keep their numbers.
+  // Shape (the shape rule); appended so the values above keep their numbers.
   shape_unknown,    // a lookahead zone or the hazard message unknown -> fallback gait
   shape_stale,      // a shape message not fresh (terrain-2 sender) -> fallback gait
   step_ahead,       // climbable step in the lookahead -> high-step gait
