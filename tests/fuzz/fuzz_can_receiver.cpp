@@ -1,11 +1,12 @@
 // libFuzzer target: the CAN receiver's E2E check (locomotion_if receiver.cpp, codec.cpp):
 // frames with fuzzed ids, lengths, bytes and arrival times into a TerrainReceiver.
 // Input: [base id lo, hi, max counter delta, timeout 0, 1, 2] then 12 bytes per frame:
-// [selector, flags, dt, len, 8 data bytes]; flags bit 0 extended, bit 1 "write the
-// correct CRC" (so frames get past the CRC into the counter logic), bit 2 poll first,
-// bit 3 a long time step. The data is handed over in a buffer of exactly len bytes.
-// Properties, from receiver.hpp's contract, checked against a shadow of each channel:
-//   - routing: ours exactly for base + 0..2, standard frames; not_ours counted;
+// [selector, flags, dt, len, 8 data bytes] (message k's timeout is byte 3 + k % 3; selector
+// bits 0..2 the id offset, 7 = just above the block, bit 3 a foreign id); flags bit 0 extended, bit 1 "write
+// the correct CRC" (so frames get past the CRC into the counter logic), bit 2 poll first, bit 3 a long time
+// step. The data is handed over in a buffer of exactly len bytes. Properties, from receiver.hpp's contract,
+// checked against a shadow of each channel:
+//   - routing: ours exactly for base + 0..6 (terrain-2), standard frames; not_ours counted;
 //   - a frame that fails length, CRC or value checks gets that verdict and never changes
 //     what is stored; an accepted frame is what the codec decodes from it;
 //   - counter rules: accepted only when (counter - previous good counter) mod 16 is
@@ -48,6 +49,14 @@ bool stored_bytes(const TerrainReceiver& rx, MessageKind k, std::uint32_t now, s
     case MessageKind::terrain_zones: return rx.zones(now) != nullptr && reencode(*rx.zones(now), out);
     case MessageKind::terrain_change: return rx.change(now) != nullptr && reencode(*rx.change(now), out);
     case MessageKind::perception_status: return rx.status(now) != nullptr && reencode(*rx.status(now), out);
+    case MessageKind::terrain_shape_near:
+    case MessageKind::terrain_shape_mid:
+    case MessageKind::terrain_shape_far: {
+      const auto b = static_cast<Band>(static_cast<std::uint8_t>(k) -
+                                       static_cast<std::uint8_t>(MessageKind::terrain_shape_near));
+      return rx.shape(b, now) != nullptr && reencode(*rx.shape(b, now), out);
+    }
+    case MessageKind::terrain_hazard: return rx.hazard(now) != nullptr && reencode(*rx.hazard(now), out);
   }
   return false;
 }
@@ -69,6 +78,22 @@ DecodeStatus decode_as(MessageKind k, const std::uint8_t* d, std::size_t len, st
     }
     case MessageKind::perception_status: {
       PerceptionStatus m;
+      st = decode(d, len, m);
+      if (st == DecodeStatus::ok && !reencode(m, out)) std::abort();
+      break;
+    }
+    case MessageKind::terrain_shape_near:
+    case MessageKind::terrain_shape_mid:
+    case MessageKind::terrain_shape_far: {
+      TerrainShape m;
+      const auto b = static_cast<Band>(static_cast<std::uint8_t>(k) -
+                                       static_cast<std::uint8_t>(MessageKind::terrain_shape_near));
+      st = decode(d, len, b, m);
+      if (st == DecodeStatus::ok && (m.band != b || !reencode(m, out))) std::abort();
+      break;
+    }
+    case MessageKind::terrain_hazard: {
+      TerrainHazard m;
       st = decode(d, len, m);
       if (st == DecodeStatus::ok && !reencode(m, out)) std::abort();
       break;
@@ -99,7 +124,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ReceiverConfig cfg;
   cfg.base_id = static_cast<std::uint16_t>(data[0] | (data[1] << 8));
   cfg.max_counter_delta = data[2];
-  for (int k = 0; k < kMessageCount; ++k) cfg.timeout_ms[k] = static_cast<std::uint16_t>(data[3 + k] * 8U);
+  for (int k = 0; k < kMessageCount; ++k)
+    cfg.timeout_ms[k] = static_cast<std::uint16_t>(data[3 + k % 3] * 8U);
   TerrainReceiver rx(cfg);
   const std::uint16_t base = rx.base_id();
   if (base + kMessageCount - 1 > kMaxStandardId) std::abort();
@@ -118,8 +144,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::size_t len = data[3] % 10U;
     std::uint8_t frame[kFrameLen];
     std::memcpy(frame, data + 4, kFrameLen);
-    std::uint32_t id = base + (sel & 3U);  // 3: the id just above our block
-    if ((sel & 4U) != 0) id = (static_cast<std::uint32_t>(sel) << 3) ^ data[4];
+    std::uint32_t id = base + (sel & 7U);  // 7: the id just above our block
+    if ((sel & 8U) != 0) id = (static_cast<std::uint32_t>(sel) << 3) ^ data[4];
     const bool extended = (flags & 1U) != 0;
     const bool ours = !extended && id >= base && id < base + kMessageCount;
     if ((flags & 2U) != 0 && ours) frame[0] = e2e_crc(kMessages[id - base].data_id, frame);
