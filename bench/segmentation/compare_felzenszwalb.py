@@ -11,7 +11,10 @@ footing-segment times itself (segmentation only); peers are timed around the Pyt
 OpenCV's GraphSegmentation uses a 4-neighbour grid, so its labels differ and no VI is
 given for it. --half adds footing-segment at --scale 0.5 (perception.segment_scale): its
 time, its speed-up over scale 1, and its VI to scikit-image at full size (information only:
---max-vi applies to scale 1). Exit status: 0 agreement within --max-vi, 1 not, 77 peers not installed.
+--max-vi applies to scale 1). --threads N adds footing-segment --threads N (N bands on N
+threads, perception.segment_threads): its time, its speed-up over one thread in the same run,
+its VI to the one-thread labels (limit --max-vi-threads) and to scikit-image (limit --max-vi).
+Exit status: 0 agreement within the limits, 1 not, 77 peers not installed.
 """
 import argparse
 import os
@@ -100,6 +103,10 @@ def main():
     ap.add_argument("--max-vi", type=float, default=0.05, help="fail when VI exceeds this (bits)")
     ap.add_argument("--half", action="store_true",
                     help="also run footing-segment --scale 0.5 and report its time and VI to scikit-image")
+    ap.add_argument("--threads", type=int, default=0, metavar="N",
+                    help="also run footing-segment --threads N and report its time, speed-up and VI")
+    ap.add_argument("--max-vi-threads", type=float, default=0.02,
+                    help="fail when the --threads labels' VI to the one-thread labels exceeds this (bits)")
     ap.add_argument("--save-crops", metavar="DIR",
                     help="also write each 640x480 crop to DIR/NAME.ppm (inputs for bench/segmentation/ab/ab.sh)")
     args = ap.parse_args()
@@ -125,7 +132,10 @@ def main():
     header += f" {'segs':>5s} {'segs_sk':>7s} {'VI_bits':>8s}"
     if args.half:
         header += f" {'half_ms':>8s} {'full/half':>9s} {'VI_half':>8s}"
+    if args.threads:
+        header += f" {'mt_ms':>8s} {'1t/mt':>6s} {'VI_1t':>7s} {'VI_mt_sk':>8s}"
     print(header)
+    mt_all, mt_speedups, mt_vi_1t_worst, mt_vi_sk_worst = [], [], 0.0, 0.0
     half_all, half_vi_worst = [], 0.0
     worst_vi, ours_all, sk_all, cv_all = 0.0, [], [], []
     with tempfile.TemporaryDirectory() as tmp:
@@ -172,6 +182,19 @@ def main():
                 half_all.append(half_ms)
                 half_vi_worst = max(half_vi_worst, half_vi)
                 row += f" {half_ms:8.2f} {ours_ms / half_ms:9.2f} {half_vi:8.4f}"
+            if args.threads:
+                out = subprocess.run(cmd + ["--threads", str(args.threads)], capture_output=True, text=True,
+                                     check=True).stdout
+                line = [l for l in out.splitlines() if l.startswith("segment_ms")][0]
+                mt_ms = float(dict(f.split("=") for f in line.split()[1:])["median"])
+                mt = read_pgm16(pgm)
+                vi_1t = variation_of_information(mt, ours)
+                vi_sk = variation_of_information(mt, sk)
+                mt_all.append(mt_ms)
+                mt_speedups.append(ours_ms / mt_ms)
+                mt_vi_1t_worst = max(mt_vi_1t_worst, vi_1t)
+                mt_vi_sk_worst = max(mt_vi_sk_worst, vi_sk)
+                row += f" {mt_ms:8.2f} {ours_ms / mt_ms:6.2f} {vi_1t:7.4f} {vi_sk:8.4f}"
             print(row)
     if not ours_all:
         print("no photos found")
@@ -187,8 +210,15 @@ def main():
         summary += (f" half_ms={statistics.median(half_all):.2f} "
                     f"full/half={statistics.median(ours_all) / statistics.median(half_all):.2f} "
                     f"worst_VI_half_bits={half_vi_worst:.4f}")
+    ok = worst_vi <= args.max_vi
+    if mt_all:
+        summary += (f" threads={args.threads} mt_ms={statistics.median(mt_all):.2f} "
+                    f"speedup_1t/mt={statistics.median(mt_speedups):.2f} "
+                    f"worst_VI_mt_to_1t_bits={mt_vi_1t_worst:.4f} (limit {args.max_vi_threads}) "
+                    f"worst_VI_mt_to_skimage_bits={mt_vi_sk_worst:.4f}")
+        ok = ok and mt_vi_1t_worst <= args.max_vi_threads and mt_vi_sk_worst <= args.max_vi
     print(summary)
-    return 0 if worst_vi <= args.max_vi else 1
+    return 0 if ok else 1
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-footing_add_test(segmentation SOURCES test_felzenszwalb.cpp test_felzenszwalb_scale.cpp test_point_segmenters.cpp
+footing_add_test(segmentation SOURCES test_felzenszwalb.cpp test_felzenszwalb_scale.cpp test_felzenszwalb_bands.cpp
+  test_point_segmenters.cpp
   LIBS footing::perception_segmentation)
 
 # Agreement with scikit-image's felzenszwalb on two of its sample photos (host only: the

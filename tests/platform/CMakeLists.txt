@@ -16,12 +16,14 @@ footing_add_test(daemon_runtime SOURCES test_runtime.cpp
 footing_add_test(daemon_record SOURCES test_record.cpp test_record_faults.cpp
   LIBS footing::platform footing_test_alloc_counter LABELS daemon)
 footing_add_test(daemon_health SOURCES test_health.cpp LIBS footing::platform LABELS daemon)
+footing_add_test(worker_pool SOURCES test_worker_pool.cpp
+  LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
 footing_add_test(daemon_recorder SOURCES test_record_queue.cpp
   LIBS footing::platform footing_test_alloc_counter Threads::Threads LABELS daemon)
 
 # qemu-user on the CI machine hangs multi-threaded test programs: the threaded cases skip
 # themselves in cross builds (they run natively and under ASan).
-footing_test_under_emulation(daemon_queue daemon_runtime daemon_recorder)
+footing_test_under_emulation(daemon_queue daemon_runtime daemon_recorder worker_pool)
 
 # Issue 18: footing-camera-info accepted fx = 1e308 and k1 = 1e300; now exit 1 naming
 # the file, the line, the column and the field (the tool reads through platform's camera_info reader).

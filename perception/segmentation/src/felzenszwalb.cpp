@@ -98,6 +98,48 @@ inline float weight_of(std::uint32_t q) noexcept {
 constexpr std::uint32_t kNoEdge = kMaxQuantum + 1;  // sorts into the extra last high bucket
 constexpr std::size_t kSmallBucket = 64;            // elements; below this insertion beats counting
 
+// Step 2 of segment_full for rows [y0, y1): the quantised weight of every edge of those
+// rows' pixels in code order (code = pixel*4 + direction, pixels counted from row y0),
+// kNoEdge where the neighbour is outside rows [y0, y1), and the counts of the high radix
+// digit added to high_end. Generated in code order, so after a stable sort equal quanta
+// keep the generation order and the output is deterministic. Per row: the quanta of each
+// direction in a plain loop the compiler vectorises, then interleaved in code order.
+// row_quanta: 4*w elements.
+void quantise_rows(const float* r_plane, const float* g_plane, const float* b_plane, int w, int y0, int y1,
+                   std::uint32_t* row_quanta, std::uint32_t* quanta, std::uint32_t* high_end) noexcept {
+  const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
+  std::uint32_t* row_q[kDirections];
+  for (std::size_t d = 0; d < kDirections; ++d) row_q[d] = row_quanta + d * as_index(w);
+  auto quantise_row = [&](std::size_t p0, std::size_t d, int count) noexcept {
+    std::uint32_t* __restrict q = row_q[d];
+    std::fill(q + count, q + w, kNoEdge);
+    if (count == 0) return;  // (the neighbour row would be outside the rows)
+    const auto o0 = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p0) + offset[d]);
+    const float* __restrict r0 = r_plane + p0;
+    const float* __restrict g0 = g_plane + p0;
+    const float* __restrict b0 = b_plane + p0;
+    const float* __restrict r1 = r_plane + o0;
+    const float* __restrict g1 = g_plane + o0;
+    const float* __restrict b1 = b_plane + o0;
+    for (int x = 0; x < count; ++x) q[x] = quantise(r1[x] - r0[x], g1[x] - g0[x], b1[x] - b0[x]);
+  };
+  for (int y = y0; y < y1; ++y) {
+    const std::size_t row = as_index(y) * as_index(w);
+    quantise_row(row, 0, w - 1);
+    quantise_row(row, 1, y + 1 < y1 ? w : 0);
+    quantise_row(row, 2, y + 1 < y1 ? w - 1 : 0);
+    quantise_row(row, 3, y > y0 ? w - 1 : 0);
+    std::uint32_t* __restrict dst = quanta + kDirections * (row - as_index(y0) * as_index(w));
+    for (std::size_t x = 0; x < as_index(w); ++x) {
+      for (std::size_t d = 0; d < kDirections; ++d) {
+        const std::uint32_t q = row_q[d][x];
+        dst[kDirections * x + d] = q;
+        ++high_end[q >> kRadixLowBits];
+      }
+    }
+  }
+}
+
 // MSD radix sort in two passes: by the high digit into buckets, then each bucket by the
 // low digit. The high digit varies slowly over the image (it is mostly the exponent), so
 // the first pass writes to few places at a time; each bucket's pass runs in cache.
@@ -248,10 +290,46 @@ std::size_t merge_in_order(const Element* sorted, const std::uint32_t* high_end,
   return rejected_count;
 }
 
+// The min_size pass over rejected edges (codes relative to pixel code_base / 4): joins
+// any pair of which a side has fewer than min_size pixels.
+void join_small(Node* node, const std::uint32_t* rejected, std::size_t count, std::size_t code_base,
+                const std::ptrdiff_t* offset, int min_size) noexcept {
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t code = code_base + rejected[i];
+    const auto p = static_cast<std::int32_t>(code / kDirections);
+    const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
+    const std::int32_t a = find_root(node, p);
+    const std::int32_t b = find_root(node, o);
+    if (a != b && (size_of(node, a) < min_size || size_of(node, b) < min_size)) {
+      join(node, a, b);
+    }
+  }
+}
+
+// Numbers the components in row-major order of their first pixel. out.label[r] of a
+// root r is its component's label once a pixel of the component has been seen: until
+// the scan reaches r itself nothing else writes there, and then it writes the same.
+void number_components(Node* node, int w, int h, SegmentLabels& out) noexcept {
+  const std::size_t n = as_index(w) * as_index(h);
+  out.width = w;
+  out.height = h;
+  out.label.assign(n, kUnlabelled);  // within capacity: no allocation
+  std::uint32_t next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto r = static_cast<std::size_t>(find_root(node, static_cast<std::int32_t>(i)));
+    if (out.label[r] == kUnlabelled) out.label[r] = next++;
+    out.label[i] = out.label[r];
+  }
+  out.segment_count = next;
+}
+
 }  // namespace
 
-FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height)
-    : max_width_(std::max(max_width, 1)), max_height_(std::max(max_height, 1)) {
+FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height, int max_bands, ParallelRunner* runner)
+    : max_width_(std::max(max_width, 1)),
+      max_height_(std::max(max_height, 1)),
+      max_bands_(std::clamp(max_bands, 1, kMaxBands)),
+      runner_(runner) {
   const auto n = as_index(max_width_) * as_index(max_height_);
   const std::size_t codes = kDirections * n;
   tmp_.resize(n + as_index(max_width_) + 2 * detail::kMaxKernelTaps);
@@ -266,6 +344,15 @@ FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height)
   }
   row_quanta_.resize(kDirections * as_index(max_width_));
   node_.resize(n);
+  if (max_bands_ > 1) {
+    const auto bands = as_index(max_bands_);
+    const std::size_t row_buffer = as_index(max_width_) + 2 * detail::kMaxKernelTaps;
+    band_tmp_.resize(3 * n + bands * row_buffer);
+    band_row_quanta_.resize(bands * kDirections * as_index(max_width_));
+    band_histogram_.resize(bands * (kRadixLowBuckets + kRadixHighBuckets + 1));
+    seam_edges_.resize((bands - 1) * 3 * as_index(max_width_));
+    seam_rejected_.resize(seam_edges_.size());
+  }
   half_image_.resize((max_width_ + 1) / 2, (max_height_ + 1) / 2);
   half_labels_.label.reserve(as_index(half_image_.width) * as_index(half_image_.height));
 }
@@ -281,6 +368,7 @@ Status FelzenszwalbSegmenter::validate(const FelzenszwalbParams& p) noexcept {
   if (!(p.k > 0.0F && std::isfinite(p.k))) return fail(Error::invalid_argument);
   if (p.min_size < 0) return fail(Error::invalid_argument);
   if (p.scale != 1.0F && p.scale != 0.5F) return fail(Error::invalid_argument);
+  if (p.bands < 1 || p.bands > kMaxBands) return fail(Error::invalid_argument);
   return ok();
 }
 
@@ -291,7 +379,7 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
       image.data.size() < image.stride_bytes * as_index(image.height)) {
     return fail(Error::invalid_argument);
   }
-  if (image.width > max_width_ || image.height > max_height_) {
+  if (image.width > max_width_ || image.height > max_height_ || params.bands > max_bands_) {
     return fail(Error::capacity_exceeded);
   }
   if (params.scale == 1.0F) return segment_full(image, params, out);
@@ -342,6 +430,7 @@ Status FelzenszwalbSegmenter::segment_full(const ImageRgb8& image, const Felzens
   const int h = image.height;
   const std::size_t n = as_index(w) * as_index(h);
   if (out.label.capacity() < n) return fail(Error::capacity_exceeded);
+  if (params.bands > 1 && h >= 2) return segment_bands(image, params, out);
 
   // 1. Smooth each channel into its own plane.
   const detail::GaussianKernel kernel = detail::make_gaussian_kernel(params.sigma);
@@ -362,38 +451,7 @@ Status FelzenszwalbSegmenter::segment_full(const ImageRgb8& image, const Felzens
   std::uint32_t* high_end = low_count + kRadixLowBuckets;
   std::fill(high_end, high_end + kRadixHighBuckets + 1, 0U);
   const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
-  // Per row: the quanta of each direction in a plain loop the compiler vectorises, then
-  // interleaved in code order.
-  std::uint32_t* row_q[kDirections];
-  for (std::size_t d = 0; d < kDirections; ++d) row_q[d] = row_quanta_.data() + d * as_index(w);
-  auto quantise_row = [&](std::size_t p0, std::size_t d, int count) noexcept {
-    std::uint32_t* __restrict q = row_q[d];
-    std::fill(q + count, q + w, kNoEdge);
-    if (count == 0) return;  // (the neighbour row would be outside the planes)
-    const auto o0 = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p0) + offset[d]);
-    const float* __restrict r0 = r_plane + p0;
-    const float* __restrict g0 = g_plane + p0;
-    const float* __restrict b0 = b_plane + p0;
-    const float* __restrict r1 = r_plane + o0;
-    const float* __restrict g1 = g_plane + o0;
-    const float* __restrict b1 = b_plane + o0;
-    for (int x = 0; x < count; ++x) q[x] = quantise(r1[x] - r0[x], g1[x] - g0[x], b1[x] - b0[x]);
-  };
-  for (int y = 0; y < h; ++y) {
-    const std::size_t row = as_index(y) * as_index(w);
-    quantise_row(row, 0, w - 1);
-    quantise_row(row, 1, y + 1 < h ? w : 0);
-    quantise_row(row, 2, y + 1 < h ? w - 1 : 0);
-    quantise_row(row, 3, y > 0 ? w - 1 : 0);
-    std::uint32_t* __restrict dst = quanta + kDirections * row;
-    for (std::size_t x = 0; x < as_index(w); ++x) {
-      for (std::size_t d = 0; d < kDirections; ++d) {
-        const std::uint32_t q = row_q[d][x];
-        dst[kDirections * x + d] = q;
-        ++high_end[q >> kRadixLowBits];
-      }
-    }
-  }
+  quantise_rows(r_plane, g_plane, b_plane, w, 0, h, row_quanta_.data(), quanta, high_end);
 
   // 3-4. Two-pass MSD radix sort on the 21-bit quantum (stable, linear time: the
   // comparison sort of the reference program is most of its running time), then greedy
@@ -417,30 +475,124 @@ Status FelzenszwalbSegmenter::segment_full(const ImageRgb8& image, const Felzens
   }
 
   // 5. Join components smaller than min_size along the remaining edges, same order.
-  for (std::size_t i = 0; i < rejected_count; ++i) {
-    const std::uint32_t code = rejected[i];
-    const auto p = static_cast<std::int32_t>(code / kDirections);
-    const auto o = static_cast<std::int32_t>(p + offset[code % kDirections]);
-    const std::int32_t a = find_root(node, p);
-    const std::int32_t b = find_root(node, o);
-    if (a != b && (size_of(node, a) < params.min_size || size_of(node, b) < params.min_size)) {
-      join(node, a, b);
+  join_small(node, rejected, rejected_count, 0, offset, params.min_size);
+  // 6. Number the components.
+  number_components(node, w, h, out);
+  return ok();
+}
+
+// Bands of rows segmented independently, on the runner's threads, then joined:
+//   1. every band smooths its rows' horizontal pass (all three channels); then, once all
+//      rows are done (their vertical passes read rows of the neighbouring bands),
+//   2. every band smooths its rows' vertical pass, weighs its own edges (those with both
+//      ends in the band), sorts and merges them exactly as segment_full does the whole
+//      image, with pixel indices relative to the band's first pixel;
+//   3. on the caller's thread, the seam edges (between the last row of a band and the
+//      first of the next) in weight order, with the same merge criterion on the bands'
+//      components (their sizes and Int), then the min_size pass over the bands' rejected
+//      edges (band by band, each in weight order) and the seams', and the numbering.
+// Within a band the edges come in the same order as in segment_full; what differs is that
+// a component cannot grow across a seam before step 3, so its size and Int there are the
+// band's part of it. docs/segmentation.md gives the agreement with bands = 1.
+Status FelzenszwalbSegmenter::segment_bands(const ImageRgb8& image, const FelzenszwalbParams& params,
+                                            SegmentLabels& out) noexcept {
+  const int w = image.width;
+  const int h = image.height;
+  const std::size_t n = as_index(w) * as_index(h);
+  const int bands = std::min(params.bands, h);
+  // Band-relative codes use the narrow sort; images of more than 2^19 pixels would need
+  // the wide one in every band.
+  if (narrow_scratch_.empty()) return fail(Error::capacity_exceeded);
+
+  const detail::GaussianKernel kernel = detail::make_gaussian_kernel(params.sigma);
+  float* planes[3] = {smooth_.data(), smooth_.data() + n, smooth_.data() + 2 * n};
+  float* tmp_planes[3] = {band_tmp_.data(), band_tmp_.data() + n, band_tmp_.data() + 2 * n};
+  const std::size_t row_buffer_size = as_index(max_width_) + 2 * detail::kMaxKernelTaps;
+  const std::size_t histogram_size = kRadixLowBuckets + kRadixHighBuckets + 1;
+  const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
+  auto first_row = [&](int band) noexcept { return static_cast<int>(static_cast<long>(h) * band / bands); };
+  Node* node = node_.data();
+  SerialRunner serial;
+  ParallelRunner& runner = runner_ != nullptr ? *runner_ : serial;
+
+  auto horizontal = [&](int band) noexcept {
+    float* row_buffer = band_tmp_.data() + 3 * n + as_index(band) * row_buffer_size;
+    for (int c = 0; c < 3; ++c) {
+      detail::smooth_rows_horizontal(image, c, kernel, first_row(band), first_row(band + 1), row_buffer,
+                                     tmp_planes[c]);
+    }
+  };
+  runner.run(bands, horizontal);
+
+  auto segment_band = [&](int band) noexcept {
+    const int y0 = first_row(band);
+    const int y1 = first_row(band + 1);
+    for (int c = 0; c < 3; ++c) detail::smooth_rows_vertical(w, h, kernel, y0, y1, tmp_planes[c], planes[c]);
+    const std::size_t p0 = as_index(y0) * as_index(w);
+    const std::size_t pixels = as_index(y1 - y0) * as_index(w);
+    std::uint32_t* low_count = band_histogram_.data() + as_index(band) * histogram_size;
+    std::uint32_t* high_end = low_count + kRadixLowBuckets;
+    std::fill(high_end, high_end + kRadixHighBuckets + 1, 0U);
+    std::uint32_t* quanta = quanta_.data() + kDirections * p0;
+    // quantise_rows counts codes from row y0, and so do the sort and merge: the band's
+    // nodes are addressed from node + p0.
+    quantise_rows(planes[0], planes[1], planes[2], w, y0, y1,
+                  band_row_quanta_.data() + as_index(band) * kDirections * as_index(w), quanta, high_end);
+    Node* band_node = node + p0;
+    std::fill(band_node, band_node + pixels, Node{-1, params.k});
+    const EdgeSort<std::uint32_t> sort;
+    std::uint32_t* scratch = narrow_scratch_.data() + kDirections * p0;
+    sort.run(quanta, kDirections * pixels, high_end, low_count, scratch, quanta);
+    band_rejected_[as_index(band)] = merge_in_order(quanta, high_end, offset, params.k, band_node, scratch);
+    // Parents back to image-wide pixel indices for step 3.
+    const auto base = static_cast<std::int32_t>(p0);
+    for (std::size_t i = 0; i < pixels; ++i) {
+      if (band_node[i].up >= 0) band_node[i].up += base;
+    }
+  };
+  runner.run(bands, segment_band);
+
+  // 3. Seams in weight order; (quantum, code) keys are unique, so the order is total.
+  std::size_t seam_count = 0;
+  for (int band = 1; band < bands; ++band) {
+    const int y = first_row(band);  // the band's first row; y - 1 is the last of the one above
+    const std::size_t above = as_index(y - 1) * as_index(w);
+    const std::size_t below = as_index(y) * as_index(w);
+    auto add = [&](std::size_t p, std::size_t d) noexcept {
+      const std::size_t o = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + offset[d]);
+      const std::uint32_t q = quantise(planes[0][o] - planes[0][p], planes[1][o] - planes[1][p],
+                                       planes[2][o] - planes[2][p]);
+      seam_edges_[seam_count++] = (static_cast<std::uint64_t>(q) << 32) | (kDirections * p + d);
+    };
+    for (std::size_t x = 0; x < as_index(w); ++x) {
+      add(above + x, 1);                      // down
+      if (x + 1 < as_index(w)) add(above + x, 2);  // down-right
+      if (x + 1 < as_index(w)) add(below + x, 3);  // up-right
     }
   }
-
-  // 6. Number the components in row-major order of their first pixel. out.label[r] of a
-  // root r is its component's label once a pixel of the component has been seen: until
-  // the scan reaches r itself nothing else writes there, and then it writes the same.
-  out.width = w;
-  out.height = h;
-  out.label.assign(n, kUnlabelled);  // within capacity: no allocation
-  std::uint32_t next = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto r = static_cast<std::size_t>(find_root(node, static_cast<std::int32_t>(i)));
-    if (out.label[r] == kUnlabelled) out.label[r] = next++;
-    out.label[i] = out.label[r];
+  std::sort(seam_edges_.begin(), seam_edges_.begin() + static_cast<std::ptrdiff_t>(seam_count));
+  std::size_t seam_rejected = 0;
+  for (std::size_t i = 0; i < seam_count; ++i) {
+    const auto code = static_cast<std::uint32_t>(seam_edges_[i]);
+    const auto p = static_cast<std::int32_t>(code / kDirections);
+    const std::int32_t a = find_root(node, p);
+    const std::int32_t b = find_root(node, static_cast<std::int32_t>(p + offset[code % kDirections]));
+    if (a == b) continue;
+    const float weight = weight_of(static_cast<std::uint32_t>(seam_edges_[i] >> 32));
+    if (weight <= node[a].threshold && weight <= node[b].threshold) {
+      const std::int32_t c = join(node, a, b);
+      node[c].threshold = weight + params.k / static_cast<float>(size_of(node, c));
+    } else {
+      seam_rejected_[seam_rejected++] = code;
+    }
   }
-  out.segment_count = next;
+  for (int band = 0; band < bands; ++band) {
+    const std::size_t p0 = as_index(first_row(band)) * as_index(w);
+    join_small(node, narrow_scratch_.data() + kDirections * p0, band_rejected_[as_index(band)], kDirections * p0,
+               offset, params.min_size);
+  }
+  join_small(node, seam_rejected_.data(), seam_rejected, 0, offset, params.min_size);
+  number_components(node, w, h, out);
   return ok();
 }
 

@@ -102,15 +102,13 @@ Convolvers convolvers(int radius) noexcept {
 
 }  // namespace
 
-void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& kernel,
-                    float* row_buffer, float* tmp, float* out) noexcept {
+void smooth_rows_horizontal(const ImageRgb8& image, int channel, const GaussianKernel& kernel, int y0, int y1,
+                            float* row_buffer, float* tmp) noexcept {
   const int w = image.width;
-  const int h = image.height;
   const int r = kernel.taps - 1;
   const auto uw = static_cast<std::size_t>(w);
   const Convolvers conv = convolvers(r);
-  // Horizontal pass into tmp.
-  for (int y = 0; y < h; ++y) {
+  for (int y = y0; y < y1; ++y) {
     const std::uint8_t* src = image.row(y) + channel;
     for (int x = 0; x < w; ++x) row_buffer[x + r] = static_cast<float>(src[3 * x]);
     const float first = row_buffer[r];
@@ -121,15 +119,28 @@ void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& k
     }
     conv.row(row_buffer, w, kernel, tmp + static_cast<std::size_t>(y) * uw);
   }
-  // Vertical pass, whole rows at a time, rows clamped at the borders.
+}
+
+void smooth_rows_vertical(int width, int height, const GaussianKernel& kernel, int y0, int y1, const float* tmp,
+                          float* out) noexcept {
+  const int r = kernel.taps - 1;
+  const auto uw = static_cast<std::size_t>(width);
+  const Convolvers conv = convolvers(r);
+  // Whole rows at a time, rows clamped at the borders.
   std::array<const float*, 2 * kMaxKernelTaps> rows{};
-  for (int y = 0; y < h; ++y) {
+  for (int y = y0; y < y1; ++y) {
     for (int i = -r; i <= r; ++i) {
-      const auto row = static_cast<std::size_t>(std::clamp(y + i, 0, h - 1));
+      const auto row = static_cast<std::size_t>(std::clamp(y + i, 0, height - 1));
       rows[static_cast<std::size_t>(i + r)] = tmp + row * uw;
     }
-    conv.column(rows.data(), w, kernel, out + static_cast<std::size_t>(y) * uw);
+    conv.column(rows.data(), width, kernel, out + static_cast<std::size_t>(y) * uw);
   }
+}
+
+void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& kernel,
+                    float* row_buffer, float* tmp, float* out) noexcept {
+  smooth_rows_horizontal(image, channel, kernel, 0, image.height, row_buffer, tmp);
+  smooth_rows_vertical(image.width, image.height, kernel, 0, image.height, tmp, out);
 }
 
 }  // namespace footing::segmentation::detail

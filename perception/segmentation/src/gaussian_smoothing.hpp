@@ -28,4 +28,12 @@ GaussianKernel make_gaussian_kernel(float sigma) noexcept;
 void smooth_channel(const ImageRgb8& image, int channel, const GaussianKernel& kernel,
                     float* row_buffer, float* tmp, float* out) noexcept;
 
+// The two passes of smooth_channel for rows [y0, y1) only, so bands of rows can be
+// smoothed on different threads: every row's horizontal pass must be done before any
+// vertical pass reads the rows within the kernel's reach of its band.
+void smooth_rows_horizontal(const ImageRgb8& image, int channel, const GaussianKernel& kernel, int y0, int y1,
+                            float* row_buffer, float* tmp) noexcept;
+void smooth_rows_vertical(int width, int height, const GaussianKernel& kernel, int y0, int y1, const float* tmp,
+                          float* out) noexcept;
+
 }  // namespace footing::segmentation::detail

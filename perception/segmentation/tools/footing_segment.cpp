@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "footing/platform/image_io.hpp"
+#include "footing/platform/worker_pool.hpp"
 #include "footing/segmentation/felzenszwalb.hpp"
 #include "footing/tool/run_tool.hpp"
 
@@ -43,6 +44,12 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--scale", o.params.scale,
                  "1, or 0.5: segment a half-size copy (k and min-size scaled to match), labels mapped back")
       ->type_name("1|0.5")
+      ->capture_default_str();
+  app.add_option("--threads", o.params.bands,
+                 "1..8: segment that many bands of rows, one thread each, joined along their seams "
+                 "(perception.segment_threads; 1 is the reference algorithm)")
+      ->type_name("N")
+      ->check(CLI::Range(1, footing::segmentation::kMaxBands))
       ->capture_default_str();
   app.add_option("--overlay", o.overlay_path, "the image with segment boundaries drawn in red")
       ->type_name("OUT.png");
@@ -86,7 +93,8 @@ int segment(const Options& o) {
     std::fprintf(stderr, "footing-segment: %s\n", image.error().message.c_str());
     return 1;
   }
-  footing::segmentation::FelzenszwalbSegmenter segmenter(image->width, image->height);
+  footing::platform::WorkerPool pool(params.bands);
+  footing::segmentation::FelzenszwalbSegmenter segmenter(image->width, image->height, params.bands, &pool);
   auto labels = segmenter.make_labels();
 
   std::vector<double> times_ms;

@@ -23,6 +23,7 @@
 
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
+#include "footing/core/parallel.hpp"
 
 namespace footing::segmentation {
 
@@ -35,6 +36,11 @@ struct FelzenszwalbParams {
   // size in the full image meets the same threshold, and give each pixel the label of its
   // box. About a quarter of the work; docs/segmentation.md has what it costs the labels.
   float scale = 1.0F;
+  // 1..kMaxBands: segment this many bands of rows independently (on the segmenter's
+  // ParallelRunner, one task per band) and join them along their seams with the same
+  // criterion, then the min_size pass. 1 is the reference algorithm; the labels depend on
+  // the band count, never on the runner. docs/segmentation.md has the agreement and speed.
+  int bands = 1;
 };
 
 // Segment id per pixel, row-major; ids are 0..segment_count-1, numbered in the order in
@@ -51,6 +57,7 @@ struct SegmentLabels {
 };
 
 inline constexpr float kMaxSigma = 8.0F;
+inline constexpr int kMaxBands = 8;
 
 namespace detail {
 struct UnionFindNode {
@@ -62,8 +69,11 @@ struct UnionFindNode {
 class FelzenszwalbSegmenter {
  public:
   // Allocates every work buffer for images up to max_width x max_height (about 56 bytes
-  // per pixel up to 2^19 pixels, about 104 above). Not real-time: call at start-up.
-  FelzenszwalbSegmenter(int max_width, int max_height);
+  // per pixel up to 2^19 pixels, about 104 above; 12 more with max_bands > 1) and up to
+  // max_bands bands (1..kMaxBands). The bands' tasks run on `runner` (not owned; it must
+  // outlive the segmenter), or one after the other on the caller's thread when it is null.
+  // Not real-time: call at start-up.
+  FelzenszwalbSegmenter(int max_width, int max_height, int max_bands = 1, ParallelRunner* runner = nullptr);
 
   // invalid_argument when sigma, k, min_size or scale are outside their documented ranges.
   [[nodiscard]] static Status validate(const FelzenszwalbParams& params) noexcept;
@@ -82,9 +92,12 @@ class FelzenszwalbSegmenter {
 
  private:
   Status segment_full(const ImageRgb8& image, const FelzenszwalbParams& params, SegmentLabels& out) noexcept;
+  Status segment_bands(const ImageRgb8& image, const FelzenszwalbParams& params, SegmentLabels& out) noexcept;
 
   int max_width_;
   int max_height_;
+  int max_bands_;
+  ParallelRunner* runner_;  // null: the bands run one after the other
   std::vector<float> tmp_;                 // horizontal pass, one plane
   std::vector<float> smooth_;              // three planes R, G, B
   std::vector<std::uint32_t> row_quanta_;  // one image row of quanta per direction
@@ -94,6 +107,15 @@ class FelzenszwalbSegmenter {
   std::vector<std::uint32_t> narrow_scratch_;  // also the rejected edges
   std::vector<std::uint64_t> wide_scratch_, wide_sorted_;
   std::vector<detail::UnionFindNode> node_;  // one per pixel
+  // Bands (max_bands > 1 only): three planes of the horizontal pass and a row buffer per
+  // band; per band a row of quanta and the radix histograms; the seam edges as
+  // (quantum << 32 | code) and the seams' rejected edges; each band's rejected count.
+  std::vector<float> band_tmp_;
+  std::vector<std::uint32_t> band_row_quanta_;
+  std::vector<std::uint32_t> band_histogram_;
+  std::vector<std::uint64_t> seam_edges_;
+  std::vector<std::uint32_t> seam_rejected_;
+  std::array<std::size_t, kMaxBands> band_rejected_{};
   ImageRgb8 half_image_;                     // scale 0.5: the averaged image
   SegmentLabels half_labels_;                // scale 0.5: its labels
 };
