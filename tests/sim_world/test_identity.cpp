@@ -1,0 +1,71 @@
+// Scenes without the geometry keys (relief, rock obstacles) must simulate exactly as they did
+// before the geometry was added (issue 14: the existing five scenarios keep their figures).
+// The hashes below were measured on main before the change (commit 46c5032) with this test.
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "footing/sim/world/world.hpp"
+
+using namespace footing::sim::world;
+
+namespace {
+
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ULL;
+  void bytes(const void* p, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  }
+  template <typename T>
+  void value(T v) {
+    bytes(&v, sizeof v);
+  }
+};
+
+std::uint64_t scan_hash(const std::string& name, int scans) {
+  auto scene = load_scenario(name);
+  REQUIRE(scene);
+  const World world(std::move(*scene));
+  const ScanGeometry geometry;
+  std::vector<SimReturn> steps(geometry.step_count());
+  Fnv f;
+  for (int k = 0; k < scans; ++k) {
+    const footing::Nanoseconds t = k * 7 * geometry.scan_period_ns;  // spread over the scene
+    REQUIRE(world.scan(t, static_cast<float>(world.tilt_at_rad(t)), steps, geometry));
+    for (const SimReturn& r : steps) {
+      f.value(r.range_mm_or_code);
+      f.value(r.intensity);
+      f.value(static_cast<int>(r.truth));
+      for (float v : {r.true_range_m, r.incidence_rad, r.x_m, r.y_m, r.z_m}) f.value(v);
+    }
+  }
+  return f.h;
+}
+
+std::uint64_t render_hash(const std::string& name, double t_s) {
+  auto scene = load_scenario(name);
+  REQUIRE(scene);
+  const World world(std::move(*scene));
+  footing::ImageRgb8 image;
+  LabelImage labels;
+  world.render(static_cast<footing::Nanoseconds>(t_s * 1e9), image, &labels);
+  Fnv f;
+  for (int v = 0; v < image.height; ++v) f.bytes(image.row(v), static_cast<std::size_t>(image.width) * 3U);
+  for (auto l : labels.labels) f.value(static_cast<int>(l));
+  return f.h;
+}
+
+}  // namespace
+
+TEST_CASE("scenes without geometry keys scan and render bit for bit as before the geometry",
+          "[world][identity]") {
+  CHECK(scan_hash("sidewalk1", 20) == 0xc6270c10f445f7f9ULL);
+  CHECK(scan_hash("outdoor1", 20) == 0xa7ea8b907c94cb81ULL);
+  CHECK(scan_hash("outdoor2", 20) == 0x28fcf5298785e4eULL);
+  CHECK(render_hash("outdoor2", 3.1) == 0x4e52dc9b89c9cd57ULL);
+  CHECK(render_hash("sidewalk2", 0.4) == 0xfd9801f69ec32db1ULL);
+}
