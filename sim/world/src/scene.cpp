@@ -105,6 +105,49 @@ std::optional<PolygonProblem> polygon_problem(const std::vector<Vec2>& p, bool s
   return std::nullopt;
 }
 
+// What no single key of a ramp can say: its two lines apart, not steeper than a step, and
+// its height at the polygon's corners (the extremes of a linear height) within the limit.
+std::optional<std::string> ramp_problem(const Relief& r) {
+  const double dx = r.to_m.x - r.from_m.x;
+  const double dy = r.to_m.y - r.from_m.y;
+  const double length = std::hypot(dx, dy);
+  if (!(length >= kMinRampLengthM)) {
+    return "must be at least " + platform::schema::format_real(kMinRampLengthM) + " m from from_m, got " +
+           platform::schema::format_real(length);
+  }
+  const double rise = std::abs(r.to_height_m - r.from_height_m);
+  if (rise > kMaxRampSlope * length) {
+    return "the ramp rises " + platform::schema::format_real(rise) + " m over " +
+           platform::schema::format_real(length) + " m, steeper than " +
+           platform::schema::format_real(kMaxRampSlope) + " (a step is a raised or lowered polygon)";
+  }
+  for (const Vec2& p : r.polygon) {
+    const double u = ((p.x - r.from_m.x) * dx + (p.y - r.from_m.y) * dy) / (length * length);
+    const double h = r.from_height_m + (r.to_height_m - r.from_height_m) * u;
+    if (std::abs(h) > kMaxReliefM) {
+      return "the ramp's height at the polygon's corner (" + platform::schema::format_real(p.x) + ", " +
+             platform::schema::format_real(p.y) + ") is " + platform::schema::format_real(h) +
+             " m, at most " + platform::schema::format_real(kMaxReliefM) + " either way";
+    }
+  }
+  return std::nullopt;
+}
+
+// The kind's own value: raised needs height_m, the lowering kinds depth_m, in (0, kMaxReliefM].
+std::optional<std::pair<std::string, std::string>> relief_value_problem(const Relief& r) {
+  const auto bad = [](double v) { return !(v > 0.0 && v <= kMaxReliefM); };
+  const std::string range = " must be in (0, " + platform::schema::format_real(kMaxReliefM) + "], got ";
+  if (r.kind == ReliefKind::raised && bad(r.height_m)) {
+    return std::pair{std::string("height_m"), range + platform::schema::format_real(r.height_m)};
+  }
+  if (r.lowers() && bad(r.depth_m))
+    return std::pair{std::string("depth_m"), range + platform::schema::format_real(r.depth_m)};
+  if (r.kind == ReliefKind::ramp) {
+    if (auto p = ramp_problem(r)) return std::pair{std::string("to_m"), *p};
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> name_problem(const std::string& name) {
   if (name.empty() || name.size() > kMaxSceneNameBytes) {
     return "must be 1.." + std::to_string(kMaxSceneNameBytes) + " bytes";
@@ -183,15 +226,48 @@ void read_ground(Section g, Ground& out) {
 }
 
 void read_obstacle(Section& o, Obstacle& out) {
-  o.choice("shape", out.shape, {{"box", ObstacleShape::box}, {"cylinder", ObstacleShape::cylinder}});
+  o.choice(
+      "shape", out.shape,
+      {{"box", ObstacleShape::box}, {"cylinder", ObstacleShape::cylinder}, {"rock", ObstacleShape::rock}});
   material(o, "material", out.material, platform::schema::required);
   vec(o, "center_m", out.center_m, kInWorld, platform::schema::required);
-  // Each shape's own sizes are bounded; the other shape's keys are read but unused.
-  const bool box = out.shape == ObstacleShape::box;
+  // Each shape's own sizes are bounded; the other shape's keys are read but unused. A rock
+  // takes a box's keys (size_m, yaw_rad).
+  const bool box = out.shape != ObstacleShape::cylinder;
   vec(o, "size_m", out.size_m, box ? kObstacleSize : kAnyNumber);
   o.real("yaw_rad", out.yaw_rad, kAnyNumber);
   o.real("radius_m", out.radius_m, box ? kAnyNumber : kObstacleSize);
   o.real("height_m", out.height_m, box ? kAnyNumber : kObstacleSize);
+}
+
+void read_relief(Section& r, Relief& out, Polygons& polygons) {
+  r.choice("kind", out.kind,
+           {{"raised", ReliefKind::raised},
+            {"lowered", ReliefKind::lowered},
+            {"ramp", ReliefKind::ramp},
+            {"ditch", ReliefKind::ditch},
+            {"hole", ReliefKind::hole}},
+           platform::schema::required);
+  polygons.read(r, out.polygon);
+  material(r, "material", out.material, platform::schema::optional);
+  // Each kind's own keys are required and bounded; another kind's keys are read but unused
+  // (as the obstacles' shapes).
+  const Range offset = Range::above(0.0, kMaxReliefM);
+  const bool raised = out.kind == ReliefKind::raised;
+  const bool lowers = out.lowers();
+  const bool ramp = out.kind == ReliefKind::ramp;
+  using platform::schema::optional;
+  using platform::schema::required;
+  r.real("height_m", out.height_m, raised ? offset : kAnyNumber, raised ? required : optional);
+  r.real("depth_m", out.depth_m, lowers ? offset : kAnyNumber, lowers ? required : optional);
+  vec(r, "from_m", out.from_m, kInWorld, ramp ? required : optional);
+  vec(r, "to_m", out.to_m, kInWorld, ramp ? required : optional);
+  const Range ramp_height = ramp ? Range{-kMaxReliefM, kMaxReliefM} : kAnyNumber;
+  r.real("from_height_m", out.from_height_m, ramp_height, ramp ? required : optional);
+  r.real("to_height_m", out.to_height_m, ramp_height, ramp ? required : optional);
+  if (ramp && out.polygon.size() >= 3) {
+    if (auto p = ramp_problem(out)) r.error_at("to_m", std::move(*p));
+  }
 }
 
 void read_camera(Section c, CameraMount& cam) {
@@ -306,6 +382,7 @@ Scene read_scene(Section& top) {
     material(p, "material", patch.material, platform::schema::required);
     polygons.read(p, patch.polygon);
   }
+  for (Section& r : top.sections("relief", kMaxRelief)) read_relief(r, s.relief.emplace_back(), polygons);
   for (Section& o : top.sections("obstacles", kMaxObstacles)) read_obstacle(o, s.obstacles.emplace_back());
   read_sensor(top.section("sensor"), s.sensor);
   read_tilt(top.section("tilt"), s.tilt);
@@ -339,6 +416,7 @@ SceneResult<void> validate_scene(const Scene& s) {
   that(s.patches.size() <= kMaxPatches, "patches", "at most " + std::to_string(kMaxPatches) + " patches");
   that(s.obstacles.size() <= kMaxObstacles, "obstacles",
        "at most " + std::to_string(kMaxObstacles) + " obstacles");
+  that(s.relief.size() <= kMaxRelief, "relief", "at most " + std::to_string(kMaxRelief) + " relief polygons");
   that(s.lighting.shade.size() <= kMaxShades, "lighting.shade",
        "at most " + std::to_string(kMaxShades) + " shade polygons");
   that(s.ground.waves.size() <= kMaxWaves, "ground.waves", "at most " + std::to_string(kMaxWaves) + " waves");
@@ -346,6 +424,8 @@ SceneResult<void> validate_scene(const Scene& s) {
   std::vector<std::pair<std::string, const std::vector<Vec2>*>> polygons;
   for (std::size_t i = 0; i < s.patches.size(); ++i)
     polygons.emplace_back(index("patches", i), &s.patches[i].polygon);
+  for (std::size_t i = 0; i < s.relief.size(); ++i)
+    polygons.emplace_back(index("relief", i), &s.relief[i].polygon);
   for (std::size_t i = 0; i < s.lighting.shade.size(); ++i) {
     polygons.emplace_back(index("lighting.shade", i), &s.lighting.shade[i].polygon);
   }
@@ -368,6 +448,10 @@ SceneResult<void> validate_scene(const Scene& s) {
   for (std::size_t i = 0; i < s.patches.size(); ++i) {
     that(s.patches[i].material != TerrainClass::unknown, index("patches", i) + ".material",
          "must be a material");
+  }
+  for (std::size_t i = 0; !first && i < s.relief.size(); ++i) {
+    if (auto p = relief_value_problem(s.relief[i]))
+      that(false, index("relief", i) + "." + p->first, p->second);
   }
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     that(s.obstacles[i].material != TerrainClass::unknown, index("obstacles", i) + ".material",
@@ -419,8 +503,9 @@ SceneResult<Scene> load_scenario(const std::string& name_or_path) {
   }
   std::string names;
   for (auto n : kBuiltinScenarios) names += (names.empty() ? "" : ", ") + std::string(n);
-  return std::unexpected(scene_error(Error::invalid_argument,
-                                     "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"));
+  for (auto n : kGeometryScenarios) names += ", " + std::string(n);
+  return std::unexpected(scene_error(
+      Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"));
 }
 
 }  // namespace footing::sim::world

@@ -13,8 +13,14 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+// Over relief the robot's body rides at the mean ground height under its legs, which span
+// about this much along its heading (a small quadruped: legs 0.4 m apart front to back), so
+// it lowers over a kerb within a stride instead of dropping at once.
+constexpr double kBodyLengthM = 0.4;
 
-double seconds(Nanoseconds t_ns) noexcept { return static_cast<double>(t_ns) * 1e-9; }
+double seconds(Nanoseconds t_ns) noexcept {
+  return static_cast<double>(t_ns) * 1e-9;
+}
 
 bool inside(const std::vector<Vec2>& poly, double x, double y) noexcept {
   bool in = false;
@@ -28,8 +34,8 @@ bool inside(const std::vector<Vec2>& poly, double x, double y) noexcept {
 }
 
 Eigen::Matrix3d rpy(const Vec3& r) noexcept {
-  return (Eigen::AngleAxisd(r.z, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(r.x, Eigen::Vector3d::UnitX()))
+  return (Eigen::AngleAxisd(r.z, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(r.y, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(r.x, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
 
@@ -42,12 +48,15 @@ Eigen::Matrix3d body_from_optical() noexcept {
   return m;
 }
 
-Eigen::Vector3d to_eigen(const Vec3& v) noexcept { return {v.x, v.y, v.z}; }
+Eigen::Vector3d to_eigen(const Vec3& v) noexcept {
+  return {v.x, v.y, v.z};
+}
 
 }  // namespace
 
 double ScanGeometry::step_angle_rad(std::uint32_t step) const noexcept {
-  return (static_cast<double>(step) - static_cast<double>(front_step)) * kTwoPi / static_cast<double>(steps_per_rev);
+  return (static_cast<double>(step) - static_cast<double>(front_step)) * kTwoPi /
+         static_cast<double>(steps_per_rev);
 }
 
 Eigen::Vector2d distort_normalized(const Distortion& d, const Eigen::Vector2d& p) noexcept {
@@ -73,8 +82,8 @@ World::World(Scene scene) : scene_(std::move(scene)) {
   for (const auto& w : scene_.ground.waves) {
     wave_bound_m_ += std::abs(w.amplitude_m);
     wave_slope_bound_ += std::abs(w.amplitude_m) * kTwoPi / w.wavelength_m;
-    waves_.push_back({w.amplitude_m, kTwoPi / w.wavelength_m, std::cos(w.direction_rad), std::sin(w.direction_rad),
-                      w.phase_rad});
+    waves_.push_back({w.amplitude_m, kTwoPi / w.wavelength_m, std::cos(w.direction_rad),
+                      std::sin(w.direction_rad), w.phase_rad});
   }
   auto bounds = [](const std::vector<Vec2>& poly) {
     PolygonIndex b{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
@@ -89,21 +98,49 @@ World::World(Scene scene) : scene_(std::move(scene)) {
   };
   for (const auto& p : scene_.patches) patch_bounds_.push_back(bounds(p.polygon));
   for (const auto& s : scene_.lighting.shade) shade_bounds_.push_back(bounds(s.polygon));
+  for (const auto& r : scene_.relief) {
+    relief_bounds_.push_back(bounds(r.polygon));
+    ReliefPlane plane{r.kind == ReliefKind::raised ? r.height_m : -r.depth_m, 0.0, 0.0};
+    if (r.kind == ReliefKind::ramp) {
+      const double dx = r.to_m.x - r.from_m.x;
+      const double dy = r.to_m.y - r.from_m.y;
+      const double l2 = dx * dx + dy * dy;
+      plane.gx = (r.to_height_m - r.from_height_m) * dx / l2;
+      plane.gy = (r.to_height_m - r.from_height_m) * dy / l2;
+      plane.c0_m = r.from_height_m - plane.gx * r.from_m.x - plane.gy * r.from_m.y;
+      for (const auto& p : r.polygon) {
+        relief_min_offset_m_ = std::min(relief_min_offset_m_, plane.c0_m + plane.gx * p.x + plane.gy * p.y);
+      }
+    } else {
+      relief_min_offset_m_ = std::min(relief_min_offset_m_, plane.c0_m);
+    }
+    relief_plane_.push_back(plane);
+  }
   const Ground& g = scene_.ground;
   for (const auto& o : scene_.obstacles) {
-    const double extent = o.shape == ObstacleShape::box ? 0.5 * std::hypot(o.size_m.x, o.size_m.y) : o.radius_m;
+    if (o.shape == ObstacleShape::rock) {
+      const double a = 0.5 * o.size_m.x;
+      const double b = 0.5 * o.size_m.y;
+      const double zc = ground_height_m(o.center_m.x, o.center_m.y);
+      obstacle_.push_back(
+          {zc - o.size_m.z, zc + o.size_m.z, std::cos(o.yaw_rad), std::sin(o.yaw_rad), std::max(a, b), zc});
+      continue;
+    }
+    const double extent =
+        o.shape == ObstacleShape::box ? 0.5 * std::hypot(o.size_m.x, o.size_m.y) : o.radius_m;
     const double plane = g.base_height_m + g.slope.x * o.center_m.x + g.slope.y * o.center_m.y;
-    const double base = plane - wave_bound_m_ - (std::abs(g.slope.x) + std::abs(g.slope.y)) * extent - 0.01;
+    double base = plane - wave_bound_m_ - (std::abs(g.slope.x) + std::abs(g.slope.y)) * extent - 0.01;
+    if (!scene_.relief.empty()) base += relief_min_offset_m_;
     const double top = ground_height_m(o.center_m.x, o.center_m.y) +
                        (o.shape == ObstacleShape::box ? o.size_m.z : o.height_m);
-    obstacle_.push_back({base, top, std::cos(o.yaw_rad), std::sin(o.yaw_rad), extent});
+    obstacle_.push_back({base, top, std::cos(o.yaw_rad), std::sin(o.yaw_rad), extent, 0.0});
   }
   const CameraMount& cam = scene_.sensor.camera;
   pixel_rays_.resize(static_cast<std::size_t>(cam.width_px) * static_cast<std::size_t>(cam.height_px));
   for (int v = 0; v < cam.height_px; ++v) {
     for (int u = 0; u < cam.width_px; ++u) {
-      pixel_rays_[static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width_px) + static_cast<std::size_t>(u)] =
-          pixel_ray(u, v).cast<float>();
+      pixel_rays_[static_cast<std::size_t>(v) * static_cast<std::size_t>(cam.width_px) +
+                  static_cast<std::size_t>(u)] = pixel_ray(u, v).cast<float>();
     }
   }
   const Lighting& l = scene_.lighting;
@@ -113,13 +150,68 @@ World::World(Scene scene) : scene_(std::move(scene)) {
 
 double World::wave_height(double x_m, double y_m) const noexcept {
   double h = 0.0;
-  for (const auto& w : waves_) h += w.amplitude_m * std::sin(w.k_radpm * (w.cos_dir * x_m + w.sin_dir * y_m) + w.phase_rad);
+  for (const auto& w : waves_)
+    h += w.amplitude_m * std::sin(w.k_radpm * (w.cos_dir * x_m + w.sin_dir * y_m) + w.phase_rad);
   return h;
 }
 
-double World::ground_height_m(double x_m, double y_m) const noexcept {
+double World::base_height_m(double x_m, double y_m) const noexcept {
   const Ground& g = scene_.ground;
   return g.base_height_m + g.slope.x * x_m + g.slope.y * y_m + wave_height(x_m, y_m);
+}
+
+double World::ground_height_m(double x_m, double y_m) const noexcept {
+  const double h = base_height_m(x_m, y_m);
+  return scene_.relief.empty() ? h : h + relief_offset_m(x_m, y_m);
+}
+
+int World::relief_at(double x_m, double y_m) const noexcept {
+  for (std::size_t i = scene_.relief.size(); i-- > 0;) {
+    const PolygonIndex& b = relief_bounds_[i];
+    if (x_m < b.min_x || x_m > b.max_x || y_m < b.min_y || y_m > b.max_y) continue;
+    if (inside(scene_.relief[i].polygon, x_m, y_m)) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+double World::relief_offset_m(double x_m, double y_m) const noexcept {
+  const int i = relief_at(x_m, y_m);
+  if (i < 0) return 0.0;
+  const ReliefPlane& p = relief_plane_[static_cast<std::size_t>(i)];
+  return p.c0_m + p.gx * x_m + p.gy * y_m;
+}
+
+double World::surface_height_m(double x_m, double y_m, int* obstacle) const noexcept {
+  double h = ground_height_m(x_m, y_m);
+  int which = -1;
+  for (std::size_t i = 0; i < scene_.obstacles.size(); ++i) {
+    const Obstacle& ob = scene_.obstacles[i];
+    const ObstacleCache& c = obstacle_[i];
+    const double dx = x_m - ob.center_m.x;
+    const double dy = y_m - ob.center_m.y;
+    if (std::abs(dx) > c.radius_m || std::abs(dy) > c.radius_m) continue;
+    double top = -std::numeric_limits<double>::infinity();
+    if (ob.shape == ObstacleShape::cylinder) {
+      if (dx * dx + dy * dy <= ob.radius_m * ob.radius_m) top = c.top_m;
+    } else {
+      const double lx = c.cos_yaw * dx + c.sin_yaw * dy;
+      const double ly = -c.sin_yaw * dx + c.cos_yaw * dy;
+      if (ob.shape == ObstacleShape::box) {
+        if (std::abs(lx) <= 0.5 * ob.size_m.x && std::abs(ly) <= 0.5 * ob.size_m.y) top = c.top_m;
+      } else {
+        const double a = 0.5 * ob.size_m.x;
+        const double b = 0.5 * ob.size_m.y;
+        const double q = 1.0 - (lx * lx) / (a * a) - (ly * ly) / (b * b);
+        if (q >= 0.0) top = c.centre_z_m + ob.size_m.z * std::sqrt(q);
+      }
+    }
+    if (top > h) {
+      h = top;
+      which = static_cast<int>(i);
+    }
+  }
+  if (obstacle != nullptr) *obstacle = which;
+  return h;
 }
 
 Eigen::Vector3d World::ground_normal(double x_m, double y_m) const noexcept {
@@ -127,14 +219,29 @@ Eigen::Vector3d World::ground_normal(double x_m, double y_m) const noexcept {
   double gx = g.slope.x;
   double gy = g.slope.y;
   for (const auto& w : waves_) {
-    const double d = w.amplitude_m * w.k_radpm * std::cos(w.k_radpm * (w.cos_dir * x_m + w.sin_dir * y_m) + w.phase_rad);
+    const double d =
+        w.amplitude_m * w.k_radpm * std::cos(w.k_radpm * (w.cos_dir * x_m + w.sin_dir * y_m) + w.phase_rad);
     gx += d * w.cos_dir;
     gy += d * w.sin_dir;
+  }
+  if (!scene_.relief.empty()) {
+    const int i = relief_at(x_m, y_m);
+    if (i >= 0) {
+      gx += relief_plane_[static_cast<std::size_t>(i)].gx;
+      gy += relief_plane_[static_cast<std::size_t>(i)].gy;
+    }
   }
   return Eigen::Vector3d(-gx, -gy, 1.0).normalized();
 }
 
 TerrainClass World::ground_material(double x_m, double y_m) const noexcept {
+  // Relief paints with crisp edges: its material changes where its geometry does.
+  if (!scene_.relief.empty()) {
+    const int i = relief_at(x_m, y_m);
+    if (i >= 0 && scene_.relief[static_cast<std::size_t>(i)].material != TerrainClass::unknown) {
+      return scene_.relief[static_cast<std::size_t>(i)].material;
+    }
+  }
   const double r = scene_.ground.edge_roughness_m;
   if (r > 0.0) {
     // Boundaries wander: look the material up at a point displaced by smooth noise.
@@ -149,21 +256,110 @@ TerrainClass World::ground_material(double x_m, double y_m) const noexcept {
   return scene_.ground.default_material;
 }
 
-std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_s) const noexcept {
+std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                      double max_s) const noexcept {
+  if (!scene_.relief.empty()) return cast_relief(o, d, max_s);
+  const auto root = march(o, d, 0.0, max_s, 0.0, 0.0);
+  if (!root) return std::nullopt;
+  Hit hit;
+  hit.range_m = *root;
+  hit.point = o + *root * d;
+  hit.normal = ground_normal(hit.point.x(), hit.point.y());
+  hit.material = ground_material(hit.point.x(), hit.point.y());
+  return hit;
+}
+
+// Relief makes the ground piecewise: between the points where the ray's x/y crosses a
+// relief edge, the ground is the base height field plus one relief plane (linear along the
+// ray), marched as above. Where the ray enters a piece whose ground is above it, it hits
+// that piece's vertical face (a kerb's riser) at the crossing; a piece lower than the ray's
+// path is simply not reached until the ray comes down into it (the shadow inside a hole).
+// O(crossings * relief edges) per ray; no allocation.
+std::optional<Hit> World::cast_relief(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                      double max_s) const noexcept {
+  const double x_lo = std::min(o.x(), o.x() + max_s * d.x()), x_hi = std::max(o.x(), o.x() + max_s * d.x());
+  const double y_lo = std::min(o.y(), o.y() + max_s * d.y()), y_hi = std::max(o.y(), o.y() + max_s * d.y());
+  double s = 0.0;
+  Eigen::Vector2d edge_normal = Eigen::Vector2d::Zero();  // of the edge crossed at s
+  for (int piece = 0; piece < 65536; ++piece) {
+    // The next crossing after s.
+    double s_next = max_s;
+    Eigen::Vector2d next_normal = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < scene_.relief.size(); ++i) {
+      const PolygonIndex& b = relief_bounds_[i];
+      if (x_hi < b.min_x || x_lo > b.max_x || y_hi < b.min_y || y_lo > b.max_y) continue;
+      const auto& poly = scene_.relief[i].polygon;
+      for (std::size_t k = 0, j = poly.size() - 1; k < poly.size(); j = k++) {
+        const double ex = poly[k].x - poly[j].x;
+        const double ey = poly[k].y - poly[j].y;
+        const double denom = d.x() * ey - d.y() * ex;
+        if (std::abs(denom) < 1e-15) continue;  // parallel: the neighbouring edges cross
+        const double ax = poly[j].x - o.x();
+        const double ay = poly[j].y - o.y();
+        const double t = (ax * ey - ay * ex) / denom;
+        const double u = (ax * d.y() - ay * d.x()) / denom;
+        if (u < 0.0 || u > 1.0 || t <= s + 1e-9 || t >= s_next) continue;
+        s_next = t;
+        next_normal = Eigen::Vector2d(ey, -ex).normalized();
+      }
+    }
+    // The piece [s, s_next]: its relief plane, along the ray.
+    const Eigen::Vector3d mid = o + 0.5 * (s + s_next) * d;
+    const int r = relief_at(mid.x(), mid.y());
+    double c0 = 0.0;
+    double c1 = 0.0;
+    if (r >= 0) {
+      const ReliefPlane& p = relief_plane_[static_cast<std::size_t>(r)];
+      c0 = p.c0_m + p.gx * o.x() + p.gy * o.y();
+      c1 = p.gx * d.x() + p.gy * d.y();
+    }
+    if (piece > 0) {
+      const Eigen::Vector3d at = o + s * d;
+      if (at.z() < base_height_m(at.x(), at.y()) + c0 + c1 * s) {
+        // Below this piece's ground where it begins: the face at the crossing.
+        Hit hit;
+        hit.range_m = s;
+        hit.point = at;
+        hit.normal = Eigen::Vector3d(edge_normal.x(), edge_normal.y(), 0.0);
+        const Eigen::Vector3d ahead = o + (s + 1e-4) * d;
+        hit.material = ground_material(ahead.x(), ahead.y());
+        return hit;
+      }
+    }
+    if (const auto root = march(o, d, s, s_next, c0, c1)) {
+      Hit hit;
+      hit.range_m = *root;
+      hit.point = o + *root * d;
+      hit.normal = ground_normal(hit.point.x(), hit.point.y());
+      hit.material = ground_material(hit.point.x(), hit.point.y());
+      return hit;
+    }
+    if (s_next >= max_s) return std::nullopt;
+    s = s_next;
+    edge_normal = next_normal;
+  }
+  return std::nullopt;
+}
+
+std::optional<double> World::march(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double s_begin,
+                                   double s_end, double c0, double c1) const noexcept {
   const Ground& g = scene_.ground;
   const double a = wave_bound_m_;
   // f(s) = height of the ray above the ground = F0 + F1 s - waves(s); |waves| <= a.
-  const double f0 = o.z() - (g.base_height_m + g.slope.x * o.x() + g.slope.y * o.y());
-  const double f1 = d.z() - (g.slope.x * d.x() + g.slope.y * d.y());
-  double s_lo = 0.0;
+  const double f0 = o.z() - (g.base_height_m + g.slope.x * o.x() + g.slope.y * o.y()) - c0;
+  const double f1 = d.z() - (g.slope.x * d.x() + g.slope.y * d.y()) - c1;
+  const double max_s = s_end;
+  double s_lo = s_begin;
   double s_hi = max_s;
-  if (f0 > a) {
+  if (f0 + f1 * s_begin > a) {
     if (f1 >= 0.0) return std::nullopt;
-    s_lo = (f0 - a) / -f1;
+    s_lo = std::max(s_begin, (f0 - a) / -f1);
   }
   // Past s_hi the ray is below (or, rising, above) every wave; the margin covers rounding.
-  if (f1 < 0.0) s_hi = std::min(s_hi, (f0 + a) / -f1 + 1e-6);
-  else if (f1 > 0.0) s_hi = std::min(s_hi, (a - f0) / f1);
+  if (f1 < 0.0)
+    s_hi = std::min(s_hi, (f0 + a) / -f1 + 1e-6);
+  else if (f1 > 0.0)
+    s_hi = std::min(s_hi, (a - f0) / f1);
   if (s_lo > max_s || s_hi < s_lo) return std::nullopt;
 
   // Each wave along the ray: amplitude * sin(alpha + beta s).
@@ -191,7 +387,7 @@ std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vec
   double s = s_lo;
   double fs = f(s);
   if (fs < 0.0) {
-    if (s_lo == 0.0) return std::nullopt;  // the origin is under the ground
+    if (s_lo == s_begin) return std::nullopt;  // the origin (or the piece's start) is under the ground
     fs = 0.0;
   }
   double s_next = s;
@@ -233,12 +429,7 @@ std::optional<Hit> World::cast_ground(const Eigen::Vector3d& o, const Eigen::Vec
     }
   }
   if (root > max_s) return std::nullopt;
-  Hit hit;
-  hit.range_m = root;
-  hit.point = o + root * d;
-  hit.normal = ground_normal(hit.point.x(), hit.point.y());
-  hit.material = ground_material(hit.point.x(), hit.point.y());
-  return hit;
+  return root;
 }
 
 std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
@@ -299,6 +490,29 @@ std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
     ln[axis] = ld[axis] > 0.0 ? -1.0 : 1.0;
     hit.range_m = t_enter;
     hit.normal = {c * ln.x() - sn * ln.y(), sn * ln.x() + c * ln.y(), ln.z()};
+  } else if (ob.shape == ObstacleShape::rock) {
+    // The ellipsoid in its own frame, scaled to the unit sphere.
+    const double c = obstacle_[i].cos_yaw;
+    const double sn = obstacle_[i].sin_yaw;
+    const Eigen::Vector3d axes(0.5 * ob.size_m.x, 0.5 * ob.size_m.y, ob.size_m.z);
+    const Eigen::Vector3d p(c * (o.x() - ob.center_m.x) + sn * (o.y() - ob.center_m.y),
+                            -sn * (o.x() - ob.center_m.x) + c * (o.y() - ob.center_m.y),
+                            o.z() - obstacle_[i].centre_z_m);
+    const Eigen::Vector3d ld(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y(), d.z());
+    const Eigen::Vector3d ps = p.cwiseQuotient(axes);
+    const Eigen::Vector3d ds = ld.cwiseQuotient(axes);
+    const double qa = ds.squaredNorm();
+    const double qb = 2.0 * ps.dot(ds);
+    const double qc = ps.squaredNorm() - 1.0;
+    const double disc = qb * qb - 4.0 * qa * qc;
+    if (disc < 0.0 || qa <= 0.0) return std::nullopt;
+    const double t = (-qb - std::sqrt(disc)) / (2.0 * qa);
+    if (!(t > 0.0) || t > max_s) return std::nullopt;
+    const Eigen::Vector3d q = p + t * ld;
+    const Eigen::Vector3d ln(q.x() / (axes.x() * axes.x()), q.y() / (axes.y() * axes.y()),
+                             q.z() / (axes.z() * axes.z()));
+    hit.range_m = t;
+    hit.normal = Eigen::Vector3d(c * ln.x() - sn * ln.y(), sn * ln.x() + c * ln.y(), ln.z()).normalized();
   } else {
     const double ox = o.x() - ob.center_m.x;
     const double oy = o.y() - ob.center_m.y;
@@ -372,12 +586,22 @@ Eigen::Isometry3d World::robot_pose(Nanoseconds t_ns) const noexcept {
     y -= radius * (std::cos(yaw) - std::cos(r.heading_rad));
   }
   const double phase = kTwoPi * r.bobbing.frequency_hz * t;
-  const double z = ground_height_m(x, y) + r.bobbing.amplitude_m * std::sin(phase);
+  double ground = ground_height_m(x, y);
+  if (!scene_.relief.empty()) {
+    // The mean ground under the legs (kBodyLengthM), so a kerb lowers the body over a stride.
+    ground = 0.0;
+    for (int k = 0; k < 5; ++k) {
+      const double along = kBodyLengthM * (static_cast<double>(k) / 4.0 - 0.5);
+      ground += 0.2 * ground_height_m(x + along * std::cos(yaw), y + along * std::sin(yaw));
+    }
+  }
+  const double z = ground + r.bobbing.amplitude_m * std::sin(phase);
   // Pitch leads the heave by a quarter step: the body rocks as the legs change over.
   const double pitch = r.bobbing.pitch_amplitude_rad * std::cos(phase);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translate(Eigen::Vector3d(x, y, z));
-  pose.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()));
+  pose.rotate(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+              Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()));
   return pose;
 }
 
@@ -408,14 +632,16 @@ Eigen::Isometry3d World::camera_pose(Nanoseconds t_ns) const noexcept {
 
 Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
                    const ScanGeometry& geometry) const noexcept {
-  if (out.size() != geometry.step_count() || geometry.steps_per_rev == 0) return fail(Error::invalid_argument);
+  if (out.size() != geometry.step_count() || geometry.steps_per_rev == 0)
+    return fail(Error::invalid_argument);
   Rng rng(scene_.seed, mix64(static_cast<std::uint64_t>(t_ns)) ^ 0x1A5E4ULL);
   const Nanoseconds step_ns = geometry.step_period_ns();
   const double max_range = scene_.laser.max_range_m;
   for (std::size_t i = 0; i < out.size(); ++i) {
     const auto step = static_cast<std::uint32_t>(geometry.first_step + i);
     const Nanoseconds dt_ns = static_cast<Nanoseconds>(i) * step_ns;
-    const double tilt = static_cast<double>(tilt_rad) + geometry.tilt_rate_radps * static_cast<double>(dt_ns) * 1e-9;
+    const double tilt =
+        static_cast<double>(tilt_rad) + geometry.tilt_rate_radps * static_cast<double>(dt_ns) * 1e-9;
     const Eigen::Isometry3d pose = laser_pose(t_ns + dt_ns, tilt);
     const double a = geometry.step_angle_rad(step);
     const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
@@ -438,7 +664,8 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
   return ok();
 }
 
-std::optional<Eigen::Vector2d> World::project(const Eigen::Vector3d& point_world, Nanoseconds t_ns) const noexcept {
+std::optional<Eigen::Vector2d> World::project(const Eigen::Vector3d& point_world,
+                                              Nanoseconds t_ns) const noexcept {
   const CameraMount& cam = scene_.sensor.camera;
   const Eigen::Vector3d p = camera_pose(t_ns).inverse() * point_world;
   if (p.z() <= 1e-6) return std::nullopt;
@@ -451,7 +678,8 @@ std::optional<Eigen::Vector2d> World::project(const Eigen::Vector3d& point_world
 
 Eigen::Vector3d World::pixel_ray(double u, double v) const noexcept {
   const CameraMount& cam = scene_.sensor.camera;
-  const Eigen::Vector2d n = undistort_normalized(cam.distortion, {(u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy});
+  const Eigen::Vector2d n =
+      undistort_normalized(cam.distortion, {(u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy});
   return Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
 }
 

@@ -61,15 +61,48 @@ struct Patch {
   std::vector<Vec2> polygon;  // world x/y, >= 3 points, either winding
 };
 
-enum class ObstacleShape : std::uint8_t { box, cylinder };
+// A region of the ground raised or lowered (issue 14): pavements, kerbs, a road below the
+// pavement, a stair step, a ramp, a ditch, a hole. Inside the polygon the ground is the
+// base height field (plane + waves) plus an offset; at its edges the ground steps with
+// vertical faces. Offsets are relative to the base height field, not to what the polygon
+// is drawn over; later relief paints over earlier (as patches do).
+enum class ReliefKind : std::uint8_t {
+  raised,   // offset +height_m (a pavement, a stair step)
+  lowered,  // offset -depth_m (a road below the pavement)
+  ramp,     // offset linear along from_m -> to_m (from_height_m .. to_height_m), signed
+  ditch,    // offset -depth_m; a gap for the truth when deep and wide enough (truth.hpp)
+  hole,     // as a ditch (a hole is a short ditch); separate so scenes read naturally
+};
 
-// Standing on the ground at center_m; its base reaches below the lowest ground nearby.
+struct Relief {
+  ReliefKind kind = ReliefKind::raised;
+  std::vector<Vec2> polygon;  // world x/y, >= 3 points, no self-intersection
+  // Paints the surface inside the polygon (riser faces included); unknown: the patches'
+  // material shows through.
+  TerrainClass material = TerrainClass::unknown;
+  double height_m = 0.0;       // raised: > 0
+  double depth_m = 0.0;        // lowered, ditch, hole: > 0
+  Vec2 from_m = {};            // ramp: the height is from_height_m on the line through from_m
+  Vec2 to_m = {};              //   normal to to_m - from_m, to_height_m through to_m, linear
+  double from_height_m = 0.0;  // between and beyond (draw the polygon between the lines)
+  double to_height_m = 0.0;
+
+  [[nodiscard]] bool lowers() const noexcept {
+    return kind == ReliefKind::lowered || kind == ReliefKind::ditch || kind == ReliefKind::hole;
+  }
+};
+
+// box and cylinder stand on the ground at center_m, their base below the lowest ground
+// nearby. rock (issue 14) is half an ellipsoid: centred on the ground at center_m, semi-axes
+// size_m.x / 2 and size_m.y / 2 (before yaw) and size_m.z up, so it rises size_m.z.
+enum class ObstacleShape : std::uint8_t { box, cylinder, rock };
+
 struct Obstacle {
   ObstacleShape shape = ObstacleShape::box;
   TerrainClass material = TerrainClass::concrete;
   Vec2 center_m = {};
-  Vec3 size_m = {0.2, 0.2, 0.2};  // box: x, y, height (before yaw)
-  double yaw_rad = 0.0;           // box only
+  Vec3 size_m = {0.2, 0.2, 0.2};  // box, rock: x, y, height (before yaw)
+  double yaw_rad = 0.0;           // box, rock
   double radius_m = 0.1;          // cylinder only
   double height_m = 0.2;          // cylinder only (box uses size_m.z)
 };
@@ -99,9 +132,9 @@ struct SensorMount {
 enum class TiltWaveShape : std::uint8_t { triangle, sine };
 
 struct Tilt {
-  double min_rad = 0.15;   // least nose-down
-  double max_rad = 0.75;   // most nose-down
-  double period_s = 2.0;   // a full min -> max -> min cycle
+  double min_rad = 0.15;                          // least nose-down
+  double max_rad = 0.75;                          // most nose-down
+  double period_s = 2.0;                          // a full min -> max -> min cycle
   TiltWaveShape shape = TiltWaveShape::triangle;  // key: profile
 };
 
@@ -114,8 +147,8 @@ struct Bobbing {
 struct RobotPath {
   Vec2 start_m = {};
   double heading_rad = 0.0;
-  double speed_mps = 0.0;        // 0: standing (Sidewalk sets); 0.75 (Outdoor sets)
-  double yaw_rate_radps = 0.0;   // 0: straight line
+  double speed_mps = 0.0;       // 0: standing (Sidewalk sets); 0.75 (Outdoor sets)
+  double yaw_rate_radps = 0.0;  // 0: straight line
   Bobbing bobbing;
 };
 
@@ -141,6 +174,7 @@ struct Scene {
   std::uint64_t seed = 1;
   Ground ground;
   std::vector<Patch> patches;
+  std::vector<Relief> relief;  // issue 14's geometry; empty: the ground as before
   std::vector<Obstacle> obstacles;
   SensorMount sensor;
   Tilt tilt;
@@ -160,6 +194,12 @@ inline constexpr std::size_t kMaxShades = 64;
 inline constexpr std::size_t kMaxObstacles = 256;
 inline constexpr double kMaxObstacleSizeM = 100.0;  // box sides, cylinder height and radius
 inline constexpr std::size_t kMaxSceneNameBytes = 128;
+inline constexpr std::size_t kMaxRelief = 256;
+// Relief offsets (height_m, depth_m, ramp heights at the polygon's corners): a small robot's
+// world of kerbs, steps and ditches; anything taller is a wall (an obstacle).
+inline constexpr double kMaxReliefM = 5.0;
+inline constexpr double kMaxRampSlope = 1.0;     // 45 degrees: steeper is a step
+inline constexpr double kMinRampLengthM = 0.01;  // from_m to to_m
 
 // A scene error: a DetailedError (code: parse_error for YAML syntax, invalid_argument for
 // values, io_error, capacity_exceeded; message: every error, one per line,
@@ -194,8 +234,13 @@ std::span<const BuiltinScenario> builtin_scenarios() noexcept;
 // A name without '/' or ".yaml" is a built-in scenario; anything else is a path.
 SceneResult<Scene> load_scenario(const std::string& name_or_path);
 
-// The built-in scenario names: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3.
-inline constexpr std::array<std::string_view, 5> kBuiltinScenarios = {
-    "sidewalk1", "sidewalk2", "outdoor1", "outdoor2", "outdoor3"};
+// The built-in scenario names: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3 (the
+// papers' sets; footing-bench --scenario all runs these).
+inline constexpr std::array<std::string_view, 5> kBuiltinScenarios = {"sidewalk1", "sidewalk2", "outdoor1",
+                                                                      "outdoor2", "outdoor3"};
+// Issue 14's walking scenarios with geometry (kerbs, a ditch, a hole, rocks, a stair step,
+// a ramp), built in as well; not in kBuiltinScenarios, so the papers' figures keep their rows.
+inline constexpr std::array<std::string_view, 3> kGeometryScenarios = {"kerb_road", "park_ditch",
+                                                                       "step_ramp"};
 
 }  // namespace footing::sim::world

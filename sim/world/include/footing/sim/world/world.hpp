@@ -24,12 +24,12 @@ namespace footing::sim::world {
 
 // The first surface along a ray.
 struct Hit {
-  double range_m = 0.0;          // distance from the ray origin
+  double range_m = 0.0;  // distance from the ray origin
   TerrainClass material = TerrainClass::unknown;
-  double incidence_rad = 0.0;    // angle between the ray and the surface normal, 0..pi/2
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   // world frame
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); // world frame, facing the ray
-  int obstacle = -1;             // index into Scene::obstacles, -1 for the ground
+  double incidence_rad = 0.0;                         // angle between the ray and the surface normal, 0..pi/2
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    // world frame
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // world frame, facing the ray
+  int obstacle = -1;                                  // index into Scene::obstacles, -1 for the ground
 };
 
 // Which steps a scan covers and how fast the mirror turns. Defaults: UTM-30LX, the full
@@ -37,8 +37,8 @@ struct Hit {
 struct ScanGeometry {
   std::uint16_t first_step = 0;
   std::uint16_t last_step = kUtm30lxLastStep;
-  std::uint16_t front_step = 540;     // AFRT: the step looking along laser x
-  std::uint16_t steps_per_rev = 1440; // ARES
+  std::uint16_t front_step = 540;      // AFRT: the step looking along laser x
+  std::uint16_t steps_per_rev = 1440;  // ARES
   Nanoseconds scan_period_ns = 25 * kNsPerMs;
   // The tilt servo keeps moving during a scan: step i sees tilt_rad + rate * (its time -
   // t). 0 holds the tilt for the whole scan (at 0.6 rad/s that is off by up to 0.9 deg).
@@ -56,12 +56,12 @@ struct ScanGeometry {
 
 // One simulated step: what the sensor reports plus the ground truth behind it.
 struct SimReturn {
-  std::uint32_t range_mm_or_code = 0;  // >= kScipDminMm: range in mm; else a SCIP error code
-  std::uint32_t intensity = 0;         // raw units; 0 when nothing returned
+  std::uint32_t range_mm_or_code = 0;          // >= kScipDminMm: range in mm; else a SCIP error code
+  std::uint32_t intensity = 0;                 // raw units; 0 when nothing returned
   TerrainClass truth = TerrainClass::unknown;  // material hit (unknown: no surface)
-  float true_range_m = 0.0F;           // noise-free range; NaN when nothing was hit
-  float incidence_rad = 0.0F;          // NaN when nothing was hit
-  float x_m = 0.0F, y_m = 0.0F, z_m = 0.0F;  // true hit point, world frame (NaN: none)
+  float true_range_m = 0.0F;                   // noise-free range; NaN when nothing was hit
+  float incidence_rad = 0.0F;                  // NaN when nothing was hit
+  float x_m = 0.0F, y_m = 0.0F, z_m = 0.0F;    // true hit point, world frame (NaN: none)
 };
 
 // TerrainClass per pixel, row-major; unknown where a pixel sees no surface (sky).
@@ -75,7 +75,8 @@ struct LabelImage {
     labels.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), TerrainClass::unknown);
   }
   [[nodiscard]] TerrainClass at(int x, int y) const noexcept {
-    return labels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)];
+    return labels[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                  static_cast<std::size_t>(x)];
   }
 };
 
@@ -93,10 +94,19 @@ class World {
 
   [[nodiscard]] const Scene& scene() const noexcept { return scene_; }
 
-  // Ground surface. O(waves) per call; material O(patches * polygon size).
+  // Ground surface, relief included (obstacles not). O(waves + relief) per call; material
+  // O((relief + patches) * polygon size).
   [[nodiscard]] double ground_height_m(double x_m, double y_m) const noexcept;
   [[nodiscard]] Eigen::Vector3d ground_normal(double x_m, double y_m) const noexcept;
   [[nodiscard]] TerrainClass ground_material(double x_m, double y_m) const noexcept;
+
+  // Relief (issue 14): the topmost Scene::relief entry whose polygon holds (x, y), or -1;
+  // and its offset over the base height field (0 outside every relief polygon).
+  [[nodiscard]] int relief_at(double x_m, double y_m) const noexcept;
+  [[nodiscard]] double relief_offset_m(double x_m, double y_m) const noexcept;
+  // The highest surface at (x, y): the ground or an obstacle's top standing there.
+  // `obstacle`, if given, is set to the obstacle's index or -1 for the ground.
+  [[nodiscard]] double surface_height_m(double x_m, double y_m, int* obstacle = nullptr) const noexcept;
 
   // The first surface along origin + s * direction for 0 < s <= max_range_m, or nullopt.
   // `direction` need not be unit length. The height field is marched with steps bounded
@@ -136,7 +146,8 @@ class World {
 
   // The linear-light colour (0..1 per channel, before lighting) of a material at a world
   // point, for a pixel footprint of footprint_m (textures fade finer detail).
-  [[nodiscard]] Eigen::Vector3d albedo(TerrainClass material, double x_m, double y_m, double footprint_m) const noexcept;
+  [[nodiscard]] Eigen::Vector3d albedo(TerrainClass material, double x_m, double y_m,
+                                       double footprint_m) const noexcept;
   // Light falling on a surface point with normal n at time t: ambient + direct (sun, shade
   // polygons, obstacle shadows, clouds).
   [[nodiscard]] double irradiance(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
@@ -148,23 +159,38 @@ class World {
   };
   [[nodiscard]] std::optional<Hit> cast_ground(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                                double max_s) const noexcept;
+  [[nodiscard]] std::optional<Hit> cast_relief(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                               double max_s) const noexcept;
+  // The first root in [s_begin, s_end] of the ray's height above the base height field
+  // plus an offset c0 + c1 s along the ray; nullopt if none (or the ray starts below).
+  [[nodiscard]] std::optional<double> march(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                            double s_begin, double s_end, double c0,
+                                            double c1) const noexcept;
+  [[nodiscard]] double base_height_m(double x_m, double y_m) const noexcept;  // plane + waves
   [[nodiscard]] std::optional<Hit> cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
                                                  const Eigen::Vector3d& d, double max_s) const noexcept;
   [[nodiscard]] double wave_height(double x_m, double y_m) const noexcept;
 
   Scene scene_;
-  double wave_bound_m_ = 0.0;     // sum of |amplitude|
-  double wave_slope_bound_ = 0.0; // sum of |amplitude| * 2 pi / wavelength
+  double wave_bound_m_ = 0.0;      // sum of |amplitude|
+  double wave_slope_bound_ = 0.0;  // sum of |amplitude| * 2 pi / wavelength
   std::vector<PolygonIndex> patch_bounds_;
   std::vector<PolygonIndex> shade_bounds_;
+  std::vector<PolygonIndex> relief_bounds_;
+  struct ReliefPlane {
+    double c0_m, gx, gy;  // offset = c0 + gx x + gy y (a ramp's plane; flat: gx = gy = 0)
+  };
+  std::vector<ReliefPlane> relief_plane_;  // per Scene::relief entry
+  double relief_min_offset_m_ = 0.0;       // the deepest relief (<= 0): obstacle bases reach below it
   struct WaveTerm {
     double amplitude_m, k_radpm, cos_dir, sin_dir, phase_rad;
   };
   struct ObstacleCache {
     double base_m, top_m, cos_yaw, sin_yaw, radius_m;  // radius_m: of the bounding circle
+    double centre_z_m;  // rock: the ellipsoid's centre (the ground under center_m)
   };
-  std::vector<WaveTerm> waves_;           // precomputed from Scene::ground.waves
-  std::vector<ObstacleCache> obstacle_;   // per Scene::obstacles entry
+  std::vector<WaveTerm> waves_;              // precomputed from Scene::ground.waves
+  std::vector<ObstacleCache> obstacle_;      // per Scene::obstacles entry
   std::vector<Eigen::Vector3f> pixel_rays_;  // optical frame, row-major
   Eigen::Vector3d sun_dir_ = Eigen::Vector3d::UnitZ();
 };
