@@ -21,6 +21,7 @@ footing_library(sim_world MODULE sim ALLOWED core platform_io
     src/world.cpp
     src/render.cpp
     src/collect.cpp
+    src/truth.cpp
   PUBLIC_LIBS footing::core footing::platform_io footing_dep::eigen
   PRIVATE_LIBS footing_dep::yaml_cpp Threads::Threads)
 
