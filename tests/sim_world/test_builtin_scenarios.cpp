@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "footing/sim/world/scene.hpp"
 
@@ -12,10 +14,12 @@ using namespace footing::sim::world;
 
 TEST_CASE("the built-in scenarios are compiled in: the same as their files, no source tree needed",
           "[world][scene]") {
-  // sim/scenarios holds exactly the names in kBuiltinScenarios, and each compiled-in text
-  // is its file's (a stale generated table would differ).
-  REQUIRE(builtin_scenarios().size() == kBuiltinScenarios.size());
-  for (auto name : kBuiltinScenarios) {
+  // sim/scenarios holds exactly the names in kBuiltinScenarios and kGeometryScenarios, and
+  // each compiled-in text is its file's (a stale generated table would differ).
+  REQUIRE(builtin_scenarios().size() == kBuiltinScenarios.size() + kGeometryScenarios.size());
+  std::vector<std::string_view> names(kBuiltinScenarios.begin(), kBuiltinScenarios.end());
+  names.insert(names.end(), kGeometryScenarios.begin(), kGeometryScenarios.end());
+  for (auto name : names) {
     INFO(name);
     std::filesystem::path file = std::filesystem::path(FOOTING_SOURCE_DIR) / "sim" / "scenarios" / name;
     file += ".yaml";
