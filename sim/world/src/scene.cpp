@@ -136,7 +136,7 @@ std::optional<std::string> ramp_problem(const Relief& r) {
 // The kind's own value: raised needs height_m, the lowering kinds depth_m, in (0, kMaxReliefM].
 std::optional<std::pair<std::string, std::string>> relief_value_problem(const Relief& r) {
   const auto bad = [](double v) { return !(v > 0.0 && v <= kMaxReliefM); };
-  const std::string range = " must be in (0, " + platform::schema::format_real(kMaxReliefM) + "], got ";
+  const std::string range = "must be in (0, " + platform::schema::format_real(kMaxReliefM) + "], got ";
   if (r.kind == ReliefKind::raised && bad(r.height_m)) {
     return std::pair{std::string("height_m"), range + platform::schema::format_real(r.height_m)};
   }
