@@ -20,6 +20,14 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
             --out ${CMAKE_CURRENT_BINARY_DIR}/world_readings.csv)
   set_tests_properties(world_tool_collect PROPERTIES LABELS "unit;bench"
     PASS_REGULAR_EXPRESSION "metal +600 readings")
+  # Issue 14's truth tool: park_ditch's ditch is a gap 0.3 m deep.
+  add_test(NAME world_tool_truth_help COMMAND $<TARGET_FILE:footing-world-truth> --help)
+  set_tests_properties(world_tool_truth_help PROPERTIES LABELS "unit;bench" PASS_REGULAR_EXPRESSION "usage: footing-world-truth")
+  add_test(NAME world_tool_truth
+    COMMAND $<TARGET_FILE:footing-world-truth> --scenario park_ditch --cell 0.1
+            --features ${CMAKE_CURRENT_BINARY_DIR}/park_ditch_features.csv)
+  set_tests_properties(world_tool_truth PROPERTIES LABELS "unit;bench"
+    PASS_REGULAR_EXPRESSION "gap  relief\\[0\\] \\(7.70, -15.00\\)-\\(8.30, 15.00\\) depth 0.300 m, width 0.60 m")
 endif()
 
 # Issue 18's scene input limits: in every hosted build, so the asan preset runs them.

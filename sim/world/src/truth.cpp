@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace footing::sim::world {
 namespace {
@@ -15,6 +16,9 @@ constexpr int kMeanSamples = 4;
 constexpr int kFootSamples = 5;
 // Either side of an edge, to tell the polygon's inside from its outside.
 constexpr double kEdgeProbeM = 0.005;
+// Steps are found along each edge in pieces this long: where later relief covers part of an
+// edge, the listed step ends within this of where the geometry does.
+constexpr double kEdgePieceM = 0.05;
 
 double segment_distance(Vec2 a, Vec2 b, Vec2 p) noexcept {
   const double ex = b.x - a.x, ey = b.y - a.y;
@@ -99,31 +103,54 @@ GroundTruth::GroundTruth(const World& world, RobotAbility ability) : world_(&wor
     f.width_m = width;
     features_.push_back(f);
   }
+  // Steps: each edge in pieces of at most kEdgePieceM, probed either side; consecutive pieces
+  // with the same neighbour outside and a rise beyond free_step_m make one feature (its
+  // largest rise), so an edge partly covered by later relief is listed where it steps.
   for (std::size_t i = 0; i < s.relief.size(); ++i) {
     if (relief_gap_[i] != 0) continue;
     const auto& p = s.relief[i].polygon;
     for (std::size_t k = 0, j = p.size() - 1; k < p.size(); j = k++) {
-      const double mx = 0.5 * (p[j].x + p[k].x), my = 0.5 * (p[j].y + p[k].y);
-      const double len = std::hypot(p[k].x - p[j].x, p[k].y - p[j].y);
-      const double nx = (p[k].y - p[j].y) / len * kEdgeProbeM, ny = -(p[k].x - p[j].x) / len * kEdgeProbeM;
-      const bool left_in = world.relief_at(mx - nx, my - ny) == static_cast<int>(i);
-      const double ox = left_in ? mx + nx : mx - nx, oy = left_in ? my + ny : my - ny;
-      const double ix = left_in ? mx - nx : mx + nx, iy = left_in ? my - ny : my + ny;
-      if (world.relief_at(ix, iy) != static_cast<int>(i)) continue;  // covered by later relief
-      const int outside = world.relief_at(ox, oy);
-      if (outside > static_cast<int>(i)) continue;  // the later polygon reports a shared edge
-      if (outside >= 0 && relief_gap_[static_cast<std::size_t>(outside)] != 0) continue;
-      const double rise = world.relief_offset_m(ix, iy) - world.relief_offset_m(ox, oy);
-      if (std::abs(rise) <= ability_.free_step_m) continue;
-      TerrainFeature f;
-      f.kind = FeatureKind::step;
-      f.relief = static_cast<int>(i);
-      f.edge = static_cast<int>(j);
-      f.a_m = p[j];
-      f.b_m = p[k];
-      f.height_m = rise;
-      f.width_m = len;
-      features_.push_back(f);
+      const double ex = p[k].x - p[j].x, ey = p[k].y - p[j].y;
+      const double len = std::hypot(ex, ey);
+      const double nx = ey / len * kEdgeProbeM, ny = -ex / len * kEdgeProbeM;
+      const auto pieces = static_cast<std::size_t>(std::max(1.0, std::ceil(len / kEdgePieceM)));
+      std::optional<TerrainFeature> run;
+      int run_outside = -2;
+      const auto close = [&] {
+        if (run) features_.push_back(*run);
+        run.reset();
+      };
+      for (std::size_t q = 0; q < pieces; ++q) {
+        const double t0 = static_cast<double>(q) / static_cast<double>(pieces);
+        const double t1 = static_cast<double>(q + 1) / static_cast<double>(pieces);
+        const double mx = p[j].x + 0.5 * (t0 + t1) * ex, my = p[j].y + 0.5 * (t0 + t1) * ey;
+        const bool left_in = world.relief_at(mx - nx, my - ny) == static_cast<int>(i);
+        const double ox = left_in ? mx + nx : mx - nx, oy = left_in ? my + ny : my - ny;
+        const double ix = left_in ? mx - nx : mx + nx, iy = left_in ? my - ny : my + ny;
+        const int outside = world.relief_at(ox, oy);
+        // Not a step here: covered by later relief, reported by the later of two polygons
+        // sharing it, part of a gap's rim, or within the normal gait's clearance.
+        const double rise = world.relief_offset_m(ix, iy) - world.relief_offset_m(ox, oy);
+        if (world.relief_at(ix, iy) != static_cast<int>(i) || outside > static_cast<int>(i) ||
+            (outside >= 0 && relief_gap_[static_cast<std::size_t>(outside)] != 0) ||
+            std::abs(rise) <= ability_.free_step_m) {
+          close();
+          continue;
+        }
+        if (run && outside != run_outside) close();
+        if (!run) {
+          run.emplace();
+          run->kind = FeatureKind::step;
+          run->relief = static_cast<int>(i);
+          run->edge = static_cast<int>(j);
+          run->a_m = {p[j].x + t0 * ex, p[j].y + t0 * ey};
+          run_outside = outside;
+        }
+        run->b_m = {p[j].x + t1 * ex, p[j].y + t1 * ey};
+        run->width_m = std::hypot(run->b_m.x - run->a_m.x, run->b_m.y - run->a_m.y);
+        if (std::abs(rise) > std::abs(run->height_m)) run->height_m = rise;
+      }
+      close();
     }
   }
 }

@@ -60,9 +60,10 @@ struct CellTruth {
 
 enum class FeatureKind : std::uint8_t { step, gap };
 
-// A step: one relief polygon edge where the ground changes height by more than the normal
-// gait's clearance (free_step_m), reported once (by the later of two polygons sharing it;
-// edges of gaps belong to the gap). A gap: a ditch or hole that is one (RobotAbility).
+// A step: a stretch of one relief polygon edge where the ground changes height by more than
+// the normal gait's clearance (free_step_m), found in 5 cm pieces, reported once (by the
+// later of two polygons sharing it; the rims of gaps belong to the gap). A gap: a ditch or
+// hole that is one (RobotAbility).
 struct TerrainFeature {
   FeatureKind kind = FeatureKind::step;
   int relief = -1;          // index into Scene::relief
@@ -71,7 +72,7 @@ struct TerrainFeature {
   // step: the rise crossing the edge from outside the polygon to inside (+ up, - down);
   // gap: its depth below the rim (positive).
   double height_m = 0.0;
-  double width_m = 0.0;  // step: the edge's length; gap: its least width
+  double width_m = 0.0;  // step: the stretch's length; gap: its least width
 };
 
 class GroundTruth {
