@@ -2,7 +2,7 @@
 # where the bench is (FOOTING_BUILD_BENCH: not in the asan and cross presets).
 if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
   footing_add_test(world
-    SOURCES test_scene.cpp test_builtin_scenarios.cpp test_identity.cpp test_geometry_scenarios.cpp test_relief_scene.cpp test_relief_cast.cpp test_truth.cpp test_raycast.cpp test_laser.cpp test_camera.cpp test_collect.cpp
+    SOURCES test_scene.cpp test_builtin_scenarios.cpp test_identity.cpp test_geometry_scenarios.cpp test_relief_cast.cpp test_truth.cpp test_raycast.cpp test_laser.cpp test_camera.cpp test_collect.cpp
     LIBS footing::sim_world footing::platform
     LABELS bench)
 endif()
@@ -32,5 +32,5 @@ endif()
 
 # Issue 18's scene input limits: in every hosted build, so the asan preset runs them.
 if(TARGET footing_sim_world)
-  footing_add_test(world_input SOURCES test_scene_limits.cpp LIBS footing::sim_world LABELS "input")
+  footing_add_test(world_input SOURCES test_scene_limits.cpp test_relief_scene.cpp LIBS footing::sim_world LABELS "input")
 endif()

@@ -1,6 +1,7 @@
-// A simulated scene: the ground (material patches over a gentle height field), obstacles,
+// A simulated scene: the ground (material patches over a gentle height field, relief), obstacles,
 // the sensor head's mounting, the tilt profile, the robot's path and the lighting.
-// Parsed from YAML (format in bench/README.md) on the schema layer of platform_io
+// Parsed from YAML (format in bench/README.md; the geometry keys, relief and rock, in
+// docs/simulation.md) on the schema layer of platform_io
 // (footing/platform/yaml_schema.hpp): every error of a file at once, each with the file,
 // line:column and key path ("park.yaml:12:14: patches[2].polygon: needs at least 3 points,
 // got 2").

@@ -77,6 +77,7 @@ struct TerrainFeature {
 
 class GroundTruth {
  public:
+  // Keeps a reference: the World must outlive it.
   explicit GroundTruth(const World& world, RobotAbility ability = {});
 
   [[nodiscard]] const RobotAbility& ability() const noexcept { return ability_; }
