@@ -1,0 +1,540 @@
+#include "footing/mapping/terrain_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numbers>
+
+namespace footing::mapping {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+int radius_cells(float radius_m, float cell_m) noexcept {
+  return std::max(1, static_cast<int>(std::floor(radius_m / cell_m + 1e-4F)));
+}
+
+template <typename T>
+std::size_t bytes_of(const std::vector<T>& v) noexcept {
+  return v.capacity() * sizeof(T);
+}
+
+template <typename T>
+void fnv(std::uint64_t& h, const T* data, std::size_t n) noexcept {
+  const auto* b = reinterpret_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n * sizeof(T); ++i) {
+    h ^= b[i];
+    h *= 0x100000001B3ULL;
+  }
+}
+
+}  // namespace
+
+TerrainMap::TerrainMap(const TerrainMapConfig& config)
+    : config_(config),
+      n_(std::max(config.cells, 16)),
+      pad_(std::max(radius_cells(config.plane_radius_m, std::max(config.cell_m, 0.005F)),
+                    radius_cells(config.step_radius_m, std::max(config.cell_m, 0.005F)))),
+      crf_(std::max(config.cells, 16), std::max(config.cells, 16)) {
+  config_.cells = n_;
+  config_.cell_m = std::max(config_.cell_m, 0.005F);
+  const auto cells = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
+  elevation_m_.resize(cells);
+  variance_m2_.resize(cells);
+  motion_ref_m2_.resize(cells);
+  observations_.resize(cells);
+  scan_id_.resize(cells);
+  stamp_ns_.resize(cells);
+  evidence_stamp_ns_.resize(cells);
+  evidence_.resize(cells * 4);
+  slope_rad_.resize(cells);
+  roughness_m_.resize(cells);
+  step_m_.resize(cells);
+  score_.resize(cells);
+  negotiability_.resize(cells);
+  terrain_.resize(cells);
+  probability_.resize(cells * 4);
+  const auto side = static_cast<std::size_t>(n_ + 2 * pad_);
+  window_h_.resize(side * side);
+  clear();
+}
+
+void TerrainMap::clear() noexcept {
+  for (std::size_t i = 0; i < elevation_m_.size(); ++i) clear_cell(i);
+  std::fill(window_h_.begin(), window_h_.end(), kNaN);
+  placed_ = false;
+  motion_m2_ = 0.0;
+  scan_ = 0;
+}
+
+void TerrainMap::clear_cell(std::size_t i) noexcept {
+  elevation_m_[i] = 0.0F;
+  variance_m2_[i] = 0.0F;
+  motion_ref_m2_[i] = 0.0;
+  observations_[i] = 0;
+  scan_id_[i] = 0;
+  stamp_ns_[i] = 0;
+  evidence_stamp_ns_[i] = 0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    evidence_[i * 4 + k] = 0.0F;
+    probability_[i * 4 + k] = 0.0F;
+  }
+  slope_rad_[i] = kNaN;
+  roughness_m_[i] = kNaN;
+  step_m_[i] = kNaN;
+  score_[i] = 0.0F;
+  negotiability_[i] = Negotiability::unknown;
+  terrain_[i] = TerrainClass::unknown;
+}
+
+std::size_t TerrainMap::memory_bytes() const noexcept {
+  return sizeof(*this) + bytes_of(elevation_m_) + bytes_of(variance_m2_) + bytes_of(motion_ref_m2_) +
+         bytes_of(observations_) + bytes_of(scan_id_) + bytes_of(stamp_ns_) + bytes_of(evidence_stamp_ns_) +
+         bytes_of(evidence_) + bytes_of(slope_rad_) + bytes_of(roughness_m_) + bytes_of(step_m_) +
+         bytes_of(score_) + bytes_of(negotiability_) + bytes_of(terrain_) + bytes_of(probability_) +
+         bytes_of(window_h_) + crf_.memory_bytes() - sizeof(crf_);
+}
+
+std::uint64_t TerrainMap::fingerprint() const noexcept {
+  std::uint64_t h = 0xCBF29CE484222325ULL;
+  fnv(h, &ox_, 1);
+  fnv(h, &oy_, 1);
+  fnv(h, &motion_m2_, 1);
+  fnv(h, elevation_m_.data(), elevation_m_.size());
+  fnv(h, variance_m2_.data(), variance_m2_.size());
+  fnv(h, motion_ref_m2_.data(), motion_ref_m2_.size());
+  fnv(h, observations_.data(), observations_.size());
+  fnv(h, stamp_ns_.data(), stamp_ns_.size());
+  fnv(h, evidence_.data(), evidence_.size());
+  fnv(h, evidence_stamp_ns_.data(), evidence_stamp_ns_.size());
+  fnv(h, slope_rad_.data(), slope_rad_.size());
+  fnv(h, roughness_m_.data(), roughness_m_.size());
+  fnv(h, step_m_.data(), step_m_.size());
+  fnv(h, score_.data(), score_.size());
+  fnv(h, negotiability_.data(), negotiability_.size());
+  fnv(h, terrain_.data(), terrain_.size());
+  fnv(h, probability_.data(), probability_.size());
+  return h;
+}
+
+std::int32_t TerrainMap::cell_of(float v_m) const noexcept {
+  const float c = std::floor(v_m / config_.cell_m);
+  // Far outside any window: clamp so the cast is defined (in_window then refuses it).
+  return static_cast<std::int32_t>(std::clamp(c, -1.0e9F, 1.0e9F));
+}
+
+bool TerrainMap::in_window(std::int32_t cx, std::int32_t cy) const noexcept {
+  return placed_ && cx >= ox_ && cx < ox_ + n_ && cy >= oy_ && cy < oy_ + n_;
+}
+
+std::size_t TerrainMap::index(std::int32_t cx, std::int32_t cy) const noexcept {
+  const auto mx = static_cast<std::size_t>(((cx % n_) + n_) % n_);
+  const auto my = static_cast<std::size_t>(((cy % n_) + n_) % n_);
+  return my * static_cast<std::size_t>(n_) + mx;
+}
+
+std::size_t TerrainMap::window_index(int wx, int wy) const noexcept {
+  return index(ox_ + wx, oy_ + wy);
+}
+
+float TerrainMap::effective_variance(std::size_t i) const noexcept {
+  return variance_m2_[i] + static_cast<float>(motion_m2_ - motion_ref_m2_[i]);
+}
+
+bool TerrainMap::known(std::size_t i) const noexcept {
+  return observations_[i] > 0 && effective_variance(i) <= config_.max_sigma_m * config_.max_sigma_m;
+}
+
+float TerrainMap::fade(Nanoseconds from_ns, Nanoseconds to_ns) const noexcept {
+  if (to_ns <= from_ns || config_.evidence_half_life_s <= 0.0F) return 1.0F;
+  const double dt_s = static_cast<double>(to_ns - from_ns) * 1e-9;
+  return static_cast<float>(std::exp2(-dt_s / static_cast<double>(config_.evidence_half_life_s)));
+}
+
+void TerrainMap::move_to(const Eigen::Vector3f& robot_position_m) noexcept {
+  if (!robot_position_m.allFinite()) return;
+  const std::int32_t nx = cell_of(robot_position_m.x()) - n_ / 2;
+  const std::int32_t ny = cell_of(robot_position_m.y()) - n_ / 2;
+  if (!placed_) {
+    ox_ = nx;
+    oy_ = ny;
+    placed_ = true;
+    last_position_m_ = robot_position_m;
+    return;
+  }
+  // Old estimates count less the farther the robot has walked since (odometry drifts):
+  // a random walk in height, variance linear in distance.
+  motion_m2_ += static_cast<double>(config_.motion_variance_m2_per_m) *
+                static_cast<double>((robot_position_m - last_position_m_).norm());
+  last_position_m_ = robot_position_m;
+  if (nx == ox_ && ny == oy_) return;
+  ++counts_.window_moves;
+  const std::int64_t dx = std::int64_t{nx} - ox_, dy = std::int64_t{ny} - oy_;
+  if (std::abs(dx) >= n_ || std::abs(dy) >= n_) {
+    for (std::size_t i = 0; i < elevation_m_.size(); ++i) clear_cell(i);
+  } else {
+    // The columns and rows that enter the window reuse the storage of those that leave:
+    // clear them, and nothing else moves.
+    const std::int32_t c0 = dx > 0 ? ox_ + n_ : nx, c1 = dx > 0 ? nx + n_ : ox_;
+    for (std::int32_t cx = c0; cx < c1; ++cx)
+      for (int r = 0; r < n_; ++r) clear_cell(index(cx, r));
+    const std::int32_t r0 = dy > 0 ? oy_ + n_ : ny, r1 = dy > 0 ? ny + n_ : oy_;
+    for (std::int32_t cy = r0; cy < r1; ++cy)
+      for (int c = 0; c < n_; ++c) clear_cell(index(c, cy));
+  }
+  ox_ = nx;
+  oy_ = ny;
+}
+
+bool TerrainMap::fuse_point(std::size_t i, float z_m, float var_m2, Nanoseconds stamp_ns) noexcept {
+  const float floor_m2 = config_.min_variance_m2;
+  auto take = [&](float h, float v) {
+    elevation_m_[i] = h;
+    variance_m2_[i] = std::max(v, floor_m2);
+    motion_ref_m2_[i] = motion_m2_;
+    ++observations_[i];
+    stamp_ns_[i] = std::max(stamp_ns_[i], stamp_ns);
+    scan_id_[i] = scan_;
+  };
+  if (observations_[i] == 0) {
+    take(z_m, var_m2);
+    ++counts_.initialised;
+    return true;
+  }
+  const float h = elevation_m_[i];
+  const float v = effective_variance(i);
+  const float d = std::abs(z_m - h) / std::sqrt(v + var_m2);
+  if (d <= config_.gate_mahalanobis) {
+    // The 1D Kalman update: the gain is the cell's share of the total variance.
+    const float k = v / (v + var_m2);
+    take(h + k * (z_m - h), v * var_m2 / (v + var_m2));
+    ++counts_.fused;
+    return true;
+  }
+  const bool same_scan = scan_id_[i] == scan_;
+  if (z_m > h) {
+    if (same_scan) {
+      // One scan sees two heights in a cell: a kerb's face or a rock's flank. The top
+      // surface is what a foot lands on, so it wins (as in elevation_mapping).
+      take(z_m, var_m2);
+      ++counts_.replaced_above;
+      return true;
+    }
+    ++counts_.rejected_above;
+  } else {
+    if (same_scan) {
+      ++counts_.ignored_below;  // under the top this scan already saw: not the surface
+      return false;
+    }
+    ++counts_.rejected_below;
+  }
+  // Far from an older estimate: an outlier, or the world changed. Reject the point but
+  // make the cell less certain, so a change that persists opens the gate within a point
+  // or two while a lone outlier only widens it once.
+  variance_m2_[i] = v + config_.rejected_noise_m2;
+  motion_ref_m2_[i] = motion_m2_;
+  return false;
+}
+
+void TerrainMap::add_scan(const ScanInput& scan) noexcept {
+  if (scan.cloud == nullptr) return;
+  if (!placed_) move_to(scan.odom_from_robot.translation());
+  ++scan_;
+  const PointCloud& c = *scan.cloud;
+  const Eigen::Isometry3f& t = scan.odom_from_robot;
+  PointGeometry g;
+  g.sensor_origin_m = t * scan.sensor_origin_robot_m;
+  g.tilt_axis = t.linear() * scan.tilt_axis_robot;
+  g.tilt_pivot_m = t * scan.tilt_pivot_robot_m;
+  g.robot_origin_m = t.translation();
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    ++counts_.points;
+    g.point_m = t * Eigen::Vector3f(c.x_m[k], c.y_m[k], c.z_m[k]);
+    if (!g.point_m.allFinite()) {
+      ++counts_.invalid;
+      continue;
+    }
+    const std::int32_t cx = cell_of(g.point_m.x()), cy = cell_of(g.point_m.y());
+    if (!in_window(cx, cy)) {
+      ++counts_.out_of_window;
+      continue;
+    }
+    const std::size_t i = index(cx, cy);
+    const float var = point_height_variance(config_.noise, scan.pose_covariance, g);
+    if (!fuse_point(i, g.point_m.z(), var, c.stamp_ns[k])) continue;
+    if (scan.labels == nullptr) continue;
+    const TerrainClass label = scan.labels[k];
+    if (label == TerrainClass::unknown) continue;  // no evidence, not a vote
+    float p[4] = {0.0F, 0.0F, 0.0F, 0.0F};
+    p[static_cast<std::size_t>(label) - 1] = 1.0F;
+    const float w = scan.confidence != nullptr ? std::clamp(scan.confidence[k], 0.0F, 1.0F) : 1.0F;
+    if (std::isfinite(w)) add_evidence(i, p, w, c.stamp_ns[k]);
+  }
+}
+
+void TerrainMap::update_geometry() noexcept {
+  derive_shape();
+  classify_cells();
+  check_gaps();
+}
+
+void TerrainMap::derive_shape() noexcept {
+  // Gather the known heights into a window-ordered array with a NaN border, so the
+  // neighbourhood loops below need no bounds checks and no modulo.
+  const int side = n_ + 2 * pad_;
+  for (int wy = 0; wy < n_; ++wy) {
+    float* row = &window_h_[static_cast<std::size_t>((wy + pad_) * side + pad_)];
+    for (int wx = 0; wx < n_; ++wx) {
+      const std::size_t i = window_index(wx, wy);
+      row[wx] = known(i) ? elevation_m_[i] : kNaN;
+    }
+  }
+  const float cell = config_.cell_m;
+  const int rp = radius_cells(config_.plane_radius_m, cell), rs = radius_cells(config_.step_radius_m, cell);
+  const float rp2 = (config_.plane_radius_m / cell) * (config_.plane_radius_m / cell) + 1e-3F;
+  const float rs2 = (config_.step_radius_m / cell) * (config_.step_radius_m / cell) + 1e-3F;
+  for (int wy = 0; wy < n_; ++wy) {
+    for (int wx = 0; wx < n_; ++wx) {
+      const std::size_t i = window_index(wx, wy);
+      const float* centre = &window_h_[static_cast<std::size_t>((wy + pad_) * side + wx + pad_)];
+      const float hc = *centre;
+      if (std::isnan(hc)) {
+        slope_rad_[i] = roughness_m_[i] = step_m_[i] = kNaN;
+        continue;
+      }
+      // Step: max - min of the known heights within the step circle.
+      float lo = hc, hi = hc;
+      for (int dy = -rs; dy <= rs; ++dy)
+        for (int dx = -rs; dx <= rs; ++dx) {
+          if (static_cast<float>(dx * dx + dy * dy) > rs2) continue;
+          const float h = centre[dy * side + dx];
+          if (std::isnan(h)) continue;
+          lo = std::min(lo, h);
+          hi = std::max(hi, h);
+        }
+      step_m_[i] = hi - lo;
+      // Plane z = a + b x + c y by least squares over the plane circle (x, y in cells, z
+      // relative to the centre for conditioning).
+      float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
+      for (int dy = -rp; dy <= rp; ++dy)
+        for (int dx = -rp; dx <= rp; ++dx) {
+          if (static_cast<float>(dx * dx + dy * dy) > rp2) continue;
+          const float h = centre[dy * side + dx];
+          if (std::isnan(h)) continue;
+          const auto x = static_cast<float>(dx), y = static_cast<float>(dy);
+          const float z = h - hc;
+          n += 1;
+          sx += x;
+          sy += y;
+          sz += z;
+          sxx += x * x;
+          sxy += x * y;
+          syy += y * y;
+          sxz += x * z;
+          syz += y * z;
+        }
+      Eigen::Matrix3f a;
+      a << n, sx, sy, sx, sxx, sxy, sy, sxy, syy;
+      if (n < static_cast<float>(config_.min_plane_cells) || a.determinant() < 1e-3F) {
+        slope_rad_[i] = roughness_m_[i] = kNaN;  // too few cells, or all on one line
+        continue;
+      }
+      const Eigen::Vector3f coef = a.ldlt().solve(Eigen::Vector3f(sz, sxz, syz));
+      const float gx = coef[1] / cell, gy = coef[2] / cell;  // metres per metre
+      // acos(n_z) of the plane's unit normal (-gx, -gy, 1) / |.| = atan(|gradient|).
+      slope_rad_[i] = std::atan(std::sqrt(gx * gx + gy * gy));
+      float r2 = 0;
+      for (int dy = -rp; dy <= rp; ++dy)
+        for (int dx = -rp; dx <= rp; ++dx) {
+          if (static_cast<float>(dx * dx + dy * dy) > rp2) continue;
+          const float h = centre[dy * side + dx];
+          if (std::isnan(h)) continue;
+          const float r =
+              h - hc - (coef[0] + coef[1] * static_cast<float>(dx) + coef[2] * static_cast<float>(dy));
+          r2 += r * r;
+        }
+      roughness_m_[i] = std::sqrt(r2 / n);
+    }
+  }
+}
+
+void TerrainMap::classify_cells() noexcept {
+  const RobotAbility& ab = config_.ability;
+  for (std::size_t i = 0; i < negotiability_.size(); ++i) {
+    if (!known(i) || std::isnan(step_m_[i]) || std::isnan(slope_rad_[i])) {
+      negotiability_[i] = Negotiability::unknown;  // never free
+      score_[i] = 0.0F;
+      continue;
+    }
+    // traversability_estimation's scores, s = 1 - x / x_crit.
+    const float s_step = 1.0F - step_m_[i] / ab.max_step_m;
+    const float s_slope = 1.0F - slope_rad_[i] / ab.max_slope_rad;
+    const float s_rough = 1.0F - roughness_m_[i] / ab.max_roughness_m;
+    Negotiability out = Negotiability::free;
+    float s = 0.0F;
+    if (s_step < ab.free_min_score) {
+      // A step: a plane fitted across its edge has a meaningless slope and roughness, so
+      // the step alone decides (climbable with the high-step gait, or not).
+      s = s_step;
+      out = s_step <= 0.0F ? Negotiability::obstacle : Negotiability::rough;
+    } else {
+      s = std::min({s_step, s_slope, s_rough});
+      out = s <= 0.0F               ? Negotiability::obstacle
+            : s < ab.free_min_score ? Negotiability::rough
+                                    : Negotiability::free;
+    }
+    negotiability_[i] = out;
+    score_[i] = std::clamp(s, 0.0F, 1.0F);
+  }
+}
+
+void TerrainMap::check_gaps() noexcept {
+  // From each known cell, walk outwards in 8 directions over cells that are unknown or
+  // lower than it by gap_depth_m (a hole). The walk ends at the first cell back at its
+  // level (the hole is closed) or after gap_close_radius_m (open). A closed hole wider
+  // than max_gap_m cannot be stepped over; an open one whose seen bottom lies deeper
+  // than max_step_m cannot be stepped down into. Either makes its cells a gap. A run of
+  // unknown cells that never closes is the edge of what the laser has seen: not a gap.
+  const RobotAbility& ab = config_.ability;
+  const int side = n_ + 2 * pad_;
+  static constexpr std::array<std::array<int, 2>, 8> kDirs = {
+      {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}}};
+  auto height = [&](int wx, int wy) {
+    return window_h_[static_cast<std::size_t>((wy + pad_) * side + wx + pad_)];
+  };
+  for (int wy = 0; wy < n_; ++wy) {
+    for (int wx = 0; wx < n_; ++wx) {
+      const float hc = height(wx, wy);
+      if (std::isnan(hc)) continue;
+      const float hole_below = hc - ab.gap_depth_m;
+      for (const auto& d : kDirs) {
+        const int x1 = wx + d[0], y1 = wy + d[1];
+        if (x1 < 0 || y1 < 0 || x1 >= n_ || y1 >= n_) continue;
+        const float h1 = height(x1, y1);
+        if (!std::isnan(h1) && h1 >= hole_below) continue;  // no hole starts here
+        const float len_m = config_.cell_m * ((d[0] != 0 && d[1] != 0) ? std::numbers::sqrt2_v<float> : 1.0F);
+        const int steps = std::max(1, static_cast<int>(std::floor(ab.gap_close_radius_m / len_m + 1e-4F)));
+        int j = 1;
+        bool closed = false;
+        float deepest = std::numeric_limits<float>::infinity();
+        for (; j <= steps; ++j) {
+          const int x = wx + j * d[0], y = wy + j * d[1];
+          if (x < 0 || y < 0 || x >= n_ || y >= n_) break;
+          const float h = height(x, y);
+          if (!std::isnan(h) && h >= hole_below) {
+            closed = true;
+            break;
+          }
+          if (!std::isnan(h)) deepest = std::min(deepest, h);
+        }
+        const int hole_cells = j - 1;
+        const bool gap =
+            closed ? static_cast<float>(hole_cells) * len_m > ab.max_gap_m : deepest < hc - ab.max_step_m;
+        if (!gap) continue;
+        for (int k = 1; k <= hole_cells; ++k)
+          negotiability_[window_index(wx + k * d[0], wy + k * d[1])] = Negotiability::gap;
+      }
+    }
+  }
+}
+
+double TerrainMap::spatial_step(Nanoseconds now_ns) noexcept {
+  return spatial_step(now_ns, config_.crf);
+}
+
+double TerrainMap::spatial_step(Nanoseconds now_ns, const CrfParams& params) noexcept {
+  // The feature term of each cell is -log of its Dirichlet posterior mean, from the
+  // evidence faded to now; cells with too little evidence are not nodes.
+  const float prior = config_.evidence_prior;
+  for (int wy = 0; wy < n_; ++wy) {
+    for (int wx = 0; wx < n_; ++wx) {
+      const std::size_t i = window_index(wx, wy);
+      const int node = wy * n_ + wx;
+      const float* ev = &evidence_[i * 4];
+      const float total = ev[0] + ev[1] + ev[2] + ev[3];
+      const float f = total > 0.0F ? fade(evidence_stamp_ns_[i], now_ns) : 0.0F;
+      if (total * f < config_.min_evidence) {
+        crf_.set_active(node, false);
+        continue;
+      }
+      crf_.set_active(node, true);
+      float* u = crf_.unary(node);
+      const float log_den = std::log(total * f + 4.0F * prior);
+      for (int k = 0; k < kCrfLabels; ++k) u[k] = log_den - std::log(ev[k] * f + prior);
+    }
+  }
+  crf_.init_from_unary();
+  crf_.solve(params);
+  crf_.recompute_probabilities(params);
+  for (int wy = 0; wy < n_; ++wy) {
+    for (int wx = 0; wx < n_; ++wx) {
+      const std::size_t i = window_index(wx, wy);
+      const int node = wy * n_ + wx;
+      const std::uint8_t l = crf_.label(node);
+      terrain_[i] = l == kCrfNoLabel ? TerrainClass::unknown : static_cast<TerrainClass>(l + 1);
+      const float* p = crf_.probability(node);
+      for (std::size_t k = 0; k < 4; ++k) probability_[i * 4 + k] = p[k];
+    }
+  }
+  return crf_.energy(params);
+}
+
+CellView TerrainMap::at(float x_m, float y_m, Nanoseconds now_ns) const noexcept {
+  CellView v;
+  if (!std::isfinite(x_m) || !std::isfinite(y_m)) return v;
+  const std::int32_t cx = cell_of(x_m), cy = cell_of(y_m);
+  if (!in_window(cx, cy)) return v;
+  const std::size_t i = index(cx, cy);
+  v.in_window = true;
+  v.observed = observations_[i] > 0;
+  v.elevation_m = elevation_m_[i];
+  v.variance_m2 = v.observed ? effective_variance(i) : 0.0F;
+  v.observations = observations_[i];
+  v.stamp_ns = stamp_ns_[i];
+  const float f = fade(evidence_stamp_ns_[i], now_ns);
+  for (std::size_t k = 0; k < 4; ++k) {
+    v.evidence[k] = evidence_[i * 4 + k] * f;
+    v.probability[k] = probability_[i * 4 + k];
+  }
+  v.slope_rad = slope_rad_[i];
+  v.roughness_m = roughness_m_[i];
+  v.step_m = step_m_[i];
+  v.score = score_[i];
+  v.negotiability = negotiability_[i];
+  v.terrain = terrain_[i];
+  return v;
+}
+
+Negotiability TerrainMap::negotiability_at(float x_m, float y_m) const noexcept {
+  if (!std::isfinite(x_m) || !std::isfinite(y_m)) return Negotiability::unknown;
+  const std::int32_t cx = cell_of(x_m), cy = cell_of(y_m);
+  if (!in_window(cx, cy)) return Negotiability::unknown;
+  return negotiability_[index(cx, cy)];
+}
+
+void TerrainMap::add_evidence(std::size_t i, const float* p, float weight, Nanoseconds stamp_ns) noexcept {
+  const float f = fade(evidence_stamp_ns_[i], stamp_ns);
+  for (std::size_t k = 0; k < 4; ++k) evidence_[i * 4 + k] = evidence_[i * 4 + k] * f + weight * p[k];
+  evidence_stamp_ns_[i] = std::max(evidence_stamp_ns_[i], stamp_ns);
+  ++counts_.class_evidence;
+}
+
+void TerrainMap::add_class_evidence(float x_m, float y_m, const std::array<float, 4>& p, float weight,
+                                    Nanoseconds stamp_ns) noexcept {
+  if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(weight)) {
+    ++counts_.invalid;
+    return;
+  }
+  const std::int32_t cx = cell_of(x_m), cy = cell_of(y_m);
+  if (!in_window(cx, cy)) {
+    ++counts_.out_of_window;
+    return;
+  }
+  std::array<float, 4> q{};
+  for (std::size_t k = 0; k < 4; ++k) q[k] = std::isfinite(p[k]) ? std::max(p[k], 0.0F) : 0.0F;
+  add_evidence(index(cx, cy), q.data(), std::clamp(weight, 0.0F, 1.0F), stamp_ns);
+}
+
+}  // namespace footing::mapping
