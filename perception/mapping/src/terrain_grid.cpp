@@ -22,8 +22,7 @@ std::size_t TerrainGrid::index(std::int32_t cx, std::int32_t cy) const noexcept 
   return my * static_cast<std::size_t>(n) + mx;
 }
 
-void TerrainGrid::write(float x_m, float y_m, TerrainClass terrain, float confidence,
-                        Nanoseconds stamp_ns) noexcept {
+void TerrainGrid::write(float x_m, float y_m, TerrainClass terrain, float confidence, Nanoseconds stamp_ns) noexcept {
   if (terrain == TerrainClass::unknown || !std::isfinite(x_m) || !std::isfinite(y_m)) return;
   const auto cx = static_cast<std::int32_t>(std::floor(x_m / config_.cell_m));
   const auto cy = static_cast<std::int32_t>(std::floor(y_m / config_.cell_m));
@@ -32,8 +31,7 @@ void TerrainGrid::write(float x_m, float y_m, TerrainClass terrain, float confid
   ++writes_;
 }
 
-const TerrainGrid::Cell* TerrainGrid::find(std::int32_t cx, std::int32_t cy,
-                                           Nanoseconds now_ns) const noexcept {
+const TerrainGrid::Cell* TerrainGrid::find(std::int32_t cx, std::int32_t cy, Nanoseconds now_ns) const noexcept {
   const Cell& c = cells_[index(cx, cy)];
   if (c.cx != cx || c.cy != cy || c.terrain == TerrainClass::unknown) return nullptr;
   if (now_ns - c.stamp_ns > config_.max_age_ns) return nullptr;
@@ -48,8 +46,8 @@ TerrainClass TerrainGrid::read(float x_m, float y_m, Nanoseconds now_ns, float* 
   return c != nullptr ? c->terrain : TerrainClass::unknown;
 }
 
-ZoneEstimate TerrainGrid::vote(const Eigen::Isometry3f& odom_from_robot, float x0, float x1, float y0,
-                               float y1, Nanoseconds now_ns) const noexcept {
+ZoneEstimate TerrainGrid::vote(const Eigen::Isometry3f& odom_from_robot, float x0, float x1, float y0, float y1,
+                               Nanoseconds now_ns) const noexcept {
   // Sample the rectangle at cell spacing in the robot frame; each sample reads one cell.
   std::array<std::uint32_t, kTerrainClassCount> count{};
   std::array<float, kTerrainClassCount> conf{};
