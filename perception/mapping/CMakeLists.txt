@@ -3,5 +3,5 @@
 # latest label per cell (what footingd uses today); TerrainMap (issue 14) fuses height
 # with uncertainty, class evidence over time and space (Potts CRF) and negotiability.
 footing_library(perception_mapping MODULE perception ALLOWED core EXTERNAL footing_dep::eigen
-  SOURCES src/terrain_grid.cpp src/height_noise.cpp src/potts_crf.cpp src/terrain_map.cpp
+  SOURCES src/terrain_grid.cpp src/height_noise.cpp src/potts_crf.cpp src/terrain_map.cpp src/map_readout.cpp
   PUBLIC_LIBS footing::core footing_dep::eigen)
