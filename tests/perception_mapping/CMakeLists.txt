@@ -1,1 +1,2 @@
-footing_add_test(mapping SOURCES test_terrain_grid.cpp LIBS footing::perception_mapping)
+footing_add_test(mapping SOURCES test_terrain_grid.cpp test_terrain_map.cpp test_potts_crf.cpp
+  LIBS footing::perception_mapping footing_test_alloc_counter)

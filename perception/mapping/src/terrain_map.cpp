@@ -391,12 +391,18 @@ void TerrainMap::classify_cells() noexcept {
 }
 
 void TerrainMap::check_gaps() noexcept {
-  // From each known cell, walk outwards in 8 directions over cells that are unknown or
-  // lower than it by gap_depth_m (a hole). The walk ends at the first cell back at its
-  // level (the hole is closed) or after gap_close_radius_m (open). A closed hole wider
-  // than max_gap_m cannot be stepped over; an open one whose seen bottom lies deeper
-  // than max_step_m cannot be stepped down into. Either makes its cells a gap. A run of
-  // unknown cells that never closes is the edge of what the laser has seen: not a gap.
+  // From each known cell, walk outwards in 8 directions over "hole" cells: unknown, or
+  // lower than the start by more than gap_depth_m. The walk ends at
+  //  - a cell back near the start's level (within gap_depth_m / 2): the hole is closed;
+  //    wider than max_gap_m it cannot be stepped over: a gap;
+  //  - a cell in between (lower by gap_depth_m / 2 .. gap_depth_m): a ledge, the ground
+  //    steps down and goes on; the step rule judges it, not a gap;
+  //  - gap_close_radius_m or the window's edge (open): not a gap. A seen drop deeper than
+  //    max_step_m is an obstacle at its edge by the step rule already; a run of unknown
+  //    cells that does not close is the edge of what the laser has seen, and stays
+  //    unknown (never free).
+  // The half-depth band keeps a kerb exactly gap_depth_m high from flickering into a gap
+  // with the noise of its lower side.
   const RobotAbility& ab = config_.ability;
   const int side = n_ + 2 * pad_;
   static constexpr std::array<std::array<int, 2>, 8> kDirs = {
@@ -409,6 +415,7 @@ void TerrainMap::check_gaps() noexcept {
       const float hc = height(wx, wy);
       if (std::isnan(hc)) continue;
       const float hole_below = hc - ab.gap_depth_m;
+      const float level_above = hc - 0.5F * ab.gap_depth_m;
       for (const auto& d : kDirs) {
         const int x1 = wx + d[0], y1 = wy + d[1];
         if (x1 < 0 || y1 < 0 || x1 >= n_ || y1 >= n_) continue;
@@ -417,22 +424,23 @@ void TerrainMap::check_gaps() noexcept {
         const float len_m = config_.cell_m * ((d[0] != 0 && d[1] != 0) ? std::numbers::sqrt2_v<float> : 1.0F);
         const int steps = std::max(1, static_cast<int>(std::floor(ab.gap_close_radius_m / len_m + 1e-4F)));
         int j = 1;
-        bool closed = false;
-        float deepest = std::numeric_limits<float>::infinity();
+        enum class End : std::uint8_t { open, closed, ledge } end = End::open;  // open: ran out
         for (; j <= steps; ++j) {
           const int x = wx + j * d[0], y = wy + j * d[1];
           if (x < 0 || y < 0 || x >= n_ || y >= n_) break;
           const float h = height(x, y);
-          if (!std::isnan(h) && h >= hole_below) {
-            closed = true;
+          if (std::isnan(h)) continue;
+          if (h >= level_above) {
+            end = End::closed;
             break;
           }
-          if (!std::isnan(h)) deepest = std::min(deepest, h);
+          if (h >= hole_below) {
+            end = End::ledge;
+            break;
+          }
         }
         const int hole_cells = j - 1;
-        const bool gap =
-            closed ? static_cast<float>(hole_cells) * len_m > ab.max_gap_m : deepest < hc - ab.max_step_m;
-        if (!gap) continue;
+        if (end != End::closed || static_cast<float>(hole_cells) * len_m <= ab.max_gap_m) continue;
         for (int k = 1; k <= hole_cells; ++k)
           negotiability_[window_index(wx + k * d[0], wy + k * d[1])] = Negotiability::gap;
       }
