@@ -169,7 +169,7 @@ TEST_CASE("a 12 cm kerb gives a 12 cm step: rough or obstacle by the robot's abi
     if (expected == Negotiability::obstacle) {
       REQUIRE(h.found);
       CHECK(h.kind == Negotiability::obstacle);
-      CHECK(h.distance_m == Approx(0.75F - cfg.step_radius_m).margin(0.06F));
+      CHECK(h.distance_m == Approx(0.75F - cfg.shape_radius_m).margin(0.06F));
     } else {
       CHECK_FALSE(h.found);
     }

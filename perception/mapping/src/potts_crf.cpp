@@ -21,6 +21,21 @@ struct Rng {
   }
 };
 
+// Counts the labels of the 8 neighbours of *l (r: the padded row length) into c[0..3];
+// c[4..7] collect kCrfNoLabel (0xFF & 7) and are ignored. Branch-free: this is the
+// inner loop of every solver.
+inline void count8(const std::uint8_t* l, std::ptrdiff_t r, int* c) noexcept {
+  for (int k = 0; k < 8; ++k) c[k] = 0;
+  ++c[l[-r - 1] & 7];
+  ++c[l[-r] & 7];
+  ++c[l[-r + 1] & 7];
+  ++c[l[-1] & 7];
+  ++c[l[1] & 7];
+  ++c[l[r - 1] & 7];
+  ++c[l[r] & 7];
+  ++c[l[r + 1] & 7];
+}
+
 }  // namespace
 
 PottsCrf::PottsCrf(int width, int height) : w_(std::max(width, 1)), h_(std::max(height, 1)), pw_(w_ + 2) {
@@ -30,13 +45,14 @@ PottsCrf::PottsCrf(int width, int height) : w_(std::max(width, 1)), h_(std::max(
   prob_.assign(cells * kCrfLabels, 0.0F);
   label_.assign(padded, kCrfNoLabel);
   q_.assign(padded * kCrfLabels, 0.0F);
+  dirty_.assign(padded, 0);
   const std::ptrdiff_t r = pw_;
   offsets_ = {-r - 1, -r, -r + 1, -1, 1, r - 1, r, r + 1};
 }
 
 std::size_t PottsCrf::memory_bytes() const noexcept {
   return unary_.capacity() * sizeof(float) + prob_.capacity() * sizeof(float) + label_.capacity() +
-         q_.capacity() * sizeof(float) + sizeof(*this);
+         dirty_.capacity() + q_.capacity() * sizeof(float) + sizeof(*this);
 }
 
 void PottsCrf::set_active(int i, bool on) noexcept {
@@ -54,16 +70,10 @@ void PottsCrf::set_label(int i, std::uint8_t k) noexcept {
 }
 
 int PottsCrf::count_neighbours(std::size_t p, int* m) const noexcept {
-  int n = 0;
-  for (int k = 0; k < kCrfLabels; ++k) m[k] = 0;
-  for (const std::ptrdiff_t o : offsets_) {
-    const std::uint8_t l = label_[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + o)];
-    if (l < kCrfLabels) {
-      ++m[l];
-      ++n;
-    }
-  }
-  return n;
+  int c[8];
+  count8(&label_[p], pw_, c);
+  for (int k = 0; k < kCrfLabels; ++k) m[k] = c[k];
+  return c[0] + c[1] + c[2] + c[3];
 }
 
 void PottsCrf::init_from_unary() noexcept {
@@ -89,30 +99,40 @@ int PottsCrf::solve(const CrfParams& params) noexcept {
 
 int PottsCrf::solve_icm(const CrfParams& params) noexcept {
   // Local energy of label k: alpha U(k) + beta (n - 2 m_k); the n term is the same for
-  // every k, so minimise alpha U(k) - 2 beta m_k.
+  // every k, so minimise alpha U(k) - 2 beta m_k. A cell whose neighbours did not change
+  // since its last visit is still at its optimum (ties keep the current label), so each
+  // sweep visits only cells marked dirty by a neighbour's change: the result is plain
+  // raster-order ICM, the cost after the first sweep is that of the cells still moving.
+  const float a = params.alpha, b2 = 2.0F * params.beta;
+  for (std::size_t p = 0; p < label_.size(); ++p) dirty_[p] = label_[p] != kCrfNoLabel ? 1 : 0;
   int sweeps = 0;
-  int m[kCrfLabels];
+  int m[8];
   for (; sweeps < params.icm_sweeps; ++sweeps) {
     bool changed = false;
     for (int y = 0; y < h_; ++y) {
+      const auto row = static_cast<std::size_t>((y + 1) * pw_ + 1);
       for (int x = 0; x < w_; ++x) {
-        const auto p = static_cast<std::size_t>((y + 1) * pw_ + x + 1);
+        const std::size_t p = row + static_cast<std::size_t>(x);
+        if (dirty_[p] == 0) continue;
+        dirty_[p] = 0;
         std::uint8_t& l = label_[p];
-        if (l == kCrfNoLabel) continue;
-        count_neighbours(p, m);
+        count8(&label_[p], pw_, m);
         const float* u = unary(y * w_ + x);
         std::uint8_t best = l;
-        float best_e = params.alpha * u[l] - 2.0F * params.beta * static_cast<float>(m[l]);
+        float best_e = a * u[l] - b2 * static_cast<float>(m[l]);
         for (std::uint8_t k = 0; k < kCrfLabels; ++k) {
-          const float e = params.alpha * u[k] - 2.0F * params.beta * static_cast<float>(m[k]);
+          const float e = a * u[k] - b2 * static_cast<float>(m[k]);
           if (e < best_e) {  // strictly lower: the current label wins ties, so ICM stops
             best_e = e;
             best = k;
           }
         }
-        if (best != l) {
-          l = best;
-          changed = true;
+        if (best == l) continue;
+        l = best;
+        changed = true;
+        for (const std::ptrdiff_t o : offsets_) {
+          const auto q = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(p) + o);
+          if (label_[q] != kCrfNoLabel) dirty_[q] = 1;
         }
       }
     }

@@ -35,8 +35,7 @@ void fnv(std::uint64_t& h, const T* data, std::size_t n) noexcept {
 TerrainMap::TerrainMap(const TerrainMapConfig& config)
     : config_(config),
       n_(std::max(config.cells, 16)),
-      pad_(std::max(radius_cells(config.plane_radius_m, std::max(config.cell_m, 0.005F)),
-                    radius_cells(config.step_radius_m, std::max(config.cell_m, 0.005F)))),
+      pad_(radius_cells(config.shape_radius_m, std::max(config.cell_m, 0.005F))),
       crf_(std::max(config.cells, 16), std::max(config.cells, 16)) {
   config_.cells = n_;
   config_.cell_m = std::max(config_.cell_m, 0.005F);
@@ -58,6 +57,7 @@ TerrainMap::TerrainMap(const TerrainMapConfig& config)
   probability_.resize(cells * 4);
   const auto side = static_cast<std::size_t>(n_ + 2 * pad_);
   window_h_.resize(side * side);
+  shape_rows_.resize(static_cast<std::size_t>(2 * pad_ + 1) * kShapeSums * static_cast<std::size_t>(n_));
   clear();
 }
 
@@ -94,7 +94,7 @@ std::size_t TerrainMap::memory_bytes() const noexcept {
          bytes_of(observations_) + bytes_of(scan_id_) + bytes_of(stamp_ns_) + bytes_of(evidence_stamp_ns_) +
          bytes_of(evidence_) + bytes_of(slope_rad_) + bytes_of(roughness_m_) + bytes_of(step_m_) +
          bytes_of(score_) + bytes_of(negotiability_) + bytes_of(terrain_) + bytes_of(probability_) +
-         bytes_of(window_h_) + crf_.memory_bytes() - sizeof(crf_);
+         bytes_of(window_h_) + bytes_of(shape_rows_) + crf_.memory_bytes() - sizeof(crf_);
 }
 
 std::uint64_t TerrainMap::fingerprint() const noexcept {
@@ -135,10 +135,6 @@ std::size_t TerrainMap::index(std::int32_t cx, std::int32_t cy) const noexcept {
   return my * static_cast<std::size_t>(n_) + mx;
 }
 
-std::size_t TerrainMap::window_index(int wx, int wy) const noexcept {
-  return index(ox_ + wx, oy_ + wy);
-}
-
 float TerrainMap::effective_variance(std::size_t i) const noexcept {
   return variance_m2_[i] + static_cast<float>(motion_m2_ - motion_ref_m2_[i]);
 }
@@ -158,8 +154,7 @@ void TerrainMap::move_to(const Eigen::Vector3f& robot_position_m) noexcept {
   const std::int32_t nx = cell_of(robot_position_m.x()) - n_ / 2;
   const std::int32_t ny = cell_of(robot_position_m.y()) - n_ / 2;
   if (!placed_) {
-    ox_ = nx;
-    oy_ = ny;
+    set_origin(nx, ny);
     placed_ = true;
     last_position_m_ = robot_position_m;
     return;
@@ -184,8 +179,14 @@ void TerrainMap::move_to(const Eigen::Vector3f& robot_position_m) noexcept {
     for (std::int32_t cy = r0; cy < r1; ++cy)
       for (int c = 0; c < n_; ++c) clear_cell(index(c, cy));
   }
-  ox_ = nx;
-  oy_ = ny;
+  set_origin(nx, ny);
+}
+
+void TerrainMap::set_origin(std::int32_t ox, std::int32_t oy) noexcept {
+  ox_ = ox;
+  oy_ = oy;
+  bx_ = ((ox % n_) + n_) % n_;
+  by_ = ((oy % n_) + n_) % n_;
 }
 
 bool TerrainMap::fuse_point(std::size_t i, float z_m, float var_m2, Nanoseconds stamp_ns) noexcept {
@@ -281,81 +282,118 @@ void TerrainMap::update_geometry() noexcept {
 }
 
 void TerrainMap::derive_shape() noexcept {
-  // Gather the known heights into a window-ordered array with a NaN border, so the
-  // neighbourhood loops below need no bounds checks and no modulo.
+  // Gather the known heights into a window-ordered array with a NaN border, relative to
+  // the robot's height (small numbers keep the float sums below exact enough), so the
+  // neighbourhood loops need no bounds checks and no modulo.
   const int side = n_ + 2 * pad_;
+  const float z_ref = last_position_m_.z();
   for (int wy = 0; wy < n_; ++wy) {
     float* row = &window_h_[static_cast<std::size_t>((wy + pad_) * side + pad_)];
     for (int wx = 0; wx < n_; ++wx) {
       const std::size_t i = window_index(wx, wy);
-      row[wx] = known(i) ? elevation_m_[i] : kNaN;
+      row[wx] = known(i) ? elevation_m_[i] - z_ref : kNaN;
     }
   }
+  // Plane fit z = a + b x + c y and max - min over the (2r+1)^2 square around each cell,
+  // by separable sums: a horizontal pass per padded row (kept in a ring of 2r+1 rows) and
+  // a vertical pass per cell. O(cells x r) instead of O(cells x r^2).
+  const int r = pad_;
+  const int taps = 2 * r + 1;
+  const auto nn = static_cast<std::size_t>(n_);
+  auto ring = [&](int q, int padded_row) {
+    return &shape_rows_[(static_cast<std::size_t>(padded_row % taps) * kShapeSums +
+                         static_cast<std::size_t>(q)) *
+                        nn];
+  };
+  auto horizontal = [&](int padded_row) {
+    const float* hrow = &window_h_[static_cast<std::size_t>(padded_row * side + pad_)];
+    float* m0 = ring(0, padded_row);
+    float* m1 = ring(1, padded_row);
+    float* m2 = ring(2, padded_row);
+    float* z0 = ring(3, padded_row);
+    float* z1 = ring(4, padded_row);
+    float* zz = ring(5, padded_row);
+    float* hi = ring(6, padded_row);
+    float* lo = ring(7, padded_row);
+    for (int x = 0; x < n_; ++x) {
+      float a0 = 0, a1 = 0, a2 = 0, b0 = 0, b1 = 0, c0 = 0;
+      float mx = -std::numeric_limits<float>::infinity(), mn = std::numeric_limits<float>::infinity();
+      for (int dx = -r; dx <= r; ++dx) {
+        const float h = hrow[x + dx];
+        if (std::isnan(h)) continue;
+        const auto fx = static_cast<float>(dx);
+        a0 += 1;
+        a1 += fx;
+        a2 += fx * fx;
+        b0 += h;
+        b1 += h * fx;
+        c0 += h * h;
+        mx = std::max(mx, h);
+        mn = std::min(mn, h);
+      }
+      const auto ux = static_cast<std::size_t>(x);
+      m0[ux] = a0;
+      m1[ux] = a1;
+      m2[ux] = a2;
+      z0[ux] = b0;
+      z1[ux] = b1;
+      zz[ux] = c0;
+      hi[ux] = mx;
+      lo[ux] = mn;
+    }
+  };
+  for (int pr = 0; pr < taps - 1; ++pr) horizontal(pr);
   const float cell = config_.cell_m;
-  const int rp = radius_cells(config_.plane_radius_m, cell), rs = radius_cells(config_.step_radius_m, cell);
-  const float rp2 = (config_.plane_radius_m / cell) * (config_.plane_radius_m / cell) + 1e-3F;
-  const float rs2 = (config_.step_radius_m / cell) * (config_.step_radius_m / cell) + 1e-3F;
   for (int wy = 0; wy < n_; ++wy) {
+    horizontal(wy + taps - 1);  // the ring now holds padded rows wy .. wy + 2r
+    const float* hrow = &window_h_[static_cast<std::size_t>((wy + pad_) * side + pad_)];
     for (int wx = 0; wx < n_; ++wx) {
       const std::size_t i = window_index(wx, wy);
-      const float* centre = &window_h_[static_cast<std::size_t>((wy + pad_) * side + wx + pad_)];
-      const float hc = *centre;
+      const float hc = hrow[wx];
       if (std::isnan(hc)) {
         slope_rad_[i] = roughness_m_[i] = step_m_[i] = kNaN;
         continue;
       }
-      // Step: max - min of the known heights within the step circle.
-      float lo = hc, hi = hc;
-      for (int dy = -rs; dy <= rs; ++dy)
-        for (int dx = -rs; dx <= rs; ++dx) {
-          if (static_cast<float>(dx * dx + dy * dy) > rs2) continue;
-          const float h = centre[dy * side + dx];
-          if (std::isnan(h)) continue;
-          lo = std::min(lo, h);
-          hi = std::max(hi, h);
-        }
-      step_m_[i] = hi - lo;
-      // Plane z = a + b x + c y by least squares over the plane circle (x, y in cells, z
-      // relative to the centre for conditioning).
-      float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, syy = 0, sxz = 0, syz = 0;
-      for (int dy = -rp; dy <= rp; ++dy)
-        for (int dx = -rp; dx <= rp; ++dx) {
-          if (static_cast<float>(dx * dx + dy * dy) > rp2) continue;
-          const float h = centre[dy * side + dx];
-          if (std::isnan(h)) continue;
-          const auto x = static_cast<float>(dx), y = static_cast<float>(dy);
-          const float z = h - hc;
-          n += 1;
-          sx += x;
-          sy += y;
-          sz += z;
-          sxx += x * x;
-          sxy += x * y;
-          syy += y * y;
-          sxz += x * z;
-          syz += y * z;
-        }
+      const auto ux = static_cast<std::size_t>(wx);
+      float n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, sxz = 0, syz = 0, szz = 0;
+      float mx = hc, mn = hc;
+      for (int dy = -r; dy <= r; ++dy) {
+        const int pr = wy + pad_ + dy;
+        const auto fy = static_cast<float>(dy);
+        const float m0 = ring(0, pr)[ux], m1 = ring(1, pr)[ux], z0 = ring(3, pr)[ux];
+        n += m0;
+        sx += m1;
+        sy += fy * m0;
+        sxx += ring(2, pr)[ux];
+        sxy += fy * m1;
+        syy += fy * fy * m0;
+        sz += z0;
+        sxz += ring(4, pr)[ux];
+        syz += fy * z0;
+        szz += ring(5, pr)[ux];
+        mx = std::max(mx, ring(6, pr)[ux]);
+        mn = std::min(mn, ring(7, pr)[ux]);
+      }
+      step_m_[i] = mx - mn;
+      // Heights relative to the centre cell for the fit.
+      const float szc = sz - n * hc;
+      const float sxzc = sxz - hc * sx, syzc = syz - hc * sy;
+      const float szzc = szz - 2.0F * hc * sz + n * hc * hc;
       Eigen::Matrix3f a;
       a << n, sx, sy, sx, sxx, sxy, sy, sxy, syy;
-      if (n < static_cast<float>(config_.min_plane_cells) || a.determinant() < 1e-3F) {
+      const float det = a.determinant();
+      if (n < static_cast<float>(config_.min_plane_cells) || det < 1e-3F) {
         slope_rad_[i] = roughness_m_[i] = kNaN;  // too few cells, or all on one line
         continue;
       }
-      const Eigen::Vector3f coef = a.ldlt().solve(Eigen::Vector3f(sz, sxz, syz));
+      const Eigen::Vector3f rhs(szc, sxzc, syzc);
+      const Eigen::Vector3f coef = a.inverse() * rhs;
       const float gx = coef[1] / cell, gy = coef[2] / cell;  // metres per metre
       // acos(n_z) of the plane's unit normal (-gx, -gy, 1) / |.| = atan(|gradient|).
       slope_rad_[i] = std::atan(std::sqrt(gx * gx + gy * gy));
-      float r2 = 0;
-      for (int dy = -rp; dy <= rp; ++dy)
-        for (int dx = -rp; dx <= rp; ++dx) {
-          if (static_cast<float>(dx * dx + dy * dy) > rp2) continue;
-          const float h = centre[dy * side + dx];
-          if (std::isnan(h)) continue;
-          const float r =
-              h - hc - (coef[0] + coef[1] * static_cast<float>(dx) + coef[2] * static_cast<float>(dy));
-          r2 += r * r;
-        }
-      roughness_m_[i] = std::sqrt(r2 / n);
+      // Residual sum of squares of a least-squares fit: z'z - coef' X'z.
+      const float rss = std::max(0.0F, szzc - coef.dot(rhs));
+      roughness_m_[i] = std::sqrt(rss / n);
     }
   }
 }

@@ -97,6 +97,7 @@ class PottsCrf {
   int w_, h_, pw_;
   std::vector<float> unary_;
   std::vector<std::uint8_t> label_;  // padded
+  std::vector<std::uint8_t> dirty_;  // padded: ICM revisits these
   std::vector<float> q_;             // padded mean-field marginals
   std::vector<float> prob_;
   std::array<std::ptrdiff_t, 8> offsets_{};

@@ -60,8 +60,10 @@ struct TerrainMapConfig {
   float min_evidence = 0.5F;    // a cell with less (after fading) is not a CRF node
 
   // Shape features.
-  float plane_radius_m = 0.10F;  // local plane for slope and roughness (5 x 5 cells at 4 cm)
-  float step_radius_m = 0.10F;   // step = max - min height within this circle
+  // Half-width of the square neighbourhood of the local plane (slope, roughness) and of
+  // the step (max - min height): 0.10 m = 5 x 5 cells at 4 cm, a foot's landing area with
+  // a cell of margin. A square, not a circle, so the sums are separable.
+  float shape_radius_m = 0.10F;
   int min_plane_cells = 6;
 
   RobotAbility ability;
@@ -161,9 +163,16 @@ class TerrainMap {
   [[nodiscard]] std::int32_t cell_of(float v_m) const noexcept;
   [[nodiscard]] bool in_window(std::int32_t cx, std::int32_t cy) const noexcept;
   [[nodiscard]] std::size_t index(std::int32_t cx, std::int32_t cy) const noexcept;
-  // Storage index of window cell (wx, wy), 0 <= w < n.
-  [[nodiscard]] std::size_t window_index(int wx, int wy) const noexcept;
+  // Storage index of window cell (wx, wy), 0 <= w < n: the window's origin sits at
+  // storage (bx_, by_), the rest wraps around.
+  [[nodiscard]] std::size_t window_index(int wx, int wy) const noexcept {
+    int sx = bx_ + wx, sy = by_ + wy;
+    if (sx >= n_) sx -= n_;
+    if (sy >= n_) sy -= n_;
+    return static_cast<std::size_t>(sy) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(sx);
+  }
   void clear_cell(std::size_t i) noexcept;
+  void set_origin(std::int32_t ox, std::int32_t oy) noexcept;
   [[nodiscard]] float effective_variance(std::size_t i) const noexcept;
   [[nodiscard]] bool known(std::size_t i) const noexcept;  // observed and certain enough
   [[nodiscard]] float fade(Nanoseconds from_ns, Nanoseconds to_ns) const noexcept;
@@ -177,6 +186,7 @@ class TerrainMap {
   TerrainMapConfig config_;
   int n_;
   std::int32_t ox_ = 0, oy_ = 0;
+  int bx_ = 0, by_ = 0;  // ox_, oy_ mod n_
   bool placed_ = false;
   Eigen::Vector3f last_position_m_ = Eigen::Vector3f::Zero();
   double motion_m2_ = 0.0;  // variance added so far for distance walked
@@ -194,9 +204,12 @@ class TerrainMap {
   std::vector<TerrainClass> terrain_;
   std::vector<float> probability_;  // 4 per cell
 
-  // Scratch for update_geometry, window order with a border of pad_ cells of NaN.
+  // Scratch for update_geometry: heights in window order with a border of pad_ cells of
+  // NaN, and a ring of 2 pad_ + 1 rows of horizontal sums (kShapeSums per cell).
+  static constexpr std::size_t kShapeSums = 8;
   int pad_;
   std::vector<float> window_h_;
+  std::vector<float> shape_rows_;
   PottsCrf crf_;
 };
 
