@@ -45,9 +45,9 @@ TEST_CASE("old labels fade out and the toroidal window does not alias") {
   TerrainGrid grid(cfg);
   grid.write(0.5F, 0.5F, TerrainClass::metal, 1.0F, 0);
   CHECK(grid.read(0.5F, 0.5F, 1) == TerrainClass::metal);
-  CHECK(grid.read(0.5F + 3.2F, 0.5F, 1) == TerrainClass::unknown);     // same slot, other cell
+  CHECK(grid.read(0.5F + 3.2F, 0.5F, 1) == TerrainClass::unknown);  // same slot, other cell
   CHECK(grid.read(0.5F, 0.5F, 6 * kNsPerS) == TerrainClass::unknown);  // too old
-  grid.write(0.5F, 0.5F, TerrainClass::unknown, 1.0F, 2);              // unknown never overwrites
+  grid.write(0.5F, 0.5F, TerrainClass::unknown, 1.0F, 2);  // unknown never overwrites
   CHECK(grid.read(0.5F, 0.5F, 3) == TerrainClass::metal);
   auto z = grid.zones(Eigen::Isometry3f::Identity(), ZoneLayout{}, 10 * kNsPerS);
   CHECK(z.zone[0][0].terrain == TerrainClass::unknown);
