@@ -72,8 +72,8 @@ TEST_CASE("the CRF fixes an isolated wrong label and keeps a real boundary") {
       CHECK(crf.label(y * 20 + 10) == 2);
     }
     CHECK(crf.energy(p) < e0);
-    crf.recompute_probabilities(p);
-    const float* q = crf.probability(7 * 20 + 4);
+    float q[4];
+    crf.conditional(7 * 20 + 4, p, q);
     CHECK(q[0] > 0.9F);
     CHECK(q[0] + q[1] + q[2] + q[3] == Approx(1.0F));
   }
@@ -139,7 +139,12 @@ TEST_CASE("the map's spatial step: labels from faded evidence, unknown without e
   map.add_class_evidence(0.70F + 0.02F, 0.02F, sand, 0.9F, 0);  // one wrong vote on top of grass
   map.add_class_evidence(0.70F + 0.02F, 0.02F, sand, 0.9F, 0);
   map.spatial_step(0);
-  CHECK(map.at(0.72F, 0.02F, 0).terrain == TerrainClass::grass);
+  const CellView fixed = map.at(0.72F, 0.02F, 0);
+  CHECK(fixed.terrain == TerrainClass::grass);
+  CHECK(fixed.probability[0] > 0.5F);  // recomputed from the neighbours: grass, though sand was voted
+  CHECK(fixed.probability[0] + fixed.probability[1] + fixed.probability[2] + fixed.probability[3] ==
+        Approx(1.0F));
+  CHECK(map.at(2.5F, 0.0F, 0).probability[0] == 0.0F);
   CHECK(map.at(0.98F, 0.02F, 0).terrain == TerrainClass::grass);
   CHECK(map.at(1.02F, 0.02F, 0).terrain == TerrainClass::concrete);
   CHECK(map.at(2.5F, 0.0F, 0).terrain == TerrainClass::unknown);

@@ -42,7 +42,6 @@ PottsCrf::PottsCrf(int width, int height) : w_(std::max(width, 1)), h_(std::max(
   const auto cells = static_cast<std::size_t>(w_) * static_cast<std::size_t>(h_);
   const auto padded = static_cast<std::size_t>(pw_) * static_cast<std::size_t>(h_ + 2);
   unary_.assign(cells * kCrfLabels, 0.0F);
-  prob_.assign(cells * kCrfLabels, 0.0F);
   label_.assign(padded, kCrfNoLabel);
   q_.assign(padded * kCrfLabels, 0.0F);
   dirty_.assign(padded, 0);
@@ -51,8 +50,8 @@ PottsCrf::PottsCrf(int width, int height) : w_(std::max(width, 1)), h_(std::max(
 }
 
 std::size_t PottsCrf::memory_bytes() const noexcept {
-  return unary_.capacity() * sizeof(float) + prob_.capacity() * sizeof(float) + label_.capacity() +
-         dirty_.capacity() + q_.capacity() * sizeof(float) + sizeof(*this);
+  return unary_.capacity() * sizeof(float) + label_.capacity() + dirty_.capacity() +
+         q_.capacity() * sizeof(float) + sizeof(*this);
 }
 
 void PottsCrf::set_active(int i, bool on) noexcept {
@@ -256,33 +255,27 @@ double PottsCrf::energy(const CrfParams& params) const noexcept {
   return e;
 }
 
-void PottsCrf::recompute_probabilities(const CrfParams& params) noexcept {
-  int m[kCrfLabels];
-  for (int y = 0; y < h_; ++y) {
-    for (int x = 0; x < w_; ++x) {
-      const int i = y * w_ + x;
-      const auto p = static_cast<std::size_t>((y + 1) * pw_ + x + 1);
-      float* out = &prob_[static_cast<std::size_t>(i) * kCrfLabels];
-      if (label_[p] == kCrfNoLabel) {
-        for (int k = 0; k < kCrfLabels; ++k) out[k] = 0.0F;
-        continue;
-      }
-      count_neighbours(p, m);
-      const float* u = unary(i);
-      float a[kCrfLabels];
-      float amax = -std::numeric_limits<float>::infinity();
-      for (int k = 0; k < kCrfLabels; ++k) {
-        a[k] = -params.alpha * u[k] + 2.0F * params.beta * static_cast<float>(m[k]);
-        amax = std::max(amax, a[k]);
-      }
-      float sum = 0.0F;
-      for (int k = 0; k < kCrfLabels; ++k) {
-        a[k] = std::exp(a[k] - amax);
-        sum += a[k];
-      }
-      for (int k = 0; k < kCrfLabels; ++k) out[k] = a[k] / sum;
-    }
+void PottsCrf::conditional(int i, const CrfParams& params, float* out) const noexcept {
+  const std::size_t p = pad(i);
+  if (label_[p] == kCrfNoLabel) {
+    for (int k = 0; k < kCrfLabels; ++k) out[k] = 0.0F;
+    return;
   }
+  int m[8];
+  count8(&label_[p], pw_, m);
+  const float* u = unary(i);
+  float a[kCrfLabels];
+  float amax = -std::numeric_limits<float>::infinity();
+  for (int k = 0; k < kCrfLabels; ++k) {
+    a[k] = -params.alpha * u[k] + 2.0F * params.beta * static_cast<float>(m[k]);
+    amax = std::max(amax, a[k]);
+  }
+  float sum = 0.0F;
+  for (int k = 0; k < kCrfLabels; ++k) {
+    a[k] = std::exp(a[k] - amax);
+    sum += a[k];
+  }
+  for (int k = 0; k < kCrfLabels; ++k) out[k] = a[k] / sum;
 }
 
 }  // namespace footing::mapping

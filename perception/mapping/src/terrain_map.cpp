@@ -35,7 +35,7 @@ void fnv(std::uint64_t& h, const T* data, std::size_t n) noexcept {
 TerrainMap::TerrainMap(const TerrainMapConfig& config)
     : config_(config),
       n_(std::max(config.cells, 16)),
-      pad_(radius_cells(config.shape_radius_m, std::max(config.cell_m, 0.005F))),
+      pad_(std::min(radius_cells(config.shape_radius_m, std::max(config.cell_m, 0.005F)), kMaxShapeRadius)),
       crf_(std::max(config.cells, 16), std::max(config.cells, 16)) {
   config_.cells = n_;
   config_.cell_m = std::max(config_.cell_m, 0.005F);
@@ -54,7 +54,6 @@ TerrainMap::TerrainMap(const TerrainMapConfig& config)
   score_.resize(cells);
   negotiability_.resize(cells);
   terrain_.resize(cells);
-  probability_.resize(cells * 4);
   const auto side = static_cast<std::size_t>(n_ + 2 * pad_);
   window_h_.resize(side * side);
   shape_rows_.resize(static_cast<std::size_t>(2 * pad_ + 1) * kShapeSums * static_cast<std::size_t>(n_));
@@ -65,6 +64,7 @@ void TerrainMap::clear() noexcept {
   for (std::size_t i = 0; i < elevation_m_.size(); ++i) clear_cell(i);
   std::fill(window_h_.begin(), window_h_.end(), kNaN);
   placed_ = false;
+  stepped_ = false;
   motion_m2_ = 0.0;
   scan_ = 0;
 }
@@ -77,10 +77,7 @@ void TerrainMap::clear_cell(std::size_t i) noexcept {
   scan_id_[i] = 0;
   stamp_ns_[i] = 0;
   evidence_stamp_ns_[i] = 0;
-  for (std::size_t k = 0; k < 4; ++k) {
-    evidence_[i * 4 + k] = 0.0F;
-    probability_[i * 4 + k] = 0.0F;
-  }
+  for (std::size_t k = 0; k < 4; ++k) evidence_[i * 4 + k] = 0.0F;
   slope_rad_[i] = kNaN;
   roughness_m_[i] = kNaN;
   step_m_[i] = kNaN;
@@ -93,8 +90,8 @@ std::size_t TerrainMap::memory_bytes() const noexcept {
   return sizeof(*this) + bytes_of(elevation_m_) + bytes_of(variance_m2_) + bytes_of(motion_ref_m2_) +
          bytes_of(observations_) + bytes_of(scan_id_) + bytes_of(stamp_ns_) + bytes_of(evidence_stamp_ns_) +
          bytes_of(evidence_) + bytes_of(slope_rad_) + bytes_of(roughness_m_) + bytes_of(step_m_) +
-         bytes_of(score_) + bytes_of(negotiability_) + bytes_of(terrain_) + bytes_of(probability_) +
-         bytes_of(window_h_) + bytes_of(shape_rows_) + crf_.memory_bytes() - sizeof(crf_);
+         bytes_of(score_) + bytes_of(negotiability_) + bytes_of(terrain_) + bytes_of(window_h_) +
+         bytes_of(shape_rows_) + crf_.memory_bytes() - sizeof(crf_);
 }
 
 std::uint64_t TerrainMap::fingerprint() const noexcept {
@@ -115,7 +112,6 @@ std::uint64_t TerrainMap::fingerprint() const noexcept {
   fnv(h, score_.data(), score_.size());
   fnv(h, negotiability_.data(), negotiability_.size());
   fnv(h, terrain_.data(), terrain_.size());
-  fnv(h, probability_.data(), probability_.size());
   return h;
 }
 
@@ -347,6 +343,11 @@ void TerrainMap::derive_shape() noexcept {
   for (int wy = 0; wy < n_; ++wy) {
     horizontal(wy + taps - 1);  // the ring now holds padded rows wy .. wy + 2r
     const float* hrow = &window_h_[static_cast<std::size_t>((wy + pad_) * side + pad_)];
+    // The ring's rows for this output row, once: sums[q][dy + r].
+    std::array<std::array<const float*, 2 * kMaxShapeRadius + 1>, kShapeSums> rows{};
+    for (int dy = -r; dy <= r; ++dy)
+      for (std::size_t q = 0; q < kShapeSums; ++q)
+        rows[q][static_cast<std::size_t>(dy + r)] = ring(static_cast<int>(q), wy + pad_ + dy);
     for (int wx = 0; wx < n_; ++wx) {
       const std::size_t i = window_index(wx, wy);
       const float hc = hrow[wx];
@@ -358,21 +359,21 @@ void TerrainMap::derive_shape() noexcept {
       float n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, sxz = 0, syz = 0, szz = 0;
       float mx = hc, mn = hc;
       for (int dy = -r; dy <= r; ++dy) {
-        const int pr = wy + pad_ + dy;
+        const auto t = static_cast<std::size_t>(dy + r);
         const auto fy = static_cast<float>(dy);
-        const float m0 = ring(0, pr)[ux], m1 = ring(1, pr)[ux], z0 = ring(3, pr)[ux];
+        const float m0 = rows[0][t][ux], m1 = rows[1][t][ux], z0 = rows[3][t][ux];
         n += m0;
         sx += m1;
         sy += fy * m0;
-        sxx += ring(2, pr)[ux];
+        sxx += rows[2][t][ux];
         sxy += fy * m1;
         syy += fy * fy * m0;
         sz += z0;
-        sxz += ring(4, pr)[ux];
+        sxz += rows[4][t][ux];
         syz += fy * z0;
-        szz += ring(5, pr)[ux];
-        mx = std::max(mx, ring(6, pr)[ux]);
-        mn = std::min(mn, ring(7, pr)[ux]);
+        szz += rows[5][t][ux];
+        mx = std::max(mx, rows[6][t][ux]);
+        mn = std::min(mn, rows[7][t][ux]);
       }
       step_m_[i] = mx - mn;
       // Heights relative to the centre cell for the fit.
@@ -486,11 +487,11 @@ void TerrainMap::check_gaps() noexcept {
   }
 }
 
-double TerrainMap::spatial_step(Nanoseconds now_ns) noexcept {
+int TerrainMap::spatial_step(Nanoseconds now_ns) noexcept {
   return spatial_step(now_ns, config_.crf);
 }
 
-double TerrainMap::spatial_step(Nanoseconds now_ns, const CrfParams& params) noexcept {
+int TerrainMap::spatial_step(Nanoseconds now_ns, const CrfParams& params) noexcept {
   // The feature term of each cell is -log of its Dirichlet posterior mean, from the
   // evidence faded to now; cells with too little evidence are not nodes.
   const float prior = config_.evidence_prior;
@@ -512,19 +513,25 @@ double TerrainMap::spatial_step(Nanoseconds now_ns, const CrfParams& params) noe
     }
   }
   crf_.init_from_unary();
-  crf_.solve(params);
-  crf_.recompute_probabilities(params);
+  const int sweeps = crf_.solve(params);
   for (int wy = 0; wy < n_; ++wy) {
     for (int wx = 0; wx < n_; ++wx) {
-      const std::size_t i = window_index(wx, wy);
-      const int node = wy * n_ + wx;
-      const std::uint8_t l = crf_.label(node);
-      terrain_[i] = l == kCrfNoLabel ? TerrainClass::unknown : static_cast<TerrainClass>(l + 1);
-      const float* p = crf_.probability(node);
-      for (std::size_t k = 0; k < 4; ++k) probability_[i * 4 + k] = p[k];
+      const std::uint8_t l = crf_.label(wy * n_ + wx);
+      terrain_[window_index(wx, wy)] =
+          l == kCrfNoLabel ? TerrainClass::unknown : static_cast<TerrainClass>(l + 1);
     }
   }
-  return crf_.energy(params);
+  // The recomputed probabilities are read from the CRF as it is now (at()), for the
+  // cells a reader asks for: the solve's window and parameters are kept for that.
+  step_ox_ = ox_;
+  step_oy_ = oy_;
+  step_params_ = params;
+  stepped_ = true;
+  return sweeps;
+}
+
+double TerrainMap::spatial_energy() const noexcept {
+  return stepped_ ? crf_.energy(step_params_) : 0.0;
 }
 
 CellView TerrainMap::at(float x_m, float y_m, Nanoseconds now_ns) const noexcept {
@@ -542,7 +549,6 @@ CellView TerrainMap::at(float x_m, float y_m, Nanoseconds now_ns) const noexcept
   const float f = fade(evidence_stamp_ns_[i], now_ns);
   for (std::size_t k = 0; k < 4; ++k) {
     v.evidence[k] = evidence_[i * 4 + k] * f;
-    v.probability[k] = probability_[i * 4 + k];
   }
   v.slope_rad = slope_rad_[i];
   v.roughness_m = roughness_m_[i];
@@ -550,6 +556,13 @@ CellView TerrainMap::at(float x_m, float y_m, Nanoseconds now_ns) const noexcept
   v.score = score_[i];
   v.negotiability = negotiability_[i];
   v.terrain = terrain_[i];
+  if (stepped_ && v.terrain != TerrainClass::unknown) {
+    // The cell's place in the CRF of the last spatial step (a labelled cell has not left
+    // the window since: leaving clears its label).
+    const std::int64_t wx = std::int64_t{cx} - step_ox_, wy = std::int64_t{cy} - step_oy_;
+    if (wx >= 0 && wy >= 0 && wx < n_ && wy < n_)
+      crf_.conditional(static_cast<int>(wy) * n_ + static_cast<int>(wx), step_params_, v.probability.data());
+  }
   return v;
 }
 

@@ -13,10 +13,10 @@
 //
 // Solvers: ICM (iterated conditional modes, raster order), mean field (sequential) followed
 // by ICM, and the paper's Gibbs sampler in a simulated-annealing scheme as a reference for
-// the benchmark only (far slower). After a solve, recompute_probabilities() gives each cell
-// the conditional p(y_i = k | neighbours' labels) (paper 003's recomputation after the
-// spatial step). Memory is fixed at construction; solvers allocate nothing and are
-// deterministic (the Gibbs sampler uses its own seeded generator). Not thread-safe.
+// the benchmark only (far slower). After a solve, conditional() gives a cell's
+// p(y_i = k | neighbours' labels) (paper 003's recomputation after the spatial step). Memory is fixed at
+// construction; solvers allocate nothing and are deterministic (the Gibbs sampler uses its own seeded
+// generator). Not thread-safe.
 #pragma once
 
 #include <array>
@@ -76,11 +76,10 @@ class PottsCrf {
   // E(y) of the current labels. O(cells).
   [[nodiscard]] double energy(const CrfParams& params) const noexcept;
 
-  // p(y_i = k | the neighbours' current labels) for every active cell; zeros elsewhere.
-  void recompute_probabilities(const CrfParams& params) noexcept;
-  [[nodiscard]] const float* probability(int i) const noexcept {
-    return &prob_[static_cast<std::size_t>(i) * kCrfLabels];
-  }
+  // p(y_i = k | the neighbours' current labels) of cell i into out[0..3] (paper 003's
+  // recomputation after the spatial step); zeros for an inactive cell. O(1): a map
+  // computes it for the cells it reads, not for the whole window.
+  void conditional(int i, const CrfParams& params, float* out) const noexcept;
 
   [[nodiscard]] std::size_t memory_bytes() const noexcept;
 
@@ -99,7 +98,6 @@ class PottsCrf {
   std::vector<std::uint8_t> label_;  // padded
   std::vector<std::uint8_t> dirty_;  // padded: ICM revisits these
   std::vector<float> q_;             // padded mean-field marginals
-  std::vector<float> prob_;
   std::array<std::ptrdiff_t, 8> offsets_{};
 };
 

@@ -13,8 +13,8 @@
 //                          half-life (unknown adds nothing: it is no evidence)
 //   slope, roughness, step from a local plane fit and a max-min in a small circle
 //   negotiability          unknown/free/rough/obstacle/gap from those and RobotAbility
-//   terrain, probability   the CRF's label over the window and paper 003's recomputed
-//                          class probabilities (after spatial_step)
+//   terrain                the CRF's label over the window (after spatial_step); paper
+//                          003's recomputed class probabilities are computed on read
 // See docs/terrain-map.md for every rule and its reason.
 //
 // Capacity is fixed at construction (the only allocation); every other call allocates
@@ -113,7 +113,7 @@ struct CellView {
   float score = 0.0F;  // min of the three 1 - x / x_crit, clamped to [0, 1]; 0 when unknown
   Negotiability negotiability = Negotiability::unknown;
   TerrainClass terrain = TerrainClass::unknown;  // the CRF's label
-  std::array<float, 4> probability{};            // recomputed after the CRF
+  std::array<float, 4> probability{};            // recomputed after the CRF (zeros if unlabelled)
 };
 
 class TerrainMap {
@@ -138,10 +138,13 @@ class TerrainMap {
   void update_geometry() noexcept;
 
   // The spatial step: builds the CRF from the faded class evidence of every cell, solves
-  // it with config.crf (or the given params), writes labels and recomputed probabilities.
-  // Returns the CRF's energy after the solve. O(cells x sweeps).
-  double spatial_step(Nanoseconds now_ns) noexcept;
-  double spatial_step(Nanoseconds now_ns, const CrfParams& params) noexcept;
+  // it with config.crf (or the given params) and writes the labels; a cell's recomputed
+  // probabilities are computed when it is read (at()). Returns the solver's sweeps.
+  // O(cells x sweeps).
+  int spatial_step(Nanoseconds now_ns) noexcept;
+  int spatial_step(Nanoseconds now_ns, const CrfParams& params) noexcept;
+  // The CRF energy of the last spatial step's labels (0 before the first). O(cells).
+  [[nodiscard]] double spatial_energy() const noexcept;
 
   [[nodiscard]] CellView at(float x_m, float y_m, Nanoseconds now_ns) const noexcept;
   [[nodiscard]] Negotiability negotiability_at(float x_m, float y_m) const noexcept;
@@ -202,15 +205,18 @@ class TerrainMap {
   std::vector<float> slope_rad_, roughness_m_, step_m_, score_;
   std::vector<Negotiability> negotiability_;
   std::vector<TerrainClass> terrain_;
-  std::vector<float> probability_;  // 4 per cell
 
   // Scratch for update_geometry: heights in window order with a border of pad_ cells of
   // NaN, and a ring of 2 pad_ + 1 rows of horizontal sums (kShapeSums per cell).
   static constexpr std::size_t kShapeSums = 8;
+  static constexpr int kMaxShapeRadius = 8;  // cells: shape_radius_m is clamped to it
   int pad_;
   std::vector<float> window_h_;
   std::vector<float> shape_rows_;
   PottsCrf crf_;
+  std::int32_t step_ox_ = 0, step_oy_ = 0;  // the window origin of the last spatial step
+  CrfParams step_params_;
+  bool stepped_ = false;
 };
 
 }  // namespace footing::mapping
