@@ -4,13 +4,15 @@
 //   Geometry       update_geometry (slope, roughness, step, negotiability, gaps) over the
 //                  whole 200 x 200 window, every cell known
 //   Spatial/<s>    spatial_step over the whole window, every cell a CRF node, solver s  target 3 ms
-//   WholeStep      one scan + geometry + spatial step (ICM)                    target 5 ms
+//   WholeStep/0    one scan + spatial step (ICM): paper 003's spatio-temporal step  target 5 ms
+//   WholeStep/1    the same with update_geometry between them
 //   GibbsReference the spatial step with paper 000's solver (Gibbs sampling, annealed)
 //
 // Every benchmark reports ms, vs_gibbs = its time / GibbsReference's (measured at start-up
 // of the same run: the machine is shared, ratios are what compare), budget = its time /
 // its target; the spatial ones also the CRF energy reached (energy) and energy_vs_gibbs =
-// (E - E_gibbs) / |E_gibbs| (negative: lower than the reference). memory_bytes is the map's.
+// (E - E_gibbs) / |E_gibbs| (negative: lower than the reference) on the same map as the
+// reference. memory_bytes is the map's.
 //
 // The window's class evidence is a patchwork of 0.8 m blocks of the four classes with 20 %
 // of the cells voting for a wrong class (the cell-wise classifier's error, paper 003: 82 %).
@@ -120,7 +122,15 @@ struct Fixture {
   }
 };
 
+// The spatial and geometry benchmarks and the Gibbs reference share this map (so their
+// energies are of the same problem); the scan benchmarks change their map, so they get
+// their own.
 Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+Fixture& scan_fixture() {
   static Fixture f;
   return f;
 }
@@ -190,7 +200,7 @@ void BM_GibbsReference(benchmark::State& state) {
 }
 
 void BM_ScanUpdate(benchmark::State& state) {
-  Fixture& f = fixture();
+  Fixture& f = scan_fixture();
   Timer t{state, 0.3};
   std::size_t i = 0;
   for (auto _ : state) {
@@ -227,8 +237,12 @@ void BM_Spatial(benchmark::State& state) {
   state.SetLabel(solver == CrfSolver::icm ? "icm" : "mean_field+icm");
 }
 
+// Paper 003's spatio-temporal step (its 23.9 ms: temporal update + spatial CRF + elevation):
+// one scan fused, then the spatial step. with_geometry adds update_geometry (slope,
+// roughness, step, negotiability, gaps over the whole window), which 003 does not have.
 void BM_WholeStep(benchmark::State& state) {
-  Fixture& f = fixture();
+  Fixture& f = scan_fixture();
+  const bool with_geometry = state.range(0) != 0;
   Timer t{state, 5.0};
   std::size_t i = 0;
   double e = 0;
@@ -236,13 +250,14 @@ void BM_WholeStep(benchmark::State& state) {
     const ScanInput in = input_for(f.scans[i % f.scans.size()], f.labels, f.conf);
     t.start();
     f.map.add_scan(in);
-    f.map.update_geometry();
+    if (with_geometry) f.map.update_geometry();
     (void)f.map.spatial_step(0, params(CrfSolver::icm));
     t.stop();
     e = f.map.spatial_energy();
     ++i;
   }
-  report_energy(state, e);
+  state.counters["energy"] = e;  // of its own map, which the scans changed: not comparable
+  state.SetLabel(with_geometry ? "scan+geometry+spatial" : "scan+spatial (003's step)");
 }
 
 }  // namespace
@@ -255,5 +270,5 @@ BENCHMARK(BM_Spatial)
     ->Arg(static_cast<int>(CrfSolver::mean_field))
     ->Unit(benchmark::kMillisecond)
     ->MinTime(0.5);
-BENCHMARK(BM_WholeStep)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_WholeStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK_MAIN();

@@ -56,6 +56,10 @@ TerrainMap::TerrainMap(const TerrainMapConfig& config)
   terrain_.resize(cells);
   const auto side = static_cast<std::size_t>(n_ + 2 * pad_);
   window_h_.resize(side * side);
+  hz_.assign(side * side, 0.0F);
+  mask_.assign(side * side, 0.0F);
+  shape_acc_.resize(12 * static_cast<std::size_t>(n_));
+  hole_edge_.assign(cells, 0);
   shape_rows_.resize(static_cast<std::size_t>(2 * pad_ + 1) * kShapeSums * static_cast<std::size_t>(n_));
   clear();
 }
@@ -91,7 +95,8 @@ std::size_t TerrainMap::memory_bytes() const noexcept {
          bytes_of(observations_) + bytes_of(scan_id_) + bytes_of(stamp_ns_) + bytes_of(evidence_stamp_ns_) +
          bytes_of(evidence_) + bytes_of(slope_rad_) + bytes_of(roughness_m_) + bytes_of(step_m_) +
          bytes_of(score_) + bytes_of(negotiability_) + bytes_of(terrain_) + bytes_of(window_h_) +
-         bytes_of(shape_rows_) + crf_.memory_bytes() - sizeof(crf_);
+         bytes_of(hz_) + bytes_of(mask_) + bytes_of(shape_rows_) + bytes_of(shape_acc_) +
+         bytes_of(hole_edge_) + crf_.memory_bytes() - sizeof(crf_);
 }
 
 std::uint64_t TerrainMap::fingerprint() const noexcept {
@@ -278,110 +283,121 @@ void TerrainMap::update_geometry() noexcept {
 }
 
 void TerrainMap::derive_shape() noexcept {
-  // Gather the known heights into a window-ordered array with a NaN border, relative to
-  // the robot's height (small numbers keep the float sums below exact enough), so the
-  // neighbourhood loops need no bounds checks and no modulo.
+  // Gather the known heights into window-ordered arrays with a border of pad_ cells, so the
+  // neighbourhood sums need no bounds checks and no modulo: window_h_ (NaN when unknown,
+  // for max/min and the gap check), hz_ (0 when unknown) and mask_ (1 when known). Heights
+  // are relative to the robot's (small numbers keep the float sums exact enough).
   const int side = n_ + 2 * pad_;
   const float z_ref = last_position_m_.z();
   for (int wy = 0; wy < n_; ++wy) {
-    float* row = &window_h_[static_cast<std::size_t>((wy + pad_) * side + pad_)];
+    const auto row = static_cast<std::size_t>((wy + pad_) * side + pad_);
     for (int wx = 0; wx < n_; ++wx) {
       const std::size_t i = window_index(wx, wy);
-      row[wx] = known(i) ? elevation_m_[i] - z_ref : kNaN;
+      const bool k = known(i);
+      const float h = elevation_m_[i] - z_ref;
+      const auto j = row + static_cast<std::size_t>(wx);
+      window_h_[j] = k ? h : kNaN;
+      hz_[j] = k ? h : 0.0F;
+      mask_[j] = k ? 1.0F : 0.0F;
     }
   }
   // Plane fit z = a + b x + c y and max - min over the (2r+1)^2 square around each cell,
-  // by separable sums: a horizontal pass per padded row (kept in a ring of 2r+1 rows) and
-  // a vertical pass per cell. O(cells x r) instead of O(cells x r^2).
+  // by separable sums: a horizontal pass per padded row (kept in a ring of 2r+1 rows), then
+  // a vertical pass per output row; both are plain loops over x the compiler vectorises.
+  // O(cells x r) instead of O(cells x r^2).
   const int r = pad_;
   const int taps = 2 * r + 1;
   const auto nn = static_cast<std::size_t>(n_);
-  auto ring = [&](int q, int padded_row) {
-    return &shape_rows_[(static_cast<std::size_t>(padded_row % taps) * kShapeSums +
-                         static_cast<std::size_t>(q)) *
-                        nn];
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  auto ring = [&](std::size_t q, int padded_row) {
+    return &shape_rows_[(static_cast<std::size_t>(padded_row % taps) * kShapeSums + q) * nn];
   };
   auto horizontal = [&](int padded_row) {
-    const float* hrow = &window_h_[static_cast<std::size_t>(padded_row * side + pad_)];
-    float* m0 = ring(0, padded_row);
-    float* m1 = ring(1, padded_row);
-    float* m2 = ring(2, padded_row);
-    float* z0 = ring(3, padded_row);
-    float* z1 = ring(4, padded_row);
-    float* zz = ring(5, padded_row);
-    float* hi = ring(6, padded_row);
-    float* lo = ring(7, padded_row);
-    for (int x = 0; x < n_; ++x) {
-      float a0 = 0, a1 = 0, a2 = 0, b0 = 0, b1 = 0, c0 = 0;
-      float mx = -std::numeric_limits<float>::infinity(), mn = std::numeric_limits<float>::infinity();
-      for (int dx = -r; dx <= r; ++dx) {
-        const float h = hrow[x + dx];
-        if (std::isnan(h)) continue;
-        const auto fx = static_cast<float>(dx);
-        a0 += 1;
-        a1 += fx;
-        a2 += fx * fx;
-        b0 += h;
-        b1 += h * fx;
-        c0 += h * h;
-        mx = std::max(mx, h);
-        mn = std::min(mn, h);
+    const auto base = static_cast<std::size_t>(padded_row * side + pad_);
+    float* __restrict m0 = ring(0, padded_row);
+    float* __restrict m1 = ring(1, padded_row);
+    float* __restrict m2 = ring(2, padded_row);
+    float* __restrict z0 = ring(3, padded_row);
+    float* __restrict z1 = ring(4, padded_row);
+    float* __restrict zz = ring(5, padded_row);
+    float* __restrict hi = ring(6, padded_row);
+    float* __restrict lo = ring(7, padded_row);
+    std::fill_n(ring(0, padded_row), 6 * nn, 0.0F);  // m0 .. zz are contiguous
+    std::fill_n(hi, nn, -kInf);
+    std::fill_n(lo, nn, kInf);
+    for (int dx = -r; dx <= r; ++dx) {
+      const auto fx = static_cast<float>(dx);
+      const float* __restrict mk = &mask_[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(base) + dx)];
+      const float* __restrict zk = &hz_[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(base) + dx)];
+      const float* __restrict hk =
+          &window_h_[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(base) + dx)];
+      for (std::size_t x = 0; x < nn; ++x) {
+        m0[x] += mk[x];
+        m1[x] += fx * mk[x];
+        m2[x] += fx * fx * mk[x];
+        z0[x] += zk[x];
+        z1[x] += fx * zk[x];
+        zz[x] += zk[x] * zk[x];
+        hi[x] = std::max(hi[x], hk[x]);  // NaN (unknown) as the second argument is ignored
+        lo[x] = std::min(lo[x], hk[x]);
       }
-      const auto ux = static_cast<std::size_t>(x);
-      m0[ux] = a0;
-      m1[ux] = a1;
-      m2[ux] = a2;
-      z0[ux] = b0;
-      z1[ux] = b1;
-      zz[ux] = c0;
-      hi[ux] = mx;
-      lo[ux] = mn;
     }
   };
+  enum : std::size_t { kN, kSx, kSy, kSxx, kSxy, kSyy, kSz, kSxz, kSyz, kSzz, kHi, kLo, kAcc };
+  auto acc = [&](std::size_t q) { return &shape_acc_[q * nn]; };
   for (int pr = 0; pr < taps - 1; ++pr) horizontal(pr);
   const float cell = config_.cell_m;
+  const float full = static_cast<float>(taps * taps);
+  const float gap_depth = config_.ability.gap_depth_m;
   for (int wy = 0; wy < n_; ++wy) {
     horizontal(wy + taps - 1);  // the ring now holds padded rows wy .. wy + 2r
+    std::fill_n(acc(0), kHi * nn, 0.0F);
+    std::fill_n(acc(kHi), nn, -kInf);
+    std::fill_n(acc(kLo), nn, kInf);
+    for (int dy = -r; dy <= r; ++dy) {
+      const int pr = wy + pad_ + dy;
+      const auto fy = static_cast<float>(dy);
+      // __restrict: the rows never overlap; without it the compiler assumes they might and
+      // keeps the loop scalar.
+      const float* __restrict m0 = ring(0, pr), * __restrict m1 = ring(1, pr), * __restrict m2 = ring(2, pr), * __restrict z0 = ring(3, pr), * __restrict z1 = ring(4, pr), * __restrict zz = ring(5, pr), * __restrict hi = ring(6, pr), * __restrict lo = ring(7, pr);
+      float* __restrict n = acc(kN), * __restrict sx = acc(kSx), * __restrict sy = acc(kSy), * __restrict sxx = acc(kSxx), * __restrict sxy = acc(kSxy), * __restrict syy = acc(kSyy), * __restrict sz = acc(kSz), * __restrict sxz = acc(kSxz), * __restrict syz = acc(kSyz), * __restrict szz = acc(kSzz), * __restrict mx = acc(kHi), * __restrict mn = acc(kLo);
+      for (std::size_t x = 0; x < nn; ++x) {
+        n[x] += m0[x];
+        sx[x] += m1[x];
+        sy[x] += fy * m0[x];
+        sxx[x] += m2[x];
+        sxy[x] += fy * m1[x];
+        syy[x] += fy * fy * m0[x];
+        sz[x] += z0[x];
+        sxz[x] += z1[x];
+        syz[x] += fy * z0[x];
+        szz[x] += zz[x];
+        mx[x] = std::max(mx[x], hi[x]);
+        mn[x] = std::min(mn[x], lo[x]);
+      }
+    }
     const float* hrow = &window_h_[static_cast<std::size_t>((wy + pad_) * side + pad_)];
-    // The ring's rows for this output row, once: sums[q][dy + r].
-    std::array<std::array<const float*, 2 * kMaxShapeRadius + 1>, kShapeSums> rows{};
-    for (int dy = -r; dy <= r; ++dy)
-      for (std::size_t q = 0; q < kShapeSums; ++q)
-        rows[q][static_cast<std::size_t>(dy + r)] = ring(static_cast<int>(q), wy + pad_ + dy);
+    std::uint8_t* edge = &hole_edge_[static_cast<std::size_t>(wy) * nn];
     for (int wx = 0; wx < n_; ++wx) {
       const std::size_t i = window_index(wx, wy);
+      const auto x = static_cast<std::size_t>(wx);
       const float hc = hrow[wx];
       if (std::isnan(hc)) {
         slope_rad_[i] = roughness_m_[i] = step_m_[i] = kNaN;
+        edge[x] = 0;
         continue;
       }
-      const auto ux = static_cast<std::size_t>(wx);
-      float n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, sxz = 0, syz = 0, szz = 0;
-      float mx = hc, mn = hc;
-      for (int dy = -r; dy <= r; ++dy) {
-        const auto t = static_cast<std::size_t>(dy + r);
-        const auto fy = static_cast<float>(dy);
-        const float m0 = rows[0][t][ux], m1 = rows[1][t][ux], z0 = rows[3][t][ux];
-        n += m0;
-        sx += m1;
-        sy += fy * m0;
-        sxx += rows[2][t][ux];
-        sxy += fy * m1;
-        syy += fy * fy * m0;
-        sz += z0;
-        sxz += rows[4][t][ux];
-        syz += fy * z0;
-        szz += rows[5][t][ux];
-        mx = std::max(mx, rows[6][t][ux]);
-        mn = std::min(mn, rows[7][t][ux]);
-      }
-      step_m_[i] = mx - mn;
+      const float n = acc(kN)[x], sx = acc(kSx)[x], sy = acc(kSy)[x], sz = acc(kSz)[x];
+      step_m_[i] = acc(kHi)[x] - acc(kLo)[x];
+      // Where a hole may start (an unknown cell or a drop of gap_depth_m within the
+      // square): the gap check walks only from these.
+      edge[x] = (n < full || step_m_[i] > gap_depth) ? 1 : 0;
       // Heights relative to the centre cell for the fit.
       const float szc = sz - n * hc;
-      const float sxzc = sxz - hc * sx, syzc = syz - hc * sy;
-      const float szzc = szz - 2.0F * hc * sz + n * hc * hc;
+      const float sxzc = acc(kSxz)[x] - hc * sx, syzc = acc(kSyz)[x] - hc * sy;
+      const float szzc = acc(kSzz)[x] - 2.0F * hc * sz + n * hc * hc;
       Eigen::Matrix3f a;
-      a << n, sx, sy, sx, sxx, sxy, sy, sxy, syy;
+      a << n, sx, sy, sx, acc(kSxx)[x], acc(kSxy)[x], sy, acc(kSxy)[x], acc(kSyy)[x];
       const float det = a.determinant();
       if (n < static_cast<float>(config_.min_plane_cells) || det < 1e-3F) {
         slope_rad_[i] = roughness_m_[i] = kNaN;  // too few cells, or all on one line
@@ -451,6 +467,7 @@ void TerrainMap::check_gaps() noexcept {
   };
   for (int wy = 0; wy < n_; ++wy) {
     for (int wx = 0; wx < n_; ++wx) {
+      if (hole_edge_[static_cast<std::size_t>(wy * n_ + wx)] == 0) continue;  // no hole can start here
       const float hc = height(wx, wy);
       if (std::isnan(hc)) continue;
       const float hole_below = hc - ab.gap_depth_m;

@@ -211,8 +211,10 @@ class TerrainMap {
   static constexpr std::size_t kShapeSums = 8;
   static constexpr int kMaxShapeRadius = 8;  // cells: shape_radius_m is clamped to it
   int pad_;
-  std::vector<float> window_h_;
+  std::vector<float> window_h_, hz_, mask_;
   std::vector<float> shape_rows_;
+  std::vector<float> shape_acc_;         // 12 vertical sums of one output row
+  std::vector<std::uint8_t> hole_edge_;  // window order: a hole may start here
   PottsCrf crf_;
   std::int32_t step_ox_ = 0, step_oy_ = 0;  // the window origin of the last spatial step
   CrfParams step_params_;
