@@ -1,2 +1,3 @@
 footing_add_test(mapping SOURCES test_terrain_grid.cpp test_terrain_map.cpp test_potts_crf.cpp
-  LIBS footing::perception_mapping footing_test_alloc_counter)
+  test_pose_covariance.cpp
+  LIBS footing::perception_mapping footing::perception_geometry footing_test_alloc_counter)

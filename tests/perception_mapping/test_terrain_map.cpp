@@ -117,6 +117,18 @@ TEST_CASE("the gate: outliers are counted and do not move a settled cell") {
   CHECK(map.counts().ignored_below == 1);
   CHECK(map.at(2.0F, 0.0F, 0).elevation_m == Approx(0.3F));
 
+  // A label outside TerrainClass (a corrupt input) is counted; the height still counts.
+  s.cloud.clear();
+  Point q;
+  q.x_m = 2.5F;
+  s.cloud.push_back(q);
+  s.labels.assign(1, static_cast<TerrainClass>(9));
+  s.confidence.assign(1, 1.0F);
+  map.add_scan(s.input());
+  CHECK(map.counts().invalid_label == 1);
+  CHECK(map.at(2.5F, 0.0F, 0).observed);
+  CHECK(map.at(2.5F, 0.0F, 0).evidence == std::array<float, 4>{});
+
   const auto nan = std::numeric_limits<float>::quiet_NaN();
   one_point_scan({{nan, 0.0F, 0.0F}, {50.0F, 0.0F, 0.0F}});
   CHECK(map.counts().invalid == 1);

@@ -269,6 +269,10 @@ void TerrainMap::add_scan(const ScanInput& scan) noexcept {
     if (scan.labels == nullptr) continue;
     const TerrainClass label = scan.labels[k];
     if (label == TerrainClass::unknown) continue;  // no evidence, not a vote
+    if (static_cast<std::size_t>(label) >= kTerrainClassCount) {
+      ++counts_.invalid_label;
+      continue;
+    }
     float p[4] = {0.0F, 0.0F, 0.0F, 0.0F};
     p[static_cast<std::size_t>(label) - 1] = 1.0F;
     const float w = scan.confidence != nullptr ? std::clamp(scan.confidence[k], 0.0F, 1.0F) : 1.0F;

@@ -63,6 +63,14 @@ class PoseSource {
   virtual ~PoseSource() = default;
   [[nodiscard]] virtual std::optional<Eigen::Isometry3f> world_from_robot(
       Nanoseconds stamp_ns) const noexcept = 0;
+  // The pose's uncertainty at a time: a 6x6 covariance over (x, y, z [m], roll, pitch,
+  // yaw [rad]; small rotations about the world axes), for the terrain map's height noise
+  // (mapping::PoseHeightCovariance::from_6x6). nullopt when the source does not know it:
+  // the default, so existing sources need not change.
+  [[nodiscard]] virtual std::optional<Eigen::Matrix<float, 6, 6>> pose_covariance(
+      Nanoseconds /*stamp_ns*/) const noexcept {
+    return std::nullopt;
+  }
 };
 
 struct TiltedLaserMount {

@@ -97,6 +97,7 @@ struct TerrainMapCounts {
   std::uint64_t out_of_window = 0;
   std::uint64_t invalid = 0;         // non-finite coordinates
   std::uint64_t class_evidence = 0;  // labelled observations added
+  std::uint64_t invalid_label = 0;   // a point's label outside TerrainClass: its height is kept
   std::uint64_t window_moves = 0;
 };
 
