@@ -30,11 +30,11 @@ footing_library(daemon MODULE platform
   ALLOWED core perception hal locomotion_if platform
   SOURCES command_line.cpp composition_root.cpp composition_devices.cpp composition_report.cpp
     acquisition_queues.cpp acquisition_thread.cpp replay_source.cpp device_geometry.cpp can_monitor.cpp
-    startup_inputs.cpp live_publisher.cpp live_encoders.cpp
+    startup_inputs.cpp live_publisher.cpp live_encoders.cpp frame_tree.cpp
   EXTERNAL footing_dep::nlohmann_json
   PUBLIC_LIBS footing::device_factory footing::platform footing::hal footing::locomotion_if
-    footing::onboard_core footing::live_view
-  PRIVATE_LIBS footing::tool footing::foxglove footing_dep::nlohmann_json)
+    footing::onboard_core footing::live_view footing::foxglove
+  PRIVATE_LIBS footing::tool footing_dep::nlohmann_json)
 target_compile_definitions(footing_daemon PRIVATE FOOTING_VERSION="${PROJECT_VERSION}")
 
 add_executable(footingd main.cpp)

@@ -135,7 +135,8 @@ Result<std::unique_ptr<CompositionRoot>> CompositionRoot::build(const platform::
 }
 
 Detailed<void> CompositionRoot::start_live_view() {
-  auto live = LivePublisher::start(config_.live_view, pipeline_->config());
+  auto live =
+      LivePublisher::start(config_.live_view, *pipeline_, config_.camera.width, config_.camera.height);
   if (!live) return std::unexpected(live.error());
   live_ = std::move(*live);
   live_can_tap_ = std::make_unique<LiveCanTap>(*can_sink_, *live_);
@@ -184,7 +185,7 @@ void CompositionRoot::process_scan(const LaserScan& scan, Nanoseconds t) noexcep
   ++counters_.scans_consumed;
   const onboard_core::LineResult line = pipeline_->on_scan(scan);
   if (observer_ != nullptr) observer_->on_scan(scan, line, t);
-  if (live_) live_->on_line(line);
+  if (live_) live_->on_scan(scan, line);
   pipeline_->on_can(backends_.can->counters(), backends_.can->state());
   pipeline_->poll(t, *sink_, /*zones_now=*/true);
   if (!replay_ && !scan.steps.empty()) {
@@ -218,6 +219,7 @@ void CompositionRoot::consume_inputs(Nanoseconds t) noexcept {
     pipeline_->on_image(frame->image, frame->segmented ? &frame->segments : nullptr);
     last_image_ = &frame->image;
     if (observer_ != nullptr) observer_->on_image(frame->image, t);
+    if (live_) live_->on_image(frame->image);  // copies what it keeps: the slot goes back next cycle
   }
 }
 

@@ -1,11 +1,20 @@
 // The live view's JSON: snapshots in, one message in the channel's schema out. On the
-// live view server's thread (allocates freely). The foxglove.* schemas follow
-// @foxglove/schemas' JSON Schemas for the fields we send.
+// live view server's thread (allocates freely). Every message but the health is made by
+// platform/foxglove's encoders, the ones footing-export's MCAP files are written with.
 #include "live_encoders.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstring>
+#include <memory>
+#include <vector>
+
+#include "footing/core/image.hpp"
+#include "footing/core/point_cloud.hpp"
+#include "footing/core/terrain_palette.hpp"
+#include "footing/foxglove/jpeg_encoder.hpp"
+#include "footing/foxglove/schemas.hpp"
 
 #include "footing/locomotion_if/codec.hpp"
 #include "footing/platform/log.hpp"
@@ -56,51 +65,19 @@ json status_json(const loco::PerceptionStatus& m) {
           {"dropped_camera_frames_total", m.dropped_camera_frames_total}};
 }
 
-json change_json(const loco::TerrainChange& m) {
-  return {{"distance_mm", m.distance_mm},
-          {"no_change", m.distance_mm == loco::kNoChange_mm},
-          {"distance_sigma_mm", m.distance_sigma_mm},
-          {"current_class", terrain_name(m.current_class)},
-          {"current_confidence_pct", m.current_confidence_pct},
-          {"next_class", terrain_name(m.next_class)},
-          {"next_confidence_pct", m.next_confidence_pct}};
+foxglove::LogLevel foxglove_level(platform::LogLevel l) {
+  switch (l) {
+    case platform::LogLevel::debug: return foxglove::LogLevel::debug;
+    case platform::LogLevel::info: return foxglove::LogLevel::info;
+    case platform::LogLevel::warn: return foxglove::LogLevel::warning;
+    case platform::LogLevel::error: return foxglove::LogLevel::error;
+  }
+  return foxglove::LogLevel::unknown;
 }
 
-constexpr char kBase64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-
-std::string base64(std::span<const std::byte> in) {
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const auto v = (std::to_integer<std::uint32_t>(in[i]) << 16) |
-                   (std::to_integer<std::uint32_t>(in[i + 1]) << 8) |
-                   std::to_integer<std::uint32_t>(in[i + 2]);
-    out += kBase64[(v >> 18) & 63U];
-    out += kBase64[(v >> 12) & 63U];
-    out += kBase64[(v >> 6) & 63U];
-    out += kBase64[v & 63U];
-  }
-  if (i < in.size()) {
-    std::uint32_t v = std::to_integer<std::uint32_t>(in[i]) << 16;
-    if (i + 1 < in.size()) v |= std::to_integer<std::uint32_t>(in[i + 1]) << 8;
-    out += kBase64[(v >> 18) & 63U];
-    out += kBase64[(v >> 12) & 63U];
-    out += i + 1 < in.size() ? kBase64[(v >> 6) & 63U] : '=';
-    out += '=';
-  }
-  return out;
-}
-
-int foxglove_level(platform::LogLevel l) {
-  switch (l) {  // foxglove.LogLevel: UNKNOWN 0, DEBUG 1, INFO 2, WARNING 3, ERROR 4, FATAL 5
-    case platform::LogLevel::debug: return 1;
-    case platform::LogLevel::info: return 2;
-    case platform::LogLevel::warn: return 3;
-    case platform::LogLevel::error: return 4;
-  }
-  return 0;
-}
+constexpr std::array<std::string_view, kTopicCount> kTopicKeys{
+    "health", "camera_image", "camera_overlay", "laser_scan", "points_labelled", "map_terrain", "tf",
+    "log",    "can"};
 
 }  // namespace
 
@@ -114,19 +91,13 @@ const std::string_view kHealthSchema = R"json({"title":"footing.Health","type":"
 "zones":{"type":"object","description":"the last TerrainZones sent on CAN: near/mid/far x left/right"},
 "pipeline":{"type":"object","description":"the terrain pipeline's counters"},
 "loop":{"type":"object","properties":{"cycles":{"type":"integer"},"cycle_overruns":{"type":"integer"}}},
-"live_view":{"type":"object","description":"the live view's own counters: clients, sent, dropped_slow_client, dropped_queue, refused_token"}},
+"live_view":{"type":"object","description":"the live view's own counters: clients, sent, dropped_slow_client, dropped_queue, refused_token, and per channel (channels.<topic>): published, throttled, dropped_queue, sent, dropped_slow_client"}},
 "required":["timestamp","mode"]})json";
 
-const std::string_view kCanFrameSchema = R"json({"title":"footing.CanFrame","type":"object","properties":{
-"timestamp":{"type":"object","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}},
-"id":{"type":"integer","description":"11-bit CAN identifier"},
-"name":{"type":"string","enum":["TerrainZones","TerrainChange","PerceptionStatus","unknown"]},
-"data":{"type":"string","description":"the 8 data bytes, hexadecimal"},
-"alive_counter":{"type":"integer","minimum":0,"maximum":15},
-"sent":{"type":"boolean","description":"the CAN backend took the frame"},
-"decode":{"type":"string","description":"locomotion_if's decode status: ok, or why not"},
-"message":{"type":"object","description":"the decoded signals (footing.dbc)"}},
-"required":["timestamp","id","name","data"]})json";
+std::string_view topic_key(Topic t) noexcept {
+  const auto i = static_cast<std::size_t>(t);
+  return i < kTopicKeys.size() ? kTopicKeys[i] : std::string_view("unknown");
+}
 
 live_view::Encoder health_encoder(const live_view::Server* server) {
   return [server](Nanoseconds t, std::span<const std::byte> raw, std::string& out) {
@@ -163,6 +134,19 @@ live_view::Encoder health_encoder(const live_view::Server* server) {
                         {"dropped_slow_client", c.dropped_slow_client},
                         {"dropped_queue", c.dropped_queue},
                         {"refused_token", c.refused_token}};
+      json channels = json::object();
+      for (std::size_t i = 0; i < kTopicCount; ++i) {
+        const auto id = static_cast<live_view::ChannelId>(i + 1);
+        const live_view::ChannelQueueCounters q = server->channel_counters(id);
+        const live_view::ChannelDelivery d = server->channel_delivery(id);
+        channels[std::string(topic_key(static_cast<Topic>(i)))] = {
+            {"published", q.published},
+            {"throttled", s.throttled[i]},
+            {"dropped_queue", q.dropped()},
+            {"sent", d.sent},
+            {"dropped_slow_client", d.dropped_slow_client}};
+      }
+      j["live_view"]["channels"] = std::move(channels);
     }
     out = j.dump();
     return true;
@@ -174,38 +158,10 @@ live_view::Encoder can_encoder() {
     CanSample s;
     if (!read_pod(raw, s)) return false;
     const loco::TxFrame& f = s.frame;
-    static constexpr char kHex[] = "0123456789abcdef";
-    std::string hex;
-    for (unsigned i = 0; i < f.len && i < loco::kFrameLen; ++i) {
-      hex += kHex[f.data[i] >> 4];
-      hex += kHex[f.data[i] & 15U];
-    }
-    json j{{"timestamp", time_json(t)},
-           {"id", f.id},
-           {"data", hex},
-           {"sent", s.sent},
-           {"alive_counter", loco::alive_counter(f.data)}};
-    const int offset = static_cast<int>(f.id) - static_cast<int>(s.base_id);
-    loco::DecodeStatus st = loco::DecodeStatus::ok;
-    json message = json::object();
-    if (offset == 0) {
-      loco::TerrainZones m;
-      st = loco::decode(f.data, f.len, m);
-      message = zones_json(m);
-    } else if (offset == 1) {
-      loco::TerrainChange m;
-      st = loco::decode(f.data, f.len, m);
-      message = change_json(m);
-    } else if (offset == 2) {
-      loco::PerceptionStatus m;
-      st = loco::decode(f.data, f.len, m);
-      message = status_json(m);
-    }
-    const bool known = offset >= 0 && offset < loco::kMessageCount;
-    j["name"] = known ? loco::kMessages[offset].name : "unknown";
-    j["decode"] = known ? loco::to_string(st) : "unknown id";
-    if (known && st == loco::DecodeStatus::ok) j["message"] = std::move(message);
-    out = j.dump();
+    out.clear();
+    (void)foxglove::encode_can_frame(
+        out, t, f.id, std::span<const std::uint8_t>(f.data, std::min<std::size_t>(f.len, loco::kFrameLen)),
+        s.base_id, s.sent);
     return true;
   };
 }
@@ -217,36 +173,132 @@ live_view::Encoder log_encoder() {
     const char* site = reinterpret_cast<const char*>(raw.data() + sizeof h);
     const char* text = site + h.site_len;
     const std::size_t text_len = raw.size() - sizeof h - h.site_len;
-    // error_handler_t::replace: a line cut inside a UTF-8 sequence still goes out.
-    out = json{
-        {"timestamp", time_json(t)},
-        {"level", foxglove_level(static_cast<platform::LogLevel>(h.level))},
-        {"message", std::string(text, text_len)},
-        {"name", "footingd"},
-        {"file", std::string(site, h.site_len)},
-        {"line",
-         0}}.dump(-1, ' ', false, json::error_handler_t::replace);
+    out.clear();
+    // The site is the Log's name, as in footing-export's files.
+    foxglove::encode_log(out, t, foxglove_level(static_cast<platform::LogLevel>(h.level)),
+                         std::string_view(text, text_len),
+                         h.site_len > 0 ? std::string_view(site, h.site_len) : std::string_view("footingd"));
+    return true;
+  };
+}
+
+live_view::Encoder image_encoder(int jpeg_quality) {
+  // The encoder and the image are the server thread's (one per channel): they grow to
+  // the first image's size and are reused.
+  struct State {
+    explicit State(int q) : jpeg(q) {}
+    foxglove::JpegEncoder jpeg;
+    ImageRgb8 image;
+    std::vector<TerrainClass> labels;
+  };
+  auto st = std::make_shared<State>(jpeg_quality);
+  return [st](Nanoseconds /*t*/, std::span<const std::byte> raw, std::string& out) {
+    ImageHeader h;
+    if (!read_pod(raw, h) || h.width <= 0 || h.height <= 0) return false;
+    const auto pixels = static_cast<std::size_t>(h.width) * static_cast<std::size_t>(h.height);
+    const std::size_t need = sizeof h + pixels * 3 + (h.with_labels != 0 ? pixels : 0);
+    if (raw.size() != need) return false;
+    if (st->image.width != h.width || st->image.height != h.height) st->image.resize(h.width, h.height);
+    st->image.stamp_ns = h.stamp_ns;
+    st->image.sequence = h.sequence;
+    std::memcpy(st->image.data.data(), raw.data() + sizeof h, pixels * 3);
+    if (h.with_labels != 0) {
+      st->labels.resize(pixels);
+      std::memcpy(st->labels.data(), raw.data() + sizeof h + pixels * 3, pixels);
+      (void)tint_terrain_labels(st->labels, st->image);  // the palette's colours, as footing-export's
+    }
+    auto jpeg = st->jpeg.encode(st->image);
+    if (!jpeg) return false;
+    out.clear();
+    foxglove::encode_compressed_image(out, h.stamp_ns, foxglove::kCameraFrame, *jpeg, "jpeg");
+    return true;
+  };
+}
+
+live_view::Encoder laser_scan_encoder() {
+  auto scan = std::make_shared<LaserScan>();
+  return [scan](Nanoseconds /*t*/, std::span<const std::byte> raw, std::string& out) {
+    ScanHeader h;
+    if (!read_pod(raw, h) || raw.size() != sizeof h + std::size_t{h.count} * sizeof(LaserStep)) return false;
+    scan->host_stamp_ns = h.host_stamp_ns;
+    scan->steps.resize(h.count);
+    std::memcpy(scan->steps.data(), raw.data() + sizeof h, std::size_t{h.count} * sizeof(LaserStep));
+    out.clear();
+    (void)foxglove::encode_laser_scan(out, *scan, foxglove::kLaserFrame);
     return true;
   };
 }
 
 live_view::Encoder points_encoder() {
-  return [](Nanoseconds t, std::span<const std::byte> raw, std::string& out) {
+  struct State {
+    PointCloud points;
+    std::vector<TerrainClass> labels;
+    std::vector<std::byte> scratch;
+  };
+  auto st = std::make_shared<State>();
+  return [st](Nanoseconds /*t*/, std::span<const std::byte> raw, std::string& out) {
     PointsHeader h;
-    if (!read_pod(raw, h) || raw.size() != sizeof h + std::size_t{h.count} * kPointRecordBytes) return false;
-    auto field = [](const char* name, int offset, int type) {
-      return json{{"name", name}, {"offset", offset}, {"type", type}};
-    };
-    out = json{{"timestamp", time_json(t)},
-               {"frame_id", "robot"},
-               {"pose",
-                {{"position", {{"x", 0}, {"y", 0}, {"z", 0}}},
-                 {"orientation", {{"x", 0}, {"y", 0}, {"z", 0}, {"w", 1}}}}},
-               {"point_stride", kPointRecordBytes},
-               {"fields",
-                json::array({field("x", 0, 7), field("y", 4, 7), field("z", 8, 7), field("class", 12, 1)})},
-               {"data", base64(raw.subspan(sizeof h))}}
-              .dump();
+    if (!read_pod(raw, h) || raw.size() != sizeof h + std::size_t{h.count} * sizeof(PointRecord))
+      return false;
+    PointCloud& pc = st->points;
+    pc.x_m.resize(h.count);
+    pc.y_m.resize(h.count);
+    pc.z_m.resize(h.count);
+    pc.intensity.resize(h.count);
+    st->labels.resize(h.count);
+    for (std::uint32_t i = 0; i < h.count; ++i) {
+      PointRecord r;
+      std::memcpy(&r, raw.data() + sizeof h + i * sizeof(PointRecord), sizeof r);
+      pc.x_m[i] = r.x_m;
+      pc.y_m[i] = r.y_m;
+      pc.z_m[i] = r.z_m;
+      pc.intensity[i] = r.intensity;
+      st->labels[i] = r.terrain;
+    }
+    out.clear();
+    foxglove::encode_point_cloud(out, h.reference_ns, foxglove::kRobotFrame, pc, st->labels, st->scratch);
+    return true;
+  };
+}
+
+live_view::Encoder grid_encoder() {
+  struct State {
+    std::vector<TerrainClass> terrain;
+    std::vector<std::uint8_t> confidence;
+    std::vector<std::byte> scratch;
+  };
+  auto st = std::make_shared<State>();
+  return [st](Nanoseconds /*t*/, std::span<const std::byte> raw, std::string& out) {
+    GridHeader h;
+    if (!read_pod(raw, h)) return false;
+    const std::size_t cells = h.window.side * h.window.side;
+    if (raw.size() != sizeof h + 2 * cells) return false;
+    st->terrain.resize(cells);
+    st->confidence.resize(cells);
+    std::memcpy(st->terrain.data(), raw.data() + sizeof h, cells);
+    std::memcpy(st->confidence.data(), raw.data() + sizeof h + cells, cells);
+    out.clear();
+    foxglove::encode_grid(out, foxglove::kOdomFrame,
+                          {.stamp_ns = h.window.stamp_ns,
+                           .origin_x_m = h.window.origin_x_m,
+                           .origin_y_m = h.window.origin_y_m,
+                           .cell_m = h.window.cell_m,
+                           .columns = h.window.side,
+                           .rows = h.window.side,
+                           .terrain = st->terrain,
+                           .confidence_pct = st->confidence},
+                          st->scratch);
+    return true;
+  };
+}
+
+live_view::Encoder transforms_encoder() {
+  return [](Nanoseconds /*t*/, std::span<const std::byte> raw, std::string& out) {
+    TransformsSample s;
+    if (!read_pod(raw, s) || s.count > s.transforms.size()) return false;
+    out.clear();
+    foxglove::encode_frame_transforms(out,
+                                      std::span<const foxglove::Transform>(s.transforms.data(), s.count));
     return true;
   };
 }

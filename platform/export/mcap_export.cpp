@@ -8,27 +8,13 @@
 
 #include <Eigen/Geometry>
 
+#include "footing/daemon/frame_tree.hpp"
+
 namespace footing::exporter {
 
 namespace fg = footing::foxglove;
 
 namespace {
-
-fg::Transform to_transform(const Eigen::Isometry3f& parent_from_child, Nanoseconds t, std::string_view parent,
-                           std::string_view child) {
-  const Eigen::Quaternionf q(parent_from_child.rotation());
-  const Eigen::Vector3f p = parent_from_child.translation();
-  return {t,
-          parent,
-          child,
-          static_cast<double>(p.x()),
-          static_cast<double>(p.y()),
-          static_cast<double>(p.z()),
-          static_cast<double>(q.x()),
-          static_cast<double>(q.y()),
-          static_cast<double>(q.z()),
-          static_cast<double>(q.w())};
-}
 
 // logfmt value of `key=` in a footingd log line: bare or "quoted" (no unescaping: the
 // quotes' content is shown as written).
@@ -95,9 +81,7 @@ void McapExport::put(fg::Channel c, Nanoseconds t) noexcept {
 }
 
 void McapExport::write_static_transforms(Nanoseconds t) noexcept {
-  const auto& cfg = root_.pipeline()->config();
-  const fg::Transform tf[] = {
-      to_transform(cfg.camera_from_robot.inverse(), t, fg::kRobotFrame, fg::kCameraFrame)};
+  const fg::Transform tf[] = {daemon::camera_transform(root_.pipeline()->config(), t)};
   json_.clear();
   fg::encode_frame_transforms(json_, tf);
   put(fg::Channel::transforms, t);
@@ -110,28 +94,10 @@ void McapExport::on_scan(const LaserScan& scan, const onboard_core::LineResult& 
   counters_.steps_without_range += fg::encode_laser_scan(json_, scan, fg::kLaserFrame);
   put(fg::Channel::laser_scan, stamp);
 
-  const auto* pipeline = root_.pipeline();
   const bool have_points = line.points != nullptr && !line.points->empty();
-  // Where the robot and the (nodding) scanner were: odom -> base_link at the scan's time,
-  // base_link -> laser at the tilt of the line's middle point (the tilt model's angle).
-  std::array<fg::Transform, 3> tf{};
-  std::size_t n = 0;
-  tf[n++] = to_transform(pipeline->odom_from_robot(stamp), stamp, fg::kOdomFrame, fg::kRobotFrame);
-  if (have_points) {
-    const auto& mount = pipeline->config().laser_mount;
-    const float tilt = line.points->tilt_rad[line.points->size() / 2];
-    const Eigen::Isometry3f robot_from_laser = mount.robot_from_tilt_base *
-                                               Eigen::AngleAxisf(tilt, mount.tilt_axis.normalized()) *
-                                               mount.tilted_from_scanner;
-    tf[n++] = to_transform(robot_from_laser, stamp, fg::kRobotFrame, fg::kLaserFrame);
-    if (line.reference_ns != stamp) {
-      // The cloud is in base_link at the image's time: the viewer needs odom there too.
-      tf[n++] = to_transform(pipeline->odom_from_robot(line.reference_ns), line.reference_ns, fg::kOdomFrame,
-                             fg::kRobotFrame);
-    }
-  } else {
-    ++counters_.scans_without_points;
-  }
+  std::array<fg::Transform, daemon::kMaxScanTransforms> tf{};
+  const std::size_t n = daemon::scan_transforms(*root_.pipeline(), scan, line, tf);
+  if (!have_points) ++counters_.scans_without_points;
   json_.clear();
   fg::encode_frame_transforms(json_, std::span<const fg::Transform>(tf.data(), n));
   put(fg::Channel::transforms, stamp);
@@ -179,35 +145,18 @@ void McapExport::write_overlay(Nanoseconds t) noexcept {
 // The map around the robot: the whole window the grid can hold, centred on the robot's
 // cell, read cell by cell (labels older than the grid's max age read as unknown).
 void McapExport::write_map(Nanoseconds t) noexcept {
-  const auto& grid = root_.pipeline()->grid();
-  const auto& gc = grid.config();
-  const auto side = static_cast<std::size_t>(std::max(gc.cells, 1));
-  const auto cell = static_cast<double>(gc.cell_m);
-  const Eigen::Vector3f robot = root_.pipeline()->odom_from_robot(t).translation();
-  const double x0 =
-      (std::floor(static_cast<double>(robot.x()) / cell) - static_cast<double>(side / 2)) * cell;
-  const double y0 =
-      (std::floor(static_cast<double>(robot.y()) / cell) - static_cast<double>(side / 2)) * cell;
-  cells_.assign(side * side, TerrainClass::unknown);
-  confidence_.assign(side * side, 0);
-  for (std::size_t r = 0; r < side; ++r) {
-    for (std::size_t c = 0; c < side; ++c) {
-      float conf = 0.0F;
-      const auto x = static_cast<float>(x0 + (static_cast<double>(c) + 0.5) * cell);
-      const auto y = static_cast<float>(y0 + (static_cast<double>(r) + 0.5) * cell);
-      const TerrainClass k = grid.read(x, y, t, &conf);
-      cells_[r * side + c] = k;
-      confidence_[r * side + c] = static_cast<std::uint8_t>(std::clamp(std::lround(conf * 100.0F), 0L, 100L));
-    }
-  }
+  const daemon::MapWindow w = daemon::map_window(*root_.pipeline(), t);
+  cells_.assign(w.side * w.side, TerrainClass::unknown);
+  confidence_.assign(w.side * w.side, 0);
+  daemon::read_map_rows(*root_.pipeline(), w, 0, w.side, cells_, confidence_);
   json_.clear();
   fg::encode_grid(json_, fg::kOdomFrame,
                   {.stamp_ns = t,
-                   .origin_x_m = x0,
-                   .origin_y_m = y0,
-                   .cell_m = cell,
-                   .columns = side,
-                   .rows = side,
+                   .origin_x_m = w.origin_x_m,
+                   .origin_y_m = w.origin_y_m,
+                   .cell_m = w.cell_m,
+                   .columns = w.side,
+                   .rows = w.side,
                    .terrain = cells_,
                    .confidence_pct = confidence_},
                   scratch_);
@@ -220,7 +169,8 @@ void McapExport::on_can_frame(const loco::TxFrame& frame, bool sent) noexcept {
   const Nanoseconds t = root_.pipeline_now_ns(0);
   json_.clear();
   const std::uint16_t base = root_.pipeline()->config().can_base_id;
-  if (!fg::encode_can_frame(json_, t, frame.id, std::span<const std::uint8_t>(frame.data, frame.len), base)) {
+  if (!fg::encode_can_frame(json_, t, frame.id, std::span<const std::uint8_t>(frame.data, frame.len), base,
+                            sent)) {
     ++counters_.can_undecoded;
   }
   put(fg::Channel::can, t);

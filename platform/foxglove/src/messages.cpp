@@ -245,7 +245,7 @@ void status_signals(JsonOut& j, const loco::PerceptionStatus& s) {
 }  // namespace
 
 bool encode_can_frame(std::string& out, Nanoseconds stamp_ns, std::uint32_t id,
-                      std::span<const std::uint8_t> data, std::uint16_t base_id) {
+                      std::span<const std::uint8_t> data, std::uint16_t base_id, bool sent) {
   static constexpr char kHex[] = "0123456789abcdef";
   std::string hex;
   for (const std::uint8_t b : data) {
@@ -271,6 +271,7 @@ bool encode_can_frame(std::string& out, Nanoseconds stamp_ns, std::uint32_t id,
   j.key("message").string(ours ? loco::kMessages[kind].name : "unknown");
   j.key("decode").string(ours ? loco::to_string(st) : "not_ours");
   if (ours && data.size() >= 2) j.key("counter").integer(loco::alive_counter(data.data()));
+  j.key("sent").boolean(sent);
   j.key("signals").begin_object();
   if (ours && st == loco::DecodeStatus::ok) {
     if (kind == 0) zone_signals(j, zones);

@@ -18,6 +18,8 @@ struct Server::Channel {
   ChannelInfo info;
   Encoder encode;
   ChannelQueue queue;
+  // What became of its drained messages (the server's thread writes, anyone reads).
+  std::atomic<std::uint64_t> sent{0}, dropped_slow{0}, encode_errors{0};
 };
 
 // Everything the server's thread owns, plus the counters others read.
@@ -112,6 +114,7 @@ struct Server::Session {
           payload.clear();
           if (!ch->encode(stamp_ns, raw, payload)) {
             encode_errors.fetch_add(1, std::memory_order_relaxed);
+            ch->encode_errors.fetch_add(1, std::memory_order_relaxed);
             return;
           }
           body = std::as_bytes(std::span<const char>(payload.data(), payload.size()));
@@ -127,9 +130,11 @@ struct Server::Session {
             if (ok) {
               ++stat(c).sent;
               sent.fetch_add(1, std::memory_order_relaxed);
+              ch->sent.fetch_add(1, std::memory_order_relaxed);
             } else {
               ++stat(c).dropped;
               dropped_slow.fetch_add(1, std::memory_order_relaxed);
+              ch->dropped_slow.fetch_add(1, std::memory_order_relaxed);
             }
           }
         }
@@ -237,6 +242,13 @@ ServerCounters Server::counters() const noexcept {
 ChannelQueueCounters Server::channel_counters(ChannelId id) const noexcept {
   if (id == 0 || id > channels_.size()) return {};
   return channels_[id - 1]->queue.counters();
+}
+
+ChannelDelivery Server::channel_delivery(ChannelId id) const noexcept {
+  if (id == 0 || id > channels_.size()) return {};
+  const Channel& c = *channels_[id - 1];
+  constexpr auto r = std::memory_order_relaxed;
+  return {c.sent.load(r), c.dropped_slow.load(r), c.encode_errors.load(r)};
 }
 
 std::vector<ClientStats> Server::clients() const {

@@ -73,7 +73,8 @@ void encode_log(std::string& out, Nanoseconds stamp_ns, LogLevel level, std::str
 // (base_id + 0..2; locomotion_if/footing.dbc); other ids are written with message
 // "unknown" and decode "not_ours". Returns false when the frame is the contract's but
 // did not decode (wrong length, bad E2E CRC, a value the contract does not define).
+// `sent`: whether the CAN backend took the frame.
 bool encode_can_frame(std::string& out, Nanoseconds stamp_ns, std::uint32_t id,
-                      std::span<const std::uint8_t> data, std::uint16_t base_id);
+                      std::span<const std::uint8_t> data, std::uint16_t base_id, bool sent = true);
 
 }  // namespace footing::foxglove

@@ -82,6 +82,14 @@ struct ServerCounters {
   std::uint64_t encode_errors = 0;
 };
 
+// One channel's drained messages: sent to a subscription, or dropped for a slow viewer
+// (per subscription, as ServerCounters counts them), or not encodable.
+struct ChannelDelivery {
+  std::uint64_t sent = 0;
+  std::uint64_t dropped_slow_client = 0;
+  std::uint64_t encode_errors = 0;
+};
+
 struct ClientStats {
   std::uint64_t id = 0;
   std::string remote;
@@ -116,6 +124,8 @@ class Server {
   [[nodiscard]] ServerCounters counters() const noexcept;
   // The queue's counters of one channel (zeros for an unknown id).
   [[nodiscard]] ChannelQueueCounters channel_counters(ChannelId id) const noexcept;
+  // What the server's thread did with channel `id`'s messages (zeros for an unknown id).
+  [[nodiscard]] ChannelDelivery channel_delivery(ChannelId id) const noexcept;
   [[nodiscard]] std::size_t channel_count() const noexcept { return channels_.size(); }
   // Every client since start (open and closed). Takes a lock the server's thread holds
   // briefly; not for the real-time loop.
