@@ -3,6 +3,7 @@
 // with the live view on, any free port, a token); a client without the token is refused;
 // Foxglove's client subscribes to every advertised channel and checks what arrives: the
 // count, that each payload is JSON of the advertised schema, and stamps that never go back.
+// The topics are footing-export's (one Foxglove layout for the MCAP file and the live view).
 //
 // Run by ctest (live_view_js) as: node --test tests/js/ws  with FOOTINGD and
 // FOOTING_SOURCE_DIR set. Installed by scripts/setup (npm ci).
@@ -20,13 +21,27 @@ import WebSocket from "ws";
 const FOOTINGD = process.env.FOOTINGD;
 const SOURCE = process.env.FOOTING_SOURCE_DIR;
 const TOKEN = "live-view-test-token";
-const WANT = 5; // messages per channel
+// Messages per channel before the check: at least two, so the stamps can be compared
+// (the map comes at 1 Hz, the overlay at 2 Hz; log lines come when footingd writes one).
+const WANT = { "/log": 1 };
+const want = (topic) => WANT[topic] ?? 3;
+// The live view's topics and schemas: footing-export's (platform/foxglove), plus /health.
 const EXPECTED = {
-  "/footing/health": "footing.Health",
-  "/footing/can": "footing.CanFrame",
-  "/footing/log": "foxglove.Log",
-  "/footing/points": "foxglove.PointCloud",
+  "/health": "footing.Health",
+  "/camera/image": "foxglove.CompressedImage",
+  "/camera/overlay": "foxglove.CompressedImage",
+  "/laser/scan": "foxglove.LaserScan",
+  "/points/labelled": "foxglove.PointCloud",
+  "/map/terrain": "foxglove.Grid",
+  "/tf": "foxglove.FrameTransforms",
+  "/log": "foxglove.Log",
+  "/can": "footing.CanFrame",
 };
+// Channels whose messages keep their data's own stamp while the frame carries when the
+// loop published them (the cloud is expressed at an image time that can be older than
+// the scan; the overlay is the newest image, shown again at the overlay's rate).
+const OWN_STAMP = new Set(["/points/labelled", "/camera/overlay"]);
+const FRAMES = new Set(["odom", "base_link", "laser", "camera"]);
 
 function simConfig(dir) {
   const examples = path.join(SOURCE, "platform", "packaging", "examples");
@@ -74,36 +89,82 @@ function refusedStatus(url) {
   });
 }
 
+const stampOf = (m) => (m.transforms ? m.transforms[0].timestamp : m.timestamp);
+
+function checkTime(what, t) {
+  assert.equal(typeof t?.sec, "number", `${what}: timestamp.sec`);
+  assert.ok(t.nsec >= 0 && t.nsec < 1e9, `${what}: timestamp.nsec`);
+}
+
 function checkPayload(schemaName, msg) {
-  assert.equal(typeof msg.timestamp?.sec, "number", `${schemaName}: timestamp.sec`);
-  assert.ok(msg.timestamp.nsec >= 0 && msg.timestamp.nsec < 1e9, `${schemaName}: timestamp.nsec`);
+  if (schemaName !== "foxglove.FrameTransforms") checkTime(schemaName, msg.timestamp);
   switch (schemaName) {
     case "footing.Health":
       assert.ok(["normal", "laser_only", "no_laser"].includes(msg.mode));
       assert.equal(typeof msg.pipeline.scans, "number");
       assert.equal(typeof msg.live_view.dropped_slow_client, "number");
+      // Per channel: what was queued, throttled, dropped by a queue, sent and dropped for a viewer.
+      assert.equal(Object.keys(msg.live_view.channels).length, Object.keys(EXPECTED).length);
+      for (const c of Object.values(msg.live_view.channels)) {
+        for (const k of ["published", "throttled", "dropped_queue", "sent", "dropped_slow_client"]) {
+          assert.equal(typeof c[k], "number", k);
+        }
+      }
       break;
     case "footing.CanFrame":
-      assert.ok(["TerrainZones", "TerrainChange", "PerceptionStatus"].includes(msg.name), msg.name);
+      assert.ok(["TerrainZones", "TerrainChange", "PerceptionStatus"].includes(msg.message), msg.message);
       assert.equal(msg.decode, "ok");
       assert.match(msg.data, /^[0-9a-f]{16}$/);
-      assert.equal(typeof msg.message, "object");
+      assert.equal(typeof msg.signals, "object");
+      assert.equal(msg.sent, true);
       break;
     case "foxglove.Log":
       assert.ok(msg.level >= 1 && msg.level <= 4);
       assert.equal(typeof msg.message, "string");
-      assert.equal(msg.name, "footingd");
-      assert.ok(msg.file.length > 0);
+      assert.ok(msg.name.length > 0, "the log site");
       break;
     case "foxglove.PointCloud": {
-      assert.equal(msg.point_stride, 13);
+      assert.equal(msg.frame_id, "base_link");
+      assert.equal(msg.point_stride, 20);
       assert.deepEqual(msg.fields.map((f) => [f.name, f.offset, f.type]),
-                       [["x", 0, 7], ["y", 4, 7], ["z", 8, 7], ["class", 12, 1]]);
+                       [["x", 0, 7], ["y", 4, 7], ["z", 8, 7], ["intensity", 12, 7], ["class", 16, 1],
+                        ["red", 17, 1], ["green", 18, 1], ["blue", 19, 1]]);
       const data = Buffer.from(msg.data, "base64");
-      assert.equal(data.length % 13, 0);
-      for (let i = 12; i < data.length; i += 13) assert.ok(data[i] <= 4, "terrain class 0..4");
+      assert.equal(data.length % 20, 0);
+      for (let i = 16; i < data.length; i += 20) assert.ok(data[i] <= 4, "terrain class 0..4");
       break;
     }
+    case "foxglove.CompressedImage": {
+      assert.equal(msg.format, "jpeg");
+      assert.equal(msg.frame_id, "camera");
+      const data = Buffer.from(msg.data, "base64");
+      assert.ok(data.length > 4 && data[0] === 0xff && data[1] === 0xd8, "a JPEG (SOI marker)");
+      break;
+    }
+    case "foxglove.LaserScan":
+      assert.equal(msg.frame_id, "laser");
+      assert.ok(msg.ranges.length > 0);
+      assert.equal(msg.intensities.length, msg.ranges.length);
+      assert.ok(msg.end_angle > msg.start_angle);
+      break;
+    case "foxglove.Grid": {
+      assert.equal(msg.frame_id, "odom");
+      assert.ok(msg.column_count > 0);
+      assert.equal(msg.cell_stride, 6);
+      assert.equal(msg.row_stride, msg.column_count * 6);
+      const data = Buffer.from(msg.data, "base64");
+      assert.equal(data.length, msg.row_stride * msg.column_count, "a square window");
+      break;
+    }
+    case "foxglove.FrameTransforms":
+      assert.ok(msg.transforms.length >= 2, "odom -> base_link and base_link -> camera at least");
+      for (const t of msg.transforms) {
+        checkTime("transform", t.timestamp);
+        assert.ok(FRAMES.has(t.parent_frame_id) && FRAMES.has(t.child_frame_id), `${t.parent_frame_id} -> ${t.child_frame_id}`);
+        assert.ok(Math.abs(Math.hypot(t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w) - 1) < 1e-3);
+      }
+      assert.ok(msg.transforms.some((t) => t.child_frame_id === "camera"), "the camera's mount in every message");
+      break;
     default:
       assert.fail(`unexpected schema ${schemaName}`);
   }
@@ -147,21 +208,24 @@ test("footingd's live view, seen by @foxglove/ws-protocol's client", { timeout: 
         const text = decoder.decode(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
         s.stamps.push(timestamp);
         s.messages.push(JSON.parse(text));
-        if ([...bySub.values()].every((v) => v.messages.length >= WANT)) resolve();
+        if ([...bySub.values()].every((v) => v.messages.length >= want(v.channel.topic))) resolve();
       });
       client.on("close", () => reject(new Error("the server closed the connection")));
     });
     client.close();
 
     for (const { channel, stamps, messages } of bySub.values()) {
-      assert.ok(messages.length >= WANT, `${channel.topic}: ${messages.length} messages`);
+      assert.ok(messages.length >= want(channel.topic), `${channel.topic}: ${messages.length} messages`);
       for (let i = 1; i < stamps.length; ++i) {
         assert.ok(stamps[i] >= stamps[i - 1], `${channel.topic}: stamp ${stamps[i]} after ${stamps[i - 1]}`);
       }
       messages.forEach((m, i) => {
         checkPayload(channel.schemaName, m);
-        // The frame's stamp is the message's own time.
-        assert.equal(BigInt(m.timestamp.sec) * 1_000_000_000n + BigInt(m.timestamp.nsec), stamps[i]);
+        // The frame's stamp is the message's own time (but for the two that keep their data's).
+        const t = stampOf(m);
+        if (!OWN_STAMP.has(channel.topic)) {
+          assert.equal(BigInt(t.sec) * 1_000_000_000n + BigInt(t.nsec), stamps[i], channel.topic);
+        }
       });
     }
 
@@ -172,7 +236,7 @@ test("footingd's live view, seen by @foxglove/ws-protocol's client", { timeout: 
     assert.ok(summary, "no live_view.summary line");
     assert.equal(field(summary, "clients"), "1");
     assert.equal(field(summary, "refused_token"), "2");
-    assert.ok(Number(field(summary, "messages_sent")) >= 4 * WANT);
+    assert.ok(Number(field(summary, "messages_sent")) >= channels.length);
   } finally {
     if (d.child.exitCode === null) d.child.kill("SIGKILL");
     fs.rmSync(dir, { recursive: true, force: true });
