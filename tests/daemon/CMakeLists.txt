@@ -27,7 +27,11 @@ if(FOOTING_WITH_SIM)
   # The loop with the live view and a viewer that never reads (issue 16).
   footing_add_test(daemon_live_view SOURCES test_live_view_loop.cpp
     LIBS footing::daemon footing_test_alloc_counter footing_test_ws_client LABELS "daemon;live_view")
-  list(APPEND daemon_sim_tests footingd footingd_inputs daemon_live_view)
+  # The overlay made from the publisher's copy of a frame, never its reused slot.
+  footing_add_test(daemon_live_view_frames SOURCES test_live_view_frames.cpp
+    LIBS footing::daemon footing_test_alloc_counter footing_test_ws_client footing_dep::turbojpeg
+      footing_dep::nlohmann_json LABELS "daemon;live_view")
+  list(APPEND daemon_sim_tests footingd footingd_inputs daemon_live_view daemon_live_view_frames)
 else()
   add_test(NAME footingd_refuses_sim
     COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:footingd>

@@ -18,13 +18,13 @@ TEST_CASE("serverInfo and advertise carry what Foxglove reads") {
   CHECK(info["sessionId"] == "s1");
 
   const std::vector<ChannelInfo> channels{
-      {1, "/footing/health", "json", "footing.Health", "{\"type\":\"object\"}", "jsonschema"},
-      {2, "/footing/log", "json", "foxglove.Log", "{}", "jsonschema"}};
+      {1, "/health", "json", "footing.Health", "{\"type\":\"object\"}", "jsonschema"},
+      {2, "/log", "json", "foxglove.Log", "{}", "jsonschema"}};
   const json adv = json::parse(advertise_json(channels));
   CHECK(adv["op"] == "advertise");
   REQUIRE(adv["channels"].size() == 2);
   CHECK(adv["channels"][0]["id"] == 1);
-  CHECK(adv["channels"][0]["topic"] == "/footing/health");
+  CHECK(adv["channels"][0]["topic"] == "/health");
   CHECK(adv["channels"][0]["encoding"] == "json");
   CHECK(adv["channels"][0]["schemaName"] == "footing.Health");
   CHECK(adv["channels"][0]["schema"] == "{\"type\":\"object\"}");

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "footing/live_view/server.hpp"
+#include "eventually.hpp"
 #include "ws_test_client.hpp"
 
 using namespace footing::live_view;
@@ -18,19 +19,9 @@ using nlohmann::json;
 using test::Frame;
 using test::TestClient;
 
-namespace {
+using footing::test::eventually;
 
-// Waits for a condition the server's thread brings about (bounded: a hung server fails
-// the test instead of hanging it). Not a timed assertion: only the condition is checked.
-template <typename F>
-bool eventually(F&& condition) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!condition()) {
-    if (std::chrono::steady_clock::now() > deadline) return false;
-    std::this_thread::yield();
-  }
-  return true;
-}
+namespace {
 
 std::span<const std::byte> bytes_of(const std::string& s) {
   return std::as_bytes(std::span<const char>(s.data(), s.size()));
@@ -86,8 +77,8 @@ std::uint64_t le(const std::string& s, std::size_t at, std::size_t n) {
 
 TEST_CASE("the handshake selects foxglove.websocket.v1; serverInfo, then advertise with every channel") {
   Server server;
-  const ChannelId health = server.add_channel(spec("/footing/health", "footing.Health"));
-  const ChannelId log = server.add_channel(spec("/footing/log", "foxglove.Log"));
+  const ChannelId health = server.add_channel(spec("/health", "footing.Health"));
+  const ChannelId log = server.add_channel(spec("/log", "foxglove.Log"));
   CHECK(health == 1);
   CHECK(log == 2);
   REQUIRE(server.start(any_port()));
@@ -97,7 +88,7 @@ TEST_CASE("the handshake selects foxglove.websocket.v1; serverInfo, then adverti
   CHECK(c.response_headers().find("Sec-WebSocket-Protocol: foxglove.websocket.v1") != std::string::npos);
   REQUIRE(adv["channels"].size() == 2);
   CHECK(adv["channels"][0]["id"] == health);
-  CHECK(adv["channels"][0]["topic"] == "/footing/health");
+  CHECK(adv["channels"][0]["topic"] == "/health");
   CHECK(adv["channels"][1]["schemaName"] == "foxglove.Log");
   CHECK(eventually([&] { return server.counters().clients_connected == 1; }));
 }

@@ -30,7 +30,7 @@ using SubscriptionId = std::uint32_t;  // chosen by the client
 // What a channel advertises.
 struct ChannelInfo {
   ChannelId id = 0;
-  std::string topic;              // "/footing/health"
+  std::string topic;              // "/health"
   std::string encoding = "json";  // the payload's message encoding
   std::string schema_name;        // "foxglove.Log"
   std::string schema;             // the schema text (JSON Schema for json)

@@ -3,7 +3,7 @@
 // or @foxglove/ws-protocol's client) subscribes and receives.
 //
 //   live_view::Server server;
-//   const ChannelId health = server.add_channel({.topic = "/footing/health", .schema_name = "footing.Health",
+//   const ChannelId health = server.add_channel({.topic = "/health", .schema_name = "footing.Health",
 //                                               .schema = kHealthSchema});
 //   if (auto s = server.start({.port = 8765}); !s) { ... s.error().message ... }
 //   server.publish(health, stamp_ns, bytes);   // from any thread, never blocks
