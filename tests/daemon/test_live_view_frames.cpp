@@ -61,7 +61,8 @@ Rgb centre_of(const std::vector<unsigned char>& jpeg) {
   std::vector<unsigned char> px(static_cast<std::size_t>(w) * static_cast<std::size_t>(ht) * 3);
   REQUIRE(tjDecompress2(h, jpeg.data(), jpeg.size(), px.data(), w, 0, ht, TJPF_RGB, 0) == 0);
   tjDestroy(h);
-  const std::size_t at = (static_cast<std::size_t>(ht / 2) * static_cast<std::size_t>(w) + static_cast<std::size_t>(w / 2)) * 3;
+  const std::size_t at =
+      (static_cast<std::size_t>(ht / 2) * static_cast<std::size_t>(w) + static_cast<std::size_t>(w / 2)) * 3;
   return {px[at], px[at + 1], px[at + 2]};
 }
 
@@ -75,8 +76,9 @@ void fill(ImageRgb8& im, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
 
 }  // namespace
 
-TEST_CASE("the live overlay shows the frame the loop took, not what the camera thread later writes into its slot",
-          "[daemon][live_view]") {
+TEST_CASE(
+    "the live overlay shows the frame the loop took, not what the camera thread later writes into its slot",
+    "[daemon][live_view]") {
   if (FOOTING_UNDER_EMULATION) {
     WARN("skipped under qemu-user: multi-threaded test programs hang there on this machine");
     return;

@@ -13,9 +13,9 @@
 #include <thread>
 
 #include "alloc_counter.hpp"
+#include "eventually.hpp"
 #include "footing/daemon/composition_root.hpp"
 #include "footing/platform/config.hpp"
-#include "eventually.hpp"
 #include "ws_test_client.hpp"
 
 namespace fs = std::filesystem;
@@ -127,7 +127,8 @@ TEST_CASE("with the live view on and a viewer that never reads, the loop allocat
   for (std::size_t id = 1; id <= kLiveChannels; ++id) {
     INFO("channel " << id);
     const bool no_points = id == 5 && r.pipeline()->counters().points == 0;
-    CHECK((live->server().channel_counters(static_cast<live_view::ChannelId>(id)).published > 0 || no_points));
+    CHECK(
+        (live->server().channel_counters(static_cast<live_view::ChannelId>(id)).published > 0 || no_points));
   }
   // Everything published reached a queue or was refused and counted.
   const auto sc = live->server().counters();

@@ -27,3 +27,12 @@ if(FOOTING_WITH_SIM AND NOT CMAKE_CROSSCOMPILING)
     message(WARNING "node not found: the live view's client test (live_view_js) is not run; run scripts/setup")
   endif()
 endif()
+
+# footingd's live channels (platform/daemon/live_encoders.*, private to footing::daemon):
+# each snapshot encoded exactly as footing-export's platform/foxglove encoder writes the
+# same data, damaged snapshots refused, the rate gate.
+footing_add_test(live_view_channels
+  SOURCES test_live_channels.cpp
+  LIBS footing::daemon footing::foxglove footing::locomotion_if footing_dep::nlohmann_json
+  LABELS live_view)
+target_include_directories(test_live_view_channels PRIVATE ${CMAKE_SOURCE_DIR}/platform/daemon)

@@ -9,8 +9,8 @@
 #include <string>
 #include <thread>
 
-#include "footing/live_view/server.hpp"
 #include "eventually.hpp"
+#include "footing/live_view/server.hpp"
 #include "ws_test_client.hpp"
 
 using namespace footing::live_view;
@@ -163,6 +163,7 @@ TEST_CASE("a client that never reads costs its own messages, counted; publish ne
   big.max_message_bytes = 16 * 1024;
   big.queue_capacity = 4;
   const ChannelId ch = server.add_channel(std::move(big));
+  const ChannelId quiet = server.add_channel(spec("/quiet", "Quiet"));  // nothing published
   ServerOptions o = any_port();
   o.client_buffer_bytes = 64 * 1024;
   REQUIRE(server.start(o));
@@ -192,6 +193,14 @@ TEST_CASE("a client that never reads costs its own messages, counted; publish ne
   CHECK(clients[0].sent + clients[0].dropped <= published);
   CHECK(server.channel_counters(ch).dropped_full == refused);
   CHECK(c.dropped_queue == refused);
+  // Per channel: the drops are the channel's that had them, none elsewhere.
+  const ChannelDelivery d = server.channel_delivery(ch);
+  CHECK(d.dropped_slow_client == c.dropped_slow_client);
+  CHECK(d.sent == clients[0].sent);
+  CHECK(d.encode_errors == 0);
+  CHECK(server.channel_delivery(quiet).dropped_slow_client == 0);
+  CHECK(server.channel_delivery(quiet).sent == 0);
+  CHECK(server.channel_delivery(99).sent == 0);  // unknown id: zeros
 
   // A second client that reads still gets what is published after it subscribed.
   TestClient reader;
