@@ -17,5 +17,7 @@ if(TARGET footingd AND NOT CMAKE_CROSSCOMPILING)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/run_live_view_bench.py $<TARGET_FILE:footingd>
             --seconds 3 --warmup 1 --training 25000 --no-realtime
             --json ${CMAKE_CURRENT_BINARY_DIR}/live_view_bench_smoke.json)
-  set_tests_properties(live_view_bench_smoke PROPERTIES LABELS "bench;live_view" TIMEOUT 150 RUN_SERIAL TRUE)
+  # Three footingd start-ups (each waited for on its daemon.ready line, at most 120 s): the
+# timeout leaves room for ASan's slower start.
+set_tests_properties(live_view_bench_smoke PROPERTIES LABELS "bench;live_view" TIMEOUT 480 RUN_SERIAL TRUE)
 endif()

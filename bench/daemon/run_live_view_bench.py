@@ -34,7 +34,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import run_daemon_bench as rdb  # noqa: E402  (derive_config, run_once, logfmt)
 
-CHANNELS = 4  # footingd's live view: health, can, log, points (ids 1..4)
+# footingd's live view (live_publisher.hpp, ids 1..9): /health, /camera/image,
+# /camera/overlay, /laser/scan, /points/labelled, /map/terrain, /tf, /log, /can.
+CHANNELS = 9
 
 
 def free_port():

@@ -24,5 +24,5 @@ if(NOT CMAKE_CROSSCOMPILING AND FOOTING_WITH_SIM)
   add_test(NAME foxglove_export_e2e
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_export_e2e.sh $<TARGET_FILE:footingd> $<TARGET_FILE:footing-export>
       ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/export_e2e)
-  set_tests_properties(foxglove_export_e2e PROPERTIES LABELS "viewer;daemon" SKIP_RETURN_CODE 77 TIMEOUT 180)
+  set_tests_properties(foxglove_export_e2e PROPERTIES LABELS "viewer;daemon" SKIP_RETURN_CODE 77 TIMEOUT 400)
 endif()

@@ -17,18 +17,24 @@ rm -rf "$out" && mkdir -p "$out"
 examples=$src/platform/packaging/examples
 sed -e "s|calibration_file: camera_info_640x480.yaml|calibration_file: $examples/camera_info_640x480.yaml|" \
   -e "s|training_per_material: .*|training_per_material: 25000|" "$examples/sim.yaml" > "$out/sim.yaml"
-# A run of a few seconds counted from footingd's ready line (start-up builds the simulated
-# world and trains the model: seconds, several more under ASan), then SIGINT, footingd's
-# clean stop (exit 0). The wait for ready is bounded (120 s).
+# footingd records until its log shows a labelled terrain zone (scans placed and an
+# image labelled: every channel of the export then has a message), then SIGINT, its clean
+# stop (exit 0). No fixed run length: start-up (the simulated world, the model's
+# training) takes seconds, several more under ASan; each wait follows the log as it is
+# written and is bounded (150 s), and ends early if footingd exits.
 "$footingd" --config "$out/sim.yaml" --record "$out/recording" 2> "$out/live.log" &
 pid=$!
-for _ in $(seq 1 1200); do
-  grep -q 'site=daemon.ready' "$out/live.log" && break
-  kill -0 "$pid" 2>/dev/null || break
-  sleep 0.1
-done
-grep -q 'site=daemon.ready' "$out/live.log" || { echo "foxglove_export_e2e: footingd never got ready" >&2; kill "$pid" 2>/dev/null; exit 1; }
-sleep 8
+wait_for() {  # REGEX: the first log line that matches, or 1 after 150 s or footingd's exit
+  local status
+  set +o pipefail
+  timeout 150 tail -n +1 -F --pid="$pid" "$out/live.log" 2>/dev/null | grep -q -m1 -E "$1"
+  status=${PIPESTATUS[1]}
+  set -o pipefail
+  return "$status"
+}
+wait_for 'site=daemon\.ready' || { echo "foxglove_export_e2e: footingd never got ready" >&2; kill "$pid" 2>/dev/null; exit 1; }
+wait_for 'site=terrain\.zones .*=(grass|sand|concrete|metal)' ||
+  { echo "foxglove_export_e2e: footingd labelled no terrain zone" >&2; kill "$pid" 2>/dev/null; exit 1; }
 kill -INT "$pid"
 wait "$pid"
 "$footingd" --config "$out/sim.yaml" --replay "$out/recording" --speed 0 2> "$out/replay.log"

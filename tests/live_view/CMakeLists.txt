@@ -21,7 +21,7 @@ if(FOOTING_WITH_SIM AND NOT CMAKE_CROSSCOMPILING)
   find_program(FOOTING_NODE node)
   if(FOOTING_NODE)
     add_test(NAME live_view_js COMMAND ${FOOTING_NODE} --test ${CMAKE_SOURCE_DIR}/tests/js/ws/)
-    set_tests_properties(live_view_js PROPERTIES LABELS "live_view;daemon" TIMEOUT 180
+    set_tests_properties(live_view_js PROPERTIES LABELS "live_view;daemon" TIMEOUT 330
       ENVIRONMENT "FOOTINGD=$<TARGET_FILE:footingd>;FOOTING_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   else()
     message(WARNING "node not found: the live view's client test (live_view_js) is not run; run scripts/setup")

@@ -170,7 +170,9 @@ function checkPayload(schemaName, msg) {
   }
 }
 
-test("footingd's live view, seen by @foxglove/ws-protocol's client", { timeout: 120_000 }, async () => {
+// Generous: footingd starts on wall time (the world, the model) and ASan runs it several
+// times slower; every wait is on an event (a log line, a message), never a fixed delay.
+test("footingd's live view, seen by @foxglove/ws-protocol's client", { timeout: 300_000 }, async () => {
   assert.ok(FOOTINGD && SOURCE, "FOOTINGD and FOOTING_SOURCE_DIR must be set");
   const dir = fs.mkdtempSync(path.join(os.tmpdir(), "footing-live-"));
   const d = startFootingd(simConfig(dir));
