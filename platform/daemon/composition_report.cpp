@@ -156,6 +156,17 @@ void CompositionRoot::log_live_view_summary() {
               {"dropped_queue", c.dropped_queue}, {"refused_token", c.refused_token},
               {"refused_subprotocol", c.refused_subprotocol}, {"client_errors", c.client_errors},
               {"encode_errors", c.encode_errors}, {"published", p.published}, {"throttled", p.throttled});
+  // Per channel: what it queued, skipped by its rate, lost to a full queue, sent, and
+  // lost for a slow viewer (docs/live_view.md).
+  for (std::size_t i = 0; i < live_->server().channel_count(); ++i) {
+    const live_view::ChannelId id = LivePublisher::channel_id(i);
+    const live_view::ChannelQueueCounters q = live_->server().channel_counters(id);
+    const live_view::ChannelDelivery d = live_->server().channel_delivery(id);
+    FOOTING_LOG(log_, LogLevel::info, "live_view.channel", "live view channel",
+                {"topic", LivePublisher::topic(i)}, {"published", q.published},
+                {"throttled", live_->throttled(i)}, {"dropped_queue", q.dropped()}, {"sent", d.sent},
+                {"dropped_slow_client", d.dropped_slow_client}, {"encode_errors", d.encode_errors});
+  }
   for (const live_view::ClientStats& cl : live_->server().clients()) {
     FOOTING_LOG(log_, LogLevel::info, "live_view.client", "live view client", {"client", cl.id},
                 {"remote", cl.remote.c_str()}, {"sent", cl.sent}, {"dropped", cl.dropped});

@@ -131,6 +131,22 @@ void LivePublisher::publish(std::size_t topic, Nanoseconds stamp_ns,
   }
 }
 
+std::string_view LivePublisher::topic(std::size_t topic) noexcept {
+  using FC = foxglove::Channel;
+  switch (static_cast<Topic>(topic)) {
+    case Topic::health: return "/health";
+    case Topic::camera: return foxglove::channel_spec(FC::camera).topic;
+    case Topic::overlay: return foxglove::channel_spec(FC::overlay).topic;
+    case Topic::laser_scan: return foxglove::channel_spec(FC::laser_scan).topic;
+    case Topic::points: return foxglove::channel_spec(FC::points).topic;
+    case Topic::terrain_map: return foxglove::channel_spec(FC::terrain_map).topic;
+    case Topic::transforms: return foxglove::channel_spec(FC::transforms).topic;
+    case Topic::log: return foxglove::channel_spec(FC::log).topic;
+    case Topic::can: return foxglove::channel_spec(FC::can).topic;
+  }
+  return "";
+}
+
 std::uint64_t LivePublisher::throttled(std::size_t topic) const noexcept {
   switch (static_cast<Topic>(topic)) {
     case Topic::health: return health_gate_.throttled();

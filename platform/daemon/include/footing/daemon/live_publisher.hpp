@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string_view>
 #include <vector>
 
 #include "footing/core/clock.hpp"
@@ -108,6 +109,8 @@ class LivePublisher final : public platform::LogTap {
   [[nodiscard]] static live_view::ChannelId channel_id(std::size_t topic) noexcept {
     return static_cast<live_view::ChannelId>(topic + 1);
   }
+  // Channel `topic`'s name ("/health", "/camera/image", ...; "" past the last).
+  [[nodiscard]] static std::string_view topic(std::size_t topic) noexcept;
   // Samples channel `topic` skipped by its rate.
   [[nodiscard]] std::uint64_t throttled(std::size_t topic) const noexcept;
   void stop() noexcept { server_.stop(); }
