@@ -169,6 +169,40 @@ TEST_CASE("CAN frames of the contract are decoded; others and bad ones are said 
   CHECK(has(out, R"("message":"unknown","decode":"not_ours")"));
 }
 
+TEST_CASE("the shape and hazard messages are decoded, unknown values as null") {
+  namespace loco = footing::loco;
+  loco::TerrainShape shape;
+  shape.band = loco::Band::mid;
+  shape.at(loco::Side::left) = {loco::Negotiability::rough, 120, 0, 4};
+  shape.at(loco::Side::right) = {};  // nothing known
+  std::uint8_t frame[8];
+  REQUIRE(loco::encode(shape, 5, frame));
+  std::string out;
+  CHECK(fg::encode_can_frame(out, 1, 0x124, frame, 0x120));  // base + 4: TerrainShapeMid
+  CHECK(has(out, R"("message":"TerrainShapeMid","decode":"ok","counter":5)"));
+  CHECK(has(
+      out, R"("left_negotiability":"rough","left_step_up_mm":120,"left_step_down_mm":0,"left_slope_deg":4)"));
+  CHECK(has(
+      out,
+      R"("right_negotiability":"unknown","right_step_up_mm":null,"right_step_down_mm":null,"right_slope_deg":null)"));
+
+  out.clear();  // the same bytes under the near id fail the E2E check (the band is in the data id)
+  CHECK_FALSE(fg::encode_can_frame(out, 1, 0x123, frame, 0x120));
+  CHECK(has(out, R"("signals":{})"));
+
+  loco::TerrainHazard hazard;
+  hazard.kind = loco::HazardKind::gap;
+  hazard.distance_mm = 1250;
+  hazard.search_range_mm = 2500;
+  hazard.height_mm = loco::kStepUnknown_mm;
+  REQUIRE(loco::encode(hazard, 1, frame));
+  out.clear();
+  CHECK(fg::encode_can_frame(out, 1, 0x126, frame, 0x120));
+  CHECK(
+      has(out,
+          R"("hazard_kind":"gap","hazard_distance_mm":1250,"search_range_mm":2500,"hazard_height_mm":null)"));
+}
+
 TEST_CASE("the JPEG encoder writes a JPEG and refuses an image without its bytes") {
   footing::ImageRgb8 img;
   img.resize(32, 16);

@@ -103,6 +103,12 @@ JsonOut& JsonOut::boolean(bool v) {
   return *this;
 }
 
+JsonOut& JsonOut::null() {
+  separate();
+  out_ += "null";
+  return *this;
+}
+
 JsonOut& JsonOut::base64(std::span<const std::byte> bytes) {
   separate();
   out_.push_back('"');

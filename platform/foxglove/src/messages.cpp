@@ -242,6 +242,52 @@ void status_signals(JsonOut& j, const loco::PerceptionStatus& s) {
   j.key("dropped_camera_frames_total").integer(s.dropped_camera_frames_total);
 }
 
+// Unknown wire values come out as JSON null, so a viewer never plots them as 0.
+void step_signal(JsonOut& j, const char* name, std::uint16_t mm) {
+  j.key(name);
+  if (mm == loco::kStepUnknown_mm) {
+    j.null();
+  } else {
+    j.integer(mm);
+  }
+}
+
+void shape_signals(JsonOut& j, const loco::TerrainShape& s) {
+  struct Keys {
+    const char* negotiability;
+    const char* step_up;
+    const char* step_down;
+    const char* slope;
+  };
+  static constexpr Keys kKeys[loco::kSideCount] = {
+      {"left_negotiability", "left_step_up_mm", "left_step_down_mm", "left_slope_deg"},
+      {"right_negotiability", "right_step_up_mm", "right_step_down_mm", "right_slope_deg"}};
+  for (std::uint8_t side = 0; side < loco::kSideCount; ++side) {
+    const loco::ZoneShape& z = s.zone[side];
+    j.key(kKeys[side].negotiability).string(loco::to_string(z.negotiability));
+    step_signal(j, kKeys[side].step_up, z.step_up_mm);
+    step_signal(j, kKeys[side].step_down, z.step_down_mm);
+    j.key(kKeys[side].slope);
+    if (z.slope_deg == loco::kSlopeUnknown_deg) {
+      j.null();
+    } else {
+      j.integer(z.slope_deg);
+    }
+  }
+}
+
+void hazard_signals(JsonOut& j, const loco::TerrainHazard& h) {
+  j.key("hazard_kind").string(loco::to_string(h.kind));
+  j.key("hazard_distance_mm");
+  if (h.distance_mm == loco::kHazardNoDistance_mm) {
+    j.null();
+  } else {
+    j.integer(h.distance_mm);
+  }
+  j.key("search_range_mm").integer(h.search_range_mm);
+  step_signal(j, "hazard_height_mm", h.height_mm);
+}
+
 }  // namespace
 
 bool encode_can_frame(std::string& out, Nanoseconds stamp_ns, std::uint32_t id,
@@ -257,11 +303,25 @@ bool encode_can_frame(std::string& out, Nanoseconds stamp_ns, std::uint32_t id,
   loco::TerrainZones zones{};
   loco::TerrainChange change{};
   loco::PerceptionStatus status{};
+  loco::TerrainShape shape{};
+  loco::TerrainHazard hazard{};
   loco::DecodeStatus st = loco::DecodeStatus::ok;
+  const auto k = static_cast<loco::MessageKind>(kind);
   if (ours) {
-    if (kind == 0) st = loco::decode(data.data(), data.size(), zones);
-    if (kind == 1) st = loco::decode(data.data(), data.size(), change);
-    if (kind == 2) st = loco::decode(data.data(), data.size(), status);
+    switch (k) {
+      case loco::MessageKind::terrain_zones: st = loco::decode(data.data(), data.size(), zones); break;
+      case loco::MessageKind::terrain_change: st = loco::decode(data.data(), data.size(), change); break;
+      case loco::MessageKind::perception_status: st = loco::decode(data.data(), data.size(), status); break;
+      case loco::MessageKind::terrain_shape_near:
+      case loco::MessageKind::terrain_shape_mid:
+      case loco::MessageKind::terrain_shape_far:
+        st = loco::decode(
+            data.data(), data.size(),
+            static_cast<loco::Band>(kind - static_cast<std::uint8_t>(loco::MessageKind::terrain_shape_near)),
+            shape);
+        break;
+      case loco::MessageKind::terrain_hazard: st = loco::decode(data.data(), data.size(), hazard); break;
+    }
   }
   JsonOut j(out);
   j.begin_object();
@@ -274,9 +334,15 @@ bool encode_can_frame(std::string& out, Nanoseconds stamp_ns, std::uint32_t id,
   j.key("sent").boolean(sent);
   j.key("signals").begin_object();
   if (ours && st == loco::DecodeStatus::ok) {
-    if (kind == 0) zone_signals(j, zones);
-    if (kind == 1) change_signals(j, change);
-    if (kind == 2) status_signals(j, status);
+    switch (k) {
+      case loco::MessageKind::terrain_zones: zone_signals(j, zones); break;
+      case loco::MessageKind::terrain_change: change_signals(j, change); break;
+      case loco::MessageKind::perception_status: status_signals(j, status); break;
+      case loco::MessageKind::terrain_shape_near:
+      case loco::MessageKind::terrain_shape_mid:
+      case loco::MessageKind::terrain_shape_far: shape_signals(j, shape); break;
+      case loco::MessageKind::terrain_hazard: hazard_signals(j, hazard); break;
+    }
   }
   j.end_object();
   j.end_object();

@@ -30,6 +30,7 @@ class JsonOut {
   JsonOut& integer(std::int64_t v);
   JsonOut& unsigned_integer(std::uint64_t v);
   JsonOut& boolean(bool v);
+  JsonOut& null();  // JSON null: a value that is not known (never written as 0)
   JsonOut& base64(std::span<const std::byte> bytes);  // a string: RFC 4648 base64, padded
   // {"sec": s, "nsec": n} of a monotonic stamp (negative stamps are written as 0).
   JsonOut& time(Nanoseconds stamp_ns);

@@ -70,7 +70,8 @@ void encode_log(std::string& out, Nanoseconds stamp_ns, LogLevel level, std::str
                 std::string_view name);
 
 // footing.CanFrame: one classic CAN frame, decoded when its id is one of the contract's
-// (base_id + 0..2; locomotion_if/footing.dbc); other ids are written with message
+// (base_id + 0..6; locomotion_if/footing.dbc, footing-terrain-2: the shape and hazard
+// messages' unknown values are written as null); other ids are written with message
 // "unknown" and decode "not_ours". Returns false when the frame is the contract's but
 // did not decode (wrong length, bad E2E CRC, a value the contract does not define).
 // `sent`: whether the CAN backend took the frame.
