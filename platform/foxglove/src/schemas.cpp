@@ -64,7 +64,7 @@ constexpr Schema kLog{
 constexpr Schema kCanFrame{
     "footing.CanFrame", kJsonSchemaEncoding,
     R"({"title":"footing.CanFrame","description":"A CAN frame of the terrain contract (footing.dbc), decoded","type":"object","properties":{"timestamp":)" FG_TIME
-    R"(,"id":{"type":"integer","minimum":0},"data":{"type":"string","description":"payload, hex"},"message":{"type":"string","description":"DBC message name, or unknown"},"decode":{"type":"string","description":"ok, wrong_length, bad_crc, invalid_value, not_ours"},"counter":{"type":"integer","minimum":0},"sent":{"type":"boolean","description":"the CAN backend took the frame"},"signals":{"type":"object","description":"signal name to value; classes and states as their DBC names"}},"required":["timestamp","id","data","message","decode","signals"]})"};
+    R"(,"id":{"type":"integer","minimum":0},"data":{"type":"string","description":"payload, hex"},"message":{"type":"string","description":"DBC message name, or unknown"},"decode":{"type":"string","description":"ok, wrong_length, bad_crc, invalid_value, not_ours"},"counter":{"type":"integer","minimum":0},"sent":{"type":"boolean","description":"the CAN backend took the frame"},"signals":{"type":"object","description":"signal name to value; classes and states as their DBC names; null where the contract sends its unknown value"}},"required":["timestamp","id","data","message","decode","signals"]})"};
 
 #undef FG_TIME
 #undef FG_VECTOR3
