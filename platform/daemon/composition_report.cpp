@@ -115,6 +115,23 @@ void CompositionRoot::log_stop(int signal) {
                 {"frames_failed", pc.frames_failed}, {"latency_p50_ms", f.latency_p50_ms},
                 {"latency_p99_ms", f.latency_p99_ms}, {"latency_max_ms", f.latency_max_ms});
   }
+  if (pipeline_->config().map_enabled) {
+    // The terrain map's totals (mapping::TerrainMapCounts) and its fingerprint: two
+    // replays of one recording give the same map, bit for bit.
+    const auto& pc = pipeline_->counters();
+    const auto& m = pipeline_->terrain_map();
+    const auto& mc = m.counts();
+    FOOTING_LOG(log_, LogLevel::info, "map.summary", "terrain map", {"scans", pc.map_scans},
+                {"updates", pc.map_updates}, {"points", mc.points}, {"initialised", mc.initialised},
+                {"fused", mc.fused}, {"replaced_above", mc.replaced_above},
+                {"ignored_below", mc.ignored_below}, {"rejected_above", mc.rejected_above},
+                {"rejected_below", mc.rejected_below}, {"out_of_window", mc.out_of_window},
+                {"invalid", mc.invalid}, {"class_evidence", mc.class_evidence},
+                {"invalid_label", mc.invalid_label}, {"window_moves", mc.window_moves},
+                {"shape_frames", pc.shape_frames}, {"shape_saturated", pc.shape_saturated},
+                {"messages_rejected", pc.messages_rejected}, {"memory_bytes", m.memory_bytes()},
+                {"fingerprint", m.fingerprint()});
+  }
   if (monitor_) {
     monitor_->poll(pipeline_now_ns(clock_.now_ns()));
     FOOTING_LOG(log_, LogLevel::info, "can.digest", "frames seen by the gait selector",

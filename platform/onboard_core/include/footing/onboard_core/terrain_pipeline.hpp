@@ -5,9 +5,15 @@
 //   on_scan(scan)       laser scan         -> 3D points (tilt model, mounting, pose)
 //                                          -> each point's segment gets its evidence and is
 //                                             classified again (streaming Algorithm 1)
-//                                          -> labels written into the terrain map
+//                                          -> labels written into the terrain grid
+//                                          -> points, labels and the pose fused into the
+//                                             terrain map (height, class evidence); its
+//                                             derived layers and CRF every
+//                                             map_update_period_ns of scan time
 //   poll(now, sink)     at fixed rates     -> TerrainZones, TerrainChange, PerceptionStatus
-//                                             frames (E2E-protected) handed to a FrameSink
+//                                             and (map enabled) TerrainShapeNear/Mid/Far and
+//                                             TerrainHazard frames (E2E-protected) handed
+//                                             to a FrameSink
 //
 // The one producer of what the gait controller is told: footingd and the bench send
 // only what this class builds. Degraded modes (health from platform/health): camera
@@ -36,7 +42,9 @@
 #include "footing/intensity/classifier.hpp"
 #include "footing/locomotion_if/contract.hpp"
 #include "footing/locomotion_if/transmitter.hpp"
+#include "footing/mapping/map_readout.hpp"
 #include "footing/mapping/terrain_grid.hpp"
+#include "footing/mapping/terrain_map.hpp"
 #include "footing/onboard_core/frame_sink.hpp"
 #include "footing/pipeline/intensity_classifier.hpp"
 #include "footing/pipeline/streaming.hpp"
@@ -59,30 +67,46 @@ struct TerrainPipelineConfig {
   Nanoseconds zones_period_ns = 100 * kNsPerMs;
   Nanoseconds status_period_ns = 100 * kNsPerMs;
   Nanoseconds can_quiet_ns = 1 * kNsPerS;  // CAN healthy again after this long without errors or refusals
-  int laser_only_patch_steps = 7;  // the paper's Laser segmenter patch, along one line
-  float confidence_full_nats = 20.0F;  // likelihood margin that maps to 100 % confidence
+  int laser_only_patch_steps = 7;          // the paper's Laser segmenter patch, along one line
+  float confidence_full_nats = 20.0F;      // likelihood margin that maps to 100 % confidence
+
+  // The terrain map (issue 14; docs/terrain-map.md). Disabled: no map is kept (a 16 x 16
+  // placeholder) and no shape message is sent, so the bus carries footing-terrain-1 only.
+  bool map_enabled = true;
+  mapping::TerrainMapConfig map;
+  mapping::MapReadoutConfig map_readout;
+  // The map's derived layers (slope, roughness, step, negotiability) and its CRF are
+  // recomputed after a scan when at least this much scan time has passed since the last
+  // time (the first scan always): they cost about as much as ten scans' fusion, and the
+  // shape they feed leaves at the TerrainZones rate. Scan time, not the wall clock, so a
+  // replay gives the same map. 0: after every scan.
+  Nanoseconds map_update_period_ns = 100 * kNsPerMs;
 };
 
 struct TerrainPipelineCounters {
   std::uint64_t scans = 0;
-  std::uint64_t scans_without_tilt = 0;   // the tilt model could not place the scan
+  std::uint64_t scans_without_tilt = 0;  // the tilt model could not place the scan
   std::uint64_t images = 0;
-  std::uint64_t images_rejected = 0;      // wrong size
-  std::uint64_t points = 0;               // 3D points made
-  std::uint64_t points_labelled = 0;      // of those, given a class
-  std::uint64_t points_dropped = 0;       // steps not turned into points (error code, range, ...)
-  std::uint64_t laser_only_lines = 0;     // lines classified without the camera
+  std::uint64_t images_rejected = 0;   // wrong size
+  std::uint64_t points = 0;            // 3D points made
+  std::uint64_t points_labelled = 0;   // of those, given a class
+  std::uint64_t points_dropped = 0;    // steps not turned into points (error code, range, ...)
+  std::uint64_t laser_only_lines = 0;  // lines classified without the camera
   std::uint64_t frames_sent = 0;
-  std::uint64_t status_built = 0;         // PerceptionStatus (heartbeat) frames made
-  std::uint64_t frames_failed = 0;        // the sink refused the frame (CAN trouble in the heartbeat)
-  std::uint64_t messages_rejected = 0;    // the transmitter refused a value (a bug if > 0)
+  std::uint64_t status_built = 0;       // PerceptionStatus (heartbeat) frames made
+  std::uint64_t frames_failed = 0;      // the sink refused the frame (CAN trouble in the heartbeat)
+  std::uint64_t messages_rejected = 0;  // the transmitter refused a value (a bug if > 0)
+  std::uint64_t map_scans = 0;          // scans fused into the terrain map
+  std::uint64_t map_updates = 0;        // derived layers + CRF recomputed
+  std::uint64_t shape_frames = 0;       // TerrainShape + TerrainHazard frames made
+  std::uint64_t shape_saturated = 0;    // shape signals sent at a saturation limit (a step > 0.63 m, ...)
 };
 
 // The labels of the last scan's points (parallel arrays), for scoring and overlays.
 struct LineResult {
-  const PointCloud* points = nullptr;     // robot frame at the reference time
+  const PointCloud* points = nullptr;  // robot frame at the reference time
   std::span<const TerrainClass> labels;
-  Nanoseconds reference_ns = 0;           // the image time the points are expressed at
+  Nanoseconds reference_ns = 0;  // the image time the points are expressed at
   bool laser_only = false;
 };
 
@@ -115,6 +139,17 @@ class TerrainPipeline {
 
   [[nodiscard]] const TerrainPipelineCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const mapping::TerrainGrid& grid() const noexcept { return grid_; }
+  // The terrain map (a placeholder without data when config().map_enabled is false), and
+  // its read-outs as of the last poll that sent TerrainZones.
+  [[nodiscard]] const mapping::TerrainMap& terrain_map() const noexcept { return map_; }
+  [[nodiscard]] const mapping::ShapeZones& shape_zones() const noexcept { return shape_zones_; }
+  [[nodiscard]] const mapping::HazardAhead& hazard_ahead() const noexcept { return hazard_; }
+  // How far ahead of the front hips the map was known (the hazard search range sent).
+  [[nodiscard]] float hazard_searched_m() const noexcept { return searched_m_; }
+  [[nodiscard]] const loco::TerrainShape& last_shape(loco::Band band) const noexcept {
+    return shape_msg_[static_cast<std::uint8_t>(band)];
+  }
+  [[nodiscard]] const loco::TerrainHazard& last_hazard() const noexcept { return hazard_msg_; }
   [[nodiscard]] const platform::HealthStatus& health() const noexcept { return health_; }
   [[nodiscard]] const loco::PerceptionStatus& last_status() const noexcept { return status_; }
   [[nodiscard]] const loco::TerrainZones& last_zones() const noexcept { return zones_msg_; }
@@ -126,6 +161,10 @@ class TerrainPipeline {
   void classify_laser_only(std::size_t n) noexcept;
   std::uint8_t to_pct(float confidence) const noexcept;
   void build_messages(Nanoseconds now_ns) noexcept;
+  void build_shape_messages(Nanoseconds now_ns, const Eigen::Isometry3f& pose) noexcept;
+  void add_to_map(const std::span<const TerrainClass> labels, bool laser_only, float tilt_rad,
+                  Nanoseconds reference_ns, Nanoseconds scan_ns) noexcept;
+  [[nodiscard]] float known_ahead_m(const Eigen::Isometry3f& pose) const noexcept;
 
   TerrainPipelineConfig config_;
   const intensity::Classifier& classifier_;
@@ -140,6 +179,15 @@ class TerrainPipeline {
   loco::TerrainTransmitter transmitter_;
   PointCloud line_;
   std::vector<TerrainClass> laser_only_labels_;
+  std::vector<float> laser_only_confidence_;  // 0..1, for the map's class evidence
+  mapping::TerrainMap map_;
+  bool map_updated_ = false;
+  Nanoseconds last_map_update_ns_ = 0;
+  mapping::ShapeZones shape_zones_{};
+  mapping::HazardAhead hazard_{};
+  float searched_m_ = 0.0F;
+  loco::TerrainShape shape_msg_[loco::kBandCount]{};
+  loco::TerrainHazard hazard_msg_{};
   std::vector<float> patch_range_, patch_intensity_;
   Nanoseconds image_stamp_ns_ = 0;
   bool have_image_ = false;
