@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -81,6 +82,19 @@ onboard_core::TerrainPipelineConfig pipeline_config(const DeviceGeometry& geomet
   pc.can_base_id = static_cast<std::uint16_t>(config.can.base_id);
   pc.zones_period_ns = period_from_hz(config.can.terrain_hz);
   pc.status_period_ns = period_from_hz(config.can.heartbeat_hz);
+  const platform::MapConfig& m = config.map;
+  pc.map_enabled = m.enabled;
+  pc.map.cell_m = static_cast<float>(m.cell_m);
+  pc.map.cells = m.cells;
+  pc.map_update_period_ns = static_cast<Nanoseconds>(m.update_period_ms) * kNsPerMs;
+  auto& ab = pc.map.ability;
+  ab.max_step_m = static_cast<float>(m.max_step_m);
+  ab.max_slope_rad = static_cast<float>(m.max_slope_deg * std::numbers::pi / 180.0);
+  ab.max_roughness_m = static_cast<float>(m.max_roughness_m);
+  ab.max_gap_m = static_cast<float>(m.max_gap_m);
+  ab.gap_depth_m = static_cast<float>(m.gap_depth_m);
+  ab.gap_close_radius_m = static_cast<float>(m.gap_close_radius_m);
+  ab.free_min_score = static_cast<float>(m.free_min_score);
   return pc;
 }
 

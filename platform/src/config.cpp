@@ -109,7 +109,7 @@ void read_camera(Context& ctx, Section s, CameraConfig& c) {
 void read_can(Section s, CanConfig& c) {
   s.choice("backend", c.backend, {{"linux", Backend::linux_device}, {"sim", Backend::sim}}, schema::required);
   s.string("interface", c.interface, 1, 15);
-  s.integer("base_id", c.base_id, 0, 0x7FD);
+  s.integer("base_id", c.base_id, 0, 0x7F9);  // base + 0..6 within 11 bits
   s.real("heartbeat_hz", c.heartbeat_hz, 1.0, 100.0);
   s.real("terrain_hz", c.terrain_hz, 1.0, 200.0);
 }
@@ -219,13 +219,42 @@ void read_live_view(Section s, LiveViewConfig& c) {
   in6_addr scratch{};
   if (::inet_pton(AF_INET, c.bind_address.c_str(), &scratch) != 1 &&
       ::inet_pton(AF_INET6, c.bind_address.c_str(), &scratch) != 1) {
-    s.error_at("bind_address", "\"" + c.bind_address + "\" is not a numeric IPv4 or IPv6 address (e.g. 127.0.0.1)");
+    s.error_at("bind_address",
+               "\"" + c.bind_address + "\" is not a numeric IPv4 or IPv6 address (e.g. 127.0.0.1)");
   }
   const bool token_ok = std::all_of(c.token.begin(), c.token.end(), [](char ch) {
     return (ch >= 'A' && ch <= 'Z') || (ch >= 'a' && ch <= 'z') || (ch >= '0' && ch <= '9') || ch == '-' ||
            ch == '_' || ch == '.' || ch == '~';
   });
-  if (!token_ok) s.error_at("token", "the token may hold only A-Z a-z 0-9 - _ . ~ (it travels in a URL query)");
+  if (!token_ok)
+    s.error_at("token", "the token may hold only A-Z a-z 0-9 - _ . ~ (it travels in a URL query)");
+}
+
+void read_map(Section s, MapConfig& c) {
+  s.boolean("enabled", c.enabled);
+  s.real("cell_m", c.cell_m, 0.01, 0.5);
+  s.integer("cells", c.cells, 16, 400);
+  s.integer("update_period_ms", c.update_period_ms, 0, 1000);
+  if (Section a = s.section("ability"); a.present()) {
+    a.real("max_step_m", c.max_step_m, 0.01, 1.0);
+    a.real("max_slope_deg", c.max_slope_deg, 1.0, 60.0);
+    a.real("max_roughness_m", c.max_roughness_m, 0.005, 0.5);
+    a.real("max_gap_m", c.max_gap_m, 0.02, 2.0);
+    a.real("gap_depth_m", c.gap_depth_m, 0.01, 1.0);
+    a.real("gap_close_radius_m", c.gap_close_radius_m, 0.05, 2.0);
+    a.real("free_min_score", c.free_min_score, 0.05, 0.95);
+    if (!(c.gap_close_radius_m > c.max_gap_m)) {
+      a.error_at("gap_close_radius_m",
+                 "gap_close_radius_m must be above max_gap_m (else no gap is ever closed)");
+    }
+  }
+  // The window must hold the sensor's look-ahead: the shape zones reach 1.15 m ahead of
+  // the robot origin and the hazard search 4 m; below 2.5 m the zones fall off its edge.
+  if (static_cast<double>(c.cells) * c.cell_m < 2.5) {
+    s.error_at("cells",
+               "the window (cells x cell_m = " + std::to_string(static_cast<double>(c.cells) * c.cell_m) +
+                   " m) must be at least 2.5 m across");
+  }
 }
 
 std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::Node& root) {
@@ -249,6 +278,7 @@ std::expected<DaemonConfig, ConfigErrors> load_node(Context& ctx, const YAML::No
   read_mount(top.section("mount"), cfg.mount);
   read_sim(top.section("sim"), cfg.sim);
   read_live_view(top.section("live_view"), cfg.live_view);
+  read_map(top.section("map"), cfg.map);
   top.finish();
   if (!ctx.errors.empty()) return std::unexpected(std::move(ctx).sorted_errors());
   return cfg;

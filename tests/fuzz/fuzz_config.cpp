@@ -50,7 +50,7 @@ void check_ok(const DaemonConfig& c) {
   in_range(c.camera.width, 16, 4096);
   in_range(c.camera.height, 16, 4096);
   in_range(c.camera.fps, 1, 120);
-  in_range(c.can.base_id, 0U, 0x7FDU);
+  in_range(c.can.base_id, 0U, 0x7F9U);
   in_range(c.can.interface.size(), std::size_t{1}, std::size_t{15});
   in_range(c.can.heartbeat_hz, 1.0, 100.0);
   in_range(c.can.terrain_hz, 1.0, 200.0);

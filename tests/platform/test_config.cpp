@@ -139,7 +139,7 @@ perception:
   REQUIRE_FALSE(cfg.has_value());
   const auto& errors = cfg.error();
   INFO(all(errors));
-  CHECK(has_error(errors, "can.base_id", 8, "2048 is out of range [0, 2045]"));
+  CHECK(has_error(errors, "can.base_id", 8, "2048 is out of range [0, 2041]"));
   CHECK(has_error(errors, "can.terrain_hz", 9, "0.5 is out of range [1, 200]"));
   CHECK(has_error(errors, "perception.felzenszwalb.k", 12, "out of range"));
   CHECK(has_error(errors, "perception.felzenszwalb.min_size", 13, "-3 is out of range"));
@@ -408,4 +408,80 @@ TEST_CASE("the live_view section: off by default, localhost, every key checked",
   CHECK(has_error(errors, "live_view.token", 0, "A-Z a-z 0-9"));
   CHECK(has_error(errors, "live_view.client_buffer_kib", 0, "out of range"));
   CHECK(has_error(errors, "live_view.tokn", 0, ""));
+}
+
+TEST_CASE("can.base_id leaves room for the seven ids base + 0..6 (footing-terrain-2)", "[config]") {
+  auto top = load(kMinimal + "  base_id: 0x7F9\n");
+  REQUIRE(top.has_value());
+  CHECK(top->can.base_id == 0x7F9);  // 0x7F9 + 6 = 0x7FF, the last 11-bit id
+  auto over = load(kMinimal + "  base_id: 0x7FA\n");
+  REQUIRE_FALSE(over.has_value());
+  INFO(all(over.error()));
+  CHECK(has_error(over.error(), "can.base_id", 8, "2042 is out of range [0, 2041]"));
+  auto old_limit = load(kMinimal + "  base_id: 0x7FD\n");  // terrain-1's limit
+  CHECK_FALSE(old_limit.has_value());
+}
+
+TEST_CASE("the map section: defaults, every key read, ranges and cross-checks refused", "[config]") {
+  auto plain = load(kMinimal);
+  REQUIRE(plain.has_value());
+  const MapConfig& d = plain->map;
+  CHECK(d.enabled);
+  CHECK(d.cell_m == 0.04);
+  CHECK(d.cells == 200);
+  CHECK(d.update_period_ms == 100);
+
+  auto good = load(kMinimal + R"(map:
+  enabled: false
+  cell_m: 0.05
+  cells: 120
+  update_period_ms: 0
+  ability:
+    max_step_m: 0.12
+    max_slope_deg: 15
+    max_roughness_m: 0.04
+    max_gap_m: 0.2
+    gap_depth_m: 0.1
+    gap_close_radius_m: 0.45
+    free_min_score: 0.6
+)");
+  REQUIRE(good.has_value());
+  const MapConfig& m = good->map;
+  CHECK_FALSE(m.enabled);
+  CHECK(m.cell_m == 0.05);
+  CHECK(m.cells == 120);
+  CHECK(m.update_period_ms == 0);
+  CHECK(m.max_step_m == 0.12);
+  CHECK(m.max_slope_deg == 15.0);
+  CHECK(m.max_roughness_m == 0.04);
+  CHECK(m.max_gap_m == 0.2);
+  CHECK(m.gap_depth_m == 0.1);
+  CHECK(m.gap_close_radius_m == 0.45);
+  CHECK(m.free_min_score == 0.6);
+
+  auto bad = load(kMinimal + R"(map:
+  enabled: maybe
+  cell_m: 0
+  cells: 5000
+  ability:
+    max_step_m: 2
+    max_gap_m: 0.4
+    gap_close_radius_m: 0.3
+    max_hight_m: 1
+)");
+  REQUIRE_FALSE(bad.has_value());
+  const auto& errors = bad.error();
+  INFO(all(errors));
+  CHECK(has_error(errors, "map.enabled", 9, ""));
+  CHECK(has_error(errors, "map.cell_m", 10, "out of range [0.01, 0.5]"));
+  CHECK(has_error(errors, "map.cells", 11, "5000 is out of range [16, 400]"));
+  CHECK(has_error(errors, "map.ability.max_step_m", 13, "out of range"));
+  CHECK(has_error(errors, "map.ability.gap_close_radius_m", 15, "must be above max_gap_m"));
+  CHECK(has_error(errors, "map.ability.max_hight_m", 16, ""));
+  for (const auto& e : errors) CHECK(e.file == "test.yaml");
+  for (const auto& e : errors) CHECK(e.column > 0);
+
+  auto small = load(kMinimal + "map:\n  cells: 16\n");  // 0.64 m: the zones fall off the window
+  REQUIRE_FALSE(small.has_value());
+  CHECK(has_error(small.error(), "map.cells", 9, "at least 2.5 m"));
 }
