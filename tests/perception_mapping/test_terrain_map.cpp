@@ -196,7 +196,11 @@ TEST_CASE("a hole makes a gap, seen bottom or not; a narrow slot does not") {
   };
   for (const Case c :
        {Case{0.20F, kNoReturn, true}, Case{0.20F, -0.30F, true}, Case{0.06F, kNoReturn, false}}) {
-    TerrainMap map;
+    // The mechanism at a 0.10 m gap limit (the robot's default, 0.25 m, would make the
+    // 0.20 m hole a stepped-across one): wider closed holes are gaps, narrower are not.
+    TerrainMapConfig config;
+    config.ability.max_gap_m = 0.10F;
+    TerrainMap map(config);
     SurfaceScanner s;
     map.move_to(Eigen::Vector3f::Zero());
     auto hole = [&](float x, float y) {

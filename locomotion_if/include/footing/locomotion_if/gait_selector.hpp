@@ -89,10 +89,12 @@ struct SelectorConfig {
   uint16_t max_latency_ms = 400;       // heartbeat latency above this -> fallback
   // Shape (the shape rule), for a ~10 kg quadruped with 0.25 m legs.
   ShapeMode shape_mode = ShapeMode::legacy_until_seen;
-  uint16_t high_step_min_mm = 50;     // a step this high (up or down) needs the high-step gait
-  uint16_t max_step_up_mm = 150;      // higher: stop (60 % of the leg)
-  uint16_t max_step_down_mm = 200;    // deeper: stop
-  uint8_t max_slope_deg = 25;         // steeper: stop
+  uint16_t high_step_min_mm = 50;  // a step this high (up or down) needs the high-step gait
+  // The robot's abilities: the same as the terrain map's (mapping::RobotAbility) and the
+  // simulator's ground truth (sim::world::RobotAbility); docs/terrain-map.md, "One robot".
+  uint16_t max_step_up_mm = 160;      // higher: stop (what the high-step gait climbs)
+  uint16_t max_step_down_mm = 160;    // deeper: stop (the same limit down)
+  uint8_t max_slope_deg = 20;         // steeper: stop
   uint16_t step_clearance_mm = 40;    // swing height above the step being climbed
   uint16_t stop_distance_mm = 600;    // TerrainHazard obstacle/gap this close: stop
   uint32_t high_step_hold_ms = 3000;  // keep high-stepping this long after the step left the lookahead
