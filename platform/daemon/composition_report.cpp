@@ -2,12 +2,14 @@
 // the ready and stop summaries, the overlay and the figures. See composition_root.hpp.
 #include "footing/daemon/composition_root.hpp"
 
+#include <array>
 #include <csignal>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "footing/core/negotiability.hpp"
 #include "footing/core/terrain_legend.hpp"
 #include "footing/core/terrain_palette.hpp"
 #include "footing/daemon/can_monitor.hpp"
@@ -121,6 +123,17 @@ void CompositionRoot::log_stop(int signal) {
     const auto& pc = pipeline_->counters();
     const auto& m = pipeline_->terrain_map();
     const auto& mc = m.counts();
+    // The window's negotiability at stop, cell by cell: what the shape zones were read from.
+    std::array<std::uint64_t, kNegotiabilityCount> cells{};
+    const auto origin = m.origin_cell();
+    const float cell_m = m.config().cell_m;
+    for (int wy = 0; wy < m.config().cells; ++wy) {
+      for (int wx = 0; wx < m.config().cells; ++wx) {
+        const float x = (static_cast<float>(origin[0] + wx) + 0.5F) * cell_m;
+        const float y = (static_cast<float>(origin[1] + wy) + 0.5F) * cell_m;
+        ++cells[static_cast<std::size_t>(m.negotiability_at(x, y))];
+      }
+    }
     FOOTING_LOG(log_, LogLevel::info, "map.summary", "terrain map", {"scans", pc.map_scans},
                 {"updates", pc.map_updates}, {"points", mc.points}, {"initialised", mc.initialised},
                 {"fused", mc.fused}, {"replaced_above", mc.replaced_above},
@@ -128,6 +141,8 @@ void CompositionRoot::log_stop(int signal) {
                 {"rejected_below", mc.rejected_below}, {"out_of_window", mc.out_of_window},
                 {"invalid", mc.invalid}, {"class_evidence", mc.class_evidence},
                 {"invalid_label", mc.invalid_label}, {"window_moves", mc.window_moves},
+                {"cells_unknown", cells[0]}, {"cells_free", cells[1]}, {"cells_rough", cells[2]},
+                {"cells_obstacle", cells[3]}, {"cells_gap", cells[4]},
                 {"shape_frames", pc.shape_frames}, {"shape_saturated", pc.shape_saturated},
                 {"messages_rejected", pc.messages_rejected}, {"memory_bytes", m.memory_bytes()},
                 {"fingerprint", m.fingerprint()});
