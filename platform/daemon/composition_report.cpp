@@ -142,10 +142,9 @@ void CompositionRoot::log_stop(int signal) {
                 {"invalid", mc.invalid}, {"class_evidence", mc.class_evidence},
                 {"invalid_label", mc.invalid_label}, {"window_moves", mc.window_moves},
                 {"cells_unknown", cells[0]}, {"cells_free", cells[1]}, {"cells_rough", cells[2]},
-                {"cells_obstacle", cells[3]}, {"cells_gap", cells[4]},
-                {"shape_frames", pc.shape_frames}, {"shape_saturated", pc.shape_saturated},
-                {"messages_rejected", pc.messages_rejected}, {"memory_bytes", m.memory_bytes()},
-                {"fingerprint", m.fingerprint()});
+                {"cells_obstacle", cells[3]}, {"cells_gap", cells[4]}, {"shape_frames", pc.shape_frames},
+                {"shape_saturated", pc.shape_saturated}, {"messages_rejected", pc.messages_rejected},
+                {"memory_bytes", m.memory_bytes()}, {"fingerprint", m.fingerprint()});
   }
   if (monitor_) {
     monitor_->poll(pipeline_now_ns(clock_.now_ns()));
