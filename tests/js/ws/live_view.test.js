@@ -84,7 +84,9 @@ function checkPayload(schemaName, msg) {
       assert.equal(typeof msg.live_view.dropped_slow_client, "number");
       break;
     case "footing.CanFrame":
-      assert.ok(["TerrainZones", "TerrainChange", "PerceptionStatus"].includes(msg.name), msg.name);
+      // footing-terrain-2: with map.enabled (the default) the shape messages are on the bus too.
+      assert.ok(["TerrainZones", "TerrainChange", "PerceptionStatus", "TerrainShapeNear", "TerrainShapeMid",
+        "TerrainShapeFar", "TerrainHazard"].includes(msg.name), msg.name);
       assert.equal(msg.decode, "ok");
       assert.match(msg.data, /^[0-9a-f]{16}$/);
       assert.equal(typeof msg.message, "object");
