@@ -135,8 +135,8 @@ void CompositionRoot::log_stop(int signal) {
       }
     }
     FOOTING_LOG(log_, LogLevel::info, "map.summary", "terrain map", {"scans", pc.map_scans},
-                {"updates", pc.map_updates}, {"points", mc.points}, {"initialised", mc.initialised},
-                {"fused", mc.fused}, {"replaced_above", mc.replaced_above},
+                {"updates", pc.map_updates}, {"spatial_steps", pc.map_spatial_steps}, {"points", mc.points},
+                {"initialised", mc.initialised}, {"fused", mc.fused}, {"replaced_above", mc.replaced_above},
                 {"ignored_below", mc.ignored_below}, {"rejected_above", mc.rejected_above},
                 {"rejected_below", mc.rejected_below}, {"out_of_window", mc.out_of_window},
                 {"invalid", mc.invalid}, {"class_evidence", mc.class_evidence},

@@ -259,7 +259,9 @@ TEST_CASE("map: flat ground is free with no step and no hazard within the search
   rig.run(kOneNod);
   const auto& c = rig.pipeline.counters();
   CHECK(c.map_scans > 300);
-  CHECK(c.map_updates > 80);
+  CHECK(c.map_updates > 80);         // every 100 ms of the 9 s
+  CHECK(c.map_spatial_steps >= 17);  // every 500 ms
+  CHECK(c.map_spatial_steps <= 19);
   CHECK(c.messages_rejected == 0);
   CHECK(rig.pipeline.terrain_map().counts().fused > 1000);
   for (std::uint8_t b = 0; b < loco::kBandCount; ++b) {

@@ -184,10 +184,15 @@ void TerrainPipeline::add_to_map(const std::span<const TerrainClass> labels, boo
   ++counters_.map_scans;
   if (!map_updated_ || scan_ns - last_map_update_ns_ >= config_.map_update_period_ns) {
     map_.update_geometry();
-    (void)map_.spatial_step(scan_ns);
     map_updated_ = true;
     last_map_update_ns_ = scan_ns;
     ++counters_.map_updates;
+  } else if (!map_stepped_ || scan_ns - last_spatial_ns_ >= config_.map_spatial_period_ns) {
+    // Not after the scan that recomputed the derived layers: one of the two per scan.
+    (void)map_.spatial_step(scan_ns);
+    map_stepped_ = true;
+    last_spatial_ns_ = scan_ns;
+    ++counters_.map_spatial_steps;
   }
 }
 

@@ -8,8 +8,9 @@
 //                                          -> labels written into the terrain grid
 //                                          -> points, labels and the pose fused into the
 //                                             terrain map (height, class evidence); its
-//                                             derived layers and CRF every
-//                                             map_update_period_ns of scan time
+//                                             derived layers every map_update_period_ns
+//                                             and its CRF every map_spatial_period_ns
+//                                             of scan time
 //   poll(now, sink)     at fixed rates     -> TerrainZones, TerrainChange, PerceptionStatus
 //                                             and (map enabled) TerrainShapeNear/Mid/Far and
 //                                             TerrainHazard frames (E2E-protected) handed
@@ -81,6 +82,11 @@ struct TerrainPipelineConfig {
   // shape they feed leaves at the TerrainZones rate. Scan time, not the wall clock, so a
   // replay gives the same map. 0: after every scan.
   Nanoseconds map_update_period_ns = 100 * kNsPerMs;
+  // The CRF (spatial_step) on its own, slower cadence, and never after the same scan as
+  // the derived layers, so no scan pays for both (each costs a few ms on a full window).
+  // Its labels feed ShapeZone::terrain only, which no CAN message carries (TerrainZones
+  // comes from the grid). 0: whenever the derived layers are not due.
+  Nanoseconds map_spatial_period_ns = 500 * kNsPerMs;
 };
 
 struct TerrainPipelineCounters {
@@ -97,7 +103,8 @@ struct TerrainPipelineCounters {
   std::uint64_t frames_failed = 0;      // the sink refused the frame (CAN trouble in the heartbeat)
   std::uint64_t messages_rejected = 0;  // the transmitter refused a value (a bug if > 0)
   std::uint64_t map_scans = 0;          // scans fused into the terrain map
-  std::uint64_t map_updates = 0;        // derived layers + CRF recomputed
+  std::uint64_t map_updates = 0;        // derived layers recomputed
+  std::uint64_t map_spatial_steps = 0;  // CRF solved
   std::uint64_t shape_frames = 0;       // TerrainShape + TerrainHazard frames made
   std::uint64_t shape_saturated = 0;    // shape signals sent at a saturation limit (a step > 0.63 m, ...)
 };
@@ -183,6 +190,8 @@ class TerrainPipeline {
   mapping::TerrainMap map_;
   bool map_updated_ = false;
   Nanoseconds last_map_update_ns_ = 0;
+  bool map_stepped_ = false;
+  Nanoseconds last_spatial_ns_ = 0;
   mapping::ShapeZones shape_zones_{};
   mapping::HazardAhead hazard_{};
   float searched_m_ = 0.0F;
