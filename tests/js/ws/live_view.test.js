@@ -112,7 +112,9 @@ function checkPayload(schemaName, msg) {
       }
       break;
     case "footing.CanFrame":
-      assert.ok(["TerrainZones", "TerrainChange", "PerceptionStatus"].includes(msg.message), msg.message);
+      // footing-terrain-2: with map.enabled (the default) the shape messages are on the bus too.
+      assert.ok(["TerrainZones", "TerrainChange", "PerceptionStatus", "TerrainShapeNear", "TerrainShapeMid",
+        "TerrainShapeFar", "TerrainHazard"].includes(msg.message), msg.message);
       assert.equal(msg.decode, "ok");
       assert.match(msg.data, /^[0-9a-f]{16}$/);
       assert.equal(typeof msg.signals, "object");
