@@ -8,9 +8,11 @@
 #   sweep_evaluation  the paper's batch Algorithm 1 per sweep, every segmenter x classifier
 #   fault_schedule    faults injected when due and judged on the heartbeat
 #   gait_side         the gait controller's node: CAN trace, receiver, gait decisions
+#   map_scoring       the terrain map against the ground truth (issue 14 scores)
 #   birdseye          the terrain map beside the ground truth at the end of a run
 #   bench_options     option names and --faults parsing
 #   report            table.md, metrics.csv, faults.md, the figures' data and quick-look images
+#   map_report        map_metrics.csv, the map section of table.md, the map layers for the figures
 #   figures           runs tools/report_figures.py (matplotlib) over a report directory
 footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if platform sim tools
   SOURCES
@@ -19,6 +21,8 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
     src/birdseye.cpp
     src/fault_schedule.cpp
     src/gait_side.cpp
+    src/map_scoring.cpp
+    src/map_report.cpp
     src/rig.cpp
     src/sweep_evaluation.cpp
     src/report.cpp

@@ -17,6 +17,7 @@
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/world/random.hpp"
 #include "gait_side.hpp"
+#include "map_scoring.hpp"
 #include "rig.hpp"
 #include "scoring.hpp"
 #include "sweep_evaluation.hpp"
@@ -29,6 +30,11 @@ using WallClock = std::chrono::steady_clock;
 
 constexpr Nanoseconds kReadTimeoutNs = 50 * kNsPerMs;
 constexpr Nanoseconds kReconnectStepNs = 10 * kNsPerMs;
+// The terrain map's scores (map_scoring.hpp): features (first reports, step heights) as
+// often as the pipeline updates the map's derived layers, the whole window less often (it
+// reads every cell).
+constexpr Nanoseconds kFeaturePeriodNs = 100 * kNsPerMs;
+constexpr Nanoseconds kCellPeriodNs = 500 * kNsPerMs;
 
 // The tilt unit's index switch: at phase 0.05 of each nod (sim::kSimIndexPhase), with
 // 1 ms of jitter, straight into the pipeline.
@@ -111,7 +117,10 @@ class ScenarioRun {
         faults_(o.faults, rig.t0_ns),
         index_(scene.seed, rig.t0_ns, rig.pipeline_config.tilt.period_ns),
         gait_(rig.t0_ns),
-        progress_(o.progress) {
+        progress_(o.progress),
+        truth_(*rig.world),
+        cellwise_(rig.onboard->terrain_map().config().cell_m),
+        map_scorer_(truth_, rig.pipeline_config.zones, rig.onboard->terrain_map().config().cells) {
     const double duration_s = o.duration_s > 0.0 ? o.duration_s : 0.3 + scene.tilt.period_s;
     end_ns_ = rig.t0_ns + static_cast<Nanoseconds>(duration_s * 1e9);
     scan_.steps.reserve(kUtm30lxStepCount);
@@ -138,7 +147,9 @@ class ScenarioRun {
     }
     faults_.judge(rig_);  // on what the heartbeat says
     gait_.receive(*rig_.rx, res_);
-    gait_.decide(rig_.clock.now_ns(), res_);
+    if (const loco::GaitDecision* d = gait_.decide(rig_.clock.now_ns(), res_)) {
+      map_scorer_.gait_decision(*d, world_pose());
+    }
     progress_.show(res_.scenario, rig_.clock.now_ns() - rig_.t0_ns, end_ns_ - rig_.t0_ns);
   }
 
@@ -172,6 +183,29 @@ class ScenarioRun {
     if (line.points != nullptr && truth != nullptr) {
       score_streaming(line, *truth);
       collect_for_sweep(line, *truth);
+    }
+    score_map(line);
+  }
+
+  [[nodiscard]] Eigen::Isometry3d world_pose() const {
+    return rig_.world->robot_pose(rig_.clock.now_ns() - rig_.t0_ns);
+  }
+
+  // The terrain map against the truth (map_scoring.hpp), on the scan's clock.
+  void score_map(const onboard_core::LineResult& line) {
+    if (line.points != nullptr) {
+      const auto pose = rig_.poses->world_from_robot(line.reference_ns);
+      if (pose) cellwise_.add_scan(*line.points, line.labels, *pose);
+    }
+    const Nanoseconds now = rig_.clock.now_ns();
+    const mapping::TerrainMap& map = rig_.onboard->terrain_map();
+    if (now >= next_feature_ns_) {
+      map_scorer_.check_features(map, world_pose(), static_cast<double>(now - rig_.t0_ns) / 1e9);
+      next_feature_ns_ = now + kFeaturePeriodNs;
+    }
+    if (now >= next_cells_ns_) {
+      map_scorer_.score_cells(map, cellwise_, now);
+      next_cells_ns_ = now + kCellPeriodNs;
     }
   }
 
@@ -234,6 +268,9 @@ class ScenarioRun {
     res_.faults = faults_.outcomes(rig_, res_.corrupted_scans_used);
     res_.birdseye = birdseye(*rig_.world, rig_.onboard->grid(), rig_.clock.now_ns(), rig_.t0_ns);
     res_.simulated_s = static_cast<double>(rig_.clock.now_ns() - rig_.t0_ns) / 1e9;
+    map_scorer_.score_cells(rig_.onboard->terrain_map(), cellwise_, rig_.clock.now_ns());
+    res_.map = map_scorer_.metrics();
+    res_.map_mosaic = map_scorer_.mosaic();
   }
 
   Rig& rig_;
@@ -248,6 +285,10 @@ class ScenarioRun {
   LaserScan scan_;
   ImageRgb8 latest_image_;
   bool have_latest_ = false;
+  world::GroundTruth truth_;
+  CellwiseLayer cellwise_;
+  MapScorer map_scorer_;
+  Nanoseconds next_feature_ns_ = 0, next_cells_ns_ = 0;
 };
 
 }  // namespace

@@ -24,11 +24,12 @@ void GaitSide::receive(hal::CanBus& rx, ScenarioResult& result) {
   }
 }
 
-void GaitSide::decide(Nanoseconds now_ns, ScenarioResult& result) {
-  if (now_ns < next_decision_ns_) return;
+const loco::GaitDecision* GaitSide::decide(Nanoseconds now_ns, ScenarioResult& result) {
+  if (now_ns < next_decision_ns_) return nullptr;
   const auto now_ms = static_cast<std::uint32_t>((now_ns - t0_ns_) / kNsPerMs);
   receiver_.poll(now_ms);
-  const auto d = selector_.update(receiver_, now_ms);
+  decision_ = selector_.update(receiver_, now_ms);
+  const loco::GaitDecision& d = decision_;
   if (d.reason != last_reason_ || d.active_class != last_active_) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "%.3f %s %s %s", static_cast<double>(now_ms) / 1000.0,
@@ -38,6 +39,7 @@ void GaitSide::decide(Nanoseconds now_ns, ScenarioResult& result) {
     last_active_ = d.active_class;
   }
   next_decision_ns_ += kDecisionPeriodNs;
+  return &decision_;
 }
 
 }  // namespace footing::bench::hil

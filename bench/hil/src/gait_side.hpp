@@ -17,14 +17,16 @@ class GaitSide {
 
   // Takes every frame queued on `rx` (CAN trace lines and can_frames in `result`).
   void receive(hal::CanBus& rx, ScenarioResult& result);
-  // The gait decision when one is due at now_ns (gait_log lines in `result`).
-  void decide(Nanoseconds now_ns, ScenarioResult& result);
+  // The gait decision when one is due at now_ns (gait_log lines in `result`); the
+  // decision made, or null when none was due.
+  const loco::GaitDecision* decide(Nanoseconds now_ns, ScenarioResult& result);
 
  private:
   Nanoseconds t0_ns_;
   loco::TerrainReceiver receiver_;
   loco::GaitSelector selector_;
   hal::CanFrame frame_;
+  loco::GaitDecision decision_;
   Nanoseconds next_decision_ns_;
   loco::DecisionReason last_reason_ = loco::DecisionReason::no_heartbeat;
   loco::TerrainClass last_active_ = loco::TerrainClass::unknown;

@@ -12,6 +12,7 @@
 #include "footing/core/terrain_legend.hpp"
 #include "footing/core/terrain_palette.hpp"
 #include "footing/platform/image_io.hpp"
+#include "map_report.hpp"
 #include "summary.hpp"
 
 namespace footing::bench::hil {
@@ -157,6 +158,8 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
       md << '\n';
     }
   }
+  write_map_section(md, results);
+  if (auto w = write_map_report(dir, results); !w) return w;
 
   // chart.png: per scenario a block; per segmenter a group; per classifier a bar.
   {

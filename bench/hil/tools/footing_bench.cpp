@@ -27,8 +27,9 @@ struct Options {
 void define_options(CLI::App& app, Options& o) {
   app.add_option(
          "--scenario", o.scenarios,
-         "a built-in scenario, a scene file or 'all' (the five built-in scenarios: sidewalk1 sidewalk2 "
-         "outdoor1 outdoor2 outdoor3); repeatable")
+         "a built-in scenario, a scene file or 'all' (the five paper scenarios sidewalk1 sidewalk2 "
+         "outdoor1 outdoor2 outdoor3, then the three geometry scenarios kerb_road park_ditch step_ramp); "
+         "repeatable")
       ->type_name("NAME|FILE.yaml|all")
       ->allow_extra_args(false)
       ->required();
@@ -75,6 +76,7 @@ int run_bench(const Options& o) {
   for (const std::string& s : o.scenarios) {
     if (s == "all") {
       for (const auto n : world::kBuiltinScenarios) scenarios.emplace_back(n);
+      for (const auto n : world::kGeometryScenarios) scenarios.emplace_back(n);
     } else {
       scenarios.push_back(s);
     }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "footing/bench/hil/map_metrics.hpp"
 #include "footing/core/detailed_error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/terrain_class.hpp"
@@ -33,7 +34,14 @@ const char* to_string(BenchClassifier c) noexcept;
 const char* to_string(pipeline::SegmenterKind k) noexcept;
 
 // A fault to inject at a simulated time (seconds from the start of the run).
-enum class FaultKind : std::uint8_t { corrupt_bytes, bad_checksum, drop_scans, unplug, camera_stall, bus_off };
+enum class FaultKind : std::uint8_t {
+  corrupt_bytes,
+  bad_checksum,
+  drop_scans,
+  unplug,
+  camera_stall,
+  bus_off
+};
 const char* to_string(FaultKind k) noexcept;
 struct FaultSpec {
   FaultKind kind = FaultKind::bad_checksum;
@@ -47,24 +55,25 @@ struct FaultSpec {
 Detailed<std::vector<FaultSpec>> parse_faults(const std::string& spec);
 
 struct BenchOptions {
-  std::vector<pipeline::SegmenterKind> segmenters = {pipeline::SegmenterKind::laser, pipeline::SegmenterKind::intensity,
-                                                     pipeline::SegmenterKind::cloud, pipeline::SegmenterKind::color};
+  std::vector<pipeline::SegmenterKind> segmenters = {
+      pipeline::SegmenterKind::laser, pipeline::SegmenterKind::intensity, pipeline::SegmenterKind::cloud,
+      pipeline::SegmenterKind::color};
   std::vector<BenchClassifier> classifiers = {BenchClassifier::simple, BenchClassifier::majority,
                                               BenchClassifier::probability_vote, BenchClassifier::likelihood};
   std::vector<FaultSpec> faults;
   std::uint64_t seed = 1;
-  double duration_s = 0.0;              // 0: warm-up plus one tilt period (two sweeps)
+  double duration_s = 0.0;  // 0: warm-up plus one tilt period (two sweeps)
   std::uint64_t training_per_material = 150'000;
-  double camera_fps = 5.0;              // rendered frames per simulated second
+  double camera_fps = 5.0;  // rendered frames per simulated second
   hal::PixelFormat camera_format = hal::PixelFormat::yuyv;
-  int half_window_steps = 128;          // scan window: AFRT +- 32 degrees, the camera's view
+  int half_window_steps = 128;  // scan window: AFRT +- 32 degrees, the camera's view
   // Intensity segmenter's delta in raw units: the paper's 1.0 is far below the UTM-30LX's
   // noise (sigma ~300 at 1 m in the simulated model), which leaves every point alone.
   float intensity_delta = 150.0F;
   // Felzenszwalb's perception.segment_scale (1 or 0.5), for the Color segmenter of the
   // sweep table and the streaming pipeline alike.
   float segment_scale = 1.0F;
-  bool progress = false;                // a progress line on stderr
+  bool progress = false;  // a progress line on stderr
 };
 
 struct ClassCounts {
@@ -74,9 +83,9 @@ struct ClassCounts {
 struct ComboResult {
   pipeline::SegmenterKind segmenter{};
   BenchClassifier classifier{};
-  std::uint64_t points = 0;    // scored points (ground truth known)
+  std::uint64_t points = 0;  // scored points (ground truth known)
   std::uint64_t correct = 0;
-  std::uint64_t unknown = 0;   // labelled unknown (counted as wrong)
+  std::uint64_t unknown = 0;  // labelled unknown (counted as wrong)
   std::array<ClassCounts, kTerrainClassCount> per_class{};
   [[nodiscard]] double accuracy() const noexcept {
     return points ? static_cast<double>(correct) / static_cast<double>(points) : 0.0;
@@ -85,9 +94,9 @@ struct ComboResult {
 
 struct FaultOutcome {
   FaultSpec spec;
-  bool counted = false;          // the fault shows up in the component's counters
-  double detect_s = -1.0;        // injection to the first non-ok heartbeat (-1: never)
-  double recover_s = -1.0;       // fault end to the first ok heartbeat again (-1: never)
+  bool counted = false;     // the fault shows up in the component's counters
+  double detect_s = -1.0;   // injection to the first non-ok heartbeat (-1: never)
+  double recover_s = -1.0;  // fault end to the first ok heartbeat again (-1: never)
   bool passed = false;
   std::string note;
 };
@@ -116,18 +125,22 @@ struct ScenarioResult {
   std::vector<ComboResult> combos;
   // Streaming (the on-board pipeline as it runs): per-point accuracy at scan rate.
   ComboResult streaming;
-  std::vector<double> latency_ms;   // wall-clock processing, scan in to CAN frames queued
+  std::vector<double> latency_ms;  // wall-clock processing, scan in to CAN frames queued
   std::uint64_t scans = 0, sweeps = 0, frames = 0, can_frames = 0;
   std::uint64_t points_outside_view = 0;   // sweep points outside the camera image (not scored)
   std::uint64_t corrupted_scans_used = 0;  // scans built from corrupted bytes (must be 0)
   std::uint64_t scans_dropped = 0, bad_checksums = 0, reconnects = 0, camera_stalls = 0, bus_offs = 0;
   std::vector<FaultOutcome> faults;
-  ImageRgb8 overlay_image;                 // the last evaluated sweep's camera image
+  ImageRgb8 overlay_image;                   // the last evaluated sweep's camera image
   std::vector<OverlayPoint> overlay_points;  // its points with Color + likelihood labels
-  BirdseyeLayers birdseye;                 // the terrain map and the truth around the robot
-  intensity::IntensityModel model;         // trained for the scene (the report's Fig. 2 curves)
-  std::vector<std::string> can_trace;      // candump log lines
-  std::vector<std::string> gait_log;       // "t_s gait class reason"
+  BirdseyeLayers birdseye;                   // the terrain map and the truth around the robot
+  intensity::IntensityModel model;           // trained for the scene (the report's Fig. 2 curves)
+  std::vector<std::string> can_trace;        // candump log lines
+  std::vector<std::string> gait_log;         // "t_s gait class reason"
+  // The terrain map against the ground truth (map_metrics.hpp; docs/bench.md) and its
+  // bird's-eye mosaic: each observed cell's last state while in the map's window.
+  MapMetrics map;
+  std::vector<MapMosaicCell> map_mosaic;
   double simulated_s = 0.0;
   double wall_s = 0.0;
 };
