@@ -25,3 +25,7 @@ if(FOOTING_BUILD_BENCH AND TARGET footing-bench)
             --report ${CMAKE_CURRENT_BINARY_DIR}/bench_faults)
   set_tests_properties(bench_faults PROPERTIES LABELS "bench" TIMEOUT 600)
 endif()
+# The terrain map's scores (bench/hil/src/map_scoring.hpp) on small synthetic maps and truths.
+if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
+  footing_add_test(hil_map_scoring SOURCES test_map_scoring.cpp LIBS footing::bench_hil)
+endif()

@@ -17,7 +17,7 @@
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/world/random.hpp"
 #include "gait_side.hpp"
-#include "map_scoring.hpp"
+#include "footing/bench/hil/map_scoring.hpp"
 #include "rig.hpp"
 #include "scoring.hpp"
 #include "sweep_evaluation.hpp"

@@ -1,5 +1,5 @@
-// See map_report.hpp.
-#include "map_report.hpp"
+// See footing/bench/hil/map_report.hpp.
+#include "footing/bench/hil/map_report.hpp"
 
 #include <cmath>
 #include <cstdio>

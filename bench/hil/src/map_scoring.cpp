@@ -1,5 +1,5 @@
-// See map_scoring.hpp; the definitions are in docs/bench.md, "The terrain map's scores".
-#include "map_scoring.hpp"
+// See footing/bench/hil/map_scoring.hpp; the definitions are in docs/bench.md, "The terrain map's scores".
+#include "footing/bench/hil/map_scoring.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -12,7 +12,7 @@
 #include "footing/core/terrain_legend.hpp"
 #include "footing/core/terrain_palette.hpp"
 #include "footing/platform/image_io.hpp"
-#include "map_report.hpp"
+#include "footing/bench/hil/map_report.hpp"
 #include "summary.hpp"
 
 namespace footing::bench::hil {
