@@ -157,7 +157,7 @@ Detailed<void> write_map_report(const std::string& dir, const std::vector<Scenar
   if (!csv) return fail(Error::io_error, path("map_metrics.csv") + ": write failed");
   for (const auto& r : results) {
     if (r.map_mosaic.empty()) continue;
-    const std::string file = path("map_" + r.scenario + ".csv");
+    const std::string file = path("maplayers_" + r.scenario + ".csv");
     std::ofstream out(file);
     out << "x_m,y_m,elevation_m,truth_height_m,terrain,truth_terrain,negotiability,truth_negotiability\n";
     for (const auto& c : r.map_mosaic) {

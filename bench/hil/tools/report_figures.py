@@ -7,7 +7,8 @@ report"; docs/file-formats.md).
       every figure whose data is in REPORT_DIR: chart.png and chart_classes.png from
       metrics.csv; birdseye_<s>.png from birdseye.csv and its PGM layers;
       overlay_<s>.png from camera_<s>.png and overlay_<s>.csv; curves_<s>.png from
-      curves_<s>.csv. footing-bench --report runs this itself at the end.
+      curves_<s>.csv; maplayers_<s>_{elevation,terrain,negotiability}.png from
+      maplayers_<s>.csv (the terrain map's layers over the whole run, beside the truth). footing-bench --report runs this itself at the end.
   report_figures.py --curves SUMMARY.csv --out FILE.png [--title TEXT]
       the Fig. 2 curves of one footing-train --summary file.
 
@@ -296,6 +297,85 @@ def birdseye(plt, palette, report, row, path, written):
     save(plt, fig, os.path.join(report, f"birdseye_{scenario}.png"), written)
 
 
+# --- maplayers_<s>_<layer>.png: the terrain map's layers over the run, beside the truth -----
+
+# Negotiability colours (Negotiability values 0..4); not terrain classes, so not the palette.
+NEGOTIABILITY = ["unknown", "free", "rough", "obstacle", "gap"]
+NEGOTIABILITY_COLOURS = [(60, 60, 60), (120, 200, 120), (240, 170, 40), (210, 40, 40), (120, 40, 160)]
+MAPLAYER_COLUMNS = ["x_m", "y_m", "elevation_m", "truth_height_m", "terrain", "truth_terrain", "negotiability",
+                    "truth_negotiability"]
+
+
+def maplayers(plt, palette, path, scenario, report, written):
+    import numpy as np
+    import matplotlib.patches as mpatches
+    rows = read_csv(path, MAPLAYER_COLUMNS)
+    if not rows:
+        return
+    vals = {k: np.array([number(r, k, path) for r in rows]) for k in MAPLAYER_COLUMNS}
+    for k, n in (("terrain", len(CLASSES)), ("truth_terrain", len(CLASSES)), ("negotiability", 5),
+                 ("truth_negotiability", 5)):
+        bad = np.nonzero((vals[k] < 0) | (vals[k] >= n) | (vals[k] != np.round(vals[k])))[0]
+        if bad.size:
+            raise InputError(f"{path}:{rows[bad[0]]['_line']}: {k}: {vals[k][bad[0]]:g} is not 0..{n - 1}")
+    xs, ys = vals["x_m"], vals["y_m"]
+    cell = float(np.min(np.diff(np.unique(xs)))) if np.unique(xs).size > 1 else 0.04
+    ix = np.round((xs - xs.min()) / cell).astype(int)
+    iy = np.round((ys - ys.min()) / cell).astype(int)
+    w, h = ix.max() + 1, iy.max() + 1
+    extent = (xs.min() - cell / 2, xs.min() + (w - 0.5) * cell, ys.min() - cell / 2, ys.min() + (h - 0.5) * cell)
+
+    def raster(values, fill):
+        a = np.full((h, w) + values.shape[1:], fill, dtype=values.dtype)
+        a[iy, ix] = values
+        return a
+
+    def draw(layer, panels, legend, colourbar=None):
+        # Two panels of the data's aspect, 12 in wide at most, each 1.5..4.5 in high.
+        span_x, span_y = extent[1] - extent[0], extent[3] - extent[2]
+        panel_h = min(4.5, max(1.5, 10.0 * span_y / span_x))
+        panel_w = min(12.0, max(4.0, panel_h * span_x / span_y))
+        fig, axes = plt.subplots(2, 1, figsize=size(panel_w + 2.0, 2 * panel_h + 2.2), sharex=True)
+        im = None
+        for ax, (title, img, kw) in zip(axes, panels):
+            im = ax.imshow(img, extent=extent, origin="lower", interpolation="nearest", **kw)
+            ax.set_title(title, fontsize=10)
+            ax.set_ylabel("y (m)")
+            ax.set_aspect("equal")
+            scale_bar(ax)
+        axes[-1].set_xlabel("x (m), odometry frame = world")
+        if colourbar is not None:
+            fig.colorbar(im, ax=list(axes), label=colourbar, shrink=0.8)
+        if legend is not None:
+            fig.legend(handles=legend[1], title=legend[0], loc="lower center", ncol=len(legend[1]), fontsize=8)
+        fig.suptitle(f"{scenario}: terrain map's {layer} over the run\n"
+                     f"(each cell's last state in the window, {100 * cell:g} cm cells)", fontsize=10)
+        if colourbar is None:
+            fig.tight_layout(rect=(0, 0.08, 1, 1))
+        save(plt, fig, os.path.join(report, f"maplayers_{scenario}_{layer}.png"), written)
+
+    # Elevation: one colour scale for map and truth; unobserved cells blank.
+    lo = float(min(vals["elevation_m"].min(), vals["truth_height_m"].min()))
+    hi = float(max(vals["elevation_m"].max(), vals["truth_height_m"].max()))
+    kw = {"cmap": "viridis", "vmin": lo, "vmax": hi if hi > lo else lo + 0.01}
+    draw("elevation", [("map: fused height", raster(vals["elevation_m"], np.nan), kw),
+                       ("truth: mean surface height of the cell", raster(vals["truth_height_m"], np.nan), kw)],
+         None, colourbar="height (m)")
+    colours = np.array([BIRDSEYE_UNKNOWN] + [palette[m] for m in MATERIALS], dtype=np.uint8)
+    t_map = raster(colours[vals["terrain"].astype(int)], 255)
+    t_truth = raster(colours[vals["truth_terrain"].astype(int)], 255)
+    draw("terrain", [("map: CRF label (spatio-temporal)", t_map, {}), ("truth: material", t_truth, {})],
+         ("terrain class (white: never observed)",
+          class_legend(palette, MATERIALS, ("unknown / no label", BIRDSEYE_UNKNOWN))))
+    ncol = np.array(NEGOTIABILITY_COLOURS, dtype=np.uint8)
+    n_map = raster(ncol[vals["negotiability"].astype(int)], 255)
+    n_truth = raster(ncol[vals["truth_negotiability"].astype(int)], 255)
+    draw("negotiability", [("map: negotiability", n_map, {}), ("truth: negotiability", n_truth, {})],
+         ("negotiability (white: never observed)",
+          [mpatches.Patch(facecolor=rgb(c), edgecolor="black", linewidth=0.5, label=n)
+           for n, c in zip(NEGOTIABILITY, NEGOTIABILITY_COLOURS)]))
+
+
 # --- overlay_<s>.png: labelled points over the camera image (Fig. 8) -----------------------
 
 def overlay(plt, palette, report, scenario, written):
@@ -408,6 +488,9 @@ def render_report(plt, palette, report):
         m = re.fullmatch(r"overlay_(.+)\.csv", name)
         if m:
             overlay(plt, palette, report, m.group(1), written)
+        m = re.fullmatch(r"maplayers_(.+)\.csv", name)
+        if m:
+            maplayers(plt, palette, os.path.join(report, name), m.group(1), report, written)
         m = re.fullmatch(r"curves_(.+)\.csv", name)
         if m:
             curves(plt, palette, os.path.join(report, name), os.path.join(report, f"curves_{m.group(1)}.png"),
