@@ -69,6 +69,17 @@ def make_inputs(work):
     for name, a in (("birdseye_tiny_map.pgm", labels), ("birdseye_tiny_truth.pgm", truth)):
         with open(os.path.join(work, name), "wb") as f:
             f.write(b"P5\n40 30\n65535\n" + a.tobytes())
+    # The map's mosaic: 2 m x 0.6 m at 4 cm, a class per 0.5 m, a step at x = 1 (rough), a
+    # gap at the end, a strip of unknown negotiability.
+    with open(os.path.join(work, "maplayers_tiny.csv"), "w") as f:
+        f.write("x_m,y_m,elevation_m,truth_height_m,terrain,truth_terrain,negotiability,truth_negotiability\n")
+        for j in range(15):
+            for i in range(50):
+                x, y = 0.02 + 0.04 * i, -0.3 + 0.02 + 0.04 * j
+                c = 1 + i // 13
+                h = 0.12 if x > 1.0 else 0.0
+                n = 2 if abs(x - 1.0) < 0.06 else (4 if i >= 46 else (0 if j == 0 else 1))
+                f.write(f"{x:.3f},{y:.3f},{h + 0.003:.4f},{h:.4f},{c},{c},{n},{n if n else 1}\n")
 
 
 def run(script, args, env=None):
@@ -121,6 +132,19 @@ def main():
     if os.path.exists(os.path.join(report, "birdseye_tiny.png")):
         check((60, 60, 60) in colours_in(os.path.join(report, "birdseye_tiny.png")),
               "birdseye_tiny.png shows unknown cells grey (60, 60, 60)")
+    for layer in ("elevation", "terrain", "negotiability"):
+        path = os.path.join(report, f"maplayers_tiny_{layer}.png")
+        got = png_size(path) if os.path.exists(path) else None
+        check(got is not None and got[0] >= 400 and got[1] >= 300, f"maplayers_tiny_{layer}.png written (got {got})")
+    if os.path.exists(os.path.join(report, "maplayers_tiny_terrain.png")):
+        present = colours_in(os.path.join(report, "maplayers_tiny_terrain.png"))
+        for m in materials:
+            check(pal[m] in present, f"maplayers_tiny_terrain.png shows {m} in the palette's colour {pal[m]}")
+    if os.path.exists(os.path.join(report, "maplayers_tiny_negotiability.png")):
+        present = colours_in(os.path.join(report, "maplayers_tiny_negotiability.png"))
+        for n, c in (("free", (120, 200, 120)), ("rough", (240, 170, 40)), ("gap", (120, 40, 160)),
+                     ("unknown", (60, 60, 60))):
+            check(c in present, f"maplayers_tiny_negotiability.png shows {n} in {c}")
     if os.path.exists(os.path.join(report, "curves_tiny.png")):
         present = colours_in(os.path.join(report, "curves_tiny.png"))
         check(pal["grass"] in present and pal["concrete"] in present,
@@ -147,6 +171,13 @@ def main():
     rc, out = run(script, [bad])
     check(rc == 1 and "metrics.csv:1: missing column(s) classifier, accuracy" in out,
           f"a missing column: exit 1, named ({out.strip()})")
+    os.remove(os.path.join(bad, "metrics.csv"))
+    with open(os.path.join(bad, "maplayers_x.csv"), "w") as f:
+        f.write("x_m,y_m,elevation_m,truth_height_m,terrain,truth_terrain,negotiability,truth_negotiability\n"
+                "0.02,0.02,0,0,1,1,1,1\n0.06,0.02,0,0,1,1,7,1\n")
+    rc, out = run(script, [bad])
+    check(rc == 1 and "maplayers_x.csv:3: negotiability: 7 is not 0..4" in out,
+          f"a bad negotiability value: exit 1, file:line ({out.strip()})")
     rc, out = run(script, [])
     check(rc == 2, f"no arguments: usage error, exit 2 (got {rc})")
 
