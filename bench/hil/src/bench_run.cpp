@@ -13,11 +13,11 @@
 
 #include "birdseye.hpp"
 #include "fault_schedule.hpp"
+#include "footing/bench/hil/map_scoring.hpp"
 #include "footing/core/laser_scan.hpp"
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/world/random.hpp"
 #include "gait_side.hpp"
-#include "footing/bench/hil/map_scoring.hpp"
 #include "rig.hpp"
 #include "scoring.hpp"
 #include "sweep_evaluation.hpp"

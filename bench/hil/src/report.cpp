@@ -8,11 +8,11 @@
 #include <string_view>
 #include <utility>
 
+#include "footing/bench/hil/map_report.hpp"
 #include "footing/core/bitmap_font.hpp"
 #include "footing/core/terrain_legend.hpp"
 #include "footing/core/terrain_palette.hpp"
 #include "footing/platform/image_io.hpp"
-#include "footing/bench/hil/map_report.hpp"
 #include "summary.hpp"
 
 namespace footing::bench::hil {
