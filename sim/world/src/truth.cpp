@@ -48,17 +48,6 @@ double least_width(const std::vector<Vec2>& p) noexcept {
 
 }  // namespace
 
-std::string_view to_string(Negotiability n) noexcept {
-  switch (n) {
-    case Negotiability::unknown: return "unknown";
-    case Negotiability::free: return "free";
-    case Negotiability::rough: return "rough";
-    case Negotiability::obstacle: return "obstacle";
-    case Negotiability::gap: return "gap";
-  }
-  return "unknown";
-}
-
 GroundTruth::GroundTruth(const World& world, RobotAbility ability) : world_(&world), ability_(ability) {
   const Scene& s = world.scene();
   relief_gap_.assign(s.relief.size(), 0);

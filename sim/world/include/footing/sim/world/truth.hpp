@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "footing/core/negotiability.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/world.hpp"
 
@@ -17,9 +18,10 @@ namespace footing::sim::world {
 
 // The map's negotiability classes, with issue 14's values (unknown = 0 is "no evidence";
 // the truth itself is never unknown).
-enum class Negotiability : std::uint8_t { unknown = 0, free = 1, rough = 2, obstacle = 3, gap = 4 };
-inline constexpr std::size_t kNegotiabilityCount = 5;
-std::string_view to_string(Negotiability n) noexcept;
+// The map's classes (footing/core/negotiability.hpp), so truth and map compare directly.
+using footing::kNegotiabilityCount;
+using footing::Negotiability;
+using footing::to_string;
 
 // What the robot can cross, the one place the truth's thresholds are defined. Defaults: a
 // small quadruped of about 0.4 m body length with a high-step gait (issue 14's figures;
