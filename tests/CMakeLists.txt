@@ -25,6 +25,20 @@ footing_module(footing_test_alloc_counter test ALLOWED ${FOOTING_TEST_ALLOWED})
 # clone runs every test.
 set(FOOTING_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+# One precompiled Catch2 header that every test executable reuses (REUSE_FROM). A PCH of
+# catch.hpp with -g is ~95 MB; one per test executable came to ~4 GB per preset and filled
+# CI's disk. The reusing targets must compile with the same flags, and they do: the
+# warnings, the sanitizers and -fPIE are global. GCC refuses the header where a macro
+# defined when it was made is undefined when it is used, so the PCH target defines only
+# footing_catch_main's CATCH_CONFIG_FAST_COMPILE; the tests' own definitions (their
+# folders, FOOTING_UNDER_EMULATION, ...) are ones catch.hpp never reads, which GCC allows.
+# It is an executable (a Catch2 runner with no tests, never a ctest) so that it compiles
+# with -fPIE like the tests; an object library would compile with -fPIC, and GCC refuses a
+# header precompiled with the other setting.
+add_executable(footing_test_pch support/pch_anchor.cpp)
+target_link_libraries(footing_test_pch PRIVATE footing_catch_main footing_warnings)
+target_precompile_headers(footing_test_pch PRIVATE <catch2/catch.hpp>)
+
 function(footing_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(test_${name} ${ARG_SOURCES})
@@ -32,7 +46,7 @@ function(footing_add_test name)
   target_compile_definitions(test_${name} PRIVATE
     FOOTING_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     FOOTING_TEST_DATA_DIR="${FOOTING_TEST_DATA_DIR}")
-  target_precompile_headers(test_${name} PRIVATE <catch2/catch.hpp>)
+  target_precompile_headers(test_${name} REUSE_FROM footing_test_pch)
   add_test(NAME ${name} COMMAND test_${name})
   set_tests_properties(${name} PROPERTIES LABELS "unit;${ARG_LABELS}")
 endfunction()
