@@ -37,6 +37,10 @@ DaemonConfig sim_config() {
   auto cfg = load_config_file(kExamples / "sim.yaml");
   REQUIRE(cfg.has_value());
   cfg->health.camera_timeout_ms = 500;  // the timings below assume 500 ms (sim.yaml is lenient)
+  // The smallest training set footingd accepts: every case trains a model at start, and with
+  // sim.yaml's 60,000 returns per material that training alone took most of this test's 600 s
+  // under the sanitizers on a loaded machine. The cases test the loop, not the model's accuracy.
+  cfg->sim.training_per_material = 25'000;
   return *cfg;
 }
 
