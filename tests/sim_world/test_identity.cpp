@@ -69,3 +69,16 @@ TEST_CASE("scenes without geometry keys scan and render bit for bit as before th
   CHECK(render_hash("outdoor2", 3.1) == 0x4e52dc9b89c9cd57ULL);
   CHECK(render_hash("sidewalk2", 0.4) == 0xfd9801f69ec32db1ULL);
 }
+
+// Issue 15 (vegetation, posts, walls, trunks, irregular rocks) must leave every scene without
+// its keys as it was. Measured on main (0593d98) with this test before the change; the
+// geometry scenarios hold rocks (smooth ellipsoids), boxes and cylinders, so these cover the
+// obstacle casts too.
+TEST_CASE("scenes without the obstacle and vegetation keys scan and render as on main",
+          "[world][identity][obstacles]") {
+  CHECK(scan_hash("kerb_road", 20) == 0xa8c24183adc8ac5ULL);
+  CHECK(scan_hash("park_ditch", 20) == 0x5be96e208253800cULL);
+  CHECK(scan_hash("step_ramp", 20) == 0x40c336e61ce9d1ebULL);
+  CHECK(render_hash("park_ditch", 4.2) == 0x2d22deaf896b3f37ULL);
+  CHECK(render_hash("kerb_road", 1.3) == 0xe426b17e86425de7ULL);
+}
