@@ -2,7 +2,7 @@
 # where the bench is (FOOTING_BUILD_BENCH: not in the asan and cross presets).
 if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
   footing_add_test(world
-    SOURCES test_scene.cpp test_builtin_scenarios.cpp test_identity.cpp test_geometry_scenarios.cpp test_relief_cast.cpp test_truth.cpp test_raycast.cpp test_laser.cpp test_camera.cpp test_collect.cpp
+    SOURCES test_scene.cpp test_builtin_scenarios.cpp test_obstacle_cast.cpp test_vegetation.cpp test_identity.cpp test_geometry_scenarios.cpp test_relief_cast.cpp test_truth.cpp test_raycast.cpp test_laser.cpp test_camera.cpp test_collect.cpp
     LIBS footing::sim_world footing::platform
     LABELS bench)
 endif()

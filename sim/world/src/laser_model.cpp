@@ -25,6 +25,20 @@ bool noise_family_from_string(std::string_view s, NoiseFamily& out) noexcept {
   return false;
 }
 
+std::string_view to_string(Surface s) noexcept {
+  switch (s) {
+    case Surface::none: return "none";
+    case Surface::stone: return "stone";
+    case Surface::bark: return "bark";
+    case Surface::wood: return "wood";
+    case Surface::masonry: return "masonry";
+    case Surface::painted: return "painted";
+    case Surface::leaves: return "leaves";
+    case Surface::stems: return "stems";
+  }
+  return "none";
+}
+
 LaserModel default_laser_model() noexcept {
   LaserModel m;
   // Grass: chlorophyll reflects near-IR strongly; blades scatter as a volume, so the
@@ -37,6 +51,22 @@ LaserModel default_laser_model() noexcept {
   // Metal (a cast-iron cover): bright near the normal, glossy fall-off, glints.
   m.of(TerrainClass::metal) = {3800.0, 0.60, 2.0, NoiseFamily::weibull, 0.35, 0.0};
   m.of(TerrainClass::unknown) = {2000.0, 0.7, 1.0, NoiseFamily::normal, 0.15, 0.0};
+  // Issue 15's surfaces (ours, ordered by near-IR reflectance; docs/simulation.md):
+  // weathered stone, between concrete and sand, nearly Lambertian;
+  m.of(Surface::stone) = {2400.0, 0.75, 1.0, NoiseFamily::normal, 0.16, 0.0};
+  // bark: dry bark reflects near-IR fairly well; deep furrows scatter in all directions;
+  m.of(Surface::bark) = {2600.0, 0.45, 1.0, NoiseFamily::gamma, 0.25, 0.0};
+  // weathered timber (fence posts): bright in the near-IR, grain spreads it;
+  m.of(Surface::wood) = {3000.0, 0.70, 1.0, NoiseFamily::lognormal, 0.18, 0.0};
+  // brick or rendered masonry (walls): dull, Lambertian, even;
+  m.of(Surface::masonry) = {2200.0, 0.80, 1.0, NoiseFamily::normal, 0.12, 0.0};
+  // painted steel (posts, bollards): a glossy coat over metal;
+  m.of(Surface::painted) = {3300.0, 0.60, 3.0, NoiseFamily::weibull, 0.30, 0.0};
+  // leaves (bushes, hedges): chlorophyll's near-IR plateau, a volume scatterer;
+  m.of(Surface::leaves) = {3600.0, 0.20, 1.0, NoiseFamily::gamma, 0.30, 0.0};
+  // grass stems and blades standing tall: green and straw, a volume scatterer.
+  m.of(Surface::stems) = {3200.0, 0.30, 1.0, NoiseFamily::gamma, 0.30, 0.0};
+  m.of(Surface::none) = m.of(TerrainClass::unknown);
   return m;
 }
 
@@ -46,7 +76,11 @@ double range_factor(const LaserModel& m, double range_m) noexcept {
 }
 
 double mean_intensity(const LaserModel& m, TerrainClass c, double range_m, double incidence_rad) noexcept {
-  const MaterialLaserModel& mm = m.of(c);
+  return mean_intensity(m, m.of(c), range_m, incidence_rad);
+}
+
+double mean_intensity(const LaserModel& m, const MaterialLaserModel& mm, double range_m,
+                      double incidence_rad) noexcept {
   const double cos_i = std::clamp(std::cos(incidence_rad), 0.0, 1.0);
   const double f = (1.0 - mm.incidence_weight) + mm.incidence_weight * std::pow(cos_i, mm.incidence_exponent);
   return mm.intensity_at_1m * range_factor(m, range_m) * f;
@@ -102,17 +136,23 @@ double sample_noise_factor(const MaterialLaserModel& mm, Rng& rng) noexcept {
 
 LaserSample sample_return(const LaserModel& m, TerrainClass c, double range_m, double incidence_rad,
                           Rng& rng) noexcept {
+  return sample_return(m, m.of(c), range_m, incidence_rad, rng);
+}
+
+LaserSample sample_return(const LaserModel& m, const MaterialLaserModel& mm, double range_m,
+                          double incidence_rad, Rng& rng, double intensity_scale,
+                          double extra_range_m) noexcept {
   LaserSample s;
   if (!(range_m <= m.max_range_m)) return s;  // also NaN
   if (range_m < m.min_range_m) {
     s.range_mm_or_code = kScipNotMeasurable;
     return s;
   }
-  const MaterialLaserModel& mm = m.of(c);
-  double measured_m = range_m;
+  double measured_m = range_m + extra_range_m;
   if (mm.penetration_m > 0.0) measured_m += rng.exponential(mm.penetration_m);
   measured_m += rng.normal() * (range_m <= 10.0 ? m.range_sigma_m : m.range_sigma_far_m);
-  const double intensity = mean_intensity(m, c, range_m, incidence_rad) * sample_noise_factor(mm, rng);
+  double intensity = mean_intensity(m, mm, range_m, incidence_rad) * sample_noise_factor(mm, rng);
+  if (intensity_scale != 1.0) intensity *= intensity_scale;
   s.intensity = static_cast<std::uint32_t>(std::clamp(std::lround(intensity), 0L, static_cast<long>(kScipMaxIntensity)));
   if (intensity < m.weak_echo_intensity) {
     s.range_mm_or_code = kScipWeakEcho;

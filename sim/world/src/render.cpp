@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <thread>
 #include <vector>
@@ -91,6 +92,75 @@ Eigen::Vector3d World::albedo(TerrainClass material, double x, double y, double 
       return c;
     }
     case TerrainClass::unknown: break;
+  }
+  return {0.2, 0.2, 0.2};
+}
+
+Eigen::Vector3d World::albedo(Surface surface, double x, double y, double fp) const noexcept {
+  // Issue 15's surfaces (ours). On vertical faces x is the horizontal and y 1.7 x the
+  // height (render_rows); vegetation volumes pass (x + y, height) as well.
+  const std::uint64_t seed = scene_.seed * 0x100000001B3ULL + 0x15ULL;
+  switch (surface) {
+    case Surface::stone: {
+      // Weathered grey-beige stone, lichen patches, grain.
+      Eigen::Vector3d c(0.33, 0.31, 0.27);
+      c *= 1.0 + 0.18 * fbm(x, y, seed + 61, 3.0, 3, fp);
+      const double lichen = std::clamp((value_noise(x * 6.0, y * 6.0, seed + 62) - 0.75) * 5.0, 0.0, 1.0);
+      c = mix(c, Eigen::Vector3d(0.30, 0.32, 0.16), 0.6 * lichen);
+      return c * (1.0 + 0.10 * fbm(x, y, seed + 63, 60.0, 2, fp));
+    }
+    case Surface::bark: {
+      // Dark brown with vertical furrows (fine across, long along the trunk).
+      Eigen::Vector3d c(0.13, 0.09, 0.06);
+      const double furrows = fbm(x * 4.0, y * 0.25, seed + 71, 8.0, 3, fp);
+      c *= 1.0 + 0.45 * furrows;
+      const double moss = std::clamp((value_noise(x * 2.0, y * 1.0, seed + 72) - 0.7) * 4.0, 0.0, 1.0);
+      return mix(c, Eigen::Vector3d(0.10, 0.15, 0.05), 0.5 * moss);
+    }
+    case Surface::wood: {
+      // Weathered timber: grey-brown, grain along the height.
+      Eigen::Vector3d c(0.30, 0.24, 0.17);
+      c *= 1.0 + 0.20 * fbm(x * 3.0, y * 0.3, seed + 81, 20.0, 3, fp);
+      return c * (1.0 + 0.08 * fbm(x, y, seed + 82, 2.0, 2, fp));
+    }
+    case Surface::masonry: {
+      // Brick courses 7.5 cm high, 22.5 cm long, with mortar joints.
+      Eigen::Vector3d c(0.36, 0.17, 0.11);
+      c *= 1.0 + 0.15 * fbm(x, y, seed + 91, 4.0, 3, fp);
+      const double h = y / 1.7;  // the height
+      const double course = std::floor(h / 0.075);
+      const double u = x / 0.225 + 0.5 * std::fmod(std::abs(course), 2.0);
+      const double visible = std::clamp(2.0 - 4.0 * fp / 0.075, 0.0, 1.0);
+      const double joint = (std::abs(h / 0.075 - std::round(h / 0.075)) < 0.08 ||
+                            std::abs(u - std::round(u)) < 0.03)
+                               ? 1.0
+                               : 0.0;
+      return mix(c, Eigen::Vector3d(0.45, 0.43, 0.40), visible * joint);
+    }
+    case Surface::painted: {
+      // Dark green paint, chipped here and there to rust.
+      const Eigen::Vector3d paint(0.05, 0.12, 0.07);
+      const double chips = std::clamp((value_noise(x * 15.0, y * 15.0, seed + 101) - 0.85) * 8.0, 0.0, 1.0);
+      return mix(paint, Eigen::Vector3d(0.20, 0.10, 0.05), chips);
+    }
+    case Surface::leaves: {
+      // Leaves a few centimetres across, dark and light greens, brown twigs between them.
+      const Eigen::Vector3d dark(0.035, 0.09, 0.025);
+      const Eigen::Vector3d light(0.09, 0.19, 0.05);
+      Eigen::Vector3d c = mix(dark, light, 0.5 + 0.5 * fbm(x, y, seed + 111, 12.0, 3, fp));
+      const double twigs = std::clamp((value_noise(x * 25.0, y * 25.0, seed + 112) - 0.82) * 6.0, 0.0, 1.0);
+      return mix(c, Eigen::Vector3d(0.14, 0.09, 0.05), twigs);
+    }
+    case Surface::stems: {
+      // Tall grass: green blades and straw-brown dry stems, streaks along the height.
+      const Eigen::Vector3d green(0.06, 0.15, 0.035);
+      const Eigen::Vector3d straw(0.24, 0.20, 0.09);
+      const double dry = 0.5 + 0.5 * fbm(x, y * 0.2, seed + 121, 0.8, 2, fp);
+      const double blades = fbm(x * 4.0, y * 0.3, seed + 122, 12.0, 3, fp);
+      Eigen::Vector3d c = mix(green, straw, dry * dry + 0.3 * blades);
+      return c * (1.0 + 0.4 * blades);
+    }
+    case Surface::none: break;
   }
   return {0.2, 0.2, 0.2};
 }
@@ -200,13 +270,51 @@ void World::render_rows(Nanoseconds t_ns, ImageRgb8& image, LabelImage* labels, 
         const bool vertical = std::abs(hit->normal.z()) < 0.5;
         const double tx = vertical ? p.x() + p.y() : p.x();
         const double ty = vertical ? p.z() * 1.7 : p.y();
-        colour = albedo(hit->material, tx, ty, footprint) * irradiance(p, hit->normal, t_ns);
+        const Eigen::Vector3d base = hit->surface == Surface::none ? albedo(hit->material, tx, ty, footprint)
+                                                                   : albedo(hit->surface, tx, ty, footprint);
+        colour = base * irradiance(p, hit->normal, t_ns);
         // Haze: distant ground fades toward the horizon colour.
         colour = mix(colour, sky_horizon * 0.9, 1.0 - std::exp(-hit->range_m / 80.0));
         label = hit->material;
       } else {
         const double up = std::clamp(dir.z(), 0.0, 1.0);
         colour = mix(sky_horizon, sky_zenith, std::sqrt(up)) * (0.6 + 0.4 * (l.ambient + l.sun_intensity));
+      }
+      if (!scene_.vegetation.empty()) {
+        // Issue 15: vegetation in front of the surface, as a medium: it covers the pixel by
+        // 1 - transmittance (Beer-Lambert over every volume crossed), seen at the nearest
+        // volume's mean depth of first contact, lit from above; the label follows whichever
+        // covers more than half the pixel.
+        const double reach = hit ? hit->range_m : 60.0;
+        double tau = 0.0;
+        double nearest = std::numeric_limits<double>::infinity();
+        int which = -1;
+        for (std::size_t j = 0; j < scene_.vegetation.size(); ++j) {
+          const auto sp = vegetation_span(j, origin, dir, reach);
+          if (!sp) continue;
+          const double mu = scene_.vegetation[j].density_per_m;
+          const double len = sp->exit_m - sp->enter_m;
+          tau += mu * len;
+          // The mean depth of first contact, given contact within the span.
+          const double e = std::exp(-mu * len);
+          const double depth = e < 1.0 ? 1.0 / mu - len * e / (1.0 - e) : 0.5 * len;
+          if (sp->enter_m + depth < nearest) {
+            nearest = sp->enter_m + depth;
+            which = static_cast<int>(j);
+          }
+        }
+        if (which >= 0) {
+          const Vegetation& veg = scene_.vegetation[static_cast<std::size_t>(which)];
+          const double alpha = 1.0 - std::exp(-tau);
+          const Eigen::Vector3d q = origin + nearest * dir;
+          const double footprint = nearest / cam.fx;
+          Eigen::Vector3d c =
+              albedo(veg.surface, q.x() + q.y(), 1.7 * (q.z() - ground_height_m(q.x(), q.y())), footprint) *
+              irradiance(q, Eigen::Vector3d::UnitZ(), t_ns);
+          c = mix(c, sky_horizon * 0.9, 1.0 - std::exp(-nearest / 80.0));
+          colour = mix(colour, c, alpha);
+          if (alpha > 0.5) label = veg.material;
+        }
       }
       colour *= exposure;
       std::uint8_t* px = row + static_cast<std::size_t>(u) * 3U;

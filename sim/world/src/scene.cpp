@@ -225,19 +225,75 @@ void read_ground(Section g, Ground& out) {
   }
 }
 
+void surface(Section& s, std::string_view key, Surface& out) {
+  s.choice(key, out,
+           {{"none", Surface::none},
+            {"stone", Surface::stone},
+            {"bark", Surface::bark},
+            {"wood", Surface::wood},
+            {"masonry", Surface::masonry},
+            {"painted", Surface::painted},
+            {"leaves", Surface::leaves},
+            {"stems", Surface::stems}});
+}
+
 void read_obstacle(Section& o, Obstacle& out) {
-  o.choice(
-      "shape", out.shape,
-      {{"box", ObstacleShape::box}, {"cylinder", ObstacleShape::cylinder}, {"rock", ObstacleShape::rock}});
+  o.choice("shape", out.shape,
+           {{"box", ObstacleShape::box},
+            {"cylinder", ObstacleShape::cylinder},
+            {"rock", ObstacleShape::rock},
+            {"post", ObstacleShape::post},
+            {"wall", ObstacleShape::wall},
+            {"trunk", ObstacleShape::trunk}});
   material(o, "material", out.material, platform::schema::required);
-  vec(o, "center_m", out.center_m, kInWorld, platform::schema::required);
-  // Each shape's own sizes are bounded; the other shape's keys are read but unused. A rock
-  // takes a box's keys (size_m, yaw_rad).
-  const bool box = out.shape != ObstacleShape::cylinder;
+  // Each shape's own sizes are bounded; the other shapes' keys are read but unused. A rock
+  // takes a box's keys (size_m, yaw_rad); post and trunk a cylinder's; a wall its ends,
+  // thickness_m and height_m.
+  using platform::schema::optional;
+  using platform::schema::required;
+  const bool wall = out.shape == ObstacleShape::wall;
+  const bool box = out.shape == ObstacleShape::box || out.shape == ObstacleShape::rock;
+  const bool round = is_round(out.shape);
+  vec(o, "center_m", out.center_m, kInWorld, wall ? optional : required);
   vec(o, "size_m", out.size_m, box ? kObstacleSize : kAnyNumber);
   o.real("yaw_rad", out.yaw_rad, kAnyNumber);
-  o.real("radius_m", out.radius_m, box ? kAnyNumber : kObstacleSize);
-  o.real("height_m", out.height_m, box ? kAnyNumber : kObstacleSize);
+  o.real("radius_m", out.radius_m, round ? kObstacleSize : kAnyNumber);
+  o.real("height_m", out.height_m, round || wall ? kObstacleSize : kAnyNumber);
+  vec(o, "from_m", out.from_m, kInWorld, wall ? required : optional);
+  vec(o, "to_m", out.to_m, kInWorld, wall ? required : optional);
+  o.real("thickness_m", out.thickness_m, wall ? kObstacleSize : kAnyNumber);
+  o.real("irregularity", out.irregularity, 0.0, kMaxIrregularity);
+  if (out.shape == ObstacleShape::post) out.surface = Surface::wood;
+  if (out.shape == ObstacleShape::trunk) out.surface = Surface::bark;
+  if (wall) out.surface = Surface::masonry;
+  surface(o, "surface", out.surface);
+  if (wall && std::hypot(out.to_m.x - out.from_m.x, out.to_m.y - out.from_m.y) > kMaxObstacleSizeM) {
+    o.error_at("to_m", "the wall is longer than " + platform::schema::format_real(kMaxObstacleSizeM) + " m");
+  }
+  if (wall && out.to_m.x == out.from_m.x && out.to_m.y == out.from_m.y) {
+    o.error_at("to_m", "must differ from from_m");
+  }
+}
+
+void read_vegetation(Section& v, Vegetation& out) {
+  v.choice("kind", out.kind, {{"grass", VegetationKind::grass}, {"bush", VegetationKind::bush}},
+           platform::schema::required);
+  v.choice("shape", out.shape, {{"box", RegionShape::box}, {"cylinder", RegionShape::cylinder}});
+  out.surface = out.kind == VegetationKind::bush ? Surface::leaves : Surface::stems;
+  material(v, "material", out.material, platform::schema::optional);
+  surface(v, "surface", out.surface);
+  const bool box = out.shape == RegionShape::box;
+  vec(v, "center_m", out.center_m, kInWorld, platform::schema::required);
+  std::array<double, 2> size{out.size_m.x, out.size_m.y};
+  v.reals("size_m", size, box ? kObstacleSize : kAnyNumber);
+  out.size_m = {size[0], size[1]};
+  v.real("yaw_rad", out.yaw_rad, kAnyNumber);
+  v.real("radius_m", out.radius_m, box ? kAnyNumber : kObstacleSize);
+  v.real("height_m", out.height_m, Range::above(0.0, 20.0), platform::schema::required);
+  v.real("density_per_m", out.density_per_m, Range::above(0.0, kMaxVegetationDensityPerM),
+         platform::schema::required);
+  v.real("stem_spread_m", out.stem_spread_m, 0.0, 1.0);
+  v.real("min_coverage", out.min_coverage, Range::above(0.0, 1.0));
 }
 
 void read_relief(Section& r, Relief& out, Polygons& polygons) {
@@ -353,10 +409,7 @@ void read_laser(Section s, LaserModel& m) {
   s.real("max_range_m", m.max_range_m, kAnyNumber);
   s.check("max_range_m", m.max_range_m, {m.min_range_m, 100.0});
   s.real("weak_echo_intensity", m.weak_echo_intensity, Range{0.0});
-  Section materials = s.section("materials");
-  for (const TerrainClass c : kMaterials) {
-    Section mat = materials.section(to_string(c));
-    MaterialLaserModel& mm = m.of(c);
+  const auto model = [](Section mat, MaterialLaserModel& mm) {
     mat.real("intensity_at_1m", mm.intensity_at_1m, Range::above(0.0));
     mat.real("incidence_weight", mm.incidence_weight, 0.0, 1.0);
     mat.real("incidence_exponent", mm.incidence_exponent, 0.01, 100.0);
@@ -367,7 +420,12 @@ void read_laser(Section s, LaserModel& m) {
                 {"weibull", NoiseFamily::weibull}});
     mat.real("noise_cv", mm.noise_cv, 0.001, 1.0);
     mat.real("penetration_m", mm.penetration_m, 0.0, 1.0);
-  }
+  };
+  Section materials = s.section("materials");
+  for (const TerrainClass c : kMaterials) model(materials.section(to_string(c)), m.of(c));
+  // Issue 15's surfaces (stone, bark, ...), the same keys.
+  Section surfaces = s.section("surfaces");
+  for (const Surface c : kSurfaces) model(surfaces.section(to_string(c)), m.of(c));
 }
 
 Scene read_scene(Section& top) {
@@ -384,6 +442,7 @@ Scene read_scene(Section& top) {
   }
   for (Section& r : top.sections("relief", kMaxRelief)) read_relief(r, s.relief.emplace_back(), polygons);
   for (Section& o : top.sections("obstacles", kMaxObstacles)) read_obstacle(o, s.obstacles.emplace_back());
+  for (Section& v : top.sections("vegetation", kMaxVegetation)) read_vegetation(v, s.vegetation.emplace_back());
   read_sensor(top.section("sensor"), s.sensor);
   read_tilt(top.section("tilt"), s.tilt);
   read_robot(top.section("robot"), s.robot);
@@ -416,6 +475,8 @@ SceneResult<void> validate_scene(const Scene& s) {
   that(s.patches.size() <= kMaxPatches, "patches", "at most " + std::to_string(kMaxPatches) + " patches");
   that(s.obstacles.size() <= kMaxObstacles, "obstacles",
        "at most " + std::to_string(kMaxObstacles) + " obstacles");
+  that(s.vegetation.size() <= kMaxVegetation, "vegetation",
+       "at most " + std::to_string(kMaxVegetation) + " vegetation regions");
   that(s.relief.size() <= kMaxRelief, "relief", "at most " + std::to_string(kMaxRelief) + " relief polygons");
   that(s.lighting.shade.size() <= kMaxShades, "lighting.shade",
        "at most " + std::to_string(kMaxShades) + " shade polygons");
@@ -456,6 +517,36 @@ SceneResult<void> validate_scene(const Scene& s) {
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     that(s.obstacles[i].material != TerrainClass::unknown, index("obstacles", i) + ".material",
          "must be a material");
+  }
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const Obstacle& o = s.obstacles[i];
+    that(o.irregularity >= 0.0 && o.irregularity <= kMaxIrregularity, index("obstacles", i) + ".irregularity",
+         "must be in [0, " + platform::schema::format_real(kMaxIrregularity) + "]");
+    if (o.shape == ObstacleShape::wall) {
+      const double length = std::hypot(o.to_m.x - o.from_m.x, o.to_m.y - o.from_m.y);
+      that(length > 0.0 && length <= kMaxObstacleSizeM, index("obstacles", i) + ".to_m",
+           "the wall's length must be in (0, " + platform::schema::format_real(kMaxObstacleSizeM) + "]");
+      that(o.thickness_m > 0.0 && o.thickness_m <= kMaxObstacleSizeM, index("obstacles", i) + ".thickness_m",
+           "must be in (0, " + platform::schema::format_real(kMaxObstacleSizeM) + "]");
+      that(o.height_m > 0.0 && o.height_m <= kMaxObstacleSizeM, index("obstacles", i) + ".height_m",
+           "must be in (0, " + platform::schema::format_real(kMaxObstacleSizeM) + "]");
+    }
+  }
+  for (std::size_t i = 0; i < s.vegetation.size(); ++i) {
+    const Vegetation& v = s.vegetation[i];
+    const std::string at = index("vegetation", i);
+    that(v.material != TerrainClass::unknown, at + ".material", "must be a material");
+    that(v.density_per_m > 0.0 && v.density_per_m <= kMaxVegetationDensityPerM, at + ".density_per_m",
+         "must be in (0, " + platform::schema::format_real(kMaxVegetationDensityPerM) + "]");
+    that(v.height_m > 0.0 && v.height_m <= 20.0, at + ".height_m", "must be in (0, 20]");
+    that(v.min_coverage > 0.0 && v.min_coverage <= 1.0, at + ".min_coverage", "must be in (0, 1]");
+    that(v.stem_spread_m >= 0.0 && v.stem_spread_m <= 1.0, at + ".stem_spread_m", "must be in [0, 1]");
+    const bool box = v.shape == RegionShape::box;
+    that(box ? (v.size_m.x > 0.0 && v.size_m.y > 0.0 && v.size_m.x <= kMaxObstacleSizeM &&
+                v.size_m.y <= kMaxObstacleSizeM)
+             : (v.radius_m > 0.0 && v.radius_m <= kMaxObstacleSizeM),
+         at + (box ? ".size_m" : ".radius_m"),
+         "must be in (0, " + platform::schema::format_real(kMaxObstacleSizeM) + "]");
   }
   if (!first) return {};
   return std::unexpected(scene_error(Error::invalid_argument, first->first + ": " + first->second));
@@ -504,6 +595,7 @@ SceneResult<Scene> load_scenario(const std::string& name_or_path) {
   std::string names;
   for (auto n : kBuiltinScenarios) names += (names.empty() ? "" : ", ") + std::string(n);
   for (auto n : kGeometryScenarios) names += ", " + std::string(n);
+  for (auto n : kObstacleScenarios) names += ", " + std::string(n);
   return std::unexpected(scene_error(
       Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"));
 }

@@ -79,6 +79,15 @@ Eigen::Vector2d undistort_normalized(const Distortion& d, const Eigen::Vector2d&
 }
 
 World::World(Scene scene) : scene_(std::move(scene)) {
+  // Walls are boxes along their centre line (issue 15).
+  for (auto& o : scene_.obstacles) {
+    if (o.shape != ObstacleShape::wall) continue;
+    const double dx = o.to_m.x - o.from_m.x;
+    const double dy = o.to_m.y - o.from_m.y;
+    o.center_m = {0.5 * (o.from_m.x + o.to_m.x), 0.5 * (o.from_m.y + o.to_m.y)};
+    o.size_m = {std::hypot(dx, dy), o.thickness_m, o.height_m};
+    o.yaw_rad = std::atan2(dy, dx);
+  }
   for (const auto& w : scene_.ground.waves) {
     wave_bound_m_ += std::abs(w.amplitude_m);
     wave_slope_bound_ += std::abs(w.amplitude_m) * kTwoPi / w.wavelength_m;
@@ -117,23 +126,62 @@ World::World(Scene scene) : scene_(std::move(scene)) {
     relief_plane_.push_back(plane);
   }
   const Ground& g = scene_.ground;
+  rock_terms_.resize(kRockTerms * scene_.obstacles.size());
+  rock_lipschitz_.assign(scene_.obstacles.size(), 0.0);
+  for (std::size_t i = 0; i < scene_.obstacles.size(); ++i) {
+    const Obstacle& o = scene_.obstacles[i];
+    if (o.shape != ObstacleShape::rock || !(o.irregularity > 0.0)) continue;
+    // Lumps of 1.5..4.5 cycles a radian along random directions, weights ~ 1/frequency so the
+    // rock is lumpy rather than spiky; sum of weights 1, so |g| <= 1.
+    Rng rng(scene_.seed, 0x80C4ULL + i);
+    double total = 0.0;
+    for (std::size_t k = 0; k < kRockTerms; ++k) {
+      RockTerm& t = rock_terms_[kRockTerms * i + k];
+      t.f = rng.uniform(1.5, 4.5);
+      const double z = rng.uniform(-1.0, 1.0);
+      const double az = rng.uniform(0.0, kTwoPi);
+      const double rxy = std::sqrt(std::max(0.0, 1.0 - z * z));
+      t.wx = rxy * std::cos(az);
+      t.wy = rxy * std::sin(az);
+      t.wz = z;
+      t.phase = rng.uniform(0.0, kTwoPi);
+      t.c = 1.0 / t.f;
+      total += t.c;
+    }
+    for (std::size_t k = 0; k < kRockTerms; ++k) {
+      RockTerm& t = rock_terms_[kRockTerms * i + k];
+      t.c /= total;
+      rock_lipschitz_[i] += t.c * t.f;
+    }
+  }
   for (const auto& o : scene_.obstacles) {
     if (o.shape == ObstacleShape::rock) {
+      const double grow = 1.0 + o.irregularity;  // 1 for a smooth rock: as before
       const double a = 0.5 * o.size_m.x;
       const double b = 0.5 * o.size_m.y;
       const double zc = ground_height_m(o.center_m.x, o.center_m.y);
-      obstacle_.push_back(
-          {zc - o.size_m.z, zc + o.size_m.z, std::cos(o.yaw_rad), std::sin(o.yaw_rad), std::max(a, b), zc});
+      if (o.irregularity > 0.0) {
+        obstacle_.push_back({zc - o.size_m.z * grow, zc + o.size_m.z * grow, std::cos(o.yaw_rad),
+                             std::sin(o.yaw_rad), std::max(a, b) * grow, zc});
+      } else {
+        obstacle_.push_back(
+            {zc - o.size_m.z, zc + o.size_m.z, std::cos(o.yaw_rad), std::sin(o.yaw_rad), std::max(a, b), zc});
+      }
       continue;
     }
     const double extent =
-        o.shape == ObstacleShape::box ? 0.5 * std::hypot(o.size_m.x, o.size_m.y) : o.radius_m;
+        is_boxlike(o.shape) ? 0.5 * std::hypot(o.size_m.x, o.size_m.y) : o.radius_m;
     const double plane = g.base_height_m + g.slope.x * o.center_m.x + g.slope.y * o.center_m.y;
     double base = plane - wave_bound_m_ - (std::abs(g.slope.x) + std::abs(g.slope.y)) * extent - 0.01;
     if (!scene_.relief.empty()) base += relief_min_offset_m_;
     const double top = ground_height_m(o.center_m.x, o.center_m.y) +
-                       (o.shape == ObstacleShape::box ? o.size_m.z : o.height_m);
+                       (is_boxlike(o.shape) ? o.size_m.z : o.height_m);
     obstacle_.push_back({base, top, std::cos(o.yaw_rad), std::sin(o.yaw_rad), extent, 0.0});
+  }
+  for (const auto& v : scene_.vegetation) {
+    const double plane = g.base_height_m + g.slope.x * v.center_m.x + g.slope.y * v.center_m.y;
+    vegetation_.push_back({std::cos(v.yaw_rad), std::sin(v.yaw_rad),
+                           ground_height_m(v.center_m.x, v.center_m.y) - plane + v.height_m});
   }
   const CameraMount& cam = scene_.sensor.camera;
   pixel_rays_.resize(static_cast<std::size_t>(cam.width_px) * static_cast<std::size_t>(cam.height_px));
@@ -191,12 +239,17 @@ double World::surface_height_m(double x_m, double y_m, int* obstacle) const noex
     const double dy = y_m - ob.center_m.y;
     if (std::abs(dx) > c.radius_m || std::abs(dy) > c.radius_m) continue;
     double top = -std::numeric_limits<double>::infinity();
-    if (ob.shape == ObstacleShape::cylinder) {
+    if (is_round(ob.shape)) {
       if (dx * dx + dy * dy <= ob.radius_m * ob.radius_m) top = c.top_m;
+    } else if (ob.shape == ObstacleShape::rock && ob.irregularity > 0.0) {
+      // The irregular rock's top: a cast straight down onto it.
+      const Eigen::Vector3d from(x_m, y_m, c.top_m + 1.0);
+      if (const auto hit = cast_obstacle(i, from, -Eigen::Vector3d::UnitZ(), c.top_m - c.base_m + 2.0))
+        top = hit->point.z();
     } else {
       const double lx = c.cos_yaw * dx + c.sin_yaw * dy;
       const double ly = -c.sin_yaw * dx + c.cos_yaw * dy;
-      if (ob.shape == ObstacleShape::box) {
+      if (is_boxlike(ob.shape)) {
         if (std::abs(lx) <= 0.5 * ob.size_m.x && std::abs(ly) <= 0.5 * ob.size_m.y) top = c.top_m;
       } else {
         const double a = 0.5 * ob.size_m.x;
@@ -459,7 +512,8 @@ std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
   Hit hit;
   hit.obstacle = static_cast<int>(i);
   hit.material = ob.material;
-  if (ob.shape == ObstacleShape::box) {
+  hit.surface = ob.surface;
+  if (is_boxlike(ob.shape)) {
     const double c = obstacle_[i].cos_yaw;
     const double sn = obstacle_[i].sin_yaw;
     // Ray in the box frame (x along the box's yaw).
@@ -490,6 +544,17 @@ std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
     ln[axis] = ld[axis] > 0.0 ? -1.0 : 1.0;
     hit.range_m = t_enter;
     hit.normal = {c * ln.x() - sn * ln.y(), sn * ln.x() + c * ln.y(), ln.z()};
+  } else if (ob.shape == ObstacleShape::rock && ob.irregularity > 0.0) {
+    const double c = obstacle_[i].cos_yaw;
+    const double sn = obstacle_[i].sin_yaw;
+    const Eigen::Vector3d p(c * (o.x() - ob.center_m.x) + sn * (o.y() - ob.center_m.y),
+                            -sn * (o.x() - ob.center_m.x) + c * (o.y() - ob.center_m.y),
+                            o.z() - obstacle_[i].centre_z_m);
+    const Eigen::Vector3d ld(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y(), d.z());
+    auto rough = cast_rough_rock(i, p, ld, max_s);
+    if (!rough) return std::nullopt;
+    rough->point = o + rough->range_m * d;
+    return rough;
   } else if (ob.shape == ObstacleShape::rock) {
     // The ellipsoid in its own frame, scaled to the unit sphere.
     const double c = obstacle_[i].cos_yaw;
@@ -548,6 +613,221 @@ std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
   }
   hit.point = o + hit.range_m * d;
   return hit;
+}
+
+double World::rock_perturbation(std::size_t i, const Eigen::Vector3d& u) const noexcept {
+  if (i >= scene_.obstacles.size() || scene_.obstacles[i].shape != ObstacleShape::rock ||
+      !(scene_.obstacles[i].irregularity > 0.0))
+    return 0.0;
+  double g = 0.0;
+  for (std::size_t k = 0; k < kRockTerms; ++k) {
+    const RockTerm& t = rock_terms_[kRockTerms * i + k];
+    g += t.c * std::sin(t.f * (t.wx * u.x() + t.wy * u.y() + t.wz * u.z()) + t.phase);
+  }
+  return g;
+}
+
+double World::rock_field(std::size_t i, const Eigen::Vector3d& q) const noexcept {
+  const double r = q.norm();
+  if (!(r > 0.0)) return -1.0;
+  return r - 1.0 - scene_.obstacles[i].irregularity * rock_perturbation(i, q / r);
+}
+
+Eigen::Vector3d World::rock_gradient(std::size_t i, const Eigen::Vector3d& q) const noexcept {
+  const double r = q.norm();
+  const Eigen::Vector3d u = q / r;
+  Eigen::Vector3d grad_g = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < kRockTerms; ++k) {
+    const RockTerm& t = rock_terms_[kRockTerms * i + k];
+    const Eigen::Vector3d w(t.wx, t.wy, t.wz);
+    grad_g += t.c * t.f * std::cos(t.f * w.dot(u) + t.phase) * w;
+  }
+  // d/dq g(q / |q|) = (I - u u^T) grad_g / |q|.
+  const Eigen::Vector3d tangential = (grad_g - grad_g.dot(u) * u) / r;
+  return u - scene_.obstacles[i].irregularity * tangential;
+}
+
+// An irregular rock (issue 15): in the rock's scaled frame (the ellipsoid's axes to 1) the
+// surface is |q| = 1 + a g(q / |q|), a the irregularity, |g| <= 1, |grad g| <= G on the unit
+// sphere. F(q) = |q| - 1 - a g is Lipschitz with 1 + a G / (1 - a) outside |q| = 1 - a (inside
+// it F < 0), so marching the ray by F / (L |ds/dt|) from the bounding sphere |q| = 1 + a never
+// steps over the surface; the bracketed root is refined by Illinois false position to 1e-12.
+std::optional<Hit> World::cast_rough_rock(std::size_t i, const Eigen::Vector3d& p, const Eigen::Vector3d& ld,
+                                          double max_s) const noexcept {
+  const Obstacle& ob = scene_.obstacles[i];
+  const double a = ob.irregularity;
+  const Eigen::Vector3d axes(0.5 * ob.size_m.x, 0.5 * ob.size_m.y, ob.size_m.z);
+  const Eigen::Vector3d ps = p.cwiseQuotient(axes);
+  const Eigen::Vector3d ds = ld.cwiseQuotient(axes);
+  const double qa = ds.squaredNorm();
+  const double big = 1.0 + a;
+  const double qb = 2.0 * ps.dot(ds);
+  const double qc = ps.squaredNorm() - big * big;
+  const double disc = qb * qb - 4.0 * qa * qc;
+  if (disc < 0.0 || qa <= 0.0) return std::nullopt;
+  const double root = std::sqrt(disc);
+  double t = std::max(0.0, (-qb - root) / (2.0 * qa));
+  const double t_end = std::min(max_s, (-qb + root) / (2.0 * qa));
+  if (t > t_end) return std::nullopt;
+  const auto f = [&](double tt) { return rock_field(i, ps + tt * ds); };
+  const double lipschitz = std::sqrt(qa) * (1.0 + a * rock_lipschitz_[i] / (1.0 - a)) + 1e-12;
+  double ft = f(t);
+  if (ft < 0.0) return std::nullopt;  // the origin is inside the rock
+  double t_next = t;
+  double f_next = ft;
+  bool bracketed = ft <= 1e-12;
+  for (int it = 0; it < 4096 && !bracketed; ++it) {
+    if (t >= t_end) return std::nullopt;
+    t_next = std::min(t + std::max(ft / lipschitz, 1e-9), t_end);
+    f_next = f(t_next);
+    if (f_next <= 0.0) {
+      bracketed = true;
+      break;
+    }
+    t = t_next;
+    ft = f_next;
+  }
+  if (!bracketed) return std::nullopt;
+  double hit_t = t;
+  if (ft > 1e-12) {
+    double lo = t, flo = ft, hi = t_next, fhi = f_next;
+    int side = 0;
+    hit_t = hi;
+    for (int it = 0; it < 100; ++it) {
+      hit_t = (lo * fhi - hi * flo) / (fhi - flo);
+      const double fr = f(hit_t);
+      if (std::abs(fr) < 1e-12 || hi - lo < 1e-12) break;
+      if (fr > 0.0) {
+        lo = hit_t;
+        flo = fr;
+        if (side == 1) fhi *= 0.5;
+        side = 1;
+      } else {
+        hi = hit_t;
+        fhi = fr;
+        if (side == -1) flo *= 0.5;
+        side = -1;
+      }
+    }
+  }
+  if (!(hit_t > 0.0) || hit_t > max_s) return std::nullopt;
+  const Eigen::Vector3d gq = rock_gradient(i, ps + hit_t * ds);
+  const Eigen::Vector3d ln = gq.cwiseQuotient(axes);  // d/dp = d/dq / axes
+  const double c = obstacle_[i].cos_yaw;
+  const double sn = obstacle_[i].sin_yaw;
+  Hit hit;
+  hit.obstacle = static_cast<int>(i);
+  hit.material = ob.material;
+  hit.surface = ob.surface;
+  hit.range_m = hit_t;
+  hit.normal = Eigen::Vector3d(c * ln.x() - sn * ln.y(), sn * ln.x() + c * ln.y(), ln.z()).normalized();
+  return hit;
+}
+
+std::optional<Span> World::vegetation_span(std::size_t j, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                           double max_s) const noexcept {
+  if (j >= scene_.vegetation.size()) return std::nullopt;
+  const Vegetation& v = scene_.vegetation[j];
+  const VegetationCache& c = vegetation_[j];
+  double s0 = 0.0;
+  double s1 = max_s;
+  const double ox = o.x() - v.center_m.x;
+  const double oy = o.y() - v.center_m.y;
+  if (v.shape == RegionShape::box) {
+    const double lx = c.cos_yaw * ox + c.sin_yaw * oy;
+    const double ly = -c.sin_yaw * ox + c.cos_yaw * oy;
+    const double dx = c.cos_yaw * d.x() + c.sin_yaw * d.y();
+    const double dy = -c.sin_yaw * d.x() + c.cos_yaw * d.y();
+    const std::array<double, 2> lo{lx, ly}, dd{dx, dy}, half{0.5 * v.size_m.x, 0.5 * v.size_m.y};
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (std::abs(dd[k]) < 1e-15) {
+        if (std::abs(lo[k]) > half[k]) return std::nullopt;
+        continue;
+      }
+      double t1 = (-half[k] - lo[k]) / dd[k];
+      double t2 = (half[k] - lo[k]) / dd[k];
+      if (t1 > t2) std::swap(t1, t2);
+      s0 = std::max(s0, t1);
+      s1 = std::min(s1, t2);
+    }
+  } else {
+    const double qa = d.x() * d.x() + d.y() * d.y();
+    const double qc = ox * ox + oy * oy - v.radius_m * v.radius_m;
+    if (qa < 1e-15) {
+      if (qc > 0.0) return std::nullopt;
+    } else {
+      const double qb = 2.0 * (ox * d.x() + oy * d.y());
+      const double disc = qb * qb - 4.0 * qa * qc;
+      if (disc < 0.0) return std::nullopt;
+      const double root = std::sqrt(disc);
+      s0 = std::max(s0, (-qb - root) / (2.0 * qa));
+      s1 = std::min(s1, (-qb + root) / (2.0 * qa));
+    }
+  }
+  // Below the top: h0 + h1 s <= 0, h the ray's height above the top plane.
+  const Ground& g = scene_.ground;
+  const double h0 = o.z() - (g.base_height_m + g.slope.x * o.x() + g.slope.y * o.y() + c.top_offset_m);
+  const double h1 = d.z() - (g.slope.x * d.x() + g.slope.y * d.y());
+  if (std::abs(h1) < 1e-15) {
+    if (h0 > 0.0) return std::nullopt;
+  } else if (h1 > 0.0) {
+    s1 = std::min(s1, -h0 / h1);
+  } else {
+    s0 = std::max(s0, -h0 / h1);
+  }
+  if (!(s1 > s0)) return std::nullopt;
+  return Span{s0, s1};
+}
+
+double World::transmittance(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double range_m) const noexcept {
+  double tau = 0.0;
+  for (std::size_t j = 0; j < scene_.vegetation.size(); ++j) {
+    if (const auto sp = vegetation_span(j, o, d, range_m))
+      tau += scene_.vegetation[j].density_per_m * (sp->exit_m - sp->enter_m);
+  }
+  return std::exp(-tau);
+}
+
+// One laser step through vegetation (issue 15, docs/simulation.md "Vegetation"): in each
+// volume the beam crosses before the surface it would hit, the depth of its first stem is
+// exponential with mean 1 / density (Beer-Lambert); the nearest such stem inside its volume
+// returns, with a random leaf orientation (cos incidence uniform), a coverage of the beam
+// uniform in [min_coverage, 1] scaling the intensity, and a range scattered by stem_spread_m.
+// One draw per volume crossed, from a stream of its own, so the draws do not depend on the
+// outcome. Otherwise the surface behind returns as without vegetation.
+void World::vegetation_return(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const std::optional<Hit>& hit,
+                              double limit, Rng& veg, Rng& rng, SimReturn& r) const noexcept {
+  double best = std::numeric_limits<double>::infinity();
+  int which = -1;
+  const double reach = hit ? hit->range_m : limit;
+  for (std::size_t j = 0; j < scene_.vegetation.size(); ++j) {
+    const auto sp = vegetation_span(j, o, d, reach);
+    if (!sp) continue;
+    const double depth = -std::log(veg.uniform_pos()) / scene_.vegetation[j].density_per_m;
+    const double s = sp->enter_m + depth;
+    if (s < sp->exit_m && s < best) {
+      best = s;
+      which = static_cast<int>(j);
+    }
+  }
+  if (which < 0) return;
+  const Vegetation& v = scene_.vegetation[static_cast<std::size_t>(which)];
+  const double incidence = std::acos(std::clamp(veg.uniform(), 0.0, 1.0));
+  const double coverage = veg.uniform(v.min_coverage, 1.0);
+  const double scatter = v.stem_spread_m * veg.normal();
+  const LaserSample ls =
+      sample_return(scene_.laser, scene_.laser.of(v.surface), best, incidence, rng, coverage, scatter);
+  const Eigen::Vector3d p = o + best * d;
+  r.range_mm_or_code = ls.range_mm_or_code;
+  r.intensity = ls.intensity;
+  r.truth = v.material;
+  r.true_range_m = static_cast<float>(best);
+  r.incidence_rad = static_cast<float>(incidence);
+  r.x_m = static_cast<float>(p.x());
+  r.y_m = static_cast<float>(p.y());
+  r.z_m = static_cast<float>(p.z());
+  r.kind = ReturnKind::soft;
+  r.object = which;
 }
 
 std::optional<Hit> World::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
@@ -635,6 +915,9 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
   if (out.size() != geometry.step_count() || geometry.steps_per_rev == 0)
     return fail(Error::invalid_argument);
   Rng rng(scene_.seed, mix64(static_cast<std::uint64_t>(t_ns)) ^ 0x1A5E4ULL);
+  // Vegetation's draws (issue 15) on a stream of their own, made only in scenes with some.
+  Rng veg(scene_.seed, mix64(static_cast<std::uint64_t>(t_ns)) ^ 0x5E6E7A7EULL);
+  const bool vegetation = !scene_.vegetation.empty();
   const Nanoseconds step_ns = geometry.step_period_ns();
   const double max_range = scene_.laser.max_range_m;
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -647,11 +930,19 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
     const Eigen::Vector3d dir = pose.linear() * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);
     SimReturn& r = out[i];
     const auto hit = cast(pose.translation(), dir, max_range + 0.5);
+    if (vegetation) {
+      r.kind = ReturnKind::none;
+      vegetation_return(pose.translation(), dir.normalized(), hit, max_range + 0.5, veg, rng, r);
+      if (r.kind == ReturnKind::soft) continue;
+    }
     if (!hit) {
       r = SimReturn{kScipNoObject, 0, TerrainClass::unknown, kNaN, kNaN, kNaN, kNaN, kNaN};
       continue;
     }
-    const LaserSample s = sample_return(scene_.laser, hit->material, hit->range_m, hit->incidence_rad, rng);
+    const LaserSample s =
+        hit->surface == Surface::none
+            ? sample_return(scene_.laser, hit->material, hit->range_m, hit->incidence_rad, rng)
+            : sample_return(scene_.laser, scene_.laser.of(hit->surface), hit->range_m, hit->incidence_rad, rng);
     r.range_mm_or_code = s.range_mm_or_code;
     r.intensity = s.intensity;
     r.truth = hit->material;
@@ -660,6 +951,8 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
     r.x_m = static_cast<float>(hit->point.x());
     r.y_m = static_cast<float>(hit->point.y());
     r.z_m = static_cast<float>(hit->point.z());
+    r.kind = hit->obstacle >= 0 ? ReturnKind::hard : ReturnKind::ground;
+    r.object = hit->obstacle;
   }
   return ok();
 }

@@ -41,9 +41,22 @@ struct MaterialLaserModel {
   double penetration_m = 0.0;       // mean extra range (exponential): beam enters grass
 };
 
+// What an obstacle's or a vegetation volume's surface is made of, for the laser's return and
+// the camera's colour (issue 15). Simulator-only: the truth's and the labels' class stays the
+// obstacle's TerrainClass `material` (the CAN contract's classes are not extended). `none`:
+// the TerrainClass material's model and texture, as before issue 15.
+enum class Surface : std::uint8_t { none, stone, bark, wood, masonry, painted, leaves, stems };
+inline constexpr std::size_t kSurfaceCount = 8;
+inline constexpr std::array<Surface, 7> kSurfaces = {Surface::stone,   Surface::bark,   Surface::wood,
+                                                     Surface::masonry, Surface::painted, Surface::leaves,
+                                                     Surface::stems};
+std::string_view to_string(Surface s) noexcept;
+
 struct LaserModel {
   // Indexed by TerrainClass value; [unknown] is used for nothing.
   std::array<MaterialLaserModel, kTerrainClassCount> material{};
+  // Indexed by Surface value; [none] is used for nothing (the material's entry is).
+  std::array<MaterialLaserModel, kSurfaceCount> surface{};
   double range_exponent = 1.5;      // far field: mean intensity ~ r^-p
   double near_knee_m = 0.8;         // below about this range the curve flattens
   double range_sigma_m = 0.010;     // range noise sigma up to 10 m (spec: +-30 mm = 3 sigma)
@@ -58,6 +71,10 @@ struct LaserModel {
   [[nodiscard]] MaterialLaserModel& of(TerrainClass c) noexcept {
     return material[static_cast<std::size_t>(c)];
   }
+  [[nodiscard]] const MaterialLaserModel& of(Surface s) const noexcept {
+    return surface[static_cast<std::size_t>(s)];
+  }
+  [[nodiscard]] MaterialLaserModel& of(Surface s) noexcept { return surface[static_cast<std::size_t>(s)]; }
 };
 
 // The built-in model (docs/simulation.md explains each number).
@@ -70,6 +87,9 @@ double range_factor(const LaserModel& m, double range_m) noexcept;
 
 // Mean raw intensity of `c` at true range and incidence (radians from the normal).
 double mean_intensity(const LaserModel& m, TerrainClass c, double range_m, double incidence_rad) noexcept;
+// The same for an explicit material model (a Surface's).
+double mean_intensity(const LaserModel& m, const MaterialLaserModel& mm, double range_m,
+                      double incidence_rad) noexcept;
 
 // One draw of multiplicative noise with mean 1 and the material's cv and family.
 double sample_noise_factor(const MaterialLaserModel& mm, Rng& rng) noexcept;
@@ -85,5 +105,12 @@ struct LaserSample {
 // a sampled intensity under weak_echo_intensity -> kScipWeakEcho (its intensity kept).
 LaserSample sample_return(const LaserModel& m, TerrainClass c, double range_m, double incidence_rad,
                           Rng& rng) noexcept;
+// The same for an explicit material model, with the mean intensity scaled by
+// `intensity_scale` (a partial hit: the fraction of the beam's footprint a stem covers) and
+// `extra_range_m` added to the measured range (the stems' spread in depth). With scale 1 and
+// extra 0 it draws exactly what the TerrainClass overload draws for that model.
+LaserSample sample_return(const LaserModel& m, const MaterialLaserModel& mm, double range_m,
+                          double incidence_rad, Rng& rng, double intensity_scale = 1.0,
+                          double extra_range_m = 0.0) noexcept;
 
 }  // namespace footing::sim::world

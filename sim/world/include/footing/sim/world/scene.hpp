@@ -95,17 +95,60 @@ struct Relief {
 
 // box and cylinder stand on the ground at center_m, their base below the lowest ground
 // nearby. rock (issue 14) is half an ellipsoid: centred on the ground at center_m, semi-axes
-// size_m.x / 2 and size_m.y / 2 (before yaw) and size_m.z up, so it rises size_m.z.
-enum class ObstacleShape : std::uint8_t { box, cylinder, rock };
+// size_m.x / 2 and size_m.y / 2 (before yaw) and size_m.z up, so it rises size_m.z; with
+// `irregularity` > 0 (issue 15) its radius is perturbed, deterministically from the scene seed
+// and the obstacle's index, by up to that fraction (docs/simulation.md).
+// Issue 15's hard obstacles: post and trunk are vertical cylinders (radius_m, height_m) as
+// cylinder, with a wood or bark surface by default; wall is a box along the segment from_m ->
+// to_m, thickness_m thick and height_m tall (the World turns it into a box: center_m, size_m,
+// yaw_rad), with a masonry surface by default.
+enum class ObstacleShape : std::uint8_t { box, cylinder, rock, post, wall, trunk };
+
+[[nodiscard]] constexpr bool is_round(ObstacleShape s) noexcept {  // a vertical cylinder
+  return s == ObstacleShape::cylinder || s == ObstacleShape::post || s == ObstacleShape::trunk;
+}
+[[nodiscard]] constexpr bool is_boxlike(ObstacleShape s) noexcept {
+  return s == ObstacleShape::box || s == ObstacleShape::wall;
+}
 
 struct Obstacle {
   ObstacleShape shape = ObstacleShape::box;
-  TerrainClass material = TerrainClass::concrete;
+  TerrainClass material = TerrainClass::concrete;  // the truth's and the labels' class
   Vec2 center_m = {};
   Vec3 size_m = {0.2, 0.2, 0.2};  // box, rock: x, y, height (before yaw)
   double yaw_rad = 0.0;           // box, rock
-  double radius_m = 0.1;          // cylinder only
-  double height_m = 0.2;          // cylinder only (box uses size_m.z)
+  double radius_m = 0.1;          // cylinder, post, trunk
+  double height_m = 0.2;          // cylinder, post, trunk, wall (box uses size_m.z)
+  // Issue 15. The laser's and the camera's surface; none: the material's (as before).
+  // Default by shape: post wood, trunk bark, wall masonry, else none.
+  Surface surface = Surface::none;
+  Vec2 from_m = {};           // wall: one end of its centre line
+  Vec2 to_m = {};             // wall: the other end
+  double thickness_m = 0.2;   // wall
+  double irregularity = 0.0;  // rock: radial perturbation, a fraction of the radius, [0, 0.5]
+};
+
+// Issue 15: tall grass, bushes and hedges as volumes the laser enters. Inside the region
+// (a yawed box or a vertical cylinder over the ground, up to height_m above it) a beam
+// meets stems with probability density_per_m per metre travelled (Beer-Lambert: it survives
+// d metres with probability exp(-density_per_m d)); where it meets one it returns from a
+// partial hit (docs/simulation.md, "Vegetation").
+enum class VegetationKind : std::uint8_t { grass, bush };
+enum class RegionShape : std::uint8_t { box, cylinder };
+
+struct Vegetation {
+  VegetationKind kind = VegetationKind::grass;
+  RegionShape shape = RegionShape::box;
+  TerrainClass material = TerrainClass::grass;  // the truth's and the labels' class
+  Surface surface = Surface::stems;              // default: grass stems, bush leaves
+  Vec2 center_m = {};
+  Vec2 size_m = {1.0, 1.0};  // box: x, y (before yaw)
+  double yaw_rad = 0.0;      // box
+  double radius_m = 0.5;     // cylinder
+  double height_m = 0.5;     // the top above the ground at center_m (the top follows the ground's plane)
+  double density_per_m = 4.0;   // extinction coefficient (1/m): G x leaf area density
+  double stem_spread_m = 0.03;  // sigma of the range about the interaction point (m)
+  double min_coverage = 0.2;    // a hit covers a fraction of the beam uniform in [min_coverage, 1]
 };
 
 // plumb_bob (OpenCV/ROS) distortion of normalised image coordinates.
@@ -177,6 +220,7 @@ struct Scene {
   std::vector<Patch> patches;
   std::vector<Relief> relief;  // issue 14's geometry; empty: the ground as before
   std::vector<Obstacle> obstacles;
+  std::vector<Vegetation> vegetation;  // issue 15; empty: as before
   SensorMount sensor;
   Tilt tilt;
   RobotPath robot;
@@ -201,6 +245,9 @@ inline constexpr std::size_t kMaxRelief = 256;
 inline constexpr double kMaxReliefM = 5.0;
 inline constexpr double kMaxRampSlope = 1.0;     // 45 degrees: steeper is a step
 inline constexpr double kMinRampLengthM = 0.01;  // from_m to to_m
+inline constexpr std::size_t kMaxVegetation = 256;
+inline constexpr double kMaxIrregularity = 0.5;         // a rock's radial perturbation
+inline constexpr double kMaxVegetationDensityPerM = 200.0;  // a solid hedge is ~20 per m
 
 // A scene error: a DetailedError (code: parse_error for YAML syntax, invalid_argument for
 // values, io_error, capacity_exceeded; message: every error, one per line,
@@ -243,5 +290,10 @@ inline constexpr std::array<std::string_view, 5> kBuiltinScenarios = {"sidewalk1
 // a ramp), built in as well; not in kBuiltinScenarios, so the papers' figures keep their rows.
 inline constexpr std::array<std::string_view, 3> kGeometryScenarios = {"kerb_road", "park_ditch",
                                                                        "step_ramp"};
+// Issue 15's scenarios with vegetation (soft obstacles) and posts, walls, trunks and
+// irregular rocks (hard): a list of their own, so that footing-bench's geometry rows are
+// unchanged.
+inline constexpr std::array<std::string_view, 3> kObstacleScenarios = {"park_edge", "hedge_path",
+                                                                       "meadow_posts"};
 
 }  // namespace footing::sim::world

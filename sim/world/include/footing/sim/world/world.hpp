@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,7 +31,22 @@ struct Hit {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    // world frame
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // world frame, facing the ray
   int obstacle = -1;                                  // index into Scene::obstacles, -1 for the ground
+  Surface surface = Surface::none;                    // the obstacle's surface (issue 15); none: material's
 };
+
+// What a laser return came from (issue 15's per-return truth): nothing, the ground (relief
+// included), a soft obstacle (a Scene::vegetation volume) or a hard one (a Scene::obstacles
+// surface: box, cylinder, rock, post, wall, trunk).
+enum class ReturnKind : std::uint8_t { none, ground, soft, hard };
+constexpr std::string_view to_string(ReturnKind k) noexcept {
+  switch (k) {
+    case ReturnKind::none: return "none";
+    case ReturnKind::ground: return "ground";
+    case ReturnKind::soft: return "soft";
+    case ReturnKind::hard: return "hard";
+  }
+  return "none";
+}
 
 // Which steps a scan covers and how fast the mirror turns. Defaults: UTM-30LX, the full
 // 270 degrees (steps 0..1080, AFRT 540, 1440 steps per turn = 0.25 degrees, 25 ms a turn).
@@ -62,6 +78,16 @@ struct SimReturn {
   float true_range_m = 0.0F;                   // noise-free range; NaN when nothing was hit
   float incidence_rad = 0.0F;                  // NaN when nothing was hit
   float x_m = 0.0F, y_m = 0.0F, z_m = 0.0F;    // true hit point, world frame (NaN: none)
+  // Issue 15: what the return came from, and which object: an index into Scene::obstacles
+  // (hard) or Scene::vegetation (soft); -1 for the ground and for none.
+  ReturnKind kind = ReturnKind::none;
+  std::int32_t object = -1;
+};
+
+// The stretch [enter_m, exit_m] of a ray inside a vegetation volume.
+struct Span {
+  double enter_m = 0.0;
+  double exit_m = 0.0;
 };
 
 // TerrainClass per pixel, row-major; unknown where a pixel sees no surface (sky).
@@ -114,6 +140,20 @@ class World {
   [[nodiscard]] std::optional<Hit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                         double max_range_m = 30.0) const noexcept;
 
+  // Issue 15: the stretch of origin + s * direction (unit length), 0 <= s <= max_range_m, inside
+  // vegetation volume `index` (below its top), or nullopt. Exact: the footprint is a yawed box
+  // or a circle, the top a plane parallel to the ground's plane.
+  [[nodiscard]] std::optional<Span> vegetation_span(std::size_t index, const Eigen::Vector3d& origin,
+                                                    const Eigen::Vector3d& direction,
+                                                    double max_range_m) const noexcept;
+  // The fraction of a beam that crosses every vegetation volume between origin and
+  // origin + range_m * direction (unit): exp(-sum density x length), Beer-Lambert.
+  [[nodiscard]] double transmittance(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                     double range_m) const noexcept;
+  // A rock's radial perturbation g(u) in [-1, 1] (its radius is scaled by 1 + irregularity g)
+  // at unit direction u of its scaled frame; 0 for other obstacles and smooth rocks.
+  [[nodiscard]] double rock_perturbation(std::size_t obstacle, const Eigen::Vector3d& u) const noexcept;
+
   // Poses at time t (ns since the start of the scene).
   [[nodiscard]] Eigen::Isometry3d robot_pose(Nanoseconds t_ns) const noexcept;
   // The scene's tilt profile (the bench's tilt servo may use it).
@@ -148,6 +188,8 @@ class World {
   // point, for a pixel footprint of footprint_m (textures fade finer detail).
   [[nodiscard]] Eigen::Vector3d albedo(TerrainClass material, double x_m, double y_m,
                                        double footprint_m) const noexcept;
+  // The same for an issue 15 surface (none: a neutral grey; use the material's).
+  [[nodiscard]] Eigen::Vector3d albedo(Surface surface, double x_m, double y_m, double footprint_m) const noexcept;
   // Light falling on a surface point with normal n at time t: ambient + direct (sun, shade
   // polygons, obstacle shadows, clouds).
   [[nodiscard]] double irradiance(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
@@ -170,6 +212,14 @@ class World {
   [[nodiscard]] std::optional<Hit> cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
                                                  const Eigen::Vector3d& d, double max_s) const noexcept;
   [[nodiscard]] double wave_height(double x_m, double y_m) const noexcept;
+  [[nodiscard]] std::optional<Hit> cast_rough_rock(std::size_t i, const Eigen::Vector3d& p,
+                                                   const Eigen::Vector3d& ld, double max_s) const noexcept;
+  // The irregular rock's implicit function in its scaled frame (< 0 inside) and its gradient.
+  [[nodiscard]] double rock_field(std::size_t i, const Eigen::Vector3d& q) const noexcept;
+  [[nodiscard]] Eigen::Vector3d rock_gradient(std::size_t i, const Eigen::Vector3d& q) const noexcept;
+  // The laser's view through vegetation for one step (scan's helper).
+  void vegetation_return(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const std::optional<Hit>& hit,
+                         double limit, Rng& veg, Rng& rng, SimReturn& r) const noexcept;
 
   Scene scene_;
   double wave_bound_m_ = 0.0;      // sum of |amplitude|
@@ -191,6 +241,17 @@ class World {
   };
   std::vector<WaveTerm> waves_;              // precomputed from Scene::ground.waves
   std::vector<ObstacleCache> obstacle_;      // per Scene::obstacles entry
+  // Issue 15: an irregular rock's radius is scaled by 1 + irregularity * sum c sin(f w.u + phase).
+  struct RockTerm {
+    double c, f, wx, wy, wz, phase;
+  };
+  static constexpr std::size_t kRockTerms = 6;
+  std::vector<RockTerm> rock_terms_;  // kRockTerms per obstacle (unused unless irregular)
+  std::vector<double> rock_lipschitz_;  // per obstacle: sum c f (the bound on |grad g|)
+  struct VegetationCache {
+    double cos_yaw, sin_yaw, top_offset_m;  // top(x, y) = plane(x, y) + top_offset_m
+  };
+  std::vector<VegetationCache> vegetation_;
   std::vector<Eigen::Vector3f> pixel_rays_;  // optical frame, row-major
   Eigen::Vector3d sun_dir_ = Eigen::Vector3d::UnitZ();
 };
