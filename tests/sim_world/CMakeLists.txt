@@ -14,7 +14,7 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
   add_test(NAME world_tool_bad_scenario
     COMMAND $<TARGET_FILE:footing-render> --scenario no_such_scene --out ${CMAKE_CURRENT_BINARY_DIR}/x.png)
   set_tests_properties(world_tool_bad_scenario PROPERTIES LABELS "unit;bench"
-    PASS_REGULAR_EXPRESSION "no built-in scenario 'no_such_scene' \\(built-in: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3, kerb_road, park_ditch, step_ramp\\)")
+    PASS_REGULAR_EXPRESSION "no built-in scenario 'no_such_scene' \\(built-in: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3, kerb_road, park_ditch, step_ramp, park_edge, hedge_path, meadow_posts\\)")
   add_test(NAME world_tool_collect
     COMMAND $<TARGET_FILE:footing-collect> --scenario sidewalk1 --per-material 600
             --out ${CMAKE_CURRENT_BINARY_DIR}/world_readings.csv)
@@ -28,6 +28,15 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
             --features ${CMAKE_CURRENT_BINARY_DIR}/park_ditch_features.csv)
   set_tests_properties(world_tool_truth PROPERTIES LABELS "unit;bench"
     PASS_REGULAR_EXPRESSION "gap  relief\\[0\\] \\(7.70, -15.00\\)-\\(8.30, 15.00\\) depth 0.300 m, width 0.60 m")
+endif()
+
+# Issue 15's per-return truth: park_edge's hidden rock (obstacles[0]) is reached through the grass.
+if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
+  add_test(NAME world_tool_truth_returns
+    COMMAND $<TARGET_FILE:footing-world-truth> --scenario park_edge --from 18 --seconds 4
+            --returns ${CMAKE_CURRENT_BINARY_DIR}/park_edge_returns.csv)
+  set_tests_properties(world_tool_truth_returns PROPERTIES LABELS "unit;bench"
+    PASS_REGULAR_EXPRESSION "hard obstacles\\[0\\] rock +[1-9][0-9]* returns.*soft vegetation\\[1\\] grass")
 endif()
 
 # Issue 18's scene input limits: in every hosted build, so the asan preset runs them.

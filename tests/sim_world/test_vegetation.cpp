@@ -4,7 +4,9 @@
 // per-return truth says ground / soft / hard and which object, and the camera sees them.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "footing/sim/world/world.hpp"
@@ -234,4 +236,40 @@ vegetation:
   CHECK(validate_scene(*ok));
   ok->vegetation[0].density_per_m = 0.0;
   CHECK_FALSE(validate_scene(*ok));
+}
+
+TEST_CASE("issue 15's scenarios load, walk or stand, and return ground, soft and hard",
+          "[world][vegetation][scene]") {
+  int standing = 0, walking = 0;
+  for (auto name : kObstacleScenarios) {
+    INFO(name);
+    auto s = load_scenario(std::string(name));
+    if (!s) FAIL(s.error().message);
+    CHECK(s->name == name);
+    CHECK(validate_scene(*s));
+    CHECK_FALSE(s->vegetation.empty());
+    (s->robot.speed_mps > 0.0 ? walking : standing) += 1;
+    const World w(std::move(*s));
+    const ScanGeometry geometry;
+    std::vector<SimReturn> steps(geometry.step_count());
+    std::array<int, 4> kinds{};
+    for (int k = 0; k < 80; ++k) {  // 2 s from where the robot is 10 s in
+      const footing::Nanoseconds t = (400 + k) * geometry.scan_period_ns;
+      REQUIRE(w.scan(t, static_cast<float>(w.tilt_at_rad(t)), steps, geometry));
+      for (const SimReturn& r : steps) ++kinds[static_cast<std::size_t>(r.kind)];
+    }
+    CHECK(kinds[static_cast<std::size_t>(ReturnKind::ground)] > 1000);
+    CHECK(kinds[static_cast<std::size_t>(ReturnKind::soft)] > 1000);
+    CHECK(kinds[static_cast<std::size_t>(ReturnKind::hard)] > 50);
+  }
+  CHECK(standing >= 1);
+  CHECK(walking >= 2);
+  // park_edge's rock is hidden: under the tongue of grass that crosses the path.
+  auto s = load_scenario("park_edge");
+  REQUIRE(s);
+  const World w(std::move(*s));
+  const Obstacle& rock = w.scene().obstacles[0];
+  CHECK(rock.shape == ObstacleShape::rock);
+  const Vector3d top(rock.center_m.x, rock.center_m.y, w.surface_height_m(rock.center_m.x, rock.center_m.y));
+  CHECK(w.vegetation_span(1, top - Vector3d(0.0, 0.0, 0.01), {0.0, 0.0, 1.0}, 1.0).has_value());
 }

@@ -21,7 +21,21 @@ struct Options {
   std::vector<double> region;  // x0 y0 x1 y1
   std::optional<std::string> cells;
   std::optional<std::string> features;
+  std::optional<std::string> returns;  // issue 15: per laser return
+  double seconds = 2.0;
+  double from_s = 0.0;
 };
+
+// What a return came from, by name: ground, none, or the obstacle's shape / vegetation kind.
+std::string object_name(const fw::Scene& s, const fw::SimReturn& r) {
+  if (r.kind == fw::ReturnKind::hard) {
+    static constexpr std::array<const char*, 6> kShapes = {"box", "cylinder", "rock", "post", "wall", "trunk"};
+    return kShapes[static_cast<std::size_t>(s.obstacles[static_cast<std::size_t>(r.object)].shape)];
+  }
+  if (r.kind == fw::ReturnKind::soft)
+    return s.vegetation[static_cast<std::size_t>(r.object)].kind == fw::VegetationKind::bush ? "bush" : "grass";
+  return std::string(fw::to_string(r.kind));
+}
 
 void define_options(CLI::App& app, Options& o) {
   app.add_option("--scenario", o.scenario,
@@ -44,6 +58,18 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--features", o.features,
                  "the steps and gaps: kind,relief,edge,ax_m,ay_m,bx_m,by_m,height_m,width_m")
       ->type_name("FEATURES.csv");
+  app.add_option("--returns", o.returns,
+                 "every laser step of --seconds of the scenario (40 scans/s, the scene's tilt and path): "
+                 "t_s,step,range_mm_or_code,intensity,x_m,y_m,z_m,kind,object,object_name")
+      ->type_name("RETURNS.csv");
+  app.add_option("--seconds", o.seconds, "simulated time for --returns")
+      ->type_name("S")
+      ->check(CLI::Range(0.025, 3600.0))
+      ->capture_default_str();
+  app.add_option("--from", o.from_s, "scene time of the first scan for --returns")
+      ->type_name("S")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
 }
 
 std::array<double, 4> default_region(const fw::Scene& s) {
@@ -56,11 +82,71 @@ std::array<double, 4> default_region(const fw::Scene& s) {
   }
   for (const auto& o : s.obstacles)
     add(o.center_m.x, o.center_m.y, 1.0 + std::max({o.size_m.x, o.size_m.y, o.radius_m}));
+  for (const auto& v : s.vegetation)
+    add(v.center_m.x, v.center_m.y, 1.0 + std::max({v.size_m.x, v.size_m.y, v.radius_m}));
   add(s.robot.start_m.x, s.robot.start_m.y, b[0] > b[2] ? 5.0 : 1.0);
   // A map's window, not the planet: at most 100 m a side around the start.
   const double cx = s.robot.start_m.x, cy = s.robot.start_m.y;
   return {std::max(b[0], cx - 50.0), std::max(b[1], cy - 50.0), std::min(b[2], cx + 50.0),
           std::min(b[3], cy + 50.0)};
+}
+
+// Issue 15: the truth of every laser return (what it came from: ground, soft or hard, and
+// which object), as footing-bench's simulated Hokuyo casts it (World::scan, 40 scans a second,
+// the scene's tilt at each scan's start).
+int write_returns(const fw::World& world, const std::string& path, double seconds, double from_s) {
+  std::FILE* out = std::fopen(path.c_str(), "wb");
+  if (out == nullptr) {
+    std::fprintf(stderr, "footing-world-truth: %s: cannot open for writing\n", path.c_str());
+    return 1;
+  }
+  std::fputs("t_s,step,range_mm_or_code,intensity,x_m,y_m,z_m,kind,object,object_name\n", out);
+  const fw::ScanGeometry geometry;
+  std::vector<fw::SimReturn> steps(geometry.step_count());
+  const auto scans = static_cast<long>(std::ceil(seconds * 40.0));
+  const auto first = static_cast<long>(std::llround(from_s * 40.0));
+  std::array<unsigned long long, 4> kinds{};
+  std::vector<unsigned long long> per_obstacle(world.scene().obstacles.size());
+  std::vector<unsigned long long> per_vegetation(world.scene().vegetation.size());
+  for (long k = first; k < first + scans; ++k) {
+    const footing::Nanoseconds t = k * geometry.scan_period_ns;
+    (void)world.scan(t, static_cast<float>(world.tilt_at_rad(t)), steps, geometry);
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const auto& r = steps[i];
+      ++kinds[static_cast<std::size_t>(r.kind)];
+      if (r.kind == fw::ReturnKind::hard) ++per_obstacle[static_cast<std::size_t>(r.object)];
+      if (r.kind == fw::ReturnKind::soft) ++per_vegetation[static_cast<std::size_t>(r.object)];
+      std::fprintf(out, "%.6f,%zu,%u,%u,%.4f,%.4f,%.4f,%s,%d,%s\n",
+                   static_cast<double>(t + static_cast<footing::Nanoseconds>(i) * geometry.step_period_ns()) * 1e-9,
+                   i + geometry.first_step, r.range_mm_or_code, r.intensity, static_cast<double>(r.x_m),
+                   static_cast<double>(r.y_m), static_cast<double>(r.z_m), std::string(fw::to_string(r.kind)).c_str(),
+                   r.object, object_name(world.scene(), r).c_str());
+    }
+  }
+  if (std::fclose(out) != 0) {
+    std::fprintf(stderr, "footing-world-truth: %s: write failed\n", path.c_str());
+    return 1;
+  }
+  std::printf("returns: %ld scans x %zu steps\n", scans, steps.size());
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    std::printf("%-8s %9llu returns\n", std::string(fw::to_string(static_cast<fw::ReturnKind>(k))).c_str(), kinds[k]);
+  }
+  for (std::size_t i = 0; i < per_obstacle.size(); ++i) {
+    if (per_obstacle[i] == 0) continue;
+    fw::SimReturn r;
+    r.kind = fw::ReturnKind::hard;
+    r.object = static_cast<std::int32_t>(i);
+    std::printf("hard obstacles[%zu] %-8s %9llu returns\n", i, object_name(world.scene(), r).c_str(), per_obstacle[i]);
+  }
+  for (std::size_t i = 0; i < per_vegetation.size(); ++i) {
+    if (per_vegetation[i] == 0) continue;
+    fw::SimReturn r;
+    r.kind = fw::ReturnKind::soft;
+    r.object = static_cast<std::int32_t>(i);
+    std::printf("soft vegetation[%zu] %-7s %9llu returns\n", i, object_name(world.scene(), r).c_str(),
+                per_vegetation[i]);
+  }
+  return 0;
 }
 
 int run(const Options& o) {
@@ -142,6 +228,7 @@ int run(const Options& o) {
       return 1;
     }
   }
+  if (o.returns) return write_returns(world, *o.returns, o.seconds, o.from_s);
   return 0;
 }
 
