@@ -1,0 +1,2 @@
+footing_add_test(perception_obstacles SOURCES test_ground_plane.cpp
+  LIBS footing::perception_obstacles footing_test_alloc_counter)
