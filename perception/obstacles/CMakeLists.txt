@@ -7,4 +7,5 @@ footing_library(perception_obstacles MODULE perception
   EXTERNAL footing_dep::eigen
   SOURCES
     src/ground_plane.cpp
+    src/point_features.cpp
   PUBLIC_LIBS footing::core footing::perception_segmentation footing_dep::eigen)

@@ -150,14 +150,18 @@ inline Sweep make_sweep(const SweepSpec& spec) {
 }
 
 // The benchmark's scene: flat ground with 1 cm range noise, three hard boxes (a rock, a
-// post, a wall segment) and two porous ones (tall grass, a bush), ~25,000 returns.
+// post, a wall segment) and two porous ones (tall grass, a bush); the nod goes from 8.6 deg
+// above the horizon (tall things) to 46 deg below (0.37 m ahead), 60 lines: ~25,000 returns.
 inline SweepSpec obstacle_scene() {
   SweepSpec s;
+  s.lines = 60;
+  s.first_pitch_rad = -0.15F;
+  s.last_pitch_rad = 0.80F;
   s.boxes.push_back({{1.2F, -0.6F, 0.0F}, {1.5F, -0.3F, 0.25F}, false, 0.0F, 3500.0F});    // rock
   s.boxes.push_back({{2.0F, 0.5F, 0.0F}, {2.08F, 0.58F, 1.0F}, false, 0.0F, 4000.0F});     // post
-  s.boxes.push_back({{3.0F, -1.6F, 0.0F}, {3.2F, -0.9F, 0.6F}, false, 0.0F, 3000.0F});     // wall
+  s.boxes.push_back({{2.5F, -1.6F, 0.0F}, {2.7F, -0.9F, 0.6F}, false, 0.0F, 3000.0F});     // wall
   s.boxes.push_back({{0.9F, 0.2F, 0.0F}, {1.5F, 0.9F, 0.45F}, true, 12.0F, 1500.0F});      // grass
-  s.boxes.push_back({{2.4F, -0.4F, 0.0F}, {2.9F, 0.2F, 0.7F}, true, 6.0F, 1200.0F});       // bush
+  s.boxes.push_back({{3.0F, -0.4F, 0.0F}, {3.5F, 0.2F, 0.7F}, true, 6.0F, 1200.0F});       // bush
   return s;
 }
 
