@@ -215,6 +215,33 @@ TEST_CASE("on a sweep, the box, run and position features tell a wall, a post an
   }
 }
 
+TEST_CASE("voxel blocks give the exact boxes' shape features within a factor of 1.5 on most points") {
+  FeatureConfig exact;
+  exact.box_search = BoxSearch::exact;
+  exact.max_box_points = 100000;
+  SceneFeatures v(footing::test::obstacle_scene());
+  SceneFeatures e(footing::test::obstacle_scene(), exact);
+  CHECK(v.summary.voxels > 1000);
+  CHECK(v.summary.voxel_table_full == 0);
+  CHECK(e.summary.box_truncated == 0);
+  for (Feature f : {Feature::eigen_max, Feature::eigen_mid, Feature::density}) {
+    std::vector<float> log_ratio;
+    for (std::size_t i = 0; i < v.sweep.truth.size(); ++i) {
+      if (v.ground.labels()[i] != GroundLabel::obstacle) continue;
+      const float a = v.features.feature(f)[i], b = e.features.feature(f)[i];
+      if (a > 0.0F && b > 0.0F) log_ratio.push_back(std::fabs(std::log(a / b)));
+    }
+    REQUIRE(log_ratio.size() > 1000);
+    std::sort(log_ratio.begin(), log_ratio.end());
+    INFO("feature f" << int(f));
+    CHECK(log_ratio[log_ratio.size() * 3 / 4] < std::log(1.5F));  // 75 % of points
+  }
+  // The exact boxes tell the wall from grass as well.
+  const auto wall_min = e.of(Feature::eigen_min, SweepTruth::hard, {2.4F, -1.7F, 0.1F}, {2.8F, -0.8F, 1.0F});
+  const auto grass_min = e.of(Feature::eigen_min, SweepTruth::soft, {0.8F, 0.1F, 0.1F}, {1.6F, 1.0F, 0.5F});
+  CHECK(median(grass_min) > 3.0F * median(wall_min));
+}
+
 TEST_CASE("all_points gives ground points features too, with no porosity or structure") {
   FeatureConfig fc;
   fc.all_points = true;
@@ -311,4 +338,27 @@ TEST_CASE("compute allocates nothing after construction") {
   REQUIRE(f.compute(in).has_value());
   REQUIRE(f.compute(in).has_value());
   CHECK(counter.allocations() == 0);
+}
+
+TEST_CASE("a sweep's features do not leak into the next sweep's") {
+  const auto sweep = footing::test::make_sweep(footing::test::obstacle_scene());
+  GroundEstimator g(GroundConfig{});
+  REQUIRE(g.estimate(sweep.cloud).has_value());
+  PointFeatures f(FeatureConfig{});
+  FeatureInput in;
+  in.cloud = &sweep.cloud;
+  in.ground = g.labels();
+  in.height_m = g.height_m();
+  REQUIRE(f.compute(in).has_value());
+  REQUIRE(!std::isnan(f.feature(Feature::eigen_max)[static_cast<std::size_t>(
+      std::find(g.labels().begin(), g.labels().end(), GroundLabel::obstacle) - g.labels().begin())]));
+  const std::vector<GroundLabel> all_ground(sweep.cloud.size(), GroundLabel::ground);
+  in.ground = all_ground;
+  const auto s = f.compute(in);
+  REQUIRE(s.has_value());
+  CHECK(s->featured == 0);
+  for (std::size_t k = 1; k <= kFeatureCount; ++k) {
+    const auto col = f.feature(static_cast<Feature>(k));
+    CHECK(std::all_of(col.begin(), col.end(), [](float v) { return std::isnan(v); }));
+  }
 }

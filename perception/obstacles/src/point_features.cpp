@@ -13,6 +13,23 @@ namespace footing::obstacles {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr std::uint64_t kEmptyVoxel = ~std::uint64_t{0};
+
+// A voxel's key: its three integer coordinates, 21 bits each (+-1e6 voxels: +-100 km at 0.1 m).
+std::uint64_t voxel_key(std::int32_t ix, std::int32_t iy, std::int32_t iz) noexcept {
+  constexpr std::int64_t kBias = 1 << 20;
+  const auto u = [](std::int32_t v) noexcept {
+    return static_cast<std::uint64_t>(std::clamp<std::int64_t>(v + kBias, 0, (kBias << 1) - 1));
+  };
+  return (u(ix) << 42U) | (u(iy) << 21U) | u(iz);
+}
+
+std::size_t voxel_slot(std::uint64_t key, std::size_t mask) noexcept {
+  key ^= key >> 33U;
+  key *= 0xFF51AFD7ED558CCDULL;  // MurmurHash3's finaliser
+  key ^= key >> 33U;
+  return static_cast<std::size_t>(key) & mask;
+}
 
 std::uint32_t hash_cell(std::int32_t ix, std::int32_t iy, std::int32_t iz) noexcept {
   // Teschner et al. 2003, "Optimized spatial hashing for collision detection".
@@ -49,9 +66,12 @@ PointFeatures::PointFeatures(const FeatureConfig& config)
       integral_hor_((config.grid.rows + 1) * (config.grid.columns + 1)),
       integral_vert_((config.grid.rows + 1) * (config.grid.columns + 1)),
       last_seen_(std::max(config.grid.rows, config.grid.columns)),
-      bucket_start_(config.hash_buckets + 1),
-      bucket_of_point_(config.max_points),
-      order_(config.max_points) {}
+      bucket_start_(config.box_search == BoxSearch::exact ? config.hash_buckets + 1 : 0),
+      bucket_of_point_(config.box_search == BoxSearch::exact ? config.max_points : 0),
+      order_(config.box_search == BoxSearch::exact ? config.max_points : 0),
+      voxel_(config.box_search == BoxSearch::voxel_block ? config.hash_buckets : 0, Voxel{kEmptyVoxel, {}}),
+      voxel_used_(config.box_search == BoxSearch::voxel_block ? std::min(config.max_points, config.hash_buckets) : 0),
+      featured_list_(config.max_points) {}
 
 float* PointFeatures::column(Feature f) noexcept {
   return features_.data() + feature_index(f) * config_.max_points;
@@ -305,13 +325,6 @@ void PointFeatures::boxes(const FeatureInput& in, FeatureSummary& summary) noexc
   for (std::size_t b = 1; b < bucket_start_.size(); ++b) bucket_start_[b] += bucket_start_[b - 1];
   for (std::size_t i = 0; i < points_; ++i) order_[bucket_start_[bucket_of_point_[i]]++] = static_cast<std::uint32_t>(i);
 
-  float* f8 = column(Feature::density);
-  float* f9 = column(Feature::compactness);
-  float* f10 = column(Feature::eigen_max);
-  float* f11 = column(Feature::eigen_mid);
-  float* f12 = column(Feature::eigen_min);
-  float* f19 = column(Feature::incidence);
-  const float volume = config_.box_m * config_.box_m * config_.box_m;
   const std::size_t cap = config_.max_box_points;
   for (std::size_t i = 0; i < points_; ++i) {
     if (!featured(in, i)) continue;
@@ -345,29 +358,132 @@ void PointFeatures::boxes(const FeatureInput& in, FeatureSummary& summary) noexc
             }
           }
         }
-    const auto fn = static_cast<float>(n);
-    f8[i] = fn / volume;
-    const float mx = sx / fn, my = sy / fn, mz = sz / fn;
-    Eigen::Matrix3f cov;
-    cov(0, 0) = sxx / fn - mx * mx;
-    cov(0, 1) = cov(1, 0) = sxy / fn - mx * my;
-    cov(0, 2) = cov(2, 0) = sxz / fn - mx * mz;
-    cov(1, 1) = syy / fn - my * my;
-    cov(1, 2) = cov(2, 1) = syz / fn - my * mz;
-    cov(2, 2) = szz / fn - mz * mz;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig;
-    eig.computeDirect(cov);
-    const Eigen::Vector3f ev = eig.eigenvalues().cwiseMax(0.0F);  // ascending
-    f10[i] = ev(2);
-    f11[i] = ev(1);
-    f12[i] = ev(0);
-    f9[i] = std::sqrt(ev.sum()) / config_.box_m;
-    if (n >= 3 && ev(1) > 0.0F) {
-      const Eigen::Vector3f normal = eig.eigenvectors().col(0);
-      const Eigen::Vector3f ray = Eigen::Vector3f(px, py, pz) - config_.sensor_origin_m;
-      const float len = ray.norm();
-      f19[i] = len > 0.0F ? std::acos(std::min(1.0F, std::fabs(normal.dot(ray)) / len)) : kNaN;
+    const double dn = static_cast<double>(n);
+    const Eigen::Vector3d mean(static_cast<double>(sx) / dn, static_cast<double>(sy) / dn, static_cast<double>(sz) / dn);
+    Eigen::Matrix3d second;
+    second << static_cast<double>(sxx), static_cast<double>(sxy), static_cast<double>(sxz), static_cast<double>(sxy),
+        static_cast<double>(syy), static_cast<double>(syz), static_cast<double>(sxz), static_cast<double>(syz),
+        static_cast<double>(szz);
+    const Eigen::Matrix3d cov = second / dn - mean * mean.transpose();
+    box_features(i, static_cast<float>(n), cov.cast<float>(), Eigen::Vector3f(px, py, pz));
+  }
+}
+
+Eigen::Vector3f PointFeatures::box_features(std::size_t i, float n, const Eigen::Matrix3f& cov,
+                                            const Eigen::Vector3f& p) noexcept {
+  const float l = config_.box_m;
+  column(Feature::density)[i] = n / (l * l * l);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig;
+  eig.computeDirect(cov);  // fixed size: no allocation
+  const Eigen::Vector3f ev = eig.eigenvalues().cwiseMax(0.0F);  // ascending
+  column(Feature::eigen_max)[i] = ev(2);
+  column(Feature::eigen_mid)[i] = ev(1);
+  column(Feature::eigen_min)[i] = ev(0);
+  column(Feature::compactness)[i] = std::sqrt(ev.sum()) / l;
+  if (!(n >= 3.0F && ev(1) > 0.0F)) return Eigen::Vector3f::Zero();  // no surface: no incidence
+  const Eigen::Vector3f normal = eig.eigenvectors().col(0);
+  incidence(i, normal, p);
+  return normal;
+}
+
+void PointFeatures::incidence(std::size_t i, const Eigen::Vector3f& normal, const Eigen::Vector3f& p) noexcept {
+  const Eigen::Vector3f ray = p - config_.sensor_origin_m;
+  const float len = ray.norm();
+  if (len > 0.0F && normal.squaredNorm() > 0.0F)
+    column(Feature::incidence)[i] = std::acos(std::min(1.0F, std::fabs(normal.dot(ray)) / len));
+}
+
+void PointFeatures::voxel_boxes(const FeatureInput& in, FeatureSummary& summary) noexcept {
+  const PointCloud& cloud = *in.cloud;
+  const float side = 0.5F * config_.box_m;
+  const float inv = 1.0F / side;
+  const std::size_t mask = config_.hash_buckets - 1;
+  // Empty the previous sweep's voxels.
+  for (std::size_t k = 0; k < voxels_used_; ++k) voxel_[voxel_used_[k]].key = kEmptyVoxel;
+  std::size_t used = 0;
+  const auto find = [&](std::uint64_t key, bool insert) noexcept -> Voxel* {
+    std::size_t slot = voxel_slot(key, mask);
+    for (std::size_t probe = 0; probe <= mask; ++probe, slot = (slot + 1) & mask) {
+      Voxel& v = voxel_[slot];
+      if (v.key == key) return &v;
+      if (v.key != kEmptyVoxel) continue;
+      if (!insert || used >= voxel_used_.size() || used * 2 > mask) return nullptr;  // keep probes short
+      v.key = key;
+      std::fill(std::begin(v.m), std::end(v.m), 0.0F);
+      voxel_used_[used++] = static_cast<std::uint32_t>(slot);
+      return &v;
     }
+    return nullptr;
+  };
+  // Moments about each voxel's corner: small numbers, no cancellation. Neighbours in scan
+  // order often share a voxel: the last one is remembered.
+  std::uint64_t last_key = kEmptyVoxel;
+  Voxel* last = nullptr;
+  for (std::size_t i = 0; i < points_; ++i) {
+    const std::int32_t ix = cell_coord(cloud.x_m[i], inv), iy = cell_coord(cloud.y_m[i], inv),
+                       iz = cell_coord(cloud.z_m[i], inv);
+    const std::uint64_t key = voxel_key(ix, iy, iz);
+    Voxel* v = key == last_key ? last : find(key, true);
+    last_key = key;
+    last = v;
+    if (v == nullptr) {
+      ++summary.voxel_table_full;
+      continue;
+    }
+    const float x = cloud.x_m[i] - side * static_cast<float>(ix);
+    const float y = cloud.y_m[i] - side * static_cast<float>(iy);
+    const float z = cloud.z_m[i] - side * static_cast<float>(iz);
+    float* m = v->m;
+    m[0] += 1.0F; m[1] += x; m[2] += y; m[3] += z;
+    m[4] += x * x; m[5] += x * y; m[6] += x * z; m[7] += y * y; m[8] += y * z; m[9] += z * z;
+  }
+  summary.voxels = voxels_used_ = used;
+  // Consecutive points often have the same block: its features are copied, only the
+  // incidence (which depends on the point) is computed again.
+  std::int32_t last_base[3] = {0, 0, 0};
+  std::size_t last_point = points_;
+  Eigen::Vector3f last_normal = Eigen::Vector3f::Zero();
+  for (std::size_t i = 0; i < points_; ++i) {
+    if (!featured(in, i)) continue;
+    const Eigen::Vector3f p(cloud.x_m[i], cloud.y_m[i], cloud.z_m[i]);
+    std::int32_t base[3];
+    for (int a = 0; a < 3; ++a) {
+      const float f = p[a] * inv;
+      const auto c = static_cast<std::int32_t>(std::floor(f));
+      base[a] = (f - static_cast<float>(c)) < 0.5F ? c - 1 : c;  // the block nearest the point
+    }
+    if (last_point < points_ && base[0] == last_base[0] && base[1] == last_base[1] && base[2] == last_base[2]) {
+      for (Feature g : {Feature::density, Feature::compactness, Feature::eigen_max, Feature::eigen_mid,
+                        Feature::eigen_min})
+        column(g)[i] = column(g)[last_point];
+      incidence(i, last_normal, p);
+      last_point = i;
+      continue;
+    }
+    float n = 0.0F;
+    Eigen::Vector3f s1 = Eigen::Vector3f::Zero();
+    Eigen::Matrix3f s2 = Eigen::Matrix3f::Zero();
+    for (std::int32_t dz = 0; dz < 2; ++dz)
+      for (std::int32_t dy = 0; dy < 2; ++dy)
+        for (std::int32_t dx = 0; dx < 2; ++dx) {
+          const Voxel* v = find(voxel_key(base[0] + dx, base[1] + dy, base[2] + dz), false);
+          if (v == nullptr) continue;
+          const float* m = v->m;
+          // Shift the voxel's moments from its corner to the block's corner (offset d).
+          const Eigen::Vector3f d(side * static_cast<float>(dx), side * static_cast<float>(dy),
+                                  side * static_cast<float>(dz));
+          const Eigen::Vector3f m1(m[1], m[2], m[3]);
+          Eigen::Matrix3f m2;
+          m2 << m[4], m[5], m[6], m[5], m[7], m[8], m[6], m[8], m[9];
+          n += m[0];
+          s1 += m1 + m[0] * d;
+          s2 += m2 + d * m1.transpose() + m1 * d.transpose() + m[0] * d * d.transpose();
+        }
+    if (n <= 0.0F) continue;  // its own voxel was left out (table full)
+    const Eigen::Vector3f mean = s1 / n;
+    last_normal = box_features(i, n, s2 / n - mean * mean.transpose(), p);
+    last_point = i;
+    std::copy(std::begin(base), std::end(base), std::begin(last_base));
   }
 }
 
@@ -385,6 +501,7 @@ void PointFeatures::point_wise(const FeatureInput& in, FeatureSummary& summary) 
   for (std::size_t i = 0; i < points_; ++i) {
     if (!featured(in, i)) continue;
     ++summary.featured;
+    featured_list_[featured_count_++] = static_cast<std::uint32_t>(i);
     const Eigen::Vector3f p(cloud.x_m[i], cloud.y_m[i], cloud.z_m[i]);
     f[feature_index(Feature::remission)][i] = cloud.intensity[i];
     f[feature_index(Feature::ground_x)][i] = ex.dot(p);
@@ -428,15 +545,21 @@ Result<FeatureSummary> PointFeatures::compute(const FeatureInput& in) noexcept {
   // Empty the previous sweep's cells and features.
   for (std::size_t i = 0; i < points_; ++i)
     if (cell_of_point_[i] >= 0) cell_[static_cast<std::size_t>(cell_of_point_[i])] = -1;
-  for (std::size_t k = 0; k < kFeatureCount; ++k)
-    std::fill_n(features_.begin() + static_cast<std::ptrdiff_t>(k * config_.max_points), std::max(points_, n), kNaN);
+  for (std::size_t k = 0; k < kFeatureCount; ++k) {
+    float* col = features_.data() + k * config_.max_points;
+    for (std::size_t j = 0; j < featured_count_; ++j) col[featured_list_[j]] = kNaN;
+  }
+  featured_count_ = 0;
   points_ = n;
   FeatureSummary summary;
   summary.points = n;
   build_grid(in, summary);
   porosity(in, summary);
   connected(in);
-  boxes(in, summary);
+  if (config_.box_search == BoxSearch::exact)
+    boxes(in, summary);
+  else
+    voxel_boxes(in, summary);
   point_wise(in, summary);
   return summary;
 }

@@ -19,7 +19,8 @@
 // Real-time contract: the constructor allocates every buffer (max_points, the grid, the
 // hash table); compute() allocates nothing and throws nothing. Cost: O(points) for the
 // grid, runs and coordinates, O(rows x columns used) for porosity, and per featured point
-// O(27 hash buckets + the points in them), at most max_box_points per box. Not thread-safe.
+// 8 voxel look-ups (voxel_block) or 27 hash buckets and their points, at most
+// max_box_points (exact). Not thread-safe.
 #pragma once
 
 #include <cstddef>
@@ -59,12 +60,25 @@ enum class Feature : std::uint8_t {
   return static_cast<std::size_t>(f) - 1U;
 }
 
+// How a point's box (f8..f12, f19) is found.
+//   voxel_block: the sweep's points are summed into voxels of side l/2 (count, sum, sum
+//     of outer products); a point's box is the 2 x 2 x 2 block of voxels (side l) whose
+//     centre is nearest to it, within l/4 of it on each axis. 8 look-ups per point.
+//   exact: the paper's box, every point within l/2 of the point on each axis, found
+//     through a spatial hash of cells of side l/2 (27 cells); at most max_box_points.
+//     Near the sensor a box holds thousands of ground returns: 6-10 times the cost.
+enum class BoxSearch : std::uint8_t { voxel_block, exact };
+
 struct FeatureConfig {
   std::size_t max_points = 32768;
   segmentation::ScanGridSize grid{};
   float box_m = 0.2F;               // l, side of the local box (f8..f12, f19)
-  std::size_t max_box_points = 512;  // a box stops collecting here (counted: box_truncated)
-  std::size_t hash_buckets = 1U << 15U;  // power of two; the box search's spatial hash
+  BoxSearch box_search = BoxSearch::voxel_block;
+  std::size_t max_box_points = 512;  // exact: a box stops collecting here (box_truncated)
+  // Power of two; exact: buckets of the spatial hash; voxel_block: slots of the voxel table
+  // (open addressing: keep it above twice the voxels a sweep fills; a point that finds no
+  // slot is counted, voxel_table_full, and left out of every box).
+  std::size_t hash_buckets = 1U << 16U;
   float hole_diameter_m = 0.1F;     // d of eq. 10: the largest hole porosity looks for
   // Angular resolutions of eq. 10: between steps (UTM-30LX: 0.25 deg) and between scan
   // lines; vertical_resolution_rad <= 0 takes it from the sweep (points' tilt_rad: the
@@ -90,7 +104,9 @@ struct FeatureSummary {
   std::size_t scan_lines = 0;      // rows of the scan matrix in use
   std::size_t off_grid = 0;        // points outside the grid (no f13..f16 run or porosity)
   std::size_t duplicate_cells = 0; // a second point in an occupied cell (the later is used)
-  std::size_t box_truncated = 0;   // boxes that reached max_box_points
+  std::size_t box_truncated = 0;   // exact: boxes that reached max_box_points
+  std::size_t voxels = 0;          // voxel_block: voxels filled
+  std::size_t voxel_table_full = 0;  // voxel_block: points left out (table full)
   std::size_t coloured = 0;        // featured points with a pixel
   float vertical_resolution_rad = 0.0F;  // used by eq. 10
 };
@@ -119,6 +135,11 @@ class PointFeatures {
   void porosity(const FeatureInput& in, FeatureSummary& summary) noexcept;
   void connected(const FeatureInput& in) noexcept;
   void boxes(const FeatureInput& in, FeatureSummary& summary) noexcept;
+  void voxel_boxes(const FeatureInput& in, FeatureSummary& summary) noexcept;
+  // Box features of point i from its box's count and covariance; returns the box's normal
+  // (the smallest eigenvalue's direction).
+  Eigen::Vector3f box_features(std::size_t i, float n, const Eigen::Matrix3f& cov, const Eigen::Vector3f& p) noexcept;
+  void incidence(std::size_t i, const Eigen::Vector3f& normal, const Eigen::Vector3f& p) noexcept;
   void point_wise(const FeatureInput& in, FeatureSummary& summary) noexcept;
   [[nodiscard]] bool featured(const FeatureInput& in, std::size_t i) const noexcept;
   [[nodiscard]] float* column(Feature f) noexcept;
@@ -140,6 +161,20 @@ class PointFeatures {
   std::vector<std::uint32_t> bucket_start_;  // hash_buckets + 1
   std::vector<std::uint32_t> bucket_of_point_;
   std::vector<std::uint32_t> order_;
+  // Voxel table (voxel_block): per slot its key (all ones when free) and 10 moments about
+  // the voxel's corner (count, sums, sums of products: values below l/2, so float holds
+  // them); one slot is 48 bytes, one cache line per probe. Plus the slots in use.
+  struct Voxel {
+    std::uint64_t key;
+    float m[10];
+  };
+  std::vector<Voxel> voxel_;
+  std::vector<std::uint32_t> voxel_used_;
+  std::size_t voxels_used_ = 0;
+  // Every feature of every point is NaN except those of the points listed here (the last
+  // sweep's featured points): compute() resets only these.
+  std::vector<std::uint32_t> featured_list_;
+  std::size_t featured_count_ = 0;
 };
 
 }  // namespace footing::obstacles
