@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
 
@@ -226,4 +227,18 @@ TEST_CASE("estimate allocates nothing, seeded or not, with local planes") {
   g.reset();
   REQUIRE(g.estimate(sweep.cloud).has_value());
   CHECK(counter.allocations() == 0);
+}
+
+TEST_CASE("a point with NaN coordinates is an obstacle candidate, not a ground point") {
+  auto sweep = footing::test::make_sweep(footing::test::obstacle_scene());
+  sweep.cloud.x_m[100] = std::numeric_limits<float>::quiet_NaN();
+  sweep.cloud.z_m[200] = std::numeric_limits<float>::quiet_NaN();
+  GroundConfig c;
+  c.local.enabled = true;
+  GroundEstimator g(c);
+  const auto fit = g.estimate(sweep.cloud);
+  REQUIRE(fit.has_value());
+  CHECK(std::isfinite(fit->plane.offset_m));
+  CHECK(g.labels()[100] == GroundLabel::obstacle);
+  CHECK(g.labels()[200] == GroundLabel::obstacle);
 }

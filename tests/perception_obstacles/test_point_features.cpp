@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -361,4 +362,29 @@ TEST_CASE("a sweep's features do not leak into the next sweep's") {
     const auto col = f.feature(static_cast<Feature>(k));
     CHECK(std::all_of(col.begin(), col.end(), [](float v) { return std::isnan(v); }));
   }
+}
+
+TEST_CASE("a point with NaN coordinates does not disturb the others' features") {
+  auto sweep = footing::test::make_sweep(footing::test::obstacle_scene());
+  GroundEstimator g(GroundConfig{});
+  REQUIRE(g.estimate(sweep.cloud).has_value());
+  PointFeatures clean(FeatureConfig{});
+  FeatureInput in;
+  in.cloud = &sweep.cloud;
+  in.ground = g.labels();
+  in.height_m = g.height_m();
+  REQUIRE(clean.compute(in).has_value());
+  const std::vector<float> before(clean.feature(Feature::eigen_max).begin(), clean.feature(Feature::eigen_max).end());
+  const auto obstacle = static_cast<std::size_t>(
+      std::find(g.labels().begin(), g.labels().end(), GroundLabel::obstacle) - g.labels().begin());
+  sweep.cloud.x_m[obstacle] = std::numeric_limits<float>::quiet_NaN();
+  PointFeatures f(FeatureConfig{});
+  REQUIRE(f.compute(in).has_value());
+  std::size_t same = 0, compared = 0;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    if (std::isnan(before[i]) || i == obstacle) continue;
+    ++compared;
+    same += f.feature(Feature::eigen_max)[i] == before[i] ? 1U : 0U;
+  }
+  CHECK(double(same) / double(compared) > 0.99);  // only its own box's neighbours change
 }

@@ -206,9 +206,9 @@ std::uint32_t GroundEstimator::local_planes(const PointCloud& cloud, const Plane
     const float fx = (cloud.x_m[i] - l.x_min_m) / l.patch_m;
     const float fy = (cloud.y_m[i] - l.y_min_m) / l.patch_m;
     std::int32_t p = -1;
-    if (fx >= 0.0F && fy >= 0.0F) {
-      const auto px = static_cast<int>(fx), py = static_cast<int>(fy);
-      if (px < patches_x_ && py < patches_y_) p = py * patches_x_ + px;
+    if (fx >= 0.0F && fy >= 0.0F && fx < static_cast<float>(patches_x_) && fy < static_cast<float>(patches_y_)) {
+      const auto px = std::min(static_cast<int>(fx), patches_x_ - 1), py = std::min(static_cast<int>(fy), patches_y_ - 1);
+      p = py * patches_x_ + px;
     }
     patch_of_point_[i] = p;
     if (p >= 0 && std::fabs(height_[i]) <= l.capture_band_m) {

@@ -37,8 +37,12 @@ std::uint32_t hash_cell(std::int32_t ix, std::int32_t iy, std::int32_t iz) noexc
          (static_cast<std::uint32_t>(iz) * 83492791U);
 }
 
+// The cell of a coordinate; clamped to +-1e6 cells so that no float-to-int conversion
+// overflows (NaN goes to -1e6).
 std::int32_t cell_coord(float v, float inv_side) noexcept {
-  return static_cast<std::int32_t>(std::floor(v * inv_side));
+  const float f = std::floor(v * inv_side);
+  if (f >= -1e6F && f <= 1e6F) return static_cast<std::int32_t>(f);
+  return f > 0.0F ? 1000000 : -1000000;
 }
 
 // Eq. 10: the search window in cells for holes up to d at mean range l and resolution r.
@@ -448,9 +452,8 @@ void PointFeatures::voxel_boxes(const FeatureInput& in, FeatureSummary& summary)
     const Eigen::Vector3f p(cloud.x_m[i], cloud.y_m[i], cloud.z_m[i]);
     std::int32_t base[3];
     for (int a = 0; a < 3; ++a) {
-      const float f = p[a] * inv;
-      const auto c = static_cast<std::int32_t>(std::floor(f));
-      base[a] = (f - static_cast<float>(c)) < 0.5F ? c - 1 : c;  // the block nearest the point
+      const std::int32_t c = cell_coord(p[a], inv);
+      base[a] = (p[a] * inv - static_cast<float>(c)) < 0.5F ? c - 1 : c;  // the block nearest the point
     }
     if (last_point < points_ && base[0] == last_base[0] && base[1] == last_base[1] && base[2] == last_base[2]) {
       for (Feature g : {Feature::density, Feature::compactness, Feature::eigen_max, Feature::eigen_mid,
