@@ -5,9 +5,10 @@
 //
 //   LeastSquaresAll  the baseline: one least-squares plane through every point, then the
 //                    points labelled against it (no RANSAC, no seed)
-//   GroundSeeded     GroundEstimator::estimate with the previous sweep's plane as the seed
+//   Ground/1         GroundEstimator::estimate with the previous sweep's plane as the seed
 //                    (the steady state: two noise realisations alternate)   target 1 ms
-//   GroundRansac     the same with reset() before each sweep: full RANSAC   target 1 ms
+//   Ground/0         the same with reset() before each sweep: full RANSAC   target 1 ms
+//   Ground/2         seeded, with local planes on 1 m patches               target 1 ms
 //   Features/0       PointFeatures::compute on the obstacle points, boxes as voxel blocks
 //                                                                           target 4 ms
 //   Features/1       the same for every point (all_points)
@@ -176,7 +177,9 @@ void BM_LeastSquaresAll(benchmark::State& state) {
 void BM_Ground(benchmark::State& state) {
   const auto& f = fixture();
   const bool seeded = state.range(0) != 0;
-  GroundEstimator g(GroundConfig{});
+  GroundConfig config;
+  config.local.enabled = state.range(0) == 2;
+  GroundEstimator g(config);
   (void)g.estimate(f.sweeps[1].cloud);  // the previous sweep
   Timer t{state, 1.0};
   std::size_t i = 0, failures = 0, from_seed = 0;
@@ -201,7 +204,9 @@ void BM_Ground(benchmark::State& state) {
   state.counters["refused"] = double(failures);
   state.counters["from_seed"] = double(from_seed) / double(std::max<std::size_t>(i, 1));
   state.counters["ransac_iterations"] = iterations / double(std::max<std::size_t>(i, 1));
-  state.SetLabel(seeded ? "seeded from the previous sweep" : "full RANSAC every sweep");
+  state.SetLabel(state.range(0) == 2 ? "seeded, local planes (1 m patches)"
+                 : seeded            ? "seeded from the previous sweep"
+                                     : "full RANSAC every sweep");
 }
 
 void BM_Features(benchmark::State& state) {
@@ -245,6 +250,6 @@ void BM_Features(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_LeastSquaresAll)->Unit(benchmark::kMillisecond)->MinTime(0.3);
-BENCHMARK(BM_Ground)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_Ground)->Arg(1)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Features)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK_MAIN();
