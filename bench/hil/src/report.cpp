@@ -25,10 +25,6 @@ void fill_rect(ImageRgb8& img, int x0, int y0, int x1, int y1, std::array<std::u
   }
 }
 
-double ratio(std::uint64_t a, std::uint64_t b) {
-  return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
-}
-
 // The bird's-eye layers as 16-bit PGMs of TerrainClass values (the format of
 // footing-render --label-ids), their row in birdseye.csv, and the quick-look picture:
 // the map (left) and the truth (right), unknown grey.
@@ -70,6 +66,94 @@ Detailed<void> write_birdseye(const ScenarioResult& r, const std::string& dir, s
                                                                     .note = {}}));
 }
 
+// "weakest class: metal (P 0.14, R 0.36, F1 0.20)" or "weakest class: none" (no class present).
+std::string weakest_text(const ComboResult& c) {
+  const auto w = weakest_class(c);
+  if (!w) return "weakest class: none";
+  const ClassQuality q = class_quality(c, *w);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "weakest class %s (precision %.2f, recall %.2f, F1 %.2f)",
+                std::string(to_string(*w)).c_str(), q.precision, q.recall, q.f1);
+  return buf;
+}
+
+// The scenario's summary line on classes: Color + likelihood (the batch Algorithm 1 the
+// issue scores) when it was run, and the streaming labels.
+std::string weakest_summary(const ScenarioResult& r) {
+  std::string out;
+  for (const auto& c : r.combos) {
+    if (c.segmenter == pipeline::SegmenterKind::color && c.classifier == BenchClassifier::likelihood) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "color + likelihood: macro-F1 %.3f, ", macro_f1(c));
+      out += buf + weakest_text(c) + "; ";
+    }
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "streaming: macro-F1 %.3f, ", macro_f1(r.streaming));
+  return out + buf + weakest_text(r.streaming) + ".";
+}
+
+// Per class precision / recall / F1 of every combination and of the streaming labels;
+// "-" for a class neither in the truth nor in the labels.
+void write_class_table(std::ofstream& md, const ScenarioResult& r) {
+  md << "\nPer class, precision / recall / F1:\n\n| segmenter | classifier | accuracy | macro-F1 |";
+  for (const auto m : kMaterials) md << ' ' << to_string(m) << " |";
+  md << "\n|---|---|---|---|";
+  for (std::size_t i = 0; i < kMaterials.size(); ++i) md << "---|";
+  md << '\n';
+  const auto row = [&](const std::string& seg, const std::string& cls, const ComboResult& c) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "| %s | %s | %.1f %% | %.3f |", seg.c_str(), cls.c_str(), 100.0 * c.accuracy(),
+                  macro_f1(c));
+    md << buf;
+    for (const auto m : kMaterials) {
+      const ClassQuality q = class_quality(c, m);
+      if (q.present) {
+        std::snprintf(buf, sizeof buf, " %.2f / %.2f / %.2f |", q.precision, q.recall, q.f1);
+      } else {
+        std::snprintf(buf, sizeof buf, " - |");
+      }
+      md << buf;
+    }
+    md << '\n';
+  };
+  for (const auto& c : r.combos) row(to_string(c.segmenter), to_string(c.classifier), c);
+  row("color", "streaming-likelihood", r.streaming);
+}
+
+// segments_<s>.csv (docs/file-formats.md, "Bench segment records").
+Detailed<void> write_segments(const std::string& file, const ScenarioResult& r) {
+  std::ofstream out(file);
+  out << "sweep,segment,points";
+  for (const auto m : kMaterials) out << ",truth_" << to_string(m);
+  out << ",truth_unknown,label,best,margin_nats,pure_label,mean_range_m,min_range_m,max_range_m";
+  for (const auto m : kMaterials) out << ",mean_log_density_" << to_string(m);
+  out << '\n';
+  for (const SegmentRecord& s : r.segments) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%u,%u,%u", s.sweep, s.segment, s.points);
+    out << buf;
+    for (const auto m : kMaterials) out << ',' << s.truth[static_cast<std::size_t>(m)];
+    out << ',' << s.truth[0] << ',' << to_string(s.label) << ',' << to_string(s.best);
+    std::snprintf(buf, sizeof buf, ",%.3f,%s,%.3f,%.3f,%.3f", static_cast<double>(s.margin_nats),
+                  std::string(to_string(s.pure_label)).c_str(), static_cast<double>(s.mean_range_m),
+                  static_cast<double>(s.min_range_m), static_cast<double>(s.max_range_m));
+    out << buf;
+    for (const auto m : kMaterials) {
+      const float v = s.mean_log_density[static_cast<std::size_t>(m)];
+      if (std::isfinite(v)) {
+        std::snprintf(buf, sizeof buf, ",%.4f", static_cast<double>(v));
+        out << buf;
+      } else {
+        out << ",";
+      }
+    }
+    out << '\n';
+  }
+  if (!out) return fail(Error::io_error, file + ": write failed");
+  return {};
+}
+
 }  // namespace
 
 std::array<std::uint8_t, 3> class_colour(TerrainClass c,
@@ -97,20 +181,19 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
 
   // metrics.csv
   std::ofstream csv(path("metrics.csv"));
-  csv << "scenario,segmenter,classifier,accuracy,points,unknown";
+  csv << "scenario,segmenter,classifier,accuracy,macro_f1,points,unknown";
   for (const auto m : kMaterials) {
-    csv << ",precision_" << to_string(m) << ",recall_" << to_string(m);
+    csv << ",precision_" << to_string(m) << ",recall_" << to_string(m) << ",f1_" << to_string(m);
   }
   csv << ",latency_p50_ms,latency_p95_ms,latency_p99_ms,latency_max_ms\n";
   auto row = [&](const ScenarioResult& r, const std::string& latency, const std::string& seg,
                  const std::string& cls, const ComboResult& c) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.4f", c.accuracy());
+    std::snprintf(buf, sizeof buf, "%.4f,%.4f", c.accuracy(), macro_f1(c));
     csv << r.scenario << ',' << seg << ',' << cls << ',' << buf << ',' << c.points << ',' << c.unknown;
     for (const auto m : kMaterials) {
-      const auto& k = c.per_class[static_cast<std::size_t>(m)];
-      std::snprintf(buf, sizeof buf, ",%.4f,%.4f", ratio(k.true_positive, k.true_positive + k.false_positive),
-                    ratio(k.true_positive, k.true_positive + k.false_negative));
+      const ClassQuality q = class_quality(c, m);
+      std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f", q.precision, q.recall, q.f1);
       csv << buf;
     }
     csv << latency << '\n';
@@ -125,6 +208,26 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
   }
   if (!csv) {
     return fail(Error::io_error, path("metrics.csv") + ": write failed");
+  }
+
+  // confusion.csv: every combination's points by true class and label.
+  {
+    std::ofstream cf(path("confusion.csv"));
+    cf << "scenario,segmenter,classifier,truth";
+    for (std::size_t l = 0; l < kTerrainClassCount; ++l) cf << ",label_" << to_string(static_cast<TerrainClass>(l));
+    cf << '\n';
+    const auto rows = [&](const ScenarioResult& r, const char* seg, const char* cls, const ComboResult& c) {
+      for (const auto m : kMaterials) {
+        cf << r.scenario << ',' << seg << ',' << cls << ',' << to_string(m);
+        for (const std::uint64_t v : c.confusion[static_cast<std::size_t>(m)]) cf << ',' << v;
+        cf << '\n';
+      }
+    };
+    for (const auto& r : results) {
+      for (const auto& c : r.combos) rows(r, to_string(c.segmenter), to_string(c.classifier), c);
+      rows(r, "color", "streaming-likelihood", r.streaming);
+    }
+    if (!cf) return fail(Error::io_error, path("confusion.csv") + ": write failed");
   }
 
   // table.md
@@ -143,7 +246,7 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
         "\n## %s\n\n%llu scans, %llu sweeps, %.1f s simulated in %.1f s; streaming accuracy %.1f %%\n\n",
         r.scenario.c_str(), static_cast<unsigned long long>(r.scans),
         static_cast<unsigned long long>(r.sweeps), r.simulated_s, r.wall_s, 100.0 * r.streaming.accuracy());
-    md << buf << "| segmenter |";
+    md << buf << weakest_summary(r) << "\n\n| segmenter |";
     for (const auto c : options.classifiers) md << ' ' << to_string(c) << " |";
     md << "\n|---|";
     for (std::size_t i = 0; i < options.classifiers.size(); ++i) md << "---|";
@@ -157,6 +260,7 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
       }
       md << '\n';
     }
+    write_class_table(md, r);
   }
   write_map_section(md, results);
   if (auto w = write_map_report(dir, results); !w) return w;
@@ -255,6 +359,9 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     if (!r.model.materials.empty() &&
         !intensity::tools::write_model_summary(path("curves_" + r.scenario + ".csv"), r.model)) {
       return fail(Error::io_error, path("curves_" + r.scenario + ".csv") + ": write failed");
+    }
+    if (options.segment_records) {
+      if (auto w = write_segments(path("segments_" + r.scenario + ".csv"), r); !w) return w;
     }
     std::ofstream can(path("can_" + r.scenario + ".log"));
     for (const auto& l : r.can_trace) can << l << '\n';

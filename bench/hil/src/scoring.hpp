@@ -27,6 +27,7 @@ inline void score(ComboResult& r, TerrainClass label, TerrainClass truth) noexce
   ++r.points;
   const auto t = static_cast<std::size_t>(truth);
   const auto l = static_cast<std::size_t>(label);
+  ++r.confusion[t][l];
   if (label == truth) {
     ++r.correct;
     ++r.per_class[t].true_positive;

@@ -1,6 +1,10 @@
 // See sweep_evaluation.hpp.
 #include "sweep_evaluation.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "scoring.hpp"
 
 namespace footing::bench::hil {
@@ -79,6 +83,10 @@ void SweepEvaluation::score_batch(std::size_t s, std::size_t c, ComboResult& r) 
   for (std::size_t i = 0; i < cloud_.size(); ++i) {
     if (visible_[i] != 0) score(r, labels[i], truth_[i]);
   }
+  if (options_.segment_records && options_.segmenters[s] == pipeline::SegmenterKind::color &&
+      options_.classifiers[c] == BenchClassifier::likelihood) {
+    record_segments(*batch_[s]);
+  }
   // The report's overlay: Color segments with the table's last classifier.
   if (options_.segmenters[s] == pipeline::SegmenterKind::color && c + 1 == options_.classifiers.size()) {
     result_.overlay_image = image_;
@@ -92,9 +100,86 @@ void SweepEvaluation::score_batch(std::size_t s, std::size_t c, ComboResult& r) 
   }
 }
 
+void SweepEvaluation::record_segments(const pipeline::BatchTerrainClassifier& batch) {
+  // Points grouped by segment id (a sort of the indices: diagnosis, not the real-time path).
+  const auto seg = batch.point_segments();
+  std::vector<std::uint32_t> order;
+  for (std::uint32_t i = 0; i < seg.size(); ++i) {
+    if (seg[i] != segmentation::kNoSegment) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return seg[a] < seg[b]; });
+  const std::size_t materials = classifier_.material_count();
+  const double cap = classifier_.options().max_point_log_ratio_nats;
+  std::vector<double> lp(materials);
+  for (std::size_t b = 0; b < order.size();) {
+    std::size_t e = b;
+    while (e < order.size() && seg[order[e]] == seg[order[b]]) ++e;
+    SegmentRecord rec;
+    rec.sweep = evaluated_ - 1;
+    rec.segment = seg[order[b]];
+    rec.points = static_cast<std::uint32_t>(e - b);
+    seg_range_.clear();
+    seg_intensity_.clear();
+    rec.min_range_m = std::numeric_limits<float>::infinity();
+    rec.max_range_m = 0.0F;
+    double range_sum = 0.0;
+    std::array<double, kTerrainClassCount> ll{};
+    std::array<bool, kTerrainClassCount> has{};
+    std::size_t used = 0;
+    for (std::size_t k = b; k < e; ++k) {
+      const std::uint32_t i = order[k];
+      ++rec.truth[static_cast<std::size_t>(truth_[i])];
+      seg_range_.push_back(cloud_.range_m[i]);
+      seg_intensity_.push_back(cloud_.intensity[i]);
+      range_sum += static_cast<double>(cloud_.range_m[i]);
+      rec.min_range_m = std::min(rec.min_range_m, cloud_.range_m[i]);
+      rec.max_range_m = std::max(rec.max_range_m, cloud_.range_m[i]);
+      if (!classifier_.log_densities(cloud_.range_m[i], cloud_.intensity[i], lp)) continue;
+      const double top = *std::max_element(lp.begin(), lp.end());
+      if (!std::isfinite(top)) continue;
+      ++used;
+      for (std::size_t m = 0; m < materials; ++m) {
+        const auto t = static_cast<std::size_t>(classifier_.terrain_of(static_cast<std::int8_t>(m)));
+        ll[t] += std::max(lp[m], top - cap);
+        has[t] = true;
+      }
+    }
+    rec.mean_range_m = static_cast<float>(range_sum / static_cast<double>(rec.points));
+    for (std::size_t t = 0; t < kTerrainClassCount; ++t) {
+      rec.mean_log_density[t] = has[t] && used > 0 ? static_cast<float>(ll[t] / static_cast<double>(used))
+                                                   : -std::numeric_limits<float>::infinity();
+    }
+    if (rec.points >= config_.min_points) {
+      const intensity::SegmentLabel l = classifier_.classify_segment(seg_range_, seg_intensity_, intensity::Method::likelihood);
+      rec.label = l.terrain;
+      rec.best = classifier_.terrain_of(l.best);
+      rec.margin_nats = l.margin;
+      // The majority truth's points alone.
+      std::size_t major = static_cast<std::size_t>(kMaterials[0]);
+      for (const TerrainClass c : kMaterials) {
+        if (rec.truth[static_cast<std::size_t>(c)] > rec.truth[major]) major = static_cast<std::size_t>(c);
+      }
+      pure_range_.clear();
+      pure_intensity_.clear();
+      for (std::size_t k = b; k < e; ++k) {
+        const std::uint32_t i = order[k];
+        if (static_cast<std::size_t>(truth_[i]) != major) continue;
+        pure_range_.push_back(cloud_.range_m[i]);
+        pure_intensity_.push_back(cloud_.intensity[i]);
+      }
+      if (pure_range_.size() >= config_.min_points) {
+        rec.pure_label = classifier_.classify_segment(pure_range_, pure_intensity_, intensity::Method::likelihood).terrain;
+      }
+    }
+    result_.segments.push_back(rec);
+    b = e;
+  }
+}
+
 void SweepEvaluation::evaluate() {
   if (!have_image_ || cloud_.size() < kMinSweepPoints) return;
   ++result_.sweeps;
+  ++evaluated_;
   mark_visible();
   std::size_t combo = 0;
   for (std::size_t s = 0; s < batch_.size(); ++s) {

@@ -41,6 +41,7 @@ class SweepEvaluation {
   void mark_visible();
   void score_simple(ComboResult& r);
   void score_batch(std::size_t segmenter, std::size_t classifier, ComboResult& r);
+  void record_segments(const pipeline::BatchTerrainClassifier& batch);
 
   const geometry::CameraModel& camera_;
   const Eigen::Isometry3f camera_from_robot_;
@@ -57,6 +58,8 @@ class SweepEvaluation {
   ImageRgb8 image_;
   bool have_image_ = false;
   std::int64_t index_ = -1;
+  std::uint32_t evaluated_ = 0;  // sweeps evaluated so far
+  std::vector<float> seg_range_, seg_intensity_, pure_range_, pure_intensity_;
 };
 
 }  // namespace footing::bench::hil

@@ -66,6 +66,9 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--report", o.report_dir, "where the tables, overlays, CAN traces and fault report go")
       ->type_name("DIR")
       ->required();
+  app.add_flag("--segments", o.bench.segment_records,
+               "also write segments_<s>.csv: every Color segment of every sweep as the likelihood classifier saw "
+               "it (points by true class, label, margin, mean log density per class; docs/file-formats.md)");
   app.add_flag("--no-figures", o.no_figures,
                "do not run bench/hil/tools/report_figures.py (matplotlib) at the end: the report keeps the "
                "bench's own quick-look PNGs and the figures' data files");
@@ -129,6 +132,16 @@ int run_bench(const Options& o) {
         "%-10s best %-28s %5.1f %%  streaming %5.1f %%  latency p99 %.2f ms  (%.1f s simulated, %.1f s)\n",
         r->scenario.c_str(), best_name.c_str(), 100.0 * best, 100.0 * r->streaming.accuracy(),
         hil::percentile(r->latency_ms, 99), r->simulated_s, r->wall_s);
+    // The weakest class (lowest F1) of Color + likelihood and of the streaming labels.
+    for (const hil::ComboResult* c : {hil::find_combo(*r, pipeline::SegmenterKind::color, hil::BenchClassifier::likelihood),
+                                      static_cast<const hil::ComboResult*>(&r->streaming)}) {
+      if (c == nullptr) continue;
+      const auto w = hil::weakest_class(*c);
+      const hil::ClassQuality q = w ? hil::class_quality(*c, *w) : hil::ClassQuality{};
+      std::printf("%-10s   %-22s macro-F1 %.3f  weakest %-8s precision %.2f recall %.2f\n", "",
+                  c == &r->streaming ? "streaming" : "color+likelihood", hil::macro_f1(*c),
+                  w ? std::string(to_string(*w)).c_str() : "none", q.precision, q.recall);
+    }
     results.push_back(std::move(*r));
   }
   if (auto w = hil::write_report(report_dir, results, opt); !w) {

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,28 @@ struct BenchOptions {
   // sweep table and the streaming pipeline alike.
   float segment_scale = 1.0F;
   bool progress = false;  // a progress line on stderr
+  // Keep one SegmentRecord per Color segment classified by likelihood in each sweep
+  // (footing-bench --segments; segments_<s>.csv, docs/file-formats.md).
+  bool segment_records = false;
+};
+
+// One Color segment of a sweep as the likelihood classifier saw it (the per-class
+// diagnosis of docs/bench.md, "Why a class is over- or under-called").
+struct SegmentRecord {
+  std::uint32_t sweep = 0;    // evaluated sweep, from 0
+  std::uint32_t segment = 0;  // Felzenszwalb id in that sweep's image
+  std::uint32_t points = 0;   // the segment's points (all given to the classifier)
+  std::array<std::uint32_t, kTerrainClassCount> truth{};  // its points by true class (index = TerrainClass)
+  TerrainClass label = TerrainClass::unknown;  // the classifier's answer
+  TerrainClass best = TerrainClass::unknown;   // its top class even when rejected by the margin
+  float margin_nats = 0.0F;
+  // The same classifier on the segment's majority-truth points only (what a pure segment
+  // of the same points would get).
+  TerrainClass pure_label = TerrainClass::unknown;
+  float mean_range_m = 0.0F, min_range_m = 0.0F, max_range_m = 0.0F;
+  // Per class (index = TerrainClass of the model's material): the segment's mean per-point
+  // log density, capped as the classifier caps it; -inf where the class has no material.
+  std::array<float, kTerrainClassCount> mean_log_density{};
 };
 
 struct ClassCounts {
@@ -87,10 +110,60 @@ struct ComboResult {
   std::uint64_t correct = 0;
   std::uint64_t unknown = 0;  // labelled unknown (counted as wrong)
   std::array<ClassCounts, kTerrainClassCount> per_class{};
+  // confusion[truth][label] (index = TerrainClass; label unknown = 0).
+  std::array<std::array<std::uint64_t, kTerrainClassCount>, kTerrainClassCount> confusion{};
   [[nodiscard]] double accuracy() const noexcept {
     return points ? static_cast<double>(correct) / static_cast<double>(points) : 0.0;
   }
 };
+
+// One class's quality in a ComboResult. `present`: the class is in the truth or in the
+// labels (TP + FN + FP > 0); an absent class has no figures and is left out of the
+// macro average. Precision is 0 when the class was never labelled, recall 0 when it is
+// not in the truth (so a class called but absent scores F1 = 0).
+struct ClassQuality {
+  bool present = false;
+  double precision = 0.0, recall = 0.0, f1 = 0.0;
+};
+
+inline ClassQuality class_quality(const ComboResult& r, TerrainClass c) noexcept {
+  const ClassCounts& k = r.per_class[static_cast<std::size_t>(c)];
+  ClassQuality q;
+  q.present = k.true_positive + k.false_negative + k.false_positive > 0;
+  if (!q.present) return q;
+  const auto tp = static_cast<double>(k.true_positive);
+  if (k.true_positive + k.false_positive > 0) q.precision = tp / static_cast<double>(k.true_positive + k.false_positive);
+  if (k.true_positive + k.false_negative > 0) q.recall = tp / static_cast<double>(k.true_positive + k.false_negative);
+  if (q.precision + q.recall > 0.0) q.f1 = 2.0 * q.precision * q.recall / (q.precision + q.recall);
+  return q;
+}
+
+// The mean F1 over the present classes (0 when none is).
+inline double macro_f1(const ComboResult& r) noexcept {
+  double sum = 0.0;
+  int n = 0;
+  for (const TerrainClass c : kMaterials) {
+    const ClassQuality q = class_quality(r, c);
+    if (!q.present) continue;
+    sum += q.f1;
+    ++n;
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
+
+// The present class with the lowest F1 (the first of equals), or nullopt.
+inline std::optional<TerrainClass> weakest_class(const ComboResult& r) noexcept {
+  std::optional<TerrainClass> worst;
+  double worst_f1 = 2.0;
+  for (const TerrainClass c : kMaterials) {
+    const ClassQuality q = class_quality(r, c);
+    if (q.present && q.f1 < worst_f1) {
+      worst_f1 = q.f1;
+      worst = c;
+    }
+  }
+  return worst;
+}
 
 struct FaultOutcome {
   FaultSpec spec;
@@ -141,9 +214,18 @@ struct ScenarioResult {
   // bird's-eye mosaic: each observed cell's last state while in the map's window.
   MapMetrics map;
   std::vector<MapMosaicCell> map_mosaic;
+  std::vector<SegmentRecord> segments;  // with BenchOptions::segment_records
   double simulated_s = 0.0;
   double wall_s = 0.0;
 };
+
+// The scenario's result for one segmenter x classifier, or null when it was not run.
+inline const ComboResult* find_combo(const ScenarioResult& r, pipeline::SegmenterKind s, BenchClassifier c) noexcept {
+  for (const auto& k : r.combos) {
+    if (k.segmenter == s && k.classifier == c) return &k;
+  }
+  return nullptr;
+}
 
 // Runs one scenario. Errors: training failed, the driver did not start, and so on, with
 // a message.
