@@ -154,6 +154,32 @@ Detailed<void> write_segments(const std::string& file, const ScenarioResult& r) 
   return {};
 }
 
+// segment_points_<s>.csv (docs/file-formats.md, "Bench segment records").
+Detailed<void> write_segment_points(const std::string& file, const ScenarioResult& r) {
+  std::ofstream out(file);
+  out << "record,truth,range_m";
+  for (const auto m : kMaterials) out << ",log_density_" << to_string(m);
+  out << '\n';
+  for (const auto& p : r.segment_points) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%u,%s,%.3f", p.record, std::string(to_string(p.truth)).c_str(),
+                  static_cast<double>(p.range_m));
+    out << buf;
+    for (const auto m : kMaterials) {
+      const float v = p.log_density[static_cast<std::size_t>(m)];
+      if (std::isfinite(v)) {
+        std::snprintf(buf, sizeof buf, ",%.4f", static_cast<double>(v));
+        out << buf;
+      } else {
+        out << ",";
+      }
+    }
+    out << '\n';
+  }
+  if (!out) return fail(Error::io_error, file + ": write failed");
+  return {};
+}
+
 }  // namespace
 
 std::array<std::uint8_t, 3> class_colour(TerrainClass c,
@@ -181,22 +207,31 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
 
   // metrics.csv
   std::ofstream csv(path("metrics.csv"));
-  csv << "scenario,segmenter,classifier,accuracy,macro_f1,points,unknown";
+  // New columns go at the end (scripts read them by name).
+  csv << "scenario,segmenter,classifier,accuracy,points,unknown";
   for (const auto m : kMaterials) {
-    csv << ",precision_" << to_string(m) << ",recall_" << to_string(m) << ",f1_" << to_string(m);
+    csv << ",precision_" << to_string(m) << ",recall_" << to_string(m);
   }
-  csv << ",latency_p50_ms,latency_p95_ms,latency_p99_ms,latency_max_ms\n";
+  csv << ",latency_p50_ms,latency_p95_ms,latency_p99_ms,latency_max_ms,macro_f1";
+  for (const auto m : kMaterials) csv << ",f1_" << to_string(m);
+  csv << '\n';
   auto row = [&](const ScenarioResult& r, const std::string& latency, const std::string& seg,
                  const std::string& cls, const ComboResult& c) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.4f,%.4f", c.accuracy(), macro_f1(c));
+    std::snprintf(buf, sizeof buf, "%.4f", c.accuracy());
     csv << r.scenario << ',' << seg << ',' << cls << ',' << buf << ',' << c.points << ',' << c.unknown;
     for (const auto m : kMaterials) {
       const ClassQuality q = class_quality(c, m);
-      std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.4f", q.precision, q.recall, q.f1);
+      std::snprintf(buf, sizeof buf, ",%.4f,%.4f", q.precision, q.recall);
       csv << buf;
     }
-    csv << latency << '\n';
+    std::snprintf(buf, sizeof buf, ",%.4f", macro_f1(c));
+    csv << latency << buf;
+    for (const auto m : kMaterials) {
+      std::snprintf(buf, sizeof buf, ",%.4f", class_quality(c, m).f1);
+      csv << buf;
+    }
+    csv << '\n';
   };
   for (const auto& r : results) {
     // One latency sample per scenario (the on-board pipeline's), the same on every row.
@@ -362,6 +397,7 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     }
     if (options.segment_records) {
       if (auto w = write_segments(path("segments_" + r.scenario + ".csv"), r); !w) return w;
+      if (auto w = write_segment_points(path("segment_points_" + r.scenario + ".csv"), r); !w) return w;
     }
     std::ofstream can(path("can_" + r.scenario + ".log"));
     for (const auto& l : r.can_trace) can << l << '\n';

@@ -137,6 +137,16 @@ void SweepEvaluation::record_segments(const pipeline::BatchTerrainClassifier& ba
       if (!classifier_.log_densities(cloud_.range_m[i], cloud_.intensity[i], lp)) continue;
       const double top = *std::max_element(lp.begin(), lp.end());
       if (!std::isfinite(top)) continue;
+      ScenarioResult::SegmentPoint sp;
+      sp.record = static_cast<std::uint32_t>(result_.segments.size());
+      sp.truth = truth_[i];
+      sp.range_m = cloud_.range_m[i];
+      sp.log_density.fill(-std::numeric_limits<float>::infinity());
+      for (std::size_t m = 0; m < materials; ++m) {
+        sp.log_density[static_cast<std::size_t>(classifier_.terrain_of(static_cast<std::int8_t>(m)))] =
+            static_cast<float>(lp[m]);
+      }
+      result_.segment_points.push_back(sp);
       ++used;
       for (std::size_t m = 0; m < materials; ++m) {
         const auto t = static_cast<std::size_t>(classifier_.terrain_of(static_cast<std::int8_t>(m)));

@@ -215,6 +215,15 @@ struct ScenarioResult {
   MapMetrics map;
   std::vector<MapMosaicCell> map_mosaic;
   std::vector<SegmentRecord> segments;  // with BenchOptions::segment_records
+  // With segment_records, every point of those segments: (record index, truth, the per-class
+  // log densities at its reading, -inf where the class has no valid bin).
+  struct SegmentPoint {
+    std::uint32_t record = 0;
+    TerrainClass truth = TerrainClass::unknown;
+    float range_m = 0.0F;
+    std::array<float, kTerrainClassCount> log_density{};
+  };
+  std::vector<SegmentPoint> segment_points;
   double simulated_s = 0.0;
   double wall_s = 0.0;
 };

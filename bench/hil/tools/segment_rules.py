@@ -1,0 +1,137 @@
+#!/usr/bin/python3
+"""The likelihood's segment rule replayed on recorded segments: per-class precision and
+recall of Color + likelihood for other per-point caps and contamination fractions.
+
+  segment_rules.py REPORT_DIR [SCENARIO ...] [--cap 12,6,...] [--eps 0,0.01,...]
+
+Reads footing-bench --segments' segments_<s>.csv and segment_points_<s>.csv
+(docs/file-formats.md, "Bench segment records"): each segment's points' per-class log
+densities as the bench's classifier computed them. For each (cap, eps) a segment's
+score per class k is
+
+    sum_i  max( ln((1 - eps) p_k(x_i) + eps q(x_i)),  best_i - cap )   + ln prior_k (0)
+
+with q(x) the mean of the classes' densities at the reading (a point of the segment
+that belongs to another material: the contamination model of docs/intensity-model.md)
+and best_i the point's highest term; eps = 0 and cap = 12 is the classifier as it was.
+Segments below --min-points points, or whose margin is below --margin nats, are unknown.
+Every point of a segment takes its label, scored against its truth as the bench does.
+Prints one line per rule and scenario: accuracy, and precision/recall per class.
+"""
+import argparse
+import csv
+import glob
+import math
+import os
+import sys
+
+CLASSES = ["grass", "sand", "concrete", "metal"]
+
+
+def read_segments(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = []
+        for row in csv.DictReader(f):
+            rows.append((int(row["points"]), [int(row[f"truth_{c}"]) for c in CLASSES]))
+    return rows
+
+
+def read_points(path, n_records):
+    per = [[] for _ in range(n_records)]
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        for row in reader:
+            try:
+                rec = int(row["record"])
+                lp = [float(row[f"log_density_{c}"]) if row[f"log_density_{c}"] else -math.inf for c in CLASSES]
+            except ValueError:
+                sys.exit(f"{path}:{reader.line_num}: not a number")
+            if not 0 <= rec < n_records:
+                sys.exit(f"{path}:{reader.line_num}: record {rec} not in the segments file")
+            per[rec].append(lp)
+    return per
+
+
+def label(points, cap, eps, margin):
+    sums = [0.0] * len(CLASSES)
+    have = [False] * len(CLASSES)
+    for lp in points:
+        top = max(lp)
+        rel = [math.exp(v - top) if v > -math.inf else 0.0 for v in lp]
+        valid = [v > -math.inf for v in lp]
+        nvalid = sum(valid)
+        q = sum(rel) / nvalid
+        terms = []
+        for k in range(len(CLASSES)):
+            if eps > 0.0:
+                t = top + math.log((1.0 - eps) * rel[k] + eps * q)
+            else:
+                t = lp[k]
+            terms.append(t)
+        best = max(terms)
+        for k in range(len(CLASSES)):
+            sums[k] += max(terms[k], best - cap)
+            have[k] = have[k] or valid[k]
+    order = sorted((s, k) for k, s in enumerate(sums) if have[k])
+    if not order:
+        return None
+    if len(order) > 1 and order[-1][0] - order[-2][0] < margin:
+        return None
+    return order[-1][1]
+
+
+def score(segments, points, cap, eps, margin, min_points):
+    tp = [0] * 4
+    fp = [0] * 4
+    fn = [0] * 4
+    total = correct = 0
+    for (n, truth), pts in zip(segments, points):
+        lab = label(pts, cap, eps, margin) if n >= min_points and pts else None
+        for t, c in enumerate(truth):
+            total += c
+            if lab == t:
+                tp[t] += c
+                correct += c
+            else:
+                fn[t] += c
+                if lab is not None:
+                    fp[lab] += c
+    return total, correct, tp, fp, fn
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("report")
+    ap.add_argument("scenario", nargs="*")
+    ap.add_argument("--cap", default="12", help="comma-separated per-point caps in nats (default 12)")
+    ap.add_argument("--eps", default="0", help="comma-separated contamination fractions (default 0)")
+    ap.add_argument("--margin", type=float, default=2.0, help="abstention margin in nats (default 2)")
+    ap.add_argument("--min-points", type=int, default=10)
+    a = ap.parse_args()
+    names = a.scenario or sorted(os.path.basename(p)[len("segments_"):-4]
+                                 for p in glob.glob(os.path.join(a.report, "segments_*.csv")))
+    data = {}
+    for s in names:
+        seg = read_segments(os.path.join(a.report, f"segments_{s}.csv"))
+        data[s] = (seg, read_points(os.path.join(a.report, f"segment_points_{s}.csv"), len(seg)))
+    for cap in [float(v) for v in a.cap.split(",")]:
+        for eps in [float(v) for v in a.eps.split(",")]:
+            worst = 1.0
+            for s in names:
+                total, correct, tp, fp, fn = score(*data[s], cap, eps, a.margin, a.min_points)
+                cells = []
+                for k, c in enumerate(CLASSES):
+                    if tp[k] + fp[k] + fn[k] == 0:
+                        cells.append(f"{c} -")
+                        continue
+                    p = tp[k] / (tp[k] + fp[k]) if tp[k] + fp[k] else 0.0
+                    r = tp[k] / (tp[k] + fn[k]) if tp[k] + fn[k] else 0.0
+                    worst = min(worst, p, r) if tp[k] + fn[k] > 0 else worst
+                    cells.append(f"{c} {p:.2f}/{r:.2f}")
+                print(f"cap {cap:5.1f} eps {eps:5.3f} {s:10} acc {100.0 * correct / max(total, 1):5.1f} %  " +
+                      "  ".join(cells))
+            print(f"cap {cap:5.1f} eps {eps:5.3f} lowest precision or recall of a class in the truth: {worst:.2f}")
+
+
+if __name__ == "__main__":
+    main()
