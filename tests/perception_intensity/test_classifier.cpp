@@ -2,6 +2,9 @@
 // drawn from known per-bin distributions, and the no-allocation contract.
 #include <catch2/catch.hpp>
 
+#include <random>
+#include <vector>
+
 #include "footing/intensity/classifier.hpp"
 #include "footing/intensity/train.hpp"
 #include "alloc_counter.hpp"
@@ -158,9 +161,94 @@ TEST_CASE("one stray reading cannot veto a material in the likelihood", "[intens
   capped_options.min_likelihood_margin_nats = 0.0;
   const Classifier capped(hand_model(), capped_options);
   CHECK(capped.classify_segment(r, x, Method::likelihood).material == 0);
+  capped_options.contamination = 0.0;  // the cap alone
   ClassifierOptions plain = capped_options;
   plain.max_point_log_ratio_nats = std::numeric_limits<double>::infinity();
   CHECK(Classifier(hand_model(), plain).classify_segment(r, x, Method::likelihood).material == 1);
+}
+
+namespace {
+
+// Three materials on 1.00..1.10 m as on the bench (docs/intensity-model.md, "Mixed
+// segments"): a dim narrow "concrete" N(50, 10), a bright narrow "grass" N(100, 10) and
+// a wide "metal" N(70, 25) between them.
+IntensityModel three_material_model() {
+  IntensityModel m;
+  m.range_lo_m = 1.0;
+  m.bin_m = 0.01;
+  m.bin_count = 10;
+  const struct {
+    const char* name;
+    double mean, sd;
+  } spec[] = {{"grass", 100.0, 10.0}, {"concrete", 50.0, 10.0}, {"metal", 70.0, 25.0}};
+  for (const auto& s : spec) {
+    MaterialModel mat;
+    mat.name = s.name;
+    mat.terrain = terrain_for_material_name(s.name);
+    mat.bins.resize(10);
+    for (auto& b : mat.bins) {
+      b.valid = true;
+      b.mean = s.mean;
+      b.stddev = s.sd;
+      b.dist = Distribution{Family::normal, s.mean, s.sd};
+    }
+    m.materials.push_back(mat);
+  }
+  return m;
+}
+
+// A segment of `main_n` readings of material N(main_mean, 10) and `stray_n` of N(stray_mean, 10).
+void mixed_segment(double main_mean, int main_n, double stray_mean, int stray_n, std::uint64_t seed,
+                   std::vector<float>& r, std::vector<float>& x) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> z(0.0, 10.0);
+  r.assign(static_cast<std::size_t>(main_n + stray_n), 1.04F);
+  x.clear();
+  for (int i = 0; i < main_n; ++i) x.push_back(static_cast<float>(main_mean + z(rng)));
+  for (int i = 0; i < stray_n; ++i) x.push_back(static_cast<float>(stray_mean + z(rng)));
+}
+
+}  // namespace
+
+TEST_CASE("a segment spilling over into a second material is not given the widest material",
+          "[intensity][classifier]") {
+  // 90 concrete readings and 10 grass readings (a colour segment across the edge of a
+  // lawn). Under the independent-points sum each grass reading is worth ~10 nats to the
+  // wide metal over concrete (capped at 12), more than the concrete readings' ~0.8 nats
+  // each: metal wins. The contamination model bounds a stray reading's weight.
+  std::vector<float> r, x;
+  int plain_metal = 0, default_concrete = 0;
+  ClassifierOptions plain_options;
+  plain_options.contamination = 0.0;
+  const Classifier plain(three_material_model(), plain_options);
+  const Classifier robust(three_material_model());
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    mixed_segment(50.0, 90, 100.0, 10, seed, r, x);
+    plain_metal += plain.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::metal;
+    default_concrete += robust.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::concrete;
+  }
+  CHECK(plain_metal >= 15);        // the failure the default removes
+  CHECK(default_concrete == 20);
+}
+
+TEST_CASE("contamination leaves pure segments to their material, metal included", "[intensity][classifier]") {
+  const Classifier robust(three_material_model());
+  std::vector<float> r, x;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    mixed_segment(50.0, 30, 0.0, 0, seed, r, x);
+    CHECK(robust.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::concrete);
+    mixed_segment(100.0, 30, 0.0, 0, seed, r, x);
+    CHECK(robust.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::grass);
+  }
+  // Metal readings: N(70, 25).
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> metal(70.0, 25.0);
+  for (int s = 0; s < 20; ++s) {
+    r.assign(30, 1.04F);
+    x.clear();
+    for (int i = 0; i < 30; ++i) x.push_back(static_cast<float>(metal(rng)));
+    CHECK(robust.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::metal);
+  }
 }
 
 TEST_CASE("probability reaches the Bayes-optimal point accuracy", "[intensity][classifier][bayes]") {
@@ -191,10 +279,13 @@ TEST_CASE("likelihood reaches the Bayes-optimal segment accuracy; votes do not",
   ClassifierOptions always;  // the Bayes decision never abstains
   always.min_likelihood_margin_nats = 0.0;
   const Classifier c(trained(), always);
+  ClassifierOptions plain_sum = always;  // the independent-points sum itself
+  plain_sum.contamination = 0.0;
+  const Classifier plain(trained(), plain_sum);
   std::mt19937_64 rng(10);
   std::uniform_real_distribution<double> range(kLo, kHi);
   std::uniform_int_distribution<int> which(0, 2);
-  int n = 0, bayes_ok = 0, lik_ok = 0, vote_ok = 0, maj_ok = 0;
+  int n = 0, bayes_ok = 0, lik_ok = 0, plain_ok = 0, vote_ok = 0, maj_ok = 0;
   std::vector<float> r(4), x(4);
   for (int s = 0; s < 4000; ++s) {
     const int m = which(rng);
@@ -206,13 +297,18 @@ TEST_CASE("likelihood reaches the Bayes-optimal segment accuracy; votes do not",
     ++n;
     bayes_ok += oracle(r, x) == m;
     lik_ok += c.classify_segment(r, x, Method::likelihood).material == m;
+    plain_ok += plain.classify_segment(r, x, Method::likelihood).material == m;
     vote_ok += c.classify_segment(r, x, Method::probability_vote).material == m;
     maj_ok += c.classify_segment(r, x, Method::majority).material == m;
   }
-  const double bayes = bayes_ok / double(n), lik = lik_ok / double(n);
+  const double bayes = bayes_ok / double(n), lik = lik_ok / double(n), lik_plain = plain_ok / double(n);
   const double vote = vote_ok / double(n), maj = maj_ok / double(n);
-  INFO("bayes " << bayes << " likelihood " << lik << " probability-vote " << vote << " majority " << maj);
+  INFO("bayes " << bayes << " likelihood " << lik << " (contamination 0: " << lik_plain << ") probability-vote "
+                << vote << " majority " << maj);
   REQUIRE(bayes < 0.97);
+  // The plain sum is the Bayes decision up to the model's fit; the default's contamination
+  // (a stray reading's weight bounded) may cost a little on these 4-point pure segments.
+  CHECK(lik_plain == Approx(bayes).margin(0.01));
   CHECK(lik == Approx(bayes).margin(0.015));
   CHECK(vote < lik);
   CHECK(maj < vote);

@@ -206,7 +206,9 @@ SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::s
   if (method == Method::likelihood) {
     std::array<double, kMaxMaterials> sum{};
     std::array<double, kMaxMaterials> lp{};
+    std::array<double, kMaxMaterials> rel{};
     const double cap = options_.max_point_log_ratio_nats;
+    const double eps = std::clamp(options_.contamination, 0.0, 1.0);
     for (std::size_t i = 0; i < n; ++i) {
       const Density* row = std::isfinite(intensity[i]) ? row_for(range_m[i]) : nullptr;
       if (row == nullptr) {
@@ -223,6 +225,23 @@ SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::s
       if (best == kNegInf) {
         ++out.points_skipped;
         continue;
+      }
+      if (eps > 0.0) {
+        // ln((1 - eps) p_m + eps q), q the mean candidate density, relative to the best.
+        double q = 0.0;
+        int candidates = 0;
+        for (std::size_t m = 0; m < materials_; ++m) {
+          rel[m] = lp[m] > kNegInf ? std::exp(lp[m] - best) : 0.0;
+          q += rel[m];
+          candidates += lp[m] > kNegInf ? 1 : 0;
+        }
+        q *= eps / static_cast<double>(candidates);
+        double mixed_best = kNegInf;
+        for (std::size_t m = 0; m < materials_; ++m) {
+          lp[m] = best + std::log((1.0 - eps) * rel[m] + q);
+          mixed_best = std::max(mixed_best, lp[m]);
+        }
+        best = mixed_best;
       }
       const double floor = cap < kInf ? best - cap : kNegInf;
       for (std::size_t m = 0; m < materials_; ++m) sum[m] += std::max(lp[m], floor);

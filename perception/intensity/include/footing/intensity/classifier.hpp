@@ -12,8 +12,9 @@
 //   majority          segment: plurality of the points' simple labels (Alg. 3)
 //   probability_vote  segment: plurality of the points' probability labels (Alg. 4)
 //   likelihood        segment: argmax of sum_i log p_m(x_i) + log prior_m (the Bayes
-//                     decision for independent points); unknown when the margin to the
-//                     runner-up is below options.min_likelihood_margin_nats.
+//                     decision for independent points), each p_m mixed with a small
+//                     share of any material (options.contamination); unknown when the
+//                     margin to the runner-up is below options.min_likelihood_margin_nats.
 // classify_segment with simple/probability votes with that point method (i.e. it is
 // majority/probability_vote). classify_point with majority/probability_vote uses their
 // point method; with likelihood it is probability plus the log prior and the margin test.
@@ -59,6 +60,8 @@ constexpr std::optional<Method> method_from_string(std::string_view s) noexcept 
 }
 
 inline constexpr std::int8_t kUnknownMaterial = -1;
+// ClassifierOptions::contamination's default (docs/intensity-model.md, "Mixed segments").
+inline constexpr double kDefaultContamination = 0.1;
 
 struct ClassifierOptions {
   // Log prior per material index (likelihood only); 0 = uniform.
@@ -74,6 +77,14 @@ struct ClassifierOptions {
   // Guards against one stray reading vetoing a material; a material without a valid bin at
   // the point's range gets the floor. Infinity gives the plain Bayes sum.
   double max_point_log_ratio_nats = 12.0;
+  // Likelihood (segments): the share of a segment's points that may belong to another
+  // material. Each point's density under material m is (1 - c) p_m(x) + c q(x), q the mean
+  // of the candidate materials' densities at the point's range (an epsilon-contamination
+  // model: a colour segment that spills over a material boundary). 0 gives the plain
+  // independent-points sum. Without it, a few points of a second material make the
+  // widest material (metal) win segments of the first: docs/intensity-model.md,
+  // "Mixed segments", measured on the bench. Clamped to 0..1.
+  double contamination = kDefaultContamination;
 };
 
 struct PointLabel {
