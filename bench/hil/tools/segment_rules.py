@@ -3,13 +3,14 @@
 recall of Color + likelihood for other per-point caps and contamination fractions.
 
   segment_rules.py REPORT_DIR [SCENARIO ...] [--cap 12,6,...] [--eps 0,0.01,...]
+                   [--margin NATS] [--min-points N] [--prior G,S,C,M]
 
 Reads footing-bench --segments' segments_<s>.csv and segment_points_<s>.csv
 (docs/file-formats.md, "Bench segment records"): each segment's points' per-class log
 densities as the bench's classifier computed them. For each (cap, eps) a segment's
 score per class k is
 
-    sum_i  max( ln((1 - eps) p_k(x_i) + eps q(x_i)),  best_i - cap )   + ln prior_k (0)
+    sum_i  max( ln((1 - eps) p_k(x_i) + eps q(x_i)),  best_i - cap )   + ln prior_k
 
 with q(x) the mean of the classes' densities at the reading (a point of the segment
 that belongs to another material: the contamination model of docs/intensity-model.md)
@@ -52,8 +53,8 @@ def read_points(path, n_records):
     return per
 
 
-def label(points, cap, eps, margin):
-    sums = [0.0] * len(CLASSES)
+def label(points, cap, eps, margin, prior):
+    sums = list(prior)
     have = [False] * len(CLASSES)
     for lp in points:
         top = max(lp)
@@ -80,13 +81,13 @@ def label(points, cap, eps, margin):
     return order[-1][1]
 
 
-def score(segments, points, cap, eps, margin, min_points):
+def score(segments, points, cap, eps, margin, min_points, prior):
     tp = [0] * 4
     fp = [0] * 4
     fn = [0] * 4
     total = correct = 0
     for (n, truth), pts in zip(segments, points):
-        lab = label(pts, cap, eps, margin) if n >= min_points and pts else None
+        lab = label(pts, cap, eps, margin, prior) if n >= min_points and pts else None
         for t, c in enumerate(truth):
             total += c
             if lab == t:
@@ -107,9 +108,14 @@ def main():
     ap.add_argument("--eps", default="0", help="comma-separated contamination fractions (default 0)")
     ap.add_argument("--margin", type=float, default=2.0, help="abstention margin in nats (default 2)")
     ap.add_argument("--min-points", type=int, default=10)
+    ap.add_argument("--prior", default="0,0,0,0",
+                    help="log prior in nats of grass,sand,concrete,metal (default 0,0,0,0: uniform)")
     a = ap.parse_args()
     names = a.scenario or sorted(os.path.basename(p)[len("segments_"):-4]
                                  for p in glob.glob(os.path.join(a.report, "segments_*.csv")))
+    prior = [float(v) for v in a.prior.split(",")]
+    if len(prior) != len(CLASSES):
+        sys.exit(f"--prior: {len(CLASSES)} values expected (grass,sand,concrete,metal)")
     data = {}
     for s in names:
         seg = read_segments(os.path.join(a.report, f"segments_{s}.csv"))
@@ -118,7 +124,7 @@ def main():
         for eps in [float(v) for v in a.eps.split(",")]:
             worst = 1.0
             for s in names:
-                total, correct, tp, fp, fn = score(*data[s], cap, eps, a.margin, a.min_points)
+                total, correct, tp, fp, fn = score(*data[s], cap, eps, a.margin, a.min_points, prior)
                 cells = []
                 for k, c in enumerate(CLASSES):
                     if tp[k] + fp[k] + fn[k] == 0:
