@@ -143,7 +143,8 @@ def report(name, rows, min_points):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                 epilog="Exit status: 0 done, 1 a missing or malformed file (named), 2 usage.")
     ap.add_argument("report", help="a footing-bench --segments report directory")
     ap.add_argument("scenario", nargs="*", help="default: every segments_<s>.csv in it")
     ap.add_argument("--min-points", type=int, default=10, help="the batch pipeline's min_points (default 10)")

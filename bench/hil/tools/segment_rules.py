@@ -32,8 +32,12 @@ CLASSES = ["grass", "sand", "concrete", "metal"]
 def read_segments(path):
     with open(path, newline="", encoding="utf-8") as f:
         rows = []
-        for row in csv.DictReader(f):
-            rows.append((int(row["points"]), [int(row[f"truth_{c}"]) for c in CLASSES]))
+        reader = csv.DictReader(f)
+        for row in reader:
+            try:
+                rows.append((int(row["points"]), [int(row[f"truth_{c}"]) for c in CLASSES]))
+            except (KeyError, TypeError, ValueError):
+                sys.exit(f"{path}:{reader.line_num}: a missing column or not a number")
     return rows
 
 
@@ -45,7 +49,7 @@ def read_points(path, n_records):
             try:
                 rec = int(row["record"])
                 lp = [float(row[f"log_density_{c}"]) if row[f"log_density_{c}"] else -math.inf for c in CLASSES]
-            except ValueError:
+            except (KeyError, TypeError, ValueError):
                 sys.exit(f"{path}:{reader.line_num}: not a number")
             if not 0 <= rec < n_records:
                 sys.exit(f"{path}:{reader.line_num}: record {rec} not in the segments file")
@@ -101,7 +105,8 @@ def score(segments, points, cap, eps, margin, min_points, prior):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                 epilog="Exit status: 0 done, 1 a missing or malformed file (named), 2 usage.")
     ap.add_argument("report")
     ap.add_argument("scenario", nargs="*")
     ap.add_argument("--cap", default="12", help="comma-separated per-point caps in nats (default 12)")
@@ -116,8 +121,13 @@ def main():
     prior = [float(v) for v in a.prior.split(",")]
     if len(prior) != len(CLASSES):
         sys.exit(f"--prior: {len(CLASSES)} values expected (grass,sand,concrete,metal)")
+    if not names:
+        sys.exit(f"{a.report}: no segments_<s>.csv (run footing-bench with --segments)")
     data = {}
     for s in names:
+        for f in (f"segments_{s}.csv", f"segment_points_{s}.csv"):
+            if not os.path.exists(os.path.join(a.report, f)):
+                sys.exit(f"{os.path.join(a.report, f)}: no such file")
         seg = read_segments(os.path.join(a.report, f"segments_{s}.csv"))
         data[s] = (seg, read_points(os.path.join(a.report, f"segment_points_{s}.csv"), len(seg)))
     for cap in [float(v) for v in a.cap.split(",")]:
