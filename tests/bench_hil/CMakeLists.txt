@@ -7,6 +7,8 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
   footing_add_test(hil_report_colours SOURCES test_report_colours.cpp LIBS footing::bench_hil)
   # The report's data files (what report_figures.py draws from) and render_figures().
   footing_add_test(hil_report_data SOURCES test_report_data.cpp LIBS footing::bench_hil footing::platform)
+  # The per-class scores: F1, macro-F1, the weakest class, and the report's columns.
+  footing_add_test(hil_class_scores SOURCES test_class_scores.cpp LIBS footing::bench_hil)
 endif()
 # The report's matplotlib figures (bench/hil/tools/report_figures.py) on the small report
 # in figures/: sizes, the palette's colours in the legends, errors naming file:line, exit
