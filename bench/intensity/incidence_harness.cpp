@@ -114,7 +114,9 @@ Score evaluate(const KeyedModel& model, const TestSet& t,
   std::vector<int> seg_truth(segs, -1);
   std::vector<std::uint32_t> seg_used(segs, 0);
   const double cap = model.options().max_point_log_ratio_nats;
+  const double eps = std::clamp(model.options().contamination, 0.0, 1.0);
   std::array<double, kMaxMaterials> lp{};
+  std::array<double, kMaxMaterials> rel{};
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t truth = t.truth[i];
     const std::uint32_t seg = t.segment[i];
@@ -141,7 +143,25 @@ Score evaluate(const KeyedModel& model, const TestSet& t,
       ++s.points_correct;
       ++s.mat_points_correct[truth];
     }
-    const double floor = std::isfinite(cap) ? best_lp - cap : kNegInf;
+    // The segment's terms as Classifier::classify_segment makes them: each density mixed
+    // with the contamination's share of the candidates' mean, then floored.
+    double seg_best = best_lp;
+    if (eps > 0.0 && best_lp > kNegInf) {
+      double q = 0.0;
+      int candidates = 0;
+      for (std::size_t k = 0; k < mats; ++k) {
+        rel[k] = lp[k] > kNegInf ? std::exp(lp[k] - best_lp) : 0.0;
+        q += rel[k];
+        candidates += lp[k] > kNegInf ? 1 : 0;
+      }
+      q *= eps / static_cast<double>(candidates);
+      seg_best = kNegInf;
+      for (std::size_t k = 0; k < mats; ++k) {
+        lp[k] = best_lp + std::log((1.0 - eps) * rel[k] + q);
+        seg_best = std::max(seg_best, lp[k]);
+      }
+    }
+    const double floor = std::isfinite(cap) ? seg_best - cap : kNegInf;
     for (std::size_t k = 0; k < mats; ++k) sum[seg * mats + k] += std::max(lp[k], floor);
     ++seg_used[seg];
   }
