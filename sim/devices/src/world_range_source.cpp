@@ -6,6 +6,12 @@
 
 namespace footing::sim {
 
+double tilt_rate_radps(const world::World& world, Nanoseconds t_ns, Nanoseconds scan_period_ns) noexcept {
+  if (scan_period_ns <= 0) return 0.0;
+  const double d_rad = world.tilt_at_rad(t_ns + scan_period_ns) - world.tilt_at_rad(t_ns);
+  return d_rad / (static_cast<double>(scan_period_ns) * 1e-9);
+}
+
 WorldRangeSource::WorldRangeSource(const world::World& world, std::size_t history)
     : world_(world), history_(std::max<std::size_t>(history, 1)) {
   scratch_.resize(kUtm30lxStepCount);
@@ -25,6 +31,9 @@ void WorldRangeSource::fill_scan(std::uint64_t /*scan_index*/, std::uint16_t fir
   world::ScanGeometry geom;
   geom.first_step = first_step;
   geom.last_step = static_cast<std::uint16_t>(first_step + values * c - 1);
+  // The servo does not stop for a scan: at 0.67 rad/s (kerb_road) the last step of a full
+  // scan is 12 mrad further on than the first.
+  geom.tilt_rate_radps = tilt_rate_radps(world_, t_ns, geom.scan_period_ns);
   scratch_.resize(geom.step_count());
   ScanTruth truth;
   truth.stamp_ms = stamp_ms;

@@ -1,6 +1,6 @@
 // Feeds the simulated Hokuyo from the simulated world: each scan the sensor emits is
-// ray-cast in the World at the sensor's time, with the tilt angle of that time, and the
-// ground truth of every step is kept for scoring, keyed by the sensor stamp the scan
+// ray-cast in the World at the sensor's time, each step at the tilt angle of its own time
+// (the servo keeps nodding during the 25 ms of a scan), and the ground truth of every step is kept for scoring, keyed by the sensor stamp the scan
 // carries on the wire.
 #pragma once
 
@@ -23,6 +23,12 @@ struct ScanTruth {
   std::uint16_t cluster = 1;
   std::vector<world::SimReturn> steps;  // one per value sent
 };
+
+// The tilt servo's mean rate over the scan that starts at t_ns: the secant of the world's
+// tilt profile across the scan period (exact for a triangle wave away from its ends).
+// Step i of that scan is cast at tilt(t) + rate * (its time - t).
+[[nodiscard]] double tilt_rate_radps(const world::World& world, Nanoseconds t_ns,
+                                     Nanoseconds scan_period_ns = 25 * kNsPerMs) noexcept;
 
 class WorldRangeSource final : public hal::sim::RangeSource {
  public:
