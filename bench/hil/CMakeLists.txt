@@ -13,6 +13,7 @@
 #   bench_options     option names and --faults parsing
 #   report            table.md, metrics.csv, faults.md, the figures' data and quick-look images
 #   map_report        map_metrics.csv, the map section of table.md, the map layers for the figures
+#   tilt_check        placed step times and tilt angles against the truth, by sweep direction
 #   figures           runs tools/report_figures.py (matplotlib) over a report directory
 footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if platform sim tools
   SOURCES
@@ -25,6 +26,7 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
     src/map_report.cpp
     src/rig.cpp
     src/sweep_evaluation.cpp
+    src/tilt_check.cpp
     src/report.cpp
     src/figures.cpp
   PUBLIC_LIBS footing::device_factory footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera

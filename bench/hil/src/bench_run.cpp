@@ -21,6 +21,7 @@
 #include "rig.hpp"
 #include "scoring.hpp"
 #include "sweep_evaluation.hpp"
+#include "tilt_check.hpp"
 
 namespace footing::bench::hil {
 
@@ -182,6 +183,7 @@ class ScenarioRun {
     const onboard_core::LineResult line = feed_pipeline();
     if (line.points != nullptr && truth != nullptr) {
       score_streaming(line, *truth);
+      tilt_check_.add(*line.points, *truth);
       collect_for_sweep(line, *truth);
     }
     score_map(line);
@@ -271,6 +273,7 @@ class ScenarioRun {
     map_scorer_.score_cells(rig_.onboard->terrain_map(), cellwise_, rig_.clock.now_ns());
     res_.map = map_scorer_.metrics();
     res_.map_mosaic = map_scorer_.mosaic();
+    std::printf("%-10s %s\n", res_.scenario.c_str(), tilt_check_.summary().c_str());
   }
 
   Rig& rig_;
@@ -288,6 +291,7 @@ class ScenarioRun {
   world::GroundTruth truth_;
   CellwiseLayer cellwise_;
   MapScorer map_scorer_;
+  TiltCheck tilt_check_{*rig_.world, rig_.t0_ns, world::ScanGeometry{}.step_period_ns()};
   Nanoseconds next_feature_ns_ = 0, next_cells_ns_ = 0;
 };
 
