@@ -21,7 +21,10 @@ void WorldRangeSource::fill_scan(std::uint64_t /*scan_index*/, std::uint16_t fir
                                  std::span<std::uint32_t> range_mm, std::span<std::uint32_t> intensity) {
   const std::uint32_t stamp_ms = sensor_ != nullptr ? sensor_->stamp_ms() : 0U;
   const std::uint32_t elapsed_ms = (stamp_ms - initial_stamp_ms_) & 0xFFFFFFU;
-  const Nanoseconds t_ns = static_cast<Nanoseconds>(elapsed_ms) * kNsPerMs;
+  // The stamp marks the mirror at step 0 (as the driver reads it); a window's first step
+  // comes first_step step periods later.
+  const Nanoseconds t_ns = static_cast<Nanoseconds>(elapsed_ms) * kNsPerMs +
+                           static_cast<Nanoseconds>(first_step) * world::ScanGeometry{}.step_period_ns();
   const auto tilt_rad = static_cast<float>(world_.tilt_at_rad(t_ns));
 
   // Cast every step of the window, then merge clusters as the sensor does (the nearest
