@@ -6,6 +6,12 @@
 
 namespace footing::sim {
 
+double tilt_rate_radps(const world::World& world, Nanoseconds t_ns, Nanoseconds scan_period_ns) noexcept {
+  if (scan_period_ns <= 0) return 0.0;
+  const double d_rad = world.tilt_at_rad(t_ns + scan_period_ns) - world.tilt_at_rad(t_ns);
+  return d_rad / (static_cast<double>(scan_period_ns) * 1e-9);
+}
+
 WorldRangeSource::WorldRangeSource(const world::World& world, std::size_t history)
     : world_(world), history_(std::max<std::size_t>(history, 1)) {
   scratch_.resize(kUtm30lxStepCount);
@@ -15,7 +21,10 @@ void WorldRangeSource::fill_scan(std::uint64_t /*scan_index*/, std::uint16_t fir
                                  std::span<std::uint32_t> range_mm, std::span<std::uint32_t> intensity) {
   const std::uint32_t stamp_ms = sensor_ != nullptr ? sensor_->stamp_ms() : 0U;
   const std::uint32_t elapsed_ms = (stamp_ms - initial_stamp_ms_) & 0xFFFFFFU;
-  const Nanoseconds t_ns = static_cast<Nanoseconds>(elapsed_ms) * kNsPerMs;
+  // The stamp marks the mirror at step 0 (as the driver reads it); a window's first step
+  // comes first_step step periods later.
+  const Nanoseconds t_ns = static_cast<Nanoseconds>(elapsed_ms) * kNsPerMs +
+                           static_cast<Nanoseconds>(first_step) * world::ScanGeometry{}.step_period_ns();
   const auto tilt_rad = static_cast<float>(world_.tilt_at_rad(t_ns));
 
   // Cast every step of the window, then merge clusters as the sensor does (the nearest
@@ -25,6 +34,9 @@ void WorldRangeSource::fill_scan(std::uint64_t /*scan_index*/, std::uint16_t fir
   world::ScanGeometry geom;
   geom.first_step = first_step;
   geom.last_step = static_cast<std::uint16_t>(first_step + values * c - 1);
+  // The servo does not stop for a scan: at 0.67 rad/s (kerb_road) the last step of a full
+  // scan is 12 mrad further on than the first.
+  geom.tilt_rate_radps = tilt_rate_radps(world_, t_ns, geom.scan_period_ns);
   scratch_.resize(geom.step_count());
   ScanTruth truth;
   truth.stamp_ms = stamp_ms;
