@@ -18,6 +18,7 @@
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/world/random.hpp"
 #include "gait_side.hpp"
+#include "obstacle_evaluation.hpp"
 #include "rig.hpp"
 #include "scoring.hpp"
 #include "sweep_evaluation.hpp"
@@ -124,6 +125,11 @@ class ScenarioRun {
     const double duration_s = o.duration_s > 0.0 ? o.duration_s : 0.3 + scene.tilt.period_s;
     end_ns_ = rig.t0_ns + static_cast<Nanoseconds>(duration_s * 1e9);
     scan_.steps.reserve(kUtm30lxStepCount);
+    if (!scene.vegetation.empty() || !scene.obstacles.empty()) {
+      obstacles_ = std::make_unique<ObstacleEvaluation>(scene.name, *rig.camera_model,
+                                                        rig.pipeline_config.camera_from_robot,
+                                                        o.obstacle_features, result.obstacles);
+    }
   }
 
   void run() {
@@ -179,7 +185,9 @@ class ScenarioRun {
     const auto si = static_cast<std::int64_t>(
         std::floor(2.0 * static_cast<double>(scan_.host_stamp_ns - rig_.t0_ns) / period_ns));
     sweeps_.on_sweep(si, have_latest_ ? &latest_image_ : nullptr);
+    if (obstacles_) obstacles_->on_sweep(si, have_latest_ ? &latest_image_ : nullptr);
     const onboard_core::LineResult line = feed_pipeline();
+    if (obstacles_) obstacles_->add_line(line, truth, *rig_.poses);
     if (line.points != nullptr && truth != nullptr) {
       score_streaming(line, *truth);
       collect_for_sweep(line, *truth);
@@ -257,6 +265,7 @@ class ScenarioRun {
 
   void finish() {
     sweeps_.evaluate();
+    if (obstacles_) obstacles_->evaluate();
     progress_.end();
     rig_.scanner->stop();
     const auto lc = rig_.scanner->counters();
@@ -289,6 +298,7 @@ class ScenarioRun {
   CellwiseLayer cellwise_;
   MapScorer map_scorer_;
   Nanoseconds next_feature_ns_ = 0, next_cells_ns_ = 0;
+  std::unique_ptr<ObstacleEvaluation> obstacles_;  // scenes with vegetation or obstacles
 };
 
 }  // namespace

@@ -3,10 +3,12 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "footing/bench/hil/bench_run.hpp"
+#include "footing/bench/hil/obstacle_metrics.hpp"
 #include "footing/bench/hil/report.hpp"
 #include "footing/sim/world/scene.hpp"
 #include "footing/tool/run_tool.hpp"
@@ -19,7 +21,7 @@ namespace {
 
 struct Options {
   std::vector<std::string> scenarios, segmenters, classifiers;
-  std::string report_dir, faults, camera;
+  std::string report_dir, faults, camera, obstacle_features;
   bool no_figures = false;
   hil::BenchOptions bench;
 };
@@ -27,10 +29,10 @@ struct Options {
 void define_options(CLI::App& app, Options& o) {
   app.add_option(
          "--scenario", o.scenarios,
-         "a built-in scenario, a scene file or 'all' (the five paper scenarios sidewalk1 sidewalk2 "
-         "outdoor1 outdoor2 outdoor3, then the three geometry scenarios kerb_road park_ditch step_ramp); "
-         "repeatable")
-      ->type_name("NAME|FILE.yaml|all")
+         "a built-in scenario, a scene file, 'all' (the five paper scenarios sidewalk1 sidewalk2 "
+         "outdoor1 outdoor2 outdoor3, then the three geometry scenarios kerb_road park_ditch step_ramp) "
+         "or 'obstacles' (issue 15's park_edge hedge_path meadow_posts, not in 'all'); repeatable")
+      ->type_name("NAME|FILE.yaml|all|obstacles")
       ->allow_extra_args(false)
       ->required();
   app.add_option("--segmenter", o.segmenters, "repeatable; default: every segmenter")
@@ -66,6 +68,11 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--report", o.report_dir, "where the tables, overlays, CAN traces and fault report go")
       ->type_name("DIR")
       ->required();
+  app.add_option("--obstacle-features", o.obstacle_features,
+                 "write paper 001's features f1..f23 of every return the ground estimator calls obstacle, "
+                 "with its true kind and object, for scenes with vegetation or obstacles (docs/file-formats.md, "
+                 "\"Obstacle features CSV\")")
+      ->type_name("FILE.csv");
   app.add_flag("--no-figures", o.no_figures,
                "do not run bench/hil/tools/report_figures.py (matplotlib) at the end: the report keeps the "
                "bench's own quick-look PNGs and the figures' data files");
@@ -77,6 +84,8 @@ int run_bench(const Options& o) {
     if (s == "all") {
       for (const auto n : world::kBuiltinScenarios) scenarios.emplace_back(n);
       for (const auto n : world::kGeometryScenarios) scenarios.emplace_back(n);
+    } else if (s == "obstacles") {
+      for (const auto n : world::kObstacleScenarios) scenarios.emplace_back(n);
     } else {
       scenarios.push_back(s);
     }
@@ -104,6 +113,16 @@ int run_bench(const Options& o) {
   if (!parsed) throw tool::UsageError(parsed.error().message);
   opt.faults = *parsed;
   opt.progress = isatty(STDERR_FILENO) != 0;
+  std::ofstream features;
+  if (!o.obstacle_features.empty()) {
+    features.open(o.obstacle_features);
+    features << hil::obstacle_features_preamble();
+    if (!features) {
+      std::fprintf(stderr, "footing-bench: %s: cannot write\n", o.obstacle_features.c_str());
+      return 1;
+    }
+    opt.obstacle_features = &features;
+  }
 
   std::vector<hil::ScenarioResult> results;
   for (const auto& name : scenarios) {
@@ -129,11 +148,33 @@ int run_bench(const Options& o) {
         "%-10s best %-28s %5.1f %%  streaming %5.1f %%  latency p99 %.2f ms  (%.1f s simulated, %.1f s)\n",
         r->scenario.c_str(), best_name.c_str(), 100.0 * best, 100.0 * r->streaming.accuracy(),
         hil::percentile(r->latency_ms, 99), r->simulated_s, r->wall_s);
+    if (r->obstacles.evaluated) {
+      const auto& m = r->obstacles;
+      std::printf(
+          "%-10s ground kept %.4f (%llu)  obstacles rejected %.4f (soft %llu, hard %llu)  sweeps %llu refused "
+          "%llu  dropped: no truth %llu, no point %llu/%llu/%llu\n",
+          r->scenario.c_str(), m.ground_inlier_kept(), static_cast<unsigned long long>(m.ground),
+          m.obstacle_rejected(), static_cast<unsigned long long>(m.soft), static_cast<unsigned long long>(m.hard),
+          static_cast<unsigned long long>(m.sweeps), static_cast<unsigned long long>(m.refused),
+          static_cast<unsigned long long>(m.no_truth), static_cast<unsigned long long>(m.no_point_ground),
+          static_cast<unsigned long long>(m.no_point_soft), static_cast<unsigned long long>(m.no_point_hard));
+    }
     results.push_back(std::move(*r));
   }
   if (auto w = hil::write_report(report_dir, results, opt); !w) {
     std::fprintf(stderr, "footing-bench: %s\n", w.error().message.c_str());
     return 1;
+  }
+  if (auto w = hil::write_obstacle_metrics(report_dir, results); !w) {
+    std::fprintf(stderr, "footing-bench: %s\n", w.error().message.c_str());
+    return 1;
+  }
+  if (features.is_open()) {
+    features.flush();
+    if (!features) {
+      std::fprintf(stderr, "footing-bench: %s: write failed\n", o.obstacle_features.c_str());
+      return 1;
+    }
   }
   int failed = 0;
   for (const auto& r : results) {

@@ -11,10 +11,12 @@
 
 #include <array>
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
 #include "footing/bench/hil/map_metrics.hpp"
+#include "footing/bench/hil/obstacle_metrics.hpp"
 #include "footing/core/detailed_error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/terrain_class.hpp"
@@ -74,6 +76,9 @@ struct BenchOptions {
   // sweep table and the streaming pipeline alike.
   float segment_scale = 1.0F;
   bool progress = false;  // a progress line on stderr
+  // Issue 15 (obstacle_metrics.hpp): where the obstacle points' features go, one row each
+  // (--obstacle-features; null: not computed). Scenes with vegetation or obstacles only.
+  std::ostream* obstacle_features = nullptr;
 };
 
 struct ClassCounts {
@@ -141,6 +146,8 @@ struct ScenarioResult {
   // bird's-eye mosaic: each observed cell's last state while in the map's window.
   MapMetrics map;
   std::vector<MapMosaicCell> map_mosaic;
+  // The ground estimator against the per-return truth (scenes with vegetation or obstacles).
+  ObstacleMetrics obstacles;
   double simulated_s = 0.0;
   double wall_s = 0.0;
 };
