@@ -107,6 +107,13 @@ TerrainClass truth_of(const sim::ScanTruth& truth, const PointCloud& points, std
   return v < truth.steps.size() ? truth.steps[v].truth : TerrainClass::unknown;
 }
 
+// Where the laser's beams start in the robot frame (features' f19): the scanner's offset
+// from the tilt axis, untilted.
+Eigen::Vector3f beam_origin(const Rig& rig) {
+  const geometry::TiltedLaserMount& m = rig.pipeline_config.laser_mount;
+  return m.robot_from_tilt_base * m.tilted_from_scanner.translation();
+}
+
 // One run: the loop's state, each step of it a method.
 class ScenarioRun {
  public:
@@ -127,7 +134,7 @@ class ScenarioRun {
     scan_.steps.reserve(kUtm30lxStepCount);
     if (!scene.vegetation.empty() || !scene.obstacles.empty()) {
       obstacles_ = std::make_unique<ObstacleEvaluation>(scene.name, *rig.camera_model,
-                                                        rig.pipeline_config.camera_from_robot,
+                                                        rig.pipeline_config.camera_from_robot, beam_origin(rig),
                                                         o.obstacle_features, result.obstacles);
     }
   }

@@ -16,9 +16,10 @@ constexpr std::size_t kMaxPoints = 32768;  // GroundConfig's and FeatureConfig's
 
 obstacles::GroundConfig ground_config() { return obstacles::GroundConfig{}; }
 
-obstacles::FeatureConfig feature_config() {
+obstacles::FeatureConfig feature_config(const Eigen::Vector3f& sensor_origin_m) {
   obstacles::FeatureConfig c;
   c.max_points = kMaxPoints;
+  c.sensor_origin_m = sensor_origin_m;
   // Scan lines of a bench sweep: up to 256 rows; a sweep here has ~40 (half a 2 s nod at
   // 40 scans a second).
   return c;
@@ -27,7 +28,8 @@ obstacles::FeatureConfig feature_config() {
 }  // namespace
 
 ObstacleEvaluation::ObstacleEvaluation(std::string scenario, const geometry::CameraModel& camera,
-                                       const Eigen::Isometry3f& camera_from_robot, std::ostream* features,
+                                       const Eigen::Isometry3f& camera_from_robot,
+                                       const Eigen::Vector3f& sensor_origin_m, std::ostream* features,
                                        ObstacleMetrics& metrics)
     : scenario_(std::move(scenario)),
       camera_from_robot_(camera_from_robot),
@@ -36,7 +38,7 @@ ObstacleEvaluation::ObstacleEvaluation(std::string scenario, const geometry::Cam
       ground_(ground_config()),
       projector_(camera, kMaxPoints) {
   m_.evaluated = true;
-  if (features_out_ != nullptr) features_ = std::make_unique<obstacles::PointFeatures>(feature_config());
+  if (features_out_ != nullptr) features_ = std::make_unique<obstacles::PointFeatures>(feature_config(sensor_origin_m));
   cloud_.reserve(kMaxPoints);
   kind_.reserve(kMaxPoints);
   object_.reserve(kMaxPoints);

@@ -31,10 +31,10 @@ namespace footing::bench::hil {
 class ObstacleEvaluation {
  public:
   // features: where the feature rows go (null: none are computed). scenario: their first
-  // column. Allocates the estimator's, the features' and the sweep's buffers.
+  // column. sensor_origin_m: where the beams start, robot frame (f19). Allocates the estimator's, the features' and the sweep's buffers.
   ObstacleEvaluation(std::string scenario, const geometry::CameraModel& camera,
-                     const Eigen::Isometry3f& camera_from_robot, std::ostream* features,
-                     ObstacleMetrics& metrics);
+                     const Eigen::Isometry3f& camera_from_robot, const Eigen::Vector3f& sensor_origin_m,
+                     std::ostream* features, ObstacleMetrics& metrics);
 
   // The sweep a scan belongs to: on a new one the previous is evaluated. latest_image
   // (may be null) is the camera image of the new sweep, for the features' colour.

@@ -158,6 +158,11 @@ int run_bench(const Options& o) {
           static_cast<unsigned long long>(m.sweeps), static_cast<unsigned long long>(m.refused),
           static_cast<unsigned long long>(m.no_truth), static_cast<unsigned long long>(m.no_point_ground),
           static_cast<unsigned long long>(m.no_point_soft), static_cast<unsigned long long>(m.no_point_hard));
+      if (opt.obstacle_features != nullptr) {
+        std::printf("%-10s obstacle features: %llu rows, %llu obstacle points without truth left out\n",
+                    r->scenario.c_str(), static_cast<unsigned long long>(m.feature_rows),
+                    static_cast<unsigned long long>(m.feature_no_truth));
+      }
     }
     results.push_back(std::move(*r));
   }
