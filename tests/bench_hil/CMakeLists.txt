@@ -7,6 +7,9 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
   footing_add_test(hil_report_colours SOURCES test_report_colours.cpp LIBS footing::bench_hil)
   # The report's data files (what report_figures.py draws from) and render_figures().
   footing_add_test(hil_report_data SOURCES test_report_data.cpp LIBS footing::bench_hil footing::platform)
+  # Issue 15: the ground estimator against the per-return truth, obstacle_metrics.csv's rows
+  # and the obstacle features file's preamble.
+  footing_add_test(hil_obstacle_metrics SOURCES test_obstacle_metrics.cpp LIBS footing::bench_hil)
 endif()
 # The report's matplotlib figures (bench/hil/tools/report_figures.py) on the small report
 # in figures/: sizes, the palette's colours in the legends, errors naming file:line, exit

@@ -18,7 +18,7 @@
 #include "footing/sim/devices/scene_setup.hpp"
 #include "footing/sim/world/random.hpp"
 #include "gait_side.hpp"
-#include "obstacle_evaluation.hpp"
+#include "footing/bench/hil/obstacle_evaluation.hpp"
 #include "rig.hpp"
 #include "scoring.hpp"
 #include "sweep_evaluation.hpp"

@@ -1,6 +1,6 @@
 // The ground per sweep against the per-return truth, and the feature rows for training
 // (obstacle_evaluation.hpp).
-#include "obstacle_evaluation.hpp"
+#include "footing/bench/hil/obstacle_evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>
