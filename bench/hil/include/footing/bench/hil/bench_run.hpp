@@ -11,11 +11,13 @@
 
 #include <array>
 #include <cstdint>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "footing/bench/hil/map_metrics.hpp"
+#include "footing/bench/hil/obstacle_metrics.hpp"
 #include "footing/core/detailed_error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/terrain_class.hpp"
@@ -78,6 +80,9 @@ struct BenchOptions {
   // Keep one SegmentRecord per Color segment classified by likelihood in each sweep
   // (footing-bench --segments; segments_<s>.csv, docs/file-formats.md).
   bool segment_records = false;
+  // Issue 15 (obstacle_metrics.hpp): where the obstacle points' features go, one row each
+  // (--obstacle-features; null: not computed). Scenes with vegetation or obstacles only.
+  std::ostream* obstacle_features = nullptr;
 };
 
 // One Color segment of a sweep as the likelihood classifier saw it (the per-class
@@ -224,6 +229,8 @@ struct ScenarioResult {
     std::array<float, kTerrainClassCount> log_density{};
   };
   std::vector<SegmentPoint> segment_points;
+  // The ground estimator against the per-return truth (scenes with vegetation or obstacles).
+  ObstacleMetrics obstacles;
   double simulated_s = 0.0;
   double wall_s = 0.0;
 };
