@@ -35,7 +35,11 @@ if(FOOTING_CCACHE)
 endif()
 
 if(FOOTING_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -O1, as the sanitizers' own documentation advises: at Debug's -O0 the instrumented
+  # simulator could not ray-cast a scan in its 25 ms, so under a loaded CI machine footingd
+  # saw no laser for minutes and its end-to-end tests timed out. Debug's assertions
+  # (no NDEBUG) stay on.
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 

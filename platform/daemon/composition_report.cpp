@@ -117,6 +117,18 @@ void CompositionRoot::log_stop(int signal) {
                 {"frames_failed", pc.frames_failed}, {"latency_p50_ms", f.latency_p50_ms},
                 {"latency_p99_ms", f.latency_p99_ms}, {"latency_max_ms", f.latency_max_ms});
   }
+  if (backends_.laser) {
+    // The laser driver's and its thread's counters: a run with no scans says here whether
+    // the sensor never answered (start_or_read_errors, no scans_ok), answered but timed
+    // out streaming (timeouts, reconnects) or sent damaged lines (checksums, truncated).
+    const hal::LaserScannerCounters lc = backends_.laser->counters();
+    const AcquisitionCounters& tc = laser_thread_.counters();
+    FOOTING_LOG(log_, LogLevel::info, "laser.summary", "laser driver", {"scans_ok", lc.scans_ok},
+                {"scans_dropped", lc.scans_dropped}, {"bad_checksums", lc.bad_checksums},
+                {"truncated_lines", lc.truncated_lines}, {"status_errors", lc.status_errors},
+                {"reconnects", lc.reconnects}, {"timeouts", lc.timeouts}, {"frozen_stamps", lc.frozen_stamps},
+                {"published", tc.published.load()}, {"start_or_read_errors", tc.errors.load()});
+  }
   if (pipeline_->config().map_enabled) {
     // The terrain map's totals (mapping::TerrainMapCounts) and its fingerprint: two
     // replays of one recording give the same map, bit for bit.
