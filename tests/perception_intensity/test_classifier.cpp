@@ -334,3 +334,99 @@ TEST_CASE("classifying points and segments allocates nothing", "[intensity][clas
   CHECK(counter.allocations() == 0);
   CHECK(labelled > 0);
 }
+
+namespace {
+// The contaminated likelihood written out point by point from log_densities, as
+// docs/intensity-model.md ("Mixed segments") states it: sum_i max(ln((1 - c) p_m + c q),
+// best_i - cap), q the mean candidate density; margin and argmax of the sums.
+struct Direct {
+  int best = -1;
+  double margin = 0.0;
+};
+Direct direct_likelihood(const Classifier& c, std::span<const float> r, std::span<const float> x) {
+  const ClassifierOptions& o = c.options();
+  const double eps = o.contamination, cap = o.max_point_log_ratio_nats;
+  const std::size_t mats = c.material_count();
+  std::vector<double> sum(mats, 0.0), lp(mats);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!c.log_densities(r[i], x[i], lp)) continue;
+    double best = -std::numeric_limits<double>::infinity(), q = 0.0;
+    int k = 0;
+    for (double v : lp) best = std::max(best, v);
+    if (!std::isfinite(best)) continue;
+    for (double v : lp) {
+      q += std::exp(v - best);
+      k += std::isfinite(v) ? 1 : 0;
+    }
+    q *= eps / k;
+    std::vector<double> mixed(mats);
+    double mixed_best = -std::numeric_limits<double>::infinity();
+    for (std::size_t m = 0; m < mats; ++m) {
+      mixed[m] = best + std::log((1.0 - eps) * std::exp(lp[m] - best) + q);
+      mixed_best = std::max(mixed_best, mixed[m]);
+    }
+    for (std::size_t m = 0; m < mats; ++m) sum[m] += std::max(mixed[m], mixed_best - cap);
+  }
+  Direct d;
+  double second = -std::numeric_limits<double>::infinity(), top = second;
+  for (std::size_t m = 0; m < mats; ++m) {
+    if (sum[m] > top) {
+      second = top;
+      top = sum[m];
+      d.best = static_cast<int>(m);
+    } else if (sum[m] > second) {
+      second = sum[m];
+    }
+  }
+  d.margin = top - second;
+  return d;
+}
+
+void check_against_direct(const Classifier& c, const std::vector<float>& r, const std::vector<float>& x,
+                          std::size_t segment) {
+  for (std::size_t s = 0; s + segment <= r.size(); s += segment) {
+    const std::span<const float> rs(r.data() + s, segment), xs(x.data() + s, segment);
+    const SegmentLabel got = c.classify_segment(rs, xs, Method::likelihood);
+    const Direct want = direct_likelihood(c, rs, xs);
+    INFO("segment at " << s << " of " << segment << ", range " << rs[0] << " intensity " << xs[0]);
+    REQUIRE(static_cast<double>(got.margin) == Approx(want.margin).epsilon(1e-5).margin(1e-5));
+    if (want.margin > 1e-4) REQUIRE(static_cast<int>(got.best) == want.best);
+  }
+}
+}  // namespace
+
+TEST_CASE("the contaminated likelihood equals the direct per-point formula", "[intensity][classifier]") {
+  // A grid of readings over the trained range and beyond the intensities seen, one point
+  // per segment (the mixed term itself) and 100-point segments (sums over many points).
+  std::vector<float> r, x;
+  for (int ri = 0; ri < 30; ++ri) {
+    for (int xi = 0; xi < 100; ++xi) {
+      r.push_back(static_cast<float>(kLo + 0.01 * ri + 0.005));
+      x.push_back(static_cast<float>(100.0 + 18.0 * xi));
+    }
+  }
+  const Classifier def(trained());  // default contamination: the product path
+  check_against_direct(def, r, x, 1);
+  check_against_direct(def, r, x, 100);
+  check_against_direct(def, r, x, 7);
+  ClassifierOptions heavy;
+  heavy.contamination = 0.5;
+  check_against_direct(Classifier(trained(), heavy), r, x, 1);
+  check_against_direct(Classifier(trained(), heavy), r, x, 100);
+  ClassifierOptions tight;  // a cap the mixed terms can reach: the direct path, floored
+  tight.max_point_log_ratio_nats = 1.0;
+  check_against_direct(Classifier(trained(), tight), r, x, 1);
+  check_against_direct(Classifier(trained(), tight), r, x, 100);
+  // A material without a valid bin at some ranges (hand_model: metal ends at 1.05 m), and
+  // intensities at and below 0.
+  std::vector<float> hr, hx;
+  for (int ri = 0; ri < 10; ++ri) {
+    for (int xi = 0; xi < 40; ++xi) {
+      hr.push_back(static_cast<float>(1.0 + 0.01 * ri + 0.005));
+      hx.push_back(static_cast<float>(-20.0 + 8.0 * xi));
+    }
+  }
+  const Classifier hand(hand_model());
+  check_against_direct(hand, hr, hx, 1);
+  check_against_direct(hand, hr, hx, 40);
+}

@@ -250,7 +250,8 @@ void Classifier::likelihood_sums_mixed(std::span<const float> range_m, std::span
       continue;
     }
     // r_m = p_m / p_best in single precision, as the log densities (expf(-inf) = 0 for a
-    // non-candidate); the mixing and the product in double.
+    // non-candidate); the mixing and the product in double. The direct form below and
+    // bench/intensity's incidence harness make the same terms the same way.
     std::array<float, kMaxMaterials> rel;
     float rel_sum = 0.0F;
     std::size_t candidates = 0;
@@ -282,7 +283,7 @@ SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::s
   if (method == Method::likelihood) {
     std::array<double, kMaxMaterials> sum{};
     std::array<double, kMaxMaterials> lp{};
-    std::array<double, kMaxMaterials> rel{};
+    std::array<float, kMaxMaterials> rel{};
     const double cap = options_.max_point_log_ratio_nats;
     const double eps = std::clamp(options_.contamination, 0.0, 1.0);
     if (mix_products_) {
@@ -307,18 +308,19 @@ SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::s
           continue;
         }
         if (eps > 0.0) {
-          // ln((1 - eps) p_m + eps q), q the mean candidate density, relative to the best.
-          double q = 0.0;
-          int candidates = 0;
+          // ln((1 - eps) p_m + eps q), q the mean candidate density, relative to the best;
+          // the ratios in single precision as likelihood_sums_mixed.
+          float rel_sum = 0.0F;
+          std::size_t candidates = 0;
           for (std::size_t m = 0; m < materials_; ++m) {
-            rel[m] = lp[m] > kNegInf ? std::exp(lp[m] - best) : 0.0;
-            q += rel[m];
-            candidates += lp[m] > kNegInf ? 1 : 0;
+            rel[m] = std::exp(static_cast<float>(lp[m]) - static_cast<float>(best));
+            rel_sum += rel[m];
+            candidates += lp[m] > kNegInf ? 1U : 0U;
           }
-          q *= eps / static_cast<double>(candidates);
+          const double q = static_cast<double>(rel_sum) * mix_share_[candidates];
           double mixed_best = kNegInf;
           for (std::size_t m = 0; m < materials_; ++m) {
-            lp[m] = best + std::log((1.0 - eps) * rel[m] + q);
+            lp[m] = best + std::log(mix_keep_ * static_cast<double>(rel[m]) + q);
             mixed_best = std::max(mixed_best, lp[m]);
           }
           best = mixed_best;
