@@ -116,7 +116,7 @@ Score evaluate(const KeyedModel& model, const TestSet& t,
   const double cap = model.options().max_point_log_ratio_nats;
   const double eps = std::clamp(model.options().contamination, 0.0, 1.0);
   std::array<double, kMaxMaterials> lp{};
-  std::array<float, kMaxMaterials> rel{};
+  std::array<double, kMaxMaterials> rel{};
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t truth = t.truth[i];
     const std::uint32_t seg = t.segment[i];
@@ -147,19 +147,17 @@ Score evaluate(const KeyedModel& model, const TestSet& t,
     // with the contamination's share of the candidates' mean, then floored.
     double seg_best = best_lp;
     if (eps > 0.0 && best_lp > kNegInf) {
-      // The ratios p_k / p_best in single precision (the log densities are floats), the
-      // mixing in double, as the classifier.
-      float rel_sum = 0.0F;
+      double q = 0.0;
       int candidates = 0;
       for (std::size_t k = 0; k < mats; ++k) {
-        rel[k] = std::exp(static_cast<float>(lp[k]) - static_cast<float>(best_lp));
-        rel_sum += rel[k];
+        rel[k] = lp[k] > kNegInf ? std::exp(lp[k] - best_lp) : 0.0;
+        q += rel[k];
         candidates += lp[k] > kNegInf ? 1 : 0;
       }
-      const double q = static_cast<double>(rel_sum) * (eps / static_cast<double>(candidates));
+      q *= eps / static_cast<double>(candidates);
       seg_best = kNegInf;
       for (std::size_t k = 0; k < mats; ++k) {
-        lp[k] = best_lp + std::log((1.0 - eps) * static_cast<double>(rel[k]) + q);
+        lp[k] = best_lp + std::log((1.0 - eps) * rel[k] + q);
         seg_best = std::max(seg_best, lp[k]);
       }
     }

@@ -102,27 +102,6 @@ Classifier::Classifier(const IntensityModel& model, ClassifierOptions options)
       d.ib = static_cast<float>(ib);
     }
   }
-  setup_mixing();
-}
-
-namespace {
-// The mixed path multiplies up to this many points' terms, each >= exp(kMinMixedLog),
-// before it takes their logs: exp(32 * -20) is far above the smallest normal double.
-constexpr std::size_t kProductPoints = 32;
-constexpr double kMinMixedLog = -20.0;
-}  // namespace
-
-void Classifier::setup_mixing() noexcept {
-  const double eps = std::clamp(options_.contamination, 0.0, 1.0);
-  mix_keep_ = 1.0 - eps;
-  for (std::size_t k = 1; k <= kMaxMaterials; ++k) mix_share_[k] = eps / static_cast<double>(k);
-  if (!(eps > 0.0) || materials_ == 0) return;
-  // Every mixed term is ln((1 - c) r_m + q) with r_m <= 1 the density relative to the
-  // point's best and q >= c / k >= c / materials_ (the best's r is 1); the mixed best is
-  // <= the unmixed best. So term_m - (mixed best - cap) >= ln(c / materials_) + cap.
-  const double lowest = std::log(eps / static_cast<double>(materials_));
-  const double cap = options_.max_point_log_ratio_nats;
-  mix_products_ = lowest > kMinMixedLog && (std::isnan(cap) ? false : lowest + cap > 1e-3);
 }
 
 TerrainClass Classifier::terrain_of(std::int8_t material) const noexcept {
@@ -219,62 +198,6 @@ void Classifier::classify_points(std::span<const float> range_m, std::span<const
   for (std::size_t i = 0; i < n; ++i) out[i] = classify_point(range_m[i], intensity[i], method);
 }
 
-void Classifier::likelihood_sums_mixed(std::span<const float> range_m, std::span<const float> intensity,
-                                       std::array<double, kMaxMaterials>& sum, SegmentLabel& out) const noexcept {
-  // sum_i [best_i + ln((1 - c) r_im + q_i)] = sum_i best_i + ln prod_i ((1 - c) r_im + q_i):
-  // the same sum as the direct form, with one exp per material and point and one log per
-  // material per kProductPoints points. Each factor lies in [c / materials_, 1], so the
-  // product stays a normal double between two logs (setup_mixing's bound).
-  constexpr float kNegInfF = -std::numeric_limits<float>::infinity();
-  std::array<float, kMaxMaterials> lp{};
-  std::array<double, kMaxMaterials> prod;
-  prod.fill(1.0);
-  double base = 0.0;  // sum of the points' best log densities
-  std::size_t pending = 0;
-  const std::size_t n = std::min(range_m.size(), intensity.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Density* row = std::isfinite(intensity[i]) ? row_for(range_m[i]) : nullptr;
-    if (row == nullptr) {
-      ++out.points_skipped;
-      continue;
-    }
-    const float x = intensity[i];
-    const float lx = safe_log(x);
-    float best = kNegInfF;
-    for (std::size_t m = 0; m < materials_; ++m) {
-      lp[m] = row[m].valid ? eval(row[m], x, lx) : kNegInfF;
-      best = std::max(best, lp[m]);
-    }
-    if (best == kNegInfF) {
-      ++out.points_skipped;
-      continue;
-    }
-    // r_m = p_m / p_best in single precision, as the log densities (expf(-inf) = 0 for a
-    // non-candidate); the mixing and the product in double. The direct form below and
-    // bench/intensity's incidence harness make the same terms the same way.
-    std::array<float, kMaxMaterials> rel;
-    float rel_sum = 0.0F;
-    std::size_t candidates = 0;
-    for (std::size_t m = 0; m < materials_; ++m) {
-      rel[m] = std::exp(lp[m] - best);
-      rel_sum += rel[m];
-      candidates += lp[m] > kNegInfF ? 1U : 0U;
-    }
-    const double q = static_cast<double>(rel_sum) * mix_share_[candidates];
-    for (std::size_t m = 0; m < materials_; ++m) prod[m] *= mix_keep_ * static_cast<double>(rel[m]) + q;
-    base += static_cast<double>(best);
-    ++out.points_used;
-    if (++pending == kProductPoints) {
-      for (std::size_t m = 0; m < materials_; ++m) {
-        sum[m] += std::log(prod[m]);
-        prod[m] = 1.0;
-      }
-      pending = 0;
-    }
-  }
-  for (std::size_t m = 0; m < materials_; ++m) sum[m] += base + (pending > 0 ? std::log(prod[m]) : 0.0);
-}
-
 SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::span<const float> intensity,
                                           Method method) const noexcept {
   const std::size_t n = std::min(range_m.size(), intensity.size());
@@ -283,52 +206,46 @@ SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::s
   if (method == Method::likelihood) {
     std::array<double, kMaxMaterials> sum{};
     std::array<double, kMaxMaterials> lp{};
-    std::array<float, kMaxMaterials> rel{};
+    std::array<double, kMaxMaterials> rel{};
     const double cap = options_.max_point_log_ratio_nats;
     const double eps = std::clamp(options_.contamination, 0.0, 1.0);
-    if (mix_products_) {
-      likelihood_sums_mixed(range_m.first(n), intensity.first(n), sum, out);
-    } else {
-      // The direct form (contamination 0, or a floor that may bind: see mix_products_).
-      for (std::size_t i = 0; i < n; ++i) {
-        const Density* row = std::isfinite(intensity[i]) ? row_for(range_m[i]) : nullptr;
-        if (row == nullptr) {
-          ++out.points_skipped;
-          continue;
-        }
-        const float x = intensity[i];
-        const float lx = safe_log(x);
-        double best = kNegInf;
-        for (std::size_t m = 0; m < materials_; ++m) {
-          lp[m] = row[m].valid ? static_cast<double>(eval(row[m], x, lx)) : kNegInf;
-          best = std::max(best, lp[m]);
-        }
-        if (best == kNegInf) {
-          ++out.points_skipped;
-          continue;
-        }
-        if (eps > 0.0) {
-          // ln((1 - eps) p_m + eps q), q the mean candidate density, relative to the best;
-          // the ratios in single precision as likelihood_sums_mixed.
-          float rel_sum = 0.0F;
-          std::size_t candidates = 0;
-          for (std::size_t m = 0; m < materials_; ++m) {
-            rel[m] = std::exp(static_cast<float>(lp[m]) - static_cast<float>(best));
-            rel_sum += rel[m];
-            candidates += lp[m] > kNegInf ? 1U : 0U;
-          }
-          const double q = static_cast<double>(rel_sum) * mix_share_[candidates];
-          double mixed_best = kNegInf;
-          for (std::size_t m = 0; m < materials_; ++m) {
-            lp[m] = best + std::log(mix_keep_ * static_cast<double>(rel[m]) + q);
-            mixed_best = std::max(mixed_best, lp[m]);
-          }
-          best = mixed_best;
-        }
-        const double floor = cap < kInf ? best - cap : kNegInf;
-        for (std::size_t m = 0; m < materials_; ++m) sum[m] += std::max(lp[m], floor);
-        ++out.points_used;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Density* row = std::isfinite(intensity[i]) ? row_for(range_m[i]) : nullptr;
+      if (row == nullptr) {
+        ++out.points_skipped;
+        continue;
       }
+      const float x = intensity[i];
+      const float lx = safe_log(x);
+      double best = kNegInf;
+      for (std::size_t m = 0; m < materials_; ++m) {
+        lp[m] = row[m].valid ? static_cast<double>(eval(row[m], x, lx)) : kNegInf;
+        best = std::max(best, lp[m]);
+      }
+      if (best == kNegInf) {
+        ++out.points_skipped;
+        continue;
+      }
+      if (eps > 0.0) {
+        // ln((1 - eps) p_m + eps q), q the mean candidate density, relative to the best.
+        double q = 0.0;
+        int candidates = 0;
+        for (std::size_t m = 0; m < materials_; ++m) {
+          rel[m] = lp[m] > kNegInf ? std::exp(lp[m] - best) : 0.0;
+          q += rel[m];
+          candidates += lp[m] > kNegInf ? 1 : 0;
+        }
+        q *= eps / static_cast<double>(candidates);
+        double mixed_best = kNegInf;
+        for (std::size_t m = 0; m < materials_; ++m) {
+          lp[m] = best + std::log((1.0 - eps) * rel[m] + q);
+          mixed_best = std::max(mixed_best, lp[m]);
+        }
+        best = mixed_best;
+      }
+      const double floor = cap < kInf ? best - cap : kNegInf;
+      for (std::size_t m = 0; m < materials_; ++m) sum[m] += std::max(lp[m], floor);
+      ++out.points_used;
     }
     if (out.points_used == 0) return out;
     for (std::size_t m = 0; m < materials_; ++m) {

@@ -149,11 +149,6 @@ class Classifier {
   [[nodiscard]] PointLabel point_simple(const Density* row, float x) const noexcept;
   [[nodiscard]] PointLabel point_probability(const Density* row, float x, bool with_prior) const noexcept;
   [[nodiscard]] const Density* row_for(float range_m) const noexcept;
-  // Likelihood with contamination when mix_products_: sum[m] = sum_i ln((1 - c) p_m + c q)
-  // over the used points, with no log per point (see classifier.cpp).
-  void setup_mixing() noexcept;
-  void likelihood_sums_mixed(std::span<const float> range_m, std::span<const float> intensity,
-                             std::array<double, kMaxMaterials>& sum, SegmentLabel& out) const noexcept;
 
   double range_lo_m_ = 0.0;
   double inv_bin_m_ = 1.0;
@@ -162,12 +157,6 @@ class Classifier {
   std::array<TerrainClass, kMaxMaterials> terrain_{};
   ClassifierOptions options_;
   std::vector<Density> table_;  // [bin * materials_ + material]
-  // Contamination, set at construction: the mixed path is taken when c > 0 and every mixed
-  // term is provably above the per-point floor (so the floor is a no-op) and bounded away
-  // from 0 (so a running product cannot underflow between two logs).
-  bool mix_products_ = false;
-  double mix_keep_ = 1.0;                                // 1 - c
-  std::array<double, kMaxMaterials + 1> mix_share_{};   // [k] = c / k, k candidates
 };
 
 }  // namespace footing::intensity
