@@ -39,7 +39,11 @@ if(FOOTING_SANITIZE)
   # simulator could not ray-cast a scan in its 25 ms, so under a loaded CI machine footingd
   # saw no laser for minutes and its end-to-end tests timed out. Debug's assertions
   # (no NDEBUG) stay on.
-  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # GCC 12 with the sanitizers at -O1 reports -Wmaybe-uninitialized inside libstdc++'s own
+  # std::regex and std::function (a known false positive of instrumented code); the host
+  # presets at -O2 keep the warning as an error.
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
