@@ -121,6 +121,20 @@ void write_class_table(std::ofstream& md, const ScenarioResult& r) {
   row("color", "streaming-likelihood", r.streaming);
 }
 
+// One ",%.4f" per material (index = TerrainClass), empty where the class has no density.
+void write_log_densities(std::ostream& out, const std::array<float, kTerrainClassCount>& log_density) {
+  for (const auto m : kMaterials) {
+    const float v = log_density[static_cast<std::size_t>(m)];
+    if (std::isfinite(v)) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, ",%.4f", static_cast<double>(v));
+      out << buf;
+    } else {
+      out << ",";
+    }
+  }
+}
+
 // segments_<s>.csv (docs/file-formats.md, "Bench segment records").
 Detailed<void> write_segments(const std::string& file, const ScenarioResult& r) {
   std::ofstream out(file);
@@ -139,15 +153,7 @@ Detailed<void> write_segments(const std::string& file, const ScenarioResult& r) 
                   std::string(to_string(s.pure_label)).c_str(), static_cast<double>(s.mean_range_m),
                   static_cast<double>(s.min_range_m), static_cast<double>(s.max_range_m));
     out << buf;
-    for (const auto m : kMaterials) {
-      const float v = s.mean_log_density[static_cast<std::size_t>(m)];
-      if (std::isfinite(v)) {
-        std::snprintf(buf, sizeof buf, ",%.4f", static_cast<double>(v));
-        out << buf;
-      } else {
-        out << ",";
-      }
-    }
+    write_log_densities(out, s.mean_log_density);
     out << '\n';
   }
   if (!out) return fail(Error::io_error, file + ": write failed");
@@ -165,15 +171,7 @@ Detailed<void> write_segment_points(const std::string& file, const ScenarioResul
     std::snprintf(buf, sizeof buf, "%u,%s,%.3f", p.record, std::string(to_string(p.truth)).c_str(),
                   static_cast<double>(p.range_m));
     out << buf;
-    for (const auto m : kMaterials) {
-      const float v = p.log_density[static_cast<std::size_t>(m)];
-      if (std::isfinite(v)) {
-        std::snprintf(buf, sizeof buf, ",%.4f", static_cast<double>(v));
-        out << buf;
-      } else {
-        out << ",";
-      }
-    }
+    write_log_densities(out, p.log_density);
     out << '\n';
   }
   if (!out) return fail(Error::io_error, file + ": write failed");
