@@ -44,6 +44,13 @@ if(FOOTING_BUILD_HOSTED)
 
   if(NOT CMAKE_CROSSCOMPILING)
     find_package(benchmark CONFIG)                     # libbenchmark-dev (host benchmarks)
+    # libsvm-dev: trains the soft/hard obstacle classifier (footing-train-obstacles, host
+    # tools only; the robot evaluates the copied model without it).
+    find_path(svm_INCLUDE_DIR libsvm/svm.h REQUIRED)
+    find_library(svm_LIBRARY svm REQUIRED)
+    add_library(footing_dep::svm UNKNOWN IMPORTED GLOBAL)
+    set_target_properties(footing_dep::svm PROPERTIES IMPORTED_LOCATION ${svm_LIBRARY})
+    target_include_directories(footing_dep::svm SYSTEM INTERFACE ${svm_INCLUDE_DIR})
   endif()
 
   # A cross build must never link an x86 library: refuse the configuration if one slipped in.

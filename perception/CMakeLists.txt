@@ -12,4 +12,4 @@ endforeach()
 
 footing_library(perception MODULE perception ALLOWED core PUBLIC_LIBS footing::core ${parts})
 
-footing_add_part_tools(geometry intensity segmentation pipeline)
+footing_add_part_tools(geometry intensity segmentation pipeline obstacles)

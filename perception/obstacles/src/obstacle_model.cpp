@@ -1,0 +1,263 @@
+// The obstacle model's checks and its file encoding (obstacle_model.hpp; layout in
+// docs/file-formats.md, "Obstacle model file"). Every field little-endian through
+// Boost.Endian, the CRC Boost's crc_32_type: the same care as the intensity model's file.
+#include "footing/obstacles/obstacle_model.hpp"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+#include <boost/crc.hpp>
+#include <boost/endian/conversion.hpp>
+
+namespace footing::obstacles {
+namespace {
+
+constexpr std::uint8_t kMagic[4] = {'F', 'T', 'O', 'B'};
+constexpr std::size_t kHeaderBytes = 16;  // magic, version, payload size, crc32
+constexpr std::size_t kMaxNoteBytes = 4096;
+
+class Writer {
+ public:
+  explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
+  void u8(std::uint8_t v) { out_.push_back(v); }
+  void u16(std::uint16_t v) { le(v); }
+  void u32(std::uint32_t v) { le(v); }
+  void f64(double v) { le(std::bit_cast<std::uint64_t>(v)); }
+  void bytes(std::string_view s) { out_.insert(out_.end(), s.begin(), s.end()); }
+
+ private:
+  template <typename U>
+  void le(U v) {
+    std::uint8_t b[sizeof(U)];
+    boost::endian::endian_store<U, sizeof(U), boost::endian::order::little>(b, v);
+    out_.insert(out_.end(), b, b + sizeof(U));
+  }
+  std::vector<std::uint8_t>& out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::span<const std::uint8_t> in) : in_(in) {}
+  [[nodiscard]] bool ok() const noexcept { return ok_; }
+  [[nodiscard]] std::size_t remaining() const noexcept { return in_.size() - pos_; }
+  std::uint8_t u8() { return le<std::uint8_t>(); }
+  std::uint16_t u16() { return le<std::uint16_t>(); }
+  std::uint32_t u32() { return le<std::uint32_t>(); }
+  double f64() { return std::bit_cast<double>(le<std::uint64_t>()); }
+  std::string str(std::size_t n) {
+    if (remaining() < n) {
+      ok_ = false;
+      return {};
+    }
+    std::string s(reinterpret_cast<const char*>(in_.data() + pos_), n);
+    pos_ += n;
+    return s;
+  }
+
+ private:
+  // A read past the end gives 0 and clears ok().
+  template <typename U>
+  U le() {
+    if (remaining() < sizeof(U)) {
+      ok_ = false;
+      return 0;
+    }
+    const U v = boost::endian::endian_load<U, sizeof(U), boost::endian::order::little>(in_.data() + pos_);
+    pos_ += sizeof(U);
+    return v;
+  }
+  std::span<const std::uint8_t> in_;
+  std::size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
+  boost::crc_32_type crc;
+  crc.process_bytes(bytes.data(), bytes.size());
+  return crc.checksum();
+}
+
+std::string hex(std::uint32_t v) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s = "0x";
+  for (int i = 7; i >= 0; --i) s.push_back(kDigits[(v >> (4 * i)) & 0xFU]);
+  return s;
+}
+
+std::unexpected<DetailedError> invalid(std::string message) { return fail(Error::invalid_argument, std::move(message)); }
+
+std::size_t pairs(std::size_t k) { return k * (k - 1) / 2; }
+
+}  // namespace
+
+Detailed<void> check_obstacle_model(const ObstacleModel& m) {
+  const std::size_t d = m.features.size();
+  const std::size_t k = m.classes.size();
+  if (m.kernel != KernelKind::linear && m.kernel != KernelKind::rbf) {
+    return invalid("unknown kernel " + std::to_string(static_cast<int>(m.kernel)));
+  }
+  if (m.kernel == KernelKind::rbf && !(std::isfinite(m.gamma) && m.gamma > 0.0)) {
+    return invalid("rbf gamma " + std::to_string(m.gamma) + " must be finite and > 0");
+  }
+  if (m.kernel == KernelKind::linear && m.gamma != 0.0) return invalid("linear kernel with gamma " + std::to_string(m.gamma) + " (must be 0)");
+  if (!(std::isfinite(m.cost) && m.cost > 0.0)) return invalid("cost C " + std::to_string(m.cost) + " must be finite and > 0");
+  if (d == 0 || d > kFeatureCount) return invalid("feature count " + std::to_string(d) + " outside 1.." + std::to_string(kFeatureCount));
+  for (std::size_t j = 0; j < d; ++j) {
+    const auto f = static_cast<std::size_t>(m.features[j]);
+    const std::string where = "feature " + std::to_string(j) + " (f" + std::to_string(f) + "): ";
+    if (f < 1 || f > kFeatureCount) return invalid("feature " + std::to_string(j) + ": number " + std::to_string(f) + " outside 1..23");
+    for (std::size_t i = 0; i < j; ++i) {
+      if (m.features[i] == m.features[j]) return invalid(where + "listed twice");
+    }
+  }
+  if (m.offset.size() != d || m.scale.size() != d) return invalid("scaling has not one offset and one scale per feature");
+  for (std::size_t j = 0; j < d; ++j) {
+    const std::string where = "feature " + std::to_string(j) + " (f" + std::to_string(static_cast<int>(m.features[j])) + "): ";
+    if (!std::isfinite(m.offset[j])) return invalid(where + "offset is not finite");
+    if (!(std::isfinite(m.scale[j]) && m.scale[j] > 0.0)) return invalid(where + "scale " + std::to_string(m.scale[j]) + " must be finite and > 0");
+  }
+  if (k < 2 || k > kMaxObstacleClasses) return invalid("class count " + std::to_string(k) + " outside 2.." + std::to_string(kMaxObstacleClasses));
+  for (std::size_t c = 0; c < k; ++c) {
+    if (static_cast<std::uint8_t>(m.classes[c]) > static_cast<std::uint8_t>(ObstacleKind::hard)) {
+      return invalid("class " + std::to_string(c) + ": kind " + std::to_string(static_cast<int>(m.classes[c])) + " is not ground, soft or hard");
+    }
+    for (std::size_t i = 0; i < c; ++i) {
+      if (m.classes[i] == m.classes[c]) return invalid("class " + std::string(to_string(m.classes[c])) + " listed twice");
+    }
+  }
+  if (m.sv_per_class.size() != k) return invalid("support vector counts: " + std::to_string(m.sv_per_class.size()) + " for " + std::to_string(k) + " classes");
+  std::size_t l = 0;
+  for (std::size_t c = 0; c < k; ++c) {
+    if (m.sv_per_class[c] == 0) return invalid("class " + std::string(to_string(m.classes[c])) + " has no support vector");
+    l += m.sv_per_class[c];
+  }
+  if (l > kMaxSupportVectors) return invalid(std::to_string(l) + " support vectors, more than " + std::to_string(kMaxSupportVectors));
+  if (m.support_vectors.size() != l * d) return invalid("support vectors: " + std::to_string(m.support_vectors.size()) + " values, expected " + std::to_string(l) + " x " + std::to_string(d));
+  if (m.coefficients.size() != (k - 1) * l) return invalid("coefficients: " + std::to_string(m.coefficients.size()) + " values, expected " + std::to_string(k - 1) + " x " + std::to_string(l));
+  if (m.rho.size() != pairs(k)) return invalid("rho: " + std::to_string(m.rho.size()) + " values, expected " + std::to_string(pairs(k)));
+  for (std::size_t i = 0; i < m.support_vectors.size(); ++i) {
+    if (!std::isfinite(m.support_vectors[i])) return invalid("support vector " + std::to_string(i / d) + " feature " + std::to_string(i % d) + " is not finite");
+  }
+  for (std::size_t i = 0; i < m.coefficients.size(); ++i) {
+    if (!std::isfinite(m.coefficients[i])) return invalid("coefficient " + std::to_string(i % l) + " of row " + std::to_string(i / l) + " is not finite");
+  }
+  for (std::size_t p = 0; p < m.rho.size(); ++p) {
+    if (!std::isfinite(m.rho[p])) return invalid("rho " + std::to_string(p) + " is not finite");
+  }
+  if (m.note.size() > kMaxNoteBytes) return invalid("note of " + std::to_string(m.note.size()) + " bytes, more than " + std::to_string(kMaxNoteBytes));
+  return {};
+}
+
+std::vector<std::uint8_t> encode_obstacle_model(const ObstacleModel& m) {
+  std::vector<std::uint8_t> payload;
+  Writer w(payload);
+  w.u8(static_cast<std::uint8_t>(m.kernel));
+  w.u8(static_cast<std::uint8_t>(m.classes.size()));
+  w.u8(static_cast<std::uint8_t>(m.features.size()));
+  w.u8(0);  // reserved
+  w.f64(m.gamma);
+  w.f64(m.cost);
+  w.u32(static_cast<std::uint32_t>(m.sv_count()));
+  w.u32(m.training_rows);
+  w.u32(m.seed);
+  w.f64(m.cv_accuracy);
+  w.u16(static_cast<std::uint16_t>(m.note.size()));
+  w.bytes(m.note);
+  for (const ObstacleKind c : m.classes) w.u8(static_cast<std::uint8_t>(c));
+  for (const std::uint32_t n : m.sv_per_class) w.u32(n);
+  for (const Feature f : m.features) w.u8(static_cast<std::uint8_t>(f));
+  for (const double v : m.offset) w.f64(v);
+  for (const double v : m.scale) w.f64(v);
+  for (const double v : m.support_vectors) w.f64(v);
+  for (const double v : m.coefficients) w.f64(v);
+  for (const double v : m.rho) w.f64(v);
+  std::vector<std::uint8_t> out;
+  out.reserve(kHeaderBytes + payload.size());
+  Writer h(out);
+  for (const std::uint8_t c : kMagic) h.u8(c);
+  h.u32(kObstacleModelFormatVersion);
+  h.u32(static_cast<std::uint32_t>(payload.size()));
+  h.u32(crc32(payload));
+  out.insert(out.end(), payload.begin(), payload.end());
+  return out;
+}
+
+Detailed<ObstacleModel> decode_obstacle_model(std::span<const std::uint8_t> bytes) {
+  if (bytes.size() < kHeaderBytes) {
+    return fail(Error::truncated, "file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
+  }
+  if (std::memcmp(bytes.data(), kMagic, 4) != 0) return fail(Error::parse_error, "not an obstacle model (magic is not FTOB)");
+  Reader h(bytes.subspan(4, kHeaderBytes - 4));
+  const std::uint32_t version = h.u32();
+  const std::uint32_t payload_bytes = h.u32();
+  const std::uint32_t stored_crc = h.u32();
+  if (version != kObstacleModelFormatVersion) {
+    return fail(Error::version_mismatch, "format version " + std::to_string(version) + ", this build reads version " +
+                                             std::to_string(kObstacleModelFormatVersion));
+  }
+  const std::size_t have = bytes.size() - kHeaderBytes;
+  if (have < payload_bytes) {
+    return fail(Error::truncated, "header promises " + std::to_string(payload_bytes) + " payload bytes, file has " + std::to_string(have));
+  }
+  if (have > payload_bytes) return fail(Error::parse_error, std::to_string(have - payload_bytes) + " trailing bytes after the payload");
+  const auto payload = bytes.subspan(kHeaderBytes);
+  const std::uint32_t crc = crc32(payload);
+  if (crc != stored_crc) return fail(Error::checksum_mismatch, "crc mismatch: stored " + hex(stored_crc) + ", computed " + hex(crc));
+
+  Reader r(payload);
+  ObstacleModel m;
+  const std::uint8_t kernel = r.u8();
+  const std::size_t k = r.u8();
+  const std::size_t d = r.u8();
+  const std::uint8_t reserved = r.u8();
+  m.gamma = r.f64();
+  m.cost = r.f64();
+  const std::size_t l = r.u32();
+  m.training_rows = r.u32();
+  m.seed = r.u32();
+  m.cv_accuracy = r.f64();
+  const std::size_t note_bytes = r.u16();
+  m.note = r.str(note_bytes);
+  if (!r.ok()) return fail(Error::truncated, "payload ends inside the model's description");
+  if (kernel != static_cast<std::uint8_t>(KernelKind::linear) && kernel != static_cast<std::uint8_t>(KernelKind::rbf)) {
+    return invalid("unknown kernel " + std::to_string(kernel) + " (0 linear, 2 rbf)");
+  }
+  m.kernel = static_cast<KernelKind>(kernel);
+  if (reserved != 0) return fail(Error::parse_error, "reserved byte is " + std::to_string(reserved) + ", not 0");
+  if (k < 2 || k > kMaxObstacleClasses) return invalid("class count " + std::to_string(k) + " outside 2.." + std::to_string(kMaxObstacleClasses));
+  if (d == 0 || d > kFeatureCount) return invalid("feature count " + std::to_string(d) + " outside 1.." + std::to_string(kFeatureCount));
+  if (l == 0 || l > kMaxSupportVectors) return invalid("support vector count " + std::to_string(l) + " outside 1.." + std::to_string(kMaxSupportVectors));
+  // Everything after the note has a size fixed by k, d and l: check it before reading.
+  const std::size_t rest = k * (1 + 4) + d * (1 + 8 + 8) + 8 * (l * d + (k - 1) * l + pairs(k));
+  if (r.remaining() != rest) {
+    return fail(Error::parse_error, "payload size does not match " + std::to_string(k) + " classes, " + std::to_string(d) +
+                                        " features and " + std::to_string(l) + " support vectors (" +
+                                        std::to_string(r.remaining()) + " bytes left, " + std::to_string(rest) + " expected)");
+  }
+  for (std::size_t c = 0; c < k; ++c) {
+    const std::uint8_t v = r.u8();
+    if (v > static_cast<std::uint8_t>(ObstacleKind::hard)) return invalid("class " + std::to_string(c) + ": unknown kind " + std::to_string(v));
+    m.classes.push_back(static_cast<ObstacleKind>(v));
+  }
+  for (std::size_t c = 0; c < k; ++c) m.sv_per_class.push_back(r.u32());
+  for (std::size_t j = 0; j < d; ++j) {
+    const std::uint8_t f = r.u8();
+    if (f < 1 || f > kFeatureCount) return invalid("feature " + std::to_string(j) + ": number " + std::to_string(f) + " outside 1..23");
+    m.features.push_back(static_cast<Feature>(f));
+  }
+  const auto doubles = [&r](std::vector<double>& v, std::size_t n) {
+    v.resize(n);
+    for (double& x : v) x = r.f64();
+  };
+  doubles(m.offset, d);
+  doubles(m.scale, d);
+  doubles(m.support_vectors, l * d);
+  doubles(m.coefficients, (k - 1) * l);
+  doubles(m.rho, pairs(k));
+  if (!r.ok()) return fail(Error::truncated, "payload ends inside the model");
+  if (auto c = check_obstacle_model(m); !c) return std::unexpected(c.error());
+  return m;
+}
+
+}  // namespace footing::obstacles
