@@ -125,7 +125,112 @@ TEST_CASE("the ground of a sweep is scored against each return's truth, and drop
   CHECK(first[4] == "4");
 }
 
-TEST_CASE("obstacle_metrics.csv leaves the classifier's columns empty and gives the ground fractions") {
+namespace {
+
+// A linear soft/hard model on f22 (height above the sweep's ground): hard above
+// threshold_m, soft below.
+obstacles::ObstacleModel height_model(double threshold_m) {
+  obstacles::ObstacleModel m;
+  m.kernel = obstacles::KernelKind::linear;
+  m.features = {obstacles::Feature::ground_z};
+  m.offset = {0.0};
+  m.scale = {1.0};
+  m.classes = {obstacles::ObstacleKind::soft, obstacles::ObstacleKind::hard};
+  m.sv_per_class = {1, 1};
+  m.support_vectors = {1.0, 1.0};
+  m.coefficients = {-0.5, -0.5};  // w = -1: decision threshold - z, > 0 votes soft
+  m.rho = {-threshold_m};
+  return m;
+}
+
+// Ground as scan_line's, a wall 0.3 m high at 2 m (steps 20..29, hard, object 4), a post
+// 0.3 m high in the near zone, 0.3 m ahead of the robot origin (steps 30..32, hard,
+// object 5), and grass 0.1 m high (steps 45..50, soft, object 0).
+void scene_line(std::uint32_t line, PointCloud& pts, sim::ScanTruth& truth) {
+  truth.first_step = 100;
+  truth.cluster = 1;
+  truth.steps.assign(61, world::SimReturn{});
+  const float x = 1.0F + 0.05F * static_cast<float>(line);
+  for (std::uint16_t s = 0; s < 61; ++s) {
+    const float y = -1.5F + 0.05F * static_cast<float>(s);
+    const bool wall = s >= 20 && s < 30, post = s >= 30 && s < 33, grass = s >= 45 && s <= 50;
+    auto& t = truth.steps[s];
+    t.kind = wall || post ? world::ReturnKind::hard : grass ? world::ReturnKind::soft : world::ReturnKind::ground;
+    t.object = wall ? 4 : post ? 5 : grass ? 0 : -1;
+    Point p;
+    p.x_m = wall ? 2.0F : post ? 0.3F : x;
+    p.y_m = post ? 0.05F * static_cast<float>(s - 30) : y;
+    p.z_m = wall || post ? 0.3F : grass ? 0.1F : 0.0F;
+    p.range_m = std::sqrt(p.x_m * p.x_m + p.y_m * p.y_m);
+    p.scan_index = line;
+    p.step_index = static_cast<std::uint16_t>(100 + s);
+    pts.push_back(p);
+  }
+}
+
+ObstacleMetrics classify_scene(const obstacles::ObstacleModel& model) {
+  const geometry::CameraModel cam = camera();
+  ObstacleMetrics m;
+  ObstacleEvaluation eval("test", cam, Eigen::Isometry3f::Identity(), Eigen::Vector3f(0.0F, 0.0F, 0.38F), nullptr,
+                          m, &model);
+  const Identity poses;
+  eval.on_sweep(0, nullptr);
+  for (std::uint32_t line = 0; line < 20; ++line) {
+    PointCloud pts;
+    pts.reserve(64);
+    sim::ScanTruth truth;
+    scene_line(line, pts, truth);
+    onboard_core::LineResult r;
+    r.points = &pts;
+    eval.add_line(r, &truth, poses);
+  }
+  eval.evaluate();
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("with a model the classifier's columns are filled from the truth, near-zone hard returns counted") {
+  SECTION("a model that tells them apart") {
+    const ObstacleMetrics m = classify_scene(height_model(0.2));
+    REQUIRE(m.classified_run);
+    CHECK(m.soft == 20 * 6);
+    CHECK(m.hard == 20 * 13);
+    CHECK(m.classified_true(1) == m.soft_rejected);
+    CHECK(m.classified_true(2) == m.hard_rejected);
+    CHECK(m.classified[1][1] == m.soft_rejected);
+    CHECK(m.classified[2][2] == m.hard_rejected);
+    CHECK(m.hard_near == 20 * 3);
+    CHECK(m.hard_near_soft_or_free == 0);
+    const auto header = fields(obstacle_metrics_header());
+    const auto row = fields(obstacle_metrics_row("scene", m));
+    REQUIRE(row.size() == header.size());
+    CHECK(row[1] == "1.0000");  // accuracy
+    CHECK(row[2] == "1.0000");  // recall_soft
+    CHECK(row[3] == "1.0000");  // recall_hard
+    CHECK(row[4] == "0.0000");  // hard_as_soft_near
+    const auto col = [&](const std::string& name) {
+      for (std::size_t i = 0; i < header.size(); ++i) {
+        if (header[i] == name) return row[i];
+      }
+      return std::string("missing column ") + name;
+    };
+    CHECK(col("n_hard_near") == "60");
+    CHECK(col("n_hard_near_soft_or_free") == "0");
+    CHECK(col("precision_hard") == "1.0000");
+  }
+  SECTION("a model that calls everything soft reports every near hard return as soft") {
+    const ObstacleMetrics m = classify_scene(height_model(1.0));
+    CHECK(m.recall(2) == Approx(0.0));
+    CHECK(m.recall(1) == Approx(1.0));
+    CHECK(m.hard_as_soft_near() == Approx(1.0));
+    const auto row = fields(obstacle_metrics_row("scene", m));
+    CHECK(row[3] == "0.0000");
+    CHECK(row[4] == "1.0000");
+  }
+}
+
+TEST_CASE("without a model obstacle_metrics.csv leaves the classifier's columns empty and gives the ground fractions") {
   ObstacleMetrics m;
   m.evaluated = true;
   m.ground = 200;

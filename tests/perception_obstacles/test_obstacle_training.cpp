@@ -132,7 +132,9 @@ TEST_CASE("a classifier trained on separable synthetic features classifies held-
     const Confusion c = score_rows(*classifier, test, {});
     CHECK(c.recall(ObstacleKind::soft) > 0.98);
     CHECK(c.recall(ObstacleKind::hard) > 0.98);
-    CHECK(c.precision(ObstacleKind::hard) > 0.98);
+    const ObstacleKind soft_hard[] = {ObstacleKind::soft, ObstacleKind::hard};
+    CHECK(c.precision(ObstacleKind::hard, soft_hard) > 0.98);
+    CHECK(c.accuracy(soft_hard) > 0.98);
 
     // The in-memory decision is LIBSVM's: same decision value (float vs double).
     LibsvmCopy libsvm(*decoded);

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "footing/mapping/terrain_grid.hpp"
+
 namespace footing::bench::hil {
 
 namespace {
@@ -15,6 +17,14 @@ namespace world = sim::world;
 constexpr std::size_t kMaxPoints = 32768;  // GroundConfig's and FeatureConfig's default
 
 obstacles::GroundConfig ground_config() { return obstacles::GroundConfig{}; }
+
+// The gait selector's near band (mapping::ZoneLayout's defaults: 0..0.3 m ahead of the
+// front hips, 0.25 m each side of the body axis), in the sweep's robot frame.
+bool in_near_zone(const Point& p) {
+  static const mapping::ZoneLayout zones{};
+  const float ahead = p.x_m - zones.hip_x_m;
+  return ahead >= zones.band_edges_m[0] && ahead < zones.band_edges_m[1] && std::fabs(p.y_m) <= zones.half_width_m;
+}
 
 obstacles::FeatureConfig feature_config(const Eigen::Vector3f& sensor_origin_m) {
   obstacles::FeatureConfig c;
@@ -30,7 +40,7 @@ obstacles::FeatureConfig feature_config(const Eigen::Vector3f& sensor_origin_m) 
 ObstacleEvaluation::ObstacleEvaluation(std::string scenario, const geometry::CameraModel& camera,
                                        const Eigen::Isometry3f& camera_from_robot,
                                        const Eigen::Vector3f& sensor_origin_m, std::ostream* features,
-                                       ObstacleMetrics& metrics)
+                                       ObstacleMetrics& metrics, const obstacles::ObstacleModel* model)
     : scenario_(std::move(scenario)),
       camera_from_robot_(camera_from_robot),
       features_out_(features),
@@ -38,7 +48,17 @@ ObstacleEvaluation::ObstacleEvaluation(std::string scenario, const geometry::Cam
       ground_(ground_config()),
       projector_(camera, kMaxPoints) {
   m_.evaluated = true;
-  if (features_out_ != nullptr) features_ = std::make_unique<obstacles::PointFeatures>(feature_config(sensor_origin_m));
+  if (model != nullptr) {
+    if (auto c = obstacles::ObstacleClassifier::create(*model)) {
+      classifier_ = std::make_unique<obstacles::ObstacleClassifier>(std::move(*c));
+      predicted_.assign(kMaxPoints, obstacles::ObstacleKind::unknown);
+      margin_.assign(kMaxPoints, 0.0F);
+      m_.classified_run = true;
+    }
+  }
+  if (features_out_ != nullptr || classifier_) {
+    features_ = std::make_unique<obstacles::PointFeatures>(feature_config(sensor_origin_m));
+  }
   cloud_.reserve(kMaxPoints);
   kind_.reserve(kMaxPoints);
   object_.reserve(kMaxPoints);
@@ -149,13 +169,28 @@ void ObstacleEvaluation::evaluate() {
     }
     m_.unlabelled += l == obstacles::GroundLabel::unknown ? 1U : 0U;
   }
-  if (fit && features_ != nullptr) write_features(*fit);
+  bool featured = false;
+  if (fit && features_ != nullptr) featured = compute_features(*fit);
+  if (classifier_) {
+    if (featured) {
+      classify();
+    } else {
+      // No features (refused sweep): nothing is reported hard.
+      for (std::size_t i = 0; i < cloud_.size(); ++i) {
+        if (kind_[i] == world::ReturnKind::hard && in_near_zone(cloud_.at(i))) {
+          ++m_.hard_near;
+          ++m_.hard_near_soft_or_free;
+        }
+      }
+    }
+  }
+  if (featured && features_out_ != nullptr) write_features();
   cloud_.clear();
   kind_.clear();
   object_.clear();
 }
 
-void ObstacleEvaluation::write_features(const obstacles::GroundFit& fit) {
+bool ObstacleEvaluation::compute_features(const obstacles::GroundFit& fit) {
   obstacles::FeatureInput in;
   in.cloud = &cloud_;
   in.ground = ground_.labels();
@@ -169,8 +204,35 @@ void ObstacleEvaluation::write_features(const obstacles::GroundFit& fit) {
       in.pixel_of_point = pixels;
     }
   }
-  const auto summary = features_->compute(in);
+  return features_->compute(in).has_value();
+}
+
+void ObstacleEvaluation::classify() {
+  const auto labels = ground_.labels();
+  const std::span<obstacles::ObstacleKind> kind(predicted_.data(), cloud_.size());
+  const std::span<float> margin(margin_.data(), cloud_.size());
+  const auto summary = classifier_->classify_sweep(*features_, labels, kind, margin);
   if (!summary) return;
+  m_.classify_missing += summary->missing_values;
+  for (std::size_t i = 0; i < cloud_.size(); ++i) {
+    std::size_t t = 0;
+    switch (kind_[i]) {
+      case world::ReturnKind::none: continue;
+      case world::ReturnKind::ground: t = 0; break;
+      case world::ReturnKind::soft: t = 1; break;
+      case world::ReturnKind::hard: t = 2; break;
+    }
+    if (t == 2 && in_near_zone(cloud_.at(i))) {
+      ++m_.hard_near;
+      m_.hard_near_soft_or_free += kind[i] == obstacles::ObstacleKind::hard ? 0U : 1U;
+    }
+    if (labels[i] != obstacles::GroundLabel::obstacle) continue;
+    const auto p = static_cast<std::size_t>(kind[i]);
+    if (p < 3) ++m_.classified[t][p];
+  }
+}
+
+void ObstacleEvaluation::write_features() {
   const auto labels = ground_.labels();
   const auto height = ground_.height_m();
   char buf[64];

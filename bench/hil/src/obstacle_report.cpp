@@ -25,7 +25,9 @@ std::string obstacle_metrics_header() {
   return "scenario,accuracy,recall_soft,recall_hard,hard_as_soft_near,ground_inlier_kept,obstacle_rejected,"
          "soft_rejected,hard_rejected,sweeps,refused,seeded,ransac,points,n_ground,n_ground_kept,n_soft,"
          "n_soft_rejected,n_hard,n_hard_rejected,unlabelled,no_truth,no_point_ground,no_point_soft,"
-         "no_point_hard,over_capacity";
+         "no_point_hard,over_capacity,precision_soft,precision_hard,n_classified_soft,n_soft_as_soft,"
+         "n_soft_as_ground,n_classified_hard,n_hard_as_hard,n_hard_as_ground,n_classified_ground,"
+         "n_ground_as_soft,n_ground_as_hard,n_hard_near,n_hard_near_soft_or_free,classify_missing";
 }
 
 std::string obstacle_metrics_row(const std::string& scenario, const ObstacleMetrics& m) {
@@ -33,9 +35,12 @@ std::string obstacle_metrics_row(const std::string& scenario, const ObstacleMetr
     return n ? static_cast<double>(a) / static_cast<double>(n) : -1.0;
   };
   std::string s = scenario;
-  // accuracy, recall_soft, recall_hard, hard_as_soft_near: the soft/hard classifier's,
-  // which does not exist yet.
-  s += ",,,,";
+  // accuracy, recall_soft, recall_hard, hard_as_soft_near: the soft/hard classifier's
+  // (empty without --obstacle-model).
+  s += "," + fraction(m.soft_hard_accuracy());
+  s += "," + fraction(m.recall(1));
+  s += "," + fraction(m.recall(2));
+  s += "," + fraction(m.hard_as_soft_near());
   s += "," + fraction(m.ground_inlier_kept());
   s += "," + fraction(m.obstacle_rejected());
   s += "," + fraction(frac(m.soft_rejected, m.soft));
@@ -44,6 +49,14 @@ std::string obstacle_metrics_row(const std::string& scenario, const ObstacleMetr
                                 m.soft_rejected, m.hard, m.hard_rejected, m.unlabelled, m.no_truth,
                                 m.no_point_ground, m.no_point_soft, m.no_point_hard, m.over_capacity}) {
     s += "," + std::to_string(n);
+  }
+  // The classifier's precision and counts, appended (empty without a model).
+  s += "," + fraction(m.precision(1));
+  s += "," + fraction(m.precision(2));
+  for (const std::uint64_t n : {m.classified_true(1), m.classified[1][1], m.classified[1][0], m.classified_true(2),
+                                m.classified[2][2], m.classified[2][0], m.classified_true(0), m.classified[0][1],
+                                m.classified[0][2], m.hard_near, m.hard_near_soft_or_free, m.classify_missing}) {
+    s += m.classified_run ? "," + std::to_string(n) : std::string(",");
   }
   return s;
 }

@@ -10,6 +10,8 @@
 #include "footing/bench/hil/bench_run.hpp"
 #include "footing/bench/hil/obstacle_metrics.hpp"
 #include "footing/bench/hil/report.hpp"
+#include "footing/obstacles/obstacle_model.hpp"
+#include "footing/platform/read_file.hpp"
 #include "footing/sim/world/scene.hpp"
 #include "footing/tool/run_tool.hpp"
 
@@ -21,7 +23,7 @@ namespace {
 
 struct Options {
   std::vector<std::string> scenarios, segmenters, classifiers;
-  std::string report_dir, faults, camera, obstacle_features;
+  std::string report_dir, faults, camera, obstacle_features, obstacle_model;
   bool no_figures = false;
   hil::BenchOptions bench;
 };
@@ -76,6 +78,11 @@ void define_options(CLI::App& app, Options& o) {
                  "with its true kind and object, for scenes with vegetation or obstacles (docs/file-formats.md, "
                  "\"Obstacle features CSV\")")
       ->type_name("FILE.csv");
+  app.add_option("--obstacle-model", o.obstacle_model,
+                 "the soft/hard obstacle classifier's model (footing-train-obstacles; docs/file-formats.md, "
+                 "\"Obstacle model file\"): fills obstacle_metrics.csv's accuracy, recall_soft, recall_hard and "
+                 "hard_as_soft_near. Train it on another run (seed, duration or scenarios) than the one it scores")
+      ->type_name("MODEL.fobs");
   app.add_flag("--no-figures", o.no_figures,
                "do not run bench/hil/tools/report_figures.py (matplotlib) at the end: the report keeps the "
                "bench's own quick-look PNGs and the figures' data files");
@@ -127,6 +134,22 @@ int run_bench(const Options& o) {
     opt.obstacle_features = &features;
   }
 
+  obstacles::ObstacleModel obstacle_model;
+  if (!o.obstacle_model.empty()) {
+    auto bytes = platform::read_file(o.obstacle_model, 64U << 20U);
+    if (!bytes) {
+      std::fprintf(stderr, "footing-bench: %s\n", bytes.error().message.c_str());
+      return 1;
+    }
+    auto model = obstacles::decode_obstacle_model(platform::as_bytes(*bytes));
+    if (!model) {
+      std::fprintf(stderr, "footing-bench: %s: %s\n", o.obstacle_model.c_str(), model.error().message.c_str());
+      return 1;
+    }
+    obstacle_model = std::move(*model);
+    opt.obstacle_model = &obstacle_model;
+  }
+
   std::vector<hil::ScenarioResult> results;
   for (const auto& name : scenarios) {
     auto scene = world::load_scenario(name);
@@ -171,6 +194,13 @@ int run_bench(const Options& o) {
           static_cast<unsigned long long>(m.sweeps), static_cast<unsigned long long>(m.refused),
           static_cast<unsigned long long>(m.no_truth), static_cast<unsigned long long>(m.no_point_ground),
           static_cast<unsigned long long>(m.no_point_soft), static_cast<unsigned long long>(m.no_point_hard));
+      if (m.classified_run) {
+        std::printf(
+            "%-10s soft/hard accuracy %.4f  soft recall %.4f precision %.4f  hard recall %.4f precision %.4f  "
+            "near-zone hard %llu, reported soft or free %llu\n",
+            r->scenario.c_str(), m.soft_hard_accuracy(), m.recall(1), m.precision(1), m.recall(2), m.precision(2),
+            static_cast<unsigned long long>(m.hard_near), static_cast<unsigned long long>(m.hard_near_soft_or_free));
+      }
       if (opt.obstacle_features != nullptr) {
         std::printf("%-10s obstacle features: %llu rows, %llu obstacle points without truth left out\n",
                     r->scenario.c_str(), static_cast<unsigned long long>(m.feature_rows),

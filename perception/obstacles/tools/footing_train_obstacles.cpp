@@ -100,8 +100,8 @@ void print_scores(const char* label, const Confusion& c) {
   const ObstacleKind soft_hard[] = {ObstacleKind::soft, ObstacleKind::hard};
   std::printf("  %-14s soft+hard %6zu rows  accuracy %s %%  soft recall %s precision %s  hard recall %s precision %s",
               label, c.total(ObstacleKind::soft) + c.total(ObstacleKind::hard), pct(c.accuracy(soft_hard)).c_str(),
-              pct(c.recall(ObstacleKind::soft)).c_str(), pct(c.precision(ObstacleKind::soft)).c_str(),
-              pct(c.recall(ObstacleKind::hard)).c_str(), pct(c.precision(ObstacleKind::hard)).c_str());
+              pct(c.recall(ObstacleKind::soft)).c_str(), pct(c.precision(ObstacleKind::soft, soft_hard)).c_str(),
+              pct(c.recall(ObstacleKind::hard)).c_str(), pct(c.precision(ObstacleKind::hard, soft_hard)).c_str());
   const auto& g = c.n[0];
   std::printf("  | true ground %zu -> ground %zu soft %zu hard %zu\n", c.total(ObstacleKind::ground), g[0], g[1], g[2]);
 }

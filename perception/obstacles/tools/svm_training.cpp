@@ -246,10 +246,10 @@ double Confusion::recall(ObstacleKind k) const noexcept {
   return t ? static_cast<double>(n[i][i]) / static_cast<double>(t) : -1.0;
 }
 
-double Confusion::precision(ObstacleKind k) const noexcept {
+double Confusion::precision(ObstacleKind k, std::span<const ObstacleKind> among) const noexcept {
   const auto i = static_cast<std::size_t>(k);
   std::size_t predicted = 0;
-  for (const auto& row : n) predicted += row[i];
+  for (const ObstacleKind t : among) predicted += n[static_cast<std::size_t>(t)][i];
   return predicted ? static_cast<double>(n[i][i]) / static_cast<double>(predicted) : -1.0;
 }
 

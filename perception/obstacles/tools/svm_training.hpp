@@ -62,7 +62,9 @@ struct Confusion {
   std::array<std::array<std::size_t, 4>, 3> n{};
   [[nodiscard]] std::size_t total(ObstacleKind truth) const noexcept;
   [[nodiscard]] double recall(ObstacleKind k) const noexcept;     // -1 without such rows
-  [[nodiscard]] double precision(ObstacleKind k) const noexcept;  // -1 when never predicted
+  // Among the rows whose true kind is listed (the bench's: soft and hard; true ground
+  // called obstacle is reported apart); -1 when never predicted.
+  [[nodiscard]] double precision(ObstacleKind k, std::span<const ObstacleKind> among) const noexcept;
   // Correct / rows over the true kinds listed.
   [[nodiscard]] double accuracy(std::span<const ObstacleKind> kinds) const noexcept;
 };

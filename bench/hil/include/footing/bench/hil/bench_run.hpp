@@ -18,6 +18,7 @@
 
 #include "footing/bench/hil/map_metrics.hpp"
 #include "footing/bench/hil/obstacle_metrics.hpp"
+#include "footing/obstacles/obstacle_model.hpp"
 #include "footing/core/detailed_error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/terrain_class.hpp"
@@ -83,6 +84,9 @@ struct BenchOptions {
   // Issue 15 (obstacle_metrics.hpp): where the obstacle points' features go, one row each
   // (--obstacle-features; null: not computed). Scenes with vegetation or obstacles only.
   std::ostream* obstacle_features = nullptr;
+  // Issue 15: the soft/hard classifier's model (--obstacle-model; null: none, the
+  // classifier columns of obstacle_metrics.csv stay empty). Must outlive the run.
+  const obstacles::ObstacleModel* obstacle_model = nullptr;
 };
 
 // One Color segment of a sweep as the likelihood classifier saw it (the per-class

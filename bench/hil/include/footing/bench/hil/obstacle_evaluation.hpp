@@ -1,7 +1,8 @@
 // The ground of each tilt sweep (perception/obstacles' GroundEstimator, as configured by
 // default) against the world's per-return truth (issue 15), and optionally paper 001's
 // per-point features of the estimator's obstacle points written for training
-// (--obstacle-features; docs/file-formats.md, "Obstacle features CSV").
+// (--obstacle-features; docs/file-formats.md, "Obstacle features CSV"), and with a model
+// (--obstacle-model) the soft/hard classifier on those points, scored against the truth.
 //
 // A sweep is the bench's (half a nod): its points, from the pipeline's scan lines, are
 // moved to the robot frame at the sweep's first line's reference time, the estimator runs
@@ -22,6 +23,8 @@
 #include "footing/geometry/tilted_laser.hpp"
 #include "footing/geometry/projection.hpp"
 #include "footing/obstacles/ground_plane.hpp"
+#include "footing/obstacles/obstacle_classifier.hpp"
+#include "footing/obstacles/obstacle_model.hpp"
 #include "footing/obstacles/point_features.hpp"
 #include "footing/onboard_core/terrain_pipeline.hpp"
 #include "footing/sim/devices/world_range_source.hpp"
@@ -31,10 +34,14 @@ namespace footing::bench::hil {
 class ObstacleEvaluation {
  public:
   // features: where the feature rows go (null: none are computed). scenario: their first
-  // column. sensor_origin_m: where the beams start, robot frame (f19). Allocates the estimator's, the features' and the sweep's buffers.
+  // column. sensor_origin_m: where the beams start, robot frame (f19). model: the soft/hard
+  // classifier's (null: none; must pass check_obstacle_model, else it is ignored and the
+  // columns stay empty). Allocates the estimator's, the features', the classifier's and the
+  // sweep's buffers.
   ObstacleEvaluation(std::string scenario, const geometry::CameraModel& camera,
                      const Eigen::Isometry3f& camera_from_robot, const Eigen::Vector3f& sensor_origin_m,
-                     std::ostream* features, ObstacleMetrics& metrics);
+                     std::ostream* features, ObstacleMetrics& metrics,
+                     const obstacles::ObstacleModel* model = nullptr);
 
   // The sweep a scan belongs to: on a new one the previous is evaluated. latest_image
   // (may be null) is the camera image of the new sweep, for the features' colour.
@@ -46,7 +53,9 @@ class ObstacleEvaluation {
   void evaluate();
 
  private:
-  void write_features(const obstacles::GroundFit& fit);
+  bool compute_features(const obstacles::GroundFit& fit);
+  void classify();
+  void write_features();
 
   std::string scenario_;
   const Eigen::Isometry3f camera_from_robot_;
@@ -54,6 +63,9 @@ class ObstacleEvaluation {
   ObstacleMetrics& m_;
   obstacles::GroundEstimator ground_;
   std::unique_ptr<obstacles::PointFeatures> features_;
+  std::unique_ptr<obstacles::ObstacleClassifier> classifier_;
+  std::vector<obstacles::ObstacleKind> predicted_;
+  std::vector<float> margin_;
   geometry::PointProjector projector_;
   PointCloud cloud_;
   std::vector<sim::world::ReturnKind> kind_;
