@@ -13,6 +13,18 @@
 //                                                                           target 4 ms
 //   Features/1       the same for every point (all_points)
 //   Features/2       obstacle points with the paper's exact boxes (BoxSearch::exact)
+//   Classify/0       ObstacleClassifier::classify_sweep (rbf SVM) on the obstacle points'
+//                    features, the features already computed
+//   Classify/1       the same with a linear SVM
+//   Classify/2       features and rbf classification together               target 4 ms
+//
+// The classifiers are trained here with LIBSVM (perception/obstacles/tools) on the other
+// sweep's obstacle points (truth soft/hard from the fixture), on 001's realistic vector
+// without the two ground-plane positions (f1..f19, f22, f23; docs/obstacles.md); the
+// environment variable FOOTING_OBSTACLE_MODEL=FILE.fobs (a footing-train-obstacles model,
+// e.g. trained on the bench's scenarios) replaces the rbf one, so the cost is that model's
+// (its support vectors). Counters: sv (support vectors), accuracy / recall_soft /
+// recall_hard of the timed sweep's obstacle points against the fixture's truth.
 //
 // Every benchmark reports ms (per sweep), vs_lsq = its time / LeastSquaresAll's (measured at
 // start-up of the same run: the machine is shared, ratios are what compare), budget = its
@@ -21,7 +33,7 @@
 // labelled obstacle, obstacle_rejected_above = the same for obstacle returns more than
 // twice the band above the ground (those within the band are ground by definition), and
 // the same three for the baseline (lsq_*). The 4 ms target of the issue is features and
-// classification; there is no classifier yet, so Features is the features alone.
+// classification: Classify/2.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -31,8 +43,18 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <optional>
+
+#include "feature_table.hpp"
 #include "footing/obstacles/ground_plane.hpp"
+#include "footing/obstacles/obstacle_classifier.hpp"
+#include "footing/obstacles/obstacle_model.hpp"
 #include "footing/obstacles/point_features.hpp"
+#include "svm_training.hpp"
 #include "synthetic_sweep.hpp"
 
 using namespace footing;
@@ -247,9 +269,116 @@ void BM_Features(benchmark::State& state) {
                                        : "obstacle points, exact boxes");
 }
 
+// Both sweeps' ground and features (obstacle points, voxel blocks), once.
+struct Featured {
+  GroundEstimator g[2] = {GroundEstimator(GroundConfig{}), GroundEstimator(GroundConfig{})};
+  FeatureInput in[2];
+  std::unique_ptr<PointFeatures> features[2];
+  bool ok = true;
+  Featured() {
+    const auto& f = fixture();
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto fit = g[k].estimate(f.sweeps[k].cloud);
+      if (!fit) {
+        ok = false;
+        return;
+      }
+      in[k].cloud = &f.sweeps[k].cloud;
+      in[k].ground = g[k].labels();
+      in[k].height_m = g[k].height_m();
+      in[k].plane = fit->plane;
+      features[k] = std::make_unique<PointFeatures>(FeatureConfig{});
+      ok = ok && features[k]->compute(in[k]).has_value();
+    }
+  }
+};
+
+const Featured& featured() {
+  static const Featured f;
+  return f;
+}
+
+// An SVM trained with LIBSVM on sweep 1's obstacle points; or FOOTING_OBSTACLE_MODEL's.
+std::optional<ObstacleModel> model(KernelKind kernel) {
+  if (const char* file = std::getenv("FOOTING_OBSTACLE_MODEL"); file != nullptr && kernel == KernelKind::rbf) {
+    std::ifstream in(file, std::ios::binary);
+    const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto m = decode_obstacle_model(bytes);
+    if (!m) return std::nullopt;
+    return *m;
+  }
+  const auto& fx = featured();
+  const auto& sweep = fixture().sweeps[1];
+  tools::FeatureTable table;
+  table.scenarios = {"synthetic"};
+  for (std::size_t i = 0; i < sweep.cloud.size(); ++i) {
+    if (fx.in[1].ground[i] != GroundLabel::obstacle || sweep.truth[i] == SweepTruth::ground) continue;
+    tools::FeatureRow r;
+    r.kind = sweep.truth[i] == SweepTruth::hard ? ObstacleKind::hard : ObstacleKind::soft;
+    for (std::size_t f = 1; f <= kFeatureCount; ++f) r.f[f - 1] = fx.features[1]->feature(static_cast<Feature>(f))[i];
+    table.rows.push_back(r);
+  }
+  tools::TrainingOptions o;
+  o.features = *tools::parse_feature_list("f1,f2,f3,f4,f5,f6,f7,f8,f9,f10,f11,f12,f13,f14,f15,f16,f17,f18,f19,f22,f23");
+  o.kernel = kernel;
+  o.costs = {kernel == KernelKind::rbf ? 10.0 : 1.0};
+  o.folds = 0;
+  tools::TrainingReport report;
+  auto m = tools::train_obstacle_model(table, {}, o, report);
+  if (!m) return std::nullopt;
+  return *m;
+}
+
+void BM_Classify(benchmark::State& state) {
+  const auto& fx = featured();
+  const auto& f = fixture();
+  const KernelKind kernel = state.range(0) == 1 ? KernelKind::linear : KernelKind::rbf;
+  const auto m = fx.ok ? model(kernel) : std::nullopt;
+  if (!m) {
+    state.SkipWithError("no model (training failed or FOOTING_OBSTACLE_MODEL unreadable)");
+    return;
+  }
+  auto classifier = ObstacleClassifier::create(*m);
+  if (!classifier) {
+    state.SkipWithError("model refused");
+    return;
+  }
+  const auto& sweep = f.sweeps[0];
+  std::vector<ObstacleKind> kind(sweep.cloud.size());
+  std::vector<float> margin(sweep.cloud.size());
+  PointFeatures features(FeatureConfig{});
+  const bool with_features = state.range(0) == 2;
+  Timer t{state, with_features ? 4.0 : 0.0};
+  ClassificationSummary summary;
+  for (auto _ : state) {
+    t.start();
+    if (with_features) (void)features.compute(fx.in[0]);
+    const auto s = classifier->classify_sweep(with_features ? features : *fx.features[0], fx.in[0].ground, kind, margin);
+    t.stop();
+    if (s) summary = *s;
+  }
+  std::size_t n[3] = {}, right[3] = {};
+  for (std::size_t i = 0; i < sweep.cloud.size(); ++i) {
+    if (fx.in[0].ground[i] != GroundLabel::obstacle || sweep.truth[i] == SweepTruth::ground) continue;
+    const std::size_t k = sweep.truth[i] == SweepTruth::hard ? 2 : 1;
+    ++n[k];
+    right[k] += static_cast<std::size_t>(kind[i]) == k ? 1U : 0U;
+  }
+  state.counters["classified"] = double(summary.classified);
+  state.counters["sv"] = double(classifier->sv_count());
+  state.counters["accuracy"] = double(right[1] + right[2]) / double(std::max<std::size_t>(n[1] + n[2], 1));
+  state.counters["recall_soft"] = double(right[1]) / double(std::max<std::size_t>(n[1], 1));
+  state.counters["recall_hard"] = double(right[2]) / double(std::max<std::size_t>(n[2], 1));
+  state.SetLabel(state.range(0) == 1   ? "linear SVM"
+                 : with_features       ? "features + rbf SVM"
+                 : std::getenv("FOOTING_OBSTACLE_MODEL") != nullptr ? "rbf SVM (FOOTING_OBSTACLE_MODEL)"
+                                                                    : "rbf SVM");
+}
+
 }  // namespace
 
 BENCHMARK(BM_LeastSquaresAll)->Unit(benchmark::kMillisecond)->MinTime(0.3);
 BENCHMARK(BM_Ground)->Arg(1)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_Features)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_Classify)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK_MAIN();

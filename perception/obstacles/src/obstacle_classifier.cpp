@@ -35,15 +35,18 @@ Result<ObstacleClassifier> ObstacleClassifier::create(const ObstacleModel& m) {
     for (std::size_t j = i + 1; j < k; ++j) c.rho_.push_back(static_cast<float>(m.rho[c.rho_.size()]));
   }
   if (m.kernel == KernelKind::rbf) {
-    c.sv_by_feature_.assign(d, Eigen::ArrayXf(static_cast<Eigen::Index>(l)));
-    for (std::size_t j = 0; j < d; ++j) {
-      for (std::size_t i = 0; i < l; ++i) c.sv_by_feature_[j][static_cast<Eigen::Index>(i)] = static_cast<float>(sv(i, j));
+    c.sv_.resize(static_cast<Eigen::Index>(l), static_cast<Eigen::Index>(d));
+    for (std::size_t i = 0; i < l; ++i) {
+      for (std::size_t j = 0; j < d; ++j) {
+        c.sv_(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = static_cast<float>(sv(i, j));
+      }
     }
+    c.sv_norm2_ = c.sv_.rowwise().squaredNorm().array();
     c.coef_.assign(k - 1, Eigen::ArrayXf(static_cast<Eigen::Index>(l)));
     for (std::size_t r = 0; r + 1 < k; ++r) {
       for (std::size_t i = 0; i < l; ++i) c.coef_[r][static_cast<Eigen::Index>(i)] = static_cast<float>(coef(r, i));
     }
-    c.dist2_.resize(static_cast<Eigen::Index>(l));
+    c.dot_.resize(static_cast<Eigen::Index>(l));
     c.kernel_values_.resize(static_cast<Eigen::Index>(l));
   } else {
     // w_ij = sum over class i's SVs of coef[j-1] sv + over class j's of coef[i] sv, in double.
@@ -81,9 +84,10 @@ ObstacleDecision ObstacleClassifier::classify(std::span<const float> x, std::siz
     }
   }
   if (kernel_ == KernelKind::rbf) {
-    dist2_.setZero();
-    for (std::size_t j = 0; j < d; ++j) dist2_ += (sv_by_feature_[j] - x_[static_cast<Eigen::Index>(j)]).square();
-    kernel_values_ = (dist2_ * -gamma_).exp();
+    dot_.noalias() = sv_ * x_;
+    const float x2 = x_.squaredNorm();
+    // max(0, .): rounding may leave a tiny negative distance next to a support vector.
+    kernel_values_ = ((sv_norm2_ - 2.0F * dot_.array() + x2).max(0.0F) * -gamma_).exp();
   }
   std::size_t p = 0;
   for (std::size_t i = 0; i < k; ++i) {

@@ -36,6 +36,7 @@ struct Options {
   std::uint32_t seed = 1;
   int folds = 5;
   std::vector<std::string> train_scenarios, test_scenarios;
+  bool balance = false;
   bool verbose = false;
 };
 
@@ -66,6 +67,8 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--per-class", o.per_class, "training rows drawn per class at random (0: all)")
       ->type_name("N")
       ->capture_default_str();
+  app.add_flag("--balance-scenarios", o.balance,
+               "split each class's --per-class draw evenly over the scenarios that have rows of it");
   app.add_option("--seed", o.seed, "seed of the draw and of LIBSVM's cross-validation folds")
       ->type_name("N")
       ->capture_default_str();
@@ -116,6 +119,7 @@ int train(const Options& o) {
   t.costs = o.costs;
   t.gammas = o.gammas;
   t.per_class = o.per_class;
+  t.balance_scenarios = o.balance;
   t.seed = o.seed;
   t.folds = o.folds;
   t.verbose = o.verbose;

@@ -92,15 +92,29 @@ Detailed<ObstacleModel> train_obstacle_model(const FeatureTable& table, std::spa
     auto& v = by_class[c];
     report.available.push_back(v.size());
     if (v.empty()) return fail(Error::invalid_argument, "no training row of class " + std::string(to_string(o.classes[c])));
-    if (o.per_class > 0 && v.size() > o.per_class) {
-      // Partial Fisher-Yates with the seeded engine: the first per_class are the draw.
-      for (std::size_t i = 0; i < o.per_class; ++i) {
-        const std::size_t j = i + static_cast<std::size_t>(rng() % (v.size() - i));
-        std::swap(v[i], v[j]);
+    // Partial Fisher-Yates with the seeded engine: the first n of w are the draw.
+    const auto draw = [&rng](std::vector<std::size_t>& w, std::size_t n) {
+      if (n == 0 || w.size() <= n) return;
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t j = i + static_cast<std::size_t>(rng() % (w.size() - i));
+        std::swap(w[i], w[j]);
       }
-      v.resize(o.per_class);
-      std::sort(v.begin(), v.end());
+      w.resize(n);
+    };
+    if (o.balance_scenarios && o.per_class > 0) {
+      std::vector<std::vector<std::size_t>> by_scenario(table.scenarios.size());
+      for (const std::size_t r : v) by_scenario[table.rows[r].scenario].push_back(r);
+      std::size_t with_rows = 0;
+      for (const auto& w : by_scenario) with_rows += w.empty() ? 0U : 1U;
+      v.clear();
+      for (auto& w : by_scenario) {
+        draw(w, (o.per_class + with_rows - 1) / with_rows);
+        v.insert(v.end(), w.begin(), w.end());
+      }
+    } else {
+      draw(v, o.per_class);
     }
+    std::sort(v.begin(), v.end());
     report.used.push_back(v.size());
     drawn.insert(drawn.end(), v.begin(), v.end());  // class by class: LIBSVM's label order
   }

@@ -29,6 +29,10 @@ struct TrainingOptions {
   std::vector<double> costs{10.0};
   std::vector<double> gammas{0.0};
   std::size_t per_class = 4000;  // rows drawn per class at random (seeded); 0: all
+  // Split each class's draw evenly over the scenarios that have rows of it (a scenario
+  // with fewer gives all it has), so that a scene with few returns of a class (a rock
+  // hidden in grass) is not drowned by the others.
+  bool balance_scenarios = false;
   std::uint32_t seed = 1;
   int folds = 5;                 // cross-validation folds; < 2: none
   double cache_mb = 200.0;

@@ -10,8 +10,9 @@
 // took part in: 0 on the boundary, larger further from it (a confidence, not a
 // probability).
 //
-// rbf: K = exp(-gamma |sv - x|^2), computed in float over the support vectors (Eigen
-// arrays), O(support vectors x features) per point. linear: each pair's weights
+// rbf: K = exp(-gamma |sv - x|^2) with |sv - x|^2 = |sv|^2 - 2 sv . x + |x|^2 (|sv|^2 kept
+// from construction, sv . x one matrix-vector product over all support vectors), in float
+// (Eigen), O(support vectors x features) per point. linear: each pair's weights
 // w = sum coef sv are summed at construction, so a point costs O(pairs x features).
 //
 // Real-time contract: the constructor allocates (start-up); classify() and
@@ -75,11 +76,13 @@ class ObstacleClassifier {
   std::vector<ObstacleKind> classes_;
   std::vector<std::size_t> start_, count_;  // per class: its first support vector, how many
   std::size_t sv_count_ = 0;
-  // rbf: support vectors feature-major (one array of sv_count per feature), the
-  // coefficient rows, and the scratch arrays.
-  std::vector<Eigen::ArrayXf> sv_by_feature_;
+  // rbf: the support vectors (sv_count x features), their squared norms, the coefficient
+  // rows, and the scratch vectors.
+  Eigen::MatrixXf sv_;
+  Eigen::ArrayXf sv_norm2_;
   std::vector<Eigen::ArrayXf> coef_;
-  Eigen::ArrayXf dist2_, kernel_values_;
+  Eigen::VectorXf dot_;
+  Eigen::ArrayXf kernel_values_;
   // linear: per pair its weights (features) and rho.
   std::vector<Eigen::VectorXf> weights_;
   std::vector<float> rho_;
