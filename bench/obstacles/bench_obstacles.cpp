@@ -22,8 +22,9 @@
 // sweep's obstacle points (truth soft/hard from the fixture), on 001's realistic vector
 // without the two ground-plane positions (f1..f19, f22, f23; docs/obstacles.md); the
 // environment variable FOOTING_OBSTACLE_MODEL=FILE.fobs (a footing-train-obstacles model,
-// e.g. trained on the bench's scenarios) replaces the rbf one, so the cost is that model's
-// (its support vectors). Counters: sv (support vectors), accuracy / recall_soft /
+// e.g. trained on the bench's scenarios, of either kernel) replaces the rbf one of
+// Classify/0 and /2, so the cost is that model's (its support vectors; its accuracy on
+// this fixture, which is not the simulator and has no colour, says little). Counters: sv (support vectors), accuracy / recall_soft /
 // recall_hard of the timed sweep's obstacle points against the fixture's truth.
 //
 // Every benchmark reports ms (per sweep), vs_lsq = its time / LeastSquaresAll's (measured at
@@ -48,6 +49,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "feature_table.hpp"
 #include "footing/obstacles/ground_plane.hpp"
@@ -369,10 +371,13 @@ void BM_Classify(benchmark::State& state) {
   state.counters["accuracy"] = double(right[1] + right[2]) / double(std::max<std::size_t>(n[1] + n[2], 1));
   state.counters["recall_soft"] = double(right[1]) / double(std::max<std::size_t>(n[1], 1));
   state.counters["recall_hard"] = double(right[2]) / double(std::max<std::size_t>(n[2], 1));
-  state.SetLabel(state.range(0) == 1   ? "linear SVM"
-                 : with_features       ? "features + rbf SVM"
-                 : std::getenv("FOOTING_OBSTACLE_MODEL") != nullptr ? "rbf SVM (FOOTING_OBSTACLE_MODEL)"
-                                                                    : "rbf SVM");
+  const bool from_file = state.range(0) != 1 && std::getenv("FOOTING_OBSTACLE_MODEL") != nullptr;
+  std::string label = state.range(0) == 1 ? "linear SVM" : with_features ? "features + rbf SVM" : "rbf SVM";
+  if (from_file) {
+    label = std::string(with_features ? "features + " : "") + "FOOTING_OBSTACLE_MODEL (" +
+            (m->kernel == KernelKind::rbf ? "rbf" : "linear") + ")";
+  }
+  state.SetLabel(label);
 }
 
 }  // namespace
