@@ -1,5 +1,6 @@
 // footing-train-obstacles: bench obstacle feature files -> soft/hard obstacle model file
 // (LIBSVM, paper 001), with cross-validated and held-out figures.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -38,6 +39,7 @@ struct Options {
   std::vector<std::string> train_scenarios, test_scenarios;
   bool balance = false;
   bool verbose = false;
+  std::size_t select = 0;
 };
 
 void define_options(CLI::App& app, Options& o) {
@@ -82,6 +84,12 @@ void define_options(CLI::App& app, Options& o) {
       ->type_name("NAME,...")
       ->delimiter(',');
   app.add_flag("--verbose", o.verbose, "LIBSVM's own progress output");
+  app.add_option("--select", o.select,
+                 "paper 001's feature selection over the --features-used candidates, scored by the held-out "
+                 "soft+hard accuracy on --test (required): every single feature, pair and triple, then greedy "
+                 "growth from the best triple up to N features; prints the best of each size (the model written is "
+                 "the final vector's). Uses --cost/--gamma's first values and no cross-validation")
+      ->type_name("N");
 }
 
 bool listed(const std::vector<std::string>& names, const std::string& s) {
@@ -107,6 +115,73 @@ void print_scores(const char* label, const Confusion& c) {
               pct(c.recall(ObstacleKind::hard)).c_str(), pct(c.precision(ObstacleKind::hard, soft_hard)).c_str());
   const auto& g = c.n[0];
   std::printf("  | true ground %zu -> ground %zu soft %zu hard %zu\n", c.total(ObstacleKind::ground), g[0], g[1], g[2]);
+}
+
+// Held-out soft+hard accuracy of a model trained on `features`; -1 when training fails.
+double held_out(const FeatureTable& table, const std::vector<std::size_t>& rows, TrainingOptions t,
+                const std::vector<Feature>& features, const FeatureTable& test, const std::vector<std::size_t>& test_rows) {
+  t.features = features;
+  t.folds = 0;
+  t.costs.resize(1);
+  t.gammas.resize(1);
+  TrainingReport report;
+  auto model = train_obstacle_model(table, rows, t, report);
+  if (!model) return -1.0;
+  auto c = ObstacleClassifier::create(*model);
+  if (!c) return -1.0;
+  const Confusion conf = score_rows(*c, test, test_rows);
+  const ObstacleKind soft_hard[] = {ObstacleKind::soft, ObstacleKind::hard};
+  return conf.accuracy(soft_hard);
+}
+
+// Paper 001's selection (its Table II): all singles, pairs and triples of the candidates,
+// then greedy growth from the best triple. Returns the final vector.
+std::vector<Feature> select_features(const FeatureTable& table, const std::vector<std::size_t>& rows,
+                                     const TrainingOptions& t, const FeatureTable& test,
+                                     const std::vector<std::size_t>& test_rows, std::size_t up_to) {
+  const std::vector<Feature>& pool = t.features;
+  const std::size_t n = pool.size();
+  struct Scored {
+    double accuracy;
+    std::vector<Feature> f;
+  };
+  std::vector<Feature> best_vector;
+  const auto report = [](const char* what, std::vector<Scored>& all) {
+    std::sort(all.begin(), all.end(), [](const Scored& a, const Scored& b) { return a.accuracy > b.accuracy; });
+    std::printf("%s (%zu tried), best 5 by held-out soft+hard accuracy:\n", what, all.size());
+    for (std::size_t i = 0; i < std::min<std::size_t>(5, all.size()); ++i) {
+      std::printf("  %-40s %s %%\n", feature_list(all[i].f).c_str(), pct(all[i].accuracy).c_str());
+    }
+    std::fflush(stdout);
+  };
+  for (std::size_t size = 1; size <= std::min<std::size_t>(3, std::min(n, up_to)); ++size) {
+    std::vector<Scored> all;
+    for (std::size_t a = 0; a < n; ++a) {
+      for (std::size_t b = size >= 2 ? a + 1 : n; b < (size >= 2 ? n : n + 1); ++b) {
+        for (std::size_t c = size >= 3 ? b + 1 : n; c < (size >= 3 ? n : n + 1); ++c) {
+          std::vector<Feature> f{pool[a]};
+          if (size >= 2) f.push_back(pool[b]);
+          if (size >= 3) f.push_back(pool[c]);
+          all.push_back({held_out(table, rows, t, f, test, test_rows), f});
+        }
+      }
+    }
+    report(size == 1 ? "single features" : size == 2 ? "pairs" : "triples", all);
+    best_vector = all.front().f;
+  }
+  while (best_vector.size() < std::min(n, up_to)) {
+    std::vector<Scored> all;
+    for (const Feature f : pool) {
+      if (std::find(best_vector.begin(), best_vector.end(), f) != best_vector.end()) continue;
+      auto v = best_vector;
+      v.push_back(f);
+      all.push_back({held_out(table, rows, t, v, test, test_rows), v});
+    }
+    const std::string what = "greedy, " + std::to_string(best_vector.size() + 1) + " features";
+    report(what.c_str(), all);
+    best_vector = all.front().f;
+  }
+  return best_vector;
 }
 
 int train(const Options& o) {
@@ -152,6 +227,22 @@ int train(const Options& o) {
   if (rows.empty()) {
     std::fprintf(stderr, "footing-train-obstacles: no training row (check --train-scenarios)\n");
     return 1;
+  }
+  if (o.select > 0) {
+    if (o.test.empty()) throw tool::UsageError("--select needs --test (held-out feature files)");
+    FeatureTable test;
+    for (const auto& f : o.test) {
+      if (auto l = load_feature_table(f, test); !l) {
+        std::fprintf(stderr, "footing-train-obstacles: %s\n", l.error().message.c_str());
+        return 1;
+      }
+    }
+    std::vector<std::size_t> test_rows;
+    for (std::size_t r = 0; r < test.rows.size(); ++r) {
+      if (listed(o.test_scenarios, test.scenarios[test.rows[r].scenario])) test_rows.push_back(r);
+    }
+    t.features = select_features(table, rows, t, test, test_rows, o.select);
+    std::printf("selected %s\n", feature_list(t.features).c_str());
   }
   TrainingReport report;
   auto model = train_obstacle_model(table, rows, t, report);
