@@ -40,6 +40,7 @@ struct Options {
   bool balance = false;
   bool verbose = false;
   std::size_t select = 0;
+  std::size_t exhaustive = 3;
 };
 
 void define_options(CLI::App& app, Options& o) {
@@ -86,10 +87,15 @@ void define_options(CLI::App& app, Options& o) {
   app.add_flag("--verbose", o.verbose, "LIBSVM's own progress output");
   app.add_option("--select", o.select,
                  "paper 001's feature selection over the --features-used candidates, scored by the held-out "
-                 "soft+hard accuracy on --test (required): every single feature, pair and triple, then greedy "
-                 "growth from the best triple up to N features; prints the best of each size (the model written is "
+                 "soft+hard accuracy on --test (required): every single feature, pair and triple "
+                 "(--select-exhaustive), then greedy growth from the best up to N features; prints the best of each size (the model written is "
                  "the final vector's). Uses --cost/--gamma's first values and no cross-validation")
       ->type_name("N");
+  app.add_option("--select-exhaustive", o.exhaustive,
+                 "--select tries every vector of up to K features (1..3; 3: 1,771 triples of 23), then grows greedily")
+      ->type_name("K")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{3}))
+      ->capture_default_str();
 }
 
 bool listed(const std::vector<std::string>& names, const std::string& s) {
@@ -134,11 +140,12 @@ double held_out(const FeatureTable& table, const std::vector<std::size_t>& rows,
   return conf.accuracy(soft_hard);
 }
 
-// Paper 001's selection (its Table II): all singles, pairs and triples of the candidates,
-// then greedy growth from the best triple. Returns the final vector.
+// Paper 001's selection (its Table II): all singles, pairs and triples of the candidates
+// (up to `exhaustive` features), then greedy growth from the best. Returns the final vector.
 std::vector<Feature> select_features(const FeatureTable& table, const std::vector<std::size_t>& rows,
                                      const TrainingOptions& t, const FeatureTable& test,
-                                     const std::vector<std::size_t>& test_rows, std::size_t up_to) {
+                                     const std::vector<std::size_t>& test_rows, std::size_t up_to,
+                                     std::size_t exhaustive) {
   const std::vector<Feature>& pool = t.features;
   const std::size_t n = pool.size();
   struct Scored {
@@ -154,7 +161,7 @@ std::vector<Feature> select_features(const FeatureTable& table, const std::vecto
     }
     std::fflush(stdout);
   };
-  for (std::size_t size = 1; size <= std::min<std::size_t>(3, std::min(n, up_to)); ++size) {
+  for (std::size_t size = 1; size <= std::min(exhaustive, std::min(n, up_to)); ++size) {
     std::vector<Scored> all;
     for (std::size_t a = 0; a < n; ++a) {
       for (std::size_t b = size >= 2 ? a + 1 : n; b < (size >= 2 ? n : n + 1); ++b) {
@@ -241,7 +248,7 @@ int train(const Options& o) {
     for (std::size_t r = 0; r < test.rows.size(); ++r) {
       if (listed(o.test_scenarios, test.scenarios[test.rows[r].scenario])) test_rows.push_back(r);
     }
-    t.features = select_features(table, rows, t, test, test_rows, o.select);
+    t.features = select_features(table, rows, t, test, test_rows, o.select, o.exhaustive);
     std::printf("selected %s\n", feature_list(t.features).c_str());
   }
   TrainingReport report;
