@@ -204,3 +204,25 @@ TEST_CASE("the bench's feature file is read by column name, errors name the line
   CHECK_FALSE(parse_feature_list("f10,f24"));
   CHECK_FALSE(parse_feature_list("f10,f10"));
 }
+
+TEST_CASE("--balance-scenarios splits each class's draw over the scenarios") {
+  FeatureTable t = synthetic(5, 200);  // scenario 0: 200 soft, 200 hard
+  FeatureTable small = synthetic(6, 20);
+  t.scenarios.push_back("small");
+  for (FeatureRow r : small.rows) {
+    r.scenario = 1;  // 20 soft, 20 hard
+    t.rows.push_back(r);
+  }
+  TrainingOptions o = options(KernelKind::linear);
+  o.costs = {1.0};
+  o.folds = 0;
+  o.per_class = 100;
+  TrainingReport report;
+  REQUIRE(train_obstacle_model(t, {}, o, report));
+  CHECK(report.used == std::vector<std::size_t>{100, 100});  // a draw over both: mostly scenario 0
+  o.balance_scenarios = true;
+  REQUIRE(train_obstacle_model(t, {}, o, report));
+  // 50 each, the small scenario has 20: 70 per class.
+  CHECK(report.used == std::vector<std::size_t>{70, 70});
+  CHECK(report.available == std::vector<std::size_t>{220, 220});
+}
