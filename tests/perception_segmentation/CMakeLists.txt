@@ -1,4 +1,4 @@
-footing_add_test(segmentation SOURCES test_felzenszwalb.cpp test_felzenszwalb_scale.cpp test_felzenszwalb_bands.cpp
+footing_add_test(segmentation SOURCES test_felzenszwalb.cpp test_felzenszwalb_scale.cpp test_felzenszwalb_bands.cpp test_felzenszwalb_threads.cpp
   test_point_segmenters.cpp
   LIBS footing::perception_segmentation)
 

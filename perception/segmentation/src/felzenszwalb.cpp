@@ -1,6 +1,7 @@
 #include "footing/segmentation/felzenszwalb.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 
@@ -105,8 +106,10 @@ constexpr std::size_t kSmallBucket = 64;            // elements; below this inse
 // keep the generation order and the output is deterministic. Per row: the quanta of each
 // direction in a plain loop the compiler vectorises, then interleaved in code order.
 // row_quanta: 4*w elements.
+// Neighbours outside rows [lo, hi) count as outside the image (a band's own edges: lo =
+// y0, hi = y1; the whole image's rows [y0, y1) on one of several threads: lo = 0, hi = h).
 void quantise_rows(const float* r_plane, const float* g_plane, const float* b_plane, int w, int y0, int y1,
-                   std::uint32_t* row_quanta, std::uint32_t* quanta, std::uint32_t* high_end) noexcept {
+                   int lo, int hi, std::uint32_t* row_quanta, std::uint32_t* quanta, std::uint32_t* high_end) noexcept {
   const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
   std::uint32_t* row_q[kDirections];
   for (std::size_t d = 0; d < kDirections; ++d) row_q[d] = row_quanta + d * as_index(w);
@@ -126,9 +129,9 @@ void quantise_rows(const float* r_plane, const float* g_plane, const float* b_pl
   for (int y = y0; y < y1; ++y) {
     const std::size_t row = as_index(y) * as_index(w);
     quantise_row(row, 0, w - 1);
-    quantise_row(row, 1, y + 1 < y1 ? w : 0);
-    quantise_row(row, 2, y + 1 < y1 ? w - 1 : 0);
-    quantise_row(row, 3, y > y0 ? w - 1 : 0);
+    quantise_row(row, 1, y + 1 < hi ? w : 0);
+    quantise_row(row, 2, y + 1 < hi ? w - 1 : 0);
+    quantise_row(row, 3, y > lo ? w - 1 : 0);
     std::uint32_t* __restrict dst = quanta + kDirections * (row - as_index(y0) * as_index(w));
     for (std::size_t x = 0; x < as_index(w); ++x) {
       for (std::size_t d = 0; d < kDirections; ++d) {
@@ -160,14 +163,28 @@ struct EdgeSort {
   void run(const std::uint32_t* quanta, std::size_t codes, std::uint32_t* high_end, std::uint32_t* low_count,
            Element* scratch, Element* sorted) const noexcept {
     exclusive_prefix(high_end, kRadixHighBuckets + 1);
-    for (std::size_t i = 0; i < codes; ++i) {
+    scatter(quanta, 0, codes, high_end, scratch);
+    // high_end[h] now is the end of bucket h; kNoEdge codes (the last bucket) stay unsorted.
+    sort_buckets(scratch, high_end, 0, kRadixHighBuckets, low_count, sorted);
+  }
+
+  // The first pass for codes [begin, end): each to position next[its high digit]++.
+  // Splitting the codes into ranges, each with its own positions (those of the ranges
+  // before it come first in every bucket), gives the same scratch[] as one pass.
+  void scatter(const std::uint32_t* quanta, std::size_t begin, std::size_t end, std::uint32_t* next,
+               Element* scratch) const noexcept {
+    for (std::size_t i = begin; i < end; ++i) {
       const std::uint32_t q = quanta[i];
-      scratch[high_end[q >> kRadixLowBits]++] =
+      scratch[next[q >> kRadixLowBits]++] =
           (static_cast<Element>(q & (kRadixLowBuckets - 1)) << code_bits) | static_cast<Element>(i);
     }
-    // high_end[h] now is the end of bucket h; kNoEdge codes (the last bucket) stay unsorted.
-    std::size_t begin = 0;
-    for (std::size_t high = 0; high < kRadixHighBuckets; ++high) {
+  }
+
+  // The second pass for buckets [first, last); high_end[h] is the end of bucket h.
+  void sort_buckets(const Element* scratch, const std::uint32_t* high_end, std::size_t first, std::size_t last,
+                    std::uint32_t* low_count, Element* sorted) const noexcept {
+    std::size_t begin = first == 0 ? 0 : high_end[first - 1];
+    for (std::size_t high = first; high < last; ++high) {
       const std::size_t end = high_end[high];
       sort_bucket(scratch + begin, end - begin, low_count, sorted + begin);
       begin = end;
@@ -236,9 +253,17 @@ inline std::int32_t walk_two(Node* node, std::int32_t x) noexcept {
 // Branch-free merging (stores that write back unchanged values, or go to a dummy node,
 // when an edge does not merge) was 3 to 10% slower: every edge then stores to its roots
 // and later loads wait on those stores.
-template <typename Element>
+//
+// ensure(pos) is called before the loop reads sorted[pos - 1] (once per bucket, with pos
+// growing): it returns once sorted[0, pos) is in place (a no-op when the whole sort is
+// done; sort_and_merge_on_tasks sorts the buckets while this loop runs).
+struct SortDone {
+  void operator()(std::size_t /*pos*/) const noexcept {}
+};
+
+template <typename Element, typename Ensure = SortDone>
 std::size_t merge_in_order(const Element* sorted, const std::uint32_t* high_end, const std::ptrdiff_t* offset,
-                           float k, Node* node, std::uint32_t* rejected) noexcept {
+                           float k, Node* node, std::uint32_t* rejected, Ensure&& ensure = SortDone{}) noexcept {
   constexpr std::size_t kAhead = 4;  // edges; 2, 8 and 12 measured slower
   constexpr Element mask = EdgeSort<Element>::code_mask;
   std::size_t rejected_count = 0;
@@ -251,11 +276,13 @@ std::size_t merge_in_order(const Element* sorted, const std::uint32_t* high_end,
     ahead_a[j % kAhead] = walk_two(node, p);
     ahead_b[j % kAhead] = walk_two(node, static_cast<std::int32_t>(p + offset[code % kDirections]));
   };
+  ensure(std::min(kPrefetchDistance + 1, edge_count));
   for (std::size_t j = 0; j < std::min(kAhead, edge_count); ++j) speculate(j);
   // Edges come in weight order, so their pixels are scattered over the image.
   std::size_t i = 0;
   for (std::uint32_t high = 0; high < kRadixHighBuckets; ++high) {
     const std::uint32_t high_bits = high << kRadixLowBits;
+    ensure(std::min(high_end[high] + kPrefetchDistance, edge_count));  // the lookups ahead read that far
     for (const std::size_t end = high_end[high]; i < end; ++i) {
       if (i + kPrefetchDistance < edge_count) {
         const auto far = static_cast<std::uint32_t>(sorted[i + kPrefetchDistance] & mask);
@@ -325,10 +352,10 @@ void number_components(Node* node, int w, int h, SegmentLabels& out) noexcept {
 
 }  // namespace
 
-FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height, int max_bands, ParallelRunner* runner)
+FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height, int max_tasks, ParallelRunner* runner)
     : max_width_(std::max(max_width, 1)),
       max_height_(std::max(max_height, 1)),
-      max_bands_(std::clamp(max_bands, 1, kMaxBands)),
+      max_tasks_(std::clamp(max_tasks, 1, kMaxBands)),
       runner_(runner) {
   const auto n = as_index(max_width_) * as_index(max_height_);
   const std::size_t codes = kDirections * n;
@@ -344,14 +371,15 @@ FelzenszwalbSegmenter::FelzenszwalbSegmenter(int max_width, int max_height, int 
   }
   row_quanta_.resize(kDirections * as_index(max_width_));
   node_.resize(n);
-  if (max_bands_ > 1) {
-    const auto bands = as_index(max_bands_);
+  if (max_tasks_ > 1) {
+    const auto bands = as_index(max_tasks_);
     const std::size_t row_buffer = as_index(max_width_) + 2 * detail::kMaxKernelTaps;
     band_tmp_.resize(3 * n + bands * row_buffer);
     band_row_quanta_.resize(bands * kDirections * as_index(max_width_));
     band_histogram_.resize(bands * (kRadixLowBuckets + kRadixHighBuckets + 1));
     seam_edges_.resize((bands - 1) * 3 * as_index(max_width_));
     seam_rejected_.resize(seam_edges_.size());
+    bucket_ready_ = std::make_unique<std::atomic<std::uint32_t>[]>(kRadixHighBuckets + 1);
   }
   half_image_.resize((max_width_ + 1) / 2, (max_height_ + 1) / 2);
   half_labels_.label.reserve(as_index(half_image_.width) * as_index(half_image_.height));
@@ -369,6 +397,7 @@ Status FelzenszwalbSegmenter::validate(const FelzenszwalbParams& p) noexcept {
   if (p.min_size < 0) return fail(Error::invalid_argument);
   if (p.scale != 1.0F && p.scale != 0.5F) return fail(Error::invalid_argument);
   if (p.bands < 1 || p.bands > kMaxBands) return fail(Error::invalid_argument);
+  if (p.threads < 1 || p.threads > kMaxBands) return fail(Error::invalid_argument);
   return ok();
 }
 
@@ -379,7 +408,8 @@ Status FelzenszwalbSegmenter::segment(const ImageRgb8& image, const Felzenszwalb
       image.data.size() < image.stride_bytes * as_index(image.height)) {
     return fail(Error::invalid_argument);
   }
-  if (image.width > max_width_ || image.height > max_height_ || params.bands > max_bands_) {
+  if (image.width > max_width_ || image.height > max_height_ || params.bands > max_tasks_ ||
+      params.threads > max_tasks_) {
     return fail(Error::capacity_exceeded);
   }
   if (params.scale == 1.0F) return segment_full(image, params, out);
@@ -431,47 +461,53 @@ Status FelzenszwalbSegmenter::segment_full(const ImageRgb8& image, const Felzens
   const std::size_t n = as_index(w) * as_index(h);
   if (out.label.capacity() < n) return fail(Error::capacity_exceeded);
   if (params.bands > 1 && h >= 2) return segment_bands(image, params, out);
+  const int tasks = std::min(params.threads, h);
 
-  // 1. Smooth each channel into its own plane.
-  const detail::GaussianKernel kernel = detail::make_gaussian_kernel(params.sigma);
-  float* row_buffer = tmp_.data() + n;
-  float* r_plane = smooth_.data();
-  float* g_plane = r_plane + n;
-  float* b_plane = g_plane + n;
-  detail::smooth_channel(image, 0, kernel, row_buffer, tmp_.data(), r_plane);
-  detail::smooth_channel(image, 1, kernel, row_buffer, tmp_.data(), g_plane);
-  detail::smooth_channel(image, 2, kernel, row_buffer, tmp_.data(), b_plane);
-
-  // 2. Quantised weight of every edge in code order (code = pixel*4 + direction), kNoEdge
-  // where the neighbour is outside the image, and the histogram of the high radix digit.
-  // Generated in code order, so after a stable sort equal quanta keep the generation
-  // order and the output is deterministic.
   std::uint32_t* quanta = quanta_.data();
   std::uint32_t* low_count = histogram_.data();
   std::uint32_t* high_end = low_count + kRadixLowBuckets;
-  std::fill(high_end, high_end + kRadixHighBuckets + 1, 0U);
   const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
-  quantise_rows(r_plane, g_plane, b_plane, w, 0, h, row_quanta_.data(), quanta, high_end);
-
-  // 3-4. Two-pass MSD radix sort on the 21-bit quantum (stable, linear time: the
-  // comparison sort of the reference program is most of its running time), then greedy
-  // merging in that order. The sort buffers that are free by then keep the rejected edges.
   Node* node = node_.data();
-  std::fill(node, node + n, Node{-1, params.k});
   const std::size_t codes = kDirections * n;
-  std::uint32_t* rejected = nullptr;
+  const detail::GaussianKernel kernel = detail::make_gaussian_kernel(params.sigma);
+  float* r_plane = smooth_.data();
+  float* g_plane = r_plane + n;
+  float* b_plane = g_plane + n;
+  std::uint32_t* rejected = narrow_scratch_.empty() ? quanta : narrow_scratch_.data();
   std::size_t rejected_count = 0;
-  if (!narrow_scratch_.empty()) {
-    // The quanta are read only by the first pass: the second writes over them.
-    const EdgeSort<std::uint32_t> sort;
-    sort.run(quanta, codes, high_end, low_count, narrow_scratch_.data(), quanta);
-    rejected = narrow_scratch_.data();
-    rejected_count = merge_in_order(quanta, high_end, offset, params.k, node, rejected);
+  if (tasks > 1) {
+    // Steps 1 to 4 on the runner's threads (sort_and_merge_on_tasks): the same arrays and
+    // the same merges in the same order, so the same labels, for any task count.
+    rejected_count = sort_and_merge_on_tasks(image, params, tasks, kernel);
   } else {
-    const EdgeSort<std::uint64_t> sort;
-    sort.run(quanta, codes, high_end, low_count, wide_scratch_.data(), wide_sorted_.data());
-    rejected = quanta;
-    rejected_count = merge_in_order(wide_sorted_.data(), high_end, offset, params.k, node, rejected);
+    // 1. Smooth each channel into its own plane.
+    float* row_buffer = tmp_.data() + n;
+    detail::smooth_channel(image, 0, kernel, row_buffer, tmp_.data(), r_plane);
+    detail::smooth_channel(image, 1, kernel, row_buffer, tmp_.data(), g_plane);
+    detail::smooth_channel(image, 2, kernel, row_buffer, tmp_.data(), b_plane);
+
+    // 2. Quantised weight of every edge in code order (code = pixel*4 + direction), kNoEdge
+    // where the neighbour is outside the image, and the histogram of the high radix digit.
+    // Generated in code order, so after a stable sort equal quanta keep the generation
+    // order and the output is deterministic.
+    std::fill(high_end, high_end + kRadixHighBuckets + 1, 0U);
+    quantise_rows(r_plane, g_plane, b_plane, w, 0, h, 0, h, row_quanta_.data(), quanta, high_end);
+    std::fill(node, node + n, Node{-1, params.k});
+
+    // 3. Two-pass MSD radix sort on the 21-bit quantum (stable, linear time: the
+    // comparison sort of the reference program is most of its running time). Narrow
+    // elements: the quanta are read only by the first pass, the second writes over them.
+    if (!narrow_scratch_.empty()) {
+      EdgeSort<std::uint32_t>{}.run(quanta, codes, high_end, low_count, narrow_scratch_.data(), quanta);
+    } else {
+      EdgeSort<std::uint64_t>{}.run(quanta, codes, high_end, low_count, wide_scratch_.data(), wide_sorted_.data());
+    }
+
+    // 4. Greedy merging in weight order. The sort buffers that are free by then keep the
+    // rejected edges.
+    rejected_count = narrow_scratch_.empty()
+                         ? merge_in_order(wide_sorted_.data(), high_end, offset, params.k, node, rejected)
+                         : merge_in_order(quanta, high_end, offset, params.k, node, rejected);
   }
 
   // 5. Join components smaller than min_size along the remaining edges, same order.
@@ -479,6 +515,127 @@ Status FelzenszwalbSegmenter::segment_full(const ImageRgb8& image, const Felzens
   // 6. Number the components.
   number_components(node, w, h, out);
   return ok();
+}
+
+// Steps 1 to 4 of segment_full on `tasks` tasks of rows (task t: rows h*t/tasks up to
+// h*(t+1)/tasks), each step one runner.run() since it reads rows of the neighbouring
+// tasks' step before:
+//   1. horizontal pass of the smoothing (three planes), then the vertical pass;
+//   2. each task's quanta in code order (neighbours in the whole image, as with one task)
+//      and its counts of the high digit; the nodes of its rows initialised;
+//   then, on the caller's thread, every task's start position in every bucket (the
+//   tasks before it come first, i.e. code order, as in one pass over all codes);
+//   3. the first radix pass, each task over its own codes with its own positions;
+//   4. the second pass and the merge at once: task 0 merges the buckets in order (on one
+//      thread: the merges are the greedy, sequential part), while every task, task 0
+//      included when the next bucket is not ready, claims the next unsorted bucket and
+//      sorts it. A bucket is merged only once it is sorted (its flag, stored with release
+//      after the sort, loaded with acquire before the merge reads it), so the merge sees
+//      exactly the one-task order; if the other tasks run later or not at all (a serial
+//      runner), task 0 sorts every bucket itself.
+// Every array ends up as segment_full's one-task path leaves it, whatever the task count
+// and whichever thread runs which task. Returns the count of rejected edges.
+std::size_t FelzenszwalbSegmenter::sort_and_merge_on_tasks(const ImageRgb8& image, const FelzenszwalbParams& params,
+                                                           int tasks, const detail::GaussianKernel& kernel) noexcept {
+  const int w = image.width;
+  const int h = image.height;
+  const std::size_t n = as_index(w) * as_index(h);
+  float* planes[3] = {smooth_.data(), smooth_.data() + n, smooth_.data() + 2 * n};
+  float* tmp_planes[3] = {band_tmp_.data(), band_tmp_.data() + n, band_tmp_.data() + 2 * n};
+  const std::size_t row_buffer_size = as_index(max_width_) + 2 * detail::kMaxKernelTaps;
+  const std::size_t histogram_size = kRadixLowBuckets + kRadixHighBuckets + 1;
+  std::uint32_t* quanta = quanta_.data();
+  std::uint32_t* high_end = histogram_.data() + kRadixLowBuckets;
+  Node* node = node_.data();
+  SerialRunner serial;
+  ParallelRunner& runner = runner_ != nullptr ? *runner_ : serial;
+  auto first_row = [&](int t) noexcept { return static_cast<int>(static_cast<long>(h) * t / tasks); };
+  auto first_code = [&](int t) noexcept { return kDirections * as_index(first_row(t)) * as_index(w); };
+  auto low_count = [&](int t) noexcept { return band_histogram_.data() + as_index(t) * histogram_size; };
+  auto task_next = [&](int t) noexcept { return low_count(t) + kRadixLowBuckets; };
+
+  auto horizontal = [&](int t) noexcept {
+    float* row_buffer = band_tmp_.data() + 3 * n + as_index(t) * row_buffer_size;
+    for (int c = 0; c < 3; ++c) {
+      detail::smooth_rows_horizontal(image, c, kernel, first_row(t), first_row(t + 1), row_buffer, tmp_planes[c]);
+    }
+  };
+  runner.run(tasks, horizontal);
+  auto vertical = [&](int t) noexcept {
+    for (int c = 0; c < 3; ++c) {
+      detail::smooth_rows_vertical(w, h, kernel, first_row(t), first_row(t + 1), tmp_planes[c], planes[c]);
+    }
+  };
+  runner.run(tasks, vertical);
+  auto weigh = [&](int t) noexcept {
+    const int y0 = first_row(t);
+    const int y1 = first_row(t + 1);
+    std::uint32_t* next = task_next(t);
+    std::fill(next, next + kRadixHighBuckets + 1, 0U);
+    quantise_rows(planes[0], planes[1], planes[2], w, y0, y1, 0, h,
+                  band_row_quanta_.data() + as_index(t) * kDirections * as_index(w), quanta + first_code(t), next);
+    std::fill(node + as_index(y0) * as_index(w), node + as_index(y1) * as_index(w), Node{-1, params.k});
+  };
+  runner.run(tasks, weigh);
+
+  std::uint32_t total = 0;
+  for (std::size_t b = 0; b <= kRadixHighBuckets; ++b) {
+    for (int t = 0; t < tasks; ++t) {
+      std::uint32_t& next = task_next(t)[b];
+      const std::uint32_t count = next;
+      next = total;
+      total += count;
+    }
+    high_end[b] = total;
+  }
+
+  const std::ptrdiff_t offset[kDirections] = {1, w, w + 1, 1 - w};
+  std::atomic<std::uint32_t>* ready = bucket_ready_.get();  // [kRadixHighBuckets]: sorted
+  std::atomic<std::uint32_t>& next_unsorted = ready[kRadixHighBuckets];
+  for (std::size_t b = 0; b <= kRadixHighBuckets; ++b) ready[b].store(0, std::memory_order_relaxed);
+  std::size_t rejected_count = 0;
+  auto sort_and_merge = [&](const auto& edge_sort, auto* scratch, auto* sorted, std::uint32_t* rejected) noexcept {
+    auto scatter = [&](int t) noexcept {
+      edge_sort.scatter(quanta, first_code(t), first_code(t + 1), task_next(t), scratch);
+    };
+    runner.run(tasks, scatter);
+    // Claims and sorts the next unsorted bucket; false when none is left.
+    auto sort_one = [&](int t) noexcept {
+      if (next_unsorted.load(std::memory_order_relaxed) >= kRadixHighBuckets) return false;
+      const std::uint32_t b = next_unsorted.fetch_add(1, std::memory_order_relaxed);
+      if (b >= kRadixHighBuckets) return false;
+      edge_sort.sort_buckets(scratch, high_end, b, b + 1U, low_count(t), sorted);
+      ready[b].store(1, std::memory_order_release);
+      return true;
+    };
+    auto task = [&](int t) noexcept {
+      if (t != 0) {
+        while (sort_one(t)) {
+        }
+        return;
+      }
+      std::size_t ready_end = 0;  // sorted[0, ready_end) is sorted and visible here
+      std::size_t ready_buckets = 0;
+      auto ensure = [&](std::size_t pos) noexcept {
+        while (ready_end < pos) {
+          // Sort unclaimed buckets meanwhile; once all are claimed, the wait is for
+          // another task's sort of one bucket, already running.
+          while (ready[ready_buckets].load(std::memory_order_acquire) == 0) (void)sort_one(0);
+          ready_end = high_end[ready_buckets++];
+        }
+      };
+      rejected_count = merge_in_order(sorted, high_end, offset, params.k, node, rejected, ensure);
+    };
+    runner.run(tasks, task);
+  };
+  if (!narrow_scratch_.empty()) {
+    // The merge writes rejected edges over scratch[0, i) at edge i: the sorts still to
+    // come read only buckets beyond the ones merged.
+    sort_and_merge(EdgeSort<std::uint32_t>{}, narrow_scratch_.data(), quanta, narrow_scratch_.data());
+  } else {
+    sort_and_merge(EdgeSort<std::uint64_t>{}, wide_scratch_.data(), wide_sorted_.data(), quanta);
+  }
+  return rejected_count;
 }
 
 // Bands of rows segmented independently, on the runner's threads, then joined:
@@ -536,7 +693,7 @@ Status FelzenszwalbSegmenter::segment_bands(const ImageRgb8& image, const Felzen
     std::uint32_t* quanta = quanta_.data() + kDirections * p0;
     // quantise_rows counts codes from row y0, and so do the sort and merge: the band's
     // nodes are addressed from node + p0.
-    quantise_rows(planes[0], planes[1], planes[2], w, y0, y1,
+    quantise_rows(planes[0], planes[1], planes[2], w, y0, y1, y0, y1,
                   band_row_quanta_.data() + as_index(band) * kDirections * as_index(w), quanta, high_end);
     Node* band_node = node + p0;
     std::fill(band_node, band_node + pixels, Node{-1, params.k});

@@ -1,11 +1,12 @@
 // footing-segment: Felzenszwalb–Huttenlocher segmentation of one image.
 //   footing-segment INPUT.png|INPUT.ppm --labels OUT.pgm [--sigma 0.8] [--k 300]
-//                   [--min-size 50] [--overlay OUT.png] [--repeat N]
+//                   [--min-size 50] [--overlay OUT.png] [--repeat N] [--threads N] [--bands N]
 // Writes segment ids as a 16-bit PGM (docs/file-formats.md); --repeat N segments N times
 // and prints "segment_ms median=... min=..." (segmentation only, not file I/O).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct Options {
   std::string input, labels_path, overlay_path;
   footing::segmentation::FelzenszwalbParams params;
   int repeat = 0;
+  bool paired = false;
 };
 
 void define_options(CLI::App& app, Options& o) {
@@ -45,9 +47,16 @@ void define_options(CLI::App& app, Options& o) {
                  "1, or 0.5: segment a half-size copy (k and min-size scaled to match), labels mapped back")
       ->type_name("1|0.5")
       ->capture_default_str();
-  app.add_option("--threads", o.params.bands,
-                 "1..8: segment that many bands of rows, one thread each, joined along their seams "
-                 "(perception.segment_threads; 1 is the reference algorithm)")
+  app.add_option("--threads", o.params.threads,
+                 "1..8: smoothing, edge weights and the sort split by rows over N threads; the merges stay "
+                 "on one (labels identical for every N)")
+      ->type_name("N")
+      ->check(CLI::Range(1, footing::segmentation::kMaxBands))
+      ->capture_default_str();
+  app.add_option("--bands", o.params.bands,
+                 "1..8: segment N bands of rows independently, one thread each, joined along their seams "
+                 "(approximate: the labels change with N; 1 is the reference algorithm; --threads is then "
+                 "unused)")
       ->type_name("N")
       ->check(CLI::Range(1, footing::segmentation::kMaxBands))
       ->capture_default_str();
@@ -56,6 +65,10 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--repeat", o.repeat, "segment N times and print 'segment_ms median=... min=...'")
       ->type_name("N")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--paired-one-thread", o.paired,
+               "with --repeat and --threads N > 1: each round also segments with one thread (the two in random "
+               "order, back to back) and prints 'segment_ms_1t median=... min=...' and 'paired_1t_over_mt "
+               "median=... labels=identical|DIFFER': a speed-up that other load on the machine moves less");
 }
 
 // Red where a pixel's right or lower neighbour is in another segment.
@@ -93,22 +106,45 @@ int segment(const Options& o) {
     std::fprintf(stderr, "footing-segment: %s\n", image.error().message.c_str());
     return 1;
   }
-  footing::platform::WorkerPool pool(params.bands);
-  footing::segmentation::FelzenszwalbSegmenter segmenter(image->width, image->height, params.bands, &pool);
+  const int tasks = std::max(params.bands, params.threads);
+  footing::platform::WorkerPool pool(tasks);
+  footing::segmentation::FelzenszwalbSegmenter segmenter(image->width, image->height, tasks, &pool);
   auto labels = segmenter.make_labels();
 
-  std::vector<double> times_ms;
-  const int runs = std::max(repeat, 1);
-  for (int r = 0; r < runs; ++r) {
+  // Wall time of one segmentation into `into`, or a negative value after printing why it failed.
+  auto timed = [&](const footing::segmentation::FelzenszwalbParams& p,
+                   footing::segmentation::SegmentLabels& into) -> double {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto status = segmenter.segment(*image, params, labels);
+    const auto status = segmenter.segment(*image, p, into);
     const auto t1 = std::chrono::steady_clock::now();
     if (!status) {
       std::fprintf(stderr, "footing-segment: %s: segmentation failed: %s\n", input.c_str(),
                    std::string(footing::to_string(status.error())).c_str());
-      return 1;
+      return -1.0;
     }
-    times_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    return std::chrono::duration<double, std::milli>(t1 - t0).count();
+  };
+  const bool paired = o.paired && repeat > 0 && params.threads > 1;
+  footing::segmentation::FelzenszwalbParams one_thread = params;
+  one_thread.threads = 1;
+  auto labels_1t = segmenter.make_labels();
+  std::vector<double> times_ms, times_1t_ms, ratios;
+  bool same_labels = true;
+  std::mt19937 order(1);
+  const int runs = std::max(repeat, 1);
+  for (int r = 0; r < runs; ++r) {
+    double mt = 0.0;
+    double st = 0.0;
+    const bool one_first = paired && (order() & 1U) != 0U;
+    if (one_first && (st = timed(one_thread, labels_1t)) < 0.0) return 1;
+    if ((mt = timed(params, labels)) < 0.0) return 1;
+    if (paired && !one_first && (st = timed(one_thread, labels_1t)) < 0.0) return 1;
+    times_ms.push_back(mt);
+    if (paired) {
+      times_1t_ms.push_back(st);
+      ratios.push_back(st / mt);
+      same_labels = same_labels && labels_1t.label == labels.label;
+    }
   }
   if (labels.segment_count > 65536U) {
     std::fprintf(stderr, "footing-segment: %s: %u segments do not fit a 16-bit PGM (max 65536)\n",
@@ -132,13 +168,18 @@ int segment(const Options& o) {
     }
   }
   std::printf("segments=%u width=%d height=%d\n", labels.segment_count, labels.width, labels.height);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
   if (repeat > 0) {
-    std::vector<double> sorted = times_ms;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted.size() % 2 == 1
-                              ? sorted[sorted.size() / 2]
-                              : 0.5 * (sorted[sorted.size() / 2 - 1] + sorted[sorted.size() / 2]);
-    std::printf("segment_ms median=%.3f min=%.3f\n", median, sorted.front());
+    std::printf("segment_ms median=%.3f min=%.3f\n", median(times_ms),
+                *std::min_element(times_ms.begin(), times_ms.end()));
+  }
+  if (paired) {
+    std::printf("segment_ms_1t median=%.3f min=%.3f\n", median(times_1t_ms),
+                *std::min_element(times_1t_ms.begin(), times_1t_ms.end()));
+    std::printf("paired_1t_over_mt median=%.3f labels=%s\n", median(ratios), same_labels ? "identical" : "DIFFER");
   }
   return 0;
 }

@@ -18,7 +18,9 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "footing/core/error.hpp"
@@ -41,6 +43,11 @@ struct FelzenszwalbParams {
   // criterion, then the min_size pass. 1 is the reference algorithm; the labels depend on
   // the band count, never on the runner. docs/segmentation.md has the agreement and speed.
   int bands = 1;
+  // 1..kMaxBands: run the steps that decide no merge (smoothing, edge weights, the radix
+  // sort) as this many tasks of rows on the segmenter's ParallelRunner; the merges stay on
+  // the caller's thread. The labels are identical for every thread count (and runner).
+  // Ignored when bands > 1 (bands run one task per band).
+  int threads = 1;
 };
 
 // Segment id per pixel, row-major; ids are 0..segment_count-1, numbered in the order in
@@ -60,6 +67,7 @@ inline constexpr float kMaxSigma = 8.0F;
 inline constexpr int kMaxBands = 8;
 
 namespace detail {
+struct GaussianKernel;
 struct UnionFindNode {
   std::int32_t up;  // >= 0: the parent pixel; < 0: a root, of -up pixels
   float threshold;  // at roots: Int(C) + k/|C|
@@ -69,11 +77,11 @@ struct UnionFindNode {
 class FelzenszwalbSegmenter {
  public:
   // Allocates every work buffer for images up to max_width x max_height (about 56 bytes
-  // per pixel up to 2^19 pixels, about 104 above; 12 more with max_bands > 1) and up to
-  // max_bands bands (1..kMaxBands). The bands' tasks run on `runner` (not owned; it must
-  // outlive the segmenter), or one after the other on the caller's thread when it is null.
-  // Not real-time: call at start-up.
-  FelzenszwalbSegmenter(int max_width, int max_height, int max_bands = 1, ParallelRunner* runner = nullptr);
+  // per pixel up to 2^19 pixels, about 104 above; 12 more with max_tasks > 1) and up to
+  // max_tasks bands or threads (1..kMaxBands; params.bands and params.threads above it are
+  // refused). The tasks run on `runner` (not owned; it must outlive the segmenter), or one
+  // after the other on the caller's thread when it is null. Not real-time: call at start-up.
+  FelzenszwalbSegmenter(int max_width, int max_height, int max_tasks = 1, ParallelRunner* runner = nullptr);
 
   // invalid_argument when sigma, k, min_size or scale are outside their documented ranges.
   [[nodiscard]] static Status validate(const FelzenszwalbParams& params) noexcept;
@@ -93,11 +101,13 @@ class FelzenszwalbSegmenter {
  private:
   Status segment_full(const ImageRgb8& image, const FelzenszwalbParams& params, SegmentLabels& out) noexcept;
   Status segment_bands(const ImageRgb8& image, const FelzenszwalbParams& params, SegmentLabels& out) noexcept;
+  std::size_t sort_and_merge_on_tasks(const ImageRgb8& image, const FelzenszwalbParams& params, int tasks,
+                                      const detail::GaussianKernel& kernel) noexcept;
 
   int max_width_;
   int max_height_;
-  int max_bands_;
-  ParallelRunner* runner_;  // null: the bands run one after the other
+  int max_tasks_;
+  ParallelRunner* runner_;  // null: the tasks run one after the other
   std::vector<float> tmp_;                 // horizontal pass, one plane
   std::vector<float> smooth_;              // three planes R, G, B
   std::vector<std::uint32_t> row_quanta_;  // one image row of quanta per direction
@@ -107,8 +117,8 @@ class FelzenszwalbSegmenter {
   std::vector<std::uint32_t> narrow_scratch_;  // also the rejected edges
   std::vector<std::uint64_t> wide_scratch_, wide_sorted_;
   std::vector<detail::UnionFindNode> node_;  // one per pixel
-  // Bands (max_bands > 1 only): three planes of the horizontal pass and a row buffer per
-  // band; per band a row of quanta and the radix histograms; the seam edges as
+  // Bands or threads (max_tasks > 1 only): three planes of the horizontal pass and a row
+  // buffer per task; per task a row of quanta and the radix histograms; bands: the seam edges as
   // (quantum << 32 | code) and the seams' rejected edges; each band's rejected count.
   std::vector<float> band_tmp_;
   std::vector<std::uint32_t> band_row_quanta_;
@@ -116,6 +126,8 @@ class FelzenszwalbSegmenter {
   std::vector<std::uint64_t> seam_edges_;
   std::vector<std::uint32_t> seam_rejected_;
   std::array<std::size_t, kMaxBands> band_rejected_{};
+  // Threads (max_tasks > 1 only): per radix bucket, 1 once sorted; then the next bucket to sort.
+  std::unique_ptr<std::atomic<std::uint32_t>[]> bucket_ready_;
   ImageRgb8 half_image_;                     // scale 0.5: the averaged image
   SegmentLabels half_labels_;                // scale 0.5: its labels
 };
