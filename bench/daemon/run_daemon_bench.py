@@ -451,8 +451,8 @@ def print_table(runs, load_start, load_end, args, world):
     if cam:
         print(f"note: 'less history' subtracts the simulated sensor's kept scans ({SIM_SENT_HISTORY} x 8.7 kB).")
         print("note: footing-camera includes the simulated camera's per-frame copy and comparison of "
-              "the still (its YUYV encoding is reused while unchanged) and the decode of every frame; "
-              "latency covers the whole run.")
+              "the still (its YUYV encoding is reused while unchanged) for every frame, and the decode "
+              "of the segmented frames only (the others are read, not decoded); latency covers the whole run.")
 
 
 def main():

@@ -129,12 +129,14 @@ Detailed<void> CompositionRoot::start_devices() {
             *cam_started = true;
           }
           CameraFrame& slot = queues_.frames.producer_slot();
-          auto r = camera->read_frame(slot.image, timeout_ns);
-          if (!r || !*r) return r;
           // Every frame is read (the device's queue never overruns) but only
           // perception.segment_fps of them are segmented and handed on: Felzenszwalb
-          // costs tens of ms a frame, and here it stays off the scan path.
-          if (slot.image.stamp_ns < next_segment_ns) {
+          // costs tens of ms a frame, and here it stays off the scan path. The camera
+          // decodes only those (the others are still recorded: the raw observer sees
+          // every frame; counted in the camera's frames_not_decoded).
+          auto r = camera->read_frame(slot.image, timeout_ns, next_segment_ns);
+          if (!r || !*r) return r;
+          if (slot.image.stamp_ns < next_segment_ns) {  // a camera that decoded it anyway
             frames_skipped_.fetch_add(1, std::memory_order_relaxed);
             return false;
           }

@@ -113,7 +113,9 @@ void CompositionRoot::log_stop(int signal) {
                 {"scans_without_tilt", pc.scans_without_tilt}, {"images", pc.images}, {"points", pc.points},
                 {"labelled", pc.points_labelled},
                 {"images_segmented_by_camera_thread", frames_segmented_.load()},
-                {"camera_frames_not_segmented", frames_skipped_.load()}, {"frames_sent", pc.frames_sent},
+                {"camera_frames_not_segmented",
+                 frames_skipped_.load() + (backends_.camera ? backends_.camera->counters().frames_not_decoded : 0)},
+                {"frames_sent", pc.frames_sent},
                 {"frames_failed", pc.frames_failed}, {"latency_p50_ms", f.latency_p50_ms},
                 {"latency_p99_ms", f.latency_p99_ms}, {"latency_max_ms", f.latency_max_ms});
   }

@@ -103,3 +103,41 @@ TEST_CASE("the frame encoder gives an unchanged image its previous bytes and re-
     CHECK(enc.encode(small).error() == Error::invalid_argument);
   }
 }
+
+namespace {
+struct CountingObserver final : RawFrameObserver {
+  void on_raw_frame(const RawFrame& frame) noexcept override {
+    ++frames;
+    last_stamp_ns = frame.stamp_ns;
+  }
+  int frames = 0;
+  Nanoseconds last_stamp_ns = -1;
+};
+}  // namespace
+
+TEST_CASE("frames stamped before decode_from_ns reach the raw observer but are not decoded") {
+  SimClock clock;
+  SimCamera cam(clock, {.width = 32, .height = 16, .fps = 10.0, .format = PixelFormat::yuyv}, quadrants);
+  CountingObserver observer;
+  cam.set_raw_observer(&observer);
+  REQUIRE(cam.start());
+  ImageRgb8 frame;
+  REQUIRE(cam.read_frame(frame, 0, 0).value());  // stamp 0: not before 0, decoded
+  CHECK(frame.stamp_ns == 0);
+  const std::vector<std::uint8_t> first = frame.data;
+  clock.advance_ns(100'000'000);
+  CHECK_FALSE(cam.read_frame(frame, 0, 150'000'000).value());  // stamp 100 ms: taken, not decoded
+  CHECK(observer.frames == 2);
+  CHECK(observer.last_stamp_ns == 100'000'000);
+  CHECK(frame.stamp_ns == 0);  // untouched
+  CHECK(frame.data == first);
+  CHECK(cam.counters().frames_not_decoded == 1);
+  CHECK(cam.counters().frames_ok == 1);
+  CHECK(cam.counters().frames_dropped == 0);  // taken in sequence, not lost
+  clock.advance_ns(100'000'000);
+  REQUIRE(cam.read_frame(frame, 0, 150'000'000).value());  // stamp 200 ms
+  CHECK(frame.stamp_ns == 200'000'000);
+  CHECK(frame.sequence == 2);
+  CHECK(cam.counters().frames_not_decoded == 1);
+  CHECK(cam.counters().frames_ok == 2);
+}

@@ -31,7 +31,7 @@ void SimCamera::inject_stall(Nanoseconds duration_ns) noexcept {
 void SimCamera::inject_drop(std::uint32_t frames) noexcept { drop_pending_ += frames; }
 void SimCamera::inject_corrupt(std::uint32_t frames) noexcept { corrupt_pending_ += frames; }
 
-Result<bool> SimCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/) {
+Result<bool> SimCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/, Nanoseconds decode_from_ns) {
   if (!started_) return fail(Error::not_connected);
   const Nanoseconds now = clock_.now_ns();
   if (now < stall_until_ns_) {
@@ -75,6 +75,10 @@ Result<bool> SimCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/) {
               .stamp_ns = stamp_ns,
               .data = wire.data(),
               .size = wire.size()});
+  if (stamp_ns < decode_from_ns) {
+    ++counters_.frames_not_decoded;
+    return false;
+  }
   if (out.width != config_.width || out.height != config_.height) out.resize(config_.width, config_.height);
   if (!decode_frame(config_.format, wire, encoder_.stride_bytes(), decoder_, out)) {
     ++counters_.decode_errors;

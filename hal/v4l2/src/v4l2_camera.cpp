@@ -287,7 +287,7 @@ Result<bool> V4l2Camera::try_reopen(Nanoseconds now_ns) {
   return false;
 }
 
-Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
+Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns, Nanoseconds decode_from_ns) {
   if (!started_) return fail(Error::invalid_argument);
   Nanoseconds now_ns = clock_.now_ns();
   if (fd_ < 0) {
@@ -338,12 +338,10 @@ Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
   last_frame_ns_ = dequeued_ns;
 
   Status converted = ok();
+  bool decoded = false;
   if ((buf.flags & V4L2_BUF_FLAG_ERROR) != 0U || buf.index >= mapped_) {
     converted = fail(Error::parse_error);
   } else {
-    if (out.width != negotiated_.width_px || out.height != negotiated_.height_px) {
-      out.resize(negotiated_.width_px, negotiated_.height_px);  // first frame only
-    }
     const std::span<const std::uint8_t> bytes(static_cast<const std::uint8_t*>(buffers_[buf.index].start),
                                               std::min<std::size_t>(buf.bytesused, buffers_[buf.index].length));
     notify_raw({.width = static_cast<int>(negotiated_.width_px),
@@ -355,7 +353,13 @@ Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
                 .stamp_ns = stamp_ns,
                 .data = bytes.data(),
                 .size = bytes.size()});
-    converted = decode_frame(negotiated_.format, bytes, negotiated_.bytes_per_line, mjpeg_, out);
+    if (stamp_ns >= decode_from_ns) {
+      if (out.width != negotiated_.width_px || out.height != negotiated_.height_px) {
+        out.resize(negotiated_.width_px, negotiated_.height_px);  // first frame only
+      }
+      converted = decode_frame(negotiated_.format, bytes, negotiated_.bytes_per_line, mjpeg_, out);
+      decoded = true;
+    }
   }
   if (xioctl(fd_, VIDIOC_QBUF, &buf) < 0) {
     const int err = errno;
@@ -367,6 +371,10 @@ Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
     decode_errors_.increment();
     return fail(Error::parse_error);
   }
+  if (!decoded) {
+    frames_not_decoded_.increment();
+    return false;
+  }
   out.stamp_ns = stamp_ns;
   out.sequence = sequence;
   frames_ok_.increment();
@@ -376,6 +384,7 @@ Result<bool> V4l2Camera::read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
 V4l2CameraCounters V4l2Camera::all_counters() const {
   V4l2CameraCounters c;
   c.camera.frames_ok = frames_ok_.value();
+  c.camera.frames_not_decoded = frames_not_decoded_.value();
   c.camera.frames_dropped = frames_dropped_.value();
   c.camera.decode_errors = decode_errors_.value();
   c.camera.stalls = stalls_.value();

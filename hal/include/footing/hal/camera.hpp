@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "footing/core/clock.hpp"
 #include "footing/core/error.hpp"
@@ -17,6 +18,7 @@ struct CameraCounters {
   std::uint64_t decode_errors = 0;   // frames that did not decode (corrupt MJPEG, short buffer)
   std::uint64_t stalls = 0;          // streams that stopped delivering within the stall timeout
   std::uint64_t reopens = 0;         // successful reopens after a stall or a vanished device
+  std::uint64_t frames_not_decoded = 0;  // taken from the device, not decoded (read_frame's decode_from_ns)
 };
 
 // A frame as the device delivered it, before decoding (for recording). `data` is valid
@@ -49,8 +51,15 @@ class Camera {
   // Opens, negotiates the format and starts streaming (allocates buffers).
   virtual Status start() = 0;
   // Waits at most timeout_ns. true: `out` holds a new frame (resized on first use only).
-  // false: no frame yet. Error::not_connected while reopening.
-  virtual Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns) = 0;
+  // false: no frame yet, or a frame stamped before decode_from_ns: taken from the device
+  // and shown to the raw observer (so it is recorded), but not decoded, `out` untouched,
+  // counted in frames_not_decoded (a caller that uses only some frames saves their
+  // decoding). Error::not_connected while reopening.
+  virtual Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns, Nanoseconds decode_from_ns) = 0;
+  // Every frame decoded.
+  Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns) {
+    return read_frame(out, timeout_ns, std::numeric_limits<Nanoseconds>::min());
+  }
   virtual void stop() = 0;
   [[nodiscard]] virtual CameraCounters counters() const = 0;
 

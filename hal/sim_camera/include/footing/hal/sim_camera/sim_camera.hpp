@@ -36,7 +36,10 @@ class SimCamera final : public Camera {
   // Never waits: returns false at once when the next frame's time has not come (the
   // bench moves simulated time). When several frame times have passed it delivers the
   // latest one and counts the skipped ones as dropped, as a real queue overrun would.
-  Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns) override;
+  // A frame before decode_from_ns is still rendered and encoded (the raw observer sees
+  // it, as with a real device), only not decoded.
+  Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns, Nanoseconds decode_from_ns) override;
+  using Camera::read_frame;
   void stop() override;
   [[nodiscard]] CameraCounters counters() const override { return counters_; }
 

@@ -96,7 +96,10 @@ class V4l2Camera final : public Camera {
   // driver's frame number; `out` is resized only when its size differs. false: no frame
   // yet. Error::not_connected: the device is being reopened. Error::parse_error: this
   // frame did not decode (counted; the next one may). Error::invalid_argument before start().
-  Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns) override;
+  // A frame stamped before decode_from_ns is dequeued, shown to the raw observer and
+  // queued again without decoding: false, counted in frames_not_decoded.
+  Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns, Nanoseconds decode_from_ns) override;
+  using Camera::read_frame;
   void stop() override;
 
   [[nodiscard]] CameraCounters counters() const override { return all_counters().camera; }
@@ -127,7 +130,7 @@ class V4l2Camera final : public Camera {
   Nanoseconds last_frame_ns_ = 0;
   Nanoseconds next_reopen_ns_ = 0;
   Nanoseconds backoff_ns_ = 0;
-  Counter frames_ok_, frames_dropped_, decode_errors_, stalls_, reopens_, io_errors_, vanished_,
+  Counter frames_ok_, frames_not_decoded_, frames_dropped_, decode_errors_, stalls_, reopens_, io_errors_, vanished_,
       reopen_failures_, controls_set_, controls_unavailable_, controls_rejected_;
 };
 
