@@ -11,10 +11,14 @@ footing-segment times itself (segmentation only); peers are timed around the Pyt
 OpenCV's GraphSegmentation uses a 4-neighbour grid, so its labels differ and no VI is
 given for it. --half adds footing-segment at --scale 0.5 (perception.segment_scale): its
 time, its speed-up over scale 1, and its VI to scikit-image at full size (information only:
---max-vi applies to scale 1). --threads N adds footing-segment --threads N (N bands on N
-threads, perception.segment_threads): its time, its speed-up over one thread in the same run,
-its VI to the one-thread labels (limit --max-vi-threads) and to scikit-image (limit --max-vi).
-Exit status: 0 agreement within the limits, 1 not, 77 peers not installed.
+--max-vi applies to scale 1). --threads N adds footing-segment --threads N (smoothing, edge
+weights and the sort on N threads, the merges on one; FelzenszwalbParams::threads): its wall
+time, the paired speed-up over one thread in the same process (--paired-one-thread: 1 and N
+threads back to back, each round), the peers' times over it, and its VI to the one-thread
+labels (must be 0: fails above --max-vi-threads, default 0) and to scikit-image (--max-vi).
+--bands N adds footing-segment --bands N (N bands segmented apart and joined at their seams,
+approximate): its time, its speed-up over the one-thread run and its VI to the one-thread labels
+(information only). Exit status: 0 agreement within the limits, 1 not, 77 peers not installed.
 """
 import argparse
 import os
@@ -105,8 +109,10 @@ def main():
                     help="also run footing-segment --scale 0.5 and report its time and VI to scikit-image")
     ap.add_argument("--threads", type=int, default=0, metavar="N",
                     help="also run footing-segment --threads N and report its time, speed-up and VI")
-    ap.add_argument("--max-vi-threads", type=float, default=0.02,
+    ap.add_argument("--max-vi-threads", type=float, default=0.0,
                     help="fail when the --threads labels' VI to the one-thread labels exceeds this (bits)")
+    ap.add_argument("--bands", type=int, default=0, metavar="N",
+                    help="also run footing-segment --bands N (approximate) and report its time, speed-up and VI")
     ap.add_argument("--save-crops", metavar="DIR",
                     help="also write each 640x480 crop to DIR/NAME.ppm (inputs for bench/segmentation/ab/ab.sh)")
     args = ap.parse_args()
@@ -133,9 +139,16 @@ def main():
     if args.half:
         header += f" {'half_ms':>8s} {'full/half':>9s} {'VI_half':>8s}"
     if args.threads:
-        header += f" {'mt_ms':>8s} {'1t/mt':>6s} {'VI_1t':>7s} {'VI_mt_sk':>8s}"
+        header += f" {'mt_ms':>8s} {'1t_ms':>8s} {'1t/mt':>6s} {'sk/mt':>6s}"
+        if have_ximgproc and not args.quick:
+            header += f" {'cv/mt':>6s}"
+        header += f" {'VI_1t':>7s} {'VI_mt_sk':>8s}"
+    if args.bands:
+        header += f" {'band_ms':>8s} {'1t/band':>7s} {'VI_band':>7s}"
     print(header)
-    mt_all, mt_speedups, mt_vi_1t_worst, mt_vi_sk_worst = [], [], 0.0, 0.0
+    mt_all, mt_1t_all, mt_speedups, mt_vi_1t_worst, mt_vi_sk_worst = [], [], [], 0.0, 0.0
+    mt_sk_ratios, mt_cv_ratios, mt_labels_differ = [], [], 0
+    band_all, band_speedups, band_vi_worst = [], [], 0.0
     half_all, half_vi_worst = [], 0.0
     worst_vi, ours_all, sk_all, cv_all = 0.0, [], [], []
     with tempfile.TemporaryDirectory() as tmp:
@@ -166,6 +179,7 @@ def main():
             ours_all.append(ours_ms)
             sk_all.append(sk_ms)
             row = f"{name:24s} {ours_ms:8.2f} {sk_ms:10.1f} {sk_ms / ours_ms:8.1f}"
+            cv_ms = None
             if have_ximgproc and not args.quick:
                 gs = cv2.ximgproc.segmentation.createGraphSegmentation(
                     sigma=args.sigma, k=args.k, min_size=args.min_size)
@@ -183,18 +197,38 @@ def main():
                 half_vi_worst = max(half_vi_worst, half_vi)
                 row += f" {half_ms:8.2f} {ours_ms / half_ms:9.2f} {half_vi:8.4f}"
             if args.threads:
-                out = subprocess.run(cmd + ["--threads", str(args.threads)], capture_output=True, text=True,
-                                     check=True).stdout
-                line = [l for l in out.splitlines() if l.startswith("segment_ms")][0]
-                mt_ms = float(dict(f.split("=") for f in line.split()[1:])["median"])
+                out = subprocess.run(cmd + ["--threads", str(args.threads), "--paired-one-thread"],
+                                     capture_output=True, text=True, check=True).stdout
+                lines = {l.split()[0]: dict(f.split("=") for f in l.split()[1:])
+                         for l in out.splitlines() if l.startswith(("segment_ms", "paired_"))}
+                mt_ms = float(lines["segment_ms"]["median"])
+                one_ms = float(lines["segment_ms_1t"]["median"])
+                speedup = float(lines["paired_1t_over_mt"]["median"])
+                mt_labels_differ += lines["paired_1t_over_mt"]["labels"] != "identical"
                 mt = read_pgm16(pgm)
                 vi_1t = variation_of_information(mt, ours)
                 vi_sk = variation_of_information(mt, sk)
                 mt_all.append(mt_ms)
-                mt_speedups.append(ours_ms / mt_ms)
+                mt_1t_all.append(one_ms)
+                mt_speedups.append(speedup)
+                mt_sk_ratios.append(sk_ms / mt_ms)
                 mt_vi_1t_worst = max(mt_vi_1t_worst, vi_1t)
                 mt_vi_sk_worst = max(mt_vi_sk_worst, vi_sk)
-                row += f" {mt_ms:8.2f} {ours_ms / mt_ms:6.2f} {vi_1t:7.4f} {vi_sk:8.4f}"
+                row += f" {mt_ms:8.2f} {one_ms:8.2f} {speedup:6.2f} {sk_ms / mt_ms:6.1f}"
+                if cv_ms is not None:
+                    mt_cv_ratios.append(cv_ms / mt_ms)
+                    row += f" {cv_ms / mt_ms:6.1f}"
+                row += f" {vi_1t:7.4f} {vi_sk:8.4f}"
+            if args.bands:
+                out = subprocess.run(cmd + ["--bands", str(args.bands)], capture_output=True, text=True,
+                                     check=True).stdout
+                line = [l for l in out.splitlines() if l.startswith("segment_ms")][0]
+                band_ms = float(dict(f.split("=") for f in line.split()[1:])["median"])
+                vi_band = variation_of_information(read_pgm16(pgm), ours)
+                band_all.append(band_ms)
+                band_speedups.append(ours_ms / band_ms)
+                band_vi_worst = max(band_vi_worst, vi_band)
+                row += f" {band_ms:8.2f} {ours_ms / band_ms:7.2f} {vi_band:7.4f}"
             print(row)
     if not ours_all:
         print("no photos found")
@@ -213,10 +247,20 @@ def main():
     ok = worst_vi <= args.max_vi
     if mt_all:
         summary += (f" threads={args.threads} mt_ms={statistics.median(mt_all):.2f} "
-                    f"speedup_1t/mt={statistics.median(mt_speedups):.2f} "
-                    f"worst_VI_mt_to_1t_bits={mt_vi_1t_worst:.4f} (limit {args.max_vi_threads}) "
+                    f"1t_ms_same_process={statistics.median(mt_1t_all):.2f} "
+                    f"speedup_1t/mt={statistics.median(mt_speedups):.2f} (paired, median over photos) "
+                    f"ratio_skimage/mt={statistics.median(mt_sk_ratios):.1f}")
+        if mt_cv_ratios:
+            summary += f" ratio_opencv/mt={statistics.median(mt_cv_ratios):.1f}"
+        summary += (f" worst_VI_mt_to_1t_bits={mt_vi_1t_worst:.4f} (limit {args.max_vi_threads}) "
+                    f"photos_with_other_labels_in_process={mt_labels_differ} "
                     f"worst_VI_mt_to_skimage_bits={mt_vi_sk_worst:.4f}")
-        ok = ok and mt_vi_1t_worst <= args.max_vi_threads and mt_vi_sk_worst <= args.max_vi
+        ok = (ok and mt_vi_1t_worst <= args.max_vi_threads and mt_labels_differ == 0
+              and mt_vi_sk_worst <= args.max_vi)
+    if band_all:
+        summary += (f" bands={args.bands} band_ms={statistics.median(band_all):.2f} "
+                    f"speedup_1t/band={statistics.median(band_speedups):.2f} "
+                    f"worst_VI_band_to_1t_bits={band_vi_worst:.4f} (information only)")
     print(summary)
     return 0 if ok else 1
 

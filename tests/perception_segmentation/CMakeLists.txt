@@ -9,7 +9,7 @@ if(NOT CMAKE_CROSSCOMPILING AND TARGET footing-segment)
   if(FOOTING_PYTHON3)
     add_test(NAME segmentation_skimage_agreement
       COMMAND ${FOOTING_PYTHON3} ${CMAKE_SOURCE_DIR}/bench/segmentation/compare_felzenszwalb.py
-              $<TARGET_FILE:footing-segment> --quick --repeat 1 --max-vi 0.05)
+              $<TARGET_FILE:footing-segment> --quick --repeat 1 --max-vi 0.05 --threads 2)
     set_tests_properties(segmentation_skimage_agreement PROPERTIES LABELS "peer" SKIP_RETURN_CODE 77)
   endif()
 endif()
