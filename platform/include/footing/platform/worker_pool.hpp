@@ -1,7 +1,8 @@
 // A ParallelRunner on threads made at start-up: run() hands tasks to `threads - 1` workers
-// and to the calling thread, and returns when every task has returned. For the camera
-// thread's Felzenszwalb bands (perception.segment_threads): the workers sleep between
-// frames and never allocate after construction.
+// and to the calling thread, and returns when every task has returned. For the
+// Felzenszwalb segmenter's tasks (FelzenszwalbParams::threads and bands; footing-segment
+// uses it, footingd not yet): the workers sleep between frames and never allocate after
+// construction.
 //
 // run() waits for the other threads' tasks without a timeout: they are bounded
 // computations already running, so the wait ends when the slowest of them ends (a task
