@@ -110,19 +110,18 @@ Score evaluate(const KeyedModel& model, const TestSet& t,
   s.mat_segments_correct.assign(mats, 0);
   std::uint32_t segs = 0;
   for (std::size_t i = 0; i < n; ++i) segs = std::max(segs, t.segment[i] + 1);
-  std::vector<double> sum(static_cast<std::size_t>(segs) * mats, 0.0);
+  // Each segment's readings' log densities (kMaxMaterials per reading), for the library's
+  // segment rule: the harness only swaps the density model, never the decision.
+  std::vector<std::vector<double>> seg_lp(segs);
   std::vector<int> seg_truth(segs, -1);
-  std::vector<std::uint32_t> seg_used(segs, 0);
-  const double cap = model.options().max_point_log_ratio_nats;
-  const double eps = std::clamp(model.options().contamination, 0.0, 1.0);
   std::array<double, kMaxMaterials> lp{};
-  std::array<double, kMaxMaterials> rel{};
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t truth = t.truth[i];
     const std::uint32_t seg = t.segment[i];
     if (seg_truth[seg] < 0) seg_truth[seg] = static_cast<int>(truth);
     ++s.points;
     if (truth < mats) ++s.mat_points[truth];
+    lp.fill(kNegInf);
     bool fell_back = false;
     const bool ok = model.log_densities(t.range_m[i], t.intensity[i], t.incidence_rad[i], lp, fell_back);
     s.points_fallback += fell_back ? 1 : 0;
@@ -143,27 +142,7 @@ Score evaluate(const KeyedModel& model, const TestSet& t,
       ++s.points_correct;
       ++s.mat_points_correct[truth];
     }
-    // The segment's terms as Classifier::classify_segment makes them: each density mixed
-    // with the contamination's share of the candidates' mean, then floored.
-    double seg_best = best_lp;
-    if (eps > 0.0 && best_lp > kNegInf) {
-      double q = 0.0;
-      int candidates = 0;
-      for (std::size_t k = 0; k < mats; ++k) {
-        rel[k] = lp[k] > kNegInf ? std::exp(lp[k] - best_lp) : 0.0;
-        q += rel[k];
-        candidates += lp[k] > kNegInf ? 1 : 0;
-      }
-      q *= eps / static_cast<double>(candidates);
-      seg_best = kNegInf;
-      for (std::size_t k = 0; k < mats; ++k) {
-        lp[k] = best_lp + std::log((1.0 - eps) * rel[k] + q);
-        seg_best = std::max(seg_best, lp[k]);
-      }
-    }
-    const double floor = std::isfinite(cap) ? seg_best - cap : kNegInf;
-    for (std::size_t k = 0; k < mats; ++k) sum[seg * mats + k] += std::max(lp[k], floor);
-    ++seg_used[seg];
+    if (best_lp > kNegInf) seg_lp[seg].insert(seg_lp[seg].end(), lp.begin(), lp.end());
   }
   if (labels != nullptr) labels->assign(segs, {kUnknownMaterial, 0.0F});
   for (std::uint32_t g = 0; g < segs; ++g) {
@@ -171,28 +150,16 @@ Score evaluate(const KeyedModel& model, const TestSet& t,
     const auto truth = static_cast<std::size_t>(seg_truth[g]);
     ++s.segments;
     if (truth < mats) ++s.mat_segments[truth];
-    if (seg_used[g] == 0) continue;  // unknown: wrong
-    int best = -1;
-    double b1 = kNegInf, b2 = kNegInf;
-    for (std::size_t k = 0; k < mats; ++k) {
-      const double v = sum[g * mats + k] + model.options().log_prior[k];
-      if (v > b1) {
-        b2 = b1;
-        b1 = v;
-        best = static_cast<int>(k);
-      } else if (v > b2) {
-        b2 = v;
-      }
-    }
-    if (best < 0) continue;
-    const float margin = b2 == kNegInf ? std::numeric_limits<float>::infinity() : static_cast<float>(b1 - b2);
-    if (labels != nullptr) (*labels)[g] = {static_cast<std::int8_t>(best), margin};
-    const bool right = best == static_cast<int>(truth);
+    if (seg_lp[g].empty()) continue;  // unknown: wrong
+    const SegmentLabel l = likelihood_segment_rule(seg_lp[g], kMaxMaterials, mats, model.options());
+    if (l.best < 0) continue;
+    if (labels != nullptr) (*labels)[g] = {l.best, l.margin};
+    const bool right = l.best == static_cast<std::int8_t>(truth);
     if (right) {
       ++s.segments_correct;
       ++s.mat_segments_correct[truth];
     }
-    if (static_cast<double>(margin) >= model.options().min_likelihood_margin_nats) {
+    if (l.material >= 0) {
       ++s.segments_labelled;
       s.segments_labelled_correct += right ? 1 : 0;
     }

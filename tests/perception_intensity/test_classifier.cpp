@@ -231,6 +231,50 @@ TEST_CASE("a segment spilling over into a second material is not given the wides
   CHECK(default_concrete == 20);
 }
 
+TEST_CASE("a segment that is 30 % another material keeps its majority's class: the share is fitted",
+          "[intensity][classifier]") {
+  // 70 concrete readings and 30 grass readings. A fixed share (no EM steps: e stays at
+  // its prior mean) still lets the wide metal explain both halves best; fitting the share
+  // to the segment explains the grass as grass under "mostly concrete".
+  std::vector<float> r, x;
+  ClassifierOptions fixed_options;
+  fixed_options.contamination_iterations = 0;
+  const Classifier fixed(three_material_model(), fixed_options);
+  const Classifier fitted(three_material_model());
+  int fixed_metal = 0, fitted_concrete = 0, fitted_grass = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    mixed_segment(50.0, 70, 100.0, 30, seed, r, x);
+    fixed_metal += fixed.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::metal;
+    fitted_concrete += fitted.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::concrete;
+    mixed_segment(100.0, 65, 50.0, 35, seed, r, x);
+    fitted_grass += fitted.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::grass;
+  }
+  CHECK(fixed_metal >= 15);  // the failure the fit removes
+  CHECK(fitted_concrete == 20);
+  CHECK(fitted_grass == 20);
+}
+
+TEST_CASE("the likelihood's scratch changes nothing but speed", "[intensity][classifier]") {
+  const Classifier c(three_material_model());
+  SegmentScratch big(200), small(10);
+  REQUIRE(big.capacity_points() == 200);
+  std::vector<float> r, x;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    mixed_segment(50.0, 60, 100.0, 40, seed, r, x);
+    x[3] = std::numeric_limits<float>::quiet_NaN();  // skipped, counted
+    const SegmentLabel none = c.classify_segment(r, x, Method::likelihood);
+    const SegmentLabel with = c.classify_segment(r, x, Method::likelihood, &big);
+    const SegmentLabel over = c.classify_segment(r, x, Method::likelihood, &small);  // 100 > 10: recomputed
+    CHECK(with.material == none.material);
+    CHECK(over.material == none.material);
+    CHECK(with.margin == none.margin);
+    CHECK(over.margin == none.margin);
+    CHECK(with.points_used == 99);
+    CHECK(with.points_skipped == 1);
+    CHECK(over.points_skipped == 1);
+  }
+}
+
 TEST_CASE("contamination leaves pure segments to their material, metal included", "[intensity][classifier]") {
   const Classifier robust(three_material_model());
   std::vector<float> r, x;
@@ -318,13 +362,14 @@ TEST_CASE("classifying points and segments allocates nothing", "[intensity][clas
   const Classifier c(trained());
   std::vector<float> r(1000), x(1000);
   std::vector<PointLabel> out(1000);
+  SegmentScratch scratch(1000);
   std::mt19937_64 rng(1);
   for (std::size_t i = 0; i < r.size(); ++i) {
     r[i] = static_cast<float>(0.9 + 0.5 * std::uniform_real_distribution<double>()(rng));
     x[i] = static_cast<float>(intensity::test::draw(truth(i % 3, 1.1), rng));
   }
   const footing::test::AllocationCounter counter;
-  long labelled = 0;
+  long labelled = c.classify_segment(r, x, Method::likelihood, &scratch).points_used;
   for (const Method m : {Method::simple, Method::probability, Method::majority, Method::probability_vote,
                          Method::likelihood}) {
     labelled += c.classify_segment(r, x, m).points_used;

@@ -160,7 +160,7 @@ void SweepEvaluation::record_segments(const pipeline::BatchTerrainClassifier& ba
                                                    : -std::numeric_limits<float>::infinity();
     }
     if (rec.points >= config_.min_points) {
-      const intensity::SegmentLabel l = classifier_.classify_segment(seg_range_, seg_intensity_, intensity::Method::likelihood);
+      const intensity::SegmentLabel l = classifier_.classify_segment(seg_range_, seg_intensity_, intensity::Method::likelihood, &scratch_);
       rec.label = l.terrain;
       rec.best = classifier_.terrain_of(l.best);
       rec.margin_nats = l.margin;
@@ -178,7 +178,7 @@ void SweepEvaluation::record_segments(const pipeline::BatchTerrainClassifier& ba
         pure_intensity_.push_back(cloud_.intensity[i]);
       }
       if (pure_range_.size() >= config_.min_points) {
-        rec.pure_label = classifier_.classify_segment(pure_range_, pure_intensity_, intensity::Method::likelihood).terrain;
+        rec.pure_label = classifier_.classify_segment(pure_range_, pure_intensity_, intensity::Method::likelihood, &scratch_).terrain;
       }
     }
     result_.segments.push_back(rec);

@@ -131,6 +131,17 @@ namespace {
 // ln x for the shared term, clamped so that it is finite for x <= 0 (those values only
 // reach families with full support; the others are masked in eval).
 float safe_log(float x) noexcept { return std::log(std::max(x, std::numeric_limits<float>::min())); }
+
+// Log densities to relative ones, clamped at e^-700 so that a candidate's density stays
+// positive in double (the per-reading cap floors far above it unless the caller asks for
+// the plain sum). False when no material is a candidate.
+bool to_relative(const double* lp, std::size_t k_count, double* rel) noexcept {
+  double best = kNegInf;
+  for (std::size_t m = 0; m < k_count; ++m) best = std::max(best, lp[m]);
+  if (!(best > kNegInf) || !std::isfinite(best)) return false;
+  for (std::size_t m = 0; m < k_count; ++m) rel[m] = lp[m] > kNegInf ? std::exp(std::max(lp[m] - best, -700.0)) : 0.0;
+  return true;
+}
 }  // namespace
 
 const Classifier::Density* Classifier::row_for(float range_m) const noexcept {
@@ -199,63 +210,12 @@ void Classifier::classify_points(std::span<const float> range_m, std::span<const
 }
 
 SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::span<const float> intensity,
-                                          Method method) const noexcept {
+                                          Method method, SegmentScratch* scratch) const noexcept {
+  if (method == Method::likelihood) return likelihood_segment(range_m, intensity, scratch);
   const std::size_t n = std::min(range_m.size(), intensity.size());
   SegmentLabel out;
   TopTwo top;
-  if (method == Method::likelihood) {
-    std::array<double, kMaxMaterials> sum{};
-    std::array<double, kMaxMaterials> lp{};
-    std::array<double, kMaxMaterials> rel{};
-    const double cap = options_.max_point_log_ratio_nats;
-    const double eps = std::clamp(options_.contamination, 0.0, 1.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Density* row = std::isfinite(intensity[i]) ? row_for(range_m[i]) : nullptr;
-      if (row == nullptr) {
-        ++out.points_skipped;
-        continue;
-      }
-      const float x = intensity[i];
-      const float lx = safe_log(x);
-      double best = kNegInf;
-      for (std::size_t m = 0; m < materials_; ++m) {
-        lp[m] = row[m].valid ? static_cast<double>(eval(row[m], x, lx)) : kNegInf;
-        best = std::max(best, lp[m]);
-      }
-      if (best == kNegInf) {
-        ++out.points_skipped;
-        continue;
-      }
-      if (eps > 0.0) {
-        // ln((1 - eps) p_m + eps q), q the mean candidate density, relative to the best.
-        double q = 0.0;
-        int candidates = 0;
-        for (std::size_t m = 0; m < materials_; ++m) {
-          rel[m] = lp[m] > kNegInf ? std::exp(lp[m] - best) : 0.0;
-          q += rel[m];
-          candidates += lp[m] > kNegInf ? 1 : 0;
-        }
-        q *= eps / static_cast<double>(candidates);
-        double mixed_best = kNegInf;
-        for (std::size_t m = 0; m < materials_; ++m) {
-          lp[m] = best + std::log((1.0 - eps) * rel[m] + q);
-          mixed_best = std::max(mixed_best, lp[m]);
-        }
-        best = mixed_best;
-      }
-      const double floor = cap < kInf ? best - cap : kNegInf;
-      for (std::size_t m = 0; m < materials_; ++m) sum[m] += std::max(lp[m], floor);
-      ++out.points_used;
-    }
-    if (out.points_used == 0) return out;
-    for (std::size_t m = 0; m < materials_; ++m) {
-      const double s = sum[m] + options_.log_prior[m];
-      if (s > kNegInf) top.offer(static_cast<int>(m), s);
-    }
-    out.best = static_cast<std::int8_t>(top.best);
-    out.margin = margin_of(top);
-    if (top.best >= 0 && static_cast<double>(out.margin) >= options_.min_likelihood_margin_nats) out.material = out.best;
-  } else {
+  {
     const bool simple = point_method_of(method) == Method::simple;
     std::array<std::uint32_t, kMaxMaterials> votes{};
     for (std::size_t i = 0; i < n; ++i) {
@@ -280,6 +240,165 @@ SegmentLabel Classifier::classify_segment(std::span<const float> range_m, std::s
     out.margin = static_cast<float>((top.best_score - second) / static_cast<double>(out.points_used));
   }
   out.terrain = terrain_of(out.material);
+  return out;
+}
+
+bool Classifier::relative_densities(float range_m, float intensity, double* rel) const noexcept {
+  const Density* row = std::isfinite(intensity) ? row_for(range_m) : nullptr;
+  if (row == nullptr) return false;
+  const float lx = safe_log(intensity);
+  std::array<double, kMaxMaterials> lp{};
+  for (std::size_t m = 0; m < materials_; ++m) {
+    lp[m] = row[m].valid ? static_cast<double>(eval(row[m], intensity, lx)) : kNegInf;
+  }
+  return to_relative(lp.data(), materials_, rel);
+}
+
+namespace {
+
+// The fit and the score of the likelihood's segment rule (classifier.hpp, Method::likelihood)
+// over readings given as relative densities: each_reading(fn) calls fn(const double* rel)
+// for every used reading, rel[m] its density under material m divided by its best one (0
+// where m is no candidate). Relative densities leave every comparison unchanged: the
+// dropped factor is the same for all hypotheses.
+//
+// Per candidate material m, the hypothesis "this segment is mostly m": each reading is m's
+// with probability 1 - e, else drawn from the other candidates with weights w (sum 1). e
+// and w are fitted by EM under a Beta(1, b) prior on e, b = 1/c - 1 (c the prior mean):
+// the M-step for e adds b - 1 pseudo-readings that are m's.
+template <class EachReading>
+SegmentLabel fit_and_score(EachReading&& each_reading, const std::array<bool, kMaxMaterials>& candidate,
+                           std::uint32_t points_used, std::size_t k_count, const ClassifierOptions& options) noexcept {
+  SegmentLabel out;
+  out.points_used = points_used;
+  if (points_used == 0) return out;
+  const double c = std::clamp(options.contamination, 0.0, kMaxContamination);
+  std::array<double, kMaxMaterials> e{};
+  std::array<std::array<double, kMaxMaterials>, kMaxMaterials> w{};
+  for (std::size_t m = 0; m < k_count; ++m) {
+    int others = 0;
+    for (std::size_t k = 0; k < k_count; ++k) others += (k != m && candidate[k]) ? 1 : 0;
+    e[m] = others > 0 ? c : 0.0;
+    for (std::size_t k = 0; k < k_count; ++k) {
+      w[m][k] = (k != m && candidate[k]) ? 1.0 / static_cast<double>(std::max(others, 1)) : 0.0;
+    }
+  }
+  const double b = c > 0.0 ? 1.0 / c - 1.0 : kInf;
+  const double pseudo = static_cast<double>(points_used) + b - 1.0;
+  for (int it = 0; c > 0.0 && it < options.contamination_iterations; ++it) {
+    std::array<double, kMaxMaterials> se{};
+    std::array<std::array<double, kMaxMaterials>, kMaxMaterials> sw{};
+    each_reading([&](const double* rel) {
+      for (std::size_t m = 0; m < k_count; ++m) {
+        if (!candidate[m] || e[m] <= 0.0) continue;
+        double q = 0.0;
+        for (std::size_t k = 0; k < k_count; ++k) q += w[m][k] * rel[k];
+        const double den = (1.0 - e[m]) * rel[m] + e[m] * q;
+        if (!(den > 0.0)) continue;
+        const double f = e[m] / den;
+        se[m] += f * q;
+        for (std::size_t k = 0; k < k_count; ++k) sw[m][k] += f * w[m][k] * rel[k];
+      }
+    });
+    for (std::size_t m = 0; m < k_count; ++m) {
+      if (!candidate[m] || e[m] <= 0.0) continue;
+      e[m] = std::min(kMaxContamination, se[m] / pseudo);
+      double total = 0.0;
+      for (std::size_t k = 0; k < k_count; ++k) total += sw[m][k];
+      if (total > 0.0) {
+        for (std::size_t k = 0; k < k_count; ++k) w[m][k] = sw[m][k] / total;
+      }
+    }
+  }
+
+  // The score at the fit; each reading's term floored at its best term minus the cap.
+  const double cap = options.max_point_log_ratio_nats;
+  std::array<double, kMaxMaterials> sum{};
+  each_reading([&](const double* rel) {
+    std::array<double, kMaxMaterials> t{};
+    double top = kNegInf;
+    for (std::size_t m = 0; m < k_count; ++m) {
+      if (!candidate[m]) continue;
+      double q = 0.0;
+      for (std::size_t k = 0; k < k_count; ++k) q += w[m][k] * rel[k];
+      const double mix = (1.0 - e[m]) * rel[m] + e[m] * q;
+      t[m] = mix > 0.0 ? std::log(mix) : kNegInf;
+      top = std::max(top, t[m]);
+    }
+    const double floor = cap < kInf ? top - cap : kNegInf;
+    for (std::size_t m = 0; m < k_count; ++m) sum[m] += std::max(t[m], floor);
+  });
+  TopTwo top;
+  for (std::size_t m = 0; m < k_count; ++m) {
+    if (!candidate[m]) continue;
+    // ln Beta(e; 1, b) without its constant ln b (the same for every material).
+    const double prior_e = (c > 0.0 && e[m] > 0.0) ? (b - 1.0) * std::log1p(-e[m]) : 0.0;
+    const double s = sum[m] + prior_e + options.log_prior[m];
+    if (s > kNegInf) top.offer(static_cast<int>(m), s);
+  }
+  out.best = static_cast<std::int8_t>(top.best);
+  out.margin = margin_of(top);
+  if (top.best >= 0 && static_cast<double>(out.margin) >= options.min_likelihood_margin_nats) out.material = out.best;
+  return out;
+}
+
+
+}  // namespace
+
+SegmentLabel Classifier::likelihood_segment(std::span<const float> range_m, std::span<const float> intensity,
+                                            SegmentScratch* scratch) const noexcept {
+  const std::size_t n = std::min(range_m.size(), intensity.size());
+  const bool cached = scratch != nullptr && scratch->capacity_points() >= n;
+  double* store = cached ? scratch->rel_.data() : nullptr;
+  std::array<double, kMaxMaterials> tmp{};
+  std::array<bool, kMaxMaterials> candidate{};
+  std::uint32_t used = 0, skipped = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double* rel = cached ? store + static_cast<std::size_t>(used) * kMaxMaterials : tmp.data();
+    if (!relative_densities(range_m[i], intensity[i], rel)) {
+      ++skipped;
+      continue;
+    }
+    for (std::size_t m = 0; m < materials_; ++m) candidate[m] = candidate[m] || rel[m] > 0.0;
+    ++used;
+  }
+  auto each_reading = [&](auto&& fn) {
+    if (cached) {
+      for (std::uint32_t j = 0; j < used; ++j) fn(store + static_cast<std::size_t>(j) * kMaxMaterials);
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (relative_densities(range_m[i], intensity[i], tmp.data())) fn(tmp.data());
+    }
+  };
+  SegmentLabel out = fit_and_score(each_reading, candidate, used, materials_, options_);
+  out.points_skipped = skipped;
+  out.terrain = terrain_of(out.material);
+  return out;
+}
+
+SegmentLabel likelihood_segment_rule(std::span<const double> log_density, std::size_t stride, std::size_t materials,
+                                     const ClassifierOptions& options) noexcept {
+  materials = std::min({materials, stride, kMaxMaterials});
+  const std::size_t n = stride > 0 ? log_density.size() / stride : 0;
+  std::array<bool, kMaxMaterials> candidate{};
+  std::array<double, kMaxMaterials> rel{};
+  std::uint32_t used = 0, skipped = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!to_relative(log_density.data() + i * stride, materials, rel.data())) {
+      ++skipped;
+      continue;
+    }
+    for (std::size_t m = 0; m < materials; ++m) candidate[m] = candidate[m] || rel[m] > 0.0;
+    ++used;
+  }
+  auto each_reading = [&](auto&& fn) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (to_relative(log_density.data() + i * stride, materials, rel.data())) fn(rel.data());
+    }
+  };
+  SegmentLabel out = fit_and_score(each_reading, candidate, used, materials, options);
+  out.points_skipped = skipped;
   return out;
 }
 

@@ -11,10 +11,15 @@
 //   probability       point: the material with the highest density at (range, intensity)
 //   majority          segment: plurality of the points' simple labels (Alg. 3)
 //   probability_vote  segment: plurality of the points' probability labels (Alg. 4)
-//   likelihood        segment: argmax of sum_i log p_m(x_i) + log prior_m (the Bayes
-//                     decision for independent points), each p_m mixed with a small
-//                     share of any material (options.contamination); unknown when the
-//                     margin to the runner-up is below options.min_likelihood_margin_nats.
+//   likelihood        segment: argmax over materials m of the segment's log likelihood
+//                     under "mostly m": each reading is m's with probability 1 - e, else
+//                     another material's, the share e (at most 1/2) and the other
+//                     materials' weights fitted to the segment by a few EM steps under a
+//                     Beta prior on e (options.contamination); plus log prior_m.
+//                     Unknown when the margin to the runner-up is below
+//                     options.min_likelihood_margin_nats. With contamination 0 it is the
+//                     plain sum_i log p_m(x_i) + log prior_m (the Bayes decision for
+//                     independent points of one material).
 // classify_segment with simple/probability votes with that point method (i.e. it is
 // majority/probability_vote). classify_point with majority/probability_vote uses their
 // point method; with likelihood it is probability plus the log prior and the margin test.
@@ -61,7 +66,10 @@ constexpr std::optional<Method> method_from_string(std::string_view s) noexcept 
 
 inline constexpr std::int8_t kUnknownMaterial = -1;
 // ClassifierOptions::contamination's default (docs/intensity-model.md, "Mixed segments").
-inline constexpr double kDefaultContamination = 0.1;
+inline constexpr double kDefaultContamination = 0.05;
+// The largest contamination share a segment's fit may reach: beyond it the segment is not
+// "mostly" that material.
+inline constexpr double kMaxContamination = 0.5;
 
 struct ClassifierOptions {
   // Log prior per material index (likelihood only); 0 = uniform.
@@ -77,14 +85,38 @@ struct ClassifierOptions {
   // Guards against one stray reading vetoing a material; a material without a valid bin at
   // the point's range gets the floor. Infinity gives the plain Bayes sum.
   double max_point_log_ratio_nats = 12.0;
-  // Likelihood (segments): the share of a segment's points that may belong to another
-  // material. Each point's density under material m is (1 - c) p_m(x) + c q(x), q the mean
-  // of the candidate materials' densities at the point's range (an epsilon-contamination
-  // model: a colour segment that spills over a material boundary). 0 gives the plain
-  // independent-points sum. Without it, a few points of a second material make the
-  // widest material (metal) win segments of the first: docs/intensity-model.md,
-  // "Mixed segments", measured on the bench. Clamped to 0..1.
+  // Likelihood (segments): the prior mean share of a segment's readings that belong to
+  // another material (a colour segment that spills over a material edge). Per segment and
+  // per candidate material m, the share e and which other materials make it up are fitted
+  // to the readings (EM, contamination_iterations steps from e = this value, weights
+  // uniform) under a Beta(1, 1/c - 1) prior on e, e <= kMaxContamination; the segment's
+  // score for m is its log likelihood at the fit plus the prior's log density there. Pure
+  // segments fit e near 0 and score as the plain sum; a segment of 70 % concrete and 30 %
+  // grass fits e = 0.3 of grass under "mostly concrete", while "mostly metal" (the widest
+  // material, between the two) must explain at least half the readings itself and loses.
+  // 0 gives the plain independent-points sum. Clamped to 0..kMaxContamination.
+  // docs/intensity-model.md, "Mixed segments", measured on the bench.
   double contamination = kDefaultContamination;
+  // EM steps of the contamination fit per segment (0: e stays at the prior mean with the
+  // other materials equally weighted, the fixed epsilon-contamination model).
+  int contamination_iterations = 3;
+};
+
+// Caller-owned working memory for the likelihood's contamination fit: one segment's
+// per-reading relative densities, kept between the fit's passes. Allocated once at
+// start-up; a segment with more readings than it holds is classified all the same (same
+// result), recomputing the densities on every pass. One scratch per thread.
+class SegmentScratch {
+ public:
+  SegmentScratch() = default;
+  explicit SegmentScratch(std::size_t max_points) : rel_(max_points * kMaxMaterials) {}
+  // Bytes it holds (for memory budgets).
+  [[nodiscard]] std::size_t bytes() const noexcept { return rel_.size() * sizeof(double); }
+  [[nodiscard]] std::size_t capacity_points() const noexcept { return rel_.size() / kMaxMaterials; }
+
+ private:
+  friend class Classifier;
+  std::vector<double> rel_;  // [reading * kMaxMaterials + material]
 };
 
 struct PointLabel {
@@ -117,9 +149,11 @@ class Classifier {
   void classify_points(std::span<const float> range_m, std::span<const float> intensity, Method method,
                        std::span<PointLabel> out) const noexcept;
 
-  // range_m and intensity are parallel (the shorter length is used).
+  // range_m and intensity are parallel (the shorter length is used). scratch (optional)
+  // holds the likelihood's per-reading densities between its passes; without it, or when
+  // the segment is larger than it, they are recomputed (same label, slower).
   [[nodiscard]] SegmentLabel classify_segment(std::span<const float> range_m, std::span<const float> intensity,
-                                              Method method) const noexcept;
+                                              Method method, SegmentScratch* scratch = nullptr) const noexcept;
 
   [[nodiscard]] std::size_t material_count() const noexcept { return materials_; }
   [[nodiscard]] TerrainClass terrain_of(std::int8_t material) const noexcept;
@@ -149,6 +183,11 @@ class Classifier {
   [[nodiscard]] PointLabel point_simple(const Density* row, float x) const noexcept;
   [[nodiscard]] PointLabel point_probability(const Density* row, float x, bool with_prior) const noexcept;
   [[nodiscard]] const Density* row_for(float range_m) const noexcept;
+  // Reading i's densities relative to its best candidate (1 for the best, 0 where a
+  // material is no candidate) into rel[0..materials); false if it has no candidate.
+  bool relative_densities(float range_m, float intensity, double* rel) const noexcept;
+  [[nodiscard]] SegmentLabel likelihood_segment(std::span<const float> range_m, std::span<const float> intensity,
+                                                SegmentScratch* scratch) const noexcept;
 
   double range_lo_m_ = 0.0;
   double inv_bin_m_ = 1.0;
@@ -158,5 +197,14 @@ class Classifier {
   ClassifierOptions options_;
   std::vector<Density> table_;  // [bin * materials_ + material]
 };
+
+// The likelihood's segment rule (Method::likelihood, with the options' contamination fit,
+// cap, margin and priors) on readings whose per-material log densities the caller
+// computed with a density model of its own: log_density[i * stride + m] for m < materials,
+// -infinity where m is no candidate; a reading with no candidate is skipped and counted.
+// The label's terrain is left unknown (the caller knows its materials' classes).
+// Classifier::classify_segment runs the same code. Allocates nothing.
+[[nodiscard]] SegmentLabel likelihood_segment_rule(std::span<const double> log_density, std::size_t stride,
+                                                   std::size_t materials, const ClassifierOptions& options) noexcept;
 
 }  // namespace footing::intensity
