@@ -233,14 +233,15 @@ TEST_CASE("a segment spilling over into a second material is not given the wides
 
 TEST_CASE("a segment that is 30 % another material keeps its majority's class: the share is fitted",
           "[intensity][classifier]") {
-  // 70 concrete readings and 30 grass readings. A fixed share (no EM steps: e stays at
-  // its prior mean) still lets the wide metal explain both halves best; fitting the share
-  // to the segment explains the grass as grass under "mostly concrete".
+  // 70 concrete readings and 30 grass readings. The default fixed share still lets the
+  // wide metal explain both halves best; fitting the share to the segment explains the
+  // grass as grass under "mostly concrete".
   std::vector<float> r, x;
-  ClassifierOptions fixed_options;
-  fixed_options.contamination_iterations = 0;
-  const Classifier fixed(three_material_model(), fixed_options);
-  const Classifier fitted(three_material_model());
+  const Classifier fixed(three_material_model());
+  ClassifierOptions fit_options;
+  fit_options.contamination = 0.05;
+  fit_options.contamination_iterations = 3;
+  const Classifier fitted(three_material_model(), fit_options);
   int fixed_metal = 0, fitted_concrete = 0, fitted_grass = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     mixed_segment(50.0, 70, 100.0, 30, seed, r, x);
@@ -249,13 +250,15 @@ TEST_CASE("a segment that is 30 % another material keeps its majority's class: t
     mixed_segment(100.0, 65, 50.0, 35, seed, r, x);
     fitted_grass += fitted.classify_segment(r, x, Method::likelihood).terrain == TerrainClass::grass;
   }
-  CHECK(fixed_metal >= 15);  // the failure the fit removes
+  CHECK(fixed_metal >= 10);  // the failure the fit removes (13 of 20 here)
   CHECK(fitted_concrete == 20);
   CHECK(fitted_grass == 20);
 }
 
 TEST_CASE("the likelihood's scratch changes nothing but speed", "[intensity][classifier]") {
-  const Classifier c(three_material_model());
+  ClassifierOptions fit_options;
+  fit_options.contamination_iterations = 3;
+  const Classifier c(three_material_model(), fit_options);
   SegmentScratch big(200), small(10);
   REQUIRE(big.capacity_points() == 200);
   std::vector<float> r, x;

@@ -263,9 +263,10 @@ namespace {
 // dropped factor is the same for all hypotheses.
 //
 // Per candidate material m, the hypothesis "this segment is mostly m": each reading is m's
-// with probability 1 - e, else drawn from the other candidates with weights w (sum 1). e
-// and w are fitted by EM under a Beta(1, b) prior on e, b = 1/c - 1 (c the prior mean):
-// the M-step for e adds b - 1 pseudo-readings that are m's.
+// with probability 1 - e, else drawn from the other candidates with weights w (sum 1). With
+// options.contamination_iterations > 0, e and w are fitted by EM under a Beta(1, b) prior on
+// e, b = 1/c - 1 (c the prior mean): the M-step for e adds b - 1 pseudo-readings that are
+// m's. With 0 (the default), e = c and w is uniform over all candidates, m included.
 template <class EachReading>
 SegmentLabel fit_and_score(EachReading&& each_reading, const std::array<bool, kMaxMaterials>& candidate,
                            std::uint32_t points_used, std::size_t k_count, const ClassifierOptions& options) noexcept {
@@ -275,17 +276,21 @@ SegmentLabel fit_and_score(EachReading&& each_reading, const std::array<bool, kM
   const double c = std::clamp(options.contamination, 0.0, kMaxContamination);
   std::array<double, kMaxMaterials> e{};
   std::array<std::array<double, kMaxMaterials>, kMaxMaterials> w{};
+  // Without EM steps the share stays c and the contamination is the mean of every
+  // candidate, m included: the fixed epsilon-contamination model. The fit draws it from
+  // the other candidates only, so that e is the share that is not m's.
+  const bool fit = c > 0.0 && options.contamination_iterations > 0;
   for (std::size_t m = 0; m < k_count; ++m) {
-    int others = 0;
-    for (std::size_t k = 0; k < k_count; ++k) others += (k != m && candidate[k]) ? 1 : 0;
-    e[m] = others > 0 ? c : 0.0;
+    int sources = 0;
+    for (std::size_t k = 0; k < k_count; ++k) sources += (candidate[k] && (k != m || !fit)) ? 1 : 0;
+    e[m] = (fit && sources == 0) ? 0.0 : c;
     for (std::size_t k = 0; k < k_count; ++k) {
-      w[m][k] = (k != m && candidate[k]) ? 1.0 / static_cast<double>(std::max(others, 1)) : 0.0;
+      w[m][k] = (candidate[k] && (k != m || !fit)) ? 1.0 / static_cast<double>(std::max(sources, 1)) : 0.0;
     }
   }
   const double b = c > 0.0 ? 1.0 / c - 1.0 : kInf;
   const double pseudo = static_cast<double>(points_used) + b - 1.0;
-  for (int it = 0; c > 0.0 && it < options.contamination_iterations; ++it) {
+  for (int it = 0; fit && it < options.contamination_iterations; ++it) {
     std::array<double, kMaxMaterials> se{};
     std::array<std::array<double, kMaxMaterials>, kMaxMaterials> sw{};
     each_reading([&](const double* rel) {
@@ -332,7 +337,7 @@ SegmentLabel fit_and_score(EachReading&& each_reading, const std::array<bool, kM
   for (std::size_t m = 0; m < k_count; ++m) {
     if (!candidate[m]) continue;
     // ln Beta(e; 1, b) without its constant ln b (the same for every material).
-    const double prior_e = (c > 0.0 && e[m] > 0.0) ? (b - 1.0) * std::log1p(-e[m]) : 0.0;
+    const double prior_e = (fit && e[m] > 0.0) ? (b - 1.0) * std::log1p(-e[m]) : 0.0;
     const double s = sum[m] + prior_e + options.log_prior[m];
     if (s > kNegInf) top.offer(static_cast<int>(m), s);
   }

@@ -11,15 +11,12 @@
 //   probability       point: the material with the highest density at (range, intensity)
 //   majority          segment: plurality of the points' simple labels (Alg. 3)
 //   probability_vote  segment: plurality of the points' probability labels (Alg. 4)
-//   likelihood        segment: argmax over materials m of the segment's log likelihood
-//                     under "mostly m": each reading is m's with probability 1 - e, else
-//                     another material's, the share e (at most 1/2) and the other
-//                     materials' weights fitted to the segment by a few EM steps under a
-//                     Beta prior on e (options.contamination); plus log prior_m.
-//                     Unknown when the margin to the runner-up is below
-//                     options.min_likelihood_margin_nats. With contamination 0 it is the
-//                     plain sum_i log p_m(x_i) + log prior_m (the Bayes decision for
-//                     independent points of one material).
+//   likelihood        segment: argmax of sum_i log p_m(x_i) + log prior_m (the Bayes
+//                     decision for independent points), each p_m mixed with a small
+//                     share of any material (options.contamination); unknown when the
+//                     margin to the runner-up is below options.min_likelihood_margin_nats.
+//                     Optionally (options.contamination_iterations > 0) the share is
+//                     fitted to each segment instead (see ClassifierOptions).
 // classify_segment with simple/probability votes with that point method (i.e. it is
 // majority/probability_vote). classify_point with majority/probability_vote uses their
 // point method; with likelihood it is probability plus the log prior and the margin test.
@@ -66,7 +63,7 @@ constexpr std::optional<Method> method_from_string(std::string_view s) noexcept 
 
 inline constexpr std::int8_t kUnknownMaterial = -1;
 // ClassifierOptions::contamination's default (docs/intensity-model.md, "Mixed segments").
-inline constexpr double kDefaultContamination = 0.05;
+inline constexpr double kDefaultContamination = 0.1;
 // The largest contamination share a segment's fit may reach: beyond it the segment is not
 // "mostly" that material.
 inline constexpr double kMaxContamination = 0.5;
@@ -85,21 +82,24 @@ struct ClassifierOptions {
   // Guards against one stray reading vetoing a material; a material without a valid bin at
   // the point's range gets the floor. Infinity gives the plain Bayes sum.
   double max_point_log_ratio_nats = 12.0;
-  // Likelihood (segments): the prior mean share of a segment's readings that belong to
-  // another material (a colour segment that spills over a material edge). Per segment and
-  // per candidate material m, the share e and which other materials make it up are fitted
-  // to the readings (EM, contamination_iterations steps from e = this value, weights
-  // uniform) under a Beta(1, 1/c - 1) prior on e, e <= kMaxContamination; the segment's
-  // score for m is its log likelihood at the fit plus the prior's log density there. Pure
-  // segments fit e near 0 and score as the plain sum; a segment of 70 % concrete and 30 %
-  // grass fits e = 0.3 of grass under "mostly concrete", while "mostly metal" (the widest
-  // material, between the two) must explain at least half the readings itself and loses.
-  // 0 gives the plain independent-points sum. Clamped to 0..kMaxContamination.
-  // docs/intensity-model.md, "Mixed segments", measured on the bench.
+  // Likelihood (segments): the share of a segment's points that may belong to another
+  // material. Each point's density under material m is (1 - c) p_m(x) + c q(x), q the mean
+  // of the candidate materials' densities at the point's range (an epsilon-contamination
+  // model: a colour segment that spills over a material boundary). 0 gives the plain
+  // independent-points sum. Without it, a few points of a second material make the
+  // widest material (metal) win segments of the first: docs/intensity-model.md,
+  // "Mixed segments", measured on the bench. Clamped to 0..kMaxContamination.
   double contamination = kDefaultContamination;
-  // EM steps of the contamination fit per segment (0: e stays at the prior mean with the
-  // other materials equally weighted, the fixed epsilon-contamination model).
-  int contamination_iterations = 3;
+  // Likelihood (segments), off by default: EM steps of a per-segment fit of the share.
+  // With N > 0, for each candidate m the share e of readings that are not m's, and which
+  // other materials make it up, are fitted (N steps from e = contamination, weights
+  // uniform) under a Beta(1, 1/contamination - 1) prior on e (contamination is then its
+  // mean), e <= kMaxContamination, and m's score is the log likelihood at the fit plus the
+  // prior's log density. It scores a 70/30 concrete/grass segment as concrete where the
+  // fixed share calls it metal, and cuts the bench's wrong metal labels, but it also lets
+  // a narrow material claim a wide one's segment when the readings are not the model's
+  // shape (kerb_road's drain grate): docs/intensity-model.md, "Mixed segments".
+  int contamination_iterations = 0;
 };
 
 // Caller-owned working memory for the likelihood's contamination fit: one segment's
