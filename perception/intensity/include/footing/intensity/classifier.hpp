@@ -15,6 +15,8 @@
 //                     decision for independent points), each p_m mixed with a small
 //                     share of any material (options.contamination); unknown when the
 //                     margin to the runner-up is below options.min_likelihood_margin_nats.
+//                     Optionally (options.contamination_iterations > 0) the share is
+//                     fitted to each segment instead (see ClassifierOptions).
 // classify_segment with simple/probability votes with that point method (i.e. it is
 // majority/probability_vote). classify_point with majority/probability_vote uses their
 // point method; with likelihood it is probability plus the log prior and the margin test.
@@ -62,6 +64,9 @@ constexpr std::optional<Method> method_from_string(std::string_view s) noexcept 
 inline constexpr std::int8_t kUnknownMaterial = -1;
 // ClassifierOptions::contamination's default (docs/intensity-model.md, "Mixed segments").
 inline constexpr double kDefaultContamination = 0.1;
+// The largest contamination share a segment's fit may reach: beyond it the segment is not
+// "mostly" that material.
+inline constexpr double kMaxContamination = 0.5;
 
 struct ClassifierOptions {
   // Log prior per material index (likelihood only); 0 = uniform.
@@ -83,8 +88,35 @@ struct ClassifierOptions {
   // model: a colour segment that spills over a material boundary). 0 gives the plain
   // independent-points sum. Without it, a few points of a second material make the
   // widest material (metal) win segments of the first: docs/intensity-model.md,
-  // "Mixed segments", measured on the bench. Clamped to 0..1.
+  // "Mixed segments", measured on the bench. Clamped to 0..kMaxContamination.
   double contamination = kDefaultContamination;
+  // Likelihood (segments), off by default: EM steps of a per-segment fit of the share.
+  // With N > 0, for each candidate m the share e of readings that are not m's, and which
+  // other materials make it up, are fitted (N steps from e = contamination, weights
+  // uniform) under a Beta(1, 1/contamination - 1) prior on e (contamination is then its
+  // mean), e <= kMaxContamination, and m's score is the log likelihood at the fit plus the
+  // prior's log density. It scores a 70/30 concrete/grass segment as concrete where the
+  // fixed share calls it metal, and cuts the bench's wrong metal labels, but it also lets
+  // a narrow material claim a wide one's segment when the readings are not the model's
+  // shape (kerb_road's drain grate): docs/intensity-model.md, "Mixed segments".
+  int contamination_iterations = 0;
+};
+
+// Caller-owned working memory for the likelihood's contamination fit: one segment's
+// per-reading relative densities, kept between the fit's passes. Allocated once at
+// start-up; a segment with more readings than it holds is classified all the same (same
+// result), recomputing the densities on every pass. One scratch per thread.
+class SegmentScratch {
+ public:
+  SegmentScratch() = default;
+  explicit SegmentScratch(std::size_t max_points) : rel_(max_points * kMaxMaterials) {}
+  // Bytes it holds (for memory budgets).
+  [[nodiscard]] std::size_t bytes() const noexcept { return rel_.size() * sizeof(double); }
+  [[nodiscard]] std::size_t capacity_points() const noexcept { return rel_.size() / kMaxMaterials; }
+
+ private:
+  friend class Classifier;
+  std::vector<double> rel_;  // [reading * kMaxMaterials + material]
 };
 
 struct PointLabel {
@@ -117,9 +149,11 @@ class Classifier {
   void classify_points(std::span<const float> range_m, std::span<const float> intensity, Method method,
                        std::span<PointLabel> out) const noexcept;
 
-  // range_m and intensity are parallel (the shorter length is used).
+  // range_m and intensity are parallel (the shorter length is used). scratch (optional)
+  // holds the likelihood's per-reading densities between its passes; without it, or when
+  // the segment is larger than it, they are recomputed (same label, slower).
   [[nodiscard]] SegmentLabel classify_segment(std::span<const float> range_m, std::span<const float> intensity,
-                                              Method method) const noexcept;
+                                              Method method, SegmentScratch* scratch = nullptr) const noexcept;
 
   [[nodiscard]] std::size_t material_count() const noexcept { return materials_; }
   [[nodiscard]] TerrainClass terrain_of(std::int8_t material) const noexcept;
@@ -149,6 +183,11 @@ class Classifier {
   [[nodiscard]] PointLabel point_simple(const Density* row, float x) const noexcept;
   [[nodiscard]] PointLabel point_probability(const Density* row, float x, bool with_prior) const noexcept;
   [[nodiscard]] const Density* row_for(float range_m) const noexcept;
+  // Reading i's densities relative to its best candidate (1 for the best, 0 where a
+  // material is no candidate) into rel[0..materials); false if it has no candidate.
+  bool relative_densities(float range_m, float intensity, double* rel) const noexcept;
+  [[nodiscard]] SegmentLabel likelihood_segment(std::span<const float> range_m, std::span<const float> intensity,
+                                                SegmentScratch* scratch) const noexcept;
 
   double range_lo_m_ = 0.0;
   double inv_bin_m_ = 1.0;
@@ -158,5 +197,14 @@ class Classifier {
   ClassifierOptions options_;
   std::vector<Density> table_;  // [bin * materials_ + material]
 };
+
+// The likelihood's segment rule (Method::likelihood, with the options' contamination fit,
+// cap, margin and priors) on readings whose per-material log densities the caller
+// computed with a density model of its own: log_density[i * stride + m] for m < materials,
+// -infinity where m is no candidate; a reading with no candidate is skipped and counted.
+// The label's terrain is left unknown (the caller knows its materials' classes).
+// Classifier::classify_segment runs the same code. Allocates nothing.
+[[nodiscard]] SegmentLabel likelihood_segment_rule(std::span<const double> log_density, std::size_t stride,
+                                                   std::size_t materials, const ClassifierOptions& options) noexcept;
 
 }  // namespace footing::intensity
