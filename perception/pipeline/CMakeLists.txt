@@ -6,6 +6,7 @@ footing_library(perception_pipeline MODULE perception
   EXTERNAL footing_dep::eigen
   SOURCES
     src/batch.cpp
+    src/intensity_reference.cpp
     src/streaming.cpp
   PUBLIC_LIBS footing::core footing::perception_geometry footing::perception_segmentation
               footing::perception_intensity footing_dep::eigen)

@@ -68,6 +68,20 @@ TEST_CASE("per-class precision, recall and F1; absent classes are left out", "[h
   CHECK(class_quality(phantom, TerrainClass::sand).f1 == 0.0);
 }
 
+TEST_CASE("segment sizes: per sweep, median and the median point's segment", "[hil][classes]") {
+  ComboResult c;
+  CHECK(segment_size_summary(c).median == 0.0);
+  c.segment_sizes = {1, 1, 1, 2, 95};  // 100 points in 5 segments over 2 sweeps
+  c.sweeps = 2;
+  const SegmentSizeSummary z = segment_size_summary(c);
+  CHECK(z.per_sweep == 2.5);
+  CHECK(z.median == 1.0);
+  CHECK(z.point_median == 95.0);  // most points are in the big segment
+  c.segment_sizes = {4, 10, 3, 7};
+  CHECK(segment_size_summary(c).median == 5.5);
+  CHECK(segment_size_summary(c).point_median == 7.0);  // 3+4+7 = 14 of 24 points
+}
+
 TEST_CASE("metrics.csv and table.md carry F1, macro-F1 and the weakest class", "[hil][classes][report]") {
   const fs::path dir = fs::temp_directory_path() / ("footing-class-scores-" + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -81,7 +95,8 @@ TEST_CASE("metrics.csv and table.md carry F1, macro-F1 and the weakest class", "
   REQUIRE(write_report(dir.string(), {r}, o).has_value());
   const std::string csv = slurp(dir / "metrics.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
-  CHECK(header.ends_with(",latency_max_ms,macro_f1,f1_grass,f1_sand,f1_concrete,f1_metal"));
+  CHECK(header.ends_with(",latency_max_ms,macro_f1,f1_grass,f1_sand,f1_concrete,f1_metal,sweeps,segments_per_sweep,"
+                         "segment_median_points,segment_point_median_points"));
   CHECK(csv.find("\ntiny,color,likelihood,0.9062,160,5,") != std::string::npos);
   const std::string md = slurp(dir / "table.md");
   CHECK(md.find("weakest class metal (precision 0.33, recall 0.50, F1 0.40)") != std::string::npos);

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <vector>
@@ -73,40 +74,195 @@ TEST_CASE("Laser: 7x7 patches of the scan grid") {
   CHECK(std::set<std::uint32_t>(again.begin(), again.end()).size() == 2 * 3);
 }
 
-TEST_CASE("Intensity: regions of similar intensity over scan-grid neighbours") {
+namespace {
+
+// A reference curve falling as r^-1.5 from 3000 at 1 m, on 1 cm bins from 0.5 m.
+IntensityReference falling_reference() {
+  IntensityReference ref;
+  ref.range_lo_m = 0.5F;
+  ref.bin_m = 0.01F;
+  for (int b = 0; b < 500; ++b) {
+    const float r = 0.5F + 0.01F * (static_cast<float>(b) + 0.5F);
+    ref.log_mean.push_back(std::log(3000.0F * std::pow(r, -1.5F)));
+  }
+  return ref;
+}
+
+// kLines scan lines, line k at range 1 + 0.2 k m (1 .. 4.8 m); each point's intensity is
+// ratio(line, step) x the reference at its range x a deterministic +-8 % reading noise.
+template <typename Ratio>
+PointCloud ranged_scene(Ratio ratio) {
+  PointCloud c;
+  c.reserve(kLines * kSteps);
+  for (int line = 0; line < kLines; ++line)
+    for (int step = 0; step < kSteps; ++step) {
+      Point p;
+      p.scan_index = static_cast<std::uint32_t>(1000 + line);
+      p.step_index = static_cast<std::uint16_t>(step);
+      p.range_m = 1.0F + 0.2F * static_cast<float>(line);
+      const float noise = 1.0F + 0.04F * static_cast<float>((line * 7 + step * 3) % 5 - 2);
+      p.intensity = ratio(line, step) * 3000.0F * std::pow(p.range_m, -1.5F) * noise;
+      REQUIRE(c.push_back(p));
+    }
+  return c;
+}
+
+std::size_t distinct(const std::vector<std::uint32_t>& out) {
+  return std::set<std::uint32_t>(out.begin(), out.end()).size();
+}
+
+}  // namespace
+
+TEST_CASE("Intensity: two materials, one region each, split where the material changes") {
   PointSegmenter seg(1024, {64, 64});
-  PointCloud c = scene();
+  const PointCloud c = scene();  // 1000 against 3000 at one range: ln ratio 1.1
   std::vector<std::uint32_t> out(c.size());
-  auto r = seg.intensity(c, 1.0F, out);
+  const IntensityReference none;
+  IntensityRegionParams p;
+  p.delta = 0.15F;
+  auto r = seg.intensity(c, p, none, out);
   REQUIRE(r);
   CHECK(r->segment_count == 2);
+  CHECK(r->unassigned == 0);
   const auto left = ids_where(c, out, true), right = ids_where(c, out, false);
   CHECK(left.size() == 1);
   CHECK(right.size() == 1);
   CHECK(*left.begin() != *right.begin());
-  // delta below the jitter: neighbours 0.4 apart still join, 0.8 apart do not.
-  r = seg.intensity(c, 0.5F, out);
-  REQUIRE(r);
-  CHECK(r->segment_count > 2);
-  // delta across the step joins everything.
-  r = seg.intensity(c, 2500.0F, out);
+  // A delta beyond the contrast joins them.
+  p.delta = 1.2F;
+  r = seg.intensity(c, p, none, out);
   REQUIRE(r);
   CHECK(r->segment_count == 1);
-  // A NaN intensity gets no segment; a point off the grid neither.
+}
+
+TEST_CASE("Intensity: one material whose raw intensity falls with range stays one region") {
+  PointSegmenter seg(1024, {64, 64});
+  // Raw intensity falls from 2000 at 1 m to 190 at 4.8 m (ln ratio 2.4).
+  const PointCloud c = ranged_scene([](int, int) { return 2.0F / 3.0F; });
+  std::vector<std::uint32_t> out(c.size());
+  const IntensityRegionParams p;  // the defaults
+  auto r = seg.intensity(c, p, falling_reference(), out);
+  REQUIRE(r);
+  CHECK(r->segment_count == 1);
+  CHECK(r->unassigned == 0);
+  // Without the range normalisation the same delta cuts it into bands of range.
+  r = seg.intensity(c, p, IntensityReference{}, out);
+  REQUIRE(r);
+  CHECK(r->segment_count > 3);
+}
+
+TEST_CASE("Intensity: two materials at different ranges split by normalised, not raw, intensity") {
+  PointSegmenter seg(1024, {64, 64});
+  // Lines 0..9 (1 .. 2.8 m): a dull material at 0.6 x the reference; lines 10..19 (3 .. 4.8
+  // m): a bright one at 1.5 x. Raw, the bright one at 3 m (433) is as bright as the dull one
+  // at 1.8 m (447): a raw threshold sees no edge there, the normalised one does (ln 2.5).
+  const PointCloud c = ranged_scene([](int line, int) { return line < 10 ? 0.6F : 1.5F; });
+  std::vector<std::uint32_t> out(c.size());
+  auto r = seg.intensity(c, IntensityRegionParams{}, falling_reference(), out);
+  REQUIRE(r);
+  CHECK(r->segment_count == 2);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const bool near = c.scan_index[i] < 1010;
+    CHECK((out[i] == out[0]) == near);
+  }
+}
+
+TEST_CASE("Intensity: the paper's pairwise rule chains along a gradient, region means do not") {
+  PointSegmenter seg(1024, {64, 64});
+  // Normalised intensity rising 5 % a step across the 30 steps: with the +-8 % reading
+  // noise each neighbour is within delta = 0.2 of the next, the ends a factor 4 apart.
+  const PointCloud c = ranged_scene([](int, int step) { return std::exp(0.05F * static_cast<float>(step)); });
+  std::vector<std::uint32_t> out(c.size());
+  IntensityRegionParams p;
+  p.delta = 0.2F;
+  p.smooth_lines = 0;
+  p.smooth_steps = 0;
+  p.min_size = 0;
+  p.linkage = IntensityLinkage::points;
+  auto r = seg.intensity(c, p, falling_reference(), out);
+  REQUIRE(r);
+  CHECK(r->segment_count == 1);
+  p.linkage = IntensityLinkage::region_mean;
+  r = seg.intensity(c, p, falling_reference(), out);
+  REQUIRE(r);
+  CHECK(r->segment_count >= 3);
+  int widest = 0;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = 0; j < c.size(); ++j)
+      if (out[i] == out[j]) widest = std::max(widest, std::abs(int{c.step_index[i]} - int{c.step_index[j]}));
+  UNSCOPED_INFO("widest region: " << widest << " steps");
+  CHECK(widest <= 15);
+}
+
+TEST_CASE("Intensity: smoothing and min_size absorb a stray reading") {
+  PointSegmenter seg(1024, {64, 64});
+  PointCloud c = ranged_scene([](int, int) { return 1.0F; });
+  const std::size_t odd = 5 * kSteps + 12;  // line 5, step 12
+  c.intensity[odd] *= 3.0F;
+  std::vector<std::uint32_t> out(c.size());
+  IntensityRegionParams p;
+  p.smooth_lines = 0;
+  p.smooth_steps = 0;
+  p.min_size = 0;
+  auto r = seg.intensity(c, p, falling_reference(), out);
+  REQUIRE(r);
+  CHECK(r->segment_count == 2);
+  CHECK(out[odd] != out[0]);
+  // A 3x3 median replaces it by its neighbours' level.
+  p.smooth_lines = 1;
+  p.smooth_steps = 1;
+  r = seg.intensity(c, p, falling_reference(), out);
+  REQUIRE(r);
+  CHECK(r->segment_count == 1);
+  // Without smoothing, min_size joins the lone point to its neighbours.
+  p.smooth_lines = 0;
+  p.smooth_steps = 0;
+  p.min_size = 10;
+  r = seg.intensity(c, p, falling_reference(), out);
+  REQUIRE(r);
+  CHECK(r->segment_count == 1);
+  CHECK(distinct(out) == 1);
+}
+
+TEST_CASE("Intensity: unusable points get no segment; bad parameters are refused") {
+  PointSegmenter seg(1024, {64, 64});
+  PointCloud c = scene();
   c.intensity[5] = std::nanf("");
+  c.intensity[6] = 0.0F;  // no remission: ln undefined
+  c.range_m[7] = std::nanf("");
   Point far;
   far.scan_index = 1000 + 500;
   far.step_index = 3;
   far.intensity = 1000.0F;
+  far.range_m = 2.0F;
   REQUIRE(c.push_back(far));
-  out.resize(c.size());
-  r = seg.intensity(c, 1.0F, out);
+  std::vector<std::uint32_t> out(c.size());
+  const IntensityReference none;
+  auto r = seg.intensity(c, IntensityRegionParams{}, none, out);
   REQUIRE(r);
-  CHECK(r->unassigned == 2);
+  CHECK(r->unassigned == 4);
   CHECK(out[5] == kNoSegment);
+  CHECK(out[6] == kNoSegment);
+  CHECK(out[7] == kNoSegment);
   CHECK(out.back() == kNoSegment);
   CHECK(r->segment_count == 2);
-  CHECK(seg.intensity(c, -1.0F, out).error() == Error::invalid_argument);
+  IntensityRegionParams bad;
+  bad.delta = -1.0F;
+  CHECK(seg.intensity(c, bad, none, out).error() == Error::invalid_argument);
+  bad = {};
+  bad.delta = std::nanf("");
+  CHECK(seg.intensity(c, bad, none, out).error() == Error::invalid_argument);
+  bad = {};
+  bad.smooth_steps = kMaxIntensitySmoothRadius + 1;
+  CHECK(seg.intensity(c, bad, none, out).error() == Error::invalid_argument);
+  IntensityReference zero_bins = falling_reference();
+  zero_bins.bin_m = 0.0F;
+  CHECK(seg.intensity(c, IntensityRegionParams{}, zero_bins, out).error() == Error::invalid_argument);
+  // Repeated calls give the same ids (buffers reset).
+  std::vector<std::uint32_t> again(c.size());
+  REQUIRE(seg.intensity(c, IntensityRegionParams{}, none, out));
+  REQUIRE(seg.intensity(c, IntensityRegionParams{}, none, again));
+  CHECK(again == out);
 }
 
 TEST_CASE("Cloud: region growing on the RGB of the points' pixels") {
@@ -155,7 +311,7 @@ TEST_CASE("point segmenters refuse clouds beyond their capacity") {
   const PointCloud c = scene();
   std::vector<std::uint32_t> out(c.size());
   CHECK(seg.laser(c, out).error() == Error::capacity_exceeded);
-  CHECK(seg.intensity(c, 1.0F, out).error() == Error::capacity_exceeded);
+  CHECK(seg.intensity(c, IntensityRegionParams{}, IntensityReference{}, out).error() == Error::capacity_exceeded);
   std::vector<std::uint32_t> short_out(3);
   PointSegmenter big(1024, {64, 64});
   CHECK(big.laser(c, short_out).error() == Error::invalid_argument);

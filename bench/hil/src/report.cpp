@@ -194,6 +194,27 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)];
 }
 
+SegmentSizeSummary segment_size_summary(const ComboResult& r) {
+  SegmentSizeSummary z;
+  if (r.segment_sizes.empty() || r.sweeps == 0) return z;
+  std::vector<std::uint32_t> sizes = r.segment_sizes;
+  std::sort(sizes.begin(), sizes.end());
+  const std::size_t k = sizes.size();
+  z.per_sweep = static_cast<double>(k) / static_cast<double>(r.sweeps);
+  z.median = k % 2 == 1 ? sizes[k / 2] : 0.5 * (sizes[k / 2 - 1] + sizes[k / 2]);
+  std::uint64_t total = 0;
+  for (const std::uint32_t s : sizes) total += s;
+  std::uint64_t run = 0;
+  for (const std::uint32_t s : sizes) {
+    run += s;
+    if (2 * run >= total) {
+      z.point_median = s;
+      break;
+    }
+  }
+  return z;
+}
+
 Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioResult>& results,
                             const BenchOptions& options) {
   std::error_code ec;
@@ -212,6 +233,7 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
   }
   csv << ",latency_p50_ms,latency_p95_ms,latency_p99_ms,latency_max_ms,macro_f1";
   for (const auto m : kMaterials) csv << ",f1_" << to_string(m);
+  csv << ",sweeps,segments_per_sweep,segment_median_points,segment_point_median_points";
   csv << '\n';
   auto row = [&](const ScenarioResult& r, const std::string& latency, const std::string& seg,
                  const std::string& cls, const ComboResult& c) {
@@ -228,6 +250,13 @@ Detailed<void> write_report(const std::string& dir, const std::vector<ScenarioRe
     for (const auto m : kMaterials) {
       std::snprintf(buf, sizeof buf, ",%.4f", class_quality(c, m).f1);
       csv << buf;
+    }
+    const SegmentSizeSummary z = segment_size_summary(c);
+    if (c.sweeps > 0) {
+      std::snprintf(buf, sizeof buf, ",%u,%.1f,%.1f,%.1f", c.sweeps, z.per_sweep, z.median, z.point_median);
+      csv << buf;
+    } else {
+      csv << ",0,,,";
     }
     csv << '\n';
   };

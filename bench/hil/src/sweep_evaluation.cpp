@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "footing/pipeline/intensity_reference.hpp"
 #include "scoring.hpp"
 
 namespace footing::bench::hil {
@@ -29,7 +30,8 @@ SweepEvaluation::SweepEvaluation(const geometry::CameraModel& camera,
   for (const auto kind : options_.segmenters) {
     pipeline::BatchConfig c = config_;
     c.segmenter.kind = kind;
-    c.segmenter.intensity_delta = options_.intensity_delta;
+    c.segmenter.intensity = options_.intensity;
+    if (options_.intensity_normalise) c.segmenter.intensity_reference = pipeline::intensity_reference(result.model);
     c.segmenter.felzenszwalb.scale = options_.segment_scale;
     batch_.push_back(std::make_unique<pipeline::BatchTerrainClassifier>(camera_, c));
     for (const auto cl : options_.classifiers) result_.combos.push_back(ComboResult{kind, cl});
@@ -83,6 +85,20 @@ void SweepEvaluation::score_batch(std::size_t s, std::size_t c, ComboResult& r) 
   for (std::size_t i = 0; i < cloud_.size(); ++i) {
     if (visible_[i] != 0) score(r, labels[i], truth_[i]);
   }
+  // Segment sizes (ids: compact for laser/intensity/cloud, Felzenszwalb's for color).
+  const auto ids = batch_[s]->point_segments();
+  std::uint32_t top = 0;
+  for (const std::uint32_t id : ids) {
+    if (id != segmentation::kNoSegment) top = std::max(top, id + 1);
+  }
+  size_scratch_.assign(top, 0);
+  for (const std::uint32_t id : ids) {
+    if (id != segmentation::kNoSegment) ++size_scratch_[id];
+  }
+  for (const std::uint32_t k : size_scratch_) {
+    if (k > 0) r.segment_sizes.push_back(k);
+  }
+  ++r.sweeps;
   if (options_.segment_records && options_.segmenters[s] == pipeline::SegmenterKind::color &&
       options_.classifiers[c] == BenchClassifier::likelihood) {
     record_segments(*batch_[s]);

@@ -60,6 +60,7 @@ class SweepEvaluation {
   std::int64_t index_ = -1;
   std::uint32_t evaluated_ = 0;  // sweeps evaluated so far
   std::vector<float> seg_range_, seg_intensity_, pure_range_, pure_intensity_;
+  std::vector<std::uint32_t> size_scratch_;  // points per segment id of one batch run
 };
 
 }  // namespace footing::bench::hil

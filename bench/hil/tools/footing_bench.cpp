@@ -23,6 +23,9 @@ struct Options {
   std::vector<std::string> scenarios, segmenters, classifiers;
   std::string report_dir, faults, camera, obstacle_features;
   bool no_figures = false;
+  std::vector<int> intensity_smooth;
+  std::string intensity_linkage;
+  bool intensity_raw = false;
   hil::BenchOptions bench;
 };
 
@@ -62,6 +65,29 @@ void define_options(CLI::App& app, Options& o) {
             return v == "1" || v == "1.0" || v == "0.5" ? std::string() : std::string("must be 1 or 0.5");
           },
           "1|0.5"));
+  app.add_option("--intensity-delta", o.bench.intensity.delta,
+                 "Intensity segmenter: regions join when their mean range-normalised log intensities differ "
+                 "by at most this (natural-log units: 0.1 = about 10 % in remission; docs/segmentation.md)")
+      ->type_name("LN")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0F, 10.0F));
+  app.add_option("--intensity-smooth", o.intensity_smooth,
+                 "Intensity segmenter: median window half-widths in scan lines and steps (0,0: none)")
+      ->type_name("LINES,STEPS")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(CLI::Range(0, segmentation::kMaxIntensitySmoothRadius));
+  app.add_option("--intensity-min-size", o.bench.intensity.min_size,
+                 "Intensity segmenter: smaller regions join their most similar neighbour (0: never)")
+      ->type_name("POINTS")
+      ->capture_default_str();
+  app.add_option("--intensity-linkage", o.intensity_linkage,
+                 "Intensity segmenter: join regions by their mean (region-mean) or by any two neighbouring "
+                 "points within delta (points: the paper's rule)")
+      ->type_name("region-mean|points")
+      ->check(tool::one_of({"region-mean", "points"}));
+  app.add_flag("--intensity-raw", o.intensity_raw,
+               "Intensity segmenter: no range normalisation (ln of the raw intensity), for comparison");
   app.add_option("--camera", o.camera, "the simulated camera's pixel format")
       ->type_name("yuyv|mjpeg")
       ->check(tool::one_of({"yuyv", "mjpeg"}));
@@ -110,6 +136,13 @@ int run_bench(const Options& o) {
     if (s == "probability-vote") opt.classifiers.push_back(hil::BenchClassifier::probability_vote);
     if (s == "likelihood") opt.classifiers.push_back(hil::BenchClassifier::likelihood);
   }
+  if (o.intensity_smooth.size() == 2) {
+    opt.intensity.smooth_lines = o.intensity_smooth[0];
+    opt.intensity.smooth_steps = o.intensity_smooth[1];
+  }
+  if (o.intensity_linkage == "points") opt.intensity.linkage = segmentation::IntensityLinkage::points;
+  if (o.intensity_linkage == "region-mean") opt.intensity.linkage = segmentation::IntensityLinkage::region_mean;
+  opt.intensity_normalise = !o.intensity_raw;
   if (o.camera == "yuyv") opt.camera_format = hal::PixelFormat::yuyv;
   if (o.camera == "mjpeg") opt.camera_format = hal::PixelFormat::mjpeg;
   auto parsed = hil::parse_faults(faults);

@@ -71,7 +71,9 @@ Result<BatchSummary> BatchTerrainClassifier::run(const ImageRgb8& image, const P
   Result<segmentation::PointSegmentation> ps = segmentation::PointSegmentation{};
   switch (sp.kind) {
     case SegmenterKind::laser: ps = point_segmenter_.laser(cloud, seg, sp.patch); break;
-    case SegmenterKind::intensity: ps = point_segmenter_.intensity(cloud, sp.intensity_delta, seg); break;
+    case SegmenterKind::intensity:
+      ps = point_segmenter_.intensity(cloud, sp.intensity, sp.intensity_reference, seg);
+      break;
     case SegmenterKind::cloud: ps = point_segmenter_.cloud_colour(cloud, px, image, sp.rgb_delta, seg); break;
     case SegmenterKind::color: {
       // The colour segment ids themselves (not renumbered), so the dense image can map

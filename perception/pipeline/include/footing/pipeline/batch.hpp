@@ -39,7 +39,11 @@ struct SegmenterParams {
   SegmenterKind kind = SegmenterKind::color;
   segmentation::FelzenszwalbParams felzenszwalb{0.8F, 300.0F, 50};  // Color
   int patch = 7;              // Laser: patch side in scan lines and steps
-  float intensity_delta = 1.0F;  // Intensity: raw sensor units (point_segmenters.hpp)
+  // Intensity: delta in natural-log units of range-normalised intensity, smoothing and
+  // min_size (point_segmenters.hpp); the reference curve from the model
+  // (intensity_reference.hpp; empty: no range normalisation).
+  segmentation::IntensityRegionParams intensity{};
+  segmentation::IntensityReference intensity_reference{};
   float rgb_delta = 10.0F;       // Cloud: grey levels
 };
 

@@ -70,9 +70,11 @@ struct BenchOptions {
   double camera_fps = 5.0;  // rendered frames per simulated second
   hal::PixelFormat camera_format = hal::PixelFormat::yuyv;
   int half_window_steps = 128;  // scan window: AFRT +- 32 degrees, the camera's view
-  // Intensity segmenter's delta in raw units: the paper's 1.0 is far below the UTM-30LX's
-  // noise (sigma ~300 at 1 m in the simulated model), which leaves every point alone.
-  float intensity_delta = 150.0F;
+  // The Intensity segmenter: delta in natural-log units of range-normalised intensity,
+  // smoothing, min_size, linkage (point_segmenters.hpp; docs/segmentation.md for the sweep
+  // that chose the defaults). normalise = false: no range normalisation (for the sweep).
+  segmentation::IntensityRegionParams intensity{};
+  bool intensity_normalise = true;
   // Felzenszwalb's perception.segment_scale (1 or 0.5), for the Color segmenter of the
   // sweep table and the streaming pipeline alike.
   float segment_scale = 1.0F;
@@ -117,6 +119,10 @@ struct ComboResult {
   std::array<ClassCounts, kTerrainClassCount> per_class{};
   // confusion[truth][label] (index = TerrainClass; label unknown = 0).
   std::array<std::array<std::uint64_t, kTerrainClassCount>, kTerrainClassCount> confusion{};
+  // Batch segmenters: every segment's size in points (all the sweep's points, scored or
+  // not), over every evaluated sweep; and the sweeps.
+  std::vector<std::uint32_t> segment_sizes{};
+  std::uint32_t sweeps = 0;
   [[nodiscard]] double accuracy() const noexcept {
     return points ? static_cast<double>(correct) / static_cast<double>(points) : 0.0;
   }
@@ -155,6 +161,13 @@ inline double macro_f1(const ComboResult& r) noexcept {
   }
   return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
+
+// A combination's segments over its sweeps: how many per sweep, the median segment size
+// and the size of the segment the median point is in (points weighted); zeros without any.
+struct SegmentSizeSummary {
+  double per_sweep = 0.0, median = 0.0, point_median = 0.0;
+};
+SegmentSizeSummary segment_size_summary(const ComboResult& r);
 
 // The present class with the lowest F1 (the first of equals), or nullopt.
 inline std::optional<TerrainClass> weakest_class(const ComboResult& r) noexcept {
