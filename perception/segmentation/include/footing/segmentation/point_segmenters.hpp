@@ -64,7 +64,7 @@ enum class IntensityLinkage : std::uint8_t { region_mean, points };
 struct IntensityRegionParams {
   // Natural-log units of normalised intensity (0.1: regions whose mean remissions differ
   // by about 10 % join). Default chosen by the bench sweep (docs/segmentation.md).
-  float delta = 0.15F;
+  float delta = 0.2F;
   // v is replaced by the median of v over (2 smooth_lines + 1) scan lines x
   // (2 smooth_steps + 1) steps of grid neighbours (0 and 0: no smoothing); each
   // 0..kMaxIntensitySmoothRadius.
