@@ -10,8 +10,8 @@ run also with `--segmenter laser`), `--no-figures`, each into DIR/<scenario>/<la
 and reads the runs' metrics.csv (docs/file-formats.md, "Bench class scores"). Arguments
 after `--` go to every run (e.g. `-- --intensity-smooth 0,0` or `-- --intensity-linkage
 points`). Prints one Markdown table: per scenario the Laser row, then one row per delta:
-accuracy, unknown points (share of the scored points), precision/recall per class (0.00 /
-0.00 also where the scenario has none of the class), segments per sweep, median segment
+accuracy, unknown points (share of the scored points), precision/recall per class ("-"
+where the class is neither in the truth nor labelled: confusion.csv), segments per sweep, median segment
 size and the size of the segment the median point is in. Runs whose metrics.csv already
 exists are not repeated (delete DIR to measure again).
 
@@ -47,6 +47,25 @@ def run(bench, scenario, delta, with_laser, out, duration, extra):
     return metrics, None
 
 
+def read_present(path):
+    """(segmenter, classifier) -> the classes in the truth or among the labels (confusion.csv)."""
+    present = {}
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        for row in reader:
+            try:
+                key = (row["segmenter"], row["classifier"])
+                s = present.setdefault(key, set())
+                if any(int(row[k]) for k in row if k.startswith("label_")):
+                    s.add(row["truth"])
+                for c in CLASSES:
+                    if int(row[f"label_{c}"]):
+                        s.add(c)
+            except (KeyError, TypeError, ValueError):
+                sys.exit(f"{path}:{reader.line_num}: a missing column or not a number")
+    return present
+
+
 def read_rows(path):
     rows = {}
     with open(path, newline="", encoding="utf-8") as f:
@@ -58,6 +77,9 @@ def read_rows(path):
             except (KeyError, TypeError, ValueError):
                 sys.exit(f"{path}:{reader.line_num}: a missing column or not a number")
             rows[(row["segmenter"], row["classifier"])] = row
+    present = read_present(os.path.join(os.path.dirname(path), "confusion.csv"))
+    for key, row in rows.items():
+        row["present"] = present.get(key, set(CLASSES))
     return rows
 
 
@@ -66,7 +88,10 @@ def cells(row, classes):
     out = [f"{100 * float(row['accuracy']):.1f} %",
            f"{100 * int(row['unknown']) / points:.1f} %" if points else "-"]
     for c in classes:
-        out.append(f"{float(row[f'precision_{c}']):.2f} / {float(row[f'recall_{c}']):.2f}")
+        if c not in row["present"]:
+            out.append("-")
+        else:
+            out.append(f"{float(row[f'precision_{c}']):.2f} / {float(row[f'recall_{c}']):.2f}")
     out += [row.get("segments_per_sweep", "") or "-", row.get("segment_median_points", "") or "-",
             row.get("segment_point_median_points", "") or "-"]
     return out

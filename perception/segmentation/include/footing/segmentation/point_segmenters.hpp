@@ -67,9 +67,10 @@ struct IntensityRegionParams {
   float delta = 0.2F;
   // v is replaced by the median of v over (2 smooth_lines + 1) scan lines x
   // (2 smooth_steps + 1) steps of grid neighbours (0 and 0: no smoothing); each
-  // 0..kMaxIntensitySmoothRadius.
+  // 0..kMaxIntensitySmoothRadius. Default 3 x 5: steps lie closer on the ground than
+  // scan lines (measured against 3 x 3 and 5 x 5: docs/segmentation.md).
   int smooth_lines = 1;
-  int smooth_steps = 1;
+  int smooth_steps = 2;
   // After the delta pass, a region with fewer points joins its neighbour across its
   // weakest remaining edge (Felzenszwalb's min_size pass); 0: none.
   std::uint32_t min_size = 10;
