@@ -32,6 +32,10 @@ TEST_CASE("after construction, segmentation, batch and streaming calls allocate 
     cfg.max_points = 2048;
     cfg.grid = {64, 64};
     cfg.segmenter.kind = kind;
+    // The Intensity segmenter's range normalisation path too.
+    cfg.segmenter.intensity_reference.range_lo_m = 0.2F;
+    cfg.segmenter.intensity_reference.bin_m = 0.05F;
+    cfg.segmenter.intensity_reference.log_mean.assign(100, 7.0F);
     BatchTerrainClassifier batch(scene_camera(), cfg);
     counter.mark();
     REQUIRE(batch.run(img, sweep, camera_from_robot(), stub));

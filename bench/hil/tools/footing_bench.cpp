@@ -72,7 +72,8 @@ void define_options(CLI::App& app, Options& o) {
       ->capture_default_str()
       ->check(CLI::Range(0.0F, 10.0F));
   app.add_option("--intensity-smooth", o.intensity_smooth,
-                 "Intensity segmenter: median window half-widths in scan lines and steps (0,0: none)")
+                 "Intensity segmenter: median window half-widths in scan lines and steps (default 1,2: 3 lines x 5 "
+                 "steps; 0,0: none)")
       ->type_name("LINES,STEPS")
       ->delimiter(',')
       ->expected(2)

@@ -41,7 +41,10 @@ def run(bench, scenario, delta, with_laser, out, duration, extra):
            "--intensity-delta", delta, "--duration", duration, "--no-figures", "--report", out] + extra
     if with_laser:
         cmd[3:3] = ["--segmenter", "laser"]
-    p = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    except OSError as e:
+        return None, f"{bench}: {e.strerror}"
     if p.returncode != 0:
         return None, f"{' '.join(cmd)}: exit {p.returncode}\n{p.stderr.strip()}"
     return metrics, None
