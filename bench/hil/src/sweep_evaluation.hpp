@@ -55,12 +55,12 @@ class SweepEvaluation {
   std::vector<TerrainClass> truth_;
   std::vector<intensity::PointLabel> simple_labels_;
   std::vector<std::uint8_t> visible_;
+  std::vector<std::uint32_t> size_scratch_;  // points per segment id of one batch run
   ImageRgb8 image_;
   bool have_image_ = false;
   std::int64_t index_ = -1;
   std::uint32_t evaluated_ = 0;  // sweeps evaluated so far
   std::vector<float> seg_range_, seg_intensity_, pure_range_, pure_intensity_;
-  std::vector<std::uint32_t> size_scratch_;  // points per segment id of one batch run
 };
 
 }  // namespace footing::bench::hil
