@@ -55,6 +55,7 @@ class SweepEvaluation {
   std::vector<TerrainClass> truth_;
   std::vector<intensity::PointLabel> simple_labels_;
   std::vector<std::uint8_t> visible_;
+  std::vector<std::uint32_t> size_scratch_;  // points per segment id of one batch run
   ImageRgb8 image_;
   bool have_image_ = false;
   std::int64_t index_ = -1;
