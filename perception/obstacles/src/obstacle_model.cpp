@@ -7,8 +7,7 @@
 #include <cmath>
 #include <cstring>
 
-#include <boost/crc.hpp>
-#include <boost/endian/conversion.hpp>
+#include "footing/core/le_bytes.hpp"
 
 namespace footing::obstacles {
 namespace {
@@ -17,66 +16,9 @@ constexpr std::uint8_t kMagic[4] = {'F', 'T', 'O', 'B'};
 constexpr std::size_t kHeaderBytes = 16;  // magic, version, payload size, crc32
 constexpr std::size_t kMaxNoteBytes = 4096;
 
-class Writer {
- public:
-  explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
-  void u8(std::uint8_t v) { out_.push_back(v); }
-  void u16(std::uint16_t v) { le(v); }
-  void u32(std::uint32_t v) { le(v); }
-  void f64(double v) { le(std::bit_cast<std::uint64_t>(v)); }
-  void bytes(std::string_view s) { out_.insert(out_.end(), s.begin(), s.end()); }
-
- private:
-  template <typename U>
-  void le(U v) {
-    std::uint8_t b[sizeof(U)];
-    boost::endian::endian_store<U, sizeof(U), boost::endian::order::little>(b, v);
-    out_.insert(out_.end(), b, b + sizeof(U));
-  }
-  std::vector<std::uint8_t>& out_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::span<const std::uint8_t> in) : in_(in) {}
-  [[nodiscard]] bool ok() const noexcept { return ok_; }
-  [[nodiscard]] std::size_t remaining() const noexcept { return in_.size() - pos_; }
-  std::uint8_t u8() { return le<std::uint8_t>(); }
-  std::uint16_t u16() { return le<std::uint16_t>(); }
-  std::uint32_t u32() { return le<std::uint32_t>(); }
-  double f64() { return std::bit_cast<double>(le<std::uint64_t>()); }
-  std::string str(std::size_t n) {
-    if (remaining() < n) {
-      ok_ = false;
-      return {};
-    }
-    std::string s(reinterpret_cast<const char*>(in_.data() + pos_), n);
-    pos_ += n;
-    return s;
-  }
-
- private:
-  // A read past the end gives 0 and clears ok().
-  template <typename U>
-  U le() {
-    if (remaining() < sizeof(U)) {
-      ok_ = false;
-      return 0;
-    }
-    const U v = boost::endian::endian_load<U, sizeof(U), boost::endian::order::little>(in_.data() + pos_);
-    pos_ += sizeof(U);
-    return v;
-  }
-  std::span<const std::uint8_t> in_;
-  std::size_t pos_ = 0;
-  bool ok_ = true;
-};
-
-std::uint32_t crc32(std::span<const std::uint8_t> bytes) {
-  boost::crc_32_type crc;
-  crc.process_bytes(bytes.data(), bytes.size());
-  return crc.checksum();
-}
+using le_bytes::crc32;
+using le_bytes::Reader;
+using le_bytes::Writer;
 
 std::string hex(std::uint32_t v) {
   static constexpr char kDigits[] = "0123456789abcdef";
