@@ -26,6 +26,9 @@ SweepEvaluation::SweepEvaluation(const geometry::CameraModel& camera,
       classifier_(classifier),
       options_(options),
       result_(result) {
+  if (intensity::fits_contamination(classifier_.options())) {
+    scratch_ = intensity::SegmentScratch(pipeline::IntensitySegmentClassifier::kDefaultScratchPoints);
+  }
   config_.max_points = kMaxSweepPoints;
   for (const auto kind : options_.segmenters) {
     pipeline::BatchConfig c = config_;

@@ -61,7 +61,7 @@ class SweepEvaluation {
   std::int64_t index_ = -1;
   std::uint32_t evaluated_ = 0;  // sweeps evaluated so far
   std::vector<float> seg_range_, seg_intensity_, pure_range_, pure_intensity_;
-  intensity::SegmentScratch scratch_{pipeline::IntensitySegmentClassifier::kDefaultScratchPoints};
+  intensity::SegmentScratch scratch_;  // sized only when the classifier fits the contamination
 };
 
 }  // namespace footing::bench::hil

@@ -256,6 +256,46 @@ bool Classifier::relative_densities(float range_m, float intensity, double* rel)
 
 namespace {
 
+// The default rule (no fit): one pass, each reading's density under m mixed with the share
+// c of the mean of its own candidates' densities (the fixed epsilon-contamination model),
+// each term floored at the reading's best minus the cap. each_reading as below.
+template <class EachReading>
+SegmentLabel score_fixed(EachReading&& each_reading, std::size_t k_count, const ClassifierOptions& options) noexcept {
+  const double eps = std::clamp(options.contamination, 0.0, kMaxContamination);
+  const double cap = options.max_point_log_ratio_nats;
+  std::array<double, kMaxMaterials> sum{};
+  SegmentLabel out;
+  each_reading([&](const double* rel) {
+    double q = 0.0;
+    int candidates = 0;
+    for (std::size_t m = 0; m < k_count; ++m) {
+      q += rel[m];
+      candidates += rel[m] > 0.0 ? 1 : 0;
+    }
+    q *= eps / static_cast<double>(candidates);
+    std::array<double, kMaxMaterials> t{};
+    double top = kNegInf;
+    for (std::size_t m = 0; m < k_count; ++m) {
+      const double mix = (1.0 - eps) * rel[m] + q;
+      t[m] = mix > 0.0 ? std::log(mix) : kNegInf;
+      top = std::max(top, t[m]);
+    }
+    const double floor = cap < kInf ? top - cap : kNegInf;
+    for (std::size_t m = 0; m < k_count; ++m) sum[m] += std::max(t[m], floor);
+    ++out.points_used;
+  });
+  if (out.points_used == 0) return out;
+  TopTwo top;
+  for (std::size_t m = 0; m < k_count; ++m) {
+    const double s = sum[m] + options.log_prior[m];
+    if (s > kNegInf) top.offer(static_cast<int>(m), s);
+  }
+  out.best = static_cast<std::int8_t>(top.best);
+  out.margin = margin_of(top);
+  if (top.best >= 0 && static_cast<double>(out.margin) >= options.min_likelihood_margin_nats) out.material = out.best;
+  return out;
+}
+
 // The fit and the score of the likelihood's segment rule (classifier.hpp, Method::likelihood)
 // over readings given as relative densities: each_reading(fn) calls fn(const double* rel)
 // for every used reading, rel[m] its density under material m divided by its best one (0
@@ -263,10 +303,9 @@ namespace {
 // dropped factor is the same for all hypotheses.
 //
 // Per candidate material m, the hypothesis "this segment is mostly m": each reading is m's
-// with probability 1 - e, else drawn from the other candidates with weights w (sum 1). With
-// options.contamination_iterations > 0, e and w are fitted by EM under a Beta(1, b) prior on
-// e, b = 1/c - 1 (c the prior mean): the M-step for e adds b - 1 pseudo-readings that are
-// m's. With 0 (the default), e = c and w is uniform over all candidates, m included.
+// with probability 1 - e, else drawn from the other candidates with weights w (sum 1). e
+// and w are fitted by EM under a Beta(1, b) prior on e, b = 1/c - 1 (c the prior mean, > 0;
+// contamination_iterations > 0): the M-step for e adds b - 1 pseudo-readings that are m's.
 template <class EachReading>
 SegmentLabel fit_and_score(EachReading&& each_reading, const std::array<bool, kMaxMaterials>& candidate,
                            std::uint32_t points_used, std::size_t k_count, const ClassifierOptions& options) noexcept {
@@ -276,21 +315,17 @@ SegmentLabel fit_and_score(EachReading&& each_reading, const std::array<bool, kM
   const double c = std::clamp(options.contamination, 0.0, kMaxContamination);
   std::array<double, kMaxMaterials> e{};
   std::array<std::array<double, kMaxMaterials>, kMaxMaterials> w{};
-  // Without EM steps the share stays c and the contamination is the mean of every
-  // candidate, m included: the fixed epsilon-contamination model. The fit draws it from
-  // the other candidates only, so that e is the share that is not m's.
-  const bool fit = c > 0.0 && options.contamination_iterations > 0;
   for (std::size_t m = 0; m < k_count; ++m) {
-    int sources = 0;
-    for (std::size_t k = 0; k < k_count; ++k) sources += (candidate[k] && (k != m || !fit)) ? 1 : 0;
-    e[m] = (fit && sources == 0) ? 0.0 : c;
+    int others = 0;
+    for (std::size_t k = 0; k < k_count; ++k) others += (k != m && candidate[k]) ? 1 : 0;
+    e[m] = others > 0 ? c : 0.0;
     for (std::size_t k = 0; k < k_count; ++k) {
-      w[m][k] = (candidate[k] && (k != m || !fit)) ? 1.0 / static_cast<double>(std::max(sources, 1)) : 0.0;
+      w[m][k] = (k != m && candidate[k]) ? 1.0 / static_cast<double>(others) : 0.0;
     }
   }
-  const double b = c > 0.0 ? 1.0 / c - 1.0 : kInf;
+  const double b = 1.0 / c - 1.0;
   const double pseudo = static_cast<double>(points_used) + b - 1.0;
-  for (int it = 0; fit && it < options.contamination_iterations; ++it) {
+  for (int it = 0; it < options.contamination_iterations; ++it) {
     std::array<double, kMaxMaterials> se{};
     std::array<std::array<double, kMaxMaterials>, kMaxMaterials> sw{};
     each_reading([&](const double* rel) {
@@ -337,7 +372,7 @@ SegmentLabel fit_and_score(EachReading&& each_reading, const std::array<bool, kM
   for (std::size_t m = 0; m < k_count; ++m) {
     if (!candidate[m]) continue;
     // ln Beta(e; 1, b) without its constant ln b (the same for every material).
-    const double prior_e = (fit && e[m] > 0.0) ? (b - 1.0) * std::log1p(-e[m]) : 0.0;
+    const double prior_e = e[m] > 0.0 ? (b - 1.0) * std::log1p(-e[m]) : 0.0;
     const double s = sum[m] + prior_e + options.log_prior[m];
     if (s > kNegInf) top.offer(static_cast<int>(m), s);
   }
@@ -353,6 +388,24 @@ SegmentLabel fit_and_score(EachReading&& each_reading, const std::array<bool, kM
 SegmentLabel Classifier::likelihood_segment(std::span<const float> range_m, std::span<const float> intensity,
                                             SegmentScratch* scratch) const noexcept {
   const std::size_t n = std::min(range_m.size(), intensity.size());
+  if (!fits_contamination(options_)) {
+    std::array<double, kMaxMaterials> rel{};
+    std::uint32_t skipped = 0;
+    SegmentLabel out = score_fixed(
+        [&](auto&& fn) {
+          for (std::size_t i = 0; i < n; ++i) {
+            if (relative_densities(range_m[i], intensity[i], rel.data())) {
+              fn(rel.data());
+            } else {
+              ++skipped;
+            }
+          }
+        },
+        materials_, options_);
+    out.points_skipped = skipped;
+    out.terrain = terrain_of(out.material);
+    return out;
+  }
   const bool cached = scratch != nullptr && scratch->capacity_points() >= n;
   double* store = cached ? scratch->rel_.data() : nullptr;
   std::array<double, kMaxMaterials> tmp{};
@@ -386,8 +439,24 @@ SegmentLabel likelihood_segment_rule(std::span<const double> log_density, std::s
                                      const ClassifierOptions& options) noexcept {
   materials = std::min({materials, stride, kMaxMaterials});
   const std::size_t n = stride > 0 ? log_density.size() / stride : 0;
-  std::array<bool, kMaxMaterials> candidate{};
   std::array<double, kMaxMaterials> rel{};
+  if (!fits_contamination(options)) {
+    std::uint32_t skipped = 0;
+    SegmentLabel out = score_fixed(
+        [&](auto&& fn) {
+          for (std::size_t i = 0; i < n; ++i) {
+            if (to_relative(log_density.data() + i * stride, materials, rel.data())) {
+              fn(rel.data());
+            } else {
+              ++skipped;
+            }
+          }
+        },
+        materials, options);
+    out.points_skipped = skipped;
+    return out;
+  }
+  std::array<bool, kMaxMaterials> candidate{};
   std::uint32_t used = 0, skipped = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!to_relative(log_density.data() + i * stride, materials, rel.data())) {

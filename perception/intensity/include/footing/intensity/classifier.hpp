@@ -102,9 +102,15 @@ struct ClassifierOptions {
   int contamination_iterations = 0;
 };
 
+// Whether the likelihood fits the contamination share per segment (and so can use a
+// SegmentScratch): contamination > 0 and contamination_iterations > 0.
+[[nodiscard]] constexpr bool fits_contamination(const ClassifierOptions& o) noexcept {
+  return o.contamination > 0.0 && o.contamination_iterations > 0;
+}
+
 // Caller-owned working memory for the likelihood's contamination fit: one segment's
-// per-reading relative densities, kept between the fit's passes. Allocated once at
-// start-up; a segment with more readings than it holds is classified all the same (same
+// per-reading relative densities, kept between the fit's passes (the default rule makes
+// one pass and needs none). Allocated once at start-up; a segment with more readings than it holds is classified all the same (same
 // result), recomputing the densities on every pass. One scratch per thread.
 class SegmentScratch {
  public:

@@ -10,8 +10,9 @@ namespace footing::pipeline {
 
 class IntensitySegmentClassifier final : public SegmentClassifier {
  public:
-  // Segments up to this many readings keep the likelihood's densities between its passes
-  // (intensity::SegmentScratch, 32 bytes a reading: 1 MB); larger ones recompute them.
+  // With the likelihood's contamination fit on, segments up to this many readings keep
+  // their densities between its passes (intensity::SegmentScratch, 32 bytes a reading:
+  // 1 MB); larger ones recompute them. The default rule needs no scratch.
   static constexpr std::size_t kDefaultScratchPoints = 32768;
 
   // `classifier` must outlive this adapter. method: a segment method (majority,
@@ -21,7 +22,9 @@ class IntensitySegmentClassifier final : public SegmentClassifier {
                              std::size_t scratch_points = kDefaultScratchPoints)
       : classifier_(classifier),
         method_(method),
-        scratch_(method == intensity::Method::likelihood ? scratch_points : 0) {}
+        scratch_(method == intensity::Method::likelihood && intensity::fits_contamination(classifier.options())
+                     ? scratch_points
+                     : 0) {}
 
   [[nodiscard]] SegmentVerdict classify(std::span<const float> range_m,
                                         std::span<const float> intensity) noexcept override {
