@@ -84,6 +84,29 @@ def main():
                 failures.append(f"probabilities differ from sklearn's by up to {worst:.3g}")
             print(f"compared {len(a)} rows: largest probability difference {worst:.3g}")
 
+        # sklearn compares the float32 x with a float64 threshold: between training values
+        # 1 and 1 + 3 ulp the threshold is 1 + 1.5 ulp, which no float32 is; 1 + 2 ulp is
+        # above it (wall). A threshold rounded to the nearest float32 (1 + 2 ulp, even)
+        # would send it left (post); the file's largest float32 not above sends it right.
+        ulp = 2.0 ** -23
+        edge_train, edge_test = os.path.join(d, "edge_train.csv"), os.path.join(d, "edge_test.csv")
+        with open(edge_train, "w") as f:
+            f.write("class,x\n" + "post,1\n" * 10 + f"wall,{1 + 3 * ulp:.9g}\n" * 10)
+        with open(edge_test, "w") as f:
+            f.write(f"class,x\npost,1\npost,{1 + ulp:.9g}\nwall,{1 + 2 * ulp:.9g}\nwall,{1 + 3 * ulp:.9g}\n")
+        edge_model, edge_sk, edge_cpp = (os.path.join(d, n) for n in ("edge.ftrf", "edge_sk.csv", "edge_cpp.csv"))
+        rc, out, err = run([PYTHON, trainer, "--features-csv", edge_train, "--folds", "0", "--model-trees", "3",
+                            "--out", edge_model, "--predict", edge_test, "--probabilities", edge_sk])
+        rc2, _, err2 = run([tool, "--model", edge_model, "--features", edge_test, "--probabilities", edge_cpp])
+        if rc != 0 or rc2 != 0:
+            failures.append(f"threshold edge: trainer exit {rc} ({err}), tool exit {rc2} ({err2})")
+        else:
+            want = ["post", "post", "wall", "wall"]
+            got_sk = [r["predicted"] for r in read_rows(edge_sk)]
+            got_cpp = [r["predicted"] for r in read_rows(edge_cpp)]
+            if got_sk != want or got_cpp != want:
+                failures.append(f"threshold edge: sklearn {got_sk}, footing {got_cpp}, expected {want}")
+
         # Same rows, same seed: the same file.
         again = os.path.join(d, "again.ftrf")
         rc, _, err = run(train_args + ["--out", again])
