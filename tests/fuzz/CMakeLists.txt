@@ -64,6 +64,12 @@ footing_add_fuzzer(model_codec
   INCLUDES ${src}/perception/intensity/include ${core_inc}
   SEEDS ${here}/seeds/model_codec MAX_LEN 16384)
 
+footing_add_fuzzer(forest_codec
+  SOURCES ${here}/fuzz_forest_codec.cpp ${src}/perception/objects/src/random_forest_codec.cpp
+    ${src}/perception/objects/src/random_forest.cpp
+  INCLUDES ${src}/perception/objects/include ${core_inc}
+  SEEDS ${here}/seeds/forest_codec MAX_LEN 16384)
+
 footing_add_fuzzer(record_reader
   SOURCES ${here}/fuzz_record_reader.cpp ${src}/platform/src/record.cpp
   INCLUDES ${platform_inc} ${core_inc}
