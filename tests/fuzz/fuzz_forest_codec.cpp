@@ -45,7 +45,8 @@ void check(std::span<const std::uint8_t> file) {
       sum += v;
     }
     if (std::abs(sum - 1.0) > 1e-3) std::abort();
-    if (std::find(model->classes.begin(), model->classes.end(), p->label) == model->classes.end()) std::abort();
+    if (std::find(model->classes.begin(), model->classes.end(), p->label) == model->classes.end())
+      std::abort();
     std::fill(x.begin(), x.end(), model->trees[0].nodes[0].threshold);
   }
 }
