@@ -260,3 +260,16 @@ TEST_CASE("the forest refuses a feature vector of another length or with NaN, an
   CHECK(counter.allocations() == 0);
   CHECK(sum == Approx(87.5));
 }
+
+TEST_CASE("the forest says where its features are in an extractor's vector") {
+  const auto forest = RandomForest::load(encode_forest_model(two_tree_model()));
+  REQUIRE(forest);
+  const std::vector<std::string> extractor = {"points", "width_m", "planarity", "height_m"};
+  const auto pos = forest->feature_positions(extractor);
+  REQUIRE(pos);
+  CHECK(*pos == std::vector<std::size_t>{3, 1});
+  const std::vector<std::string> lacking = {"points", "height_m"};
+  const auto e = forest->feature_positions(lacking);
+  REQUIRE_FALSE(e);
+  CHECK(e.error().message == "the model's feature 'width_m' is not among the extractor's");
+}

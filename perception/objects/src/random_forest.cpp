@@ -52,6 +52,19 @@ Detailed<RandomForest> RandomForest::load(std::span<const std::uint8_t> bytes) {
   return create(*model);
 }
 
+Detailed<std::vector<std::size_t>> RandomForest::feature_positions(std::span<const std::string> names) const {
+  std::vector<std::size_t> out;
+  out.reserve(feature_names_.size());
+  for (const std::string& wanted : feature_names_) {
+    const auto it = std::find(names.begin(), names.end(), wanted);
+    if (it == names.end())
+      return fail(Error::invalid_argument,
+                  "the model's feature '" + wanted + "' is not among the extractor's");
+    out.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+  return out;
+}
+
 Result<ObjectPrediction> RandomForest::predict(std::span<const float> features) const noexcept {
   if (features.size() != feature_names_.size()) return fail(Error::invalid_argument);
   for (const float v : features) {

@@ -59,7 +59,7 @@ def read_table(path, ignore, wanted=None):
             s = line.strip()
             if not s or s.startswith("#"):
                 continue
-            fields = [x.strip() for x in next(csv.reader([s]))]
+            fields = [x.strip() for x in s.split(",")]  # no quoting, as footing-object-forest reads it
             if header is None:
                 header = fields
                 if "class" not in header:

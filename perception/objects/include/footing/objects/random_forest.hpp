@@ -112,6 +112,13 @@ class RandomForest {
   // (the caller counts the refusal and reports the object as unknown). No allocation.
   [[nodiscard]] Result<ObjectPrediction> predict(std::span<const float> features) const noexcept;
 
+  // Where each of the model's features is in a caller's feature vector: for the names the
+  // caller's extractor produces, in its order, out[j] is the position of the model's
+  // feature j. invalid_argument naming the first model feature the caller lacks. For
+  // start-up (allocates): the caller then gathers its values in the model's order.
+  [[nodiscard]] Detailed<std::vector<std::size_t>> feature_positions(
+      std::span<const std::string> names) const;
+
   [[nodiscard]] std::size_t feature_count() const noexcept { return feature_names_.size(); }
   [[nodiscard]] const std::vector<std::string>& feature_names() const noexcept { return feature_names_; }
   [[nodiscard]] const std::vector<ObjectClass>& classes() const noexcept { return classes_; }
