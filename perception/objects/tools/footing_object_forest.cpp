@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
                        "write row, class, predicted and p_<class> per row")
             ->type_name("OUT.csv");
         tool::add_defaulted_option(app, "--repeat", o.repeat, "passes over the rows for the timing", "N")
-            ->check(CLI::Range(1, 100000));
+            ->check(CLI::Range(1, 100000).description(""));
       },
       [&] { return run(o); });
 }
