@@ -26,7 +26,7 @@ struct Fnv {
   }
 };
 
-std::uint64_t scan_hash(const std::string& name, int scans) {
+std::uint64_t scan_hash(const std::string& name, int scans, bool with_objects = false) {
   auto scene = load_scenario(name);
   REQUIRE(scene);
   const World world(std::move(*scene));
@@ -41,6 +41,10 @@ std::uint64_t scan_hash(const std::string& name, int scans) {
       f.value(r.intensity);
       f.value(static_cast<int>(r.truth));
       for (float v : {r.true_range_m, r.incidence_rad, r.x_m, r.y_m, r.z_m}) f.value(v);
+      if (with_objects) {
+        f.value(static_cast<int>(r.kind));
+        f.value(r.object);
+      }
     }
   }
   return f.h;
@@ -81,4 +85,16 @@ TEST_CASE("scenes without the obstacle and vegetation keys scan and render as on
   CHECK(scan_hash("step_ramp", 20) == 0x40c336e61ce9d1ebULL);
   CHECK(render_hash("park_ditch", 4.2) == 0x2d22deaf896b3f37ULL);
   CHECK(render_hash("kerb_road", 1.3) == 0xe426b17e86425de7ULL);
+}
+
+// Issue 19 (object classes, the bench and fence shapes) must leave every scene without their
+// keys as it was, issue 15's scenarios included, with their per-return truth (kind, object).
+// Measured on main (76bf216) with this test before the change.
+TEST_CASE("scenes without the object keys scan and render as before them", "[world][identity][objects]") {
+  CHECK(scan_hash("park_edge", 20, true) == 0xab238181631e7d3dULL);
+  CHECK(scan_hash("hedge_path", 20, true) == 0x812648e92a8c3704ULL);
+  CHECK(scan_hash("meadow_posts", 20, true) == 0x25288265b97b2ea0ULL);
+  CHECK(render_hash("park_edge", 6.3) == 0x676d16e7294f9151ULL);
+  CHECK(render_hash("hedge_path", 6.3) == 0x9da8f2bca96968d4ULL);
+  CHECK(render_hash("meadow_posts", 6.3) == 0xe3d1546a2e3be4cbULL);
 }
