@@ -53,7 +53,7 @@ TEST_CASE("scene errors name the key path", "[world][scene]") {
   CHECK(error_of("ground:\n  waves:\n    - {amplitude_m: 0.01, wavelength_m: 0}\n")
             .starts_with("<scene>:3:41: ground.waves[0].wavelength_m: 0 is out of range [0.05, 1000]"));
   CHECK(error_of("obstacles:\n  - {shape: cone, material: metal, center_m: [0, 0]}\n") ==
-        "<scene>:2:13: obstacles[0].shape: expected one of box | cylinder | rock | post | wall | trunk, got \"cone\"");
+        "<scene>:2:13: obstacles[0].shape: expected one of box | cylinder | rock | post | wall | trunk | bench | fence, got \"cone\"");
   CHECK(error_of("obstacles:\n  - {shape: cylinder, material: metal, center_m: [0, 0], radius_m: 0}\n") ==
         "<scene>:2:68: obstacles[0].radius_m: 0 is out of range (0, 100]");
   CHECK(error_of("lighting:\n  shade:\n    - {polygon: [[0, 0], [1, 0], [1, 1]], strength: 2}\n")

@@ -237,6 +237,73 @@ void surface(Section& s, std::string_view key, Surface& out) {
             {"stems", Surface::stems}});
 }
 
+// Issue 19: the object class a shape or vegetation kind is unless the scene says otherwise.
+ObjectClass default_object_class(ObstacleShape shape) {
+  switch (shape) {
+    case ObstacleShape::post: return ObjectClass::post;
+    case ObstacleShape::trunk: return ObjectClass::trunk;
+    case ObstacleShape::wall:
+    case ObstacleShape::fence: return ObjectClass::wall;
+    case ObstacleShape::rock: return ObjectClass::rock;
+    case ObstacleShape::bench: return ObjectClass::bench;
+    case ObstacleShape::box:
+    case ObstacleShape::cylinder: break;
+  }
+  return ObjectClass::unknown;
+}
+
+void object_class(Section& s, ObjectClass& out) {
+  s.choice("object_class", out,
+           {{"unknown", ObjectClass::unknown},
+            {"post", ObjectClass::post},
+            {"trunk", ObjectClass::trunk},
+            {"bush", ObjectClass::bush},
+            {"bench", ObjectClass::bench},
+            {"wall", ObjectClass::wall},
+            {"rock", ObjectClass::rock}});
+}
+
+// A bench's sizes within their limits, for scenes built in memory (the reader checks each
+// key's range; with them the legs stand apart under the seat and the slab above the ground).
+std::optional<std::pair<std::string, std::string>> bench_problem(const Obstacle& o) {
+  if (o.shape != ObstacleShape::bench) return std::nullopt;
+  const auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
+  const auto range = [](double lo, double hi) {
+    return "must be in [" + platform::schema::format_real(lo) + ", " + platform::schema::format_real(hi) + "]";
+  };
+  if (!in(o.length_m, kMinBenchLengthM, kMaxBenchLengthM))
+    return std::pair{std::string("length_m"), range(kMinBenchLengthM, kMaxBenchLengthM)};
+  if (!in(o.depth_m, kMinBenchDepthM, kMaxBenchDepthM))
+    return std::pair{std::string("depth_m"), range(kMinBenchDepthM, kMaxBenchDepthM)};
+  if (!in(o.seat_height_m, kMinBenchSeatHeightM, kMaxBenchSeatHeightM))
+    return std::pair{std::string("seat_height_m"), range(kMinBenchSeatHeightM, kMaxBenchSeatHeightM)};
+  return std::nullopt;
+}
+
+// The same for a fence: its sizes within their limits.
+std::optional<std::pair<std::string, std::string>> fence_problem(const Obstacle& o) {
+  if (o.shape != ObstacleShape::fence) return std::nullopt;
+  const auto fmt = platform::schema::format_real;
+  const double length = std::hypot(o.to_m.x - o.from_m.x, o.to_m.y - o.from_m.y);
+  if (!(length > 0.0 && length <= kMaxObstacleSizeM))
+    return std::pair{std::string("to_m"), "the fence's length must be in (0, " + fmt(kMaxObstacleSizeM) + "]"};
+  if (!(o.height_m >= kMinFenceHeightM && o.height_m <= kMaxFenceHeightM)) {
+    return std::pair{std::string("height_m"),
+                     "must be in [" + fmt(kMinFenceHeightM) + ", " + fmt(kMaxFenceHeightM) + "]"};
+  }
+  if (!(o.post_spacing_m >= kMinFencePostSpacingM && o.post_spacing_m <= kMaxFencePostSpacingM)) {
+    return std::pair{std::string("post_spacing_m"),
+                     "must be in [" + fmt(kMinFencePostSpacingM) + ", " + fmt(kMaxFencePostSpacingM) + "]"};
+  }
+  if (!(o.post_width_m > 0.0 && o.post_width_m <= kMaxFencePostWidthM))
+    return std::pair{std::string("post_width_m"), "must be in (0, " + fmt(kMaxFencePostWidthM) + "]"};
+  if (!(o.thickness_m > 0.0 && o.thickness_m <= kMaxFencePostWidthM))
+    return std::pair{std::string("thickness_m"), "must be in (0, " + fmt(kMaxFencePostWidthM) + "]"};
+  if (o.rails < 0 || o.rails > kMaxFenceRails)
+    return std::pair{std::string("rails"), "must be in [0, " + std::to_string(kMaxFenceRails) + "]"};
+  return std::nullopt;
+}
+
 void read_obstacle(Section& o, Obstacle& out) {
   o.choice("shape", out.shape,
            {{"box", ObstacleShape::box},
@@ -244,33 +311,62 @@ void read_obstacle(Section& o, Obstacle& out) {
             {"rock", ObstacleShape::rock},
             {"post", ObstacleShape::post},
             {"wall", ObstacleShape::wall},
-            {"trunk", ObstacleShape::trunk}});
+            {"trunk", ObstacleShape::trunk},
+            {"bench", ObstacleShape::bench},
+            {"fence", ObstacleShape::fence}});
   material(o, "material", out.material, platform::schema::required);
   // Each shape's own sizes are bounded; the other shapes' keys are read but unused. A rock
   // takes a box's keys (size_m, yaw_rad); post and trunk a cylinder's; a wall its ends,
   // thickness_m and height_m.
   using platform::schema::optional;
   using platform::schema::required;
+  const bool fence = out.shape == ObstacleShape::fence;
   const bool wall = out.shape == ObstacleShape::wall;
+  const bool line = wall || fence;  // along from_m -> to_m
+  const bool bench = out.shape == ObstacleShape::bench;
   const bool box = out.shape == ObstacleShape::box || out.shape == ObstacleShape::rock;
   const bool round = is_round(out.shape);
-  vec(o, "center_m", out.center_m, kInWorld, wall ? optional : required);
+  if (fence) {  // a fence's own defaults: 1.2 m high, rails 3 cm thick
+    out.height_m = 1.2;
+    out.thickness_m = 0.03;
+  }
+  vec(o, "center_m", out.center_m, kInWorld, line ? optional : required);
   vec(o, "size_m", out.size_m, box ? kObstacleSize : kAnyNumber);
   o.real("yaw_rad", out.yaw_rad, kAnyNumber);
   o.real("radius_m", out.radius_m, round ? kObstacleSize : kAnyNumber);
-  o.real("height_m", out.height_m, round || wall ? kObstacleSize : kAnyNumber);
-  vec(o, "from_m", out.from_m, kInWorld, wall ? required : optional);
-  vec(o, "to_m", out.to_m, kInWorld, wall ? required : optional);
-  o.real("thickness_m", out.thickness_m, wall ? kObstacleSize : kAnyNumber);
+  o.real("height_m", out.height_m,
+         fence  ? Range{kMinFenceHeightM, kMaxFenceHeightM}
+         : round || wall ? kObstacleSize
+                         : kAnyNumber);
+  vec(o, "from_m", out.from_m, kInWorld, line ? required : optional);
+  vec(o, "to_m", out.to_m, kInWorld, line ? required : optional);
+  o.real("thickness_m", out.thickness_m,
+         wall    ? kObstacleSize
+         : fence ? Range::above(0.0, kMaxFencePostWidthM)
+                 : kAnyNumber);
   o.real("irregularity", out.irregularity, 0.0, kMaxIrregularity);
+  // Issue 19: the bench's and the fence's keys, bounded for their own shape only.
+  o.real("length_m", out.length_m, bench ? Range{kMinBenchLengthM, kMaxBenchLengthM} : kAnyNumber);
+  o.real("depth_m", out.depth_m, bench ? Range{kMinBenchDepthM, kMaxBenchDepthM} : kAnyNumber);
+  o.real("seat_height_m", out.seat_height_m,
+         bench ? Range{kMinBenchSeatHeightM, kMaxBenchSeatHeightM} : kAnyNumber);
+  o.boolean("backrest", out.backrest);
+  o.real("post_spacing_m", out.post_spacing_m,
+         fence ? Range{kMinFencePostSpacingM, kMaxFencePostSpacingM} : kAnyNumber);
+  o.real("post_width_m", out.post_width_m, fence ? Range::above(0.0, kMaxFencePostWidthM) : kAnyNumber);
+  o.integer("rails", out.rails, 0, kMaxFenceRails);
   if (out.shape == ObstacleShape::post) out.surface = Surface::wood;
   if (out.shape == ObstacleShape::trunk) out.surface = Surface::bark;
   if (wall) out.surface = Surface::masonry;
+  if (bench || fence) out.surface = Surface::wood;
   surface(o, "surface", out.surface);
-  if (wall && std::hypot(out.to_m.x - out.from_m.x, out.to_m.y - out.from_m.y) > kMaxObstacleSizeM) {
-    o.error_at("to_m", "the wall is longer than " + platform::schema::format_real(kMaxObstacleSizeM) + " m");
+  out.object_class = default_object_class(out.shape);
+  object_class(o, out.object_class);
+  if (line && std::hypot(out.to_m.x - out.from_m.x, out.to_m.y - out.from_m.y) > kMaxObstacleSizeM) {
+    o.error_at("to_m", std::string(wall ? "the wall" : "the fence") + " is longer than " +
+                           platform::schema::format_real(kMaxObstacleSizeM) + " m");
   }
-  if (wall && out.to_m.x == out.from_m.x && out.to_m.y == out.from_m.y) {
+  if (line && out.to_m.x == out.from_m.x && out.to_m.y == out.from_m.y) {
     o.error_at("to_m", "must differ from from_m");
   }
 }
@@ -282,6 +378,8 @@ void read_vegetation(Section& v, Vegetation& out) {
   out.surface = out.kind == VegetationKind::bush ? Surface::leaves : Surface::stems;
   material(v, "material", out.material, platform::schema::optional);
   surface(v, "surface", out.surface);
+  out.object_class = out.kind == VegetationKind::bush ? ObjectClass::bush : ObjectClass::unknown;
+  object_class(v, out.object_class);
   const bool box = out.shape == RegionShape::box;
   vec(v, "center_m", out.center_m, kInWorld, platform::schema::required);
   std::array<double, 2> size{out.size_m.x, out.size_m.y};
@@ -531,6 +629,10 @@ SceneResult<void> validate_scene(const Scene& s) {
       that(o.height_m > 0.0 && o.height_m <= kMaxObstacleSizeM, index("obstacles", i) + ".height_m",
            "must be in (0, " + platform::schema::format_real(kMaxObstacleSizeM) + "]");
     }
+    if (auto p = bench_problem(o)) that(false, index("obstacles", i) + "." + p->first, p->second);
+    if (auto p = fence_problem(o)) that(false, index("obstacles", i) + "." + p->first, p->second);
+    that(static_cast<std::size_t>(o.object_class) < kObjectClassCount, index("obstacles", i) + ".object_class",
+         "must be an object class");
   }
   for (std::size_t i = 0; i < s.vegetation.size(); ++i) {
     const Vegetation& v = s.vegetation[i];
@@ -541,6 +643,8 @@ SceneResult<void> validate_scene(const Scene& s) {
     that(v.height_m > 0.0 && v.height_m <= 20.0, at + ".height_m", "must be in (0, 20]");
     that(v.min_coverage > 0.0 && v.min_coverage <= 1.0, at + ".min_coverage", "must be in (0, 1]");
     that(v.stem_spread_m >= 0.0 && v.stem_spread_m <= 1.0, at + ".stem_spread_m", "must be in [0, 1]");
+    that(static_cast<std::size_t>(v.object_class) < kObjectClassCount, at + ".object_class",
+         "must be an object class");
     const bool box = v.shape == RegionShape::box;
     that(box ? (v.size_m.x > 0.0 && v.size_m.y > 0.0 && v.size_m.x <= kMaxObstacleSizeM &&
                 v.size_m.y <= kMaxObstacleSizeM)
@@ -596,6 +700,7 @@ SceneResult<Scene> load_scenario(const std::string& name_or_path) {
   for (auto n : kBuiltinScenarios) names += (names.empty() ? "" : ", ") + std::string(n);
   for (auto n : kGeometryScenarios) names += ", " + std::string(n);
   for (auto n : kObstacleScenarios) names += ", " + std::string(n);
+  for (auto n : kObjectScenarios) names += ", " + std::string(n);
   return std::unexpected(scene_error(
       Error::invalid_argument, "no built-in scenario '" + name_or_path + "' (built-in: " + names + ")"));
 }

@@ -2,6 +2,7 @@
 #include "footing/sim/world/world.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -81,11 +82,16 @@ Eigen::Vector2d undistort_normalized(const Distortion& d, const Eigen::Vector2d&
 World::World(Scene scene) : scene_(std::move(scene)) {
   // Walls are boxes along their centre line (issue 15).
   for (auto& o : scene_.obstacles) {
-    if (o.shape != ObstacleShape::wall) continue;
+    if (o.shape == ObstacleShape::bench) {  // issue 19: its footprint and height, for the tools
+      o.size_m = {o.length_m, o.depth_m, o.seat_height_m + (o.backrest ? kBenchBackrestTopM : 0.0)};
+      continue;
+    }
+    if (o.shape != ObstacleShape::wall && o.shape != ObstacleShape::fence) continue;
     const double dx = o.to_m.x - o.from_m.x;
     const double dy = o.to_m.y - o.from_m.y;
     o.center_m = {0.5 * (o.from_m.x + o.to_m.x), 0.5 * (o.from_m.y + o.to_m.y)};
     o.size_m = {std::hypot(dx, dy), o.thickness_m, o.height_m};
+    if (o.shape == ObstacleShape::fence) o.size_m.y = std::max(o.thickness_m, o.post_width_m);
     o.yaw_rad = std::atan2(dy, dx);
   }
   for (const auto& w : scene_.ground.waves) {
@@ -169,6 +175,17 @@ World::World(Scene scene) : scene_(std::move(scene)) {
       }
       continue;
     }
+    if (o.shape == ObstacleShape::bench || o.shape == ObstacleShape::fence) {
+      // Issue 19: unions of boxes; the bounding circle holds a fence's end posts.
+      const double reach = o.shape == ObstacleShape::fence ? o.post_width_m : 0.0;
+      const double extent = 0.5 * std::hypot(o.size_m.x + reach, o.size_m.y);
+      const double plane = g.base_height_m + g.slope.x * o.center_m.x + g.slope.y * o.center_m.y;
+      double base = plane - wave_bound_m_ - (std::abs(g.slope.x) + std::abs(g.slope.y)) * extent - 0.01;
+      if (!scene_.relief.empty()) base += relief_min_offset_m_;
+      const double zc = ground_height_m(o.center_m.x, o.center_m.y);
+      obstacle_.push_back({base, zc + o.size_m.z, std::cos(o.yaw_rad), std::sin(o.yaw_rad), extent, zc});
+      continue;
+    }
     const double extent =
         is_boxlike(o.shape) ? 0.5 * std::hypot(o.size_m.x, o.size_m.y) : o.radius_m;
     const double plane = g.base_height_m + g.slope.x * o.center_m.x + g.slope.y * o.center_m.y;
@@ -241,6 +258,8 @@ double World::surface_height_m(double x_m, double y_m, int* obstacle) const noex
     double top = -std::numeric_limits<double>::infinity();
     if (is_round(ob.shape)) {
       if (dx * dx + dy * dy <= ob.radius_m * ob.radius_m) top = c.top_m;
+    } else if (ob.shape == ObstacleShape::bench || ob.shape == ObstacleShape::fence) {
+      top = parts_top_m(i, c.cos_yaw * dx + c.sin_yaw * dy, -c.sin_yaw * dx + c.cos_yaw * dy);
     } else if (ob.shape == ObstacleShape::rock && ob.irregularity > 0.0) {
       // The irregular rock's top: a cast straight down onto it.
       const Eigen::Vector3d from(x_m, y_m, c.top_m + 1.0);
@@ -513,6 +532,16 @@ std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
   hit.obstacle = static_cast<int>(i);
   hit.material = ob.material;
   hit.surface = ob.surface;
+  if (ob.shape == ObstacleShape::bench || ob.shape == ObstacleShape::fence) {
+    const double c = obstacle_[i].cos_yaw;
+    const double sn = obstacle_[i].sin_yaw;
+    const Eigen::Vector3d lo_(c * (o.x() - ob.center_m.x) + sn * (o.y() - ob.center_m.y),
+                              -sn * (o.x() - ob.center_m.x) + c * (o.y() - ob.center_m.y), o.z());
+    const Eigen::Vector3d ld(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y(), d.z());
+    auto parts = cast_parts(i, lo_, ld, max_s);
+    if (parts) parts->point = o + parts->range_m * d;
+    return parts;
+  }
   if (is_boxlike(ob.shape)) {
     const double c = obstacle_[i].cos_yaw;
     const double sn = obstacle_[i].sin_yaw;
@@ -613,6 +642,177 @@ std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
   }
   hit.point = o + hit.range_m * d;
   return hit;
+}
+
+namespace {
+
+// A bench's or fence's parts, axis-aligned boxes in its frame (x along its yaw, y across, z
+// world): at most 3 + kMaxFenceRails for a fence's rails and the posts in [first_post,
+// last_post], 7 for a bench.
+struct Box {
+  Eigen::Vector3d lo, hi;
+};
+
+// The ray's entry into the box (slab test): its distance, and the axis and sign of the face it
+// enters through; nullopt if it misses, starts inside or enters beyond max_s.
+struct Entry {
+  double t;
+  int axis;
+};
+std::optional<Entry> enter(const Box& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                           double max_s) noexcept {
+  double t_enter = -std::numeric_limits<double>::infinity();
+  double t_exit = std::numeric_limits<double>::infinity();
+  int axis = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (o[k] < b.lo[k] || o[k] > b.hi[k]) return std::nullopt;
+      continue;
+    }
+    double t1 = (b.lo[k] - o[k]) / d[k];
+    double t2 = (b.hi[k] - o[k]) / d[k];
+    if (t1 > t2) std::swap(t1, t2);
+    if (t1 > t_enter) {
+      t_enter = t1;
+      axis = k;
+    }
+    t_exit = std::min(t_exit, t2);
+  }
+  if (axis < 0 || t_enter > t_exit || t_enter <= 0.0 || t_enter > max_s) return std::nullopt;
+  return Entry{t_enter, axis};
+}
+
+// The bench's seven parts: the seat slab, four legs, the backrest panel and its two uprights
+// (the last three only with a backrest). zc: the ground at its centre; base: below the ground.
+std::size_t bench_parts(const Obstacle& ob, double zc, double base, std::array<Box, 7>& out) noexcept {
+  const double hl = 0.5 * ob.length_m;
+  const double hd = 0.5 * ob.depth_m;
+  const double seat_top = zc + ob.seat_height_m;
+  const double seat_bottom = seat_top - kBenchSeatThicknessM;
+  const double w = 0.5 * kBenchLegWidthM;
+  const double leg_x = hl - kBenchLegInsetM;
+  const double leg_y = hd - 0.04;  // the legs' centres, 4 cm in from the front and back edges
+  std::size_t n = 0;
+  out[n++] = {{-hl, -hd, seat_bottom}, {hl, hd, seat_top}};
+  for (const double sx : {-1.0, 1.0}) {
+    for (const double sy : {-1.0, 1.0}) {
+      out[n++] = {{sx * leg_x - w, sy * leg_y - w, base}, {sx * leg_x + w, sy * leg_y + w, seat_bottom}};
+    }
+  }
+  if (ob.backrest) {
+    const double back = -hd + kBenchBackrestThicknessM;
+    out[n++] = {{-hl, -hd, seat_top + kBenchBackrestGapM}, {hl, back, seat_top + kBenchBackrestTopM}};
+    for (const double sx : {-1.0, 1.0}) {
+      out[n++] = {{sx * leg_x - w, -hd, seat_top}, {sx * leg_x + w, back, seat_top + kBenchBackrestGapM}};
+    }
+  }
+  return n;
+}
+
+// A fence's posts: evenly spaced, at most post_spacing_m apart, one at each end.
+std::size_t fence_posts(const Obstacle& ob) noexcept {
+  return static_cast<std::size_t>(std::ceil(ob.size_m.x / ob.post_spacing_m - 1e-9)) + 1U;
+}
+double fence_post_x(const Obstacle& ob, std::size_t k, std::size_t posts) noexcept {
+  return -0.5 * ob.size_m.x + ob.size_m.x * static_cast<double>(k) / static_cast<double>(posts - 1U);
+}
+// Rail r's vertical centre over the ground at the centre: the top rail's top 1 cm under the
+// posts' tops, the lowest rail's centre at a quarter of the height, the others evenly between.
+double fence_rail_z(const Obstacle& ob, int r) noexcept {
+  const double top = ob.height_m - 0.01 - 0.5 * kFenceRailHeightM;
+  const double bottom = 0.25 * ob.height_m;
+  return ob.rails > 1 ? top - (top - bottom) * r / (ob.rails - 1) : top;
+}
+
+}  // namespace
+
+std::optional<Hit> World::cast_parts(std::size_t i, const Eigen::Vector3d& lo, const Eigen::Vector3d& ld,
+                                     double max_s) const noexcept {
+  const Obstacle& ob = scene_.obstacles[i];
+  const ObstacleCache& cache = obstacle_[i];
+  std::optional<Entry> best;
+  double limit = max_s;
+  const auto take = [&](const Box& b) {
+    if (const auto e = enter(b, lo, ld, limit)) {
+      best = e;
+      limit = e->t;
+    }
+  };
+  if (ob.shape == ObstacleShape::bench) {
+    std::array<Box, 7> parts{};
+    const std::size_t n = bench_parts(ob, cache.centre_z_m, cache.base_m, parts);
+    for (std::size_t k = 0; k < n; ++k) take(parts[k]);
+  } else {
+    const double hl = 0.5 * ob.size_m.x;
+    const double pw = 0.5 * ob.post_width_m;
+    const double rt = 0.5 * ob.thickness_m;
+    for (int r = 0; r < ob.rails; ++r) {
+      const double z = cache.centre_z_m + fence_rail_z(ob, r);
+      take({{-hl, -rt, z - 0.5 * kFenceRailHeightM}, {hl, rt, z + 0.5 * kFenceRailHeightM}});
+    }
+    // Only the posts the ray passes while within their line's width (|y| <= pw).
+    double s0 = 0.0;
+    double s1 = max_s;
+    if (std::abs(ld.y()) > 1e-15) {
+      const double a = (-pw - lo.y()) / ld.y();
+      const double b = (pw - lo.y()) / ld.y();
+      s0 = std::max(s0, std::min(a, b));
+      s1 = std::min(s1, std::max(a, b));
+    } else if (std::abs(lo.y()) > pw) {
+      s1 = -1.0;
+    }
+    if (s1 >= s0) {
+      const std::size_t posts = fence_posts(ob);
+      const double step = ob.size_m.x / static_cast<double>(posts - 1U);
+      const double xa = std::min(lo.x() + s0 * ld.x(), lo.x() + s1 * ld.x());
+      const double xb = std::max(lo.x() + s0 * ld.x(), lo.x() + s1 * ld.x());
+      const double ka = std::floor((xa + hl - pw) / step);
+      const double kb = std::ceil((xb + hl + pw) / step);
+      const auto first = static_cast<std::size_t>(std::clamp(ka, 0.0, static_cast<double>(posts - 1U)));
+      const auto last = static_cast<std::size_t>(std::clamp(kb, 0.0, static_cast<double>(posts - 1U)));
+      for (std::size_t k = first; k <= last; ++k) {
+        const double x = fence_post_x(ob, k, posts);
+        take({{x - pw, -pw, cache.base_m}, {x + pw, pw, cache.top_m}});
+      }
+    }
+  }
+  if (!best) return std::nullopt;
+  Eigen::Vector3d ln = Eigen::Vector3d::Zero();
+  ln[best->axis] = ld[best->axis] > 0.0 ? -1.0 : 1.0;
+  Hit hit;
+  hit.obstacle = static_cast<int>(i);
+  hit.material = ob.material;
+  hit.surface = ob.surface;
+  hit.range_m = best->t;
+  hit.normal = {cache.cos_yaw * ln.x() - cache.sin_yaw * ln.y(), cache.sin_yaw * ln.x() + cache.cos_yaw * ln.y(),
+                ln.z()};
+  return hit;
+}
+
+double World::parts_top_m(std::size_t i, double lx, double ly) const noexcept {
+  const Obstacle& ob = scene_.obstacles[i];
+  const ObstacleCache& cache = obstacle_[i];
+  double top = -std::numeric_limits<double>::infinity();
+  if (ob.shape == ObstacleShape::bench) {
+    std::array<Box, 7> parts{};
+    const std::size_t n = bench_parts(ob, cache.centre_z_m, cache.base_m, parts);
+    for (std::size_t k = 0; k < n; ++k) {
+      const Box& b = parts[k];
+      if (lx >= b.lo.x() && lx <= b.hi.x() && ly >= b.lo.y() && ly <= b.hi.y()) top = std::max(top, b.hi.z());
+    }
+    return top;
+  }
+  const double hl = 0.5 * ob.size_m.x;
+  const double pw = 0.5 * ob.post_width_m;
+  if (ob.rails > 0 && std::abs(lx) <= hl && std::abs(ly) <= 0.5 * ob.thickness_m)
+    top = cache.centre_z_m + fence_rail_z(ob, 0) + 0.5 * kFenceRailHeightM;
+  if (std::abs(ly) <= pw) {
+    const std::size_t posts = fence_posts(ob);
+    const double step = ob.size_m.x / static_cast<double>(posts - 1U);
+    const double k = std::clamp(std::round((lx + hl) / step), 0.0, static_cast<double>(posts - 1U));
+    if (std::abs(lx - fence_post_x(ob, static_cast<std::size_t>(k), posts)) <= pw) top = cache.top_m;
+  }
+  return top;
 }
 
 double World::rock_perturbation(std::size_t i, const Eigen::Vector3d& u) const noexcept {
@@ -828,6 +1028,7 @@ void World::vegetation_return(const Eigen::Vector3d& o, const Eigen::Vector3d& d
   r.z_m = static_cast<float>(p.z());
   r.kind = ReturnKind::soft;
   r.object = which;
+  r.object_class = v.object_class;
 }
 
 std::optional<Hit> World::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
@@ -953,6 +1154,8 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
     r.z_m = static_cast<float>(hit->point.z());
     r.kind = hit->obstacle >= 0 ? ReturnKind::hard : ReturnKind::ground;
     r.object = hit->obstacle;
+    r.object_class = hit->obstacle >= 0 ? scene_.obstacles[static_cast<std::size_t>(hit->obstacle)].object_class
+                                        : ObjectClass::unknown;
   }
   return ok();
 }

@@ -29,7 +29,8 @@ struct Options {
 // What a return came from, by name: ground, none, or the obstacle's shape / vegetation kind.
 std::string object_name(const fw::Scene& s, const fw::SimReturn& r) {
   if (r.kind == fw::ReturnKind::hard) {
-    static constexpr std::array<const char*, 6> kShapes = {"box", "cylinder", "rock", "post", "wall", "trunk"};
+    static constexpr std::array<const char*, 8> kShapes = {"box",  "cylinder", "rock",  "post",
+                                                           "wall", "trunk",    "bench", "fence"};
     return kShapes[static_cast<std::size_t>(s.obstacles[static_cast<std::size_t>(r.object)].shape)];
   }
   if (r.kind == fw::ReturnKind::soft)
@@ -60,7 +61,7 @@ void define_options(CLI::App& app, Options& o) {
       ->type_name("FEATURES.csv");
   app.add_option("--returns", o.returns,
                  "every laser step of --seconds of the scenario (40 scans/s, the scene's tilt and path): "
-                 "t_s,step,range_mm_or_code,intensity,x_m,y_m,z_m,kind,object,object_name")
+                 "t_s,step,range_mm_or_code,intensity,x_m,y_m,z_m,kind,object,object_name,object_class")
       ->type_name("RETURNS.csv");
   app.add_option("--seconds", o.seconds, "simulated time for --returns")
       ->type_name("S")
@@ -100,7 +101,7 @@ int write_returns(const fw::World& world, const std::string& path, double second
     std::fprintf(stderr, "footing-world-truth: %s: cannot open for writing\n", path.c_str());
     return 1;
   }
-  std::fputs("t_s,step,range_mm_or_code,intensity,x_m,y_m,z_m,kind,object,object_name\n", out);
+  std::fputs("t_s,step,range_mm_or_code,intensity,x_m,y_m,z_m,kind,object,object_name,object_class\n", out);
   const fw::ScanGeometry geometry;
   std::vector<fw::SimReturn> steps(geometry.step_count());
   const auto scans = static_cast<long>(std::ceil(seconds * 40.0));
@@ -108,6 +109,7 @@ int write_returns(const fw::World& world, const std::string& path, double second
   std::array<unsigned long long, 4> kinds{};
   std::vector<unsigned long long> per_obstacle(world.scene().obstacles.size());
   std::vector<unsigned long long> per_vegetation(world.scene().vegetation.size());
+  std::array<unsigned long long, footing::kObjectClassCount> per_class{};  // issue 19
   for (long k = first; k < first + scans; ++k) {
     const footing::Nanoseconds t = k * geometry.scan_period_ns;
     (void)world.scan(t, static_cast<float>(world.tilt_at_rad(t)), steps, geometry);
@@ -116,11 +118,12 @@ int write_returns(const fw::World& world, const std::string& path, double second
       ++kinds[static_cast<std::size_t>(r.kind)];
       if (r.kind == fw::ReturnKind::hard) ++per_obstacle[static_cast<std::size_t>(r.object)];
       if (r.kind == fw::ReturnKind::soft) ++per_vegetation[static_cast<std::size_t>(r.object)];
-      std::fprintf(out, "%.6f,%zu,%u,%u,%.4f,%.4f,%.4f,%s,%d,%s\n",
+      ++per_class[static_cast<std::size_t>(r.object_class)];
+      std::fprintf(out, "%.6f,%zu,%u,%u,%.4f,%.4f,%.4f,%s,%d,%s,%s\n",
                    static_cast<double>(t + static_cast<footing::Nanoseconds>(i) * geometry.step_period_ns()) * 1e-9,
                    i + geometry.first_step, r.range_mm_or_code, r.intensity, static_cast<double>(r.x_m),
                    static_cast<double>(r.y_m), static_cast<double>(r.z_m), std::string(fw::to_string(r.kind)).c_str(),
-                   r.object, object_name(world.scene(), r).c_str());
+                   r.object, object_name(world.scene(), r).c_str(), std::string(footing::to_string(r.object_class)).c_str());
     }
   }
   if (std::fclose(out) != 0) {
@@ -130,6 +133,10 @@ int write_returns(const fw::World& world, const std::string& path, double second
   std::printf("returns: %ld scans x %zu steps\n", scans, steps.size());
   for (std::size_t k = 0; k < kinds.size(); ++k) {
     std::printf("%-8s %9llu returns\n", std::string(fw::to_string(static_cast<fw::ReturnKind>(k))).c_str(), kinds[k]);
+  }
+  for (std::size_t k = 0; k < per_class.size(); ++k) {
+    std::printf("class %-8s %9llu returns\n", std::string(footing::to_string(static_cast<footing::ObjectClass>(k))).c_str(),
+                per_class[k]);
   }
   for (std::size_t i = 0; i < per_obstacle.size(); ++i) {
     if (per_obstacle[i] == 0) continue;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "footing/core/error.hpp"
+#include "footing/core/object_class.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/platform/config_error.hpp"
 #include "footing/sim/world/laser_model.hpp"
@@ -102,7 +103,11 @@ struct Relief {
 // cylinder, with a wood or bark surface by default; wall is a box along the segment from_m ->
 // to_m, thickness_m thick and height_m tall (the World turns it into a box: center_m, size_m,
 // yaw_rad), with a masonry surface by default.
-enum class ObstacleShape : std::uint8_t { box, cylinder, rock, post, wall, trunk };
+// Issue 19: bench is a park bench, a union of boxes (a seat slab on four legs, optionally a
+// backrest along its back edge; docs/simulation.md "Benches and fences"), wood by default;
+// fence is a post-and-rail fence along from_m -> to_m (square posts every post_spacing_m or
+// less, `rails` boards thickness_m thick between them), wood by default.
+enum class ObstacleShape : std::uint8_t { box, cylinder, rock, post, wall, trunk, bench, fence };
 
 [[nodiscard]] constexpr bool is_round(ObstacleShape s) noexcept {  // a vertical cylinder
   return s == ObstacleShape::cylinder || s == ObstacleShape::post || s == ObstacleShape::trunk;
@@ -126,7 +131,27 @@ struct Obstacle {
   Vec2 to_m = {};             // wall: the other end
   double thickness_m = 0.2;   // wall
   double irregularity = 0.0;  // rock: radial perturbation, a fraction of the radius, [0, 0.5]
+  // Issue 19. What object this is, for the per-return truth (SimReturn::object_class). Default
+  // by shape: post, trunk, wall, rock and bench their own class, fence wall, box and cylinder
+  // unknown.
+  ObjectClass object_class = ObjectClass::unknown;
+  double length_m = 1.6;        // bench: along its seat (local x, before yaw_rad)
+  double depth_m = 0.42;        // bench: the seat front to back (local y)
+  double seat_height_m = 0.44;  // bench: the seat's top over the ground at center_m
+  bool backrest = true;         // bench: a backrest panel along the back edge (local -y)
+  double post_spacing_m = 2.0;  // fence: the most between posts (they are spaced evenly)
+  double post_width_m = 0.1;    // fence: the square posts' side
+  int rails = 2;                // fence: horizontal boards between the posts, 0..6
 };
+
+// Issue 19's bench and fence proportions (docs/simulation.md, "Benches and fences").
+inline constexpr double kBenchSeatThicknessM = 0.05;  // the seat slab (slats together)
+inline constexpr double kBenchLegWidthM = 0.06;       // square legs
+inline constexpr double kBenchLegInsetM = 0.12;       // the legs' centres from the seat's ends
+inline constexpr double kBenchBackrestGapM = 0.08;    // from the seat's top to the backrest panel
+inline constexpr double kBenchBackrestTopM = 0.40;    // the backrest's top over the seat's top
+inline constexpr double kBenchBackrestThicknessM = 0.04;
+inline constexpr double kFenceRailHeightM = 0.10;  // a rail board's height
 
 // Issue 15: tall grass, bushes and hedges as volumes the laser enters. Inside the region
 // (a yawed box or a vertical cylinder over the ground, up to height_m above it) a beam
@@ -149,6 +174,9 @@ struct Vegetation {
   double density_per_m = 4.0;   // extinction coefficient (1/m): G x leaf area density
   double stem_spread_m = 0.03;  // sigma of the range about the interaction point (m)
   double min_coverage = 0.2;    // a hit covers a fraction of the beam uniform in [min_coverage, 1]
+  // Issue 19: the per-return truth's object class; default bush for a bush, unknown for grass
+  // (grass is terrain, not an object).
+  ObjectClass object_class = ObjectClass::unknown;
 };
 
 // plumb_bob (OpenCV/ROS) distortion of normalised image coordinates.
@@ -248,6 +276,15 @@ inline constexpr double kMinRampLengthM = 0.01;  // from_m to to_m
 inline constexpr std::size_t kMaxVegetation = 256;
 inline constexpr double kMaxIrregularity = 0.5;         // a rock's radial perturbation
 inline constexpr double kMaxVegetationDensityPerM = 200.0;  // a solid hedge is ~20 per m
+// Issue 19: a bench's dimensions (wide enough for any bench, a picnic table's seat included;
+// the scenarios draw from the narrower physical ranges of docs/simulation.md), a fence's.
+inline constexpr double kMinBenchLengthM = 0.5, kMaxBenchLengthM = 5.0;
+inline constexpr double kMinBenchDepthM = 0.2, kMaxBenchDepthM = 1.0;
+inline constexpr double kMinBenchSeatHeightM = 0.2, kMaxBenchSeatHeightM = 1.0;
+inline constexpr double kMinFencePostSpacingM = 0.3, kMaxFencePostSpacingM = 5.0;
+inline constexpr double kMaxFencePostWidthM = 0.5;
+inline constexpr double kMinFenceHeightM = 0.3, kMaxFenceHeightM = 3.0;
+inline constexpr int kMaxFenceRails = 6;
 
 // A scene error: a DetailedError (code: parse_error for YAML syntax, invalid_argument for
 // values, io_error, capacity_exceeded; message: every error, one per line,
@@ -295,5 +332,9 @@ inline constexpr std::array<std::string_view, 3> kGeometryScenarios = {"kerb_roa
 // unchanged.
 inline constexpr std::array<std::string_view, 3> kObstacleScenarios = {"park_edge", "hedge_path",
                                                                        "meadow_posts"};
+// Issue 19's walking routes with every object class (posts, trunks, bushes, benches, walls
+// and fences, rocks) along the path: a list of their own, so footing-bench's obstacle rows are
+// unchanged.
+inline constexpr std::array<std::string_view, 2> kObjectScenarios = {"object_park", "object_street"};
 
 }  // namespace footing::sim::world

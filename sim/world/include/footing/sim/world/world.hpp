@@ -18,6 +18,7 @@
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/laser_scan.hpp"
+#include "footing/core/object_class.hpp"
 #include "footing/core/terrain_class.hpp"
 #include "footing/sim/world/scene.hpp"
 
@@ -82,6 +83,9 @@ struct SimReturn {
   // (hard) or Scene::vegetation (soft); -1 for the ground and for none.
   ReturnKind kind = ReturnKind::none;
   std::int32_t object = -1;
+  // Issue 19: the object's class (Obstacle::object_class, Vegetation::object_class); unknown
+  // for the ground and for none.
+  ObjectClass object_class = ObjectClass::unknown;
 };
 
 // The stretch [enter_m, exit_m] of a ray inside a vegetation volume.
@@ -212,6 +216,12 @@ class World {
   [[nodiscard]] std::optional<Hit> cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
                                                  const Eigen::Vector3d& d, double max_s) const noexcept;
   [[nodiscard]] double wave_height(double x_m, double y_m) const noexcept;
+  // Issue 19's bench and fence: unions of boxes in the obstacle's frame (x along its yaw, z
+  // world). The first entry of the ray (lo, ld in that frame) into any part, or nullopt.
+  [[nodiscard]] std::optional<Hit> cast_parts(std::size_t i, const Eigen::Vector3d& lo, const Eigen::Vector3d& ld,
+                                              double max_s) const noexcept;
+  // The top of the bench's or fence's parts over (lx, ly) in its frame, or -infinity.
+  [[nodiscard]] double parts_top_m(std::size_t i, double lx, double ly) const noexcept;
   [[nodiscard]] std::optional<Hit> cast_rough_rock(std::size_t i, const Eigen::Vector3d& p,
                                                    const Eigen::Vector3d& ld, double max_s) const noexcept;
   // The irregular rock's implicit function in its scaled frame (< 0 inside) and its gradient.
@@ -237,7 +247,7 @@ class World {
   };
   struct ObstacleCache {
     double base_m, top_m, cos_yaw, sin_yaw, radius_m;  // radius_m: of the bounding circle
-    double centre_z_m;  // rock: the ellipsoid's centre (the ground under center_m)
+    double centre_z_m;  // rock: the ellipsoid's centre (the ground under center_m); bench, fence: that ground
   };
   std::vector<WaveTerm> waves_;              // precomputed from Scene::ground.waves
   std::vector<ObstacleCache> obstacle_;      // per Scene::obstacles entry
