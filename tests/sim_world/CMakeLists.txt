@@ -14,7 +14,7 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
   add_test(NAME world_tool_bad_scenario
     COMMAND $<TARGET_FILE:footing-render> --scenario no_such_scene --out ${CMAKE_CURRENT_BINARY_DIR}/x.png)
   set_tests_properties(world_tool_bad_scenario PROPERTIES LABELS "unit;bench"
-    PASS_REGULAR_EXPRESSION "no built-in scenario 'no_such_scene' \\(built-in: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3, kerb_road, park_ditch, step_ramp, park_edge, hedge_path, meadow_posts\\)")
+    PASS_REGULAR_EXPRESSION "no built-in scenario 'no_such_scene' \\(built-in: sidewalk1, sidewalk2, outdoor1, outdoor2, outdoor3, kerb_road, park_ditch, step_ramp, park_edge, hedge_path, meadow_posts, object_park, object_street\\)")
   add_test(NAME world_tool_collect
     COMMAND $<TARGET_FILE:footing-collect> --scenario sidewalk1 --per-material 600
             --out ${CMAKE_CURRENT_BINARY_DIR}/world_readings.csv)

@@ -14,14 +14,15 @@ using namespace footing::sim::world;
 
 TEST_CASE("the built-in scenarios are compiled in: the same as their files, no source tree needed",
           "[world][scene]") {
-  // sim/scenarios holds exactly the names in kBuiltinScenarios, kGeometryScenarios and
-  // kObstacleScenarios, and each compiled-in text is its file's (a stale generated table would
-  // differ).
-  REQUIRE(builtin_scenarios().size() ==
-          kBuiltinScenarios.size() + kGeometryScenarios.size() + kObstacleScenarios.size());
+  // sim/scenarios holds exactly the names in kBuiltinScenarios, kGeometryScenarios,
+  // kObstacleScenarios and kObjectScenarios, and each compiled-in text is its file's (a stale generated table
+  // would differ).
+  REQUIRE(builtin_scenarios().size() == kBuiltinScenarios.size() + kGeometryScenarios.size() +
+                                            kObstacleScenarios.size() + kObjectScenarios.size());
   std::vector<std::string_view> names(kBuiltinScenarios.begin(), kBuiltinScenarios.end());
   names.insert(names.end(), kGeometryScenarios.begin(), kGeometryScenarios.end());
   names.insert(names.end(), kObstacleScenarios.begin(), kObstacleScenarios.end());
+  names.insert(names.end(), kObjectScenarios.begin(), kObjectScenarios.end());
   for (auto name : names) {
     INFO(name);
     std::filesystem::path file = std::filesystem::path(FOOTING_SOURCE_DIR) / "sim" / "scenarios" / name;

@@ -269,7 +269,8 @@ std::optional<std::pair<std::string, std::string>> bench_problem(const Obstacle&
   if (o.shape != ObstacleShape::bench) return std::nullopt;
   const auto in = [](double v, double lo, double hi) { return v >= lo && v <= hi; };
   const auto range = [](double lo, double hi) {
-    return "must be in [" + platform::schema::format_real(lo) + ", " + platform::schema::format_real(hi) + "]";
+    return "must be in [" + platform::schema::format_real(lo) + ", " + platform::schema::format_real(hi) +
+           "]";
   };
   if (!in(o.length_m, kMinBenchLengthM, kMaxBenchLengthM))
     return std::pair{std::string("length_m"), range(kMinBenchLengthM, kMaxBenchLengthM)};
@@ -286,7 +287,8 @@ std::optional<std::pair<std::string, std::string>> fence_problem(const Obstacle&
   const auto fmt = platform::schema::format_real;
   const double length = std::hypot(o.to_m.x - o.from_m.x, o.to_m.y - o.from_m.y);
   if (!(length > 0.0 && length <= kMaxObstacleSizeM))
-    return std::pair{std::string("to_m"), "the fence's length must be in (0, " + fmt(kMaxObstacleSizeM) + "]"};
+    return std::pair{std::string("to_m"),
+                     "the fence's length must be in (0, " + fmt(kMaxObstacleSizeM) + "]"};
   if (!(o.height_m >= kMinFenceHeightM && o.height_m <= kMaxFenceHeightM)) {
     return std::pair{std::string("height_m"),
                      "must be in [" + fmt(kMinFenceHeightM) + ", " + fmt(kMaxFenceHeightM) + "]"};
@@ -335,7 +337,7 @@ void read_obstacle(Section& o, Obstacle& out) {
   o.real("yaw_rad", out.yaw_rad, kAnyNumber);
   o.real("radius_m", out.radius_m, round ? kObstacleSize : kAnyNumber);
   o.real("height_m", out.height_m,
-         fence  ? Range{kMinFenceHeightM, kMaxFenceHeightM}
+         fence           ? Range{kMinFenceHeightM, kMaxFenceHeightM}
          : round || wall ? kObstacleSize
                          : kAnyNumber);
   vec(o, "from_m", out.from_m, kInWorld, line ? required : optional);
@@ -540,7 +542,8 @@ Scene read_scene(Section& top) {
   }
   for (Section& r : top.sections("relief", kMaxRelief)) read_relief(r, s.relief.emplace_back(), polygons);
   for (Section& o : top.sections("obstacles", kMaxObstacles)) read_obstacle(o, s.obstacles.emplace_back());
-  for (Section& v : top.sections("vegetation", kMaxVegetation)) read_vegetation(v, s.vegetation.emplace_back());
+  for (Section& v : top.sections("vegetation", kMaxVegetation))
+    read_vegetation(v, s.vegetation.emplace_back());
   read_sensor(top.section("sensor"), s.sensor);
   read_tilt(top.section("tilt"), s.tilt);
   read_robot(top.section("robot"), s.robot);
@@ -631,8 +634,8 @@ SceneResult<void> validate_scene(const Scene& s) {
     }
     if (auto p = bench_problem(o)) that(false, index("obstacles", i) + "." + p->first, p->second);
     if (auto p = fence_problem(o)) that(false, index("obstacles", i) + "." + p->first, p->second);
-    that(static_cast<std::size_t>(o.object_class) < kObjectClassCount, index("obstacles", i) + ".object_class",
-         "must be an object class");
+    that(static_cast<std::size_t>(o.object_class) < kObjectClassCount,
+         index("obstacles", i) + ".object_class", "must be an object class");
   }
   for (std::size_t i = 0; i < s.vegetation.size(); ++i) {
     const Vegetation& v = s.vegetation[i];

@@ -186,13 +186,12 @@ World::World(Scene scene) : scene_(std::move(scene)) {
       obstacle_.push_back({base, zc + o.size_m.z, std::cos(o.yaw_rad), std::sin(o.yaw_rad), extent, zc});
       continue;
     }
-    const double extent =
-        is_boxlike(o.shape) ? 0.5 * std::hypot(o.size_m.x, o.size_m.y) : o.radius_m;
+    const double extent = is_boxlike(o.shape) ? 0.5 * std::hypot(o.size_m.x, o.size_m.y) : o.radius_m;
     const double plane = g.base_height_m + g.slope.x * o.center_m.x + g.slope.y * o.center_m.y;
     double base = plane - wave_bound_m_ - (std::abs(g.slope.x) + std::abs(g.slope.y)) * extent - 0.01;
     if (!scene_.relief.empty()) base += relief_min_offset_m_;
-    const double top = ground_height_m(o.center_m.x, o.center_m.y) +
-                       (is_boxlike(o.shape) ? o.size_m.z : o.height_m);
+    const double top =
+        ground_height_m(o.center_m.x, o.center_m.y) + (is_boxlike(o.shape) ? o.size_m.z : o.height_m);
     obstacle_.push_back({base, top, std::cos(o.yaw_rad), std::sin(o.yaw_rad), extent, 0.0});
   }
   for (const auto& v : scene_.vegetation) {
@@ -648,7 +647,7 @@ namespace {
 
 // A bench's or fence's parts, axis-aligned boxes in its frame (x along its yaw, y across, z
 // world): at most 3 + kMaxFenceRails for a fence's rails and the posts in [first_post,
-// last_post], 7 for a bench.
+// last_post], 8 for a bench.
 struct Box {
   Eigen::Vector3d lo, hi;
 };
@@ -682,9 +681,9 @@ std::optional<Entry> enter(const Box& b, const Eigen::Vector3d& o, const Eigen::
   return Entry{t_enter, axis};
 }
 
-// The bench's seven parts: the seat slab, four legs, the backrest panel and its two uprights
+// The bench's eight parts: the seat slab, four legs, the backrest panel and its two uprights
 // (the last three only with a backrest). zc: the ground at its centre; base: below the ground.
-std::size_t bench_parts(const Obstacle& ob, double zc, double base, std::array<Box, 7>& out) noexcept {
+std::size_t bench_parts(const Obstacle& ob, double zc, double base, std::array<Box, 8>& out) noexcept {
   const double hl = 0.5 * ob.length_m;
   const double hd = 0.5 * ob.depth_m;
   const double seat_top = zc + ob.seat_height_m;
@@ -739,7 +738,7 @@ std::optional<Hit> World::cast_parts(std::size_t i, const Eigen::Vector3d& lo, c
     }
   };
   if (ob.shape == ObstacleShape::bench) {
-    std::array<Box, 7> parts{};
+    std::array<Box, 8> parts{};
     const std::size_t n = bench_parts(ob, cache.centre_z_m, cache.base_m, parts);
     for (std::size_t k = 0; k < n; ++k) take(parts[k]);
   } else {
@@ -784,8 +783,8 @@ std::optional<Hit> World::cast_parts(std::size_t i, const Eigen::Vector3d& lo, c
   hit.material = ob.material;
   hit.surface = ob.surface;
   hit.range_m = best->t;
-  hit.normal = {cache.cos_yaw * ln.x() - cache.sin_yaw * ln.y(), cache.sin_yaw * ln.x() + cache.cos_yaw * ln.y(),
-                ln.z()};
+  hit.normal = {cache.cos_yaw * ln.x() - cache.sin_yaw * ln.y(),
+                cache.sin_yaw * ln.x() + cache.cos_yaw * ln.y(), ln.z()};
   return hit;
 }
 
@@ -794,7 +793,7 @@ double World::parts_top_m(std::size_t i, double lx, double ly) const noexcept {
   const ObstacleCache& cache = obstacle_[i];
   double top = -std::numeric_limits<double>::infinity();
   if (ob.shape == ObstacleShape::bench) {
-    std::array<Box, 7> parts{};
+    std::array<Box, 8> parts{};
     const std::size_t n = bench_parts(ob, cache.centre_z_m, cache.base_m, parts);
     for (std::size_t k = 0; k < n; ++k) {
       const Box& b = parts[k];
@@ -979,7 +978,8 @@ std::optional<Span> World::vegetation_span(std::size_t j, const Eigen::Vector3d&
   return Span{s0, s1};
 }
 
-double World::transmittance(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double range_m) const noexcept {
+double World::transmittance(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                            double range_m) const noexcept {
   double tau = 0.0;
   for (std::size_t j = 0; j < scene_.vegetation.size(); ++j) {
     if (const auto sp = vegetation_span(j, o, d, range_m))
@@ -995,8 +995,9 @@ double World::transmittance(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
 // uniform in [min_coverage, 1] scaling the intensity, and a range scattered by stem_spread_m.
 // One draw per volume crossed, from a stream of its own, so the draws do not depend on the
 // outcome. Otherwise the surface behind returns as without vegetation.
-void World::vegetation_return(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const std::optional<Hit>& hit,
-                              double limit, Rng& veg, Rng& rng, SimReturn& r) const noexcept {
+void World::vegetation_return(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                              const std::optional<Hit>& hit, double limit, Rng& veg, Rng& rng,
+                              SimReturn& r) const noexcept {
   double best = std::numeric_limits<double>::infinity();
   int which = -1;
   const double reach = hit ? hit->range_m : limit;
@@ -1143,7 +1144,8 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
     const LaserSample s =
         hit->surface == Surface::none
             ? sample_return(scene_.laser, hit->material, hit->range_m, hit->incidence_rad, rng)
-            : sample_return(scene_.laser, scene_.laser.of(hit->surface), hit->range_m, hit->incidence_rad, rng);
+            : sample_return(scene_.laser, scene_.laser.of(hit->surface), hit->range_m, hit->incidence_rad,
+                            rng);
     r.range_mm_or_code = s.range_mm_or_code;
     r.intensity = s.intensity;
     r.truth = hit->material;
@@ -1154,8 +1156,9 @@ Status World::scan(Nanoseconds t_ns, float tilt_rad, std::span<SimReturn> out,
     r.z_m = static_cast<float>(hit->point.z());
     r.kind = hit->obstacle >= 0 ? ReturnKind::hard : ReturnKind::ground;
     r.object = hit->obstacle;
-    r.object_class = hit->obstacle >= 0 ? scene_.obstacles[static_cast<std::size_t>(hit->obstacle)].object_class
-                                        : ObjectClass::unknown;
+    r.object_class = hit->obstacle >= 0
+                         ? scene_.obstacles[static_cast<std::size_t>(hit->obstacle)].object_class
+                         : ObjectClass::unknown;
   }
   return ok();
 }

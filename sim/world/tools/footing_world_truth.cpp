@@ -34,7 +34,8 @@ std::string object_name(const fw::Scene& s, const fw::SimReturn& r) {
     return kShapes[static_cast<std::size_t>(s.obstacles[static_cast<std::size_t>(r.object)].shape)];
   }
   if (r.kind == fw::ReturnKind::soft)
-    return s.vegetation[static_cast<std::size_t>(r.object)].kind == fw::VegetationKind::bush ? "bush" : "grass";
+    return s.vegetation[static_cast<std::size_t>(r.object)].kind == fw::VegetationKind::bush ? "bush"
+                                                                                             : "grass";
   return std::string(fw::to_string(r.kind));
 }
 
@@ -119,11 +120,13 @@ int write_returns(const fw::World& world, const std::string& path, double second
       if (r.kind == fw::ReturnKind::hard) ++per_obstacle[static_cast<std::size_t>(r.object)];
       if (r.kind == fw::ReturnKind::soft) ++per_vegetation[static_cast<std::size_t>(r.object)];
       ++per_class[static_cast<std::size_t>(r.object_class)];
-      std::fprintf(out, "%.6f,%zu,%u,%u,%.4f,%.4f,%.4f,%s,%d,%s,%s\n",
-                   static_cast<double>(t + static_cast<footing::Nanoseconds>(i) * geometry.step_period_ns()) * 1e-9,
-                   i + geometry.first_step, r.range_mm_or_code, r.intensity, static_cast<double>(r.x_m),
-                   static_cast<double>(r.y_m), static_cast<double>(r.z_m), std::string(fw::to_string(r.kind)).c_str(),
-                   r.object, object_name(world.scene(), r).c_str(), std::string(footing::to_string(r.object_class)).c_str());
+      std::fprintf(
+          out, "%.6f,%zu,%u,%u,%.4f,%.4f,%.4f,%s,%d,%s,%s\n",
+          static_cast<double>(t + static_cast<footing::Nanoseconds>(i) * geometry.step_period_ns()) * 1e-9,
+          i + geometry.first_step, r.range_mm_or_code, r.intensity, static_cast<double>(r.x_m),
+          static_cast<double>(r.y_m), static_cast<double>(r.z_m), std::string(fw::to_string(r.kind)).c_str(),
+          r.object, object_name(world.scene(), r).c_str(),
+          std::string(footing::to_string(r.object_class)).c_str());
     }
   }
   if (std::fclose(out) != 0) {
@@ -132,18 +135,20 @@ int write_returns(const fw::World& world, const std::string& path, double second
   }
   std::printf("returns: %ld scans x %zu steps\n", scans, steps.size());
   for (std::size_t k = 0; k < kinds.size(); ++k) {
-    std::printf("%-8s %9llu returns\n", std::string(fw::to_string(static_cast<fw::ReturnKind>(k))).c_str(), kinds[k]);
+    std::printf("%-8s %9llu returns\n", std::string(fw::to_string(static_cast<fw::ReturnKind>(k))).c_str(),
+                kinds[k]);
   }
   for (std::size_t k = 0; k < per_class.size(); ++k) {
-    std::printf("class %-8s %9llu returns\n", std::string(footing::to_string(static_cast<footing::ObjectClass>(k))).c_str(),
-                per_class[k]);
+    std::printf("class %-8s %9llu returns\n",
+                std::string(footing::to_string(static_cast<footing::ObjectClass>(k))).c_str(), per_class[k]);
   }
   for (std::size_t i = 0; i < per_obstacle.size(); ++i) {
     if (per_obstacle[i] == 0) continue;
     fw::SimReturn r;
     r.kind = fw::ReturnKind::hard;
     r.object = static_cast<std::int32_t>(i);
-    std::printf("hard obstacles[%zu] %-8s %9llu returns\n", i, object_name(world.scene(), r).c_str(), per_obstacle[i]);
+    std::printf("hard obstacles[%zu] %-8s %9llu returns\n", i, object_name(world.scene(), r).c_str(),
+                per_obstacle[i]);
   }
   for (std::size_t i = 0; i < per_vegetation.size(); ++i) {
     if (per_vegetation[i] == 0) continue;

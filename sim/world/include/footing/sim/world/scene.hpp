@@ -165,12 +165,12 @@ struct Vegetation {
   VegetationKind kind = VegetationKind::grass;
   RegionShape shape = RegionShape::box;
   TerrainClass material = TerrainClass::grass;  // the truth's and the labels' class
-  Surface surface = Surface::stems;              // default: grass stems, bush leaves
+  Surface surface = Surface::stems;             // default: grass stems, bush leaves
   Vec2 center_m = {};
-  Vec2 size_m = {1.0, 1.0};  // box: x, y (before yaw)
-  double yaw_rad = 0.0;      // box
-  double radius_m = 0.5;     // cylinder
-  double height_m = 0.5;     // the top above the ground at center_m (the top follows the ground's plane)
+  Vec2 size_m = {1.0, 1.0};     // box: x, y (before yaw)
+  double yaw_rad = 0.0;         // box
+  double radius_m = 0.5;        // cylinder
+  double height_m = 0.5;        // the top above the ground at center_m (the top follows the ground's plane)
   double density_per_m = 4.0;   // extinction coefficient (1/m): G x leaf area density
   double stem_spread_m = 0.03;  // sigma of the range about the interaction point (m)
   double min_coverage = 0.2;    // a hit covers a fraction of the beam uniform in [min_coverage, 1]
@@ -274,7 +274,7 @@ inline constexpr double kMaxReliefM = 5.0;
 inline constexpr double kMaxRampSlope = 1.0;     // 45 degrees: steeper is a step
 inline constexpr double kMinRampLengthM = 0.01;  // from_m to to_m
 inline constexpr std::size_t kMaxVegetation = 256;
-inline constexpr double kMaxIrregularity = 0.5;         // a rock's radial perturbation
+inline constexpr double kMaxIrregularity = 0.5;             // a rock's radial perturbation
 inline constexpr double kMaxVegetationDensityPerM = 200.0;  // a solid hedge is ~20 per m
 // Issue 19: a bench's dimensions (wide enough for any bench, a picnic table's seat included;
 // the scenarios draw from the narrower physical ranges of docs/simulation.md), a fence's.

@@ -193,7 +193,8 @@ class World {
   [[nodiscard]] Eigen::Vector3d albedo(TerrainClass material, double x_m, double y_m,
                                        double footprint_m) const noexcept;
   // The same for an issue 15 surface (none: a neutral grey; use the material's).
-  [[nodiscard]] Eigen::Vector3d albedo(Surface surface, double x_m, double y_m, double footprint_m) const noexcept;
+  [[nodiscard]] Eigen::Vector3d albedo(Surface surface, double x_m, double y_m,
+                                       double footprint_m) const noexcept;
   // Light falling on a surface point with normal n at time t: ambient + direct (sun, shade
   // polygons, obstacle shadows, clouds).
   [[nodiscard]] double irradiance(const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
@@ -218,8 +219,8 @@ class World {
   [[nodiscard]] double wave_height(double x_m, double y_m) const noexcept;
   // Issue 19's bench and fence: unions of boxes in the obstacle's frame (x along its yaw, z
   // world). The first entry of the ray (lo, ld in that frame) into any part, or nullopt.
-  [[nodiscard]] std::optional<Hit> cast_parts(std::size_t i, const Eigen::Vector3d& lo, const Eigen::Vector3d& ld,
-                                              double max_s) const noexcept;
+  [[nodiscard]] std::optional<Hit> cast_parts(std::size_t i, const Eigen::Vector3d& lo,
+                                              const Eigen::Vector3d& ld, double max_s) const noexcept;
   // The top of the bench's or fence's parts over (lx, ly) in its frame, or -infinity.
   [[nodiscard]] double parts_top_m(std::size_t i, double lx, double ly) const noexcept;
   [[nodiscard]] std::optional<Hit> cast_rough_rock(std::size_t i, const Eigen::Vector3d& p,
@@ -249,14 +250,14 @@ class World {
     double base_m, top_m, cos_yaw, sin_yaw, radius_m;  // radius_m: of the bounding circle
     double centre_z_m;  // rock: the ellipsoid's centre (the ground under center_m); bench, fence: that ground
   };
-  std::vector<WaveTerm> waves_;              // precomputed from Scene::ground.waves
-  std::vector<ObstacleCache> obstacle_;      // per Scene::obstacles entry
+  std::vector<WaveTerm> waves_;          // precomputed from Scene::ground.waves
+  std::vector<ObstacleCache> obstacle_;  // per Scene::obstacles entry
   // Issue 15: an irregular rock's radius is scaled by 1 + irregularity * sum c sin(f w.u + phase).
   struct RockTerm {
     double c, f, wx, wy, wz, phase;
   };
   static constexpr std::size_t kRockTerms = 6;
-  std::vector<RockTerm> rock_terms_;  // kRockTerms per obstacle (unused unless irregular)
+  std::vector<RockTerm> rock_terms_;    // kRockTerms per obstacle (unused unless irregular)
   std::vector<double> rock_lipschitz_;  // per obstacle: sum c f (the bound on |grad g|)
   struct VegetationCache {
     double cos_yaw, sin_yaw, top_offset_m;  // top(x, y) = plane(x, y) + top_offset_m
