@@ -2,7 +2,7 @@
 # where the bench is (FOOTING_BUILD_BENCH: not in the asan and cross presets).
 if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
   footing_add_test(world
-    SOURCES test_scene.cpp test_builtin_scenarios.cpp test_obstacle_cast.cpp test_vegetation.cpp test_identity.cpp test_geometry_scenarios.cpp test_relief_cast.cpp test_truth.cpp test_raycast.cpp test_laser.cpp test_camera.cpp test_collect.cpp
+    SOURCES test_scene.cpp test_builtin_scenarios.cpp test_obstacle_cast.cpp test_vegetation.cpp test_identity.cpp test_geometry_scenarios.cpp test_relief_cast.cpp test_truth.cpp test_raycast.cpp test_laser.cpp test_camera.cpp test_collect.cpp test_objects.cpp
     LIBS footing::sim_world footing::platform
     LABELS bench)
 endif()
@@ -42,4 +42,14 @@ endif()
 # Issue 18's scene input limits: in every hosted build, so the asan preset runs them.
 if(TARGET footing_sim_world)
   footing_add_test(world_input SOURCES test_scene_limits.cpp test_relief_scene.cpp LIBS footing::sim_world LABELS "input")
+endif()
+
+# Issue 19's per-return object class: object_park's first wooden bench (obstacles[13]) seen from
+# the path, its returns counted as bench.
+if(FOOTING_BUILD_BENCH AND TARGET footing_sim_world)
+  add_test(NAME world_tool_truth_objects
+    COMMAND $<TARGET_FILE:footing-world-truth> --scenario object_park --from 14 --seconds 3
+            --returns ${CMAKE_CURRENT_BINARY_DIR}/object_park_returns.csv)
+  set_tests_properties(world_tool_truth_objects PROPERTIES LABELS "unit;bench"
+    PASS_REGULAR_EXPRESSION "class bench +[1-9][0-9]* returns.*hard obstacles\\[13\\] bench +[1-9][0-9]* returns")
 endif()

@@ -151,3 +151,58 @@ TEST_CASE("scene files are capped in size before they are read", "[world][input]
   CHECK(s.error().code == footing::Error::capacity_exceeded);
   CHECK(s.error().message.starts_with(path.string() + ": larger than the limit of 524288 bytes"));
 }
+
+TEST_CASE("object classes are names of footing::ObjectClass; benches and fences have bounded sizes",
+          "[world][input][objects]") {
+  CHECK(error_of("obstacles:\n  - {shape: post, material: metal, center_m: [0, 0], object_class: lamp}\n") ==
+        "<scene>:2:68: obstacles[0].object_class: expected one of unknown | post | trunk | bush | bench | "
+        "wall | "
+        "rock, got \"lamp\"");
+  CHECK(
+      error_of("vegetation:\n  - {kind: bush, center_m: [0, 0], height_m: 1, density_per_m: 3, object_class: "
+               "Bush}\n") ==
+      "<scene>:2:81: vegetation[0].object_class: expected one of unknown | post | trunk | bush | bench | "
+      "wall | "
+      "rock, got \"Bush\"");
+  const std::string bench = "obstacles:\n  - {shape: bench, material: sand, center_m: [0, 0], ";
+  CHECK(error_of(bench + "length_m: 10}\n") ==
+        "<scene>:2:64: obstacles[0].length_m: 10 is out of range [0.5, 5]");
+  CHECK(error_of(bench + "depth_m: 0.05}\n") ==
+        "<scene>:2:63: obstacles[0].depth_m: 0.05 is out of range [0.2, 1]");
+  CHECK(error_of(bench + "seat_height_m: 1e300}\n") ==
+        "<scene>:2:69: obstacles[0].seat_height_m: 1e+300 is out of range [0.2, 1]");
+  CHECK(error_of(bench + "backrest: 3}\n") ==
+        "<scene>:2:64: obstacles[0].backrest: expected true or false, got \"3\"");
+  // Another shape's bench keys are read but not bounded (as the other shapes' keys).
+  CHECK(parse_scene("obstacles:\n  - {shape: post, material: sand, center_m: [0, 0], length_m: 10}\n"));
+  const std::string fence = "obstacles:\n  - {shape: fence, material: sand, from_m: [0, 0], to_m: [4, 0], ";
+  CHECK(error_of(fence + "rails: 7}\n") == "<scene>:2:73: obstacles[0].rails: 7 is out of range [0, 6]");
+  CHECK(error_of(fence + "post_spacing_m: 0.1}\n") ==
+        "<scene>:2:82: obstacles[0].post_spacing_m: 0.1 is out of range [0.3, 5]");
+  CHECK(error_of(fence + "height_m: 10}\n") ==
+        "<scene>:2:76: obstacles[0].height_m: 10 is out of range [0.3, 3]");
+  CHECK(error_of("obstacles:\n  - {shape: fence, material: sand, from_m: [0, 0], to_m: [0, 0]}\n") ==
+        "<scene>:2:58: obstacles[0].to_m: must differ from from_m");
+  // Built in memory: validate_scene says the same.
+  Scene s;
+  Obstacle& o = s.obstacles.emplace_back();
+  o.shape = ObstacleShape::bench;
+  o.length_m = 0.1;
+  auto v = validate_scene(s);
+  REQUIRE_FALSE(v.has_value());
+  CHECK(v.error().message == "obstacles[0].length_m: must be in [0.5, 5]");
+  o.length_m = 1.6;
+  o.object_class = static_cast<footing::ObjectClass>(9);
+  v = validate_scene(s);
+  REQUIRE_FALSE(v.has_value());
+  CHECK(v.error().message == "obstacles[0].object_class: must be an object class");
+  o.object_class = footing::ObjectClass::bench;
+  CHECK(validate_scene(s));
+  o.shape = ObstacleShape::fence;
+  o.to_m = {3.0, 0.0};
+  o.height_m = 1.2;
+  o.rails = 9;
+  v = validate_scene(s);
+  REQUIRE_FALSE(v.has_value());
+  CHECK(v.error().message == "obstacles[0].rails: must be in [0, 6]");
+}
