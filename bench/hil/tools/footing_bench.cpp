@@ -36,8 +36,9 @@ void define_options(CLI::App& app, Options& o) {
          "--scenario", o.scenarios,
          "a built-in scenario, a scene file, 'all' (the five paper scenarios sidewalk1 sidewalk2 "
          "outdoor1 outdoor2 outdoor3, then the three geometry scenarios kerb_road park_ditch step_ramp) "
-         "or 'obstacles' (issue 15's park_edge hedge_path meadow_posts, not in 'all'); repeatable")
-      ->type_name("NAME|FILE.yaml|all|obstacles")
+         "or 'obstacles' (issue 15's park_edge hedge_path meadow_posts, not in 'all') or 'objects' "
+         "(issue 19's object_park object_street, not in 'all'); repeatable")
+      ->type_name("NAME|FILE.yaml|all|obstacles|objects")
       ->allow_extra_args(false)
       ->required();
   app.add_option("--segmenter", o.segmenters, "repeatable; default: every segmenter")
@@ -123,6 +124,8 @@ int run_bench(const Options& o) {
       for (const auto n : world::kGeometryScenarios) scenarios.emplace_back(n);
     } else if (s == "obstacles") {
       for (const auto n : world::kObstacleScenarios) scenarios.emplace_back(n);
+    } else if (s == "objects") {
+      for (const auto n : world::kObjectScenarios) scenarios.emplace_back(n);
     } else {
       scenarios.push_back(s);
     }
