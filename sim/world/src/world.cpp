@@ -645,9 +645,9 @@ std::optional<Hit> World::cast_obstacle(std::size_t i, const Eigen::Vector3d& o,
 
 namespace {
 
-// A bench's or fence's parts, axis-aligned boxes in its frame (x along its yaw, y across, z
-// world): at most 3 + kMaxFenceRails for a fence's rails and the posts in [first_post,
-// last_post], 8 for a bench.
+// A bench's or fence's parts: axis-aligned boxes in its frame (x along its yaw, y across, z
+// world). A bench has up to 8; a fence its rails and posts, of which a ray tests only the
+// posts it passes.
 struct Box {
   Eigen::Vector3d lo, hi;
 };
