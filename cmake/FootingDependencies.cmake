@@ -14,6 +14,7 @@ footing_header_only_dep(eigen Eigen/Core eigen3)      # libeigen3-dev
 footing_header_only_dep(boost boost/version.hpp)     # libboost-dev (math, container, lockfree)
 footing_header_only_dep(catch2 catch2/catch.hpp)     # catch2 2.13
 footing_header_only_dep(cli11 CLI/CLI.hpp)           # libcli11-dev: the tools' command lines
+footing_header_only_dep(nanoflann nanoflann.hpp)     # libnanoflann-dev: k-d tree (perception/objects)
 
 if(FOOTING_BUILD_HOSTED)
   find_package(PNG REQUIRED)                           # libpng-dev

@@ -1,0 +1,154 @@
+// Euclidean clustering of one tilt sweep's non-ground returns (issue 19; paper 003, 6):
+// two selected points are in the same cluster when a chain of selected points joins them
+// with every link shorter than radius_m (3D distance; 003 uses 0.2 m). The clusters are
+// the connected components of that graph, found by region growing from each unvisited
+// point in input order.
+//
+// Which points: cluster(cloud, labels) takes the ground estimator's labels and clusters
+// the points labelled obstacle (above the ground band or below it); cluster_indices()
+// takes any strictly ascending list of point indices. A selected point with a non-finite
+// coordinate is left out (counted: invalid).
+//
+// Neighbour search (both exact, both give the same clusters; docs/objects.md compares
+// them):
+//   kd_tree: nanoflann's KDTreeSingleIndexAdaptor over the selected points, read in place
+//     from the cloud's arrays through the selection; radius searches report into a
+//     callback that appends unvisited neighbours to the growth queue (no result vector).
+//     nanoflann 1.4.3 rebuilds its node pool on every buildIndex(): it frees the last
+//     sweep's blocks and mallocs new 8 KiB ones (ClusterSummary::tree_heap_bytes), the
+//     one heap use per sweep, made by the library's allocator, not operator new.
+//   voxel_hash: the selected points are counting-sorted into the buckets of a hash of
+//     cubic cells of side radius_m; a point's neighbours are in the 27 cells around its
+//     own. No allocation after construction.
+//
+// Output, valid until the next call: a cluster id per point of the cloud (-1: not in a
+// kept cluster), the kept clusters (ids 0.., in the order of their first selected point)
+// and the member-index array each cluster points into. Dropped, and counted per sweep
+// (ClusterSummary) and in total (ClusterCounters): clusters smaller than min_points,
+// larger than max_cluster_points, and those found when max_clusters were already kept.
+// Ids are deterministic: the same points in the same order give the same ids and members.
+//
+// Real-time contract: the constructor allocates every buffer (max_points, hash_buckets,
+// max_clusters); cluster() throws nothing and, with voxel_hash, allocates nothing; with
+// kd_tree it allocates only nanoflann's node pool (above). Cost: kd_tree O(n log n) build
+// plus one radius search per selected point; voxel_hash O(n + hash_buckets) plus 27
+// buckets per point. Not thread-safe.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "footing/core/counters.hpp"
+#include "footing/core/error.hpp"
+#include "footing/core/point_cloud.hpp"
+#include "footing/obstacles/ground_plane.hpp"
+
+namespace footing::objects {
+
+enum class NeighbourSearch : std::uint8_t { kd_tree, voxel_hash };
+
+struct ClusterConfig {
+  std::size_t max_points = 32768;          // the largest cloud (capacity_exceeded beyond)
+  float radius_m = 0.2F;                   // link distance (strictly shorter links join)
+  std::size_t min_points = 5;              // smaller clusters are dropped (small)
+  std::size_t max_cluster_points = 32768;  // larger clusters are dropped (large)
+  std::size_t max_clusters = 256;          // clusters kept per sweep (overflow beyond)
+  NeighbourSearch search = NeighbourSearch::kd_tree;
+  std::size_t kd_leaf_points = 10;       // kd_tree: nanoflann's leaf_max_size
+  std::size_t hash_buckets = 1U << 15U;  // voxel_hash: a power of two
+};
+
+struct Cluster {
+  std::uint32_t first = 0;  // index of its first member in members()
+  std::uint32_t count = 0;  // members
+};
+
+struct ClusterSummary {
+  std::size_t points = 0;                                  // the cloud's points
+  std::size_t selected = 0;                                // points asked for (labelled obstacle, or listed)
+  std::size_t invalid = 0;                                 // selected points with a non-finite coordinate
+  std::size_t clusters = 0;                                // clusters kept
+  std::size_t clustered_points = 0;                        // their members
+  std::size_t small_clusters = 0, small_points = 0;        // below min_points
+  std::size_t large_clusters = 0, large_points = 0;        // above max_cluster_points
+  std::size_t overflow_clusters = 0, overflow_points = 0;  // beyond max_clusters
+  std::size_t tree_heap_bytes = 0;  // kd_tree: nanoflann's node pool this sweep (used + wasted)
+};
+
+// Totals over every call (relaxed atomics: read from other threads).
+struct ClusterCounters {
+  Counter sweeps;    // cluster() calls that clustered
+  Counter rejected;  // calls refused (invalid_argument, capacity_exceeded)
+  Counter invalid_points;
+  Counter small_clusters;
+  Counter large_clusters;
+  Counter overflow_clusters;
+};
+
+class EuclideanClusterer {
+ public:
+  // Allocates every buffer (start-up only). Parameters are checked by cluster().
+  explicit EuclideanClusterer(const ClusterConfig& config);
+  ~EuclideanClusterer();
+  EuclideanClusterer(const EuclideanClusterer&) = delete;
+  EuclideanClusterer& operator=(const EuclideanClusterer&) = delete;
+
+  // Clusters the points labelled GroundLabel::obstacle. invalid_argument: labels not
+  // parallel to the cloud, bad parameters (radius_m not > 0, hash_buckets not a power of
+  // two, min_points > max_cluster_points, kd_leaf_points 0); capacity_exceeded: more than
+  // max_points points.
+  Result<ClusterSummary> cluster(const PointCloud& cloud,
+                                 std::span<const obstacles::GroundLabel> labels) noexcept;
+  // Clusters the listed points (strictly ascending indices into the cloud; invalid_argument
+  // otherwise).
+  Result<ClusterSummary> cluster_indices(const PointCloud& cloud,
+                                         std::span<const std::uint32_t> indices) noexcept;
+
+  // Per point of the last cloud: its cluster's id, -1 for none.
+  [[nodiscard]] std::span<const std::int32_t> cluster_of_point() const noexcept;
+  [[nodiscard]] std::span<const Cluster> clusters() const noexcept;
+  // Point indices of every kept cluster, cluster by cluster (Cluster::first, count); in a
+  // cluster, in the order region growing reached them (its first point first).
+  [[nodiscard]] std::span<const std::uint32_t> members() const noexcept;
+  [[nodiscard]] std::span<const std::uint32_t> members(const Cluster& c) const noexcept {
+    return members().subspan(c.first, c.count);
+  }
+
+  [[nodiscard]] const ClusterConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const ClusterCounters& counters() const noexcept { return counters_; }
+
+ private:
+  struct KdTree;  // nanoflann stays out of this header
+  [[nodiscard]] bool config_valid() const noexcept;
+  Result<ClusterSummary> run(const PointCloud& cloud, ClusterSummary summary) noexcept;
+  void build_hash() noexcept;
+  void grow_kd(std::uint32_t seed) noexcept;
+  void grow_hash(std::uint32_t seed) noexcept;
+  void visit(std::uint32_t k) noexcept;
+
+  ClusterConfig config_;
+  const PointCloud* cloud_ = nullptr;
+  std::size_t points_ = 0;
+  std::vector<std::int32_t> cluster_of_point_;  // max_points
+  // The selection, compact: selected_[k] is a cloud index; the search works on k.
+  std::vector<std::uint32_t> selected_;
+  std::size_t selected_count_ = 0;
+  std::vector<std::uint8_t> visited_;  // per k
+  std::vector<std::uint32_t> queue_;   // per k: growth order of the current sweep
+  std::size_t queue_tail_ = 0;
+  std::vector<std::uint32_t> members_;
+  std::size_t members_count_ = 0;
+  std::vector<Cluster> clusters_;
+  std::size_t clusters_count_ = 0;
+  // voxel_hash: buckets by counting sort.
+  std::vector<std::uint32_t> bucket_start_;  // hash_buckets + 1
+  std::vector<std::uint32_t> bucket_of_;     // per k
+  std::vector<std::uint32_t> order_;         // k sorted by bucket
+  std::unique_ptr<KdTree> tree_;
+  ClusterCounters counters_;
+};
+
+}  // namespace footing::objects
