@@ -8,7 +8,7 @@
 //   BruteForce        the baseline: the same region growing with a linear scan of every
 //                     selected point per grown point, O(n^2), on the obstacle points
 //   Cluster/0/0       EuclideanClusterer, kd_tree (nanoflann), obstacle points  target 1 ms
-//   Cluster/1/0       the same with voxel_hash                                   target 1 ms
+//   Cluster/1/0       the same with cell_grid                                   target 1 ms
 //   Cluster/0/1, /1/1 every point of the sweep selected (a worst case: ~25,000 points)
 //   Centroid          the features' baseline: one pass over each cluster's members
 //                     summing x and y (the least any per-object feature must read)
@@ -170,7 +170,7 @@ void BM_BruteForce(benchmark::State& state) {
 void BM_Cluster(benchmark::State& state) {
   const auto& f = fixture();
   ClusterConfig cfg;
-  cfg.search = state.range(0) == 0 ? NeighbourSearch::kd_tree : NeighbourSearch::voxel_hash;
+  cfg.search = state.range(0) == 0 ? ClusterSearch::kd_tree : ClusterSearch::cell_grid;
   const bool every = state.range(1) != 0;
   EuclideanClusterer clusterer(cfg);
   double total = 0;
@@ -197,6 +197,9 @@ void BM_Cluster(benchmark::State& state) {
   state.counters["clusters"] = double(last.clusters);
   state.counters["small"] = double(last.small_clusters);
   state.counters["tree_heap_bytes"] = double(last.tree_heap_bytes);
+  state.counters["cells"] = double(last.cells);
+  state.counters["pair_tests"] = double(last.pair_tests);
+  state.counters["radius_hits"] = double(last.radius_hits);
 }
 
 // Every sweep's clusters (kd_tree, defaults), computed once.

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <random>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -44,11 +45,10 @@ std::vector<GroundLabel> all_obstacle(std::size_t n) {
   return std::vector<GroundLabel>(n, GroundLabel::obstacle);
 }
 
-ClusterConfig config_with(NeighbourSearch s) {
+ClusterConfig config_with(ClusterSearch s) {
   ClusterConfig c;
   c.max_points = 4096;
   c.search = s;
-  c.hash_buckets = 1U << 12U;
   return c;
 }
 
@@ -83,7 +83,7 @@ std::vector<std::int64_t> brute_components(const PointCloud& c, std::span<const 
 }  // namespace
 
 TEST_CASE("posts 0.5 m apart are two clusters, 0.15 m apart one") {
-  for (const NeighbourSearch s : {NeighbourSearch::kd_tree, NeighbourSearch::voxel_hash}) {
+  for (const ClusterSearch s : {ClusterSearch::kd_tree, ClusterSearch::cell_grid}) {
     INFO("search " << static_cast<int>(s));
     EuclideanClusterer clusterer(config_with(s));
     std::vector<Xyz> far;
@@ -119,7 +119,7 @@ TEST_CASE("posts 0.5 m apart are two clusters, 0.15 m apart one") {
 }
 
 TEST_CASE("a chain of points 0.19 m apart is one cluster, 0.21 m apart none") {
-  for (const NeighbourSearch s : {NeighbourSearch::kd_tree, NeighbourSearch::voxel_hash}) {
+  for (const ClusterSearch s : {ClusterSearch::kd_tree, ClusterSearch::cell_grid}) {
     INFO("search " << static_cast<int>(s));
     EuclideanClusterer clusterer(config_with(s));
     std::vector<Xyz> chain, loose;
@@ -151,7 +151,7 @@ TEST_CASE("clusters below min_points are dropped and counted") {
   pts.push_back({3.0F, 1.0F, 0.2F});  // a pair
   pts.push_back({3.0F, 1.1F, 0.2F});
   const PointCloud c = cloud_of(pts);
-  ClusterConfig cfg = config_with(NeighbourSearch::kd_tree);
+  ClusterConfig cfg = config_with(ClusterSearch::kd_tree);
   cfg.min_points = 3;
   EuclideanClusterer clusterer(cfg);
   const auto r = clusterer.cluster(c, all_obstacle(c.size()));
@@ -171,7 +171,7 @@ TEST_CASE("clusters beyond max_clusters or above max_cluster_points are dropped 
   pts.push_back({6.0F, 0.0F, 0.2F});  // a small one, below max_cluster_points
   for (int k = 0; k < 6; ++k) pts.push_back({6.0F, 0.1F * static_cast<float>(k + 1), 0.2F});
   const PointCloud c = cloud_of(pts);
-  ClusterConfig cfg = config_with(NeighbourSearch::voxel_hash);
+  ClusterConfig cfg = config_with(ClusterSearch::cell_grid);
   cfg.max_clusters = 2;
   cfg.max_cluster_points = 15;
   cfg.min_points = 3;
@@ -204,7 +204,7 @@ TEST_CASE("only points labelled obstacle are clustered; non-finite ones are coun
   const PointCloud c = cloud_of(pts);
   auto labels = all_obstacle(c.size());
   for (std::size_t i = 20; i < 40; ++i) labels[i] = GroundLabel::ground;
-  EuclideanClusterer clusterer(config_with(NeighbourSearch::kd_tree));
+  EuclideanClusterer clusterer(config_with(ClusterSearch::kd_tree));
   const auto r = clusterer.cluster(c, labels);
   REQUIRE(r.has_value());
   CHECK(r->selected == 21);
@@ -220,7 +220,7 @@ TEST_CASE("index selection, errors and capacity") {
   add_post(pts, 2.0F, 0.0F);
   add_post(pts, 3.0F, 0.0F);
   const PointCloud c = cloud_of(pts);
-  EuclideanClusterer clusterer(config_with(NeighbourSearch::voxel_hash));
+  EuclideanClusterer clusterer(config_with(ClusterSearch::cell_grid));
   std::vector<std::uint32_t> second(20);
   std::iota(second.begin(), second.end(), 20U);
   const auto r = clusterer.cluster_indices(c, second);
@@ -236,17 +236,18 @@ TEST_CASE("index selection, errors and capacity") {
   const std::vector<GroundLabel> short_labels(3, GroundLabel::obstacle);
   CHECK(clusterer.cluster(c, short_labels).error() == Error::invalid_argument);
 
-  ClusterConfig small = config_with(NeighbourSearch::kd_tree);
+  ClusterConfig small = config_with(ClusterSearch::kd_tree);
   small.max_points = 10;
   EuclideanClusterer tiny(small);
   CHECK(tiny.cluster(c, all_obstacle(c.size())).error() == Error::capacity_exceeded);
   CHECK(tiny.counters().rejected.value() == 1);
 
-  ClusterConfig bad = config_with(NeighbourSearch::voxel_hash);
-  bad.hash_buckets = 1000;
-  EuclideanClusterer not_pow2(bad);
-  CHECK(not_pow2.cluster(c, all_obstacle(c.size())).error() == Error::invalid_argument);
-  bad = config_with(NeighbourSearch::kd_tree);
+  ClusterConfig bad = config_with(ClusterSearch::cell_grid);
+  bad.min_points = 10;
+  bad.max_cluster_points = 9;
+  EuclideanClusterer empty_range(bad);
+  CHECK(empty_range.cluster(c, all_obstacle(c.size())).error() == Error::invalid_argument);
+  bad = config_with(ClusterSearch::kd_tree);
   bad.radius_m = 0.0F;
   EuclideanClusterer zero_radius(bad);
   CHECK(zero_radius.cluster(c, all_obstacle(c.size())).error() == Error::invalid_argument);
@@ -260,7 +261,7 @@ TEST_CASE("a sweep's clusters are the brute-force components, the same for both 
   const auto truth = brute_components(sweep.cloud, labels, 0.2F);
 
   std::vector<std::int32_t> first_ids;
-  for (const NeighbourSearch s : {NeighbourSearch::kd_tree, NeighbourSearch::voxel_hash}) {
+  for (const ClusterSearch s : {ClusterSearch::kd_tree, ClusterSearch::cell_grid}) {
     INFO("search " << static_cast<int>(s));
     ClusterConfig cfg;
     cfg.search = s;
@@ -316,7 +317,7 @@ TEST_CASE("clustering a sweep calls no operator new after construction") {
   const auto sweep = footing::test::make_sweep(footing::test::obstacle_scene());
   obstacles::GroundEstimator ground(obstacles::GroundConfig{});
   REQUIRE(ground.estimate(sweep.cloud).has_value());
-  for (const NeighbourSearch s : {NeighbourSearch::kd_tree, NeighbourSearch::voxel_hash}) {
+  for (const ClusterSearch s : {ClusterSearch::kd_tree, ClusterSearch::cell_grid}) {
     INFO("search " << static_cast<int>(s));
     ClusterConfig cfg;
     cfg.search = s;
@@ -327,10 +328,50 @@ TEST_CASE("clustering a sweep calls no operator new after construction") {
     REQUIRE(clusterer.cluster(sweep.cloud, ground.labels()).has_value());
     CHECK(counter.allocations() == 0);
     // nanoflann's node pool is its own malloc, which the counter cannot see: reported.
-    if (s == NeighbourSearch::kd_tree) {
+    if (s == ClusterSearch::kd_tree) {
       CHECK(r->tree_heap_bytes > 0);
     } else {
       CHECK(r->tree_heap_bytes == 0);
+    }
+  }
+}
+
+TEST_CASE("random points: both methods give the brute-force components at several radii") {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<float> u(0.0F, 1.0F);
+  for (int trial = 0; trial < 6; ++trial) {
+    const float radius = trial % 2 == 0 ? 0.15F : 0.25F;
+    std::vector<Xyz> pts;
+    // Near the percolation threshold, so components of every size: 1000 points in 4 x 4 x 1 m
+    // (about 0.9 and 4 neighbours per point at the two radii), offset so that cells
+    // straddle zero (negative cell coordinates).
+    for (int k = 0; k < 1000; ++k) pts.push_back({u(rng) * 4.0F - 2.0F, u(rng) * 4.0F - 0.5F, u(rng) - 0.5F});
+    const PointCloud c = cloud_of(pts);
+    const auto labels = all_obstacle(c.size());
+    const auto truth = brute_components(c, labels, radius);
+    for (const ClusterSearch s : {ClusterSearch::kd_tree, ClusterSearch::cell_grid}) {
+      INFO("trial " << trial << " search " << static_cast<int>(s));
+      ClusterConfig cfg = config_with(s);
+      cfg.radius_m = radius;
+      cfg.min_points = 1;
+      cfg.max_clusters = 100000;
+      EuclideanClusterer clusterer(cfg);
+      const auto r = clusterer.cluster(c, labels);
+      REQUIRE(r.has_value());
+      // Same partition: points share a cluster id exactly when they share a component.
+      std::map<std::int64_t, std::int32_t> to_id;
+      std::map<std::int32_t, std::int64_t> to_component;
+      bool same = true;
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        const std::int32_t id = clusterer.cluster_of_point()[i];
+        const auto [a, new_a] = to_id.emplace(truth[i], id);
+        const auto [b, new_b] = to_component.emplace(id, truth[i]);
+        same = same && id >= 0 && a->second == id && b->second == truth[i];
+      }
+      CHECK(same);
+      CHECK(r->clusters == to_id.size());
+      CHECK(r->clusters > 1);
+      CHECK(r->clusters < c.size());
     }
   }
 }

@@ -1,6 +1,8 @@
 #include "footing/objects/euclidean_clusters.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 
 #include <nanoflann.hpp>
@@ -9,21 +11,64 @@ namespace footing::objects {
 
 namespace {
 
-// The squared distance between a query and a point, summed in the order nanoflann's
-// L2_Simple_Adaptor sums it (x, y, z from zero), so both searches draw the same boundary.
-inline float squared_distance(const float* q, float x, float y, float z) noexcept {
+// The squared distance between two points, summed in the order nanoflann's
+// L2_Simple_Adaptor sums it (x, y, z from zero), so both methods draw the same boundary.
+inline float squared_distance(float ax, float ay, float az, float bx, float by, float bz) noexcept {
   float d = 0.0F;
-  const float dx = q[0] - x, dy = q[1] - y, dz = q[2] - z;
+  const float dx = ax - bx, dy = ay - by, dz = az - bz;
   d += dx * dx;
   d += dy * dy;
   d += dz * dz;
   return d;
 }
 
-inline std::uint32_t cell_hash(std::int32_t cx, std::int32_t cy, std::int32_t cz) noexcept {
-  // The spatial hash of Teschner et al. (2003), as perception/obstacles' box search uses.
-  return (static_cast<std::uint32_t>(cx) * 73856093U) ^ (static_cast<std::uint32_t>(cy) * 19349663U) ^
-         (static_cast<std::uint32_t>(cz) * 83492791U);
+// Cells: side radius / sqrt(3), shrunk by 0.1 % so that rounding in floor(x / side) cannot
+// put two points more than radius apart into one cell. Coordinates are packed in 21 bits
+// each around 2^20; points beyond +-100 km are refused (select()), which keeps every cell
+// and its neighbours (up to two cells away) inside the packing.
+constexpr float kCellShrink = 0.999F;
+constexpr std::int64_t kCellBias = std::int64_t{1} << 20U;
+constexpr float kMaxCoordinate_m = 1.0e5F;
+constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
+constexpr std::uint64_t pack(std::int64_t cx, std::int64_t cy, std::int64_t cz) noexcept {
+  return (static_cast<std::uint64_t>(cx + kCellBias) << 42U) |
+         (static_cast<std::uint64_t>(cy + kCellBias) << 21U) | static_cast<std::uint64_t>(cz + kCellBias);
+}
+constexpr std::int64_t unpack(std::uint64_t key, unsigned shift) noexcept {
+  return static_cast<std::int64_t>((key >> shift) & ((std::uint64_t{1} << 21U) - 1U)) - kCellBias;
+}
+
+// The 62 offsets (of the 124 within two cells on every axis) that are lexicographically
+// positive: each unordered pair of cells is tested once. Nearest first (by the smallest
+// distance two cells at that offset can have), so most far pairs are already joined
+// through near ones when their turn comes. None can be pruned: even (2, 2, 2) cells can
+// hold points 0.999 radius apart.
+struct Offset {
+  std::int8_t dx, dy, dz, gap;  // gap: sum over axes of (|d| - 1)^2 for |d| > 1
+};
+constexpr std::array<Offset, 62> make_offsets() noexcept {
+  std::array<Offset, 62> out{};
+  std::size_t n = 0;
+  for (int dx = -2; dx <= 2; ++dx)
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dz = -2; dz <= 2; ++dz) {
+        const bool positive = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
+        if (!positive) continue;
+        int gap = 0;
+        for (const int d : {dx, dy, dz})
+          if (d < -1 || d > 1) gap += (d < 0 ? -d - 1 : d - 1) * (d < 0 ? -d - 1 : d - 1);
+        out[n++] = Offset{static_cast<std::int8_t>(dx), static_cast<std::int8_t>(dy),
+                          static_cast<std::int8_t>(dz), static_cast<std::int8_t>(gap)};
+      }
+  for (std::size_t i = 1; i < out.size(); ++i)  // stable insertion sort by gap
+    for (std::size_t j = i; j > 0 && out[j - 1].gap > out[j].gap; --j) std::swap(out[j - 1], out[j]);
+  return out;
+}
+constexpr std::array<Offset, 62> kOffsets = make_offsets();
+
+std::size_t table_slots(std::size_t max_points) noexcept {
+  return std::bit_ceil(std::max<std::size_t>(2U * max_points, 16U));
 }
 
 }  // namespace
@@ -51,11 +96,15 @@ struct EuclideanClusterer::KdTree {
   struct Grow {
     EuclideanClusterer* owner;
     float radius_sq;
+    std::size_t hits = 0;
     [[nodiscard]] std::size_t size() const noexcept { return 0; }
     [[nodiscard]] bool full() const noexcept { return true; }
     [[nodiscard]] float worstDist() const noexcept { return radius_sq; }
     bool addPoint(float dist_sq, std::uint32_t k) noexcept {
-      if (dist_sq < radius_sq) owner->visit(k);
+      if (dist_sq < radius_sq) {
+        ++hits;
+        owner->visit(k);
+      }
       return true;
     }
   };
@@ -77,15 +126,24 @@ EuclideanClusterer::EuclideanClusterer(const ClusterConfig& config)
     : config_(config),
       cluster_of_point_(config.max_points, -1),
       selected_(config.max_points),
-      visited_(config.max_points),
-      queue_(config.max_points),
+      component_(config.max_points),
+      component_size_(config.max_points),
+      component_id_(config.max_points),
       members_(config.max_points),
-      clusters_(config.max_clusters),
-      bucket_start_(config.search == NeighbourSearch::voxel_hash ? config.hash_buckets + 1 : 0),
-      bucket_of_(config.search == NeighbourSearch::voxel_hash ? config.max_points : 0),
-      order_(config.search == NeighbourSearch::voxel_hash ? config.max_points : 0) {
-  if (config.search == NeighbourSearch::kd_tree) {
+      clusters_(config.max_clusters) {
+  if (config.search == ClusterSearch::kd_tree) {
+    visited_.resize(config.max_points);
+    queue_.resize(config.max_points);
     tree_ = std::make_unique<KdTree>(this, config.kd_leaf_points, config.max_points);
+  } else {
+    table_.assign(table_slots(config.max_points), Slot{kEmpty, 0});
+    used_slots_.resize(config.max_points);
+    cell_key_.resize(config.max_points);
+    cell_of_.resize(config.max_points);
+    cell_start_.resize(config.max_points + 1U);
+    cell_points_.resize(config.max_points);
+    parent_.resize(config.max_points);
+    root_component_.resize(config.max_points);
   }
 }
 
@@ -95,10 +153,17 @@ bool EuclideanClusterer::config_valid() const noexcept {
   const ClusterConfig& c = config_;
   if (!(c.radius_m > 0.0F) || !std::isfinite(c.radius_m)) return false;
   if (c.min_points > c.max_cluster_points) return false;
-  if (c.search == NeighbourSearch::kd_tree && c.kd_leaf_points == 0) return false;
-  if (c.search == NeighbourSearch::voxel_hash &&
-      (c.hash_buckets == 0 || (c.hash_buckets & (c.hash_buckets - 1)) != 0))
+  if (c.search == ClusterSearch::kd_tree && c.kd_leaf_points == 0) return false;
+  return true;
+}
+
+bool EuclideanClusterer::select(const PointCloud& cloud, std::uint32_t i) noexcept {
+  const float x = cloud.x_m[i], y = cloud.y_m[i], z = cloud.z_m[i];
+  // !(|v| < max) is also true for NaN.
+  if (!(std::fabs(x) < kMaxCoordinate_m) || !(std::fabs(y) < kMaxCoordinate_m) ||
+      !(std::fabs(z) < kMaxCoordinate_m))
     return false;
+  selected_[selected_count_++] = i;
   return true;
 }
 
@@ -115,17 +180,12 @@ Result<ClusterSummary> EuclideanClusterer::cluster(const PointCloud& cloud,
   }
   ClusterSummary summary;
   summary.points = n;
-  std::size_t k = 0;
+  selected_count_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (labels[i] != obstacles::GroundLabel::obstacle) continue;
     ++summary.selected;
-    if (!std::isfinite(cloud.x_m[i]) || !std::isfinite(cloud.y_m[i]) || !std::isfinite(cloud.z_m[i])) {
-      ++summary.invalid;
-      continue;
-    }
-    selected_[k++] = static_cast<std::uint32_t>(i);
+    if (!select(cloud, static_cast<std::uint32_t>(i))) ++summary.invalid;
   }
-  selected_count_ = k;
   return run(cloud, summary);
 }
 
@@ -149,15 +209,9 @@ Result<ClusterSummary> EuclideanClusterer::cluster_indices(const PointCloud& clo
   ClusterSummary summary;
   summary.points = n;
   summary.selected = indices.size();
-  std::size_t k = 0;
-  for (const std::uint32_t i : indices) {
-    if (!std::isfinite(cloud.x_m[i]) || !std::isfinite(cloud.y_m[i]) || !std::isfinite(cloud.z_m[i])) {
-      ++summary.invalid;
-      continue;
-    }
-    selected_[k++] = i;
-  }
-  selected_count_ = k;
+  selected_count_ = 0;
+  for (const std::uint32_t i : indices)
+    if (!select(cloud, i)) ++summary.invalid;
   return run(cloud, summary);
 }
 
@@ -165,47 +219,39 @@ Result<ClusterSummary> EuclideanClusterer::run(const PointCloud& cloud, ClusterS
   cloud_ = &cloud;
   points_ = cloud.size();
   std::fill_n(cluster_of_point_.begin(), points_, -1);
-  std::fill_n(visited_.begin(), selected_count_, std::uint8_t{0});
-  queue_tail_ = 0;
   members_count_ = 0;
   clusters_count_ = 0;
+  const std::size_t components =
+      config_.search == ClusterSearch::kd_tree ? components_kd(summary) : components_grid(summary);
 
-  const bool kd = config_.search == NeighbourSearch::kd_tree;
-  if (kd) {
-    tree_->index.buildIndex();
-    summary.tree_heap_bytes = std::size_t{tree_->index.pool.usedMemory} + tree_->index.pool.wastedMemory;
-  } else {
-    build_hash();
-  }
-
-  for (std::size_t k = 0; k < selected_count_; ++k) {
-    if (visited_[k] != 0) continue;
-    const std::size_t start = queue_tail_;
-    if (kd) {
-      grow_kd(static_cast<std::uint32_t>(k));
-    } else {
-      grow_hash(static_cast<std::uint32_t>(k));
-    }
-    const std::size_t count = queue_tail_ - start;
-    if (count < config_.min_points) {
+  // Keep or drop each component, in the order of its first point; kept ones get ids 0...
+  for (std::size_t c = 0; c < components; ++c) {
+    const std::uint32_t size = component_size_[c];
+    std::int32_t id = -1;
+    if (size < config_.min_points) {
       ++summary.small_clusters;
-      summary.small_points += count;
-    } else if (count > config_.max_cluster_points) {
+      summary.small_points += size;
+    } else if (size > config_.max_cluster_points) {
       ++summary.large_clusters;
-      summary.large_points += count;
+      summary.large_points += size;
     } else if (clusters_count_ >= config_.max_clusters) {
       ++summary.overflow_clusters;
-      summary.overflow_points += count;
+      summary.overflow_points += size;
     } else {
-      const auto id = static_cast<std::int32_t>(clusters_count_);
-      clusters_[clusters_count_++] =
-          Cluster{static_cast<std::uint32_t>(members_count_), static_cast<std::uint32_t>(count)};
-      for (std::size_t q = start; q < queue_tail_; ++q) {
-        const std::uint32_t i = selected_[queue_[q]];
-        members_[members_count_++] = i;
-        cluster_of_point_[i] = id;
-      }
+      id = static_cast<std::int32_t>(clusters_count_);
+      clusters_[clusters_count_++] = Cluster{static_cast<std::uint32_t>(members_count_), 0};
+      members_count_ += size;
     }
+    component_id_[c] = id;
+  }
+  // Members in ascending point index (count is the fill cursor until the end).
+  for (std::size_t k = 0; k < selected_count_; ++k) {
+    const std::int32_t id = component_id_[component_[k]];
+    if (id < 0) continue;
+    const std::uint32_t i = selected_[k];
+    Cluster& c = clusters_[static_cast<std::size_t>(id)];
+    members_[c.first + c.count++] = i;
+    cluster_of_point_[i] = id;
   }
   summary.clusters = clusters_count_;
   summary.clustered_points = members_count_;
@@ -223,67 +269,126 @@ void EuclideanClusterer::visit(std::uint32_t k) noexcept {
   queue_[queue_tail_++] = k;
 }
 
-void EuclideanClusterer::grow_kd(std::uint32_t seed) noexcept {
-  KdTree::Grow grow{this, config_.radius_m * config_.radius_m};
+std::size_t EuclideanClusterer::components_kd(ClusterSummary& summary) noexcept {
+  std::fill_n(visited_.begin(), selected_count_, std::uint8_t{0});
+  queue_tail_ = 0;
+  tree_->index.buildIndex();
+  summary.tree_heap_bytes = std::size_t{tree_->index.pool.usedMemory} + tree_->index.pool.wastedMemory;
+  KdTree::Grow grow{this, config_.radius_m * config_.radius_m, 0};
   const nanoflann::SearchParams params(32, 0.0F, false);
-  std::size_t head = queue_tail_;
-  visit(seed);
-  while (head < queue_tail_) {
-    const std::uint32_t i = selected_[queue_[head++]];
-    const float q[3] = {cloud_->x_m[i], cloud_->y_m[i], cloud_->z_m[i]};
-    tree_->index.findNeighbors(grow, q, params);
+  std::size_t components = 0;
+  for (std::size_t seed = 0; seed < selected_count_; ++seed) {
+    if (visited_[seed] != 0) continue;
+    std::size_t head = queue_tail_;
+    const std::size_t start = head;
+    visit(static_cast<std::uint32_t>(seed));
+    while (head < queue_tail_) {
+      const std::uint32_t i = selected_[queue_[head++]];
+      const float q[3] = {cloud_->x_m[i], cloud_->y_m[i], cloud_->z_m[i]};
+      tree_->index.findNeighbors(grow, q, params);
+    }
+    for (std::size_t j = start; j < queue_tail_; ++j)
+      component_[queue_[j]] = static_cast<std::uint32_t>(components);
+    component_size_[components++] = static_cast<std::uint32_t>(queue_tail_ - start);
+  }
+  summary.radius_hits = grow.hits;
+  return components;
+}
+
+std::int64_t EuclideanClusterer::cell_lookup(std::uint64_t key) const noexcept {
+  const std::size_t mask = table_.size() - 1U;
+  const unsigned shift = 64U - static_cast<unsigned>(std::countr_zero(table_.size()));
+  for (std::size_t s = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift);;
+       s = (s + 1U) & mask) {
+    if (table_[s].key == key) return table_[s].cell;
+    if (table_[s].key == kEmpty) return -1;
   }
 }
 
-void EuclideanClusterer::build_hash() noexcept {
-  const std::size_t buckets = config_.hash_buckets;
-  const std::uint32_t mask = static_cast<std::uint32_t>(buckets - 1U);
-  const float inv = 1.0F / config_.radius_m;
-  std::fill(bucket_start_.begin(), bucket_start_.end(), 0U);
+std::uint32_t EuclideanClusterer::find(std::uint32_t cell) noexcept {
+  while (parent_[cell] != cell) {
+    parent_[cell] = parent_[parent_[cell]];  // path halving
+    cell = parent_[cell];
+  }
+  return cell;
+}
+
+std::size_t EuclideanClusterer::components_grid(ClusterSummary& summary) noexcept {
+  const PointCloud& c = *cloud_;
+  const float inv_side = std::sqrt(3.0F) / (config_.radius_m * kCellShrink);
+  const float radius_sq = config_.radius_m * config_.radius_m;
+  // 1. Cells (ids in the order of their first point) and each point's cell. The table
+  //    has at least twice as many slots as points, so a free slot is always found.
+  for (std::size_t u = 0; u < cells_; ++u) table_[used_slots_[u]].key = kEmpty;
+  cells_ = 0;
+  const std::size_t mask = table_.size() - 1U;
+  const unsigned shift = 64U - static_cast<unsigned>(std::countr_zero(table_.size()));
   for (std::size_t k = 0; k < selected_count_; ++k) {
     const std::uint32_t i = selected_[k];
-    const auto cx = static_cast<std::int32_t>(std::floor(cloud_->x_m[i] * inv));
-    const auto cy = static_cast<std::int32_t>(std::floor(cloud_->y_m[i] * inv));
-    const auto cz = static_cast<std::int32_t>(std::floor(cloud_->z_m[i] * inv));
-    const std::uint32_t b = cell_hash(cx, cy, cz) & mask;
-    bucket_of_[k] = b;
-    ++bucket_start_[b];
+    const std::uint64_t key = pack(static_cast<std::int64_t>(std::floor(c.x_m[i] * inv_side)),
+                                   static_cast<std::int64_t>(std::floor(c.y_m[i] * inv_side)),
+                                   static_cast<std::int64_t>(std::floor(c.z_m[i] * inv_side)));
+    std::size_t s = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift);
+    while (table_[s].key != key && table_[s].key != kEmpty) s = (s + 1U) & mask;
+    if (table_[s].key == kEmpty) {
+      table_[s] = Slot{key, static_cast<std::uint32_t>(cells_)};
+      used_slots_[cells_] = static_cast<std::uint32_t>(s);
+      cell_key_[cells_] = key;
+      cell_start_[cells_] = 0;
+      ++cells_;
+    }
+    cell_of_[k] = table_[s].cell;
+    ++cell_start_[table_[s].cell];
   }
-  // Inclusive prefix sums (bucket ends), then placing from the back turns each end into
-  // its bucket's start and keeps k ascending within a bucket.
-  for (std::size_t b = 1; b < buckets; ++b) bucket_start_[b] += bucket_start_[b - 1];
-  bucket_start_[buckets] = static_cast<std::uint32_t>(selected_count_);
+  summary.cells = cells_;
+  // 2. Points by cell (counting sort, from the back: ascending k within a cell).
+  for (std::size_t u = 1; u < cells_; ++u) cell_start_[u] += cell_start_[u - 1];
+  cell_start_[cells_] = static_cast<std::uint32_t>(selected_count_);
   for (std::size_t k = selected_count_; k-- > 0;)
-    order_[--bucket_start_[bucket_of_[k]]] = static_cast<std::uint32_t>(k);
-}
-
-void EuclideanClusterer::grow_hash(std::uint32_t seed) noexcept {
-  const std::uint32_t mask = static_cast<std::uint32_t>(config_.hash_buckets - 1U);
-  const float inv = 1.0F / config_.radius_m;
-  const float radius_sq = config_.radius_m * config_.radius_m;
-  const PointCloud& c = *cloud_;
-  std::size_t head = queue_tail_;
-  visit(seed);
-  while (head < queue_tail_) {
-    const std::uint32_t i = selected_[queue_[head++]];
-    const float q[3] = {c.x_m[i], c.y_m[i], c.z_m[i]};
-    const auto cx = static_cast<std::int32_t>(std::floor(q[0] * inv));
-    const auto cy = static_cast<std::int32_t>(std::floor(q[1] * inv));
-    const auto cz = static_cast<std::int32_t>(std::floor(q[2] * inv));
-    for (std::int32_t dx = -1; dx <= 1; ++dx) {
-      for (std::int32_t dy = -1; dy <= 1; ++dy) {
-        for (std::int32_t dz = -1; dz <= 1; ++dz) {
-          const std::uint32_t b = cell_hash(cx + dx, cy + dy, cz + dz) & mask;
-          for (std::uint32_t j = bucket_start_[b]; j < bucket_start_[b + 1]; ++j) {
-            const std::uint32_t m = order_[j];
-            if (visited_[m] != 0) continue;
-            const std::uint32_t p = selected_[m];
-            if (squared_distance(q, c.x_m[p], c.y_m[p], c.z_m[p]) < radius_sq) visit(m);
+    cell_points_[--cell_start_[cell_of_[k]]] = static_cast<std::uint32_t>(k);
+  // 3. Join cells that hold a pair of points closer than the radius.
+  for (std::size_t u = 0; u < cells_; ++u) parent_[u] = static_cast<std::uint32_t>(u);
+  std::size_t pair_tests = 0;
+  for (std::size_t a = 0; a < cells_; ++a) {
+    const std::uint64_t key = cell_key_[a];
+    const std::int64_t cx = unpack(key, 42U), cy = unpack(key, 21U), cz = unpack(key, 0U);
+    for (const Offset& o : kOffsets) {
+      const std::int64_t b = cell_lookup(pack(cx + o.dx, cy + o.dy, cz + o.dz));
+      if (b < 0) continue;
+      const auto ub = static_cast<std::uint32_t>(b);
+      const std::uint32_t ra = find(static_cast<std::uint32_t>(a)), rb = find(ub);
+      if (ra == rb) continue;
+      bool linked = false;
+      for (std::uint32_t p = cell_start_[a]; p < cell_start_[a + 1] && !linked; ++p) {
+        const std::uint32_t i = selected_[cell_points_[p]];
+        const float x = c.x_m[i], y = c.y_m[i], z = c.z_m[i];
+        for (std::uint32_t q = cell_start_[ub]; q < cell_start_[ub + 1]; ++q) {
+          const std::uint32_t j = selected_[cell_points_[q]];
+          ++pair_tests;
+          if (squared_distance(x, y, z, c.x_m[j], c.y_m[j], c.z_m[j]) < radius_sq) {
+            linked = true;
+            break;
           }
         }
       }
+      if (linked) parent_[std::max(ra, rb)] = std::min(ra, rb);
     }
   }
+  summary.pair_tests = pair_tests;
+  // 4. Components in the order of their first point.
+  std::fill_n(root_component_.begin(), cells_, -1);
+  std::size_t components = 0;
+  for (std::size_t k = 0; k < selected_count_; ++k) {
+    const std::uint32_t r = find(cell_of_[k]);
+    if (root_component_[r] < 0) {
+      root_component_[r] = static_cast<std::int32_t>(components);
+      component_size_[components++] = 0;
+    }
+    const auto comp = static_cast<std::uint32_t>(root_component_[r]);
+    component_[k] = comp;
+    ++component_size_[comp];
+  }
+  return components;
 }
 
 std::span<const std::int32_t> EuclideanClusterer::cluster_of_point() const noexcept {

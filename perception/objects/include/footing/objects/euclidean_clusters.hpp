@@ -9,30 +9,40 @@
 // takes any strictly ascending list of point indices. A selected point with a non-finite
 // coordinate is left out (counted: invalid).
 //
-// Neighbour search (both exact, both give the same clusters; docs/objects.md compares
-// them):
-//   kd_tree: nanoflann's KDTreeSingleIndexAdaptor over the selected points, read in place
-//     from the cloud's arrays through the selection; radius searches report into a
-//     callback that appends unvisited neighbours to the growth queue (no result vector).
-//     nanoflann 1.4.3 rebuilds its node pool on every buildIndex(): it frees the last
-//     sweep's blocks and mallocs new 8 KiB ones (ClusterSummary::tree_heap_bytes), the
-//     one heap use per sweep, made by the library's allocator, not operator new.
-//   voxel_hash: the selected points are counting-sorted into the buckets of a hash of
-//     cubic cells of side radius_m; a point's neighbours are in the 27 cells around its
-//     own. No allocation after construction.
+// Two ways, both exact: they give the same clusters, the brute-force components
+// (tests/perception_objects checks them against an all-pairs union-find on a sweep);
+// docs/objects.md compares their cost.
+//   cell_grid (default): the selected points are put in cubic cells of side
+//     radius_m / sqrt(3) (a little less), found through an open-addressing hash of the
+//     cell coordinates. Two points in one cell are closer than radius_m, so a cell is
+//     connected; two cells up to two cells apart on every axis are joined (union-find)
+//     as soon as one pair of their points is closer than radius_m, nearest offsets first
+//     and skipping cells already joined. On dense returns (a wall at 2 m: ~300 points in a
+//     0.2 m ball) this reads each point a few times where a radius search per point reads
+//     its whole ball. No allocation after construction.
+//   kd_tree: the textbook region growing (PCL's): one radius search per selected point in
+//     nanoflann's KDTreeSingleIndexAdaptor over the selection, read in place from the
+//     cloud's arrays; the search reports into a callback that appends unvisited neighbours
+//     to the growth queue (no result vector). nanoflann 1.4.3 rebuilds its node pool on
+//     every buildIndex(): it frees the last sweep's blocks and mallocs new 8 KiB ones
+//     (ClusterSummary::tree_heap_bytes), the one heap use per sweep, by the library's own
+//     allocator (malloc, not operator new). Kept as the library reference and for the
+//     benchmark's comparison.
 //
 // Output, valid until the next call: a cluster id per point of the cloud (-1: not in a
 // kept cluster), the kept clusters (ids 0.., in the order of their first selected point)
-// and the member-index array each cluster points into. Dropped, and counted per sweep
-// (ClusterSummary) and in total (ClusterCounters): clusters smaller than min_points,
-// larger than max_cluster_points, and those found when max_clusters were already kept.
-// Ids are deterministic: the same points in the same order give the same ids and members.
+// and the member-index array each cluster points into (a cluster's members in ascending
+// point index). Dropped, and counted per sweep (ClusterSummary) and in total
+// (ClusterCounters): clusters smaller than min_points, larger than max_cluster_points, and
+// those found when max_clusters were already kept. The same points in the same order give
+// the same ids and members, whichever the method.
 //
-// Real-time contract: the constructor allocates every buffer (max_points, hash_buckets,
-// max_clusters); cluster() throws nothing and, with voxel_hash, allocates nothing; with
-// kd_tree it allocates only nanoflann's node pool (above). Cost: kd_tree O(n log n) build
-// plus one radius search per selected point; voxel_hash O(n + hash_buckets) plus 27
-// buckets per point. Not thread-safe.
+// Real-time contract: the constructor allocates every buffer (max_points, a hash table of
+// the next power of two >= 2 max_points slots, max_clusters); cluster() throws nothing
+// and, with cell_grid, allocates nothing; with kd_tree it allocates only nanoflann's node
+// pool (above). Cost: cell_grid O(n) plus 62 hash probes per occupied cell and the point
+// pairs tested between cells (ClusterSummary::pair_tests); kd_tree O(n log n) build plus
+// one radius search per selected point. Not thread-safe.
 #pragma once
 
 #include <cstddef>
@@ -48,7 +58,7 @@
 
 namespace footing::objects {
 
-enum class NeighbourSearch : std::uint8_t { kd_tree, voxel_hash };
+enum class ClusterSearch : std::uint8_t { cell_grid, kd_tree };
 
 struct ClusterConfig {
   std::size_t max_points = 32768;          // the largest cloud (capacity_exceeded beyond)
@@ -56,9 +66,8 @@ struct ClusterConfig {
   std::size_t min_points = 5;              // smaller clusters are dropped (small)
   std::size_t max_cluster_points = 32768;  // larger clusters are dropped (large)
   std::size_t max_clusters = 256;          // clusters kept per sweep (overflow beyond)
-  NeighbourSearch search = NeighbourSearch::kd_tree;
-  std::size_t kd_leaf_points = 10;       // kd_tree: nanoflann's leaf_max_size
-  std::size_t hash_buckets = 1U << 15U;  // voxel_hash: a power of two
+  ClusterSearch search = ClusterSearch::cell_grid;
+  std::size_t kd_leaf_points = 10;  // kd_tree: nanoflann's leaf_max_size
 };
 
 struct Cluster {
@@ -67,14 +76,17 @@ struct Cluster {
 };
 
 struct ClusterSummary {
-  std::size_t points = 0;                                  // the cloud's points
-  std::size_t selected = 0;                                // points asked for (labelled obstacle, or listed)
-  std::size_t invalid = 0;                                 // selected points with a non-finite coordinate
-  std::size_t clusters = 0;                                // clusters kept
-  std::size_t clustered_points = 0;                        // their members
+  std::size_t points = 0;            // the cloud's points
+  std::size_t selected = 0;          // points asked for (labelled obstacle, or listed)
+  std::size_t invalid = 0;           // selected points with a non-finite coordinate (or beyond +-100 km)
+  std::size_t clusters = 0;          // clusters kept
+  std::size_t clustered_points = 0;  // their members
   std::size_t small_clusters = 0, small_points = 0;        // below min_points
   std::size_t large_clusters = 0, large_points = 0;        // above max_cluster_points
   std::size_t overflow_clusters = 0, overflow_points = 0;  // beyond max_clusters
+  std::size_t cells = 0;                                   // cell_grid: occupied cells
+  std::size_t pair_tests = 0;                              // cell_grid: point pairs tested between cells
+  std::size_t radius_hits = 0;      // kd_tree: points the radius searches reported (visited or not)
   std::size_t tree_heap_bytes = 0;  // kd_tree: nanoflann's node pool this sweep (used + wasted)
 };
 
@@ -97,9 +109,8 @@ class EuclideanClusterer {
   EuclideanClusterer& operator=(const EuclideanClusterer&) = delete;
 
   // Clusters the points labelled GroundLabel::obstacle. invalid_argument: labels not
-  // parallel to the cloud, bad parameters (radius_m not > 0, hash_buckets not a power of
-  // two, min_points > max_cluster_points, kd_leaf_points 0); capacity_exceeded: more than
-  // max_points points.
+  // parallel to the cloud, bad parameters (radius_m not > 0, min_points >
+  // max_cluster_points, kd_leaf_points 0); capacity_exceeded: more than max_points points.
   Result<ClusterSummary> cluster(const PointCloud& cloud,
                                  std::span<const obstacles::GroundLabel> labels) noexcept;
   // Clusters the listed points (strictly ascending indices into the cloud; invalid_argument
@@ -111,7 +122,7 @@ class EuclideanClusterer {
   [[nodiscard]] std::span<const std::int32_t> cluster_of_point() const noexcept;
   [[nodiscard]] std::span<const Cluster> clusters() const noexcept;
   // Point indices of every kept cluster, cluster by cluster (Cluster::first, count); in a
-  // cluster, in the order region growing reached them (its first point first).
+  // cluster, ascending.
   [[nodiscard]] std::span<const std::uint32_t> members() const noexcept;
   [[nodiscard]] std::span<const std::uint32_t> members(const Cluster& c) const noexcept {
     return members().subspan(c.first, c.count);
@@ -123,11 +134,14 @@ class EuclideanClusterer {
  private:
   struct KdTree;  // nanoflann stays out of this header
   [[nodiscard]] bool config_valid() const noexcept;
+  [[nodiscard]] bool select(const PointCloud& cloud, std::uint32_t i) noexcept;
   Result<ClusterSummary> run(const PointCloud& cloud, ClusterSummary summary) noexcept;
-  void build_hash() noexcept;
-  void grow_kd(std::uint32_t seed) noexcept;
-  void grow_hash(std::uint32_t seed) noexcept;
+  // Each fills component_ (per k, 0.. in the order of the first k) and returns how many.
+  std::size_t components_kd(ClusterSummary& summary) noexcept;
+  std::size_t components_grid(ClusterSummary& summary) noexcept;
   void visit(std::uint32_t k) noexcept;
+  [[nodiscard]] std::uint32_t find(std::uint32_t cell) noexcept;
+  [[nodiscard]] std::int64_t cell_lookup(std::uint64_t key) const noexcept;
 
   ClusterConfig config_;
   const PointCloud* cloud_ = nullptr;
@@ -136,18 +150,33 @@ class EuclideanClusterer {
   // The selection, compact: selected_[k] is a cloud index; the search works on k.
   std::vector<std::uint32_t> selected_;
   std::size_t selected_count_ = 0;
-  std::vector<std::uint8_t> visited_;  // per k
-  std::vector<std::uint32_t> queue_;   // per k: growth order of the current sweep
-  std::size_t queue_tail_ = 0;
+  std::vector<std::uint32_t> component_;       // per k
+  std::vector<std::uint32_t> component_size_;  // per component
+  std::vector<std::int32_t> component_id_;     // per component: its cluster id or -1
   std::vector<std::uint32_t> members_;
   std::size_t members_count_ = 0;
   std::vector<Cluster> clusters_;
   std::size_t clusters_count_ = 0;
-  // voxel_hash: buckets by counting sort.
-  std::vector<std::uint32_t> bucket_start_;  // hash_buckets + 1
-  std::vector<std::uint32_t> bucket_of_;     // per k
-  std::vector<std::uint32_t> order_;         // k sorted by bucket
+  // kd_tree: region growing.
+  std::vector<std::uint8_t> visited_;  // per k
+  std::vector<std::uint32_t> queue_;   // per k, growth order
+  std::size_t queue_tail_ = 0;
   std::unique_ptr<KdTree> tree_;
+  // cell_grid: cell keys in an open-addressing table (slot: key, cell), the cells' points
+  // by counting sort, union-find over cells.
+  struct Slot {
+    std::uint64_t key;
+    std::uint32_t cell;
+  };
+  std::vector<Slot> table_;
+  std::vector<std::uint32_t> used_slots_;     // slots to clear next sweep
+  std::vector<std::uint64_t> cell_key_;       // per cell
+  std::vector<std::uint32_t> cell_of_;        // per k
+  std::vector<std::uint32_t> cell_start_;     // per cell + 1
+  std::vector<std::uint32_t> cell_points_;    // k by cell, ascending within a cell
+  std::vector<std::uint32_t> parent_;         // per cell
+  std::vector<std::int32_t> root_component_;  // per cell (a root's component, -1)
+  std::size_t cells_ = 0;
   ClusterCounters counters_;
 };
 
