@@ -375,3 +375,23 @@ TEST_CASE("random points: both methods give the brute-force components at severa
     }
   }
 }
+
+TEST_CASE("two dense sheets 0.21 m apart are two clusters, 0.19 m apart one") {
+  for (const float gap : {0.21F, 0.19F}) {
+    std::vector<Xyz> pts;
+    // A wall face and a bush face behind it, 1 cm x 4 cm spacing like the laser at 2.5 m.
+    for (int a = 0; a < 60; ++a)
+      for (int b = 0; b < 15; ++b)
+        for (const float x : {2.5F, 2.5F + gap})
+          pts.push_back({x, -0.3F + 0.01F * static_cast<float>(a), 0.04F * static_cast<float>(b)});
+    const PointCloud c = cloud_of(pts);
+    for (const ClusterSearch s : {ClusterSearch::kd_tree, ClusterSearch::cell_grid}) {
+      INFO("gap " << gap << " search " << static_cast<int>(s));
+      EuclideanClusterer clusterer(config_with(s));
+      const auto r = clusterer.cluster(c, all_obstacle(c.size()));
+      REQUIRE(r.has_value());
+      CHECK(r->clusters == (gap > 0.2F ? 2U : 1U));
+      CHECK(r->clustered_points == c.size());
+    }
+  }
+}

@@ -144,6 +144,7 @@ EuclideanClusterer::EuclideanClusterer(const ClusterConfig& config)
     cell_points_.resize(config.max_points);
     parent_.resize(config.max_points);
     root_component_.resize(config.max_points);
+    cell_box_.resize(config.max_points);
   }
 }
 
@@ -346,6 +347,20 @@ std::size_t EuclideanClusterer::components_grid(ClusterSummary& summary) noexcep
   cell_start_[cells_] = static_cast<std::uint32_t>(selected_count_);
   for (std::size_t k = selected_count_; k-- > 0;)
     cell_points_[--cell_start_[cell_of_[k]]] = static_cast<std::uint32_t>(k);
+  // Each cell's bounding box: a cell pair whose boxes are radius apart holds no close pair.
+  for (std::size_t u = 0; u < cells_; ++u) {
+    CellBox& b = cell_box_[u];
+    const std::uint32_t i0 = selected_[cell_points_[cell_start_[u]]];
+    b = CellBox{{c.x_m[i0], c.y_m[i0], c.z_m[i0]}, {c.x_m[i0], c.y_m[i0], c.z_m[i0]}};
+    for (std::uint32_t p = cell_start_[u] + 1U; p < cell_start_[u + 1]; ++p) {
+      const std::uint32_t i = selected_[cell_points_[p]];
+      const float v[3] = {c.x_m[i], c.y_m[i], c.z_m[i]};
+      for (int d = 0; d < 3; ++d) {
+        b.lo[d] = std::min(b.lo[d], v[d]);
+        b.hi[d] = std::max(b.hi[d], v[d]);
+      }
+    }
+  }
   // 3. Join cells that hold a pair of points closer than the radius.
   for (std::size_t u = 0; u < cells_; ++u) parent_[u] = static_cast<std::uint32_t>(u);
   std::size_t pair_tests = 0;
@@ -358,6 +373,13 @@ std::size_t EuclideanClusterer::components_grid(ClusterSummary& summary) noexcep
       const auto ub = static_cast<std::uint32_t>(b);
       const std::uint32_t ra = find(static_cast<std::uint32_t>(a)), rb = find(ub);
       if (ra == rb) continue;
+      const CellBox &ba = cell_box_[a], &bb = cell_box_[ub];
+      float gap_sq = 0.0F;
+      for (int d = 0; d < 3; ++d) {
+        const float g = std::max({0.0F, ba.lo[d] - bb.hi[d], bb.lo[d] - ba.hi[d]});
+        gap_sq += g * g;
+      }
+      if (!(gap_sq < radius_sq)) continue;
       bool linked = false;
       for (std::uint32_t p = cell_start_[a]; p < cell_start_[a + 1] && !linked; ++p) {
         const std::uint32_t i = selected_[cell_points_[p]];

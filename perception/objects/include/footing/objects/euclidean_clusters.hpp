@@ -16,8 +16,9 @@
 //     radius_m / sqrt(3) (a little less), found through an open-addressing hash of the
 //     cell coordinates. Two points in one cell are closer than radius_m, so a cell is
 //     connected; two cells up to two cells apart on every axis are joined (union-find)
-//     as soon as one pair of their points is closer than radius_m, nearest offsets first
-//     and skipping cells already joined. On dense returns (a wall at 2 m: ~300 points in a
+//     as soon as one pair of their points is closer than radius_m, nearest offsets first,
+//     skipping cells already joined and cells whose points' bounding boxes are radius_m
+//     apart. On dense returns (a wall at 2 m: ~300 points in a
 //     0.2 m ball) this reads each point a few times where a radius search per point reads
 //     its whole ball. No allocation after construction.
 //   kd_tree: the textbook region growing (PCL's): one radius search per selected point in
@@ -176,6 +177,10 @@ class EuclideanClusterer {
   std::vector<std::uint32_t> cell_points_;    // k by cell, ascending within a cell
   std::vector<std::uint32_t> parent_;         // per cell
   std::vector<std::int32_t> root_component_;  // per cell (a root's component, -1)
+  struct CellBox {
+    float lo[3], hi[3];
+  };
+  std::vector<CellBox> cell_box_;  // per cell: its points' bounding box
   std::size_t cells_ = 0;
   ClusterCounters counters_;
 };
