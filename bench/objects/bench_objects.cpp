@@ -268,7 +268,7 @@ void BM_Centroid(benchmark::State& state) {
 void BM_Features(benchmark::State& state) {
   const auto& f = fixture();
   const auto& c = clustered();
-  const ObjectFeatureExtractor fx(ObjectFeatureConfig{});
+  ObjectFeatureExtractor fx(ObjectFeatureConfig{});
   double total = 0;
   std::size_t objects = 0;
   std::size_t i = 0;

@@ -59,7 +59,7 @@ float yaw_error(float a, float b) {
 }  // namespace
 
 TEST_CASE("the PCA box of a rotated rectangle has its yaw, length, width and centre") {
-  const ObjectFeatureExtractor fx(ObjectFeatureConfig{});
+  ObjectFeatureExtractor fx(ObjectFeatureConfig{});
   for (const float yaw_deg : {0.0F, 30.0F, -60.0F, 89.0F, 100.0F, 135.0F}) {
     INFO("yaw " << yaw_deg << " deg");
     const float yaw = yaw_deg * std::numbers::pi_v<float> / 180.0F;
@@ -94,7 +94,7 @@ TEST_CASE("length is the longer extent even when the spread says otherwise") {
 TEST_CASE("heights are above the ground plane when given, else z; densities use the box") {
   const PointCloud c = rectangle(3.0F, 0.0F, 0.0F, 1.0F, 0.5F, 0.2F);  // z 0.2 and 0.5
   const auto m = all_of(c);
-  const ObjectFeatureExtractor fx(ObjectFeatureConfig{});
+  ObjectFeatureExtractor fx(ObjectFeatureConfig{});
   auto f = fx.compute({&c, m});
   REQUIRE(f.has_value());
   CHECK(f->height_m == Approx(0.5F));
@@ -132,14 +132,21 @@ TEST_CASE("intensity statistics and the histogram") {
     c.push_back(p);
   }
   const auto m = all_of(c);
-  const auto f = ObjectFeatureExtractor(ObjectFeatureConfig{}).compute({&c, m});
+  ObjectFeatureExtractor fx(ObjectFeatureConfig{});
+  const auto f = fx.compute({&c, m});
   REQUIRE(f.has_value());
-  const auto& h = f->intensity_histogram;
+  const auto& h = f->intensity_histogram;  // 16 bins of 500 over 0..8000
   CHECK(std::accumulate(h.begin(), h.end(), 0.0F) == Approx(1.0F));
-  CHECK(h[0] == Approx(3.0F / 8.0F));  // -5 (below the range), 1000, 1999
-  CHECK(h[1] == Approx(2.0F / 8.0F));  // 3000 twice
-  CHECK(h[2] == Approx(1.0F / 8.0F));  // 5000
-  CHECK(h[7] == Approx(2.0F / 8.0F));  // 15999 and 20000 (above the range)
+  CHECK(h[0] == Approx(1.0F / 8.0F));   // -5 (below the range)
+  CHECK(h[2] == Approx(1.0F / 8.0F));   // 1000
+  CHECK(h[3] == Approx(1.0F / 8.0F));   // 1999
+  CHECK(h[6] == Approx(2.0F / 8.0F));   // 3000 twice
+  CHECK(h[10] == Approx(1.0F / 8.0F));  // 5000
+  CHECK(h[15] == Approx(2.0F / 8.0F));  // 15999 and 20000 (above the range)
+  CHECK(h[1] == 0.0F);
+  CHECK(f->intensity_min == -5.0F);
+  CHECK(f->intensity_max == 20000.0F);
+  CHECK(f->intensity_median == Approx(3000.0F));  // (3000 + 3000) / 2
   double mean = 0.0;
   for (std::size_t i = 0; i < c.size(); ++i) mean += double{c.intensity[i]};
   mean /= 8.0;
@@ -149,13 +156,20 @@ TEST_CASE("intensity statistics and the histogram") {
   CHECK(f->intensity_mean == Approx(mean));
   CHECK(f->intensity_std == Approx(std::sqrt(var / 8.0)));
   CHECK(f->range_m == Approx(2.0F));
+
+  // An odd count: the middle value. Members 0..4: -5, 1000, 1999, 3000, 15999.
+  const std::vector<std::uint32_t> five = {4, 0, 3, 1, 2};
+  const auto g = fx.compute({&c, five});
+  REQUIRE(g.has_value());
+  CHECK(g->intensity_median == 1999.0F);
+  CHECK(g->vector()[feature_index(ObjectFeature::intensity_range)] == Approx(15999.0F + 5.0F));
 }
 
 TEST_CASE("optional inputs: NaN without them, shares and colours with them") {
   const PointCloud c = rectangle(2.0F, 0.0F, 0.0F, 0.2F, 0.1F);  // 5 x 3 x 2 = 30 points
   REQUIRE(c.size() == 30);
   const auto m = all_of(c);
-  const ObjectFeatureExtractor fx(ObjectFeatureConfig{});
+  ObjectFeatureExtractor fx(ObjectFeatureConfig{});
   auto f = fx.compute({&c, m});
   REQUIRE(f.has_value());
   CHECK(std::isnan(f->soft_share));
@@ -208,7 +222,9 @@ TEST_CASE("the feature vector follows the names' order") {
   CHECK(std::set<std::string_view>(names.begin(), names.end()).size() == kObjectFeatureCount);
   CHECK(names[feature_index(ObjectFeature::length)] == "length_m");
   CHECK(names[feature_index(ObjectFeature::intensity_bin0)] == "intensity_bin0");
-  CHECK(names[feature_index(ObjectFeature::intensity_bin0) + kIntensityBins - 1] == "intensity_bin7");
+  CHECK(names[feature_index(ObjectFeature::intensity_bin0) + kIntensityBins - 1] == "intensity_bin15");
+  CHECK(names[feature_index(ObjectFeature::intensity_median)] == "intensity_median");
+  CHECK(names[feature_index(ObjectFeature::bottom)] == "bottom_m");
   CHECK(names[feature_index(ObjectFeature::range)] == "range_m");
   CHECK(names[feature_index(ObjectFeature::soft_share)] == "soft_share");
   CHECK(names[kObjectFeatureCount - 1] == "blue");
@@ -225,6 +241,8 @@ TEST_CASE("the feature vector follows the names' order") {
   CHECK(v[feature_index(ObjectFeature::points)] == static_cast<float>(f->points));
   CHECK(v[feature_index(ObjectFeature::volume_density)] == f->volume_density_per_m3);
   CHECK(v[feature_index(ObjectFeature::intensity_std)] == f->intensity_std);
+  CHECK(v[feature_index(ObjectFeature::intensity_median)] == f->intensity_median);
+  CHECK(v[feature_index(ObjectFeature::intensity_min)] == f->intensity_min);
   CHECK(v[feature_index(ObjectFeature::intensity_bin0)] == f->intensity_histogram[0]);
   CHECK(v[feature_index(ObjectFeature::range)] == f->range_m);
 }
@@ -232,7 +250,7 @@ TEST_CASE("the feature vector follows the names' order") {
 TEST_CASE("bad input is refused; compute allocates nothing") {
   const PointCloud c = rectangle(2.0F, 0.0F, 0.0F, 0.2F, 0.1F);
   const auto m = all_of(c);
-  const ObjectFeatureExtractor fx(ObjectFeatureConfig{});
+  ObjectFeatureExtractor fx(ObjectFeatureConfig{});
   CHECK(fx.compute({nullptr, m}).error() == Error::invalid_argument);
   CHECK(fx.compute({&c, {}}).error() == Error::invalid_argument);
   const std::vector<std::uint32_t> outside = {0, 30};
@@ -242,8 +260,12 @@ TEST_CASE("bad input is refused; compute allocates nothing") {
   in.kind = short_kind;
   CHECK(fx.compute(in).error() == Error::invalid_argument);
   ObjectFeatureConfig bad;
-  bad.intensity_max = bad.intensity_min;
+  bad.histogram_max = bad.histogram_min;
   CHECK(ObjectFeatureExtractor(bad).compute({&c, m}).error() == Error::invalid_argument);
+
+  ObjectFeatureConfig small;
+  small.max_points = 10;
+  CHECK(ObjectFeatureExtractor(small).compute({&c, m}).error() == Error::capacity_exceeded);
 
   footing::test::AllocationCounter counter;
   REQUIRE(fx.compute({&c, m}).has_value());

@@ -15,11 +15,12 @@ constexpr std::array<std::string_view, kObjectFeatureCount> kNames = {
     "length_m",
     "width_m",
     "height_m",
-    "bottom_m",
-    "points",
-    "footprint_density_per_m2",
     "volume_density_per_m3",
+    "intensity_min",
+    "intensity_max",
+    "intensity_range",
     "intensity_mean",
+    "intensity_median",
     "intensity_std",
     "intensity_bin0",
     "intensity_bin1",
@@ -29,13 +30,24 @@ constexpr std::array<std::string_view, kObjectFeatureCount> kNames = {
     "intensity_bin5",
     "intensity_bin6",
     "intensity_bin7",
+    "intensity_bin8",
+    "intensity_bin9",
+    "intensity_bin10",
+    "intensity_bin11",
+    "intensity_bin12",
+    "intensity_bin13",
+    "intensity_bin14",
+    "intensity_bin15",
+    "bottom_m",
+    "points",
+    "footprint_density_per_m2",
     "range_m",
     "soft_share",
     "red",
     "green",
     "blue",
 };
-static_assert(kIntensityBins == 8, "kNames lists eight intensity bins");
+static_assert(kIntensityBins == 16, "kNames lists sixteen intensity bins");
 
 }  // namespace
 
@@ -52,7 +64,11 @@ std::array<float, kObjectFeatureCount> ObjectFeatures::vector() const noexcept {
   v[feature_index(ObjectFeature::points)] = static_cast<float>(points);
   v[feature_index(ObjectFeature::footprint_density)] = footprint_density_per_m2;
   v[feature_index(ObjectFeature::volume_density)] = volume_density_per_m3;
+  v[feature_index(ObjectFeature::intensity_min)] = intensity_min;
+  v[feature_index(ObjectFeature::intensity_max)] = intensity_max;
+  v[feature_index(ObjectFeature::intensity_range)] = intensity_max - intensity_min;
   v[feature_index(ObjectFeature::intensity_mean)] = intensity_mean;
+  v[feature_index(ObjectFeature::intensity_median)] = intensity_median;
   v[feature_index(ObjectFeature::intensity_std)] = intensity_std;
   for (std::size_t b = 0; b < kIntensityBins; ++b)
     v[feature_index(ObjectFeature::intensity_bin0) + b] = intensity_histogram[b];
@@ -64,11 +80,15 @@ std::array<float, kObjectFeatureCount> ObjectFeatures::vector() const noexcept {
   return v;
 }
 
-Result<ObjectFeatures> ObjectFeatureExtractor::compute(const ObjectFeatureInput& in) const noexcept {
+ObjectFeatureExtractor::ObjectFeatureExtractor(const ObjectFeatureConfig& config)
+    : config_(config), scratch_(config.max_points) {}
+
+Result<ObjectFeatures> ObjectFeatureExtractor::compute(const ObjectFeatureInput& in) noexcept {
   const ObjectFeatureConfig& cfg = config_;
-  if (in.cloud == nullptr || in.members.empty() || !(cfg.intensity_max > cfg.intensity_min) ||
+  if (in.cloud == nullptr || in.members.empty() || !(cfg.histogram_max > cfg.histogram_min) ||
       !(cfg.min_extent_m > 0.0F))
     return fail(Error::invalid_argument);
+  if (in.members.size() > scratch_.size()) return fail(Error::capacity_exceeded);
   const PointCloud& c = *in.cloud;
   const std::size_t n = c.size();
   if ((!in.kind.empty() && in.kind.size() != n) ||
@@ -79,13 +99,15 @@ Result<ObjectFeatures> ObjectFeatureExtractor::compute(const ObjectFeatureInput&
 
   const bool colour = in.image != nullptr && !in.image->empty() && !in.pixel_of_point.empty();
   const std::int64_t pixels = colour ? std::int64_t{in.image->width} * in.image->height : 0;
-  const float bin_scale = static_cast<float>(kIntensityBins) / (cfg.intensity_max - cfg.intensity_min);
+  const float bin_scale = static_cast<float>(kIntensityBins) / (cfg.histogram_max - cfg.histogram_min);
 
   // Pass 1: means, heights, histogram, kinds, colour.
   ObjectFeatures out;
   double sx = 0.0, sy = 0.0, si = 0.0, sr = 0.0;
   float top = -std::numeric_limits<float>::infinity(), bottom = std::numeric_limits<float>::infinity();
   std::array<std::uint32_t, kIntensityBins> bins{};
+  float imin = std::numeric_limits<float>::infinity(), imax = -imin;
+  std::size_t m = 0;
   std::uint32_t soft = 0, hard = 0, coloured = 0;
   double sred = 0.0, sgreen = 0.0, sblue = 0.0;
   for (const std::uint32_t i : in.members) {
@@ -95,9 +117,14 @@ Result<ObjectFeatures> ObjectFeatureExtractor::compute(const ObjectFeatureInput&
     si += double{c.intensity[i]};
     sr += double{c.range_m[i]};
     const float h = in.ground != nullptr ? in.ground->height_m(x, y, z) : z;
+    if (!std::isnan(c.intensity[i])) {  // a NaN would break the selection's ordering
+      imin = std::min(imin, c.intensity[i]);
+      imax = std::max(imax, c.intensity[i]);
+      scratch_[m++] = c.intensity[i];
+    }
     top = std::max(top, h);
     bottom = std::min(bottom, h);
-    const float b = std::floor((c.intensity[i] - cfg.intensity_min) * bin_scale);
+    const float b = std::floor((c.intensity[i] - cfg.histogram_min) * bin_scale);
     // NaN intensity lands in bin 0 (the comparison is false), as a below-range value.
     const std::size_t bin =
         b >= 0.0F ? std::min(static_cast<std::size_t>(std::min(b, 1e6F)), kIntensityBins - 1U) : 0U;
@@ -166,6 +193,19 @@ Result<ObjectFeatures> ObjectFeatureExtractor::compute(const ObjectFeatureInput&
       static_cast<float>(count / (footprint * std::max(double{top} - double{bottom}, e)));
   out.intensity_mean = static_cast<float>(mi);
   out.intensity_std = static_cast<float>(std::sqrt(vi / count));
+  out.intensity_min = imin;
+  out.intensity_max = imax;
+  // Median: the upper middle value by selection; for an even count, with the largest of
+  // the lower half (nth_element leaves it there).
+  if (m > 0) {
+    const auto mid = scratch_.begin() + static_cast<std::ptrdiff_t>(m / 2U);
+    std::nth_element(scratch_.begin(), mid, scratch_.begin() + static_cast<std::ptrdiff_t>(m));
+    out.intensity_median = *mid;
+    if (m % 2U == 0U)
+      out.intensity_median = 0.5F * (out.intensity_median + *std::max_element(scratch_.begin(), mid));
+  } else {
+    out.intensity_min = out.intensity_max = out.intensity_median = kNaN;
+  }
   for (std::size_t b = 0; b < kIntensityBins; ++b)
     out.intensity_histogram[b] = static_cast<float>(static_cast<double>(bins[b]) / count);
   out.range_m = static_cast<float>(sr / count);

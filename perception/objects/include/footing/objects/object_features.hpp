@@ -16,9 +16,9 @@
 // negative for none: geometry::PointProjector's output, as obstacles::PointFeatures takes);
 // without them soft_share and the mean colour are NaN.
 //
-// Real-time contract: compute() allocates nothing, throws nothing and makes three passes
-// over the members. The extractor holds no buffers; it is a class so that its
-// configuration is fixed at start-up like every other stage's.
+// Real-time contract: the constructor allocates the median's scratch (max_points);
+// compute() allocates nothing, throws nothing and makes three passes over the members plus
+// a selection (std::nth_element, linear on average) for the median. Not thread-safe.
 #pragma once
 
 #include <array>
@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include "footing/core/error.hpp"
 #include "footing/core/image.hpp"
@@ -35,24 +36,33 @@
 
 namespace footing::objects {
 
-inline constexpr std::size_t kIntensityBins = 8;
+// Paper 003's histogram had B = 14 bins at its best (random forest, 100 trees); ours is 16
+// bins of 500 raw units over 0..8000 by default (ObjectFeatureConfig), where the
+// simulator's and the fixture's returns lie (a few hundred to ~6000).
+inline constexpr std::size_t kIntensityBins = 16;
 
-// Index of each value in the feature vector.
+// Index of each value in the feature vector: first paper 003's vector (eq. 6.11: x, y, z,
+// rho, I_min, I_max, I_r, I_mu, I_m, I_sigma, h[1..B]), then ours.
 enum class ObjectFeature : std::uint8_t {
-  length = 0,                  // m, box extent along yaw
-  width = 1,                   // m, box extent across yaw (<= length)
-  height = 2,                  // m, highest member above the ground (or z)
-  bottom = 3,                  // m, lowest member above the ground (or z)
-  points = 4,                  // members
-  footprint_density = 5,       // points / (length x width), 1/m^2 (extents floored, see config)
-  volume_density = 6,          // points / (length x width x (height - bottom)), 1/m^3
-  intensity_mean = 7,          // raw UTM-30LX units
-  intensity_std = 8,           // raw units, population standard deviation
-  intensity_bin0 = 9,          // 9..16: fraction of the members in each intensity bin (sum 1)
-  range = 9 + kIntensityBins,  // m, mean of the members' range_m (from the sensor)
-  soft_share,                  // soft / (soft + hard) members; NaN without kinds or none of either
-  red,                         // mean camera colour of the members with a pixel, 0..255; NaN
-  green,                       //   without an image or when no member has a pixel
+  length = 0,          // m, box extent along yaw                      (003: x)
+  width = 1,           // m, box extent across yaw (<= length)         (003: y)
+  height = 2,          // m, highest member above the ground (or z)    (003: z)
+  volume_density = 3,  // points / (length x width x (height - bottom)), 1/m^3, extents
+                       // floored at min_extent_m                      (003: rho)
+  intensity_min = 4,   // raw UTM-30LX units
+  intensity_max = 5,
+  intensity_range = 6,  // max - min
+  intensity_mean = 7,
+  intensity_median = 8,          // the middle value (mean of the two middle ones for an even count)
+  intensity_std = 9,             // population standard deviation
+  intensity_bin0 = 10,           // 10..25: fraction of the members in each intensity bin (sum 1)
+  bottom = 10 + kIntensityBins,  // m, lowest member above the ground (or z)
+  points,                        // members
+  footprint_density,             // points / (length x width), 1/m^2 (extents floored)
+  range,                         // m, mean of the members' range_m (from the sensor)
+  soft_share,                    // soft / (soft + hard) members; NaN without kinds or none of either
+  red,                           // mean camera colour of the members with a pixel, 0..255; NaN
+  green,                         //   without an image or when no member has a pixel
   blue,
 };
 inline constexpr std::size_t kObjectFeatureCount = static_cast<std::size_t>(ObjectFeature::blue) + 1U;
@@ -61,7 +71,8 @@ inline constexpr std::size_t kObjectFeatureCount = static_cast<std::size_t>(Obje
   return static_cast<std::size_t>(f);
 }
 
-// The names of the vector's values in its order ("length_m", ..., "intensity_bin0", ...).
+// The names of the vector's values in its order ("length_m", ..., "intensity_bin0", ...):
+// the object trainer's CSV header.
 [[nodiscard]] const std::array<std::string_view, kObjectFeatureCount>& object_feature_names() noexcept;
 
 struct ObjectBox {
@@ -76,7 +87,8 @@ struct ObjectFeatures {
   std::uint32_t points = 0;
   float footprint_density_per_m2 = 0.0F;
   float volume_density_per_m3 = 0.0F;
-  float intensity_mean = 0.0F, intensity_std = 0.0F;
+  float intensity_min = 0.0F, intensity_max = 0.0F;
+  float intensity_mean = 0.0F, intensity_median = 0.0F, intensity_std = 0.0F;
   std::array<float, kIntensityBins> intensity_histogram{};  // fractions, sum 1
   float range_m = 0.0F;
   float soft_share = 0.0F;                      // NaN: no kinds
@@ -87,10 +99,11 @@ struct ObjectFeatures {
 };
 
 struct ObjectFeatureConfig {
+  std::size_t max_points = 32768;  // the largest cluster (the median's scratch)
   // The histogram's range (raw units; UTM-30LX intensities are 0..~16000): kIntensityBins
   // equal bins, values below the first or above the last counted in the end bins.
-  float intensity_min = 0.0F;
-  float intensity_max = 16000.0F;
+  float histogram_min = 0.0F;
+  float histogram_max = 8000.0F;
   // The densities floor each box extent at this, so a flat or one-line cluster has a
   // finite density.
   float min_extent_m = 0.05F;
@@ -107,17 +120,19 @@ struct ObjectFeatureInput {
 
 class ObjectFeatureExtractor {
  public:
-  explicit ObjectFeatureExtractor(const ObjectFeatureConfig& config) noexcept : config_(config) {}
+  // Allocates the median's scratch (max_points floats): start-up only.
+  explicit ObjectFeatureExtractor(const ObjectFeatureConfig& config);
 
   // invalid_argument: no cloud, no members, a member outside the cloud, kind or
-  // pixel_of_point given but not parallel to the cloud, intensity_max <= intensity_min,
-  // min_extent_m not > 0.
-  [[nodiscard]] Result<ObjectFeatures> compute(const ObjectFeatureInput& input) const noexcept;
+  // pixel_of_point given but not parallel to the cloud, histogram_max <= histogram_min,
+  // min_extent_m not > 0; capacity_exceeded: more than max_points members.
+  [[nodiscard]] Result<ObjectFeatures> compute(const ObjectFeatureInput& input) noexcept;
 
   [[nodiscard]] const ObjectFeatureConfig& config() const noexcept { return config_; }
 
  private:
   ObjectFeatureConfig config_;
+  std::vector<float> scratch_;  // the members' intensities, for the median
 };
 
 }  // namespace footing::objects
