@@ -395,3 +395,27 @@ TEST_CASE("two dense sheets 0.21 m apart are two clusters, 0.19 m apart one") {
     }
   }
 }
+
+TEST_CASE("points beyond the cells' range are refused alike by both methods") {
+  std::vector<Xyz> pts;
+  add_post(pts, 2.0F, 0.0F);
+  pts.push_back({2.0e5F, 0.0F, 0.0F});   // beyond 100 km
+  pts.push_back({0.0F, 7000.0F, 0.0F});  // beyond 2^20 cells at radius 0.01 m (6 km), not at 0.2 m
+  const PointCloud c = cloud_of(pts);
+  for (const ClusterSearch s : {ClusterSearch::kd_tree, ClusterSearch::cell_grid}) {
+    INFO("search " << static_cast<int>(s));
+    ClusterConfig cfg = config_with(s);
+    cfg.min_points = 1;
+    EuclideanClusterer wide(cfg);
+    auto r = wide.cluster(c, all_obstacle(c.size()));
+    REQUIRE(r.has_value());
+    CHECK(r->invalid == 1);
+    CHECK(r->clusters == 2);
+    cfg.radius_m = 0.01F;
+    EuclideanClusterer fine(cfg);
+    r = fine.cluster(c, all_obstacle(c.size()));
+    REQUIRE(r.has_value());
+    CHECK(r->invalid == 2);
+    CHECK(r->clusters == 20);  // 5 cm apart: every post point alone at 1 cm
+  }
+}

@@ -24,8 +24,9 @@ inline float squared_distance(float ax, float ay, float az, float bx, float by, 
 
 // Cells: side radius / sqrt(3), shrunk by 0.1 % so that rounding in floor(x / side) cannot
 // put two points more than radius apart into one cell. Coordinates are packed in 21 bits
-// each around 2^20; points beyond +-100 km are refused (select()), which keeps every cell
-// and its neighbours (up to two cells away) inside the packing.
+// each around 2^20; select() refuses points beyond 100 km or beyond 2^20 - 4 cells (6 km
+// at radius 0.01 m; 100 km from radius 0.17 m up), which keeps every cell and its
+// neighbours (up to two cells away) inside the packing.
 constexpr float kCellShrink = 0.999F;
 constexpr std::int64_t kCellBias = std::int64_t{1} << 20U;
 constexpr float kMaxCoordinate_m = 1.0e5F;
@@ -131,6 +132,11 @@ EuclideanClusterer::EuclideanClusterer(const ClusterConfig& config)
       component_id_(config.max_points),
       members_(config.max_points),
       clusters_(config.max_clusters) {
+  // Both methods refuse the same points (so they give the same clusters): those whose cell
+  // coordinate, two cells out, would not fit the 21-bit packing, and anything beyond 100 km.
+  const double side_m = double{config.radius_m} * double{kCellShrink} / std::sqrt(3.0);
+  coordinate_limit_m_ =
+      static_cast<float>(std::min(double{kMaxCoordinate_m}, double(kCellBias - 4) * side_m));
   if (config.search == ClusterSearch::kd_tree) {
     visited_.resize(config.max_points);
     queue_.resize(config.max_points);
@@ -160,10 +166,9 @@ bool EuclideanClusterer::config_valid() const noexcept {
 
 bool EuclideanClusterer::select(const PointCloud& cloud, std::uint32_t i) noexcept {
   const float x = cloud.x_m[i], y = cloud.y_m[i], z = cloud.z_m[i];
-  // !(|v| < max) is also true for NaN.
-  if (!(std::fabs(x) < kMaxCoordinate_m) || !(std::fabs(y) < kMaxCoordinate_m) ||
-      !(std::fabs(z) < kMaxCoordinate_m))
-    return false;
+  const float limit = coordinate_limit_m_;
+  // !(|v| < limit) is also true for NaN.
+  if (!(std::fabs(x) < limit) || !(std::fabs(y) < limit) || !(std::fabs(z) < limit)) return false;
   selected_[selected_count_++] = i;
   return true;
 }

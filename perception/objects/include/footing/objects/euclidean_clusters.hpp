@@ -77,13 +77,14 @@ struct Cluster {
 };
 
 struct ClusterSummary {
-  std::size_t points = 0;            // the cloud's points
-  std::size_t selected = 0;          // points asked for (labelled obstacle, or listed)
-  std::size_t invalid = 0;           // selected points with a non-finite coordinate (or beyond +-100 km)
-  std::size_t clusters = 0;          // clusters kept
-  std::size_t clustered_points = 0;  // their members
-  std::size_t small_clusters = 0, small_points = 0;        // below min_points
-  std::size_t large_clusters = 0, large_points = 0;        // above max_cluster_points
+  std::size_t points = 0;                            // the cloud's points
+  std::size_t selected = 0;                          // points asked for (labelled obstacle, or listed)
+  std::size_t invalid = 0;                           // selected points with a non-finite coordinate, or one
+                                                     // beyond +-100 km (less below radius 0.17 m: 2^20 cells)
+  std::size_t clusters = 0;                          // clusters kept
+  std::size_t clustered_points = 0;                  // their members
+  std::size_t small_clusters = 0, small_points = 0;  // below min_points
+  std::size_t large_clusters = 0, large_points = 0;  // above max_cluster_points
   std::size_t overflow_clusters = 0, overflow_points = 0;  // beyond max_clusters
   std::size_t cells = 0;                                   // cell_grid: occupied cells
   std::size_t pair_tests = 0;                              // cell_grid: point pairs tested between cells
@@ -145,6 +146,7 @@ class EuclideanClusterer {
   [[nodiscard]] std::int64_t cell_lookup(std::uint64_t key) const noexcept;
 
   ClusterConfig config_;
+  float coordinate_limit_m_ = 0.0F;  // select() refuses points beyond (the cells' packing)
   const PointCloud* cloud_ = nullptr;
   std::size_t points_ = 0;
   std::vector<std::int32_t> cluster_of_point_;  // max_points
