@@ -297,6 +297,16 @@ TEST_CASE("a sweep's clusters are the brute-force components, the same for both 
       ordered = ordered && id < next;
     }
     CHECK(ordered);
+    // Members ascending within each cluster, and each cluster's members carry its id.
+    bool sorted = true, own = true;
+    for (std::size_t id = 0; id < clusterer.clusters().size(); ++id) {
+      const auto m = clusterer.members(clusterer.clusters()[id]);
+      sorted = sorted && std::is_sorted(m.begin(), m.end());
+      for (const std::uint32_t i : m)
+        own = own && clusterer.cluster_of_point()[i] == static_cast<std::int32_t>(id);
+    }
+    CHECK(sorted);
+    CHECK(own);
     // Deterministic: a second run gives the same ids and members.
     const std::vector<std::int32_t> ids(clusterer.cluster_of_point().begin(),
                                         clusterer.cluster_of_point().end());
