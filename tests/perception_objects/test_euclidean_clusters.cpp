@@ -429,3 +429,26 @@ TEST_CASE("points beyond the cells' range are refused alike by both methods") {
     CHECK(r->clusters == 20);  // 5 cm apart: every post point alone at 1 cm
   }
 }
+
+TEST_CASE("nothing selected: no clusters, every id -1, for both methods and repeated") {
+  std::vector<Xyz> pts;
+  add_post(pts, 2.0F, 0.0F);
+  const PointCloud c = cloud_of(pts);
+  const std::vector<GroundLabel> ground(c.size(), GroundLabel::ground);
+  for (const ClusterSearch s : {ClusterSearch::kd_tree, ClusterSearch::cell_grid}) {
+    INFO("search " << static_cast<int>(s));
+    EuclideanClusterer clusterer(config_with(s));
+    REQUIRE(clusterer.cluster(c, all_obstacle(c.size()))->clusters == 1);
+    const auto r = clusterer.cluster(c, ground);
+    REQUIRE(r.has_value());
+    CHECK(r->selected == 0);
+    CHECK(r->clusters == 0);
+    CHECK(clusterer.members().empty());
+    for (const std::int32_t id : clusterer.cluster_of_point()) CHECK(id == -1);
+    const PointCloud empty = cloud_of({});
+    REQUIRE(clusterer.cluster(empty, std::span<const GroundLabel>{}).has_value());
+    CHECK(clusterer.cluster_of_point().empty());
+    // And back to work after the empty ones.
+    CHECK(clusterer.cluster(c, all_obstacle(c.size()))->clusters == 1);
+  }
+}
