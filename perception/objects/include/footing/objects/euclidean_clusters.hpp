@@ -1,13 +1,12 @@
 // Euclidean clustering of one tilt sweep's non-ground returns (issue 19; paper 003, 6):
 // two selected points are in the same cluster when a chain of selected points joins them
-// with every link shorter than radius_m (3D distance; 003 uses 0.2 m). The clusters are
-// the connected components of that graph, found by region growing from each unvisited
-// point in input order.
+// with every link strictly shorter than radius_m (3D distance; 003 uses 0.2 m). The
+// clusters are the connected components of that graph.
 //
 // Which points: cluster(cloud, labels) takes the ground estimator's labels and clusters
 // the points labelled obstacle (above the ground band or below it); cluster_indices()
 // takes any strictly ascending list of point indices. A selected point with a non-finite
-// coordinate is left out (counted: invalid).
+// coordinate, or beyond the cells' range (ClusterSummary::invalid), is left out, counted.
 //
 // Two ways, both exact: they give the same clusters, the brute-force components
 // (tests/perception_objects checks them against an all-pairs union-find on a sweep);
@@ -18,9 +17,9 @@
 //     connected; two cells up to two cells apart on every axis are joined (union-find)
 //     as soon as one pair of their points is closer than radius_m, nearest offsets first,
 //     skipping cells already joined and cells whose points' bounding boxes are radius_m
-//     apart. On dense returns (a wall at 2 m: ~300 points in a
-//     0.2 m ball) this reads each point a few times where a radius search per point reads
-//     its whole ball. No allocation after construction.
+//     apart. On dense returns (a wall at 2.5 m: ~300 points in a 0.2 m disc) this reads
+//     each point a few times where a radius search per point reads its whole ball. No
+//     allocation after construction.
 //   kd_tree: the textbook region growing (PCL's): one radius search per selected point in
 //     nanoflann's KDTreeSingleIndexAdaptor over the selection, read in place from the
 //     cloud's arrays; the search reports into a callback that appends unvisited neighbours
