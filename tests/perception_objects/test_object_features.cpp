@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -8,7 +9,9 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "footing/objects/euclidean_clusters.hpp"
 #include "footing/objects/object_features.hpp"
+#include "synthetic_sweep.hpp"
 
 using namespace footing;
 using namespace footing::objects;
@@ -270,4 +273,52 @@ TEST_CASE("bad input is refused; compute allocates nothing") {
   footing::test::AllocationCounter counter;
   REQUIRE(fx.compute({&c, m}).has_value());
   CHECK(counter.allocations() == 0);
+}
+
+TEST_CASE("the synthetic sweep's objects: one cluster each, with their boxes") {
+  // The fixture's rock, post, wall, grass and bush (tests/perception_obstacles), clustered
+  // from the ground estimator's labels as the pipeline will.
+  const auto spec = footing::test::obstacle_scene();
+  const auto sweep = footing::test::make_sweep(spec);
+  obstacles::GroundEstimator ground(obstacles::GroundConfig{});
+  const auto fit = ground.estimate(sweep.cloud);
+  REQUIRE(fit.has_value());
+  EuclideanClusterer clusterer(ClusterConfig{});
+  const auto r = clusterer.cluster(sweep.cloud, ground.labels());
+  REQUIRE(r.has_value());
+  CHECK(r->clusters == spec.boxes.size());
+  ObjectFeatureExtractor fx(ObjectFeatureConfig{});
+  for (std::size_t b = 0; b < spec.boxes.size(); ++b) {
+    const auto& box = spec.boxes[b];
+    INFO("box " << b);
+    std::size_t found = 0;
+    for (const Cluster& cl : clusterer.clusters()) {
+      ObjectFeatureInput in{&sweep.cloud, clusterer.members(cl)};
+      in.ground = &fit->plane;
+      const auto f = fx.compute(in);
+      REQUIRE(f.has_value());
+      const float cx = f->box.centre_x_m, cy = f->box.centre_y_m;
+      if (cx < box.min_m.x() - 0.1F || cx > box.max_m.x() + 0.1F || cy < box.min_m.y() - 0.1F ||
+          cy > box.max_m.y() + 0.1F)
+        continue;
+      ++found;
+      // The highest line looks 0.15 rad above the horizon from 0.38 m: a tall box shows
+      // up to where that line meets its far side.
+      const float visible = std::min(box.max_m.z(), 0.38F + box.max_m.x() * std::tan(0.15F));
+      CHECK(f->height_m == Approx(visible).margin(0.05));
+      // The bottom: near the ground, except the post's, whose lower half is behind the grass.
+      CHECK(f->bottom_m > -0.05F);
+      CHECK(f->bottom_m < (b == 1 ? 0.6F : 0.1F));
+      CHECK(f->box.length_m <=
+            std::max(box.max_m.x() - box.min_m.x(), box.max_m.y() - box.min_m.y()) * 1.5F + 0.05F);
+      CHECK(f->box.width_m > 0.0F);
+      if (!box.porous) CHECK(f->intensity_mean == Approx(box.intensity).epsilon(0.1));
+      if (b == 1) CHECK(f->box.length_m < 0.15F);  // the 8 cm post
+      if (b == 2) {  // the wall, 0.7 m along y and 0.2 m deep: its box lies along y
+        CHECK(std::fabs(f->box.yaw_rad) > 1.3F);
+        CHECK(f->box.length_m == Approx(0.7F).margin(0.05));
+      }
+    }
+    CHECK(found == 1);
+  }
 }
