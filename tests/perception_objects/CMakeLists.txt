@@ -1,5 +1,11 @@
-footing_add_test(objects SOURCES test_random_forest.cpp
+footing_add_test(objects
+  SOURCES
+    test_euclidean_clusters.cpp
+    test_object_features.cpp
+    test_random_forest.cpp
   LIBS footing::perception_objects footing_dep::boost footing_test_alloc_counter)
+# The synthetic sweep of the obstacle tests (synthetic_sweep.hpp).
+target_include_directories(test_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../perception_obstacles)
 # The trainer (sklearn) and footing-object-forest run for real: the C++ forest's
 # probabilities against sklearn's predict_proba on a seeded synthetic table, bad CSV rows
 # and a corrupted model refused naming the file.

@@ -1,4 +1,4 @@
-// bench_objects: the object classifier's random forest (perception/objects, issue 19) on
+// bench_object_forest: the object classifier's random forest (perception/objects, issue 19) on
 // one core (thread CPU time), per object, for the paper's tree counts.
 //
 //   NearestMean      the baseline: the nearest class mean (squared distance over the same
@@ -220,7 +220,7 @@ RandomForest make_forest(std::size_t trees) {
                                             std::istreambuf_iterator<char>());
       auto forest = RandomForest::load(bytes);
       if (!forest) {
-        std::fprintf(stderr, "bench_objects: %s: %s\n", path, forest.error().message.c_str());
+        std::fprintf(stderr, "bench_object_forest: %s: %s\n", path, forest.error().message.c_str());
         std::exit(1);
       }
       return std::move(*forest);
@@ -228,7 +228,7 @@ RandomForest make_forest(std::size_t trees) {
   }
   auto forest = RandomForest::create(synthetic_forest(trees));
   if (!forest) {
-    std::fprintf(stderr, "bench_objects: synthetic forest: %s\n", forest.error().message.c_str());
+    std::fprintf(stderr, "bench_object_forest: synthetic forest: %s\n", forest.error().message.c_str());
     std::exit(1);
   }
   return std::move(*forest);
