@@ -35,14 +35,14 @@ Result<bool> SimCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/, N
   if (!started_) return fail(Error::not_connected);
   const Nanoseconds now = clock_.now_ns();
   if (now < stall_until_ns_) {
-    if (!stalled_) ++counters_.stalls;
+    if (!stalled_) stalls_.increment();
     stalled_ = true;
     next_frame_ns_ = stall_until_ns_;
     return false;
   }
   if (stalled_) {
     stalled_ = false;
-    ++counters_.reopens;  // a real backend reopens the device after a stall
+    reopens_.increment();  // a real backend reopens the device after a stall
     sequence_tracker_.reset();
   }
   if (now < next_frame_ns_) return false;
@@ -65,7 +65,7 @@ Result<bool> SimCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/, N
     wire = corrupt_buffer_;
   }
 
-  counters_.frames_dropped += sequence_tracker_.observe(sequence_);
+  frames_dropped_.increment(sequence_tracker_.observe(sequence_));
   const std::uint32_t this_sequence = sequence_++;
   notify_raw({.width = config_.width,
               .height = config_.height,
@@ -76,18 +76,27 @@ Result<bool> SimCamera::read_frame(ImageRgb8& out, Nanoseconds /*timeout_ns*/, N
               .data = wire.data(),
               .size = wire.size()});
   if (stamp_ns < decode_from_ns) {
-    ++counters_.frames_not_decoded;
+    frames_not_decoded_.increment();
     return false;
   }
   if (out.width != config_.width || out.height != config_.height) out.resize(config_.width, config_.height);
   if (!decode_frame(config_.format, wire, encoder_.stride_bytes(), decoder_, out)) {
-    ++counters_.decode_errors;
+    decode_errors_.increment();
     return false;
   }
   out.stamp_ns = stamp_ns;
   out.sequence = this_sequence;
-  ++counters_.frames_ok;
+  frames_ok_.increment();
   return true;
+}
+
+CameraCounters SimCamera::counters() const {
+  return {.frames_ok = frames_ok_.value(),
+          .frames_dropped = frames_dropped_.value(),
+          .decode_errors = decode_errors_.value(),
+          .stalls = stalls_.value(),
+          .reopens = reopens_.value(),
+          .frames_not_decoded = frames_not_decoded_.value()};
 }
 
 }  // namespace footing::hal

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "footing/core/clock.hpp"
+#include "footing/core/counters.hpp"
 #include "footing/hal/camera.hpp"
 #include "footing/hal/pixel_format/pixel_convert.hpp"
 #include "footing/hal/sim_camera/frame_encoder.hpp"
@@ -41,7 +42,8 @@ class SimCamera final : public Camera {
   Result<bool> read_frame(ImageRgb8& out, Nanoseconds timeout_ns, Nanoseconds decode_from_ns) override;
   using Camera::read_frame;
   void stop() override;
-  [[nodiscard]] CameraCounters counters() const override { return counters_; }
+  // Safe from any thread: the loop thread reads while the camera thread counts.
+  [[nodiscard]] CameraCounters counters() const override;
 
   // Fault injection.
   void inject_stall(Nanoseconds duration_ns) noexcept;      // no frames until now + duration
@@ -65,7 +67,9 @@ class SimCamera final : public Camera {
   std::uint32_t corrupt_pending_ = 0;
   bool started_ = false;
   bool stalled_ = false;
-  CameraCounters counters_{};
+  // Relaxed atomics, as V4l2Camera's: footingd's loop reads them while its camera thread
+  // calls read_frame() (a plain struct here was a data race).
+  Counter frames_ok_, frames_dropped_, decode_errors_, stalls_, reopens_, frames_not_decoded_;
 };
 
 }  // namespace footing::hal
