@@ -3,5 +3,5 @@
 # a ratio against the Gibbs-sampling reference (paper 000's solver) measured in the same run.
 if(TARGET benchmark::benchmark)
   add_executable(bench_map bench_map.cpp)
-  target_link_libraries(bench_map PRIVATE footing::perception_mapping benchmark::benchmark footing_warnings)
+  target_link_libraries(bench_map PRIVATE footing::perception_mapping benchmark::benchmark footing_bench_common footing_warnings)
 endif()

@@ -18,6 +18,8 @@
 // of the cells voting for a wrong class (the cell-wise classifier's error, paper 003: 82 %).
 #include <benchmark/benchmark.h>
 
+#include "footing/bench/cpu_timer.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -35,11 +37,7 @@ constexpr int kScanSteps = 1081;
 constexpr float kSensorHeight_m = 0.38F;
 constexpr Nanoseconds kScan_ns = 25 * kNsPerMs;
 
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
+using footing::bench::thread_cpu_ms;
 
 float ground(float x, float y) {
   // Gentle undulation plus a 12 cm kerb at x = 1.5 m and a rock.
@@ -163,21 +161,10 @@ const Reference& gibbs() {
   return r;
 }
 
-struct Timer {
-  benchmark::State& state;
-  double target_ms;
-  double total_ms = 0;
-  double t0 = 0;
-  void start() { t0 = thread_cpu_ms(); }
-  void stop() { total_ms += thread_cpu_ms() - t0; }
-  ~Timer() {
-    const double per = total_ms / double(std::max<benchmark::IterationCount>(state.iterations(), 1));
-    state.counters["ms"] = per;
-    state.counters["vs_gibbs"] = per / gibbs().ms;
-    state.counters["gibbs_ms"] = gibbs().ms;
-    if (target_ms > 0) state.counters["budget"] = per / target_ms;
-    state.counters["memory_bytes"] = double(fixture().map.memory_bytes());
-  }
+// ms, vs_gibbs, gibbs_ms and budget from the thread CPU time inside the loop body.
+struct Timer : footing::bench::CpuTimer {
+  Timer(benchmark::State& s, double budget_ms) : CpuTimer(s, budget_ms, gibbs().ms, "gibbs") {}
+  ~Timer() { state.counters["memory_bytes"] = double(fixture().map.memory_bytes()); }
 };
 
 void report_energy(benchmark::State& state, double e) {

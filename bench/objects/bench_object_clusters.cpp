@@ -22,6 +22,8 @@
 // sweep, ms_per_object, vs_centroid = its time / Centroid's, budget per object.
 #include <benchmark/benchmark.h>
 
+#include "footing/bench/cpu_timer.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -37,11 +39,7 @@ using footing::test::SweepTruth;
 
 namespace {
 
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
+using footing::bench::thread_cpu_ms;
 
 struct LabelledSweep {
   footing::test::Sweep sweep;

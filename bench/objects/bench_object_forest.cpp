@@ -20,6 +20,8 @@
 // synthetic forests' training rows: it says the forest is wired right, not how good it is).
 #include <benchmark/benchmark.h>
 
+#include "footing/bench/cpu_timer.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstdlib>
@@ -40,11 +42,7 @@ constexpr std::size_t kFeatures = 8;
 constexpr std::size_t kRowsPerClass = 500;
 constexpr double kTargetUs = 50.0;
 
-double thread_cpu_us() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e6 + double(t.tv_nsec) * 1e-3;
-}
+double thread_cpu_us() { return 1e3 * footing::bench::thread_cpu_ms(); }
 
 // mean, sd per feature (height_m, width_m, depth_m, points, intensity_mean, intensity_std,
 // linearity, planarity) for post, trunk, bush, bench, wall, rock.

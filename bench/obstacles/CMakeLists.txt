@@ -5,7 +5,7 @@
 if(TARGET benchmark::benchmark)
   add_executable(bench_obstacles bench_obstacles.cpp)
   target_include_directories(bench_obstacles PRIVATE ${PROJECT_SOURCE_DIR}/tests/perception_obstacles)
-  target_link_libraries(bench_obstacles PRIVATE footing::perception_obstacles benchmark::benchmark footing_warnings)
+  target_link_libraries(bench_obstacles PRIVATE footing::perception_obstacles benchmark::benchmark footing_bench_common footing_warnings)
   # The classifier benchmarks train their SVMs with LIBSVM (the obstacle tools' library,
   # there wherever benchmarks are: host builds find libsvm-dev as they find the benchmark).
   target_link_libraries(bench_obstacles PRIVATE footing_obstacle_tool_support)

@@ -37,6 +37,8 @@
 // classification: Classify/2.
 #include <benchmark/benchmark.h>
 
+#include "footing/bench/cpu_timer.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -65,11 +67,7 @@ using footing::test::SweepTruth;
 
 namespace {
 
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
+using footing::bench::thread_cpu_ms;
 
 struct Fixture {
   std::vector<footing::test::Sweep> sweeps;
@@ -159,20 +157,9 @@ const Reference& lsq() {
   return r;
 }
 
-struct Timer {
-  benchmark::State& state;
-  double target_ms;
-  double total_ms = 0;
-  double t0 = 0;
-  void start() { t0 = thread_cpu_ms(); }
-  void stop() { total_ms += thread_cpu_ms() - t0; }
-  ~Timer() {
-    const double per = total_ms / double(std::max<benchmark::IterationCount>(state.iterations(), 1));
-    state.counters["ms"] = per;
-    state.counters["vs_lsq"] = per / lsq().ms;
-    state.counters["lsq_ms"] = lsq().ms;
-    if (target_ms > 0) state.counters["budget"] = per / target_ms;
-  }
+// ms, vs_lsq, lsq_ms and budget from the thread CPU time inside the loop body.
+struct Timer : footing::bench::CpuTimer {
+  Timer(benchmark::State& s, double budget_ms) : CpuTimer(s, budget_ms, lsq().ms, "lsq") {}
 };
 
 void report(benchmark::State& state, const Score& s) {

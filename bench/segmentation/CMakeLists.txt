@@ -4,5 +4,5 @@
 if(TARGET benchmark::benchmark)
   add_executable(bench_segmentation bench_segmentation.cpp)
   target_link_libraries(bench_segmentation PRIVATE footing::perception_pipeline footing::platform
-    benchmark::benchmark footing_warnings)
+    benchmark::benchmark footing_bench_common footing_warnings)
 endif()

@@ -12,6 +12,8 @@
 // cover 640x480, centre-cropped), else a synthetic image of noisy blocks.
 #include <benchmark/benchmark.h>
 
+#include "footing/bench/cpu_timer.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -147,47 +149,21 @@ std::size_t reference_felzenszwalb(const ImageRgb8& img, float sigma, float k, i
   return count;
 }
 
-// CPU time of the calling thread, in milliseconds.
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
-
 const ImageRgb8& image() {
   static const ImageRgb8 img = bench_image();
   return img;
 }
 
-double baseline_ms() {
-  static const double ms = [] {
-    std::vector<double> t;
-    for (int i = 0; i < 5; ++i) {
-      const double t0 = thread_cpu_ms();
-      benchmark::DoNotOptimize(reference_felzenszwalb(image(), 0.8F, 300.0F, 50));
-      t.push_back(thread_cpu_ms() - t0);
-    }
-    std::sort(t.begin(), t.end());
-    return t[2];
-  }();
+// The comparison-sort Felzenszwalb's time: the median of 5 runs.
+double reference_ms() {
+  static const double ms = footing::bench::median_cpu_ms(
+      5, [] { benchmark::DoNotOptimize(reference_felzenszwalb(image(), 0.8F, 300.0F, 50)); });
   return ms;
 }
 
-// Reports ms, vs_baseline and budget from the thread CPU time spent inside the loop body.
-struct Timer {
-  benchmark::State& state;
-  double target_ms;
-  double total_ms = 0;
-  double t0 = 0;
-  void start() { t0 = thread_cpu_ms(); }
-  void stop() { total_ms += thread_cpu_ms() - t0; }
-  ~Timer() {
-    const double per = total_ms / double(std::max<benchmark::IterationCount>(state.iterations(), 1));
-    state.counters["ms"] = per;
-    state.counters["vs_baseline"] = per / baseline_ms();
-    state.counters["baseline_ms"] = baseline_ms();
-    state.counters["budget"] = per / target_ms;
-  }
+// ms, vs_baseline, baseline_ms and budget from the thread CPU time inside the loop body.
+struct Timer : footing::bench::CpuTimer {
+  Timer(benchmark::State& s, double budget_ms) : CpuTimer(s, budget_ms, reference_ms(), "baseline") {}
 };
 
 geometry::CameraModel bench_camera() {
