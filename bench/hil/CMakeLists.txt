@@ -13,6 +13,7 @@
 #   bench_options     option names and --faults parsing
 #   report            table.md, metrics.csv, faults.md, the figures' data and quick-look images
 #   obstacle_evaluation  the ground estimator per sweep against the per-return truth (issue 15)
+#   object_evaluation the obstacle points' clusters, features and truth per sweep (issue 19)
 #   obstacle_report   obstacle_metrics.csv, the obstacle features file's preamble
 #   map_report        map_metrics.csv, the map section of table.md, the map layers for the figures
 #   tilt_check        placed step times and tilt angles against the truth, by sweep direction
@@ -27,6 +28,7 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
     src/map_scoring.cpp
     src/map_report.cpp
     src/obstacle_evaluation.cpp
+    src/object_evaluation.cpp
     src/obstacle_report.cpp
     src/rig.cpp
     src/sweep_evaluation.cpp
@@ -35,7 +37,7 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
     src/figures.cpp
   PUBLIC_LIBS footing::device_factory footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
               footing::hal_sim_can footing::onboard_core footing::platform footing::core
-              footing::perception_obstacles
+              footing::perception_obstacles footing::perception_objects
   PRIVATE_LIBS footing_intensity_tool_support)
 # The figures' script, run from the source tree (docs/bench.md, "The report").
 target_compile_definitions(footing_bench_hil PRIVATE

@@ -136,7 +136,8 @@ class ScenarioRun {
     if (!scene.vegetation.empty() || !scene.obstacles.empty()) {
       obstacles_ = std::make_unique<ObstacleEvaluation>(scene.name, *rig.camera_model,
                                                         rig.pipeline_config.camera_from_robot, beam_origin(rig),
-                                                        o.obstacle_features, result.obstacles, o.obstacle_model);
+                                                        o.obstacle_features, result.obstacles, o.obstacle_model,
+                                                        o.object_features, &result.objects);
     }
   }
 

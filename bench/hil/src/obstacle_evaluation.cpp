@@ -40,7 +40,8 @@ obstacles::FeatureConfig feature_config(const Eigen::Vector3f& sensor_origin_m) 
 ObstacleEvaluation::ObstacleEvaluation(std::string scenario, const geometry::CameraModel& camera,
                                        const Eigen::Isometry3f& camera_from_robot,
                                        const Eigen::Vector3f& sensor_origin_m, std::ostream* features,
-                                       ObstacleMetrics& metrics, const obstacles::ObstacleModel* model)
+                                       ObstacleMetrics& metrics, const obstacles::ObstacleModel* model,
+                                       std::ostream* object_features, ObjectMetrics* object_metrics)
     : scenario_(std::move(scenario)),
       camera_from_robot_(camera_from_robot),
       features_out_(features),
@@ -59,9 +60,13 @@ ObstacleEvaluation::ObstacleEvaluation(std::string scenario, const geometry::Cam
   if (features_out_ != nullptr || classifier_) {
     features_ = std::make_unique<obstacles::PointFeatures>(feature_config(sensor_origin_m));
   }
+  if (object_features != nullptr && object_metrics != nullptr) {
+    objects_ = std::make_unique<ObjectEvaluation>(scenario_, object_features, m_.classified_run, *object_metrics);
+  }
   cloud_.reserve(kMaxPoints);
   kind_.reserve(kMaxPoints);
   object_.reserve(kMaxPoints);
+  object_class_.reserve(kMaxPoints);
   pixel_.assign(kMaxPoints, geometry::kOutsideImage);
   used_.reserve(kUtm30lxStepCount);
 }
@@ -105,12 +110,14 @@ void ObstacleEvaluation::add_line(const onboard_core::LineResult& line, const si
   for (std::size_t i = 0; i < pts.size(); ++i) {
     world::ReturnKind kind = world::ReturnKind::none;
     std::int32_t object = -1;
+    ObjectClass object_class = ObjectClass::unknown;
     if (truth != nullptr && pts.step_index[i] >= truth->first_step) {
       const std::size_t v = static_cast<std::size_t>(pts.step_index[i] - truth->first_step) /
                             std::max<std::size_t>(truth->cluster, 1U);
       if (v < truth->steps.size()) {
         kind = truth->steps[v].kind;
         object = truth->steps[v].object;
+        object_class = truth->steps[v].object_class;
         used_[v] = 1;
       }
     }
@@ -126,6 +133,7 @@ void ObstacleEvaluation::add_line(const onboard_core::LineResult& line, const si
     cloud_.push_back(p);
     kind_.push_back(kind);
     object_.push_back(object);
+    object_class_.push_back(object_class);
   }
   if (truth == nullptr) return;
   for (std::size_t v = 0; v < truth->steps.size(); ++v) {
@@ -185,9 +193,16 @@ void ObstacleEvaluation::evaluate() {
     }
   }
   if (featured && features_out_ != nullptr) write_features();
+  if (fit && objects_) {
+    const std::span<const obstacles::ObstacleKind> kinds =
+        featured && m_.classified_run ? std::span<const obstacles::ObstacleKind>(predicted_.data(), cloud_.size())
+                                      : std::span<const obstacles::ObstacleKind>{};
+    objects_->evaluate_sweep(index_, cloud_, labels, fit->plane, object_class_, object_, kinds);
+  }
   cloud_.clear();
   kind_.clear();
   object_.clear();
+  object_class_.clear();
 }
 
 bool ObstacleEvaluation::compute_features(const obstacles::GroundFit& fit) {

@@ -23,7 +23,7 @@ namespace {
 
 struct Options {
   std::vector<std::string> scenarios, segmenters, classifiers;
-  std::string report_dir, faults, camera, obstacle_features, obstacle_model;
+  std::string report_dir, faults, camera, obstacle_features, obstacle_model, object_features;
   bool no_figures = false;
   std::vector<int> intensity_smooth;
   std::string intensity_linkage;
@@ -55,6 +55,13 @@ void define_options(CLI::App& app, Options& o) {
          "unplug, camera-stall, bus-off (ARG: duration in s, default 0.5)")
       ->type_name("SPEC");
   app.add_option("--seed", o.bench.seed, "random seed")->type_name("N")->capture_default_str();
+  app.add_option("--scan-half-window", o.bench.half_window_steps,
+                 "the laser's scan window, in steps either side of the front step (0.25 deg each; default 128: "
+                 "+-32 deg, the camera's view; 540: the whole 270 deg). Objects beside the path need a wider "
+                 "window (e.g. 360: +-90 deg)")
+      ->type_name("STEPS")
+      ->check(CLI::Range(16, 540))
+      ->capture_default_str();
   app.add_option("--duration", o.bench.duration_s, "simulated seconds per scenario")
       ->type_name("S")
       ->capture_default_str();
@@ -105,6 +112,11 @@ void define_options(CLI::App& app, Options& o) {
                  "write paper 001's features f1..f23 of every return the ground estimator calls obstacle, "
                  "with its true kind and object, for scenes with vegetation or obstacles (docs/file-formats.md, "
                  "\"Obstacle features CSV\")")
+      ->type_name("FILE.csv");
+  app.add_option("--object-features", o.object_features,
+                 "write one row per object cluster of every sweep (perception/objects' clusters of the ground "
+                 "estimator's obstacle points, their features and true class), for scenes with vegetation or "
+                 "obstacles: footing_train_objects.py's table (docs/file-formats.md, \"Object features CSV\")")
       ->type_name("FILE.csv");
   app.add_option("--obstacle-model", o.obstacle_model,
                  "the soft/hard obstacle classifier's model (footing-train-obstacles; docs/file-formats.md, "
@@ -169,6 +181,17 @@ int run_bench(const Options& o) {
       return 1;
     }
     opt.obstacle_features = &features;
+  }
+
+  std::ofstream object_features;
+  if (!o.object_features.empty()) {
+    object_features.open(o.object_features);
+    object_features << hil::object_features_preamble(!o.obstacle_model.empty());
+    if (!object_features) {
+      std::fprintf(stderr, "footing-bench: %s: cannot write\n", o.object_features.c_str());
+      return 1;
+    }
+    opt.object_features = &object_features;
   }
 
   obstacles::ObstacleModel obstacle_model;
@@ -244,6 +267,24 @@ int run_bench(const Options& o) {
                     static_cast<unsigned long long>(m.feature_no_truth));
       }
     }
+    if (const auto& m = r->objects; m.evaluated) {
+      std::string by_class;
+      for (const ObjectClass c : kObjectClasses) {
+        by_class += " " + std::string(to_string(c)) + " " + std::to_string(m.clusters_by_class[static_cast<std::size_t>(c)]);
+      }
+      std::printf(
+          "%-10s objects: %llu sweeps, %llu clusters (unknown %llu%s), purity %.4f, %llu rows; dropped: %llu small "
+          "clusters (%llu points), %llu large, %llu overflow, %llu non-finite points, %llu refused sweeps, %llu "
+          "feature failures, %llu rows with a non-finite feature\n",
+          r->scenario.c_str(), static_cast<unsigned long long>(m.sweeps), static_cast<unsigned long long>(m.clusters),
+          static_cast<unsigned long long>(m.clusters_by_class[0]), by_class.c_str(),
+          m.members ? static_cast<double>(m.pure_members) / static_cast<double>(m.members) : 0.0,
+          static_cast<unsigned long long>(m.rows), static_cast<unsigned long long>(m.small_clusters),
+          static_cast<unsigned long long>(m.small_points), static_cast<unsigned long long>(m.large_clusters),
+          static_cast<unsigned long long>(m.overflow_clusters), static_cast<unsigned long long>(m.invalid_points),
+          static_cast<unsigned long long>(m.refused_sweeps), static_cast<unsigned long long>(m.feature_failures),
+          static_cast<unsigned long long>(m.rows_not_finite));
+    }
     results.push_back(std::move(*r));
   }
   if (auto w = hil::write_report(report_dir, results, opt); !w) {
@@ -253,6 +294,13 @@ int run_bench(const Options& o) {
   if (auto w = hil::write_obstacle_metrics(report_dir, results); !w) {
     std::fprintf(stderr, "footing-bench: %s\n", w.error().message.c_str());
     return 1;
+  }
+  if (object_features.is_open()) {
+    object_features.flush();
+    if (!object_features) {
+      std::fprintf(stderr, "footing-bench: %s: write failed\n", o.object_features.c_str());
+      return 1;
+    }
   }
   if (features.is_open()) {
     features.flush();

@@ -37,7 +37,7 @@ MAX_FEATURES = 256
 MAX_NOTE_BYTES = 4096
 LEAF_FEATURE = 0xFFFF
 NODE_DTYPE = np.dtype([("feature", "<u2"), ("threshold", "<f4"), ("left", "<u4"), ("right", "<u4")])  # 14 bytes
-DEFAULT_IGNORE = "scenario,run,sweep,cluster,object,id,stamp_ns"
+DEFAULT_IGNORE = "scenario,run,sweep,cluster,object,purity,id,stamp_ns"
 
 
 class InputError(Exception):

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "footing/bench/hil/map_metrics.hpp"
+#include "footing/bench/hil/object_evaluation.hpp"
 #include "footing/bench/hil/obstacle_metrics.hpp"
 #include "footing/obstacles/obstacle_model.hpp"
 #include "footing/core/detailed_error.hpp"
@@ -89,6 +90,10 @@ struct BenchOptions {
   // Issue 15: the soft/hard classifier's model (--obstacle-model; null: none, the
   // classifier columns of obstacle_metrics.csv stay empty). Must outlive the run.
   const obstacles::ObstacleModel* obstacle_model = nullptr;
+  // Issue 19 (object_evaluation.hpp): where the object clusters' feature rows go
+  // (--object-features; null: none). Scenes with vegetation or obstacles only. The stream
+  // must already hold object_features_preamble().
+  std::ostream* object_features = nullptr;
 };
 
 // One Color segment of a sweep as the likelihood classifier saw it (the per-class
@@ -248,6 +253,8 @@ struct ScenarioResult {
   std::vector<SegmentPoint> segment_points;
   // The ground estimator against the per-return truth (scenes with vegetation or obstacles).
   ObstacleMetrics obstacles;
+  // The object clusters (with --object-features).
+  ObjectMetrics objects;
   double simulated_s = 0.0;
   double wall_s = 0.0;
 };

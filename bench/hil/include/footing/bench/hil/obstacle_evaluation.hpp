@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "footing/bench/hil/object_evaluation.hpp"
 #include "footing/bench/hil/obstacle_metrics.hpp"
 #include "footing/core/image.hpp"
 #include "footing/core/point_cloud.hpp"
@@ -36,12 +37,14 @@ class ObstacleEvaluation {
   // features: where the feature rows go (null: none are computed). scenario: their first
   // column. sensor_origin_m: where the beams start, robot frame (f19). model: the soft/hard
   // classifier's (null: none; must pass check_obstacle_model, else it is ignored and the
-  // columns stay empty). Allocates the estimator's, the features', the classifier's and the
+  // columns stay empty). object_features (with object_metrics): the sweep's obstacle points
+  // are also clustered into objects and their rows written (object_evaluation.hpp). Allocates the estimator's, the features', the classifier's and the
   // sweep's buffers.
   ObstacleEvaluation(std::string scenario, const geometry::CameraModel& camera,
                      const Eigen::Isometry3f& camera_from_robot, const Eigen::Vector3f& sensor_origin_m,
                      std::ostream* features, ObstacleMetrics& metrics,
-                     const obstacles::ObstacleModel* model = nullptr);
+                     const obstacles::ObstacleModel* model = nullptr, std::ostream* object_features = nullptr,
+                     ObjectMetrics* object_metrics = nullptr);
 
   // The sweep a scan belongs to: on a new one the previous is evaluated. latest_image
   // (may be null) is the camera image of the new sweep, for the features' colour.
@@ -70,6 +73,8 @@ class ObstacleEvaluation {
   PointCloud cloud_;
   std::vector<sim::world::ReturnKind> kind_;
   std::vector<std::int32_t> object_;
+  std::vector<ObjectClass> object_class_;  // the truth's, per point
+  std::unique_ptr<ObjectEvaluation> objects_;
   std::vector<std::int32_t> pixel_;
   std::vector<std::uint8_t> used_;  // per truth value of the current scan: it got a point
   ImageRgb8 image_;
