@@ -39,9 +39,11 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
               footing::hal_sim_can footing::onboard_core footing::platform footing::core
               footing::perception_obstacles footing::perception_objects
   PRIVATE_LIBS footing_intensity_tool_support)
-# The figures' script, run from the source tree (docs/bench.md, "The report").
+# The figures' script and the object classifier's scoring, run from the source tree
+# (docs/bench.md, "The report"; docs/objects.md).
 target_compile_definitions(footing_bench_hil PRIVATE
-  FOOTING_REPORT_FIGURES_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/report_figures.py")
+  FOOTING_REPORT_FIGURES_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/report_figures.py"
+  FOOTING_OBJECT_METRICS_SCRIPT="${PROJECT_SOURCE_DIR}/bench/objects/object_metrics.py")
 
 add_executable(footing-bench tools/footing_bench.cpp)
 target_link_libraries(footing-bench PRIVATE footing::bench_hil footing::tool footing_warnings)

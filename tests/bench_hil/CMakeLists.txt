@@ -12,6 +12,8 @@ if(FOOTING_BUILD_BENCH AND TARGET footing_bench_hil)
   # Issue 15: the ground estimator against the per-return truth, obstacle_metrics.csv's rows
   # and the obstacle features file's preamble.
   footing_add_test(hil_obstacle_metrics SOURCES test_obstacle_metrics.cpp LIBS footing::bench_hil)
+  # Issue 19: the object rows of --object-features (clusters, majority truth, purity, drops).
+  footing_add_test(hil_object_rows SOURCES test_object_evaluation.cpp LIBS footing::bench_hil)
 endif()
 # The report's matplotlib figures (bench/hil/tools/report_figures.py) on the small report
 # in figures/: sizes, the palette's colours in the legends, errors naming file:line, exit

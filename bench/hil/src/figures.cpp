@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "footing/bench/hil/report.hpp"
 
@@ -18,10 +19,38 @@ extern char** environ;
 #define FOOTING_REPORT_FIGURES_SCRIPT "bench/hil/tools/report_figures.py"
 #endif
 
+#ifndef FOOTING_OBJECT_METRICS_SCRIPT
+#define FOOTING_OBJECT_METRICS_SCRIPT "bench/objects/object_metrics.py"
+#endif
+
 namespace footing::bench::hil {
 
 const char* default_figures_script() noexcept {
   return FOOTING_REPORT_FIGURES_SCRIPT;
+}
+
+const char* default_object_metrics_script() noexcept {
+  return FOOTING_OBJECT_METRICS_SCRIPT;
+}
+
+std::string run_python(const std::string& python, std::vector<std::string> args, int& status) {
+  args.insert(args.begin(), python);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (const int e = ::posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ); e != 0) {
+    return "cannot run " + python + ": " + std::strerror(e);
+  }
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return std::string("waitpid: ") + std::strerror(errno);
+  }
+  return "";
+}
+
+std::string exit_description(int status) {
+  return WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                           : "killed by signal " + std::to_string(WTERMSIG(status));
 }
 
 FiguresResult render_figures(const std::string& dir, const std::string& python, const std::string& script) {
@@ -33,17 +62,9 @@ FiguresResult render_figures(const std::string& dir, const std::string& python, 
   if (::access(script.c_str(), R_OK) != 0) {
     return {FiguresOutcome::no_script, "figures skipped: " + script + ": " + std::strerror(errno)};
   }
-  std::string a0 = python, a1 = script, a2 = dir;
-  char* argv[] = {a0.data(), a1.data(), a2.data(), nullptr};
-  pid_t pid = 0;
-  if (const int e = ::posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv, environ); e != 0) {
-    return {FiguresOutcome::failed, "figures: cannot run " + python + ": " + std::strerror(e)};
-  }
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR)
-      return {FiguresOutcome::failed, std::string("figures: waitpid: ") + std::strerror(errno)};
-  }
+  if (auto e = run_python(python, {script, dir}, status); !e.empty())
+    return {FiguresOutcome::failed, "figures: " + e};
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
     return {FiguresOutcome::rendered, ""};  // the script said what it wrote
   if (WIFEXITED(status) && WEXITSTATUS(status) == 3) {
@@ -53,11 +74,7 @@ FiguresResult render_figures(const std::string& dir, const std::string& python, 
             "stay)" +
                 later};
   }
-  return {FiguresOutcome::failed,
-          "figures: " + script + " failed (" +
-              (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
-                                 : "killed by signal " + std::to_string(WTERMSIG(status))) +
-              ")"};
+  return {FiguresOutcome::failed, "figures: " + script + " failed (" + exit_description(status) + ")"};
 }
 
 }  // namespace footing::bench::hil

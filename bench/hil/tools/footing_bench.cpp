@@ -1,5 +1,6 @@
 // footing-bench: runs the on-board pipeline through the simulated HAL on built-in or
 // custom scenarios and writes the accuracy tables, overlays, CAN traces and fault report.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -296,10 +297,27 @@ int run_bench(const Options& o) {
     return 1;
   }
   if (object_features.is_open()) {
-    object_features.flush();
+    object_features.close();
     if (!object_features) {
       std::fprintf(stderr, "footing-bench: %s: write failed\n", o.object_features.c_str());
       return 1;
+    }
+    // The object classifier's scores per scenario (cross-validated, held out against the
+    // run's other scenarios): DIR/object_metrics.csv, by sklearn in a child process.
+    const std::string python = "/usr/bin/python3", script = hil::default_object_metrics_script();
+    const std::string later = python + " " + script + " --features-csv " + o.object_features + " --out " + report_dir;
+    if (::access(python.c_str(), X_OK) != 0) {
+      std::printf("object metrics: skipped (no %s); score them later with: %s\n", python.c_str(), later.c_str());
+    } else {
+      std::fflush(stdout);
+      int status = 0;
+      const std::string e =
+          hil::run_python(python, {script, "--features-csv", o.object_features, "--out", report_dir}, status);
+      if (!e.empty() || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        std::fprintf(stderr, "footing-bench: object metrics: %s failed (%s); rerun: %s\n", script.c_str(),
+                     e.empty() ? hil::exit_description(status).c_str() : e.c_str(), later.c_str());
+        return 1;
+      }
     }
   }
   if (features.is_open()) {

@@ -44,8 +44,16 @@ struct FiguresResult {
   FiguresOutcome outcome = FiguresOutcome::failed;
   std::string message;  // what was skipped or went wrong; empty when rendered (the script says what it wrote)
 };
+// Runs `python args...` (posix_spawn, no shell: each argument stays one) and waits;
+// status: waitpid's. Returns what went wrong starting or waiting for it, empty if nothing.
+std::string run_python(const std::string& python, std::vector<std::string> args, int& status);
+// "exit status N" or "killed by signal N", of a waitpid status.
+std::string exit_description(int status);
+
 // Where the build found the script (the source tree's bench/hil/tools/report_figures.py).
 const char* default_figures_script() noexcept;
+// bench/objects/object_metrics.py: object_metrics.csv from --object-features' table.
+const char* default_object_metrics_script() noexcept;
 FiguresResult render_figures(const std::string& dir, const std::string& python = "/usr/bin/python3",
                              const std::string& script = default_figures_script());
 
