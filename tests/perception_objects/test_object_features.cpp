@@ -230,7 +230,8 @@ TEST_CASE("the feature vector follows the names' order") {
   CHECK(names[feature_index(ObjectFeature::bottom)] == "bottom_m");
   CHECK(names[feature_index(ObjectFeature::range)] == "range_m");
   CHECK(names[feature_index(ObjectFeature::soft_share)] == "soft_share");
-  CHECK(names[kObjectFeatureCount - 1] == "blue");
+  CHECK(names[feature_index(ObjectFeature::blue)] == "blue");
+  CHECK(names[kObjectFeatureCount - 1] == "normal_z");
 
   const PointCloud c = rectangle(2.0F, 1.0F, 0.3F, 0.8F, 0.3F, 0.1F);
   const auto m = all_of(c);
@@ -321,4 +322,57 @@ TEST_CASE("the synthetic sweep's objects: one cluster each, with their boxes") {
     }
     CHECK(found == 1);
   }
+}
+
+namespace {
+
+// Points on a grid spanned by two axes a and b (n x m points, 5 cm apart) from origin o.
+PointCloud grid(Eigen::Vector3f o, Eigen::Vector3f a, Eigen::Vector3f b, int n, int m) {
+  PointCloud c;
+  c.reserve(static_cast<std::size_t>(n * m));
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Vector3f q = o + 0.05F * (static_cast<float>(i) * a + static_cast<float>(j) * b);
+      Point p;
+      p.x_m = q.x();
+      p.y_m = q.y();
+      p.z_m = q.z();
+      p.intensity = 1000.0F;
+      p.range_m = q.norm();
+      c.push_back(p);
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("the 3-D shape: a post is an upright line, a wall an upright plane, a seat a level one") {
+  ObjectFeatureExtractor fx{ObjectFeatureConfig{}};
+  const Eigen::Vector3f x = Eigen::Vector3f::UnitX(), y = Eigen::Vector3f::UnitY(), z = Eigen::Vector3f::UnitZ();
+
+  const PointCloud post = grid({2.0F, 0.0F, 0.0F}, z, x, 20, 1);  // 1 m tall, one point wide
+  auto f = fx.compute({&post, all_of(post)});
+  REQUIRE(f.has_value());
+  CHECK(f->linearity == Approx(1.0F).margin(1e-4));
+  CHECK(f->verticality == Approx(1.0F).margin(1e-4));
+  CHECK(f->scattering == Approx(0.0F).margin(1e-4));
+
+  const PointCloud wall = grid({2.0F, -1.0F, 0.0F}, y, z, 40, 16);  // 2 m along y, 0.8 m tall
+  f = fx.compute({&wall, all_of(wall)});
+  REQUIRE(f.has_value());
+  CHECK(f->planarity == Approx(0.16F).margin(0.01));  // (l2 - l3) / l1 = 0.8^2 / 2^2, near enough
+  CHECK(f->scattering == Approx(0.0F).margin(1e-4));
+  CHECK(f->normal_z == Approx(0.0F).margin(1e-4));  // its normal is horizontal (x)
+  CHECK(f->verticality == Approx(0.0F).margin(1e-4));  // its main axis runs along y
+
+  const PointCloud seat = grid({2.0F, -0.8F, 0.45F}, y, x, 32, 8);  // 1.6 m x 0.4 m, level
+  f = fx.compute({&seat, all_of(seat)});
+  REQUIRE(f.has_value());
+  CHECK(f->normal_z == Approx(1.0F).margin(1e-4));
+  CHECK(f->planarity > 0.05F);
+
+  const auto v = f->vector();
+  CHECK(v[feature_index(ObjectFeature::normal_z)] == f->normal_z);
+  CHECK(v[feature_index(ObjectFeature::planarity)] == f->planarity);
 }

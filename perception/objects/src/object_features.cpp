@@ -5,6 +5,8 @@
 #include <limits>
 #include <numbers>
 
+#include <Eigen/Eigenvalues>
+
 namespace footing::objects {
 
 namespace {
@@ -46,6 +48,11 @@ constexpr std::array<std::string_view, kObjectFeatureCount> kNames = {
     "red",
     "green",
     "blue",
+    "linearity",
+    "planarity",
+    "scattering",
+    "verticality",
+    "normal_z",
 };
 static_assert(kIntensityBins == 16, "kNames lists sixteen intensity bins");
 
@@ -77,6 +84,11 @@ std::array<float, kObjectFeatureCount> ObjectFeatures::vector() const noexcept {
   v[feature_index(ObjectFeature::red)] = red;
   v[feature_index(ObjectFeature::green)] = green;
   v[feature_index(ObjectFeature::blue)] = blue;
+  v[feature_index(ObjectFeature::linearity)] = linearity;
+  v[feature_index(ObjectFeature::planarity)] = planarity;
+  v[feature_index(ObjectFeature::scattering)] = scattering;
+  v[feature_index(ObjectFeature::verticality)] = verticality;
+  v[feature_index(ObjectFeature::normal_z)] = normal_z;
   return v;
 }
 
@@ -103,7 +115,7 @@ Result<ObjectFeatures> ObjectFeatureExtractor::compute(const ObjectFeatureInput&
 
   // Pass 1: means, heights, histogram, kinds, colour.
   ObjectFeatures out;
-  double sx = 0.0, sy = 0.0, si = 0.0, sr = 0.0;
+  double sx = 0.0, sy = 0.0, sz = 0.0, si = 0.0, sr = 0.0;
   float top = -std::numeric_limits<float>::infinity(), bottom = std::numeric_limits<float>::infinity();
   std::array<std::uint32_t, kIntensityBins> bins{};
   float imin = std::numeric_limits<float>::infinity(), imax = -imin;
@@ -114,6 +126,7 @@ Result<ObjectFeatures> ObjectFeatureExtractor::compute(const ObjectFeatureInput&
     const float x = c.x_m[i], y = c.y_m[i], z = c.z_m[i];
     sx += double{x};
     sy += double{y};
+    sz += double{z};
     si += double{c.intensity[i]};
     sr += double{c.range_m[i]};
     const float h = in.ground != nullptr ? in.ground->height_m(x, y, z) : z;
@@ -145,16 +158,36 @@ Result<ObjectFeatures> ObjectFeatureExtractor::compute(const ObjectFeatureInput&
     }
   }
   const auto count = static_cast<double>(in.members.size());
-  const double mx = sx / count, my = sy / count, mi = si / count;
+  const double mx = sx / count, my = sy / count, mz = sz / count, mi = si / count;
 
-  // Pass 2: the x-y covariance and the intensity's spread, about the means.
-  double cxx = 0.0, cxy = 0.0, cyy = 0.0, vi = 0.0;
+  // Pass 2: the covariance and the intensity's spread, about the means.
+  double cxx = 0.0, cxy = 0.0, cyy = 0.0, cxz = 0.0, cyz = 0.0, czz = 0.0, vi = 0.0;
   for (const std::uint32_t i : in.members) {
-    const double dx = double{c.x_m[i]} - mx, dy = double{c.y_m[i]} - my, di = double{c.intensity[i]} - mi;
+    const double dx = double{c.x_m[i]} - mx, dy = double{c.y_m[i]} - my, dz = double{c.z_m[i]} - mz,
+                 di = double{c.intensity[i]} - mi;
     cxx += dx * dx;
     cxy += dx * dy;
     cyy += dy * dy;
+    cxz += dx * dz;
+    cyz += dy * dz;
+    czz += dz * dz;
     vi += di * di;
+  }
+  {
+    // The 3-D shape: Eigen's closed-form 3x3 solver (fixed size, no allocation).
+    Eigen::Matrix3d cov;
+    cov << cxx, cxy, cxz, cxy, cyy, cyz, cxz, cyz, czz;
+    cov /= count;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(cov);
+    const Eigen::Vector3d l = es.eigenvalues();  // ascending
+    if (es.info() == Eigen::Success && l(2) > 1e-12) {
+      out.linearity = static_cast<float>((l(2) - l(1)) / l(2));
+      out.planarity = static_cast<float>((l(1) - std::max(l(0), 0.0)) / l(2));
+      out.scattering = static_cast<float>(std::max(l(0), 0.0) / l(2));
+      out.verticality = static_cast<float>(std::fabs(es.eigenvectors()(2, 2)));
+      out.normal_z = static_cast<float>(std::fabs(es.eigenvectors()(2, 0)));
+    }
   }
   double yaw = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
 

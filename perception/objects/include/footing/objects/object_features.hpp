@@ -64,8 +64,16 @@ enum class ObjectFeature : std::uint8_t {
   red,                           // mean camera colour of the members with a pixel, 0..255; NaN
   green,                         //   without an image or when no member has a pixel
   blue,
+  // The 3-D spread of the members (eigenvalues l1 >= l2 >= l3 of their covariance, e1 and
+  // e3 the first and last axes): what the x-y box and the height do not say about shape.
+  // All 0 for members at one point.
+  linearity,    // (l1 - l2) / l1: 1 for a line of points (a post seen edge-on), 0 for a ball
+  planarity,    // (l2 - l3) / l1: 1 for a plane (a wall, a seat), 0 for a line or a ball
+  scattering,   // l3 / l1: 1 for a ball of points (a bush), 0 for a line or a plane
+  verticality,  // abs(e1.z): 1 when the main axis stands upright (post, trunk), 0 lying
+  normal_z,     // abs(e3.z): 1 for a horizontal plane (a seat, a rock's top), 0 for an upright one
 };
-inline constexpr std::size_t kObjectFeatureCount = static_cast<std::size_t>(ObjectFeature::blue) + 1U;
+inline constexpr std::size_t kObjectFeatureCount = static_cast<std::size_t>(ObjectFeature::normal_z) + 1U;
 
 [[nodiscard]] constexpr std::size_t feature_index(ObjectFeature f) noexcept {
   return static_cast<std::size_t>(f);
@@ -93,6 +101,7 @@ struct ObjectFeatures {
   float range_m = 0.0F;
   float soft_share = 0.0F;                      // NaN: no kinds
   float red = 0.0F, green = 0.0F, blue = 0.0F;  // NaN: no colour
+  float linearity = 0.0F, planarity = 0.0F, scattering = 0.0F, verticality = 0.0F, normal_z = 0.0F;
 
   // The values in ObjectFeature's order.
   [[nodiscard]] std::array<float, kObjectFeatureCount> vector() const noexcept;
