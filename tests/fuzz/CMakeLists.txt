@@ -59,13 +59,13 @@ footing_add_fuzzer(scene
   SEEDS ${here}/seeds/scene DICT ${here}/dicts/scene.dict MAX_LEN 8192)
 
 footing_add_fuzzer(model_codec
-  SOURCES ${here}/fuzz_model_codec.cpp ${src}/perception/intensity/src/model_codec.cpp
+  SOURCES ${here}/fuzz_model_codec.cpp ${src}/perception/intensity/src/model_codec.cpp ${src}/perception/core/src/framed_file.cpp
     ${src}/perception/intensity/src/distribution.cpp ${src}/perception/intensity/src/model_check.cpp
   INCLUDES ${src}/perception/intensity/include ${core_inc}
   SEEDS ${here}/seeds/model_codec MAX_LEN 16384)
 
 footing_add_fuzzer(forest_codec
-  SOURCES ${here}/fuzz_forest_codec.cpp ${src}/perception/objects/src/random_forest_codec.cpp
+  SOURCES ${here}/fuzz_forest_codec.cpp ${src}/perception/objects/src/random_forest_codec.cpp ${src}/perception/core/src/framed_file.cpp
     ${src}/perception/objects/src/random_forest.cpp
   INCLUDES ${src}/perception/objects/include ${core_inc}
   SEEDS ${here}/seeds/forest_codec MAX_LEN 16384)

@@ -3,6 +3,7 @@
 // alignment needed), so the file is the same on every target whatever its own byte order.
 #include "footing/intensity/model_codec.hpp"
 
+#include "footing/core/framed_file.hpp"
 #include "footing/intensity/model_check.hpp"
 
 #include <bit>
@@ -15,23 +16,14 @@
 namespace footing::intensity {
 namespace {
 
-constexpr std::uint8_t kMagic[4] = {'F', 'T', 'I', 'M'};
-constexpr std::size_t kHeaderBytes = 16;  // magic, version, payload size, crc32
+constexpr FileFrame kFrame{{'F', 'T', 'I', 'M'}, kModelFormatVersion, "an intensity model"};  // framed_file.hpp
 constexpr std::size_t kBinRecordBytes = 52;
 
-using le_bytes::crc32;
 using le_bytes::Reader;
 using le_bytes::Writer;
 
 std::unexpected<DetailedError> refuse(Error code, std::string message) {
   return fail(code, std::move(message));
-}
-
-std::string hex(std::uint32_t v) {
-  static constexpr char kDigits[] = "0123456789abcdef";
-  std::string s = "0x";
-  for (int i = 7; i >= 0; --i) s.push_back(kDigits[(v >> (4 * i)) & 0xFU]);
-  return s;
 }
 
 }  // namespace
@@ -64,39 +56,13 @@ std::vector<std::uint8_t> encode_model(const IntensityModel& model) {
       w.f64(b.ks);
     }
   }
-  std::vector<std::uint8_t> out;
-  out.reserve(kHeaderBytes + payload.size());
-  Writer h(out);
-  for (const std::uint8_t c : kMagic) h.u8(c);
-  h.u32(kModelFormatVersion);
-  h.u32(static_cast<std::uint32_t>(payload.size()));
-  h.u32(crc32(payload));
-  out.insert(out.end(), payload.begin(), payload.end());
-  return out;
+  return frame_file(kFrame, payload);
 }
 
 Detailed<IntensityModel> decode_model(std::span<const std::uint8_t> bytes) {
-  if (bytes.size() < kHeaderBytes) {
-    return refuse(Error::truncated, "file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
-  }
-  if (std::memcmp(bytes.data(), kMagic, 4) != 0) return refuse(Error::parse_error, "not an intensity model (magic is not FTIM)");
-  Reader h(bytes.subspan(4, kHeaderBytes - 4));
-  const std::uint32_t version = h.u32();
-  const std::uint32_t payload_bytes = h.u32();
-  const std::uint32_t stored_crc = h.u32();
-  if (version != kModelFormatVersion) {
-    return refuse(Error::version_mismatch, "format version " + std::to_string(version) + ", this build reads version " +
-                                               std::to_string(kModelFormatVersion));
-  }
-  const std::size_t have = bytes.size() - kHeaderBytes;
-  if (have < payload_bytes) {
-    return refuse(Error::truncated, "header promises " + std::to_string(payload_bytes) + " payload bytes, file has " +
-                                        std::to_string(have));
-  }
-  if (have > payload_bytes) return refuse(Error::parse_error, std::to_string(have - payload_bytes) + " trailing bytes after the payload");
-  const auto payload = bytes.subspan(kHeaderBytes);
-  const std::uint32_t crc = crc32(payload);
-  if (crc != stored_crc) return refuse(Error::checksum_mismatch, "crc mismatch: stored " + hex(stored_crc) + ", computed " + hex(crc));
+  auto framed = unframe_file(kFrame, bytes);
+  if (!framed) return std::unexpected(framed.error());
+  const auto payload = *framed;
 
   Reader r(payload);
   IntensityModel model;

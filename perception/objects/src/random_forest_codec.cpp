@@ -6,27 +6,19 @@
 #include <cmath>
 #include <cstring>
 
+#include "footing/core/framed_file.hpp"
 #include "footing/core/le_bytes.hpp"
 #include "footing/objects/random_forest.hpp"
 
 namespace footing::objects {
 namespace {
 
-constexpr std::uint8_t kMagic[4] = {'F', 'T', 'R', 'F'};
-constexpr std::size_t kHeaderBytes = 16;  // magic, version, payload size, crc32
+constexpr FileFrame kFrame{{'F', 'T', 'R', 'F'}, kForestFormatVersion, "an object forest"};  // framed_file.hpp
 constexpr std::size_t kNodeBytes = 14;    // u16 feature, f32 threshold, u32 left, u32 right
 constexpr double kLeafSumTolerance = 1e-4;
 
-using le_bytes::crc32;
 using le_bytes::Reader;
 using le_bytes::Writer;
-
-std::string hex(std::uint32_t v) {
-  static constexpr char kDigits[] = "0123456789abcdef";
-  std::string s = "0x";
-  for (int i = 7; i >= 0; --i) s.push_back(kDigits[(v >> (4 * i)) & 0xFU]);
-  return s;
-}
 
 std::unexpected<DetailedError> invalid(std::string message) {
   return fail(Error::invalid_argument, std::move(message));
@@ -177,46 +169,13 @@ std::vector<std::uint8_t> encode_forest_model(const ForestModel& m) {
     }
     for (const float p : t.leaf_probability) w.u32(std::bit_cast<std::uint32_t>(p));
   }
-  std::vector<std::uint8_t> out;
-  out.reserve(kHeaderBytes + payload.size());
-  Writer h(out);
-  for (const std::uint8_t c : kMagic) h.u8(c);
-  h.u32(kForestFormatVersion);
-  h.u32(static_cast<std::uint32_t>(payload.size()));
-  h.u32(crc32(payload));
-  out.insert(out.end(), payload.begin(), payload.end());
-  return out;
+  return frame_file(kFrame, payload);
 }
 
 Detailed<ForestModel> decode_forest_model(std::span<const std::uint8_t> bytes) {
-  if (bytes.size() < kHeaderBytes) {
-    return fail(Error::truncated,
-                "file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
-  }
-  if (std::memcmp(bytes.data(), kMagic, 4) != 0)
-    return fail(Error::parse_error, "not an object forest (magic is not FTRF)");
-  Reader h(bytes.subspan(4, kHeaderBytes - 4));
-  const std::uint32_t version = h.u32();
-  const std::uint32_t payload_bytes = h.u32();
-  const std::uint32_t stored_crc = h.u32();
-  if (version != kForestFormatVersion) {
-    return fail(Error::version_mismatch, "format version " + std::to_string(version) +
-                                             ", this build reads version " +
-                                             std::to_string(kForestFormatVersion));
-  }
-  const std::size_t have = bytes.size() - kHeaderBytes;
-  if (have < payload_bytes) {
-    return fail(Error::truncated, "header promises " + std::to_string(payload_bytes) +
-                                      " payload bytes, file has " + std::to_string(have));
-  }
-  if (have > payload_bytes)
-    return fail(Error::parse_error,
-                std::to_string(have - payload_bytes) + " trailing bytes after the payload");
-  const auto payload = bytes.subspan(kHeaderBytes);
-  const std::uint32_t crc = crc32(payload);
-  if (crc != stored_crc)
-    return fail(Error::checksum_mismatch,
-                "crc mismatch: stored " + hex(stored_crc) + ", computed " + hex(crc));
+  auto framed = unframe_file(kFrame, bytes);
+  if (!framed) return std::unexpected(framed.error());
+  const auto payload = *framed;
 
   Reader r(payload);
   ForestModel m;
