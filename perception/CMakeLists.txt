@@ -3,7 +3,7 @@
 add_subdirectory(core)
 
 set(parts "")
-foreach(part geometry tilt intensity segmentation pipeline mapping obstacles objects)
+foreach(part geometry tilt intensity segmentation pipeline mapping obstacles objects localisation)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
     list(APPEND parts footing::perception_${part})
