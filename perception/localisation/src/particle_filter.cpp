@@ -29,20 +29,16 @@ bool finite_nonneg(float v) {
   return std::isfinite(v) && v >= 0.0F;
 }
 
-// The combined weight of (6.8)-(6.10) from the two sums; one term alone when the other has
-// no cells (its mean is undefined), nullopt-like -1 when neither has.
+// The combined weight of (6.8)-(6.10) from the two sums. A term without cells (its mean
+// is undefined) is left out and the other's factor renormalised: w = w_terrain alone when
+// nothing occupied was seen (for 0 < kappa), nothing (-1: no information) when the only
+// term with cells has factor 0, so kappa 0 and 1 use one term and only that one.
 float combine(float kappa, float terrain_sum, std::size_t n_terrain, float height_sum, std::size_t n_occupied,
               WeightTerms* terms) noexcept {
   const float wt = n_terrain > 0 ? terrain_sum / float(n_terrain) : 0.0F;
   const float wh = n_occupied > 0 ? height_sum / float(n_occupied) : 0.0F;
-  float w = -1.0F;
-  if (n_terrain > 0 && n_occupied > 0) {
-    w = kappa * wt + (1.0F - kappa) * wh;
-  } else if (n_terrain > 0) {
-    w = wt;
-  } else if (n_occupied > 0) {
-    w = wh;
-  }
+  const float at = n_terrain > 0 ? kappa : 0.0F, ah = n_occupied > 0 ? 1.0F - kappa : 0.0F;
+  const float w = at + ah > 0.0F ? (at * wt + ah * wh) / (at + ah) : -1.0F;
   if (terms != nullptr) *terms = WeightTerms{wt, wh, w, std::uint32_t(n_terrain), std::uint32_t(n_occupied)};
   return w;
 }
@@ -224,7 +220,8 @@ Status ParticleFilter::update(std::span<const ObservedCell> cells) noexcept {
     return fail(Error::capacity_exceeded);
   }
   intake(cells);
-  if (n_terrain_ == 0 && n_occupied_ == 0) {
+  // The terms this observation can use (combine()): none, and it says nothing.
+  if ((n_terrain_ == 0 || config_.kappa == 0.0F) && (n_occupied_ == 0 || config_.kappa == 1.0F)) {
     ++counts_.no_information;
     return ok();
   }

@@ -94,7 +94,10 @@ struct ParticleFilterConfig {
 struct WeightTerms {
   float terrain = 0.0F;  // w_terrain (6.8): mean over labelled cells of sum_c q_j(c) p_map(c)
   float height = 0.0F;   // w_height (6.10): share of occupied cells whose map cell is occupied
-  float weight = 0.0F;   // kappa w_terrain + (1 - kappa) w_height (one term when the other has no cells)
+  // kappa w_terrain + (1 - kappa) w_height; a term without cells is left out and the
+  // other's factor renormalised (w_terrain alone when nothing occupied was seen, for kappa
+  // > 0); -1 when no term with a non-zero factor has cells (the observation says nothing).
+  float weight = 0.0F;
   std::uint32_t terrain_cells = 0, occupied_cells = 0;
 };
 

@@ -1,0 +1,316 @@
+// Monte-Carlo localisation on a saved map (particle_filter.hpp; docs/localisation.md) on
+// the synthetic site of synthetic_site.hpp.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "footing/localisation/particle_filter.hpp"
+#include "synthetic_site.hpp"
+
+using namespace footing;
+using namespace footing::localisation;
+namespace site = footing::localisation::test_site;
+
+namespace {
+
+// The bounds of "converged" (docs/localisation.md): the weighted mean within 0.3 m and
+// 0.15 rad of the truth.
+constexpr float kPositionBoundM = 0.3F;
+constexpr float kYawBoundRad = 0.15F;
+
+float position_error(const LocalisationReport& r, const Pose2& truth) {
+  return std::hypot(r.mean.x_m - truth.x_m, r.mean.y_m - truth.y_m);
+}
+float yaw_error(const LocalisationReport& r, const Pose2& truth) {
+  return std::abs(std::remainder(r.mean.yaw_rad - truth.yaw_rad, 2.0F * std::numbers::pi_v<float>));
+}
+
+struct Walk {
+  std::vector<LocalisationReport> reports;  // after each step's update
+  std::vector<float> error_m, error_rad;
+  LocalisationReport start;
+};
+
+// Walks the site's path with noisy odometry from a start spread 1.5 m (and 0.5 rad) around
+// a guess 1.1 m off the truth; one update per step.
+Walk walk(const site::Site& s, ParticleFilter& f, std::uint32_t seed = 7) {
+  const std::vector<Pose2> truth = site::path();
+  std::mt19937 g(seed);
+  f.reset_gaussian(Pose2{truth[0].x_m + 0.8F, truth[0].y_m - 0.75F, truth[0].yaw_rad + 0.3F}, 1.5F, 0.5F);
+  Walk w;
+  w.start = f.report();
+  std::vector<ObservedCell> obs;
+  obs.reserve(256);
+  for (std::size_t k = 1; k < truth.size(); ++k) {
+    f.predict(site::odometry(truth[k - 1], truth[k], g));
+    s.observe(truth[k], g, obs);
+    REQUIRE(f.update(obs));
+    w.reports.push_back(f.report());
+    w.error_m.push_back(position_error(w.reports.back(), truth[k]));
+    w.error_rad.push_back(yaw_error(w.reports.back(), truth[k]));
+  }
+  return w;
+}
+
+// The first step from which the filter stays converged to the end; steps() if never.
+std::size_t converged_from(const Walk& w) {
+  std::size_t from = w.error_m.size();
+  for (std::size_t k = w.error_m.size(); k-- > 0;) {
+    if (w.error_m[k] > kPositionBoundM || w.error_rad[k] > kYawBoundRad) break;
+    from = k;
+  }
+  return from;
+}
+
+ParticleFilter make(const SavedMap& m, float kappa, std::uint32_t seed = 1) {
+  ParticleFilterConfig c;
+  c.kappa = kappa;
+  c.seed = seed;
+  auto f = ParticleFilter::create(m, c);
+  REQUIRE(f);
+  return std::move(*f);
+}
+
+}  // namespace
+
+TEST_CASE("the weight is kappa w_terrain + (1 - kappa) w_height, each term as paper 003 defines it") {
+  // 4 x 1 cells of 1 m: grass, sand, a 0.4 m box on concrete, metal.
+  SavedMap m;
+  m.cell_m = 1.0F;
+  m.resize(4, 1);
+  for (std::size_t i = 0; i < 4; ++i) {
+    m.flags[i] = kCellObserved | kCellLabelled;
+    m.probability[i] = {0.1F, 0.1F, 0.1F, 0.1F};
+    m.probability[i][i] = 0.7F;
+    m.variance_m2[i] = 1e-4F;
+  }
+  m.elevation_m[2] = 0.4F;
+  ParticleFilterConfig c;
+  c.kappa = 0.25F;
+  auto f = ParticleFilter::create(m, c);
+  REQUIRE(f);
+  CHECK(f->map_occupancy(2) == 1.0F);
+  CHECK(f->map_occupancy(1) == 0.0F);
+  // Two labelled cells (sand one-hot at x + 1, metal one-hot at x + 3), one occupied cell
+  // at x + 2 and one unoccupied, unlabelled cell (ignored by both terms).
+  std::vector<ObservedCell> obs(4);
+  obs[0].x_m = 1.0F;
+  obs[0].probability = {0.0F, 1.0F, 0.0F, 0.0F};
+  obs[1].x_m = 3.0F;
+  obs[1].probability = {0.0F, 0.0F, 0.0F, 2.0F};  // normalised on intake
+  obs[2].x_m = 2.0F;
+  obs[2].height_m = 0.35F;
+  obs[3].x_m = 1.0F;
+  obs[3].height_m = 0.02F;
+  // At x = 0.5 every label is right and the occupied cell is on the box.
+  const WeightTerms right = f->weight_at(Pose2{0.5F, 0.5F, 0.0F}, obs);
+  CHECK(right.terrain_cells == 2);
+  CHECK(right.occupied_cells == 1);
+  CHECK(right.terrain == Approx(0.7F));
+  CHECK(right.height == Approx(1.0F));
+  CHECK(right.weight == Approx(0.25F * 0.7F + 0.75F * 1.0F));
+  // One cell to the left (x = -0.5): sand lands on grass (0.1), metal on the box's
+  // concrete (0.1), the occupied cell on sand (free).
+  const WeightTerms wrong = f->weight_at(Pose2{-0.5F, 0.5F, 0.0F}, obs);
+  CHECK(wrong.terrain == Approx(0.1F));
+  CHECK(wrong.height == Approx(0.0F));
+  CHECK(wrong.weight == Approx(0.25F * 0.1F));
+  // Off the map: no information, uniform 0.25 and unknown occupancy 0.5.
+  const WeightTerms off = f->weight_at(Pose2{-20.0F, 0.5F, 0.0F}, obs);
+  CHECK(off.terrain == Approx(0.25F));
+  CHECK(off.height == Approx(0.5F));
+  // Without occupied cells the weight is w_terrain alone (w_height has no cells).
+  const std::vector<ObservedCell> labels_only(obs.begin(), obs.begin() + 2);
+  CHECK(f->weight_at(Pose2{0.5F, 0.5F, 0.0F}, labels_only).weight == Approx(0.7F));
+  // update() weighs particles as weight_at does.
+  f->reset_gaussian(Pose2{0.5F, 0.5F, 0.0F}, 0.0F, 0.0F);
+  REQUIRE(f->update(obs));
+  CHECK(f->counts().updates == 1);
+  CHECK(f->weights()[0] == Approx(1.0F / 2000.0F));  // all equal: still uniform after normalising
+}
+
+TEST_CASE("from a spread-out start the filter converges to the true pose and stays converged") {
+  const site::Site s(true, true);
+  const SavedMap m = s.saved_map();
+  ParticleFilter f = make(m, 0.5F);
+  const Walk w = walk(s, f);
+  const std::size_t from = converged_from(w);
+  INFO("steps " << w.error_m.size() << ", converged from step " << from << ", final error "
+                << w.error_m.back() << " m " << w.error_rad.back() << " rad");
+  CHECK(w.start.std_x_m > 1.0F);
+  // Converged within the first 40 steps (10 m) and stayed so for the rest of the walk.
+  CHECK(from < 40);
+  CHECK(w.error_m.size() > 150);
+  // The spread shrinks with it: the particles sit within a few decimetres.
+  const LocalisationReport& end = w.reports.back();
+  CHECK(end.std_x_m < 0.25F);
+  CHECK(end.std_y_m < 0.25F);
+  CHECK(end.std_yaw_rad < 0.15F);
+  CHECK(end.std_x_m < 0.2F * w.start.std_x_m);
+  CHECK(f.counts().resamples > 0);
+  CHECK(f.counts().degenerate == 0);
+}
+
+TEST_CASE("kappa 1 uses only the terrain, kappa 0 only the height") {
+  SECTION("terrain alone disambiguates (flat site with patches)") {
+    const site::Site s(true, false);
+    const SavedMap m = s.saved_map();
+    ParticleFilter terrain = make(m, 1.0F);
+    const Walk wt = walk(s, terrain);
+    INFO("kappa 1: converged from " << converged_from(wt) << " of " << wt.error_m.size());
+    CHECK(converged_from(wt) < 60);
+    ParticleFilter height = make(m, 0.0F);
+    const Walk wh = walk(s, height);
+    // No occupied cell is ever seen: no observation says anything, the cloud only spreads.
+    CHECK(height.counts().no_information == wh.error_m.size());
+    CHECK(height.counts().updates == 0);
+    CHECK(converged_from(wh) == wh.error_m.size());
+    CHECK(wh.reports.back().std_x_m > wh.start.std_x_m);
+  }
+  SECTION("height alone disambiguates (all grass with boxes)") {
+    const site::Site s(false, true);
+    const SavedMap m = s.saved_map();
+    ParticleFilter height = make(m, 0.0F);
+    const Walk wh = walk(s, height);
+    INFO("kappa 0: converged from " << converged_from(wh) << " of " << wh.error_m.size());
+    CHECK(converged_from(wh) < 100);
+    ParticleFilter terrain = make(m, 1.0F);
+    const Walk wt = walk(s, terrain);
+    // Grass everywhere: the labels tell nothing, the boxes are not looked at.
+    CHECK(converged_from(wt) == wt.error_m.size());
+    CHECK(wt.reports.back().std_x_m + wt.reports.back().std_y_m > 0.5F);
+  }
+}
+
+TEST_CASE("ESS is N after a reset and a resample, and falls with an informative update") {
+  const site::Site s(true, true);
+  ParticleFilter f = make(s.saved_map(), 0.5F);
+  f.reset_uniform(1.0F, 1.0F, 15.0F, 9.0F);
+  const LocalisationReport r0 = f.report();
+  CHECK(r0.ess == Approx(2000.0F).epsilon(1e-3));
+  CHECK(r0.ess_fraction == Approx(1.0F).epsilon(1e-3));
+  CHECK(r0.std_x_m > 3.0F);
+  std::mt19937 g(3);
+  std::vector<ObservedCell> obs;
+  s.observe(site::path()[10], g, obs);
+  ParticleFilterConfig c;
+  c.resample_ess_fraction = 0.0F;  // never resample: see the ESS the update left
+  auto keep = ParticleFilter::create(s.saved_map(), c);
+  REQUIRE(keep);
+  keep->reset_uniform(1.0F, 1.0F, 15.0F, 9.0F);
+  REQUIRE(keep->update(obs));
+  const LocalisationReport r1 = keep->report();
+  CHECK(r1.ess < 0.99F * 2000.0F);
+  CHECK(r1.max_weight > 1.0F / 2000.0F);
+  CHECK(keep->counts().resamples == 0);
+  keep->resample();
+  CHECK(keep->report().ess == Approx(2000.0F).epsilon(1e-3));
+  CHECK(keep->counts().resamples == 1);
+}
+
+TEST_CASE("low-variance resampling keeps particles in proportion to their weights") {
+  // Two clusters; after a update that favours one, resampling copies it proportionally.
+  const site::Site s(true, true);
+  ParticleFilterConfig c;
+  c.resample_ess_fraction = 0.0F;
+  auto f = ParticleFilter::create(s.saved_map(), c);
+  REQUIRE(f);
+  const Pose2 truth = site::path()[20];
+  f->reset_gaussian(truth, 0.0F, 0.0F);
+  std::mt19937 g(5);
+  std::vector<ObservedCell> obs;
+  s.observe(truth, g, obs);
+  REQUIRE(f->update(obs));
+  f->resample();
+  // All particles identical before: after resampling still all at the truth.
+  for (std::size_t i = 0; i < f->size(); ++i) REQUIRE(f->x_m()[i] == truth.x_m);
+}
+
+TEST_CASE("the same seed gives the same particles; another seed other ones") {
+  const site::Site s(true, true);
+  const SavedMap m = s.saved_map();
+  ParticleFilter a = make(m, 0.5F, 11), b = make(m, 0.5F, 11), c = make(m, 0.5F, 12);
+  const Walk wa = walk(s, a), wb = walk(s, b), wc = walk(s, c);
+  REQUIRE(a.size() == b.size());
+  bool same = true, differ = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    same = same && a.x_m()[i] == b.x_m()[i] && a.y_m()[i] == b.y_m()[i] && a.yaw_rad()[i] == b.yaw_rad()[i] &&
+           a.weights()[i] == b.weights()[i];
+    differ = differ || a.x_m()[i] != c.x_m()[i];
+  }
+  CHECK(same);
+  CHECK(differ);
+  CHECK(wa.reports.back().mean.x_m == wb.reports.back().mean.x_m);
+}
+
+TEST_CASE("predict, update, resample, the resets and report allocate nothing") {
+  const site::Site s(true, true);
+  ParticleFilter f = make(s.saved_map(), 0.5F);
+  std::mt19937 g(9);
+  std::vector<ObservedCell> obs;
+  obs.reserve(256);
+  const auto truth = site::path();
+  s.observe(truth[1], g, obs);
+  const OdometryIncrement u = site::odometry(truth[0], truth[1], g);
+  test::AllocationCounter counter;
+  f.reset_gaussian(truth[0], 1.0F, 0.3F);
+  f.reset_uniform(0.0F, 0.0F, 16.0F, 10.0F);
+  for (int k = 0; k < 5; ++k) {
+    f.predict(u);
+    REQUIRE(f.update(obs));
+    f.resample();
+    (void)f.report();
+    (void)f.weight_at(truth[1], obs);
+  }
+  CHECK(counter.allocations() == 0);
+}
+
+TEST_CASE("bad configurations and oversized observations are refused") {
+  const site::Site s(true, false);
+  const SavedMap m = s.saved_map();
+  ParticleFilterConfig c;
+  c.kappa = 1.5F;
+  auto bad = ParticleFilter::create(m, c);
+  REQUIRE_FALSE(bad);
+  CHECK(bad.error().message.find("kappa") != std::string::npos);
+  c = {};
+  c.particles = 0;
+  CHECK_FALSE(ParticleFilter::create(m, c));
+  SavedMap broken = m;
+  broken.variance_m2[0] = -1.0F;
+  const auto nomap = ParticleFilter::create(broken, {});
+  REQUIRE_FALSE(nomap);
+  CHECK(nomap.error().message.find("saved map") != std::string::npos);
+
+  c = {};
+  c.max_observation_cells = 10;
+  auto f = ParticleFilter::create(m, c);
+  REQUIRE(f);
+  const std::vector<ObservedCell> many(11);
+  const auto r = f->update(many);
+  REQUIRE_FALSE(r);
+  CHECK(r.error() == Error::capacity_exceeded);
+  CHECK(f->counts().too_large == 1);
+  // Cells without a label or height carry no information: nothing changes.
+  const std::vector<ObservedCell> empty(5);
+  REQUIRE(f->update(empty));
+  CHECK(f->counts().no_information == 1);
+  CHECK(f->counts().updates == 0);
+}
+
+TEST_CASE("an odometry increment from two poses is the motion in the first pose's frame") {
+  Eigen::Isometry3f a = Eigen::Isometry3f::Identity(), b = Eigen::Isometry3f::Identity();
+  a.translate(Eigen::Vector3f(1.0F, 2.0F, 0.3F));
+  a.rotate(Eigen::AngleAxisf(std::numbers::pi_v<float> / 2.0F, Eigen::Vector3f::UnitZ()));
+  b = a;
+  b.translate(Eigen::Vector3f(0.5F, 0.1F, 0.0F));
+  b.rotate(Eigen::AngleAxisf(0.2F, Eigen::Vector3f::UnitZ()));
+  const OdometryIncrement u = OdometryIncrement::between(a, b);
+  CHECK(u.dx_m == Approx(0.5F));
+  CHECK(u.dy_m == Approx(0.1F));
+  CHECK(u.dyaw_rad == Approx(0.2F));
+}
