@@ -39,14 +39,16 @@ struct Patch {
 };
 
 inline const std::vector<std::array<float, 2>>& waypoints() {
-  static const std::vector<std::array<float, 2>> w = {{2.0F, 2.0F}, {14.0F, 2.0F}, {14.0F, 8.0F}, {3.0F, 8.0F},
-                                                      {3.0F, 4.5F}, {11.0F, 4.5F}};
+  static const std::vector<std::array<float, 2>> w = {{2.0F, 2.0F}, {14.0F, 2.0F}, {14.0F, 8.0F},
+                                                      {3.0F, 8.0F}, {3.0F, 4.5F},  {11.0F, 4.5F}};
   return w;
 }
 
 // A uniform float in [0, 1) from mt19937's raw output (the standard fixes mt19937's
 // sequence, not uniform_real_distribution's).
-inline float unit(std::mt19937& g) { return float(g() >> 8) * (1.0F / 16777216.0F); }
+inline float unit(std::mt19937& g) {
+  return float(g() >> 8) * (1.0F / 16777216.0F);
+}
 
 inline float distance_to_path(float x, float y) {
   float best = 1e9F;
@@ -119,16 +121,18 @@ struct Site {
     return m;
   }
 
-  // What the robot sees at a pose.
-  void observe(const Pose2& pose, std::mt19937& g, std::vector<ObservedCell>& out) const {
+  // What the robot sees at a pose: side x side cells over the same footprint (16: 0.12 m
+  // apart).
+  void observe(const Pose2& pose, std::mt19937& g, std::vector<ObservedCell>& out, int side = 16) const {
     out.clear();
     const float c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+    const float step = 1.8F / float(side - 1);
     std::normal_distribution<float> noise(0.0F, 0.01F);
-    for (int i = 0; i < 16; ++i) {
-      for (int j = 0; j < 16; ++j) {
+    for (int i = 0; i < side; ++i) {
+      for (int j = 0; j < side; ++j) {
         ObservedCell o;
-        o.x_m = 0.5F + 0.12F * float(i);
-        o.y_m = -0.9F + 0.12F * float(j);
+        o.x_m = 0.5F + step * float(i);
+        o.y_m = -0.9F + step * float(j);
         const float wx = pose.x_m + c * o.x_m - s * o.y_m, wy = pose.y_m + s * o.x_m + c * o.y_m;
         int m = material_at(wx, wy);
         if (unit(g) >= 0.9F) m = (m + 1 + int(g() % 3)) % 4;  // the classifier's error
