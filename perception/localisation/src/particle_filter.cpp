@@ -95,6 +95,7 @@ Detailed<ParticleFilter> ParticleFilter::create(const SavedMap& map, const Parti
   f.tq_.assign(4 * no, 0.0F);
   f.hx_.assign(no, 0.0F);
   f.hy_.assign(no, 0.0F);
+  f.cell_.assign(no, 0);
   f.rng_.seed(c.seed);
   return f;
 }
@@ -107,7 +108,8 @@ void ParticleFilter::build_tables(const SavedMap& map) {
   width_f_ = float(map.width);
   height_f_ = float(map.height);
   const std::size_t n = map.cells();
-  probability_.assign(4 * n, kUniformClass);
+  // One more cell at index n: where every point off the map is looked up (no information).
+  probability_.assign(4 * (n + 1), kUniformClass);
   for (std::size_t i = 0; i < n; ++i) {
     if ((map.flags[i] & kCellLabelled) != 0)
       std::copy(map.probability[i].begin(), map.probability[i].end(), &probability_[4 * i]);
@@ -139,7 +141,7 @@ void ParticleFilter::build_tables(const SavedMap& map) {
       ground[std::size_t(y) * map.width + std::size_t(x)] = m;
     }
   }
-  occupancy_.assign(n, kUnknownOccupancy);
+  occupancy_.assign(n + 1, kUnknownOccupancy);
   for (std::size_t i = 0; i < n; ++i) {
     if (usable(i)) occupancy_[i] = map.elevation_m[i] - ground[i] > config_.occupied_height_m ? 1.0F : 0.0F;
   }
@@ -232,29 +234,32 @@ Status ParticleFilter::update(std::span<const ObservedCell> cells) noexcept {
   const float wf = width_f_, hf = height_f_;
   const std::size_t w = width_;
   double total = 0.0;
+  const auto off_map = std::int32_t(w * std::size_t(hf));  // the extra cell: no information
+  std::int32_t* cell = cell_.data();
   for (std::size_t i = 0; i < size(); ++i) {
-    // The particle in cell units; each observed cell at p + R(yaw) q.
+    // The particle in cell units; each observed cell at p + R(yaw) q. Two passes per term:
+    // the cells' indices (branch-free, so the compiler vectorises it), then the lookups.
     const float px = x_m_[i] * inv_cell_ - ox, py = y_m_[i] * inv_cell_ - oy;
     const float c = std::cos(yaw_rad_[i]), s = std::sin(yaw_rad_[i]);
+    const auto index = [&](const float* qx, const float* qy, std::size_t n) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const float gx = px + c * qx[j] - s * qy[j];
+        const float gy = py + s * qx[j] + c * qy[j];
+        const bool in = gx >= 0.0F && gy >= 0.0F && gx < wf && gy < hf;
+        const std::int32_t k = std::int32_t(gy) * std::int32_t(w) + std::int32_t(gx);
+        cell[j] = in ? k : off_map;
+      }
+    };
+    index(tx_.data(), ty_.data(), n_terrain_);
     float st = 0.0F;
     for (std::size_t j = 0; j < n_terrain_; ++j) {
-      const float gx = px + c * tx_[j] - s * ty_[j];
-      const float gy = py + s * tx_[j] + c * ty_[j];
-      if (gx >= 0.0F && gy >= 0.0F && gx < wf && gy < hf) {
-        const float* p = prob + 4 * (std::size_t(gy) * w + std::size_t(gx));
-        const float* q = &tq_[4 * j];
-        st += q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3] * p[3];
-      } else {
-        st += kUniformClass;  // off the map: no information
-      }
+      const float* p = prob + 4 * std::size_t(cell[j]);
+      const float* q = &tq_[4 * j];
+      st += q[0] * p[0] + q[1] * p[1] + q[2] * p[2] + q[3] * p[3];
     }
+    index(hx_.data(), hy_.data(), n_occupied_);
     float sh = 0.0F;
-    for (std::size_t j = 0; j < n_occupied_; ++j) {
-      const float gx = px + c * hx_[j] - s * hy_[j];
-      const float gy = py + s * hx_[j] + c * hy_[j];
-      sh += (gx >= 0.0F && gy >= 0.0F && gx < wf && gy < hf) ? occ[std::size_t(gy) * w + std::size_t(gx)]
-                                                             : kUnknownOccupancy;
-    }
+    for (std::size_t j = 0; j < n_occupied_; ++j) sh += occ[cell[j]];
     const float wgt = combine(config_.kappa, st, n_terrain_, sh, n_occupied_, nullptr);
     weight_[i] *= wgt;
     total += double(weight_[i]);

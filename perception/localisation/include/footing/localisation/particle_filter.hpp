@@ -169,8 +169,9 @@ class ParticleFilter {
   float origin_x_m_ = 0.0F, origin_y_m_ = 0.0F, inv_cell_ = 1.0F;
   float width_f_ = 0.0F, height_f_ = 0.0F;
   std::uint32_t width_ = 0;
-  std::vector<float> probability_;  // 4 per cell; unlabelled cells 0.25 each (no information)
-  std::vector<float> occupancy_;    // per cell: 1, 0 or 0.5
+  std::vector<float>
+      probability_;  // 4 per cell (+ one off-map cell); unlabelled cells 0.25 each (no information)
+  std::vector<float> occupancy_;  // per cell (+ one off-map cell): 1, 0 or 0.5
 
   std::vector<float> x_m_, y_m_, yaw_rad_, weight_;
   std::vector<float> next_x_m_, next_y_m_, next_yaw_rad_;  // resampling's second buffer
@@ -179,6 +180,7 @@ class ParticleFilter {
   std::vector<float> tx_, ty_, tq_;  // labelled cells; tq_ 4 per cell
   std::vector<float> hx_, hy_;       // occupied cells
   std::size_t n_terrain_ = 0, n_occupied_ = 0;
+  std::vector<std::int32_t> cell_;  // scratch: the map cell of each observed cell for one particle
 
   boost::random::mt19937 rng_;
   ParticleFilterCounts counts_;
