@@ -2,6 +2,7 @@
 // the synthetic site of synthetic_site.hpp.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -37,10 +38,15 @@ struct Walk {
 
 // Walks the site's path with noisy odometry from a start spread 1.5 m (and 0.5 rad) around
 // a guess 1.1 m off the truth; one update per step.
-Walk walk(const site::Site& s, ParticleFilter& f, std::uint32_t seed = 7) {
+// With global, the start is uniform over the whole site, any yaw (global localisation).
+Walk walk(const site::Site& s, ParticleFilter& f, std::uint32_t seed = 7, bool global = false) {
   const std::vector<Pose2> truth = site::path();
   std::mt19937 g(seed);
-  f.reset_gaussian(Pose2{truth[0].x_m + 0.8F, truth[0].y_m - 0.75F, truth[0].yaw_rad + 0.3F}, 1.5F, 0.5F);
+  if (global) {
+    f.reset_uniform(0.0F, 0.0F, site::kWidthM, site::kHeightM);
+  } else {
+    f.reset_gaussian(Pose2{truth[0].x_m + 0.8F, truth[0].y_m - 0.75F, truth[0].yaw_rad + 0.3F}, 1.5F, 0.5F);
+  }
   Walk w;
   w.start = f.report();
   std::vector<ObservedCell> obs;
@@ -139,8 +145,16 @@ TEST_CASE("from a spread-out start the filter converges to the true pose and sta
   ParticleFilter f = make(m, 0.5F);
   const Walk w = walk(s, f);
   const std::size_t from = converged_from(w);
-  INFO("steps " << w.error_m.size() << ", converged from step " << from << ", final error "
-                << w.error_m.back() << " m " << w.error_rad.back() << " rad");
+  float worst_m = 0.0F, worst_rad = 0.0F;
+  for (std::size_t k = from; k < w.error_m.size(); ++k) {
+    worst_m = std::max(worst_m, w.error_m[k]);
+    worst_rad = std::max(worst_rad, w.error_rad[k]);
+  }
+  INFO("steps " << w.error_m.size() << ", converged from step " << from << ", worst error after " << worst_m
+                << " m " << worst_rad << " rad, final error " << w.error_m.back() << " m "
+                << w.error_rad.back() << " rad, final spread " << w.reports.back().std_x_m << " "
+                << w.reports.back().std_y_m << " m " << w.reports.back().std_yaw_rad << " rad, ess "
+                << w.reports.back().ess << ", resamples " << f.counts().resamples);
   CHECK(w.start.std_x_m > 1.0F);
   // Converged within the first 40 steps (10 m) and stayed so for the rest of the walk.
   CHECK(from < 40);
@@ -313,4 +327,28 @@ TEST_CASE("an odometry increment from two poses is the motion in the first pose'
   CHECK(u.dx_m == Approx(0.5F));
   CHECK(u.dy_m == Approx(0.1F));
   CHECK(u.dyaw_rad == Approx(0.2F));
+}
+
+TEST_CASE("convergence over 20 seeds of odometry, classifier noise and particles", "[.][robustness]") {
+  const site::Site s(true, true);
+  const SavedMap m = s.saved_map();
+  int converged = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    ParticleFilter f = make(m, 0.5F, seed);
+    const Walk w = walk(s, f, 100 + seed);
+    const std::size_t from = converged_from(w);
+    WARN("seed " << seed << ": converged from step " << from << " of " << w.error_m.size());
+    converged += from < 40 ? 1 : 0;
+  }
+  WARN(converged << " of 20 converged within 40 steps and stayed so");
+  CHECK(converged >= 18);
+  int global = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    ParticleFilter f = make(m, 0.5F, seed);
+    const Walk w = walk(s, f, 100 + seed, true);
+    const std::size_t from = converged_from(w);
+    WARN("global, seed " << seed << ": converged from step " << from << " of " << w.error_m.size());
+    global += from < w.error_m.size() ? 1 : 0;
+  }
+  WARN(global << " of 20 global starts converged (at any step) and stayed so");
 }
