@@ -226,22 +226,39 @@ TEST_CASE("ESS is N after a reset and a resample, and falls with an informative 
   CHECK(keep->counts().resamples == 1);
 }
 
-TEST_CASE("low-variance resampling keeps particles in proportion to their weights") {
-  // Two clusters; after a update that favours one, resampling copies it proportionally.
+TEST_CASE("low-variance resampling copies each particle floor or ceil of N times its weight") {
   const site::Site s(true, true);
   ParticleFilterConfig c;
-  c.resample_ess_fraction = 0.0F;
+  c.resample_ess_fraction = 0.0F;  // resample only when asked
+  c.particles = 500;
   auto f = ParticleFilter::create(s.saved_map(), c);
   REQUIRE(f);
   const Pose2 truth = site::path()[20];
-  f->reset_gaussian(truth, 0.0F, 0.0F);
+  f->reset_gaussian(truth, 0.5F, 0.3F);
   std::mt19937 g(5);
   std::vector<ObservedCell> obs;
   s.observe(truth, g, obs);
   REQUIRE(f->update(obs));
+  REQUIRE(f->update(obs));  // uneven weights
+  const std::vector<float> x(f->x_m().begin(), f->x_m().end()), y(f->y_m().begin(), f->y_m().end());
+  const std::vector<float> w(f->weights().begin(), f->weights().end());
   f->resample();
-  // All particles identical before: after resampling still all at the truth.
-  for (std::size_t i = 0; i < f->size(); ++i) REQUIRE(f->x_m()[i] == truth.x_m);
+  const double n = double(f->size());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::size_t copies = 0;
+    for (std::size_t k = 0; k < f->size(); ++k)
+      copies += f->x_m()[k] == x[i] && f->y_m()[k] == y[i] ? 1U : 0U;
+    // Systematic resampling's property: floor(N w) or ceil(N w) copies (1e-3 for rounding).
+    const double expected = n * double(w[i]);
+    INFO("particle " << i << ": weight " << w[i] << ", " << copies << " copies");
+    REQUIRE(double(copies) > std::floor(expected - 1e-3) - 0.5);
+    REQUIRE(double(copies) < std::ceil(expected + 1e-3) + 0.5);
+    kept += copies > 0 ? 1U : 0U;
+  }
+  CHECK(kept < x.size());  // the update made some weights small enough to drop
+  CHECK(kept > 10);
+  for (const float v : f->weights()) REQUIRE(v == Approx(1.0F / 500.0F));
 }
 
 TEST_CASE("the same seed gives the same particles; another seed other ones") {
