@@ -105,14 +105,17 @@ void ParticleFilter::build_tables(const SavedMap& map) {
   origin_y_m_ = float(map.origin_y_m);
   inv_cell_ = 1.0F / map.cell_m;
   width_ = map.width;
+  padded_width_ = map.width + 2;
   width_f_ = float(map.width);
   height_f_ = float(map.height);
   const std::size_t n = map.cells();
-  // One more cell at index n: where every point off the map is looked up (no information).
-  probability_.assign(4 * (n + 1), kUniformClass);
+  // The tables have a border of one cell of no information all round: a point off the map
+  // is clamped onto it, so a lookup needs no branch.
+  const std::size_t padded = std::size_t(padded_width_) * (map.height + 2);
+  probability_.assign(4 * padded, kUniformClass);
   for (std::size_t i = 0; i < n; ++i) {
     if ((map.flags[i] & kCellLabelled) != 0)
-      std::copy(map.probability[i].begin(), map.probability[i].end(), &probability_[4 * i]);
+      std::copy(map.probability[i].begin(), map.probability[i].end(), &probability_[4 * table_index(i)]);
   }
   // The ground under each cell: the lowest usable elevation in a square of
   // ground_window_m, as two separable running minima (rows, then columns).
@@ -141,9 +144,10 @@ void ParticleFilter::build_tables(const SavedMap& map) {
       ground[std::size_t(y) * map.width + std::size_t(x)] = m;
     }
   }
-  occupancy_.assign(n + 1, kUnknownOccupancy);
+  occupancy_.assign(padded, kUnknownOccupancy);
   for (std::size_t i = 0; i < n; ++i) {
-    if (usable(i)) occupancy_[i] = map.elevation_m[i] - ground[i] > config_.occupied_height_m ? 1.0F : 0.0F;
+    if (usable(i))
+      occupancy_[table_index(i)] = map.elevation_m[i] - ground[i] > config_.occupied_height_m ? 1.0F : 0.0F;
   }
 }
 
@@ -230,25 +234,23 @@ Status ParticleFilter::update(std::span<const ObservedCell> cells) noexcept {
   ++counts_.updates;
   const float* prob = probability_.data();
   const float* occ = occupancy_.data();
-  const float ox = origin_x_m_ * inv_cell_, oy = origin_y_m_ * inv_cell_;
-  const float wf = width_f_, hf = height_f_;
-  const std::size_t w = width_;
+  // Cell coordinates shifted by the border's one cell.
+  const float ox = origin_x_m_ * inv_cell_ - 1.0F, oy = origin_y_m_ * inv_cell_ - 1.0F;
+  const float xmax = width_f_ + 1.0F, ymax = height_f_ + 1.0F;
+  const auto pw = std::int32_t(padded_width_);
   double total = 0.0;
-  const auto off_map = std::int32_t(w * std::size_t(hf));  // the extra cell: no information
   std::int32_t* cell = cell_.data();
   for (std::size_t i = 0; i < size(); ++i) {
     // The particle in cell units; each observed cell at p + R(yaw) q. Two passes per term:
-    // the cells' indices (branch-free, so the compiler vectorises it), then the lookups.
+    // the cells' table indices (clamped onto the border: branch-free, in Eigen's SIMD
+    // packets), then the lookups.
     const float px = x_m_[i] * inv_cell_ - ox, py = y_m_[i] * inv_cell_ - oy;
     const float c = std::cos(yaw_rad_[i]), s = std::sin(yaw_rad_[i]);
     const auto index = [&](const float* qx, const float* qy, std::size_t n) {
-      for (std::size_t j = 0; j < n; ++j) {
-        const float gx = px + c * qx[j] - s * qy[j];
-        const float gy = py + s * qx[j] + c * qy[j];
-        const bool in = gx >= 0.0F && gy >= 0.0F && gx < wf && gy < hf;
-        const std::int32_t k = std::int32_t(gy) * std::int32_t(w) + std::int32_t(gx);
-        cell[j] = in ? k : off_map;
-      }
+      const Eigen::Map<const Eigen::ArrayXf> rx(qx, Eigen::Index(n)), ry(qy, Eigen::Index(n));
+      Eigen::Map<Eigen::ArrayXi>(cell, Eigen::Index(n)) =
+          (py + s * rx + c * ry).max(0.0F).min(ymax).cast<int>() * pw +
+          (px + c * rx - s * ry).max(0.0F).min(xmax).cast<int>();
     };
     index(tx_.data(), ty_.data(), n_terrain_);
     float st = 0.0F;
@@ -340,11 +342,12 @@ WeightTerms ParticleFilter::weight_at(const Pose2& pose, std::span<const Observe
   const float c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
   float st = 0.0F, sh = 0.0F;
   std::size_t nt = 0, nh = 0;
-  const auto lookup = [&](float rx, float ry) -> std::ptrdiff_t {
-    const float gx = (pose.x_m + c * rx - s * ry - origin_x_m_) * inv_cell_;
-    const float gy = (pose.y_m + s * rx + c * ry - origin_y_m_) * inv_cell_;
-    if (!(gx >= 0.0F && gy >= 0.0F && gx < width_f_ && gy < height_f_)) return -1;
-    return std::ptrdiff_t(std::size_t(gy) * width_ + std::size_t(gx));
+  // The table index, off-map points clamped onto the border as update() does.
+  const auto lookup = [&](float rx, float ry) -> std::size_t {
+    const float gx = (pose.x_m + c * rx - s * ry - origin_x_m_) * inv_cell_ + 1.0F;
+    const float gy = (pose.y_m + s * rx + c * ry - origin_y_m_) * inv_cell_ + 1.0F;
+    return std::size_t(std::min(std::max(gy, 0.0F), height_f_ + 1.0F)) * padded_width_ +
+           std::size_t(std::min(std::max(gx, 0.0F), width_f_ + 1.0F));
   };
   for (const ObservedCell& o : cells) {
     if (!(std::isfinite(o.x_m) && std::isfinite(o.y_m))) continue;
@@ -354,19 +357,14 @@ WeightTerms ParticleFilter::weight_at(const Pose2& pose, std::span<const Observe
       good = good && std::isfinite(p) && p >= 0.0F;
       sum += p;
     }
-    const std::ptrdiff_t i = lookup(o.x_m, o.y_m);
+    const std::size_t i = lookup(o.x_m, o.y_m);
     if (good && sum > 0.0F) {
       ++nt;
-      if (i < 0) {
-        st += kUniformClass;
-      } else {
-        for (std::size_t k = 0; k < 4; ++k)
-          st += o.probability[k] / sum * probability_[4 * std::size_t(i) + k];
-      }
+      for (std::size_t k = 0; k < 4; ++k) st += o.probability[k] / sum * probability_[4 * i + k];
     }
     if (std::isfinite(o.height_m) && o.height_m > config_.occupied_height_m) {
       ++nh;
-      sh += i < 0 ? kUnknownOccupancy : occupancy_[std::size_t(i)];
+      sh += occupancy_[i];
     }
   }
   WeightTerms t;

@@ -154,7 +154,7 @@ class ParticleFilter {
   [[nodiscard]] const ParticleFilterCounts& counts() const noexcept { return counts_; }
   [[nodiscard]] const ParticleFilterConfig& config() const noexcept { return config_; }
   // The map's occupancy as the filter sees it: 1 occupied, 0 free, 0.5 unknown.
-  [[nodiscard]] float map_occupancy(std::size_t cell) const noexcept { return occupancy_[cell]; }
+  [[nodiscard]] float map_occupancy(std::size_t cell) const noexcept { return occupancy_[table_index(cell)]; }
 
  private:
   ParticleFilter() = default;
@@ -168,10 +168,15 @@ class ParticleFilter {
   // Map geometry, in cells: a map-frame point p is at cell (p - origin) * inv_cell.
   float origin_x_m_ = 0.0F, origin_y_m_ = 0.0F, inv_cell_ = 1.0F;
   float width_f_ = 0.0F, height_f_ = 0.0F;
-  std::uint32_t width_ = 0;
-  std::vector<float>
-      probability_;  // 4 per cell (+ one off-map cell); unlabelled cells 0.25 each (no information)
-  std::vector<float> occupancy_;  // per cell (+ one off-map cell): 1, 0 or 0.5
+  std::uint32_t width_ = 0, padded_width_ = 2;
+  // The table index of map cell i (the tables have a border of one cell all round).
+  [[nodiscard]] std::size_t table_index(std::size_t i) const noexcept {
+    return (i / width_ + 1) * padded_width_ + i % width_ + 1;
+  }
+  // Per cell of the map plus a border of one cell all round (table_index), where points off
+  // the map are looked up: no information.
+  std::vector<float> probability_;  // 4 per cell; unlabelled and border cells 0.25 each
+  std::vector<float> occupancy_;    // 1 occupied, 0 free, 0.5 unknown (and border)
 
   std::vector<float> x_m_, y_m_, yaw_rad_, weight_;
   std::vector<float> next_x_m_, next_y_m_, next_yaw_rad_;  // resampling's second buffer
