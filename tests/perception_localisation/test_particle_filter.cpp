@@ -10,6 +10,7 @@
 
 #include "alloc_counter.hpp"
 #include "footing/localisation/particle_filter.hpp"
+#include "footing/mapping/terrain_map.hpp"
 #include "synthetic_site.hpp"
 
 using namespace footing;
@@ -167,6 +168,61 @@ TEST_CASE("from a spread-out start the filter converges to the true pose and sta
   CHECK(end.std_x_m < 0.2F * w.start.std_x_m);
   CHECK(f.counts().resamples > 0);
   CHECK(f.counts().degenerate == 0);
+}
+
+TEST_CASE("a terrain map saved to bytes and read back localises the next run") {
+  // The first run: the site mapped by the terrain map (5 cm cells, a 16 m window), its
+  // points from above in 0.5 m blocks, each cell's material as one unit of class evidence.
+  const site::Site s(true, true);
+  mapping::TerrainMapConfig cfg;
+  cfg.cell_m = 0.05F;
+  cfg.cells = 320;
+  mapping::TerrainMap tm(cfg);
+  tm.move_to(Eigen::Vector3f(8.0F, 5.0F, 0.0F));
+  PointCloud cloud;
+  cloud.reserve(100);
+  for (int bx = 0; bx < 32; ++bx) {
+    for (int by = 0; by < 20; ++by) {
+      cloud.clear();
+      for (int i = 0; i < 10; ++i) {
+        for (int j = 0; j < 10; ++j) {
+          Point p{};
+          p.x_m = (float(bx * 10 + i) + 0.5F) * 0.05F;
+          p.y_m = (float(by * 10 + j) + 0.5F) * 0.05F;
+          p.z_m = s.elevation_at(p.x_m, p.y_m);
+          p.range_m = 0.8F;
+          REQUIRE(cloud.push_back(p));
+          std::array<float, 4> onehot{};
+          onehot[std::size_t(s.material_at(p.x_m, p.y_m))] = 1.0F;
+          tm.add_class_evidence(p.x_m, p.y_m, onehot, 1.0F, 0);
+        }
+      }
+      mapping::ScanInput in;
+      in.cloud = &cloud;
+      in.sensor_origin_robot_m = Eigen::Vector3f(0.25F + 0.5F * float(bx), 0.25F + 0.5F * float(by), 0.8F);
+      in.tilt_pivot_robot_m = in.sensor_origin_robot_m;  // the tilt's lever arm is the range
+      tm.add_scan(in);
+    }
+  }
+  const SavedMap saved = saved_map_from_terrain_map(tm, 0);
+  const auto read = decode_saved_map(encode_saved_map(saved));
+  REQUIRE(read);
+  // The second run localises on what was read.
+  ParticleFilter f = make(*read, 0.5F);
+  // Every cell of the site observed; the filter's occupied cells are exactly the boxes'.
+  std::size_t occupied = 0, observed = 0, truth = 0;
+  for (std::size_t i = 0; i < read->cells(); ++i) {
+    occupied += f.map_occupancy(i) == 1.0F ? 1U : 0U;
+    observed += (read->flags[i] & kCellObserved) != 0 ? 1U : 0U;
+  }
+  const SavedMap direct = s.saved_map();
+  for (std::size_t i = 0; i < direct.cells(); ++i) truth += direct.elevation_m[i] > 0.15F ? 1U : 0U;
+  CHECK(observed == direct.cells());
+  CHECK(truth > 1000);
+  CHECK(occupied == truth);
+  const Walk w = walk(s, f);
+  INFO("converged from step " << converged_from(w) << " of " << w.error_m.size());
+  CHECK(converged_from(w) < 40);
 }
 
 TEST_CASE("kappa 1 uses only the terrain, kappa 0 only the height") {
