@@ -12,5 +12,5 @@ footing_library(perception_localisation MODULE perception
     src/saved_map.cpp
     src/saved_map_codec.cpp
     src/particle_filter.cpp
-  PUBLIC_LIBS footing::core footing::perception_mapping footing_dep::eigen
-  PRIVATE_LIBS footing_dep::boost)
+  # Boost is public: the filter's header holds its Boost.Random generator.
+  PUBLIC_LIBS footing::core footing::perception_mapping footing_dep::eigen footing_dep::boost)
