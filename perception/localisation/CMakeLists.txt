@@ -10,6 +10,7 @@ footing_library(perception_localisation MODULE perception
   EXTERNAL footing_dep::eigen footing_dep::boost
   SOURCES
     src/saved_map.cpp
+    src/saved_map_from_terrain.cpp
     src/saved_map_codec.cpp
     src/particle_filter.cpp
   # Boost is public: the filter's header holds its Boost.Random generator.

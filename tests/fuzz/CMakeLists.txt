@@ -70,6 +70,12 @@ footing_add_fuzzer(forest_codec
   INCLUDES ${src}/perception/objects/include ${core_inc}
   SEEDS ${here}/seeds/forest_codec MAX_LEN 16384)
 
+footing_add_fuzzer(saved_map
+  SOURCES ${here}/fuzz_saved_map.cpp ${src}/perception/localisation/src/saved_map_codec.cpp
+    ${src}/perception/localisation/src/saved_map.cpp ${src}/perception/core/src/framed_file.cpp
+  INCLUDES ${src}/perception/localisation/include ${core_inc}
+  SEEDS ${here}/seeds/saved_map MAX_LEN 16384)
+
 footing_add_fuzzer(record_reader
   SOURCES ${here}/fuzz_record_reader.cpp ${src}/platform/src/record.cpp
   INCLUDES ${platform_inc} ${core_inc}

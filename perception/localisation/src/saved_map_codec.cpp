@@ -4,28 +4,20 @@
 #include <bit>
 #include <cstring>
 
+#include "footing/core/framed_file.hpp"
 #include "footing/core/le_bytes.hpp"
 #include "footing/localisation/saved_map.hpp"
 
 namespace footing::localisation {
 namespace {
 
-constexpr std::uint8_t kMagic[4] = {'F', 'T', 'L', 'M'};
-constexpr std::size_t kHeaderBytes = 16;  // magic, version, payload size, crc32
+constexpr FileFrame kFrame{{'F', 'T', 'L', 'M'}, kSavedMapFormatVersion, "a saved map"};  // framed_file.hpp
 // origin x, origin y (f64), cell size (f32), width, height (u32), note length (u16).
 constexpr std::size_t kFixedPayloadBytes = 8 + 8 + 4 + 4 + 4 + 2;
 constexpr std::size_t kCellBytes = 1 + 4 + 4 + 4 * 4;  // flags, elevation, variance, 4 probabilities
 
-using le_bytes::crc32;
 using le_bytes::Reader;
 using le_bytes::Writer;
-
-std::string hex(std::uint32_t v) {
-  static constexpr char kDigits[] = "0123456789abcdef";
-  std::string s = "0x";
-  for (int i = 7; i >= 0; --i) s.push_back(kDigits[(v >> (4 * i)) & 0xFU]);
-  return s;
-}
 
 void f32(Writer& w, float v) {
   w.u32(std::bit_cast<std::uint32_t>(v));
@@ -53,46 +45,13 @@ std::vector<std::uint8_t> encode_saved_map(const SavedMap& m) {
     f32(w, m.variance_m2[i]);
     for (const float p : m.probability[i]) f32(w, p);
   }
-  std::vector<std::uint8_t> out;
-  out.reserve(kHeaderBytes + payload.size());
-  Writer h(out);
-  for (const std::uint8_t c : kMagic) h.u8(c);
-  h.u32(kSavedMapFormatVersion);
-  h.u32(static_cast<std::uint32_t>(payload.size()));
-  h.u32(crc32(payload));
-  out.insert(out.end(), payload.begin(), payload.end());
-  return out;
+  return frame_file(kFrame, payload);
 }
 
 Detailed<SavedMap> decode_saved_map(std::span<const std::uint8_t> bytes) {
-  if (bytes.size() < kHeaderBytes) {
-    return fail(Error::truncated,
-                "file is " + std::to_string(bytes.size()) + " bytes, shorter than the 16-byte header");
-  }
-  if (std::memcmp(bytes.data(), kMagic, 4) != 0)
-    return fail(Error::parse_error, "not a saved map (magic is not FTLM)");
-  Reader h(bytes.subspan(4, kHeaderBytes - 4));
-  const std::uint32_t version = h.u32();
-  const std::uint32_t payload_bytes = h.u32();
-  const std::uint32_t stored_crc = h.u32();
-  if (version != kSavedMapFormatVersion) {
-    return fail(Error::version_mismatch, "format version " + std::to_string(version) +
-                                             ", this build reads version " +
-                                             std::to_string(kSavedMapFormatVersion));
-  }
-  const std::size_t have = bytes.size() - kHeaderBytes;
-  if (have < payload_bytes) {
-    return fail(Error::truncated, "header promises " + std::to_string(payload_bytes) +
-                                      " payload bytes, file has " + std::to_string(have));
-  }
-  if (have > payload_bytes)
-    return fail(Error::parse_error,
-                std::to_string(have - payload_bytes) + " trailing bytes after the payload");
-  const auto payload = bytes.subspan(kHeaderBytes);
-  const std::uint32_t crc = crc32(payload);
-  if (crc != stored_crc)
-    return fail(Error::checksum_mismatch,
-                "crc mismatch: stored " + hex(stored_crc) + ", computed " + hex(crc));
+  auto framed = unframe_file(kFrame, bytes);
+  if (!framed) return std::unexpected(framed.error());
+  const auto payload = *framed;
 
   Reader r(payload);
   SavedMap m;
