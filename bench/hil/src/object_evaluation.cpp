@@ -81,19 +81,22 @@ void ObjectEvaluation::evaluate_sweep(std::int64_t sweep, const PointCloud& clou
     const auto best =
         static_cast<std::size_t>(std::max_element(by_class.begin(), by_class.end()) - by_class.begin());
     const auto cls = static_cast<ObjectClass>(best);
-    // Of that class, the most frequent object index (two objects of one class can touch).
+    // Of that class, the most frequent object index (two objects of one class can touch);
+    // a cluster of ground or grass returns has no object, its purity is the class's share.
     std::int32_t obj = -1;
-    std::uint32_t obj_count = 0;
-    counts_.clear();
-    for (const std::uint32_t i : members) {
-      if (truth[i] != cls) continue;
-      const std::uint32_t n = ++counts_[object[i]];
-      if (n > obj_count || (n == obj_count && object[i] < obj)) {
-        obj_count = n;
-        obj = object[i];
+    std::uint32_t obj_count = by_class[best];
+    if (cls != ObjectClass::unknown) {
+      obj_count = 0;
+      counts_.clear();
+      for (const std::uint32_t i : members) {
+        if (truth[i] != cls) continue;
+        const std::uint32_t n = ++counts_[object[i]];
+        if (n > obj_count || (n == obj_count && object[i] < obj)) {
+          obj_count = n;
+          obj = object[i];
+        }
       }
     }
-    if (cls == ObjectClass::unknown) obj_count = by_class[0];
     m_.members += members.size();
     m_.pure_members += obj_count;
     ++m_.clusters_by_class[best];
@@ -122,7 +125,7 @@ void ObjectEvaluation::evaluate_sweep(std::int64_t sweep, const PointCloud& clou
     std::ostream& o = *out_;
     std::snprintf(buf, sizeof buf, ",%.4f",
                   static_cast<double>(obj_count) / static_cast<double>(members.size()));
-    o << scenario_ << ',' << sweep << ',' << c << ',' << (cls == ObjectClass::unknown ? -1 : obj) << buf
+    o << scenario_ << ',' << sweep << ',' << c << ',' << obj << buf
       << ',' << to_string(cls);
     for (std::size_t k = 0; k < objects::kObjectFeatureCount; ++k) {
       if (!written(static_cast<objects::ObjectFeature>(k), with_soft_share_)) continue;

@@ -61,7 +61,8 @@ ObstacleEvaluation::ObstacleEvaluation(std::string scenario, const geometry::Cam
     features_ = std::make_unique<obstacles::PointFeatures>(feature_config(sensor_origin_m));
   }
   if (object_features != nullptr && object_metrics != nullptr) {
-    objects_ = std::make_unique<ObjectEvaluation>(scenario_, object_features, m_.classified_run, *object_metrics);
+    // The soft-share column follows the model's presence, as footing-bench's preamble does.
+    objects_ = std::make_unique<ObjectEvaluation>(scenario_, object_features, model != nullptr, *object_metrics);
   }
   cloud_.reserve(kMaxPoints);
   kind_.reserve(kMaxPoints);

@@ -8,7 +8,6 @@
 
 #include <bit>
 #include <cmath>
-#include <cstring>
 #include <string_view>
 
 #include "footing/core/le_bytes.hpp"

@@ -2,7 +2,6 @@
 // file"). Every field little-endian through le_bytes (Boost.Endian), the CRC Boost's
 // crc_32_type, as the obstacle model's file. A float32 is written as the u32 of its bits.
 #include <bit>
-#include <cstring>
 
 #include "footing/core/framed_file.hpp"
 #include "footing/core/le_bytes.hpp"

@@ -4,7 +4,6 @@
 // The Python writer (tools/footing_train_objects.py) writes the same bytes.
 #include <bit>
 #include <cmath>
-#include <cstring>
 
 #include "footing/core/framed_file.hpp"
 #include "footing/core/le_bytes.hpp"

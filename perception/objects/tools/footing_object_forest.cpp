@@ -12,6 +12,7 @@
 
 #include "footing/core/object_class.hpp"
 #include "footing/objects/random_forest.hpp"
+#include "footing/platform/csv_fields.hpp"
 #include "footing/platform/read_file.hpp"
 #include "footing/tool/run_tool.hpp"
 
@@ -38,23 +39,8 @@ struct Options {
   int repeat = 10;
 };
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-void split(std::string_view line, std::vector<std::string_view>& out) {
-  out.clear();
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(
-        trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) return;
-    start = comma + 1;
-  }
-}
+using platform::split_csv_fields;
+using platform::trim_field;
 
 // A float as the trainer reads it (numpy's float32 of the decimal); "nan", "inf" kept, the
 // forest refuses them.
@@ -80,12 +66,12 @@ Detailed<Table> read_table(const std::string& path, const RandomForest& forest) 
   while (pos < all.size()) {
     const std::size_t eol = all.find('\n', pos);
     const std::string_view line =
-        trim(all.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos));
+        trim_field(all.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos));
     pos = eol == std::string_view::npos ? all.size() : eol + 1;
     ++line_no;
     const std::string at = path + ": " + std::to_string(line_no) + ": ";
     if (line.empty() || line.front() == '#') continue;
-    split(line, fields);
+    split_csv_fields(line, fields);
     if (!have_header) {
       const auto find = [&](std::string_view name) -> std::size_t {
         for (std::size_t i = 0; i < fields.size(); ++i) {

@@ -5,7 +5,6 @@
 
 #include <bit>
 #include <cmath>
-#include <cstring>
 
 #include "footing/core/framed_file.hpp"
 #include "footing/core/le_bytes.hpp"

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "footing/platform/csv_fields.hpp"
 #include "footing/platform/read_file.hpp"
 
 namespace footing::obstacles::tools {
@@ -12,22 +13,8 @@ namespace {
 
 constexpr std::string_view kVersionLine = "# footing obstacle features, version 1";
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
-void split(std::string_view line, std::vector<std::string_view>& out) {
-  out.clear();
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) return;
-    start = comma + 1;
-  }
-}
+using platform::split_csv_fields;
+using platform::trim_field;
 
 bool to_float(std::string_view s, float& v) {
   if (s == "nan" || s == "NaN" || s == "-nan") {
@@ -60,7 +47,7 @@ Detailed<void> parse_feature_table(std::string_view text, FeatureTable& table) {
     pos = eol == std::string_view::npos ? text.size() : eol + 1;
     ++line_no;
     const std::string at = std::to_string(line_no) + ": ";
-    const std::string_view line = trim(raw);
+    const std::string_view line = trim_field(raw);
     if (line.empty()) {
       ++table.blank_lines;
       continue;
@@ -73,7 +60,7 @@ Detailed<void> parse_feature_table(std::string_view text, FeatureTable& table) {
       have_version = true;
       continue;
     }
-    split(line, fields);
+    split_csv_fields(line, fields);
     if (!have_header) {
       const auto find = [&](std::string_view name, std::size_t& c) {
         for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -149,7 +136,7 @@ Detailed<void> load_feature_table(const std::string& path, FeatureTable& table) 
 Detailed<std::vector<Feature>> parse_feature_list(std::string_view list) {
   std::vector<Feature> out;
   std::vector<std::string_view> items;
-  split(list, items);
+  split_csv_fields(list, items);
   for (std::string_view item : items) {
     const std::string text(item);
     if (item.starts_with('f') || item.starts_with('F')) item.remove_prefix(1);
