@@ -38,6 +38,7 @@ footing_library(bench_hil MODULE bench ALLOWED core perception hal locomotion_if
   PUBLIC_LIBS footing::device_factory footing::sim_devices footing::sim_world footing::hal_hokuyo footing::hal_sim footing::hal_sim_camera
               footing::hal_sim_can footing::onboard_core footing::platform footing::core
               footing::perception_obstacles footing::perception_objects
+              footing::perception_localisation
   PRIVATE_LIBS footing_intensity_tool_support)
 # The figures' script and the object classifier's scoring, run from the source tree
 # (docs/bench.md, "The report"; docs/objects.md).

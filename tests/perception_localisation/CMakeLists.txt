@@ -1,2 +1,2 @@
-footing_add_test(localisation SOURCES test_saved_map.cpp test_particle_filter.cpp
+footing_add_test(localisation SOURCES test_saved_map.cpp test_particle_filter.cpp test_route_map.cpp
   LIBS footing::perception_localisation footing_test_alloc_counter)

@@ -129,7 +129,8 @@ class ScenarioRun {
         progress_(o.progress),
         truth_(*rig.world),
         cellwise_(rig.onboard->terrain_map().config().cell_m),
-        map_scorer_(truth_, rig.pipeline_config.zones, rig.onboard->terrain_map().config().cells) {
+        map_scorer_(truth_, rig.pipeline_config.zones, rig.onboard->terrain_map().config().cells),
+        options_(o) {
     const double duration_s = o.duration_s > 0.0 ? o.duration_s : 0.3 + scene.tilt.period_s;
     end_ns_ = rig.t0_ns + static_cast<Nanoseconds>(duration_s * 1e9);
     scan_.steps.reserve(kUtm30lxStepCount);
@@ -203,6 +204,7 @@ class ScenarioRun {
       collect_for_sweep(line, *truth);
     }
     score_map(line);
+    capture_localisation(false);
   }
 
   [[nodiscard]] Eigen::Isometry3d world_pose() const {
@@ -224,6 +226,40 @@ class ScenarioRun {
     if (now >= next_cells_ns_) {
       map_scorer_.score_cells(map, cellwise_, now);
       next_cells_ns_ = now + kCellPeriodNs;
+    }
+  }
+
+  // Issue 19's route protocol (localisation_capture.hpp): the window into the route map
+  // and an observation of the live map, each when due (and the window once more at the end).
+  void capture_localisation(bool last) {
+    LocalisationCapture* cap = options_.localisation;
+    if (cap == nullptr) return;
+    const Nanoseconds now = rig_.clock.now_ns();
+    const mapping::TerrainMap& map = rig_.onboard->terrain_map();
+    if (!map.placed()) return;
+    if (last || now >= next_paste_ns_) {
+      const localisation::PasteCounts c = localisation::paste_terrain_window(map, now, cap->route_map);
+      ++cap->pastes;
+      cap->cells_outside_route += c.outside;
+      next_paste_ns_ = now + static_cast<Nanoseconds>(cap->paste_period_s * 1e9);
+    }
+    if (!last && now >= next_observation_ns_) {
+      next_observation_ns_ = now + static_cast<Nanoseconds>(cap->observation_period_s * 1e9);
+      const auto pose = rig_.poses->world_from_robot(now);
+      if (!pose) return;
+      observation_buffer_.resize(cap->grid.points());
+      const localisation::ObservationCounts c =
+          localisation::observe_terrain_map(map, *pose, now, cap->grid, observation_buffer_);
+      cap->truncated_cells += c.truncated;
+      if (c.cells == 0) {
+        ++cap->empty_observations;
+        return;
+      }
+      CapturedObservation o;
+      o.t_s = static_cast<double>(now - rig_.t0_ns) / 1e9;
+      o.world_from_robot = *pose;
+      o.cells.assign(observation_buffer_.begin(), observation_buffer_.begin() + static_cast<std::ptrdiff_t>(c.cells));
+      cap->observations.push_back(std::move(o));
     }
   }
 
@@ -288,6 +324,7 @@ class ScenarioRun {
     res_.birdseye = birdseye(*rig_.world, rig_.onboard->grid(), rig_.clock.now_ns(), rig_.t0_ns);
     res_.simulated_s = static_cast<double>(rig_.clock.now_ns() - rig_.t0_ns) / 1e9;
     map_scorer_.score_cells(rig_.onboard->terrain_map(), cellwise_, rig_.clock.now_ns());
+    capture_localisation(true);
     res_.map = map_scorer_.metrics();
     res_.map_mosaic = map_scorer_.mosaic();
     std::printf("%-10s %s\n", res_.scenario.c_str(), tilt_check_.summary().c_str());
@@ -310,6 +347,9 @@ class ScenarioRun {
   MapScorer map_scorer_;
   TiltCheck tilt_check_{*rig_.world, rig_.t0_ns, world::ScanGeometry{}.step_period_ns()};
   Nanoseconds next_feature_ns_ = 0, next_cells_ns_ = 0;
+  const BenchOptions& options_;
+  Nanoseconds next_paste_ns_ = 0, next_observation_ns_ = 0;
+  std::vector<localisation::ObservedCell> observation_buffer_;
   std::unique_ptr<ObstacleEvaluation> obstacles_;  // scenes with vegetation or obstacles
 };
 

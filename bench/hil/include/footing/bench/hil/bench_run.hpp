@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "footing/bench/hil/localisation_capture.hpp"
 #include "footing/bench/hil/map_metrics.hpp"
 #include "footing/bench/hil/object_evaluation.hpp"
 #include "footing/bench/hil/obstacle_metrics.hpp"
@@ -94,6 +95,9 @@ struct BenchOptions {
   // (--object-features; null: none). Scenes with vegetation or obstacles only. The stream
   // must already hold object_features_preamble().
   std::ostream* object_features = nullptr;
+  // Issue 19's route protocol (localisation_capture.hpp): the route map and the filter's
+  // observations, captured as the run goes (null: none). Must outlive the run.
+  LocalisationCapture* localisation = nullptr;
 };
 
 // One Color segment of a sweep as the likelihood classifier saw it (the per-class
