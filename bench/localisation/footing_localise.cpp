@@ -21,6 +21,7 @@
 #include "footing/sim/world/world.hpp"
 #include "footing/tool/run_tool.hpp"
 #include "route_protocol.hpp"
+#include "run_files.hpp"
 
 using namespace footing;
 using namespace footing::bench;
@@ -40,6 +41,8 @@ struct Options {
   std::uint64_t seed = 1;
   std::uint64_t training_per_material = 150'000;
   int half_window_steps = 360;
+  std::string from_runs;  // a report directory whose runs/ to localise on again
+  std::vector<float> observe{0.4F, 4.0F, -3.0F, 3.0F, 0.25F};  // x0 x1 y0 y1 spacing
 };
 
 // A run of a route: another seed (sensor noise, the intensity model's training set,
@@ -68,6 +71,10 @@ const RunVariant kVariants[] = {
        l.exposure *= 1.2;
      }},
 };
+// What a run keeps of the live terrain map at each observation: the whole 8 m window but
+// its edges (3.5 m behind to 4 m ahead, 4 m either side) every 0.25 m; a test uses the part
+// --observe selects (docs/localisation.md, "The route protocol").
+const localisation::ObservationGrid kCaptureGrid{-3.5F, 4.0F, -4.0F, 4.0F, 0.25F};
 constexpr int kMaxRuns = static_cast<int>(sizeof(kVariants) / sizeof(kVariants[0]));
 
 void define_options(CLI::App& app, Options& o) {
@@ -117,6 +124,18 @@ void define_options(CLI::App& app, Options& o) {
       ->type_name("STEPS")
       ->check(CLI::Range(16, 540))
       ->capture_default_str();
+  app.add_option(
+         "--observe", o.observe,
+         "the part of each kept observation a test weighs in: the robot-frame rectangle X0..X1 ahead, "
+         "Y0..Y1 left, every SPACING m (a multiple of the kept 0.25 m; the kept rectangle is -3.5..4 "
+         "x -4..4)")
+      ->type_name("X0 X1 Y0 Y1 SPACING")
+      ->expected(5)
+      ->capture_default_str();
+  app.add_option("--from-runs", o.from_runs,
+                 "localise on the runs an earlier report kept (DIR/runs/ROUTE_runK.ftlm and "
+                 "_observations.csv) instead of simulating them")
+      ->type_name("DIR");
 }
 
 // The route's rectangle: the robot's path over the run, widened by the window's half side
@@ -157,13 +176,16 @@ int run(const Options& o) {
   if (routes.empty()) {
     for (const auto n : world::kObjectScenarios) routes.emplace_back(n);
   }
-  if (!make_dir(o.report_dir)) {
+  if (!make_dir(o.report_dir) || !make_dir(o.report_dir + "/runs")) {
     std::fprintf(stderr, "footing-localise: %s: %s\n", o.report_dir.c_str(), std::strerror(errno));
     return 1;
   }
   const std::string summary_path = o.report_dir + "/localisation.csv";
   const std::string tests_path = o.report_dir + "/localisation_tests.csv";
-  std::ofstream summary(summary_path), tests(tests_path);
+  std::ofstream summary(summary_path), tests(tests_path), track(o.report_dir + "/localisation_track.csv");
+  track << "route,map_run,test_run,t_s,true_x_m,true_y_m,true_yaw_rad,estimate_x_m,estimate_y_m,estimate_yaw_"
+           "rad,"
+           "odometry_x_m,odometry_y_m,error_m,error_along_m,error_across_m,spread_m,ess_fraction,cells\n";
   summary << "route,tests,succeeded,median_update_ms\n";
   tests << "route,map_run,test_run,succeeded,updates,max_error_m,final_error_m,odometry_max_error_m,"
            "first_failure_s,median_update_ms,mean_cells,final_spread_m,final_ess_fraction,resamples,no_"
@@ -195,6 +217,24 @@ int run(const Options& o) {
       RouteRun& r = runs[static_cast<std::size_t>(k)];
       r.variant = v.name;
       r.speed_mps = s.robot.speed_mps;
+      const std::string stem = o.report_dir + "/runs/" + safe(scene->name) + "_run" + std::to_string(k + 1);
+      if (!o.from_runs.empty()) {
+        const std::string from = o.from_runs + "/runs/" + safe(scene->name) + "_run" + std::to_string(k + 1);
+        if (auto rd = lp::read_run(from, r.capture); !rd) {
+          std::fprintf(stderr, "footing-localise: %s\n", rd.error().message.c_str());
+          return 1;
+        }
+        std::printf("%s run %d: %zu observations from %s, map %u x %u cells\n", route.c_str(), k + 1,
+                    r.capture.observations.size(), from.c_str(), r.capture.route_map.width,
+                    r.capture.route_map.height);
+        if (from != stem) {
+          if (auto wr = lp::write_run(stem, r.capture); !wr) {
+            std::fprintf(stderr, "footing-localise: %s\n", wr.error().message.c_str());
+            return 1;
+          }
+        }
+        continue;
+      }
       hil::BenchOptions opt;
       opt.segmenters.clear();  // no batch table: the streaming pipeline makes the map
       opt.classifiers.clear();
@@ -212,11 +252,16 @@ int run(const Options& o) {
       r.capture.route_map = std::move(*map);
       r.capture.route_map.note = route + " run " + std::to_string(k + 1) + " (" + v.name + ", seed " +
                                  std::to_string(opt.seed) + ")";
+      r.capture.grid = kCaptureGrid;
       opt.localisation = &r.capture;
       auto res = hil::run_scenario(s, opt);
       if (!res) {
         std::fprintf(stderr, "footing-localise: %s run %d: %s\n", route.c_str(), k + 1,
                      res.error().message.c_str());
+        return 1;
+      }
+      if (auto wr = lp::write_run(stem, r.capture); !wr) {
+        std::fprintf(stderr, "footing-localise: %s\n", wr.error().message.c_str());
         return 1;
       }
       std::size_t observed = 0;
@@ -230,6 +275,12 @@ int run(const Options& o) {
           static_cast<unsigned long long>(r.capture.cells_outside_route), res->simulated_s, res->wall_s);
       std::fflush(stdout);
     }
+    // What the tests weigh in of each run's observations.
+    const localisation::ObservationGrid part{o.observe[0], o.observe[1], o.observe[2], o.observe[3],
+                                             o.observe[4]};
+    std::vector<std::vector<hil::CapturedObservation>> observed;
+    for (const RouteRun& r : runs)
+      observed.push_back(lp::select_cells(r.capture.observations, kCaptureGrid, part));
     // The tests: every run on every other run's map.
     int n_tests = 0, n_ok = 0;
     std::vector<double> update_ms;
@@ -252,7 +303,7 @@ int run(const Options& o) {
         lp::TestConfig tc;
         tc.success_radius_m = o.success_radius_m;
         tc.seed = static_cast<std::uint32_t>(o.seed * 7919 + m * 31 + t);
-        auto r = lp::run_test(*filter, runs[t].capture.observations, tc);
+        auto r = lp::run_test(*filter, observed[t], tc);
         if (!r) {
           std::fprintf(stderr, "footing-localise: %s run %zu on map %zu: %s\n", route.c_str(), t + 1, m + 1,
                        r.error().message.c_str());
@@ -271,6 +322,21 @@ int run(const Options& o) {
                       static_cast<unsigned long long>(r->counts.resamples),
                       static_cast<unsigned long long>(r->counts.no_information));
         tests << line;
+        for (const lp::TrackPoint& p : r->track) {
+          // The error along and across the true heading (the route's direction).
+          const float ex = p.estimate.x_m - p.truth.x_m, ey = p.estimate.y_m - p.truth.y_m;
+          const float c = std::cos(p.truth.yaw_rad), sn = std::sin(p.truth.yaw_rad);
+          char row[400];
+          std::snprintf(
+              row, sizeof row,
+              "%s,%zu,%zu,%.3f,%.3f,%.3f,%.4f,%.3f,%.3f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%u\n",
+              scene->name.c_str(), m + 1, t + 1, p.t_s, double(p.truth.x_m), double(p.truth.y_m),
+              double(p.truth.yaw_rad), double(p.estimate.x_m), double(p.estimate.y_m),
+              double(p.estimate.yaw_rad), double(p.odometry.x_m), double(p.odometry.y_m), double(p.error_m),
+              double(c * ex + sn * ey), double(-sn * ex + c * ey), double(p.spread_m), double(p.ess_fraction),
+              p.cells);
+          track << row;
+        }
         std::printf(
             "  run %zu on map %zu: %s, max error %.2f m (dead reckoning %.2f m), final %.2f m, %.2f "
             "ms/update\n",
@@ -309,7 +375,8 @@ int run(const Options& o) {
   summary.flush();
   tests.flush();
   md.flush();
-  if (!summary || !tests || !md) {
+  track.flush();
+  if (!summary || !tests || !md || !track) {
     std::fprintf(stderr, "footing-localise: %s: cannot write\n", o.report_dir.c_str());
     return 1;
   }

@@ -47,6 +47,30 @@ loc::ParticleFilterCounts minus(const loc::ParticleFilterCounts& a, const loc::P
 
 }  // namespace
 
+std::vector<hil::CapturedObservation> select_cells(std::span<const hil::CapturedObservation> run,
+                                                   const loc::ObservationGrid& kept,
+                                                   const loc::ObservationGrid& part) {
+  const long every = std::max(1L, std::lround(double(part.spacing_m) / double(kept.spacing_m)));
+  const float eps = 1e-3F;
+  std::vector<hil::CapturedObservation> out;
+  for (const hil::CapturedObservation& o : run) {
+    hil::CapturedObservation s;
+    s.t_s = o.t_s;
+    s.world_from_robot = o.world_from_robot;
+    for (const loc::ObservedCell& c : o.cells) {
+      if (c.x_m < part.x_min_m - eps || c.x_m > part.x_max_m + eps || c.y_m < part.y_min_m - eps ||
+          c.y_m > part.y_max_m + eps) {
+        continue;
+      }
+      const long ix = std::lround(double(c.x_m - part.x_min_m) / double(kept.spacing_m));
+      const long iy = std::lround(double(c.y_m - part.y_min_m) / double(kept.spacing_m));
+      if (ix % every == 0 && iy % every == 0) s.cells.push_back(c);
+    }
+    if (!s.cells.empty()) out.push_back(std::move(s));
+  }
+  return out;
+}
+
 Detailed<TestResult> run_test(loc::ParticleFilter& filter, std::span<const hil::CapturedObservation> run,
                               const TestConfig& cfg) {
   if (run.size() < 2) return fail(Error::invalid_argument, "the run has fewer than two observations");

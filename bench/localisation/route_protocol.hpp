@@ -59,6 +59,13 @@ struct TestResult {
   loc::ParticleFilterCounts counts;  // this test's (the filter's counts differenced)
 };
 
+// The observations with only the cells inside `part`'s rectangle whose grid index (in
+// `kept`, the grid they were captured on) is a multiple of part.spacing / kept.spacing.
+// Observations left without a cell are dropped.
+[[nodiscard]] std::vector<hil::CapturedObservation> select_cells(
+    std::span<const hil::CapturedObservation> run, const loc::ObservationGrid& kept,
+    const loc::ObservationGrid& part);
+
 // Runs one test on `filter` (built on the other run's map; reset here). invalid_argument
 // when the run has fewer than two observations.
 [[nodiscard]] Detailed<TestResult> run_test(loc::ParticleFilter& filter,
