@@ -37,12 +37,16 @@ struct Options {
   double route_length_m = 50.0;
   std::size_t particles = 2000;
   float kappa = 0.5F;
+  // 8: chosen on object_park's runs (docs/localisation.md, "The route protocol": 1 of 12
+  // tests at 1, 11 at 2, 12 at 4, 8 and 16, 8 at 64; 8 had the smallest worst error),
+  // object_street held out.
+  float weight_exponent = 8.0F;
   float success_radius_m = 0.5F;
   std::uint64_t seed = 1;
   std::uint64_t training_per_material = 150'000;
   int half_window_steps = 360;
   std::string from_runs;  // a report directory whose runs/ to localise on again
-  std::vector<float> observe{0.4F, 4.0F, -3.0F, 3.0F, 0.25F};  // x0 x1 y0 y1 spacing
+  std::vector<float> observe{-3.5F, 4.0F, -4.0F, 4.0F, 0.25F};  // x0 x1 y0 y1 spacing: all that is kept
 };
 
 // A run of a route: another seed (sensor noise, the intensity model's training set,
@@ -74,7 +78,7 @@ const RunVariant kVariants[] = {
 // What a run keeps of the live terrain map at each observation: the whole 8 m window but
 // its edges (3.5 m behind to 4 m ahead, 4 m either side) every 0.25 m; a test uses the part
 // --observe selects (docs/localisation.md, "The route protocol").
-const localisation::ObservationGrid kCaptureGrid{-3.5F, 4.0F, -4.0F, 4.0F, 0.25F};
+const localisation::ObservationGrid kCaptureGrid{};  // terrain_observation.hpp's default
 constexpr int kMaxRuns = static_cast<int>(sizeof(kVariants) / sizeof(kVariants[0]));
 
 void define_options(CLI::App& app, Options& o) {
@@ -105,6 +109,12 @@ void define_options(CLI::App& app, Options& o) {
   app.add_option("--kappa", o.kappa, "w = kappa w_terrain + (1 - kappa) w_height")
       ->type_name("K")
       ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_option(
+         "--weight-exponent", o.weight_exponent,
+         "each update multiplies a weight by w^K (1: 003's weight; ParticleFilterConfig::weight_exponent)")
+      ->type_name("K")
+      ->check(CLI::Range(0.01, 1000.0))
       ->capture_default_str();
   app.add_option("--success-radius", o.success_radius_m,
                  "a test succeeds when the estimate stays this close to the truth")
@@ -291,6 +301,7 @@ int run(const Options& o) {
       localisation::ParticleFilterConfig fc;
       fc.particles = o.particles;
       fc.kappa = o.kappa;
+      fc.weight_exponent = o.weight_exponent;
       fc.seed = static_cast<std::uint32_t>(o.seed * 1000 + m);
       auto filter = localisation::ParticleFilter::create(runs[m].capture.route_map, fc);
       if (!filter) {

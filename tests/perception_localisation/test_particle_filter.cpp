@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -424,4 +425,39 @@ TEST_CASE("convergence over 20 seeds of odometry, classifier noise and particles
     global += from < w.error_m.size() ? 1 : 0;
   }
   WARN(global << " of 20 global starts converged (at any step) and stayed so");
+}
+
+TEST_CASE("a weight exponent k weighs an observation in as k updates with it would") {
+  const site::Site s(true, true);
+  std::mt19937 g(11);
+  std::vector<ObservedCell> obs;
+  const auto truth = site::path();
+  s.observe(truth[3], g, obs);
+  ParticleFilterConfig c;
+  c.resample_ess_fraction = 0.0F;  // never resample: compare the weights themselves
+  ParticleFilterConfig c3 = c;
+  c3.weight_exponent = 3.0F;
+  auto once = ParticleFilter::create(s.saved_map(), c3);
+  auto thrice = ParticleFilter::create(s.saved_map(), c);
+  REQUIRE(once);
+  REQUIRE(thrice);
+  once->reset_gaussian(truth[3], 1.0F, 0.3F);
+  thrice->reset_gaussian(truth[3], 1.0F, 0.3F);  // the same seed: the same particles
+  REQUIRE(once->update(obs));
+  for (int k = 0; k < 3; ++k) REQUIRE(thrice->update(obs));
+  float largest = 0.0F;
+  for (std::size_t i = 0; i < once->size(); ++i) {
+    REQUIRE(once->x_m()[i] == thrice->x_m()[i]);
+    largest = std::max(largest, std::abs(once->weights()[i] - thrice->weights()[i]) / thrice->weights()[i]);
+  }
+  CHECK(largest < 1e-3F);
+  CHECK(once->report().ess < 0.9F * float(once->size()));  // the observation did tell particles apart
+
+  for (const float bad : {0.0F, -1.0F, 2000.0F, std::numeric_limits<float>::quiet_NaN()}) {
+    ParticleFilterConfig b;
+    b.weight_exponent = bad;
+    const auto f = ParticleFilter::create(s.saved_map(), b);
+    REQUIRE_FALSE(f);
+    CHECK(f.error().message.find("weight_exponent") != std::string::npos);
+  }
 }

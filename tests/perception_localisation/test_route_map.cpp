@@ -151,7 +151,7 @@ TEST_CASE(
 
   // The default grid, without allocating.
   const ObservationGrid wide;
-  CHECK(wide.points() == 15 * 25);
+  CHECK(wide.points() == 31 * 33);
   std::vector<ObservedCell> big(wide.points());
   test::AllocationCounter counter;
   c = observe_terrain_map(tm, pose(0.0F, 0.0F, 0.0F, 0.0F), 1000, wide, big);

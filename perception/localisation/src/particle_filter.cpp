@@ -69,6 +69,9 @@ Detailed<ParticleFilter> ParticleFilter::create(const SavedMap& map, const Parti
     return invalid("ground_window_m " + std::to_string(c.ground_window_m) + " outside (0, 100]");
   }
   if (!finite_nonneg(c.max_variance_m2)) return invalid("max_variance_m2 must be finite and >= 0");
+  if (!(c.weight_exponent >= 0.01F && c.weight_exponent <= 1000.0F)) {
+    return invalid("weight_exponent " + std::to_string(c.weight_exponent) + " outside [0.01, 1000]");
+  }
   if (!(c.resample_ess_fraction >= 0.0F && c.resample_ess_fraction <= 1.0F)) {
     return invalid("resample_ess_fraction " + std::to_string(c.resample_ess_fraction) + " outside [0, 1]");
   }
@@ -239,6 +242,7 @@ Status ParticleFilter::update(std::span<const ObservedCell> cells) noexcept {
   const float xmax = width_f_ + 1.0F, ymax = height_f_ + 1.0F;
   const auto pw = std::int32_t(padded_width_);
   double total = 0.0;
+  const float exponent = config_.weight_exponent;
   std::int32_t* cell = cell_.data();
   for (std::size_t i = 0; i < size(); ++i) {
     // The particle in cell units; each observed cell at p + R(yaw) q. Two passes per term:
@@ -263,7 +267,7 @@ Status ParticleFilter::update(std::span<const ObservedCell> cells) noexcept {
     float sh = 0.0F;
     for (std::size_t j = 0; j < n_occupied_; ++j) sh += occ[cell[j]];
     const float wgt = combine(config_.kappa, st, n_terrain_, sh, n_occupied_, nullptr);
-    weight_[i] *= wgt;
+    weight_[i] *= exponent == 1.0F ? wgt : std::pow(wgt, exponent);
     total += double(weight_[i]);
   }
   if (!(total > 0.0) || !std::isfinite(total)) {

@@ -86,6 +86,12 @@ struct ParticleFilterConfig {
   float max_variance_m2 = 0.03F * 0.03F;
   // Resample when the effective sample size falls below this share of the particles.
   float resample_ess_fraction = 0.5F;
+  // Each update multiplies a particle's weight by w^weight_exponent. 1: 003's weight as it
+  // is. w is a mean over the observed cells, so one update moves weights by little (at
+  // most ~10x); an exponent k treats the observation as k independent looks at the mean,
+  // which sharpens the filter where the map is uniform along the route (docs/localisation.md,
+  // "The route protocol", for the sweep that measured it). 0.01..1000.
+  float weight_exponent = 1.0F;
   OdometryNoise noise;
   std::uint32_t seed = 1;
 };

@@ -19,12 +19,15 @@ class TerrainMap;
 namespace footing::localisation {
 
 // A rectangle of the robot frame sampled every spacing_m (x forward, y left). The default
-// covers what the tilted laser sees with a wide scan window (+-90 degrees): 0.4 to 4 m
-// ahead, 3 m either side, at 0.25 m: 15 x 25 = 375 points, of which the observed ones
-// become cells (a few hundred: docs/localisation.md, "Measured speed").
+// is the terrain map's 8 m window short of its edges: 3.5 m behind to 4 m ahead, 4 m either
+// side, every 0.25 m (31 x 33 = 1,023 points, of which the observed ones, some 600 on the
+// bench's routes, become cells). Cells behind the robot were seen moments ago by the same
+// run and are as much a part of what it knows as those ahead; on the routes they more than
+// double the objects in view, and the route protocol localised 1 of 12 tests with the
+// laser's footprint ahead only (0.4..4 m, +-3 m) against 12 of 12 with this (docs/localisation.md).
 struct ObservationGrid {
-  float x_min_m = 0.4F, x_max_m = 4.0F;
-  float y_min_m = -3.0F, y_max_m = 3.0F;
+  float x_min_m = -3.5F, x_max_m = 4.0F;
+  float y_min_m = -4.0F, y_max_m = 4.0F;
   float spacing_m = 0.25F;
   // Map cells more uncertain than this give no height (the terrain map's own limit).
   float max_variance_m2 = 0.03F * 0.03F;
