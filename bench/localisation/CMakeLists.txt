@@ -13,11 +13,11 @@ endif()
 # Issue 19's route protocol (docs/localisation.md, "The route protocol"): the test of one
 # run's observations on another run's map (route_protocol) and footing-localise, which runs
 # the routes through the HIL bench.
-if(TARGET footing::bench_hil AND TARGET benchmark::benchmark)
+if(TARGET footing::bench_hil)
   add_library(footing_route_protocol STATIC route_protocol.cpp run_files.cpp)
   target_include_directories(footing_route_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(footing_route_protocol PUBLIC footing::bench_hil footing::perception_localisation
-    footing_bench_common benchmark::benchmark footing::platform_io PRIVATE footing_warnings)
+    footing_bench_common footing::platform_io PRIVATE footing_warnings)
   footing_module(footing_route_protocol bench ALLOWED core perception hal locomotion_if platform platform_io sim tools)
   add_executable(footing-localise footing_localise.cpp)
   target_link_libraries(footing-localise PRIVATE footing_route_protocol footing::tool footing::platform footing_warnings)

@@ -3,14 +3,13 @@
 // through the HIL bench; every run leaves a map of the whole route and the particle
 // filter's observations; each run's observations are then localised on every other run's
 // map, with drifting odometry, and judged against the true poses.
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -164,16 +163,6 @@ localisation::RouteMapBounds route_bounds(const world::Scene& scene, double dura
   return {x0 - margin, y0 - margin, x1 + margin, y1 + margin, cell_m};
 }
 
-struct RouteRun {
-  std::string variant;
-  double speed_mps = 0.0;
-  hil::LocalisationCapture capture;
-};
-
-bool make_dir(const std::string& d) {
-  return ::mkdir(d.c_str(), 0777) == 0 || errno == EEXIST;
-}
-
 std::string safe(std::string s) {
   for (char& c : s) {
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-')) c = '_';
@@ -186,16 +175,18 @@ int run(const Options& o) {
   if (routes.empty()) {
     for (const auto n : world::kObjectScenarios) routes.emplace_back(n);
   }
-  if (!make_dir(o.report_dir) || !make_dir(o.report_dir + "/runs")) {
-    std::fprintf(stderr, "footing-localise: %s: %s\n", o.report_dir.c_str(), std::strerror(errno));
+  std::error_code ec;
+  std::filesystem::create_directories(o.report_dir + "/runs", ec);
+  if (ec) {
+    std::fprintf(stderr, "footing-localise: %s: %s\n", o.report_dir.c_str(), ec.message().c_str());
     return 1;
   }
   const std::string summary_path = o.report_dir + "/localisation.csv";
   const std::string tests_path = o.report_dir + "/localisation_tests.csv";
   std::ofstream summary(summary_path), tests(tests_path), track(o.report_dir + "/localisation_track.csv");
-  track << "route,map_run,test_run,t_s,true_x_m,true_y_m,true_yaw_rad,estimate_x_m,estimate_y_m,estimate_yaw_"
-           "rad,"
-           "odometry_x_m,odometry_y_m,error_m,error_along_m,error_across_m,spread_m,ess_fraction,cells\n";
+  track << "route,map_run,test_run,t_s,true_x_m,true_y_m,true_yaw_rad,estimate_x_m,estimate_y_m,"
+           "estimate_yaw_rad,odometry_x_m,odometry_y_m,error_m,error_along_m,error_across_m,spread_m,ess_"
+           "fraction,cells\n";
   summary << "route,tests,succeeded,median_update_ms\n";
   tests << "route,map_run,test_run,succeeded,updates,max_error_m,final_error_m,odometry_max_error_m,"
            "first_failure_s,median_update_ms,mean_cells,final_spread_m,final_ess_fraction,resamples,no_"
@@ -213,7 +204,7 @@ int run(const Options& o) {
       return 1;
     }
     // The runs.
-    std::vector<RouteRun> runs(static_cast<std::size_t>(o.runs));
+    std::vector<hil::LocalisationCapture> runs(static_cast<std::size_t>(o.runs));
     for (int k = 0; k < o.runs; ++k) {
       const RunVariant& v = kVariants[k];
       world::Scene s = *scene;
@@ -224,21 +215,18 @@ int run(const Options& o) {
                      route.c_str());
         return 1;
       }
-      RouteRun& r = runs[static_cast<std::size_t>(k)];
-      r.variant = v.name;
-      r.speed_mps = s.robot.speed_mps;
+      hil::LocalisationCapture& cap = runs[static_cast<std::size_t>(k)];
       const std::string stem = o.report_dir + "/runs/" + safe(scene->name) + "_run" + std::to_string(k + 1);
       if (!o.from_runs.empty()) {
         const std::string from = o.from_runs + "/runs/" + safe(scene->name) + "_run" + std::to_string(k + 1);
-        if (auto rd = lp::read_run(from, r.capture); !rd) {
+        if (auto rd = lp::read_run(from, cap); !rd) {
           std::fprintf(stderr, "footing-localise: %s\n", rd.error().message.c_str());
           return 1;
         }
         std::printf("%s run %d: %zu observations from %s, map %u x %u cells\n", route.c_str(), k + 1,
-                    r.capture.observations.size(), from.c_str(), r.capture.route_map.width,
-                    r.capture.route_map.height);
+                    cap.observations.size(), from.c_str(), cap.route_map.width, cap.route_map.height);
         if (from != stem) {
-          if (auto wr = lp::write_run(stem, r.capture); !wr) {
+          if (auto wr = lp::write_run(stem, cap); !wr) {
             std::fprintf(stderr, "footing-localise: %s\n", wr.error().message.c_str());
             return 1;
           }
@@ -259,38 +247,41 @@ int run(const Options& o) {
                      map.error().message.c_str());
         return 1;
       }
-      r.capture.route_map = std::move(*map);
-      r.capture.route_map.note = route + " run " + std::to_string(k + 1) + " (" + v.name + ", seed " +
-                                 std::to_string(opt.seed) + ")";
-      r.capture.grid = kCaptureGrid;
-      opt.localisation = &r.capture;
+      cap.route_map = std::move(*map);
+      cap.route_map.note = route + " run " + std::to_string(k + 1) + " (" + v.name + ", seed " +
+                           std::to_string(opt.seed) + ")";
+      cap.grid = kCaptureGrid;
+      opt.localisation = &cap;
       auto res = hil::run_scenario(s, opt);
       if (!res) {
         std::fprintf(stderr, "footing-localise: %s run %d: %s\n", route.c_str(), k + 1,
                      res.error().message.c_str());
         return 1;
       }
-      if (auto wr = lp::write_run(stem, r.capture); !wr) {
+      if (auto wr = lp::write_run(stem, cap); !wr) {
         std::fprintf(stderr, "footing-localise: %s\n", wr.error().message.c_str());
         return 1;
       }
       std::size_t observed = 0;
-      for (const std::uint8_t f : r.capture.route_map.flags) observed += f != 0 ? 1U : 0U;
+      for (const std::uint8_t f : cap.route_map.flags) observed += f != 0 ? 1U : 0U;
       std::printf(
           "%s run %d (%s, %.2f m/s, seed %llu): %zu observations (%llu empty), map %u x %u cells, %zu "
-          "with evidence, %llu window cells off the route map, %.0f s simulated in %.0f s\n",
-          route.c_str(), k + 1, v.name, r.speed_mps, static_cast<unsigned long long>(opt.seed),
-          r.capture.observations.size(), static_cast<unsigned long long>(r.capture.empty_observations),
-          r.capture.route_map.width, r.capture.route_map.height, observed,
-          static_cast<unsigned long long>(r.capture.cells_outside_route), res->simulated_s, res->wall_s);
+          "with evidence, %llu window cells off the route map, %llu cells truncated, %.0f s simulated in "
+          "%.0f s\n",
+          route.c_str(), k + 1, v.name, s.robot.speed_mps, static_cast<unsigned long long>(opt.seed),
+          cap.observations.size(), static_cast<unsigned long long>(cap.empty_observations),
+          cap.route_map.width, cap.route_map.height, observed,
+          static_cast<unsigned long long>(cap.cells_outside_route),
+          static_cast<unsigned long long>(cap.truncated_cells), res->simulated_s, res->wall_s);
       std::fflush(stdout);
     }
     // What the tests weigh in of each run's observations.
     const localisation::ObservationGrid part{o.observe[0], o.observe[1], o.observe[2], o.observe[3],
                                              o.observe[4]};
     std::vector<std::vector<hil::CapturedObservation>> observed;
-    for (const RouteRun& r : runs)
-      observed.push_back(lp::select_cells(r.capture.observations, kCaptureGrid, part));
+    for (const hil::LocalisationCapture& r : runs) {
+      observed.push_back(lp::select_cells(r.observations, kCaptureGrid, part));
+    }
     // The tests: every run on every other run's map.
     int n_tests = 0, n_ok = 0;
     std::vector<double> update_ms;
@@ -303,7 +294,7 @@ int run(const Options& o) {
       fc.kappa = o.kappa;
       fc.weight_exponent = o.weight_exponent;
       fc.seed = static_cast<std::uint32_t>(o.seed * 1000 + m);
-      auto filter = localisation::ParticleFilter::create(runs[m].capture.route_map, fc);
+      auto filter = localisation::ParticleFilter::create(runs[m].route_map, fc);
       if (!filter) {
         std::fprintf(stderr, "footing-localise: %s map of run %zu: %s\n", route.c_str(), m + 1,
                      filter.error().message.c_str());
@@ -361,7 +352,7 @@ int run(const Options& o) {
         }
       }
       if (worst_map == m && !worst_result.track.empty()) {
-        const ImageRgb8 img = lp::draw_test(runs[m].capture.route_map, *filter, worst_result, 2);
+        const ImageRgb8 img = lp::draw_test(runs[m].route_map, *filter, worst_result, 2);
         const std::string png = o.report_dir + "/particles_" + safe(scene->name) + ".png";
         if (auto w = platform::write_png(png, img); !w) {
           std::fprintf(stderr, "footing-localise: %s\n", w.error().message.c_str());

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-#include "footing/bench/cpu_timer.hpp"
+#include "footing/bench/thread_cpu.hpp"
 
 namespace footing::bench::localisation_protocol {
 namespace {
@@ -16,11 +16,6 @@ float wrap(float a) noexcept {
   while (a > kPi) a -= 2.0F * kPi;
   while (a < -kPi) a += 2.0F * kPi;
   return a;
-}
-
-loc::Pose2 pose2(const Eigen::Isometry3f& p) noexcept {
-  const Eigen::Vector3f ax = p.linear().col(0);
-  return {p.translation().x(), p.translation().y(), std::atan2(ax.y(), ax.x())};
 }
 
 // Pose p moved by an increment in its own frame.
@@ -82,7 +77,7 @@ Detailed<TestResult> run_test(loc::ParticleFilter& filter, std::span<const hil::
 
   TestResult r;
   const loc::ParticleFilterCounts before = filter.counts();
-  const loc::Pose2 start = pose2(run[0].world_from_robot);
+  const loc::Pose2 start = loc::pose2_of(run[0].world_from_robot);
   filter.reset_gaussian(start, cfg.start_sigma_xy_m, cfg.start_sigma_yaw_rad);
   loc::Pose2 odometry = start;
   std::vector<double> update_ms;
@@ -117,7 +112,7 @@ Detailed<TestResult> run_test(loc::ParticleFilter& filter, std::span<const hil::
 
     TrackPoint p;
     p.t_s = o.t_s;
-    p.truth = pose2(o.world_from_robot);
+    p.truth = loc::pose2_of(o.world_from_robot);
     p.estimate = rep.mean;
     p.odometry = odometry;
     p.spread_m = std::hypot(rep.std_x_m, rep.std_y_m);

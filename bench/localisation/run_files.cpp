@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "footing/platform/csv_fields.hpp"
 #include "footing/platform/read_file.hpp"
@@ -17,10 +19,16 @@ bool to_double(std::string_view s, double& v) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
-const char* const kFields[] = {"observation",   "t_s",        "robot_x_m", "robot_y_m", "robot_z_m",
-                               "robot_yaw_rad", "cell_x_m",   "cell_y_m",  "height_m",  "p_grass",
-                               "p_sand",        "p_concrete", "p_metal"};
-constexpr std::size_t kFieldCount = sizeof(kFields) / sizeof(kFields[0]);
+constexpr std::size_t kFieldCount = std::size(kObservationFields);
+
+std::string observations_header() {
+  std::string h;
+  for (const char* f : kObservationFields) {
+    if (!h.empty()) h += ',';
+    h += f;
+  }
+  return h;
+}
 
 }  // namespace
 
@@ -32,13 +40,12 @@ Detailed<void> write_run(const std::string& stem, const hil::LocalisationCapture
     if (!f) return fail(Error::io_error, stem + ".ftlm: cannot write");
   }
   std::ofstream f(stem + "_observations.csv");
-  f << kObservationsHeader << '\n';
+  f << observations_header() << '\n';
   char line[320];
   for (std::size_t k = 0; k < capture.observations.size(); ++k) {
     const hil::CapturedObservation& o = capture.observations[k];
     const Eigen::Vector3f t = o.world_from_robot.translation();
-    const Eigen::Vector3f ax = o.world_from_robot.linear().col(0);
-    const float yaw = std::atan2(ax.y(), ax.x());
+    const float yaw = localisation::yaw_of(o.world_from_robot);
     for (const localisation::ObservedCell& c : o.cells) {
       // %.9g: a float's value exactly.
       std::snprintf(line, sizeof line, "%zu,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", k,
@@ -74,8 +81,9 @@ Detailed<void> read_run(const std::string& stem, hil::LocalisationCapture& captu
     ++line_no;
     const std::string where = path + ":" + std::to_string(line_no) + ": ";
     if (line_no == 1) {
-      if (platform::trim_field(line) != kObservationsHeader) {
-        return fail(Error::parse_error, where + "not the observations header (" + kObservationsHeader + ")");
+      if (platform::trim_field(line) != observations_header()) {
+        return fail(Error::parse_error,
+                    where + "not the observations header (" + observations_header() + ")");
       }
       continue;
     }
@@ -89,8 +97,8 @@ Detailed<void> read_run(const std::string& stem, hil::LocalisationCapture& captu
     for (std::size_t i = 0; i < kFieldCount; ++i) {
       // height_m is NaN where the cell has no height; every other field is finite.
       if (!to_double(fields[i], v[i]) || (!std::isfinite(v[i]) && i != 8) || std::isinf(v[i])) {
-        return fail(Error::parse_error,
-                    where + kFields[i] + ": '" + std::string(fields[i]) + "' is not a finite number");
+        return fail(Error::parse_error, where + kObservationFields[i] + ": '" + std::string(fields[i]) +
+                                            "' is not a finite number");
       }
     }
     const auto index = static_cast<std::int64_t>(v[0]);

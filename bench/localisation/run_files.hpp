@@ -12,9 +12,10 @@
 
 namespace footing::bench::localisation_protocol {
 
-inline constexpr const char* kObservationsHeader =
-    "observation,t_s,robot_x_m,robot_y_m,robot_z_m,robot_yaw_rad,cell_x_m,cell_y_m,height_m,p_grass,p_sand,"
-    "p_concrete,p_metal";
+// The observations table's columns, in order; its header is them joined by commas.
+inline constexpr const char* kObservationFields[] = {
+    "observation", "t_s",      "robot_x_m", "robot_y_m", "robot_z_m",  "robot_yaw_rad", "cell_x_m",
+    "cell_y_m",    "height_m", "p_grass",   "p_sand",    "p_concrete", "p_metal"};
 inline constexpr std::uintmax_t kMaxObservationsBytes = std::uintmax_t{256} << 20U;
 
 // stem + ".ftlm" and stem + "_observations.csv". io_error naming the file.

@@ -239,7 +239,6 @@ class ScenarioRun {
     if (!map.placed()) return;
     if (last || now >= next_paste_ns_) {
       const localisation::PasteCounts c = localisation::paste_terrain_window(map, now, cap->route_map);
-      ++cap->pastes;
       cap->cells_outside_route += c.outside;
       next_paste_ns_ = now + static_cast<Nanoseconds>(cap->paste_period_s * 1e9);
     }

@@ -47,9 +47,8 @@ float combine(float kappa, float terrain_sum, std::size_t n_terrain, float heigh
 
 OdometryIncrement OdometryIncrement::between(const Eigen::Isometry3f& from,
                                              const Eigen::Isometry3f& to) noexcept {
-  const Eigen::Isometry3f rel = from.inverse() * to;
-  const Eigen::Vector3f ax = rel.linear().col(0);
-  return OdometryIncrement{rel.translation().x(), rel.translation().y(), std::atan2(ax.y(), ax.x())};
+  const Pose2 rel = pose2_of(from.inverse() * to);
+  return OdometryIncrement{rel.x_m, rel.y_m, rel.yaw_rad};
 }
 
 Detailed<ParticleFilter> ParticleFilter::create(const SavedMap& map, const ParticleFilterConfig& c) {

@@ -30,8 +30,7 @@ ObservationCounts observe_terrain_map(const mapping::TerrainMap& map,
   // The grid on the ground plane: the robot's position and the yaw of its x axis (a legged
   // body's roll and pitch do not tilt the grid).
   const Eigen::Vector3f t = world_from_robot.translation();
-  const Eigen::Vector3f ax = world_from_robot.linear().col(0);
-  const float yaw = std::atan2(ax.y(), ax.x());
+  const float yaw = yaw_of(world_from_robot);
   const float c = std::cos(yaw), s = std::sin(yaw);
   const float prior = map.config().evidence_prior;
   for (std::size_t iy = 0; iy < ny; ++iy) {

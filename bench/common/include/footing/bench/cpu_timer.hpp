@@ -5,21 +5,15 @@
 #pragma once
 
 #include <algorithm>
-#include <ctime>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
-namespace footing::bench {
+#include "footing/bench/thread_cpu.hpp"
 
-// CPU time of the calling thread, in milliseconds.
-inline double thread_cpu_ms() noexcept {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
+namespace footing::bench {
 
 // The median thread CPU time of `runs` calls of f (a baseline's time).
 template <class F>

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -32,6 +33,18 @@ namespace footing::localisation {
 struct Pose2 {
   float x_m = 0.0F, y_m = 0.0F, yaw_rad = 0.0F;
 };
+
+// The yaw of a pose's rotated x axis: its heading on the ground plane (a legged robot's
+// body roll and pitch do not leak into it).
+[[nodiscard]] inline float yaw_of(const Eigen::Isometry3f& pose) noexcept {
+  const Eigen::Vector3f ax = pose.linear().col(0);
+  return std::atan2(ax.y(), ax.x());
+}
+
+// A pose on the ground plane: its x, y and yaw_of.
+[[nodiscard]] inline Pose2 pose2_of(const Eigen::Isometry3f& pose) noexcept {
+  return {pose.translation().x(), pose.translation().y(), yaw_of(pose)};
+}
 
 // The motion between two poses in the first pose's robot frame, on the ground plane.
 struct OdometryIncrement {

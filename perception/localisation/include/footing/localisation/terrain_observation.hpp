@@ -20,11 +20,11 @@ namespace footing::localisation {
 
 // A rectangle of the robot frame sampled every spacing_m (x forward, y left). The default
 // is the terrain map's 8 m window short of its edges: 3.5 m behind to 4 m ahead, 4 m either
-// side, every 0.25 m (31 x 33 = 1,023 points, of which the observed ones, some 600 on the
-// bench's routes, become cells). Cells behind the robot were seen moments ago by the same
-// run and are as much a part of what it knows as those ahead; on the routes they more than
-// double the objects in view, and the route protocol localised 1 of 12 tests with the
-// laser's footprint ahead only (0.4..4 m, +-3 m) against 12 of 12 with this (docs/localisation.md).
+// side, every 0.25 m (31 x 33 = 1,023 points, of which the observed ones, some 570 to 680
+// on the bench's routes, become cells). Cells behind the robot were seen moments ago by the
+// same run and are as much a part of what it knows as those ahead. On object_park's route
+// tests the laser's footprint ahead only (0.4..4 m, +-3 m) localised 3 and 7 of 12 tests
+// at weight exponents 4 and 16, this grid 12 of 12 at both (docs/localisation.md).
 struct ObservationGrid {
   float x_min_m = -3.5F, x_max_m = 4.0F;
   float y_min_m = -4.0F, y_max_m = 4.0F;

@@ -33,7 +33,6 @@ struct LocalisationCapture {
 
   // Filled by the run.
   std::vector<CapturedObservation> observations;
-  std::uint64_t pastes = 0;
   std::uint64_t cells_outside_route = 0;  // window cells that fell off the route map (summed over pastes)
   std::uint64_t empty_observations = 0;   // observations without a cell (not kept)
   std::uint64_t truncated_cells = 0;
